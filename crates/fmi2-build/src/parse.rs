@@ -1,0 +1,210 @@
+//! modelDescription.xml into plain structs, with the line of every element kept for
+//! error messages.
+
+use quick_xml::Reader;
+use quick_xml::events::{BytesStart, Event};
+use std::collections::BTreeMap;
+
+#[derive(Clone, Debug, Default)]
+pub struct ModelDescription {
+    /// The root element's attributes (fmiVersion, modelName, guid, ...).
+    pub attributes: BTreeMap<String, String>,
+    /// The `<CoSimulation>` element's attributes, if present.
+    pub co_simulation: Option<BTreeMap<String, String>>,
+    pub has_model_exchange: bool,
+    pub units: Vec<Unit>,
+    pub simple_types: Vec<SimpleType>,
+    pub log_categories: Vec<(String, String)>,
+    pub default_experiment: BTreeMap<String, String>,
+    pub variables: Vec<ScalarVariable>,
+    /// 1-based indices into `variables`, as the XML writes them.
+    pub outputs: Vec<Unknown>,
+    pub initial_unknowns: Vec<Unknown>,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct Unit {
+    pub name: String,
+    /// SI base-unit exponents (kg, m, s, A, K, mol, cd, rad) as written.
+    pub base_unit: BTreeMap<String, String>,
+    pub line: usize,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct SimpleType {
+    pub name: String,
+    /// "Real", "Integer", "Boolean", "String" or "Enumeration".
+    pub kind: String,
+    pub attributes: BTreeMap<String, String>,
+    /// (name, value, description) of an Enumeration's items.
+    pub items: Vec<(String, i64, String)>,
+    pub line: usize,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct ScalarVariable {
+    pub name: String,
+    pub value_reference: String,
+    pub description: Option<String>,
+    pub causality: String,
+    pub variability: String,
+    pub initial: Option<String>,
+    /// "Real", "Integer", "Boolean", "String" or "Enumeration".
+    pub kind: String,
+    /// The attributes of the type element (start, unit, min, max, declaredType, ...).
+    pub type_attributes: BTreeMap<String, String>,
+    pub line: usize,
+}
+
+impl ScalarVariable {
+    pub fn attr(&self, key: &str) -> Option<&str> {
+        self.type_attributes.get(key).map(String::as_str)
+    }
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct Unknown {
+    pub index: String,
+    pub dependencies: Option<String>,
+    pub line: usize,
+}
+
+fn attributes(e: &BytesStart, line: usize) -> Result<BTreeMap<String, String>, String> {
+    let mut map = BTreeMap::new();
+    for attr in e.attributes() {
+        let attr = attr.map_err(|err| format!("line {line}: malformed attribute: {err}"))?;
+        let key = attr.key.as_ref().to_string();
+        let value = attr
+            .normalized_value(quick_xml::XmlVersion::Implicit1_0)
+            .map_err(|err| format!("line {line}: attribute {key}: {err}"))?
+            .into_owned();
+        map.insert(key, value);
+    }
+    Ok(map)
+}
+
+fn line_of(xml: &str, offset: u64) -> usize {
+    let end = usize::try_from(offset).unwrap_or(xml.len()).min(xml.len());
+    xml.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
+}
+
+pub fn parse(xml: &str) -> Result<ModelDescription, String> {
+    let mut reader = Reader::from_str(xml);
+    reader.config_mut().trim_text(true);
+    let mut md = ModelDescription::default();
+    let mut path: Vec<String> = Vec::new();
+    let mut seen_root = false;
+    loop {
+        let offset = reader.buffer_position();
+        let event = reader
+            .read_event()
+            .map_err(|err| format!("line {}: malformed XML: {err}", line_of(xml, reader.error_position())))?;
+        let line = line_of(xml, offset);
+        let (element, is_empty) = match &event {
+            Event::Start(e) => (e, false),
+            Event::Empty(e) => (e, true),
+            Event::End(_) => {
+                path.pop();
+                continue;
+            }
+            Event::Eof => break,
+            _ => continue,
+        };
+        let name = element.name().as_ref().to_string();
+        let attrs = attributes(element, line)?;
+        let parent = path.last().map(String::as_str).unwrap_or("");
+        match (parent, name.as_str()) {
+            ("", "fmiModelDescription") => {
+                seen_root = true;
+                md.attributes = attrs;
+            }
+            ("", other) => {
+                return Err(format!(
+                    "line {line}: the root element is <{other}>, not <fmiModelDescription>"
+                ));
+            }
+            ("fmiModelDescription", "CoSimulation") => md.co_simulation = Some(attrs),
+            ("fmiModelDescription", "ModelExchange") => md.has_model_exchange = true,
+            ("fmiModelDescription", "DefaultExperiment") => md.default_experiment = attrs,
+            ("UnitDefinitions", "Unit") => md.units.push(Unit {
+                name: attrs.get("name").cloned().unwrap_or_default(),
+                base_unit: BTreeMap::new(),
+                line,
+            }),
+            ("Unit", "BaseUnit") => {
+                if let Some(unit) = md.units.last_mut() {
+                    unit.base_unit = attrs;
+                }
+            }
+            ("TypeDefinitions", "SimpleType") => md.simple_types.push(SimpleType {
+                name: attrs.get("name").cloned().unwrap_or_default(),
+                line,
+                ..SimpleType::default()
+            }),
+            ("SimpleType", kind) => {
+                if let Some(t) = md.simple_types.last_mut() {
+                    t.kind = kind.to_string();
+                    t.attributes = attrs;
+                }
+            }
+            ("Enumeration", "Item") => {
+                let t = md
+                    .simple_types
+                    .last_mut()
+                    .ok_or(format!("line {line}: <Item> outside a type"))?;
+                let item = attrs.get("name").cloned().unwrap_or_default();
+                let value = attrs
+                    .get("value")
+                    .and_then(|v| v.parse().ok())
+                    .ok_or(format!("line {line}: enumeration item \"{item}\" has no integer value"))?;
+                t.items
+                    .push((item, value, attrs.get("description").cloned().unwrap_or_default()));
+            }
+            ("LogCategories", "Category") => md.log_categories.push((
+                attrs.get("name").cloned().unwrap_or_default(),
+                attrs.get("description").cloned().unwrap_or_default(),
+            )),
+            ("ModelVariables", "ScalarVariable") => md.variables.push(ScalarVariable {
+                name: attrs.get("name").cloned().unwrap_or_default(),
+                value_reference: attrs.get("valueReference").cloned().unwrap_or_default(),
+                description: attrs.get("description").cloned(),
+                causality: attrs.get("causality").cloned().unwrap_or_else(|| "local".into()),
+                variability: attrs.get("variability").cloned().unwrap_or_else(|| "continuous".into()),
+                initial: attrs.get("initial").cloned(),
+                line,
+                ..ScalarVariable::default()
+            }),
+            ("ScalarVariable", kind @ ("Real" | "Integer" | "Boolean" | "String" | "Enumeration")) => {
+                let v = md
+                    .variables
+                    .last_mut()
+                    .ok_or(format!("line {line}: type outside a variable"))?;
+                if !v.kind.is_empty() {
+                    return Err(format!("line {line}: variable \"{}\" has two type elements", v.name));
+                }
+                v.kind = kind.to_string();
+                v.type_attributes = attrs;
+            }
+            ("Outputs" | "InitialUnknowns", "Unknown") => {
+                let unknown = Unknown {
+                    index: attrs.get("index").cloned().unwrap_or_default(),
+                    dependencies: attrs.get("dependencies").cloned(),
+                    line,
+                };
+                if parent == "Outputs" {
+                    md.outputs.push(unknown)
+                } else {
+                    md.initial_unknowns.push(unknown)
+                }
+            }
+            _ => {}
+        }
+        if !is_empty {
+            path.push(name);
+        }
+    }
+    if !seen_root {
+        return Err("no <fmiModelDescription> element".into());
+    }
+    Ok(md)
+}

@@ -1,0 +1,559 @@
+//! One FMU instance: the FMI 2.0 Co-Simulation state machine (section 4.2.4) around a
+//! [`Model`], in safe Rust. `ffi.rs` turns C arguments into the slices used here.
+
+use crate::codec::{Reader, Writer, fnv1a};
+use crate::description::{BaseType, Causality, Variability, Variable};
+use crate::logging::{CALLS, EVENTS, Logger};
+use crate::model::Model;
+use crate::types::{Fmi2CallbackFunctions, Fmi2Status};
+use crate::values::Values;
+use std::ffi::CString;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MachineState {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+    Fatal,
+}
+
+impl MachineState {
+    fn name(self) -> &'static str {
+        match self {
+            Self::Instantiated => "instantiated",
+            Self::InitializationMode => "initializationMode",
+            Self::StepComplete => "stepComplete",
+            Self::StepFailed => "stepFailed",
+            Self::StepCanceled => "stepCanceled",
+            Self::Terminated => "terminated",
+            Self::Error => "error",
+            Self::Fatal => "fatal",
+        }
+    }
+
+    fn code(self) -> u8 {
+        self as u8
+    }
+
+    fn from_code(code: u8) -> Option<Self> {
+        use MachineState::*;
+        [
+            Instantiated,
+            InitializationMode,
+            StepComplete,
+            StepFailed,
+            StepCanceled,
+            Terminated,
+            Error,
+            Fatal,
+        ]
+        .get(usize::from(code))
+        .copied()
+    }
+}
+
+use MachineState as S;
+
+/// The states in which the FMI 2.0 CS table (section 4.2.4) allows each group of calls.
+pub(crate) mod allowed {
+    use super::S;
+    pub const SETUP: &[S] = &[S::Instantiated];
+    pub const EXIT_INIT: &[S] = &[S::InitializationMode];
+    pub const GET: &[S] = &[
+        S::InitializationMode,
+        S::StepComplete,
+        S::StepFailed,
+        S::StepCanceled,
+        S::Terminated,
+        S::Error,
+    ];
+    pub const SET: &[S] = &[S::Instantiated, S::InitializationMode, S::StepComplete];
+    pub const DO_STEP: &[S] = &[S::StepComplete];
+    pub const TERMINATE: &[S] = &[S::StepComplete, S::StepFailed, S::StepCanceled];
+    pub const ANY_BUT_FATAL: &[S] = &[
+        S::Instantiated,
+        S::InitializationMode,
+        S::StepComplete,
+        S::StepFailed,
+        S::StepCanceled,
+        S::Terminated,
+        S::Error,
+    ];
+    pub const STATUS: &[S] = &[S::StepComplete, S::StepFailed, S::StepCanceled, S::Terminated];
+}
+
+/// A saved FMU state (fmi2GetFMUstate): everything that evolves, nothing that identifies
+/// the instance (name, logger).
+#[derive(Clone)]
+pub struct Snapshot<M: Model> {
+    /// Guards fmi2SetFMUstate against a pointer that a different model handed out.
+    tag: u64,
+    machine: MachineState,
+    time_s: f64,
+    stop_time_s: Option<f64>,
+    values: Values,
+    model: M,
+}
+
+pub struct Instance<M: Model> {
+    logger: Logger,
+    logging_on_at_instantiate: bool,
+    callbacks: Fmi2CallbackFunctions,
+    machine: MachineState,
+    time_s: f64,
+    stop_time_s: Option<f64>,
+    values: Values,
+    model: M,
+}
+
+/// What a failed call says. The layer logs it with the function's name in front.
+pub type CallResult<T = ()> = Result<T, String>;
+
+const STATE_MAGIC: &[u8; 8] = b"RSFMI2ST";
+const STATE_FORMAT_VERSION: u32 = 1;
+
+fn guid_tag<M: Model>() -> u64 {
+    fnv1a(M::INFO.guid.as_bytes())
+}
+
+/// Two times are one communication point if they differ by rounding only: a master that
+/// accumulates t += h must not be refused, one that skips or repeats a step must be.
+fn same_time(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+}
+
+impl<M: Model> Instance<M> {
+    /// fmi2Instantiate after the C arguments were checked.
+    pub(crate) fn new(
+        name: CString,
+        guid: &str,
+        fmu_type_is_cs: bool,
+        callbacks: &Fmi2CallbackFunctions,
+        logging_on: bool,
+    ) -> Result<Self, (Logger, String)> {
+        let logger = Logger::new(callbacks, name, logging_on);
+        if !fmu_type_is_cs {
+            return Err((
+                logger,
+                format!(
+                    "{} is a Co-Simulation FMU only; fmuType ModelExchange is not supported",
+                    M::INFO.model_identifier
+                ),
+            ));
+        }
+        if guid != M::INFO.guid {
+            return Err((
+                logger,
+                format!(
+                    "GUID \"{guid}\" does not match this binary's \"{}\": the modelDescription.xml and the binary come from different builds",
+                    M::INFO.guid
+                ),
+            ));
+        }
+        let instance = Instance {
+            logger,
+            logging_on_at_instantiate: logging_on,
+            callbacks: *callbacks,
+            machine: S::Instantiated,
+            time_s: 0.0,
+            stop_time_s: None,
+            values: Values::from_starts(M::INFO),
+            model: M::instantiate(),
+        };
+        instance.event("instantiated");
+        Ok(instance)
+    }
+
+    pub fn machine_state(&self) -> MachineState {
+        self.machine
+    }
+
+    pub fn time_s(&self) -> f64 {
+        self.time_s
+    }
+
+    pub fn values(&self) -> &Values {
+        &self.values
+    }
+
+    pub(crate) fn log_error(&self, function: &str, message: &str) {
+        self.logger.error(&format!("{function}: {message}"));
+    }
+
+    pub(crate) fn log_call(&self, function: &str) {
+        if self.logger.is_enabled(CALLS) {
+            self.logger.log(
+                CALLS,
+                Fmi2Status::Ok,
+                &format!("{function} (state {})", self.machine.name()),
+            );
+        }
+    }
+
+    fn event(&self, message: &str) {
+        if self.logger.is_enabled(EVENTS) {
+            self.logger.log(EVENTS, Fmi2Status::Ok, message);
+        }
+    }
+
+    /// After a panic inside the model nothing about its state can be trusted.
+    pub(crate) fn poison(&mut self) {
+        self.machine = S::Fatal;
+    }
+
+    pub(crate) fn require(&self, allowed: &[MachineState]) -> CallResult {
+        if allowed.contains(&self.machine) {
+            Ok(())
+        } else {
+            let names: Vec<&str> = allowed.iter().map(|s| s.name()).collect();
+            Err(format!(
+                "not allowed in state {} (allowed in: {})",
+                self.machine.name(),
+                names.join(", ")
+            ))
+        }
+    }
+
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> CallResult {
+        self.require(allowed::ANY_BUT_FATAL)?;
+        self.logger.set(on, categories)
+    }
+
+    pub fn setup_experiment(&mut self, start_time_s: f64, stop_time_s: Option<f64>) -> CallResult {
+        self.require(allowed::SETUP)?;
+        if !start_time_s.is_finite() {
+            return Err(format!("startTime = {start_time_s} is not finite"));
+        }
+        if let Some(stop) = stop_time_s.filter(|&stop| stop.is_nan() || stop < start_time_s) {
+            return Err(format!("stopTime = {stop} is not a time >= startTime = {start_time_s}"));
+        }
+        self.time_s = start_time_s;
+        self.stop_time_s = stop_time_s;
+        Ok(())
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> CallResult {
+        self.require(allowed::SETUP)?;
+        self.machine = S::InitializationMode;
+        self.event("entered initialization mode");
+        Ok(())
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> CallResult {
+        self.require(allowed::EXIT_INIT)?;
+        // A model that rejects its parameters leaves the instance in initialization mode,
+        // so the importer can correct them and try again.
+        let mut values = self.values.clone();
+        let mut model = self.model.clone();
+        model.exit_initialization(&mut values, self.time_s)?;
+        self.values = values;
+        self.model = model;
+        self.machine = S::StepComplete;
+        self.event("exited initialization mode");
+        Ok(())
+    }
+
+    pub fn terminate(&mut self) -> CallResult {
+        self.require(allowed::TERMINATE)?;
+        self.machine = S::Terminated;
+        self.event("terminated");
+        Ok(())
+    }
+
+    pub fn reset(&mut self) -> CallResult {
+        self.require(allowed::ANY_BUT_FATAL)?;
+        let name = self.logger.instance_name().clone();
+        self.logger = Logger::new(&self.callbacks, name, self.logging_on_at_instantiate);
+        self.machine = S::Instantiated;
+        self.time_s = 0.0;
+        self.stop_time_s = None;
+        self.values = Values::from_starts(M::INFO);
+        self.model = M::instantiate();
+        self.event("reset to instantiated");
+        Ok(())
+    }
+
+    pub fn do_step(&mut self, current_time_s: f64, h_s: f64) -> CallResult {
+        self.require(allowed::DO_STEP)?;
+        if !(h_s > 0.0 && h_s.is_finite()) {
+            return Err(format!("communicationStepSize = {h_s} must be positive and finite"));
+        }
+        if !current_time_s.is_finite() || !same_time(current_time_s, self.time_s) {
+            return Err(format!(
+                "currentCommunicationPoint = {current_time_s} does not match the FMU's time {}",
+                self.time_s
+            ));
+        }
+        let end_s = current_time_s + h_s;
+        if let Some(stop) = self.stop_time_s.filter(|&stop| end_s > stop && !same_time(end_s, stop)) {
+            return Err(format!(
+                "a step to {end_s} passes stopTime = {stop} given in fmi2SetupExperiment"
+            ));
+        }
+        if let Err(message) = self.model.do_step(&mut self.values, h_s) {
+            self.machine = S::Error;
+            return Err(message);
+        }
+        self.time_s = current_time_s + h_s;
+        Ok(())
+    }
+
+    fn lookup(&self, base_type: BaseType, vr: u32) -> CallResult<&'static Variable> {
+        M::INFO
+            .find(base_type, vr)
+            .ok_or_else(|| format!("no {} variable has value reference {vr}", base_type.name()))
+    }
+
+    /// Index into the value store of `vr`, for reading.
+    pub fn get_index(&self, base_type: BaseType, vr: u32) -> CallResult<usize> {
+        self.lookup(base_type, vr).map(|v| v.index)
+    }
+
+    /// Index into the value store of `vr`, if the standard lets it be set now.
+    fn settable(&self, base_type: BaseType, vr: u32) -> CallResult<&'static Variable> {
+        let v = self.lookup(base_type, vr)?;
+        let ok = match (v.causality, v.variability) {
+            (Causality::Input, _) => true,
+            (Causality::Parameter, Variability::Tunable) => true,
+            (Causality::Parameter, Variability::Fixed) => {
+                matches!(self.machine, S::Instantiated | S::InitializationMode)
+            }
+            _ => false,
+        };
+        if ok {
+            Ok(v)
+        } else if v.causality == Causality::Parameter {
+            Err(format!(
+                "{} is a fixed parameter and cannot be set after initialization (state {})",
+                v.name,
+                self.machine.name()
+            ))
+        } else {
+            Err(format!(
+                "{} has causality {} and cannot be set",
+                v.name,
+                v.causality.name()
+            ))
+        }
+    }
+
+    /// Checks every pair before it writes any, so a rejected call changes nothing.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
+        self.require(allowed::SET)?;
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = self.settable(BaseType::Real, vr)?;
+            if !x.is_finite() {
+                return Err(format!("{} = {x}: the value is not finite", v.name));
+            }
+            check_range(v, x)?;
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let index = self.get_index(BaseType::Real, vr)?;
+            self.values.real[index] = x;
+        }
+        Ok(())
+    }
+
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
+        self.require(allowed::SET)?;
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = self.settable(BaseType::Integer, vr)?;
+            check_range(v, f64::from(x))?;
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let index = self.get_index(BaseType::Integer, vr)?;
+            self.values.integer[index] = x;
+        }
+        Ok(())
+    }
+
+    /// Takes C `fmi2Boolean`s (any non-zero int is true) to need no conversion buffer.
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
+        self.require(allowed::SET)?;
+        for &vr in vrs {
+            self.settable(BaseType::Boolean, vr)?;
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let index = self.get_index(BaseType::Boolean, vr)?;
+            self.values.boolean[index] = x != 0;
+        }
+        Ok(())
+    }
+
+    pub fn set_string(&mut self, vrs: &[u32], values: &[CString]) -> CallResult {
+        self.require(allowed::SET)?;
+        for &vr in vrs {
+            self.settable(BaseType::String, vr)?;
+        }
+        for (&vr, x) in vrs.iter().zip(values) {
+            let index = self.get_index(BaseType::String, vr)?;
+            self.values.string[index] = x.clone();
+        }
+        Ok(())
+    }
+
+    pub fn require_get(&self) -> CallResult {
+        self.require(allowed::GET)
+    }
+
+    pub fn snapshot(&self) -> CallResult<Snapshot<M>> {
+        self.require(allowed::ANY_BUT_FATAL)?;
+        Ok(Snapshot {
+            tag: guid_tag::<M>(),
+            machine: self.machine,
+            time_s: self.time_s,
+            stop_time_s: self.stop_time_s,
+            values: self.values.clone(),
+            model: self.model.clone(),
+        })
+    }
+
+    /// fmi2GetFMUstate into an existing snapshot: reuses its buffers.
+    pub fn snapshot_into(&self, target: &mut Snapshot<M>) -> CallResult {
+        self.require(allowed::ANY_BUT_FATAL)?;
+        target.tag = guid_tag::<M>();
+        target.machine = self.machine;
+        target.time_s = self.time_s;
+        target.stop_time_s = self.stop_time_s;
+        target.values.clone_from(&self.values);
+        target.model.clone_from(&self.model);
+        Ok(())
+    }
+
+    pub fn restore(&mut self, snapshot: &Snapshot<M>) -> CallResult {
+        self.require(allowed::ANY_BUT_FATAL)?;
+        if snapshot.tag != guid_tag::<M>() {
+            return Err("the FMU state was not created by this FMU".into());
+        }
+        self.machine = snapshot.machine;
+        self.time_s = snapshot.time_s;
+        self.stop_time_s = snapshot.stop_time_s;
+        self.values.clone_from(&snapshot.values);
+        self.model.clone_from(&snapshot.model);
+        self.event(&format!("FMU state restored (t = {})", self.time_s));
+        Ok(())
+    }
+
+    pub(crate) fn event_log(&self, message: &str) {
+        self.event(message);
+    }
+}
+
+fn check_range(v: &Variable, x: f64) -> CallResult {
+    if v.min.is_some_and(|min| x < min) || v.max.is_some_and(|max| x > max) {
+        return Err(format!(
+            "{} = {x} is outside its range [{}, {}] in modelDescription.xml",
+            v.name,
+            v.min.map_or("-inf".into(), |m| m.to_string()),
+            v.max.map_or("inf".into(), |m| m.to_string())
+        ));
+    }
+    Ok(())
+}
+
+impl<M: Model> Snapshot<M> {
+    /// The versioned byte form of fmi2SerializeFMUstate:
+    /// magic, format version, GUID fingerprint, payload length, payload, payload checksum.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut payload = Vec::new();
+        let mut w = Writer(&mut payload);
+        w.u8(self.machine.code());
+        w.f64(self.time_s);
+        w.u8(u8::from(self.stop_time_s.is_some()));
+        w.f64(self.stop_time_s.unwrap_or(0.0));
+        w.u32(self.values.real.len() as u32);
+        self.values.real.iter().for_each(|&x| w.f64(x));
+        w.u32(self.values.integer.len() as u32);
+        self.values.integer.iter().for_each(|&x| w.i32(x));
+        w.u32(self.values.boolean.len() as u32);
+        self.values.boolean.iter().for_each(|&x| w.u8(u8::from(x)));
+        w.u32(self.values.string.len() as u32);
+        self.values.string.iter().for_each(|s| w.bytes(s.as_bytes()));
+        let mut model = Vec::new();
+        self.model.serialize(&mut model);
+        w.bytes(&model);
+
+        let mut out = Vec::with_capacity(payload.len() + 36);
+        out.extend_from_slice(STATE_MAGIC);
+        let mut w = Writer(&mut out);
+        w.u32(STATE_FORMAT_VERSION);
+        w.u64(guid_tag::<M>());
+        w.bytes(&payload);
+        w.u64(fnv1a(&payload));
+        out
+    }
+
+    pub fn from_bytes(bytes: &[u8]) -> CallResult<Self> {
+        let mut r = Reader::new(bytes);
+        if r.take(STATE_MAGIC.len()).ok() != Some(STATE_MAGIC.as_slice()) {
+            return Err("the bytes are not a serialized FMU state (wrong magic)".into());
+        }
+        let version = r.u32()?;
+        if version != STATE_FORMAT_VERSION {
+            return Err(format!(
+                "serialized FMU state format version {version} is not supported (expected {STATE_FORMAT_VERSION})"
+            ));
+        }
+        if r.u64()? != guid_tag::<M>() {
+            return Err(format!(
+                "the serialized FMU state belongs to a different FMU (not {})",
+                M::INFO.guid
+            ));
+        }
+        let payload = r.bytes()?;
+        if r.u64()? != fnv1a(payload) {
+            return Err("the serialized FMU state is corrupted (checksum mismatch)".into());
+        }
+        r.finish()?;
+
+        let info = M::INFO;
+        let mut r = Reader::new(payload);
+        let machine = MachineState::from_code(r.u8()?).ok_or("invalid machine state code")?;
+        let time_s = r.f64()?;
+        let has_stop = r.u8()? != 0;
+        let stop = r.f64()?;
+        let count = |r: &mut Reader, expected: usize, what: &str| -> CallResult {
+            let n = r.u32()? as usize;
+            if n == expected {
+                Ok(())
+            } else {
+                Err(format!("the state holds {n} {what} values, the model has {expected}"))
+            }
+        };
+        count(&mut r, info.n_reals, "Real")?;
+        let real = (0..info.n_reals).map(|_| r.f64()).collect::<CallResult<Vec<_>>>()?;
+        count(&mut r, info.n_integers, "Integer")?;
+        let integer = (0..info.n_integers).map(|_| r.i32()).collect::<CallResult<Vec<_>>>()?;
+        count(&mut r, info.n_booleans, "Boolean")?;
+        let boolean = (0..info.n_booleans)
+            .map(|_| r.u8().map(|b| b != 0))
+            .collect::<CallResult<Vec<_>>>()?;
+        count(&mut r, info.n_strings, "String")?;
+        let string = (0..info.n_strings)
+            .map(|_| {
+                r.bytes()
+                    .and_then(|b| CString::new(b).map_err(|_| "a String value holds a NUL byte".to_string()))
+            })
+            .collect::<CallResult<Vec<_>>>()?;
+        let values = Values {
+            real,
+            integer,
+            boolean,
+            string,
+        };
+        let model = M::deserialize(&values, r.bytes()?)?;
+        r.finish()?;
+        Ok(Snapshot {
+            tag: guid_tag::<M>(),
+            machine,
+            time_s,
+            stop_time_s: has_stop.then_some(stop),
+            values,
+            model,
+        })
+    }
+}

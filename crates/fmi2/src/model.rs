@@ -1,0 +1,30 @@
+//! What a model provides to the layer. A model sees its variables only through [`Values`]
+//! and reports failures as sentences; it never sees a C pointer, a status code or a rule of
+//! the FMI state machine.
+
+use crate::description::ModelInfo;
+use crate::values::Values;
+
+pub trait Model: Clone + Send + Sized + 'static {
+    /// Generated from modelDescription.xml by the `fmi2-build` crate.
+    const INFO: &'static ModelInfo;
+
+    /// The model right after fmi2Instantiate (and after fmi2Reset), before any parameter is
+    /// read: it must not fail.
+    fn instantiate() -> Self;
+
+    /// fmi2ExitInitializationMode: read and validate parameters and initial inputs from
+    /// `values`, then write the initial outputs.
+    fn exit_initialization(&mut self, values: &mut Values, start_time_s: f64) -> Result<(), String>;
+
+    /// fmi2DoStep: advance by `h_s` (> 0, finite, checked by the layer) with the inputs held
+    /// as they are in `values`, then write the outputs. Must not allocate.
+    fn do_step(&mut self, values: &mut Values, h_s: f64) -> Result<(), String>;
+
+    /// Appends the model's evolving state (not the values, which the layer saves itself).
+    fn serialize(&self, out: &mut Vec<u8>);
+
+    /// The inverse of [`Model::serialize`], given the values saved beside it. Bytes that did
+    /// not come from `serialize` of this model must give an error, never a panic.
+    fn deserialize(values: &Values, bytes: &[u8]) -> Result<Self, String>;
+}

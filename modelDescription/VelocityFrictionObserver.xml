@@ -1,0 +1,429 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription
+  fmiVersion="2.0"
+  modelName="VelocityFrictionObserver"
+  guid="@GUID@"
+  description="Observer of longitudinal and lateral velocity and tire-road friction coefficient from standard vehicle sensors (super-twisting tire-force observer plus nonlinear velocity/friction observer)"
+  author="velocity-friction-observer contributors"
+  version="0.1.0"
+  license="MIT OR Apache-2.0"
+  generationTool="velocity-friction-observer fmi2-build"
+  generationDateAndTime="2026-12-14T00:00:00Z"
+  variableNamingConvention="flat"
+  numberOfEventIndicators="0">
+  <CoSimulation
+    modelIdentifier="VelocityFrictionObserver"
+    needsExecutionTool="false"
+    canHandleVariableCommunicationStepSize="true"
+    canInterpolateInputs="false"
+    maxOutputDerivativeOrder="0"
+    canRunAsynchronuously="false"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="true"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="N.m.s/rad">
+      <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
+    </Unit>
+    <Unit name="N/rad">
+      <BaseUnit kg="1" m="1" s="-2" rad="-1"/>
+    </Unit>
+    <Unit name="rad0.5/s1.5"/>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="rad/s3">
+      <BaseUnit s="-3" rad="1"/>
+    </Unit>
+    <Unit name="1/s2">
+      <BaseUnit s="-2"/>
+    </Unit>
+    <Unit name="1/kg">
+      <BaseUnit kg="-1"/>
+    </Unit>
+    <Unit name="1/(N.s)">
+      <BaseUnit kg="-1" m="-1" s="1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="Hz">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="m2/s3">
+      <BaseUnit m="2" s="-3"/>
+    </Unit>
+    <Unit name="m2/s">
+      <BaseUnit m="2" s="-1"/>
+    </Unit>
+    <Unit name="N2.s">
+      <BaseUnit kg="2" m="2" s="-3"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="ObserverMode">
+      <Enumeration>
+        <Item name="paper" value="1" description="Eq 29-31 of the paper with the right-turn sign fix"/>
+        <Item name="extended" value="2" description="Front and rear axle residuals with the yaw-moment equation"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="Errors: invalid calls, arguments or values"/>
+    <Category name="logEvents" description="State-machine transitions and FMU state operations"/>
+    <Category name="logCalls" description="Every call of the FMI API (verbose)"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
+  <ModelVariables>
+    <!-- 1 -->
+    <ScalarVariable name="ax" valueReference="1" causality="input" variability="continuous" description="Body longitudinal acceleration (accelerometer at the centre of gravity, x forward)">
+      <Real unit="m/s2" start="0"/>
+    </ScalarVariable>
+    <!-- 2 -->
+    <ScalarVariable name="ay" valueReference="2" causality="input" variability="continuous" description="Body lateral acceleration (y left)">
+      <Real unit="m/s2" start="0"/>
+    </ScalarVariable>
+    <!-- 3 -->
+    <ScalarVariable name="yawRate" valueReference="3" causality="input" variability="continuous" description="Yaw rate, positive turning left">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- 4 -->
+    <ScalarVariable name="delta_fl" valueReference="4" causality="input" variability="continuous" description="Road-wheel steering angle, front-left (positive to the left)">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <!-- 5 -->
+    <ScalarVariable name="delta_fr" valueReference="5" causality="input" variability="continuous" description="Road-wheel steering angle, front-right (positive to the left)">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <!-- 6 -->
+    <ScalarVariable name="delta_rl" valueReference="6" causality="input" variability="continuous" description="Road-wheel steering angle, rear-left (positive to the left)">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <!-- 7 -->
+    <ScalarVariable name="delta_rr" valueReference="7" causality="input" variability="continuous" description="Road-wheel steering angle, rear-right (positive to the left)">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <!-- 8 -->
+    <ScalarVariable name="omega_fl" valueReference="8" causality="input" variability="continuous" description="Wheel angular speed, front-left">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- 9 -->
+    <ScalarVariable name="omega_fr" valueReference="9" causality="input" variability="continuous" description="Wheel angular speed, front-right">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- 10 -->
+    <ScalarVariable name="omega_rl" valueReference="10" causality="input" variability="continuous" description="Wheel angular speed, rear-left">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- 11 -->
+    <ScalarVariable name="omega_rr" valueReference="11" causality="input" variability="continuous" description="Wheel angular speed, rear-right">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- 12 -->
+    <ScalarVariable name="torque_fl" valueReference="12" causality="input" variability="continuous" description="Drive plus brake torque at the front-left wheel (brake acts against rotation)">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <!-- 13 -->
+    <ScalarVariable name="torque_fr" valueReference="13" causality="input" variability="continuous" description="Drive plus brake torque at the front-right wheel (brake acts against rotation)">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <!-- 14 -->
+    <ScalarVariable name="torque_rl" valueReference="14" causality="input" variability="continuous" description="Drive plus brake torque at the rear-left wheel (brake acts against rotation)">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <!-- 15 -->
+    <ScalarVariable name="torque_rr" valueReference="15" causality="input" variability="continuous" description="Drive plus brake torque at the rear-right wheel (brake acts against rotation)">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <!-- 16 -->
+    <ScalarVariable name="vx_est" valueReference="100" causality="output" variability="continuous" description="Estimated longitudinal velocity of the centre of gravity">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- 17 -->
+    <ScalarVariable name="vy_est" valueReference="101" causality="output" variability="continuous" description="Estimated lateral velocity of the centre of gravity">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- 18 -->
+    <ScalarVariable name="mu_est" valueReference="102" causality="output" variability="continuous" description="Estimated tire-road friction coefficient">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- 19 -->
+    <ScalarVariable name="sideslip_est" valueReference="103" causality="output" variability="continuous" description="Estimated body side-slip angle atan2(vy_est, vx_est)">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- 20 -->
+    <ScalarVariable name="Fx_est_fl" valueReference="104" causality="output" variability="continuous" description="Estimated longitudinal tire force, front-left (traction positive)">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 21 -->
+    <ScalarVariable name="Fx_est_fr" valueReference="105" causality="output" variability="continuous" description="Estimated longitudinal tire force, front-right (traction positive)">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 22 -->
+    <ScalarVariable name="Fx_est_rl" valueReference="106" causality="output" variability="continuous" description="Estimated longitudinal tire force, rear-left (traction positive)">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 23 -->
+    <ScalarVariable name="Fx_est_rr" valueReference="107" causality="output" variability="continuous" description="Estimated longitudinal tire force, rear-right (traction positive)">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 24 -->
+    <ScalarVariable name="Fy_est_fl" valueReference="108" causality="output" variability="continuous" description="Lateral tire force, front-left, from the tire model at the estimates">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 25 -->
+    <ScalarVariable name="Fy_est_fr" valueReference="109" causality="output" variability="continuous" description="Lateral tire force, front-right, from the tire model at the estimates">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 26 -->
+    <ScalarVariable name="Fy_est_rl" valueReference="110" causality="output" variability="continuous" description="Lateral tire force, rear-left, from the tire model at the estimates">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 27 -->
+    <ScalarVariable name="Fy_est_rr" valueReference="111" causality="output" variability="continuous" description="Lateral tire force, rear-right, from the tire model at the estimates">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 28 -->
+    <ScalarVariable name="mu_lower" valueReference="112" causality="output" variability="continuous" description="Lower end of the band that contains the true friction coefficient (95 %); never below the filtered sqrt(ax^2+ay^2)/g">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- 29 -->
+    <ScalarVariable name="mu_upper" valueReference="113" causality="output" variability="continuous" description="Upper end of the band that contains the true friction coefficient (95 %)">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- 30 -->
+    <ScalarVariable name="excitation" valueReference="114" causality="output" variability="continuous" description="Excitation measure behind mu_informed: sensitivity of the lateral force to mu, normalized by the lateral force">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- 31 -->
+    <ScalarVariable name="mu_informed" valueReference="115" causality="output" variability="discrete" description="True while the excitation suffices to update mu_est; false while mu_est is held">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- 32 -->
+    <ScalarVariable name="observerMode" valueReference="200" causality="parameter" variability="fixed" description="Which observer runs: paper (eq 29-31 with the right-turn fix) or extended (axle-wise residuals, default)">
+      <Enumeration declaredType="ObserverMode" start="2"/>
+    </ScalarVariable>
+    <!-- 33 -->
+    <ScalarVariable name="m" valueReference="201" causality="parameter" variability="fixed" description="Vehicle mass">
+      <Real unit="kg" start="1723"/>
+    </ScalarVariable>
+    <!-- 34 -->
+    <ScalarVariable name="Iz" valueReference="202" causality="parameter" variability="fixed" description="Yaw moment of inertia (extended mode)">
+      <Real unit="kg.m2" start="2800"/>
+    </ScalarVariable>
+    <!-- 35 -->
+    <ScalarVariable name="lf" valueReference="203" causality="parameter" variability="fixed" description="Distance from the centre of gravity to the front axle">
+      <Real unit="m" start="1.232"/>
+    </ScalarVariable>
+    <!-- 36 -->
+    <ScalarVariable name="lr" valueReference="204" causality="parameter" variability="fixed" description="Distance from the centre of gravity to the rear axle">
+      <Real unit="m" start="1.468"/>
+    </ScalarVariable>
+    <!-- 37 -->
+    <ScalarVariable name="bf" valueReference="205" causality="parameter" variability="fixed" description="Front track width (Table 1 prints 1 m; a B-class car has about 1.5 m)">
+      <Real unit="m" start="1.5"/>
+    </ScalarVariable>
+    <!-- 38 -->
+    <ScalarVariable name="br" valueReference="206" causality="parameter" variability="fixed" description="Rear track width">
+      <Real unit="m" start="1.5"/>
+    </ScalarVariable>
+    <!-- 39 -->
+    <ScalarVariable name="Reff" valueReference="207" causality="parameter" variability="fixed" description="Effective tire rolling radius">
+      <Real unit="m" start="0.353"/>
+    </ScalarVariable>
+    <!-- 40 -->
+    <ScalarVariable name="Iw" valueReference="208" causality="parameter" variability="fixed" description="Wheel spin inertia">
+      <Real unit="kg.m2" start="1.5"/>
+    </ScalarVariable>
+    <!-- 41 -->
+    <ScalarVariable name="B" valueReference="209" causality="parameter" variability="fixed" description="Wheel bearing friction coefficient">
+      <Real unit="N.m.s/rad" start="0.05"/>
+    </ScalarVariable>
+    <!-- 42 -->
+    <ScalarVariable name="h" valueReference="210" causality="parameter" variability="fixed" description="Height of the centre of gravity">
+      <Real unit="m" start="0.46"/>
+    </ScalarVariable>
+    <!-- 43 -->
+    <ScalarVariable name="g" valueReference="211" causality="parameter" variability="fixed" description="Gravitational acceleration">
+      <Real unit="m/s2" start="9.81"/>
+    </ScalarVariable>
+    <!-- 44 -->
+    <ScalarVariable name="Cy" valueReference="212" causality="parameter" variability="fixed" description="Lateral cornering stiffness per tire">
+      <Real unit="N/rad" start="19350"/>
+    </ScalarVariable>
+    <!-- 45 -->
+    <ScalarVariable name="k1" valueReference="213" causality="parameter" variability="fixed" description="Force observer gain k1 (square-root term; Theorem 1: k1 &gt; 2 sqrt(b1))">
+      <Real unit="rad0.5/s1.5" start="300"/>
+    </ScalarVariable>
+    <!-- 46 -->
+    <ScalarVariable name="k2" valueReference="214" causality="parameter" variability="fixed" description="Force observer gain k2 (linear term; Theorem 1: k2 &gt; sqrt(b2))">
+      <Real unit="1/s" start="30"/>
+    </ScalarVariable>
+    <!-- 47 -->
+    <ScalarVariable name="k3" valueReference="215" causality="parameter" variability="fixed" description="Force observer gain k3 (integral sign term; Theorem 1: k3 &gt; 0)">
+      <Real unit="rad/s3" start="22000"/>
+    </ScalarVariable>
+    <!-- 48 -->
+    <ScalarVariable name="k4" valueReference="216" causality="parameter" variability="fixed" description="Force observer gain k4 (integral linear term; Theorem 1: k4 &gt; 0)">
+      <Real unit="1/s2" start="300"/>
+    </ScalarVariable>
+    <!-- 49 -->
+    <ScalarVariable name="l1" valueReference="217" causality="parameter" variability="fixed" description="Gain of the wheel-speed correction of vx (eq 30)">
+      <Real unit="1/s" start="2"/>
+    </ScalarVariable>
+    <!-- 50 -->
+    <ScalarVariable name="l2" valueReference="218" causality="parameter" variability="fixed" description="Gain of the lateral-force residual on vy (eq 30)">
+      <Real unit="1/kg" start="0.002"/>
+    </ScalarVariable>
+    <!-- 51 -->
+    <ScalarVariable name="l3" valueReference="219" causality="parameter" variability="fixed" description="Gain of the lateral-force residual on mu (eq 30)">
+      <Real unit="1/(N.s)" start="0.0001"/>
+    </ScalarVariable>
+    <!-- 52 -->
+    <ScalarVariable name="mu_init" valueReference="220" causality="parameter" variability="fixed" description="Initial friction estimate">
+      <Real unit="1" start="0.5"/>
+    </ScalarVariable>
+    <!-- 53 -->
+    <ScalarVariable name="mu_min" valueReference="221" causality="parameter" variability="fixed" description="Lower bound of mu_est">
+      <Real unit="1" start="0.05"/>
+    </ScalarVariable>
+    <!-- 54 -->
+    <ScalarVariable name="mu_max" valueReference="222" causality="parameter" variability="fixed" description="Upper bound of mu_est">
+      <Real unit="1" start="1.5"/>
+    </ScalarVariable>
+    <!-- 55 -->
+    <ScalarVariable name="vx_min" valueReference="223" causality="parameter" variability="fixed" description="Speed below which the vy and mu updates freeze">
+      <Real unit="m/s" start="3"/>
+    </ScalarVariable>
+    <!-- 56 -->
+    <ScalarVariable name="internalStepSize" valueReference="224" causality="parameter" variability="fixed" description="The observer's own fixed integration step; fmi2DoStep sub-steps to it">
+      <Real unit="s" start="0.001"/>
+    </ScalarVariable>
+    <!-- 57 -->
+    <ScalarVariable name="excitationThreshold" valueReference="225" causality="parameter" variability="fixed" description="Excitation below which mu_est is held and mu_informed is false">
+      <Real unit="1" start="0.1"/>
+    </ScalarVariable>
+    <!-- 58 -->
+    <ScalarVariable name="yawAccelCutoff" valueReference="226" causality="parameter" variability="fixed" description="Cut-off frequency of the filtered yaw-acceleration derivative (extended mode)">
+      <Real unit="Hz" start="5"/>
+    </ScalarVariable>
+    <!-- 59 -->
+    <ScalarVariable name="muInitStd" valueReference="227" causality="parameter" variability="fixed" description="Standard deviation of the initial mu guess (initial covariance and band before information arrives)">
+      <Real unit="1" start="0.3"/>
+    </ScalarVariable>
+    <!-- 60 -->
+    <ScalarVariable name="ekfProcessNoise_vx" valueReference="240" causality="parameter" variability="fixed" description="EKF process noise density of vx (accelerometer error)">
+      <Real unit="m2/s3" start="0.05"/>
+    </ScalarVariable>
+    <!-- 61 -->
+    <ScalarVariable name="ekfProcessNoise_vy" valueReference="241" causality="parameter" variability="fixed" description="EKF process noise density of vy">
+      <Real unit="m2/s3" start="0.05"/>
+    </ScalarVariable>
+    <!-- 62 -->
+    <ScalarVariable name="ekfProcessNoise_mu" valueReference="242" causality="parameter" variability="fixed" description="EKF process noise density of mu (how fast the road friction may change)">
+      <Real unit="1/s" start="0.001"/>
+    </ScalarVariable>
+    <!-- 63 -->
+    <ScalarVariable name="ekfMeasNoise_vx" valueReference="243" causality="parameter" variability="fixed" description="EKF measurement noise density of the wheel-speed velocity">
+      <Real unit="m2/s" start="0.01"/>
+    </ScalarVariable>
+    <!-- 64 -->
+    <ScalarVariable name="ekfMeasNoise_Fy" valueReference="244" causality="parameter" variability="fixed" description="EKF measurement noise density floor of an axle lateral force">
+      <Real unit="N2.s" start="2000"/>
+    </ScalarVariable>
+    <!-- 65 -->
+    <ScalarVariable name="tireModelErrorRel" valueReference="245" causality="parameter" variability="fixed" description="Relative tire-model error assumed for the axle lateral forces; widens the EKF noise and the band">
+      <Real unit="1" start="0.03"/>
+    </ScalarVariable>
+    <!-- 66 -->
+    <ScalarVariable name="accelFilterTau" valueReference="246" causality="parameter" variability="fixed" description="Time constant of the low-pass on |a| behind the physical bound mu &gt;= |a|/g">
+      <Real unit="s" start="0.2"/>
+    </ScalarVariable>
+    <!-- 67 -->
+    <ScalarVariable name="useWheelSpeed_fl" valueReference="230" causality="parameter" variability="fixed" description="Whether the front-left wheel speed feeds the velocity correction (default: the non-driven front axle)">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- 68 -->
+    <ScalarVariable name="useWheelSpeed_fr" valueReference="231" causality="parameter" variability="fixed" description="Whether the front-right wheel speed feeds the velocity correction (default: the non-driven front axle)">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- 69 -->
+    <ScalarVariable name="useWheelSpeed_rl" valueReference="232" causality="parameter" variability="fixed" description="Whether the rear-left wheel speed feeds the velocity correction (default: the non-driven front axle)">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- 70 -->
+    <ScalarVariable name="useWheelSpeed_rr" valueReference="233" causality="parameter" variability="fixed" description="Whether the rear-right wheel speed feeds the velocity correction (default: the non-driven front axle)">
+      <Boolean start="false"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
