@@ -1,0 +1,67 @@
+//! The uncertainty band [mu_lower, mu_upper] around mu_est.
+//!
+//! Two parts add in variance:
+//! * what the estimator itself still does not know (the EKF's P_mu; 0 in paper mode, which
+//!   keeps no covariance);
+//! * identifiability: how far mu can move, with vy free to compensate, before the tire
+//!   model's fit worsens by more than the assumed relative model error `model_error_rel`.
+//!   That is the mu entry of the inverse Fisher information of the residuals the mode uses
+//!   (paper: the one lateral residual; extended: both axles), with a weak prior on vy. In
+//!   the linear tire region dF/dmu -> 0 and the band opens to [|a|/g, mu_max]; near
+//!   saturation it narrows. observer.md explains why this matters: at 0.4-0.8 of the limit a
+//!   few percent of model error moves a fit 0.2-0.35 along the weak direction.
+//!
+//! The half width is two standard deviations (about 95 %). mu_lower never falls below the
+//! filtered |a|/g, the bound physics always gives.
+
+use crate::lateral::{LateralModel, to_axles};
+use crate::params::{ObserverMode, Params};
+
+/// Prior on vy in the identifiability computation: a vy error larger than this would show
+/// in the wheel-speed channel through vx' = r vy.
+const VY_PRIOR_STD_MPS: f64 = 0.5;
+/// Force-measurement floor of the band, relative to the vehicle weight (sensor noise).
+const FORCE_FLOOR_G: f64 = 0.005;
+/// Two standard deviations: about 95 % coverage.
+const BAND_SIGMAS: f64 = 2.0;
+
+/// Variance of mu permitted by the tire model's own error, given the residuals of `mode`.
+pub fn identifiability_variance(p: &Params, model: &LateralModel, mode: ObserverMode) -> f64 {
+    let floor_n = FORCE_FLOOR_G * p.m_kg * p.g_mps2;
+    // information matrix on (vy, mu)
+    let mut i00 = 1.0 / (VY_PRIOR_STD_MPS * VY_PRIOR_STD_MPS);
+    let mut i01 = 0.0;
+    let mut i11 = 0.0;
+    let mut add = |force_n: f64, d_vy: f64, d_mu: f64| {
+        let sigma_n = p.model_error_rel * force_n.abs() + floor_n;
+        let w = 1.0 / (sigma_n * sigma_n);
+        i00 += w * d_vy * d_vy;
+        i01 += w * d_vy * d_mu;
+        i11 += w * d_mu * d_mu;
+    };
+    match mode {
+        ObserverMode::Paper => add(model.m1_n, model.dm1[1], model.dm1[2]),
+        ObserverMode::Extended => {
+            let (yf, yr) = to_axles(p, model.m1_n, model.m2_nm);
+            let (yf_vy, yr_vy) = to_axles(p, model.dm1[1], model.dm2[1]);
+            let (yf_mu, yr_mu) = to_axles(p, model.dm1[2], model.dm2[2]);
+            add(yf, yf_vy, yf_mu);
+            add(yr, yr_vy, yr_mu);
+        }
+    }
+    let det = i00 * i11 - i01 * i01;
+    if det <= f64::MIN_POSITIVE || !det.is_finite() {
+        f64::INFINITY
+    } else {
+        i00 / det
+    }
+}
+
+/// (mu_lower, mu_upper): contains `mu_hat`, within [mu_min, mu_max], lower >= |a|/g.
+pub fn band(p: &Params, mu_hat: f64, variance: f64, accel_mag_mps2: f64) -> (f64, f64) {
+    let half = BAND_SIGMAS * variance.max(0.0).sqrt();
+    let physical = (accel_mag_mps2 / p.g_mps2).clamp(p.mu_min, p.mu_max);
+    let lower = (mu_hat - half).max(physical).max(p.mu_min).min(mu_hat);
+    let upper = (mu_hat + half).min(p.mu_max).max(mu_hat);
+    (lower, upper)
+}

@@ -1,0 +1,77 @@
+//! The lateral tire model summed over the wheels at an estimate (vx, vy, mu): the two
+//! generalized forces the observers compare with measurements, and their Jacobians.
+//!
+//! With body forces Fbx = Fx cos d - Fy sin d, Fby = Fx sin d + Fy cos d (eq 2) and the yaw
+//! moment Mz = sum x_i Fby_i - y_i Fbx_i, the parts carried by the lateral tire forces are
+//!   M1 = sum Fy_i cos d_i                       (= h_y of eq 29: m ay - sum Fx sin d)
+//!   M2 = sum (x_i cos d_i + y_i sin d_i) Fy_i  (= Iz r' - sum (x_i sin d_i - y_i cos d_i) Fx_i)
+//! and the front/rear axle forces follow from them exactly by a 2x2 change of basis.
+
+use crate::kinematics::{Geometry, slip_angle};
+use crate::params::Params;
+use crate::tire::lateral_force;
+
+/// Model outputs at one estimate; derivatives are ordered (vx, vy, mu).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LateralModel {
+    pub fy_n: [f64; 4],
+    pub m1_n: f64,
+    pub m2_nm: f64,
+    pub dm1: [f64; 3],
+    pub dm2: [f64; 3],
+    /// sum |Fy_i cos d_i|, the scale of the excitation measure
+    pub abs_m1_n: f64,
+}
+
+/// Evaluate eq 3-6 at `x` = (vx_mps, vy_mps, mu) with the measured yaw rate and steering,
+/// and loads `fz_n`.
+pub fn evaluate(
+    p: &Params,
+    geo: &Geometry,
+    fz_n: &[f64; 4],
+    x: [f64; 3],
+    r_radps: f64,
+    delta_rad: &[f64; 4],
+) -> LateralModel {
+    let mut out = LateralModel::default();
+    let [vx_mps, vy_mps, mu] = x;
+    let mu = mu.max(p.mu_min);
+    for i in 0..4 {
+        let s = slip_angle(geo, i, vx_mps, vy_mps, r_radps, delta_rad[i], p.vx_min_mps);
+        let f = lateral_force(s.alpha_rad, fz_n[i], mu, p.cy_npr);
+        let (sd, cd) = delta_rad[i].sin_cos();
+        let arm_m = geo.x_m[i] * cd + geo.y_m[i] * sd;
+        let grad = [
+            f.dfy_dalpha_npr * s.dalpha_dvx,
+            f.dfy_dalpha_npr * s.dalpha_dvy,
+            f.dfy_dmu_n,
+        ];
+        out.fy_n[i] = f.fy_n;
+        out.m1_n += f.fy_n * cd;
+        out.m2_nm += f.fy_n * arm_m;
+        out.abs_m1_n += (f.fy_n * cd).abs();
+        for k in 0..3 {
+            out.dm1[k] += grad[k] * cd;
+            out.dm2[k] += grad[k] * arm_m;
+        }
+    }
+    out
+}
+
+/// (front, rear) axle forces from (M1, M2): Yf = (M2 + lr M1)/L, Yr = (lf M1 - M2)/L.
+pub fn to_axles(p: &Params, m1: f64, m2: f64) -> (f64, f64) {
+    let l = p.wheelbase_m();
+    ((m2 + p.lr_m * m1) / l, (p.lf_m * m1 - m2) / l)
+}
+
+/// Below this total lateral force the excitation is measured against it instead, so
+/// straight driving reads as unexcited rather than as 0/0.
+const EXCITATION_FLOOR_G: f64 = 0.01;
+
+/// Excitation measure: the share of the lateral force that mu explains,
+/// mu |dM1/dmu| / sum |Fy cos d|. 0 in the linear tire region (Fy independent of mu),
+/// 1 when all tires are saturated (Fy = mu Fz).
+pub fn excitation(p: &Params, model: &LateralModel, mu: f64) -> f64 {
+    let floor_n = EXCITATION_FLOOR_G * p.m_kg * p.g_mps2;
+    (mu * model.dm1[2].abs() / model.abs_m1_n.max(floor_n)).clamp(0.0, 1.0)
+}

@@ -1,0 +1,36 @@
+//! Vehicle velocity and tire-road friction observer: a pure-Rust implementation of the
+//! paper "Observer-based estimation of velocity and tire-road friction coefficient for
+//! vehicle control systems", as restated and corrected in `shared/design/observer.md`
+//! (equation numbers below refer to it).
+//!
+//! * `force_observer`: per-wheel super-twisting force observer (eq 11-14, 28), implicit.
+//! * `paper`: eq 29-31 as published with the right-turn fix.
+//! * `extended` (default): EKF on [vx, vy, mu] with front/rear axle residuals.
+//! * `band`: the honest uncertainty band around mu_est.
+//! * `analysis`: linearized error dynamics and Theorem 1 checks.
+//!
+//! Usage: `Observer::new(Params::default())?`, then `step(&inputs, dt)` and `estimate()`.
+
+// Four wheels are described by parallel [f64; 4] arrays (positions, loads, forces);
+// indexing them by wheel number reads like the equations.
+#![allow(clippy::needless_range_loop)]
+
+pub mod analysis;
+pub mod band;
+pub mod extended;
+pub mod filters;
+pub mod force_observer;
+pub mod inputs;
+pub mod kinematics;
+pub mod lateral;
+pub mod loads;
+mod observer;
+pub mod paper;
+pub mod params;
+pub mod state;
+pub mod tire;
+
+pub use inputs::{InputError, Inputs, StepError};
+pub use observer::{Estimate, MAX_SUBSTEPS, Observer};
+pub use params::{ObserverMode, ParamError, Params};
+pub use state::{DecodeError, State};

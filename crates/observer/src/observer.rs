@@ -1,0 +1,225 @@
+//! The observer: validated inputs, fixed internal sub-steps, seeding and outputs.
+
+use crate::band::{band, identifiability_variance};
+use crate::extended;
+use crate::filters::{FirstOrderLowPass, SecondOrderLowPass};
+use crate::force_observer::WheelObserverState;
+use crate::inputs::{Inputs, StepError};
+use crate::kinematics::Geometry;
+use crate::lateral::{evaluate, excitation};
+use crate::loads::normal_loads_n;
+use crate::paper;
+use crate::params::{ObserverMode, ParamError, Params};
+use crate::state::State;
+
+/// A `step` may sub-step at most this many times; beyond it dt is refused rather than
+/// stalling the caller for minutes.
+pub const MAX_SUBSTEPS: f64 = 1.0e7;
+
+/// The estimator outputs (interface.md).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Estimate {
+    pub vx_mps: f64,
+    pub vy_mps: f64,
+    pub mu: f64,
+    pub sideslip_rad: f64,
+    pub fx_n: [f64; 4],
+    pub fy_n: [f64; 4],
+    pub mu_lower: f64,
+    pub mu_upper: f64,
+    pub mu_informed: bool,
+    pub excitation: f64,
+}
+
+/// Velocity and friction observer (one of the two modes of `Params::mode`).
+#[derive(Clone, Debug)]
+pub struct Observer {
+    params: Params,
+    geo: Geometry,
+    state: State,
+}
+
+/// The Fx terms of the lateral-force and yaw-moment balances:
+/// (sum Fx sin d, sum (x sin d - y cos d) Fx).
+fn fx_terms(geo: &Geometry, delta_rad: &[f64; 4], fx_n: &[f64; 4]) -> (f64, f64) {
+    let mut lateral = 0.0;
+    let mut moment = 0.0;
+    for i in 0..4 {
+        let (s, c) = delta_rad[i].sin_cos();
+        lateral += fx_n[i] * s;
+        moment += fx_n[i] * (geo.x_m[i] * s - geo.y_m[i] * c);
+    }
+    (lateral, moment)
+}
+
+fn accel_magnitude(inp: &Inputs) -> f64 {
+    inp.ax_mps2.hypot(inp.ay_mps2)
+}
+
+impl Observer {
+    pub fn new(params: Params) -> Result<Observer, ParamError> {
+        params.validate()?;
+        Ok(Observer {
+            params,
+            geo: Geometry::new(&params),
+            state: Self::initial_state(&params),
+        })
+    }
+
+    fn initial_state(p: &Params) -> State {
+        State {
+            mu: p.mu_init,
+            ..State::default()
+        }
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    pub fn state(&self) -> State {
+        self.state
+    }
+
+    pub fn set_state(&mut self, state: State) {
+        self.state = state;
+    }
+
+    /// Back to the state right after `new()`: unseeded.
+    pub fn reset(&mut self) {
+        self.state = Self::initial_state(&self.params);
+    }
+
+    /// First-step seeding: vx from the selected wheels' speeds (vy taken as 0), vy = 0,
+    /// mu = mu_init, omega_hat = omega and Fx from the quasi-steady torque balance, filters
+    /// at rest on the current signals (no start-up transient in the yaw derivative).
+    fn seed(&mut self, inp: &Inputs) {
+        let p = &self.params;
+        let st = &mut self.state;
+        for i in 0..4 {
+            st.wheels[i] = WheelObserverState::seeded(p, inp.omega_radps[i], inp.torque_nm[i]);
+        }
+        st.vx_mps = match p.mode {
+            ObserverMode::Paper => paper::wheel_speed_vx_mps(p, &self.geo, inp),
+            ObserverMode::Extended => extended::wheel_speed_vx_mps(p, &self.geo, inp, 0.0),
+        };
+        st.vy_mps = 0.0;
+        st.mu = p.mu_init;
+        st.cov = [
+            [extended::VX_INIT_STD_MPS.powi(2), 0.0, 0.0],
+            [0.0, extended::VY_INIT_STD_MPS.powi(2), 0.0],
+            [0.0, 0.0, p.mu_init_std * p.mu_init_std],
+        ];
+        let fx = st.wheels.map(|w| w.fx_n(p));
+        let (fx_lat, fx_mom) = fx_terms(&self.geo, &inp.delta_rad, &fx);
+        st.yaw_filter = SecondOrderLowPass::settled(inp.yaw_rate_radps);
+        st.lateral_filter = SecondOrderLowPass::settled(p.m_kg * inp.ay_mps2 - fx_lat);
+        st.fx_moment_filter = SecondOrderLowPass::settled(fx_mom);
+        st.accel_filter = FirstOrderLowPass {
+            y: accel_magnitude(inp),
+        };
+        st.last_inputs = *inp;
+        st.seeded = true;
+    }
+
+    /// Advance by `dt_s` with `inputs` held, in sub-steps of `internal_step_s` (the last one
+    /// shorter when dt is not a multiple). All inputs and dt are checked before anything
+    /// changes.
+    pub fn step(&mut self, inputs: &Inputs, dt_s: f64) -> Result<(), StepError> {
+        inputs.validate()?;
+        if !(dt_s.is_finite() && dt_s > 0.0) {
+            return Err(StepError::Step {
+                dt_s,
+                rule: "must be finite and > 0",
+            });
+        }
+        let h = self.params.internal_step_s;
+        // tolerance so that dt = 10 h computed in floating point is 10 steps, not 9 + a sliver
+        let ratio = dt_s / h;
+        if ratio > MAX_SUBSTEPS {
+            return Err(StepError::Step {
+                dt_s,
+                rule: "needs more than 1e7 internal steps",
+            });
+        }
+        let n_full = (ratio + 1e-9).floor();
+        let rest_s = dt_s - n_full * h;
+        if !self.state.seeded {
+            self.seed(inputs);
+        }
+        for _ in 0..n_full as u64 {
+            self.substep(inputs, h);
+        }
+        if rest_s > 1e-9 * h {
+            self.substep(inputs, rest_s);
+        } else if n_full == 0.0 {
+            self.substep(inputs, dt_s);
+        }
+        self.state.last_inputs = *inputs;
+        Ok(())
+    }
+
+    fn substep(&mut self, inp: &Inputs, h_s: f64) {
+        let p = &self.params;
+        let st = &mut self.state;
+        for i in 0..4 {
+            st.wheels[i].step(p, inp.omega_radps[i], inp.torque_nm[i], h_s);
+        }
+        let fx = st.wheels.map(|w| w.fx_n(p));
+        let (fx_lat, fx_mom) = fx_terms(&self.geo, &inp.delta_rad, &fx);
+        let wc = 2.0 * std::f64::consts::PI * p.yaw_accel_cutoff_hz;
+        st.yaw_filter.step(inp.yaw_rate_radps, wc, h_s);
+        st.lateral_filter.step(p.m_kg * inp.ay_mps2 - fx_lat, wc, h_s);
+        st.fx_moment_filter.step(fx_mom, wc, h_s);
+        st.accel_filter.step(accel_magnitude(inp), p.accel_filter_tau_s, h_s);
+        let fz = normal_loads_n(p, inp.ax_mps2, inp.ay_mps2);
+        match p.mode {
+            ObserverMode::Paper => paper::step(p, &self.geo, st, inp, &fx, &fz, h_s),
+            ObserverMode::Extended => extended::step(p, &self.geo, st, inp, &fz, h_s),
+        }
+    }
+
+    /// Outputs at the current state and the last inputs. Before the first step: vx = 0,
+    /// mu = mu_init, not informed, band [mu_min, mu_max].
+    pub fn estimate(&self) -> Estimate {
+        let p = &self.params;
+        let st = &self.state;
+        if !st.seeded {
+            return Estimate {
+                vx_mps: 0.0,
+                vy_mps: 0.0,
+                mu: p.mu_init,
+                sideslip_rad: 0.0,
+                fx_n: [0.0; 4],
+                fy_n: [0.0; 4],
+                mu_lower: p.mu_min,
+                mu_upper: p.mu_max,
+                mu_informed: false,
+                excitation: 0.0,
+            };
+        }
+        let inp = &st.last_inputs;
+        let fz = normal_loads_n(p, inp.ax_mps2, inp.ay_mps2);
+        let x = [st.vx_mps, st.vy_mps, st.mu];
+        let model = evaluate(p, &self.geo, &fz, x, inp.yaw_rate_radps, &inp.delta_rad);
+        let exc = excitation(p, &model, st.mu);
+        let estimator_var = match p.mode {
+            ObserverMode::Paper => 0.0,
+            ObserverMode::Extended => st.cov[2][2],
+        };
+        let var = estimator_var + identifiability_variance(p, &model, p.mode);
+        let (mu_lower, mu_upper) = band(p, st.mu, var, st.accel_filter.y);
+        Estimate {
+            vx_mps: st.vx_mps,
+            vy_mps: st.vy_mps,
+            mu: st.mu,
+            sideslip_rad: st.vy_mps.atan2(st.vx_mps),
+            fx_n: st.wheels.map(|w| w.fx_n(p)),
+            fy_n: model.fy_n,
+            mu_lower,
+            mu_upper,
+            mu_informed: st.vx_mps >= p.vx_min_mps && exc >= p.excitation_threshold,
+            excitation: exc,
+        }
+    }
+}

@@ -1,0 +1,79 @@
+//! Paper mode: the velocity and friction observer of eq 29-31 as published, with the
+//! right-turn fix (observer.md, defect 1) and the product's guards.
+//!
+//!   vx' =  r vy + ax + l1 (mean_sel v_iw - vx)                       (eq 30, eq 31 corrected)
+//!   vy' = -r vx + ay - l2 res                                         (eq 30)
+//!   mu' =  l3 (dM1/dmu / (m g)) res          (eq 30 with the fix; published: l3 res)
+//! with res = h_y - sum Fy_hat cos d and h_y = m ay - sum Fx_hat sin d (eq 29).
+//!
+//! The published mu' = l3 res has the right sign only while dFy/dmu > 0, i.e. in left turns.
+//! Weighting by the sensitivity dM1/dmu makes it a gradient law that is correct in both
+//! directions; dividing by m g keeps l3's scale (at full saturation dM1/dmu = +-m g, so a left
+//! turn near the limit sees the published law). The vy update needs no fix: by Lemma 1
+//! dFy/dvy <= 0 whatever the turn direction, so -l2 res always pushes vy the right way.
+
+use crate::inputs::Inputs;
+use crate::kinematics::{Geometry, wheel_speed_vx_paper_mps};
+use crate::lateral::{evaluate, excitation};
+use crate::params::Params;
+use crate::state::State;
+
+/// Mean of the selected wheels' eq 31 velocities.
+pub fn wheel_speed_vx_mps(p: &Params, geo: &Geometry, inp: &Inputs) -> f64 {
+    let mut sum = 0.0;
+    let mut n = 0.0;
+    for i in 0..4 {
+        if p.velocity_wheels[i] {
+            sum += wheel_speed_vx_paper_mps(geo, p, i, inp.omega_radps[i], inp.yaw_rate_radps, inp.delta_rad[i]);
+            n += 1.0;
+        }
+    }
+    sum / n
+}
+
+/// Right-hand side (vx', vy', mu') of the paper observer at `x`; shared with the analysis.
+pub fn derivatives(
+    p: &Params,
+    geo: &Geometry,
+    inp: &Inputs,
+    fx_n: &[f64; 4],
+    fz_n: &[f64; 4],
+    x: [f64; 3],
+) -> [f64; 3] {
+    let [vx, vy, mu] = x;
+    let r = inp.yaw_rate_radps;
+    let vw = wheel_speed_vx_mps(p, geo, inp);
+    let dvx = r * vy + inp.ax_mps2 + p.l1 * (vw - vx);
+    if vx < p.vx_min_mps {
+        // low-speed guard: slip angles are meaningless, freeze vy and mu
+        return [dvx, 0.0, 0.0];
+    }
+    let mut h_y = p.m_kg * inp.ay_mps2;
+    for i in 0..4 {
+        h_y -= fx_n[i] * inp.delta_rad[i].sin();
+    }
+    let model = evaluate(p, geo, fz_n, x, r, &inp.delta_rad);
+    let res = h_y - model.m1_n;
+    let dvy = -r * vx + inp.ay_mps2 - p.l2 * res;
+    let dmu = if excitation(p, &model, mu) >= p.excitation_threshold {
+        p.l3 * model.dm1[2] / (p.m_kg * p.g_mps2) * res
+    } else {
+        0.0
+    };
+    [dvx, dvy, dmu]
+}
+
+/// One explicit Euler step; mu is projected onto [max(mu_min, |a|/g), mu_max]. Projection
+/// (not an integrator clamp) means there is nothing to wind up.
+pub fn step(p: &Params, geo: &Geometry, st: &mut State, inp: &Inputs, fx_n: &[f64; 4], fz_n: &[f64; 4], h_s: f64) {
+    let d = derivatives(p, geo, inp, fx_n, fz_n, [st.vx_mps, st.vy_mps, st.mu]);
+    st.vx_mps += h_s * d[0];
+    st.vy_mps += h_s * d[1];
+    st.mu = project_mu(p, st.mu + h_s * d[2], st.accel_filter.y);
+}
+
+/// Physical range of mu: [mu_min, mu_max] and never below the filtered |a|/g.
+pub fn project_mu(p: &Params, mu: f64, accel_mag_mps2: f64) -> f64 {
+    let lower = (accel_mag_mps2 / p.g_mps2).clamp(p.mu_min, p.mu_max);
+    mu.clamp(lower, p.mu_max)
+}

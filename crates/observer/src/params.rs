@@ -1,0 +1,229 @@
+//! Observer parameters: vehicle data (Table 1 of observer.md), gains and tuning, with validation.
+
+use std::fmt;
+
+/// Which velocity/friction observer runs (observer.md, "Three defects of eq 30").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ObserverMode {
+    /// Eq 29-31 as published, with the right-turn sign fix (defect 1) applied.
+    Paper,
+    /// EKF on [vx, vy, mu] with front- and rear-axle residuals from the lateral-force and
+    /// yaw-moment balances; fixes the (vy, mu) ambiguity (defect 2).
+    #[default]
+    Extended,
+}
+
+/// All parameters of the observer. `Default` is Table 1 of observer.md with the product's
+/// corrections (bf = br = 1.5 m, Iz = 2800 kg m^2, B = 0.05 N m s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params {
+    pub mode: ObserverMode,
+    pub m_kg: f64,
+    pub iz_kgm2: f64,
+    pub lf_m: f64,
+    pub lr_m: f64,
+    pub bf_m: f64,
+    pub br_m: f64,
+    pub reff_m: f64,
+    pub iw_kgm2: f64,
+    /// Bearing friction B of eq 11, N m s/rad.
+    pub b_nms: f64,
+    pub h_m: f64,
+    pub g_mps2: f64,
+    /// Cornering stiffness Cy of eq 3, N/rad, per tire.
+    pub cy_npr: f64,
+    /// Super-twisting gains of eq 14 (same for all wheels).
+    pub k1: f64,
+    pub k2: f64,
+    pub k3: f64,
+    pub k4: f64,
+    /// Eq 30 gains. Paper mode uses them as published: `l1` on the wheel-speed innovation
+    /// (1/s), `l2` on the lateral residual (1/(kg s)), `l3` on the friction update, whose
+    /// residual is weighted by the normalized sensitivity (see `paper.rs`). Extended mode
+    /// does not use `l2`/`l3`; its vx channel has the EKF gain instead of `l1`.
+    pub l1: f64,
+    pub l2: f64,
+    pub l3: f64,
+    pub mu_init: f64,
+    pub mu_min: f64,
+    pub mu_max: f64,
+    /// Below this speed the slip angles are meaningless: vy and mu updates freeze.
+    pub vx_min_mps: f64,
+    pub internal_step_s: f64,
+    /// mu is updated only while the excitation measure (0..1, see `excitation.rs`) is at or
+    /// above this value.
+    pub excitation_threshold: f64,
+    /// Cut-off of the second-order filter behind the causal yaw-acceleration derivative; the
+    /// lateral-force and Fx-moment channels go through the same filter so they stay aligned.
+    pub yaw_accel_cutoff_hz: f64,
+    /// Wheels (fl, fr, rl, rr) that feed the wheel-speed vx. Default: the front axle, which
+    /// is not driven on this rear-driven car, so drive slip does not bias vx.
+    pub velocity_wheels: [bool; 4],
+    /// Standard deviation of the initial mu guess (extended mode's initial covariance and
+    /// the band before any information arrived).
+    pub mu_init_std: f64,
+    /// EKF process noise density of vx (accelerometer error), (m/s)^2/s.
+    pub ekf_q_vx_m2ps3: f64,
+    /// EKF process noise density of vy, (m/s)^2/s.
+    pub ekf_q_vy_m2ps3: f64,
+    /// EKF process noise density of mu (how fast the road may change), 1/s.
+    pub ekf_q_mu_1ps: f64,
+    /// EKF measurement noise density of the wheel-speed vx, (m/s)^2 s.
+    pub ekf_r_vx_m2s: f64,
+    /// EKF measurement noise density floor of an axle lateral force, N^2 s.
+    pub ekf_r_fy_n2s: f64,
+    /// Relative tire-model error assumed for the axle lateral forces (1 = 100 %). It adds to
+    /// the EKF measurement noise and sets the width of the band [mu_lower, mu_upper].
+    pub model_error_rel: f64,
+    /// Time constant of the low-pass on |a| behind the physical bound mu >= |a|/g.
+    pub accel_filter_tau_s: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            mode: ObserverMode::Extended,
+            m_kg: 1723.0,
+            iz_kgm2: 2800.0,
+            lf_m: 1.232,
+            lr_m: 1.468,
+            bf_m: 1.5,
+            br_m: 1.5,
+            reff_m: 0.353,
+            iw_kgm2: 1.5,
+            b_nms: 0.05,
+            h_m: 0.46,
+            g_mps2: 9.81,
+            cy_npr: 19350.0,
+            k1: 300.0,
+            k2: 30.0,
+            k3: 22000.0,
+            k4: 300.0,
+            l1: 2.0,
+            l2: 2.0e-3,
+            l3: 1.0e-4,
+            mu_init: 0.5,
+            mu_min: 0.05,
+            mu_max: 1.5,
+            vx_min_mps: 3.0,
+            internal_step_s: 1.0e-3,
+            excitation_threshold: 0.1,
+            yaw_accel_cutoff_hz: 5.0,
+            velocity_wheels: [true, true, false, false],
+            mu_init_std: 0.3,
+            ekf_q_vx_m2ps3: 0.05,
+            ekf_q_vy_m2ps3: 0.05,
+            ekf_q_mu_1ps: 1.0e-3,
+            ekf_r_vx_m2s: 0.01,
+            ekf_r_fy_n2s: 2000.0,
+            model_error_rel: 0.03,
+            accel_filter_tau_s: 0.2,
+        }
+    }
+}
+
+/// A rejected parameter: its name, value and the rule it breaks.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamError {
+    pub name: &'static str,
+    pub value: f64,
+    pub rule: &'static str,
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "parameter {} = {} is invalid: {}", self.name, self.value, self.rule)
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+fn check(name: &'static str, value: f64, ok: bool, rule: &'static str) -> Result<(), ParamError> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(ParamError { name, value, rule })
+    }
+}
+
+fn positive(name: &'static str, value: f64) -> Result<(), ParamError> {
+    check(name, value, value > 0.0, "must be > 0")
+}
+
+fn non_negative(name: &'static str, value: f64) -> Result<(), ParamError> {
+    check(name, value, value >= 0.0, "must be >= 0")
+}
+
+impl Params {
+    /// Rejects non-physical values; the error names the first offending parameter.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        positive("m_kg", self.m_kg)?;
+        positive("iz_kgm2", self.iz_kgm2)?;
+        non_negative("lf_m", self.lf_m)?;
+        non_negative("lr_m", self.lr_m)?;
+        let wheelbase_m = self.lf_m + self.lr_m;
+        check("lf_m + lr_m", wheelbase_m, wheelbase_m > 0.0, "must be > 0")?;
+        positive("bf_m", self.bf_m)?;
+        positive("br_m", self.br_m)?;
+        positive("reff_m", self.reff_m)?;
+        positive("iw_kgm2", self.iw_kgm2)?;
+        non_negative("b_nms", self.b_nms)?;
+        non_negative("h_m", self.h_m)?;
+        positive("g_mps2", self.g_mps2)?;
+        positive("cy_npr", self.cy_npr)?;
+        // Theorem 1 needs every force-observer gain strictly positive.
+        positive("k1", self.k1)?;
+        positive("k2", self.k2)?;
+        positive("k3", self.k3)?;
+        positive("k4", self.k4)?;
+        positive("l1", self.l1)?;
+        non_negative("l2", self.l2)?;
+        non_negative("l3", self.l3)?;
+        positive("mu_min", self.mu_min)?;
+        check("mu_max", self.mu_max, self.mu_max > self.mu_min, "must be > mu_min")?;
+        check(
+            "mu_init",
+            self.mu_init,
+            self.mu_init >= self.mu_min && self.mu_init <= self.mu_max,
+            "must lie in [mu_min, mu_max]",
+        )?;
+        positive("vx_min_mps", self.vx_min_mps)?;
+        positive("internal_step_s", self.internal_step_s)?;
+        // The implicit force observer stays exact for any step, but the vehicle channels are
+        // explicit: 10 ms is far beyond any sensible internal step.
+        check(
+            "internal_step_s",
+            self.internal_step_s,
+            self.internal_step_s <= 0.01,
+            "must be <= 0.01 s",
+        )?;
+        check(
+            "excitation_threshold",
+            self.excitation_threshold,
+            (0.0..=1.0).contains(&self.excitation_threshold),
+            "must lie in [0, 1]",
+        )?;
+        positive("yaw_accel_cutoff_hz", self.yaw_accel_cutoff_hz)?;
+        let selected = self.velocity_wheels.iter().filter(|&&w| w).count();
+        if selected == 0 {
+            return Err(ParamError {
+                name: "velocity_wheels",
+                value: 0.0,
+                rule: "at least one wheel must feed the wheel-speed vx",
+            });
+        }
+        positive("mu_init_std", self.mu_init_std)?;
+        non_negative("ekf_q_vx_m2ps3", self.ekf_q_vx_m2ps3)?;
+        non_negative("ekf_q_vy_m2ps3", self.ekf_q_vy_m2ps3)?;
+        non_negative("ekf_q_mu_1ps", self.ekf_q_mu_1ps)?;
+        positive("ekf_r_vx_m2s", self.ekf_r_vx_m2s)?;
+        positive("ekf_r_fy_n2s", self.ekf_r_fy_n2s)?;
+        non_negative("model_error_rel", self.model_error_rel)?;
+        positive("accel_filter_tau_s", self.accel_filter_tau_s)?;
+        Ok(())
+    }
+
+    pub(crate) fn wheelbase_m(&self) -> f64 {
+        self.lf_m + self.lr_m
+    }
+}
