@@ -1,1 +1,39 @@
-fn main() {}
+//! The project's task runner (the cargo-xtask convention):
+//!   cargo xtask fmu    build and package every FMU into fmu/
+//!   cargo xtask demo   the main job: package, run the default co-simulation, print the figures, plot
+//!   cargo xtask test   everything CI checks: format, lints, Rust tests, packaging, fmpy suite
+
+mod docs;
+mod package;
+mod run;
+
+use std::process::ExitCode;
+
+const USAGE: &str = "usage: cargo xtask <command>
+
+commands:
+  fmu     build both FMUs in release mode and write fmu/<modelIdentifier>.fmu
+  demo    package, then run the default co-simulation (paper's J-turn), print metrics, write the plot
+  test    run every check CI runs: fmt, clippy, cargo test, packaging, the fmpy suite in .venv";
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("fmu") => package::package_all().map(|_| ()),
+        Some("demo") => run::demo(&args[1..]),
+        Some("test") => run::test_all(),
+        Some("-h" | "--help" | "help") => {
+            println!("{USAGE}");
+            Ok(())
+        }
+        Some(other) => Err(format!("unknown command \"{other}\"\n\n{USAGE}")),
+        None => Err(USAGE.to_string()),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("xtask: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}

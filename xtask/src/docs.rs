@@ -1,0 +1,63 @@
+//! documentation/index.html of an archive, generated from its model description so that
+//! it cannot disagree with the variables the FMU really has.
+
+use fmi2_build::Model;
+use std::fmt::Write;
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+pub fn index_html(model: &Model) -> String {
+    let attr = |k: &str| model.description.attributes.get(k).map_or(String::new(), |s| escape(s));
+    let mut html = String::new();
+    let w = &mut html;
+    writeln!(w, "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">").unwrap();
+    writeln!(w, "<title>{}</title>", attr("modelName")).unwrap();
+    writeln!(w, "<style>body{{font-family:sans-serif;max-width:75em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:.2em .5em;text-align:left;vertical-align:top}}</style>\n</head>\n<body>").unwrap();
+    writeln!(w, "<h1>{}</h1>\n<p>{}</p>", attr("modelName"), attr("description")).unwrap();
+    writeln!(
+        w,
+        "<p>FMI 2.0 Co-Simulation, model identifier <code>{}</code>, platform linux64, GUID <code>{}</code>, version {}.</p>",
+        escape(model.model_identifier()),
+        escape(&model.guid),
+        attr("version")
+    )
+    .unwrap();
+    for (title, causalities) in [
+        ("Inputs", &["input"][..]),
+        ("Outputs", &["output"][..]),
+        ("Parameters", &["parameter", "calculatedParameter"][..]),
+        ("Other variables", &["local", "independent"][..]),
+    ] {
+        let vars: Vec<_> = model.variables.iter().filter(|v| causalities.contains(&v.causality.as_str())).collect();
+        if vars.is_empty() {
+            continue;
+        }
+        writeln!(w, "<h2>{title}</h2>\n<table>\n<tr><th>name</th><th>type</th><th>unit</th><th>default</th><th>variability</th><th>value reference</th><th>description</th></tr>").unwrap();
+        for v in vars {
+            writeln!(
+                w,
+                "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                escape(&v.name),
+                escape(v.declared_type.as_deref().unwrap_or(v.base_type)),
+                escape(v.unit.as_deref().unwrap_or("")),
+                escape(v.start.as_deref().unwrap_or("")),
+                escape(&v.variability),
+                v.value_reference,
+                escape(&v.description)
+            )
+            .unwrap();
+        }
+        writeln!(w, "</table>").unwrap();
+    }
+    for t in model.description.simple_types.iter().filter(|t| !t.items.is_empty()) {
+        writeln!(w, "<h2>Enumeration {}</h2>\n<ul>", escape(&t.name)).unwrap();
+        for (name, value, description) in &t.items {
+            writeln!(w, "<li><code>{value}</code> {}: {}</li>", escape(name), escape(description)).unwrap();
+        }
+        writeln!(w, "</ul>").unwrap();
+    }
+    writeln!(w, "</body>\n</html>").unwrap();
+    html
+}

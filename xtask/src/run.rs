@@ -1,0 +1,53 @@
+//! Running cargo, Python and the checks CI relies on.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+pub fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask sits in the workspace").to_path_buf()
+}
+
+fn run(command: &mut Command) -> Result<(), String> {
+    let shown = format!("{command:?}");
+    let status = command.current_dir(workspace_root()).status().map_err(|e| format!("cannot run {shown}: {e}"))?;
+    if status.success() { Ok(()) } else { Err(format!("{shown} failed ({status})")) }
+}
+
+pub fn cargo(args: &[&str]) -> Result<(), String> {
+    run(Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into())).args(args))
+}
+
+/// The Python environment of the fmpy suite: .venv with the pinned packages of
+/// tests/python/requirements.txt, created when missing. Only python3 (3.11) is assumed.
+fn python_venv() -> Result<PathBuf, String> {
+    let root = workspace_root();
+    let python = root.join(".venv/bin/python");
+    let requirements = root.join("tests/python/requirements.txt");
+    let stamp = root.join(".venv/requirements.installed");
+    let wanted = std::fs::read_to_string(&requirements).map_err(|e| format!("{}: {e}", requirements.display()))?;
+    if std::fs::read_to_string(&stamp).ok().as_deref() == Some(wanted.as_str()) && python.exists() {
+        return Ok(python);
+    }
+    if !python.exists() {
+        run(Command::new("python3").args(["-m", "venv", ".venv"]))?;
+    }
+    run(Command::new(&python).args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-r"]).arg(&requirements))?;
+    std::fs::write(&stamp, wanted).map_err(|e| format!("{}: {e}", stamp.display()))?;
+    Ok(python)
+}
+
+pub fn test_all() -> Result<(), String> {
+    cargo(&["fmt", "--all", "--check"])?;
+    cargo(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
+    crate::package::package_all()?;
+    cargo(&["test", "--workspace", "--release"])?;
+    let python = python_venv()?;
+    run(Command::new(python).args(["-m", "pytest", "-q", "tests/python"]))?;
+    println!("all checks passed");
+    Ok(())
+}
+
+pub fn demo(_args: &[String]) -> Result<(), String> {
+    crate::package::package_all()?;
+    Err("the co-simulation bench is not built yet".into())
+}
