@@ -1,0 +1,154 @@
+//! Inputs, outputs and step errors of the plant (the `VehiclePlant` variables of
+//! `shared/design/interface.md`).
+
+use std::error::Error;
+use std::fmt;
+
+/// Inputs, held constant over one `step()`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlantInputs {
+    /// Driver's steering-wheel angle, positive steering left.
+    pub steering_wheel_angle_rad: f64,
+    /// Road friction coefficient under all four wheels (>= 0).
+    pub mu_road: f64,
+    /// Set speed of the driver's speed controller.
+    pub speed_setpoint_mps: f64,
+    /// Extra brake torque on each wheel (>= 0, 0 = none).
+    pub brake_torque_command_nm: f64,
+}
+
+impl Default for PlantInputs {
+    /// Straight ahead on a dry road (mu 0.85) at the default 80 km/h, no braking.
+    fn default() -> Self {
+        PlantInputs {
+            steering_wheel_angle_rad: 0.0,
+            mu_road: 0.85,
+            speed_setpoint_mps: 80.0 / 3.6,
+            brake_torque_command_nm: 0.0,
+        }
+    }
+}
+
+impl PlantInputs {
+    /// Rejects non-finite or out-of-range inputs.
+    pub fn validate(&self) -> Result<(), InputError> {
+        let checks = [
+            ("steering_wheel_angle_rad", self.steering_wheel_angle_rad, true),
+            ("mu_road", self.mu_road, self.mu_road >= 0.0),
+            ("speed_setpoint_mps", self.speed_setpoint_mps, true),
+            (
+                "brake_torque_command_nm",
+                self.brake_torque_command_nm,
+                self.brake_torque_command_nm >= 0.0,
+            ),
+        ];
+        for (name, value, ok) in checks {
+            if !(ok && value.is_finite()) {
+                return Err(InputError { name, value });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// An input that is not finite or out of its range (mu_road and the brake command must
+/// be >= 0).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InputError {
+    pub name: &'static str,
+    pub value: f64,
+}
+
+impl fmt::Display for InputError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "input {} = {} is invalid: must be finite{}",
+            self.name,
+            self.value,
+            match self.name {
+                "mu_road" | "brake_torque_command_nm" => " and >= 0",
+                _ => "",
+            }
+        )
+    }
+}
+
+impl Error for InputError {}
+
+/// Why a `step()` was refused. The state is untouched in every case.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StepError {
+    /// An input is not finite or out of range.
+    Input(InputError),
+    /// The communication step is not finite, not > 0, or needs more than
+    /// [`MAX_SUBSTEPS`] internal steps.
+    StepSize { dt_s: f64 },
+    /// The integration produced a non-finite state (a defect: it is not expected for any
+    /// valid input); the state was rolled back to before the step.
+    NonFinite,
+}
+
+/// Most internal steps one `step()` may take (bounds the time one call can block).
+pub const MAX_SUBSTEPS: f64 = 1e7;
+
+impl fmt::Display for StepError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            StepError::Input(e) => e.fmt(f),
+            StepError::StepSize { dt_s } => write!(
+                f,
+                "step size {dt_s} s is invalid: must be finite, > 0 and at most {MAX_SUBSTEPS} internal steps"
+            ),
+            StepError::NonFinite => {
+                write!(f, "integration produced a non-finite state; step rolled back")
+            }
+        }
+    }
+}
+
+impl Error for StepError {}
+
+impl From<InputError> for StepError {
+    fn from(e: InputError) -> Self {
+        StepError::Input(e)
+    }
+}
+
+/// Everything the plant reports at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlantOutputs {
+    // --- sensors (noisy if noise is on); the observer's inputs ---
+    /// Body-frame longitudinal acceleration as an accelerometer at the CG measures it,
+    /// `vx' - r vy`.
+    pub ax_mps2: f64,
+    /// Body-frame lateral acceleration, `vy' + r vx`.
+    pub ay_mps2: f64,
+    /// Yaw rate, positive turning left.
+    pub yaw_rate_radps: f64,
+    /// Road-wheel steering angles `[fl, fr, rl, rr]` (exact, no noise).
+    pub delta_rad: [f64; 4],
+    /// Wheel angular speeds.
+    pub omega_radps: [f64; 4],
+    /// Applied wheel torques, drive plus brake (exact, no noise): the T of
+    /// `Iw omega' = T - Reff Fx - B omega`.
+    pub torque_nm: [f64; 4],
+    // --- truth ---
+    pub vx_mps: f64,
+    pub vy_mps: f64,
+    /// Body side-slip angle atan2(vy, vx).
+    pub sideslip_rad: f64,
+    /// The road mu applied.
+    pub mu: f64,
+    /// Longitudinal tire forces in the wheel frame (traction positive).
+    pub fx_n: [f64; 4],
+    /// Lateral tire forces in the wheel frame (positive to the left).
+    pub fy_n: [f64; 4],
+    /// Normal loads.
+    pub fz_n: [f64; 4],
+    /// Slip angles (the relaxed ones that make the force; equal to the kinematic
+    /// `delta - atan(v_y,wheel / v_x,wheel)` in steady state).
+    pub alpha_rad: [f64; 4],
+    /// Slip ratios (relaxed; in steady state `(omega Reff - v_x,wheel) / |v_x,wheel|`).
+    pub kappa: [f64; 4],
+}

@@ -1,0 +1,390 @@
+//! The two-track vehicle: body (vx, vy, r), four wheel spins, relaxed tire slips and the
+//! driver integrator, integrated with classical RK4 at a fixed internal step.
+//!
+//! Body on a flat road, in the body frame of `shared/design/observer.md` (x forward, y
+//! left, wheels 1 fl, 2 fr, 3 rl, 4 rr, left wheels at y = +b/2):
+//! ```text
+//! m (vx' - r vy) = sum_i (Fx_i cos d_i - Fy_i sin d_i) - F_drag,x
+//! m (vy' + r vx) = sum_i (Fx_i sin d_i + Fy_i cos d_i) - F_drag,y
+//! Iz r'          = sum_i (x_i F_y,body,i - y_i F_x,body,i)
+//! Iw omega_i'    = T_i - Reff Fx_i - B omega_i
+//! ```
+//! The accelerometer reading is `ax = vx' - r vy`, `ay = vy' + r vx` (observer eq 1).
+//!
+//! Tire slip with relaxation lengths (Pacejka, *Tire and Vehicle Dynamics*, ch. 7,
+//! first-order "single contact point" transient model), written for the slip ratio and
+//! the tangent of the slip angle:
+//! ```text
+//! sigma_x kappa'     = (omega Reff - v_xw) - |v_xw| kappa
+//! sigma_y tan_alpha' =             -v_yw   - |v_xw| tan_alpha
+//! ```
+//! with `(v_xw, v_yw)` the contact-point velocity in the wheel frame. In steady state
+//! these are the usual `kappa = (omega Reff - v_xw)/|v_xw|` and
+//! `tan alpha = -v_yw/|v_xw|`, but nothing divides by the speed: at standstill the slips
+//! become tire deflections (springs), which is the standard low-speed remedy. The springs
+//! get a damping that fades out above `low_speed_threshold_mps` (Pacejka's low-speed
+//! damping idea): the force sees `kappa + tau w(v) kappa'`. The slips are bounded
+//! (|kappa| <= 1.5, |tan alpha| <= 6), far beyond the force peaks, so a spinning or
+//! sliding wheel cannot wind them up without limit.
+//!
+//! Quasi-static load transfer depends on the accelerations, which depend on the forces,
+//! which depend on the loads: this algebraic loop is solved by fixed-point iteration in
+//! every right-hand-side evaluation (a contraction: the gain is about mu h / L < 0.3).
+
+use super::io::{MAX_SUBSTEPS, PlantInputs, PlantOutputs, StepError};
+use super::loads::normal_loads;
+use super::noise::Rng;
+use super::params::{ParamError, PlantParams};
+use super::powertrain::{driver, wheel_torques};
+use super::state::{PlantState, SensorSample};
+use super::steering::wheel_angles;
+use super::tire::TireParams;
+
+/// Bound of the relaxed slip ratio (a locked wheel is -1).
+const KAPPA_LIMIT: f64 = 1.5;
+/// Bound of the relaxed tan(alpha) (about 80 deg).
+const TAN_ALPHA_LIMIT: f64 = 6.0;
+/// Length of the integrated state vector.
+const NX: usize = 16;
+// Layout of the integrated state vector.
+const VX: usize = 0;
+const VY: usize = 1;
+const R: usize = 2;
+const OMEGA: usize = 3;
+const KAPPA: usize = 7;
+const TAN_ALPHA: usize = 11;
+const Z: usize = 15;
+
+/// Everything one right-hand-side evaluation produces besides the derivative.
+#[derive(Clone, Copy, Debug, Default)]
+struct Aux {
+    ax_mps2: f64,
+    ay_mps2: f64,
+    delta_rad: [f64; 4],
+    torque_nm: [f64; 4],
+    fx_n: [f64; 4],
+    fy_n: [f64; 4],
+    fz_n: [f64; 4],
+    alpha_rad: [f64; 4],
+    kappa: [f64; 4],
+}
+
+/// The vehicle plant.
+#[derive(Clone, Debug)]
+pub struct Plant {
+    params: PlantParams,
+    tires: [TireParams; 2],
+    /// Wheel positions relative to the CG.
+    pos_x_m: [f64; 4],
+    pos_y_m: [f64; 4],
+    state: PlantState,
+}
+
+impl Plant {
+    /// Validates the parameters and builds the plant at its initial state: driving straight
+    /// at `initial_speed_mps` with freely rolling wheels and the driver trimmed to hold
+    /// that speed against the drag.
+    pub fn new(params: PlantParams) -> Result<Plant, ParamError> {
+        params.validate()?;
+        let p = &params;
+        let tires = [
+            TireParams::new(p.static_load_f_n(), p.cornering_stiffness_f_n_per_rad, p),
+            TireParams::new(p.static_load_r_n(), p.cornering_stiffness_r_n_per_rad, p),
+        ];
+        let (hf, hr) = (0.5 * p.track_f_m, 0.5 * p.track_r_m);
+        let mut plant = Plant {
+            params,
+            tires,
+            pos_x_m: [p.lf_m, p.lf_m, -p.lr_m, -p.lr_m],
+            pos_y_m: [hf, -hf, hr, -hr],
+            state: Plant::initial_state_placeholder(),
+        };
+        plant.reset();
+        Ok(plant)
+    }
+
+    fn initial_state_placeholder() -> PlantState {
+        PlantState {
+            time_s: 0.0,
+            vx_mps: 0.0,
+            vy_mps: 0.0,
+            yaw_rate_radps: 0.0,
+            omega_radps: [0.0; 4],
+            kappa: [0.0; 4],
+            tan_alpha: [0.0; 4],
+            driver_integral_m: 0.0,
+            inputs: PlantInputs::default(),
+            rng: [0; 4],
+            sensor: SensorSample::default(),
+        }
+    }
+
+    /// The parameters the plant was built with.
+    pub fn params(&self) -> &PlantParams {
+        &self.params
+    }
+
+    /// A copy of the complete state.
+    pub fn state(&self) -> PlantState {
+        self.state
+    }
+
+    /// Replaces the complete state (e.g. from [`PlantState::from_bytes`]).
+    pub fn set_state(&mut self, s: PlantState) {
+        self.state = s;
+    }
+
+    /// Back to the initial state of [`Plant::new`], including the noise seed.
+    pub fn reset(&mut self) {
+        let p = &self.params;
+        let v0 = p.initial_speed_mps;
+        let drag_n = 0.5 * p.air_density_kgpm3 * p.drag_area_m2 * v0 * v0;
+        // Trim the integrator so the driver holds v0 from the start instead of first
+        // losing speed to the drag.
+        let z0 = if p.driver_ki_nm_per_m > 0.0 {
+            (drag_n * p.wheel_radius_m).min(p.max_drive_torque_nm) / p.driver_ki_nm_per_m
+        } else {
+            0.0
+        };
+        let mut s = Plant::initial_state_placeholder();
+        s.vx_mps = v0;
+        s.omega_radps = [v0 / p.wheel_radius_m; 4];
+        s.driver_integral_m = z0;
+        s.inputs = PlantInputs {
+            steering_wheel_angle_rad: 0.0,
+            mu_road: p.initial_mu_road,
+            speed_setpoint_mps: v0,
+            brake_torque_command_nm: 0.0,
+        };
+        s.rng = Rng::from_seed(p.noise_seed).s;
+        self.state = s;
+        self.sample_sensors();
+    }
+
+    /// Advances by `dt_s` with the inputs held. Sub-steps with RK4 at (at most)
+    /// `internal_step_s`, evenly dividing dt. Afterwards one new sensor sample is drawn
+    /// (one noise draw per sensor per call). Invalid inputs or step sizes are rejected
+    /// before anything changes.
+    pub fn step(&mut self, inputs: &PlantInputs, dt_s: f64) -> Result<(), StepError> {
+        inputs.validate()?;
+        let h_max = self.params.internal_step_s;
+        if !(dt_s.is_finite() && dt_s > 0.0 && dt_s / h_max <= MAX_SUBSTEPS) {
+            return Err(StepError::StepSize { dt_s });
+        }
+        // A tiny tolerance so that dt = k h gives k sub-steps despite rounding.
+        let n = ((dt_s / h_max) * (1.0 - 1e-12)).ceil().max(1.0) as u64;
+        let h = dt_s / n as f64;
+        let saved = self.state;
+        let mut x = self.pack();
+        for _ in 0..n {
+            self.rk4(&mut x, inputs, h);
+        }
+        if x.iter().any(|v| !v.is_finite()) {
+            self.state = saved;
+            return Err(StepError::NonFinite);
+        }
+        self.unpack(&x);
+        self.state.inputs = *inputs;
+        self.state.time_s += dt_s;
+        self.sample_sensors();
+        Ok(())
+    }
+
+    /// The outputs at the current state: sensors from the held sample, truth evaluated
+    /// from the state and the held inputs. Valid right after `new()`.
+    pub fn outputs(&self) -> PlantOutputs {
+        let x = self.pack();
+        let (_, a) = self.rhs(&x, &self.state.inputs);
+        let s = &self.state;
+        PlantOutputs {
+            ax_mps2: s.sensor.ax_mps2,
+            ay_mps2: s.sensor.ay_mps2,
+            yaw_rate_radps: s.sensor.yaw_rate_radps,
+            delta_rad: a.delta_rad,
+            omega_radps: s.sensor.omega_radps,
+            torque_nm: a.torque_nm,
+            vx_mps: s.vx_mps,
+            vy_mps: s.vy_mps,
+            sideslip_rad: s.vy_mps.atan2(s.vx_mps),
+            mu: s.inputs.mu_road,
+            fx_n: a.fx_n,
+            fy_n: a.fy_n,
+            fz_n: a.fz_n,
+            alpha_rad: a.alpha_rad,
+            kappa: a.kappa,
+        }
+    }
+
+    /// Draws the sensor sample for the current state (truth plus uniform noise).
+    fn sample_sensors(&mut self) {
+        let x = self.pack();
+        let (_, a) = self.rhs(&x, &self.state.inputs);
+        let p = &self.params;
+        let mut rng = Rng { s: self.state.rng };
+        // Always seven draws in a fixed order, whatever the noise levels, so the sequence
+        // does not depend on which noise is switched on.
+        let mut noisy = |v: f64, frac: f64, abs: f64| v + rng.uniform_pm1() * (frac * v.abs() + abs);
+        let f = p.noise_peak_fraction;
+        let ax = noisy(a.ax_mps2, f, p.noise_accel_peak_mps2);
+        let ay = noisy(a.ay_mps2, f, p.noise_accel_peak_mps2);
+        let r = noisy(self.state.yaw_rate_radps, 0.0, p.noise_yaw_rate_peak_radps);
+        let mut omega = self.state.omega_radps;
+        for w in omega.iter_mut() {
+            *w = noisy(*w, f, p.noise_omega_peak_radps);
+        }
+        self.state.rng = rng.s;
+        self.state.sensor = SensorSample {
+            ax_mps2: ax,
+            ay_mps2: ay,
+            yaw_rate_radps: r,
+            omega_radps: omega,
+        };
+    }
+
+    fn pack(&self) -> [f64; NX] {
+        let s = &self.state;
+        let mut x = [0.0; NX];
+        x[VX] = s.vx_mps;
+        x[VY] = s.vy_mps;
+        x[R] = s.yaw_rate_radps;
+        x[OMEGA..OMEGA + 4].copy_from_slice(&s.omega_radps);
+        x[KAPPA..KAPPA + 4].copy_from_slice(&s.kappa);
+        x[TAN_ALPHA..TAN_ALPHA + 4].copy_from_slice(&s.tan_alpha);
+        x[Z] = s.driver_integral_m;
+        x
+    }
+
+    fn unpack(&mut self, x: &[f64; NX]) {
+        let s = &mut self.state;
+        s.vx_mps = x[VX];
+        s.vy_mps = x[VY];
+        s.yaw_rate_radps = x[R];
+        s.omega_radps.copy_from_slice(&x[OMEGA..OMEGA + 4]);
+        s.kappa.copy_from_slice(&x[KAPPA..KAPPA + 4]);
+        s.tan_alpha.copy_from_slice(&x[TAN_ALPHA..TAN_ALPHA + 4]);
+        s.driver_integral_m = x[Z];
+    }
+
+    /// One classical RK4 step; the slip bounds are re-imposed afterwards because the
+    /// bounded derivative alone cannot stop an RK4 combination from overshooting them.
+    fn rk4(&self, x: &mut [f64; NX], u: &PlantInputs, h: f64) {
+        let add = |x: &[f64; NX], k: &[f64; NX], c: f64| {
+            let mut y = *x;
+            for i in 0..NX {
+                y[i] += c * k[i];
+            }
+            y
+        };
+        let (k1, _) = self.rhs(x, u);
+        let (k2, _) = self.rhs(&add(x, &k1, 0.5 * h), u);
+        let (k3, _) = self.rhs(&add(x, &k2, 0.5 * h), u);
+        let (k4, _) = self.rhs(&add(x, &k3, h), u);
+        for i in 0..NX {
+            x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        for i in 0..4 {
+            x[KAPPA + i] = x[KAPPA + i].clamp(-KAPPA_LIMIT, KAPPA_LIMIT);
+            x[TAN_ALPHA + i] = x[TAN_ALPHA + i].clamp(-TAN_ALPHA_LIMIT, TAN_ALPHA_LIMIT);
+        }
+    }
+
+    /// The right-hand side: state derivative and the quantities the outputs need.
+    fn rhs(&self, x: &[f64; NX], u: &PlantInputs) -> ([f64; NX], Aux) {
+        let p = &self.params;
+        let (vx, vy, r) = (x[VX], x[VY], x[R]);
+        let delta = wheel_angles(p, u.steering_wheel_angle_rad);
+        let mut omega = [0.0; 4];
+        omega.copy_from_slice(&x[OMEGA..OMEGA + 4]);
+
+        let cmd = driver(p, u.speed_setpoint_mps - vx, x[Z]);
+        let torque = wheel_torques(p, &cmd, u.brake_torque_command_nm, &omega);
+
+        let mut dx = [0.0; NX];
+        let mut aux = Aux {
+            delta_rad: delta,
+            torque_nm: torque,
+            ..Aux::default()
+        };
+        let (sin_d, cos_d) = (delta.map(f64::sin), delta.map(f64::cos));
+
+        // Slip dynamics and the effective slips that make the force.
+        for i in 0..4 {
+            let vcx = vx - r * self.pos_y_m[i];
+            let vcy = vy + r * self.pos_x_m[i];
+            let vxw = vcx * cos_d[i] + vcy * sin_d[i];
+            let vyw = -vcx * sin_d[i] + vcy * cos_d[i];
+            let speed = vxw.abs();
+            let k = x[KAPPA + i];
+            let t = x[TAN_ALPHA + i];
+            let mut dk = (omega[i] * p.wheel_radius_m - vxw - speed * k) / p.relaxation_length_x_m;
+            let mut dt = (-vyw - speed * t) / p.relaxation_length_y_m;
+            // Bounded slips: stop at the bound instead of winding up.
+            if (k >= KAPPA_LIMIT && dk > 0.0) || (k <= -KAPPA_LIMIT && dk < 0.0) {
+                dk = 0.0;
+            }
+            if (t >= TAN_ALPHA_LIMIT && dt > 0.0) || (t <= -TAN_ALPHA_LIMIT && dt < 0.0) {
+                dt = 0.0;
+            }
+            dx[KAPPA + i] = dk;
+            dx[TAN_ALPHA + i] = dt;
+            let fade = if speed < p.low_speed_threshold_mps {
+                0.5 * (1.0 + (std::f64::consts::PI * speed / p.low_speed_threshold_mps).cos())
+            } else {
+                0.0
+            };
+            let tau = p.low_speed_damping_s * fade;
+            aux.kappa[i] = (k + tau * dk).clamp(-KAPPA_LIMIT, KAPPA_LIMIT);
+            aux.alpha_rad[i] = (t + tau * dt).clamp(-TAN_ALPHA_LIMIT, TAN_ALPHA_LIMIT).atan();
+        }
+
+        // Aerodynamic drag against the body velocity, at the CG.
+        let v = vx.hypot(vy);
+        let c_drag = 0.5 * p.air_density_kgpm3 * p.drag_area_m2 * v;
+        let (drag_x, drag_y) = (c_drag * vx, c_drag * vy);
+
+        // Fixed point of loads <-> accelerations (see the module docs).
+        let (mut ax, mut ay) = (0.0, 0.0);
+        let mut fb = [(0.0, 0.0); 4];
+        for _ in 0..12 {
+            aux.fz_n = normal_loads(p, ax, ay);
+            let (mut sx, mut sy) = (0.0, 0.0);
+            for i in 0..4 {
+                let tire = &self.tires[i / 2];
+                let f = tire.forces(aux.kappa[i], aux.alpha_rad[i], aux.fz_n[i], u.mu_road);
+                aux.fx_n[i] = f.fx_n;
+                aux.fy_n[i] = f.fy_n;
+                fb[i] = (
+                    f.fx_n * cos_d[i] - f.fy_n * sin_d[i],
+                    f.fx_n * sin_d[i] + f.fy_n * cos_d[i],
+                );
+                sx += fb[i].0;
+                sy += fb[i].1;
+            }
+            let ax_new = (sx - drag_x) / p.mass_kg;
+            let ay_new = (sy - drag_y) / p.mass_kg;
+            let change = (ax_new - ax).abs() + (ay_new - ay).abs();
+            ax = ax_new;
+            ay = ay_new;
+            if change < 1e-9 {
+                break;
+            }
+        }
+        // The loads above belong to the accelerations of the previous pass; the forces
+        // are consistent with them, and the remaining mismatch is below 1e-9 m/s^2.
+        aux.ax_mps2 = ax;
+        aux.ay_mps2 = ay;
+
+        let yaw_moment: f64 = (0..4)
+            .map(|i| self.pos_x_m[i] * fb[i].1 - self.pos_y_m[i] * fb[i].0)
+            .sum();
+        dx[VX] = r * vy + ax;
+        dx[VY] = -r * vx + ay;
+        dx[R] = yaw_moment / p.yaw_inertia_kgm2;
+        for i in 0..4 {
+            dx[OMEGA + i] = (torque[i] - p.wheel_radius_m * aux.fx_n[i] - p.bearing_friction_nms_per_rad * omega[i])
+                / p.wheel_inertia_kgm2;
+        }
+        dx[Z] = if cmd.integrate { u.speed_setpoint_mps - vx } else { 0.0 };
+        (dx, aux)
+    }
+}
