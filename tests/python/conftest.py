@@ -1,0 +1,154 @@
+"""Shared fixtures of the fmpy suite: the packaged FMUs, an instance harness that captures
+the FMU's log messages, and per-model input signals that keep the model in its valid
+operating range."""
+
+import math
+import pathlib
+import shutil
+from ctypes import byref
+
+import pytest
+from fmpy import extract, read_model_description
+from fmpy import calloc, free
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
+from fmpy.logging import addLoggerProxy
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+FMU_DIR = ROOT / "fmu"
+# Every FMU `cargo xtask fmu` packages; the contract suite runs over all of them.
+FMUS = ["VelocityFrictionObserver"]
+
+
+def fmu_path(name):
+    path = FMU_DIR / f"{name}.fmu"
+    if not path.exists():
+        pytest.fail(f"{path} is missing: run `cargo xtask fmu` first")
+    return path
+
+
+class Log:
+    """fmi2CallbackFunctions whose logger records (status, category, message)."""
+
+    def __init__(self):
+        self.records = []
+        self._logger = fmi2CallbackLoggerTYPE(self._log)
+        self.callbacks = fmi2CallbackFunctions()
+        self.callbacks.logger = self._logger
+        self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        # fmpy's native proxy formats the variadic message before it reaches Python.
+        addLoggerProxy(byref(self.callbacks))
+
+    def _log(self, env, name, status, category, message):
+        self.records.append((status, category.decode(), message.decode()))
+
+    def errors(self):
+        return [m for s, c, m in self.records if c == "logStatusError"]
+
+    def clear(self):
+        self.records.clear()
+
+
+def steady_turn_observer(t):
+    """Sensor signals of a steady left turn at 80 km/h and ay = 5 m/s^2 (scenario 5.2-like),
+    from rigid-body kinematics with rolling wheels and a small drive torque."""
+    vx, ay = 22.22, 5.0
+    r = ay / vx
+    bf = br = 1.5
+    lf, reff = 1.232, 0.353
+    vy = -0.3
+    delta = 0.06 * min(t / 0.5, 1.0)
+    rr = r * min(t / 0.5, 1.0)
+    signals = {"ax": 0.0, "ay": ay * min(t / 0.5, 1.0), "yawRate": rr}
+    for w, side, axle in (("fl", 1, "f"), ("fr", -1, "f"), ("rl", 1, "r"), ("rr", -1, "r")):
+        b = bf if axle == "f" else br
+        d = delta if axle == "f" else 0.0
+        vxw = vx - side * b / 2 * rr
+        vyw = vy + (lf * rr if axle == "f" else -1.468 * rr)
+        # wheel-plane speed
+        v_plane = vxw * math.cos(d) + vyw * math.sin(d)
+        signals[f"delta_{w}"] = d
+        signals[f"omega_{w}"] = v_plane / reff
+        signals[f"torque_{w}"] = 0.0 if axle == "f" else 60.0
+    return signals
+
+
+def plant_driver(t):
+    return {"steeringWheelAngle": math.radians(80.0) * min(t / 1.0, 1.0), "mu_road": 0.85, "speedSetpoint": 22.22}
+
+
+DRIVERS = {"VelocityFrictionObserver": steady_turn_observer, "VehiclePlant": plant_driver}
+
+
+class Harness:
+    """One extracted FMU and a way to make instances of it with a recording logger."""
+
+    def __init__(self, name, tmp):
+        self.name = name
+        self.path = fmu_path(name)
+        self.md = read_model_description(str(self.path))
+        self.unzipdir = extract(str(self.path), unzipdir=str(tmp / name))
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.drive = DRIVERS[name]
+
+    def slave(self, instance_name="instance", guid=None):
+        return FMU2Slave(
+            guid=guid or self.md.guid,
+            unzipDirectory=self.unzipdir,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=instance_name,
+        )
+
+    def instantiate(self, logging_on=True, instance_name="instance"):
+        log = Log()
+        fmu = self.slave(instance_name)
+        fmu.instantiate(callbacks=log.callbacks, loggingOn=logging_on)
+        fmu.log = log
+        return fmu
+
+    def vr(self, name):
+        return self.vars[name].valueReference
+
+    def variables(self, causality, type_="Real"):
+        return [v for v in self.md.modelVariables if v.causality == causality and v.type == type_]
+
+    def initialized(self, **kw):
+        fmu = self.instantiate(**kw)
+        fmu.setupExperiment(startTime=0.0)
+        fmu.enterInitializationMode()
+        self.set_inputs(fmu, 0.0)
+        fmu.exitInitializationMode()
+        return fmu
+
+    def set_inputs(self, fmu, t):
+        signals = self.drive(t)
+        fmu.setReal([self.vr(n) for n in signals], list(signals.values()))
+
+    def outputs(self, fmu):
+        reals = self.variables("output")
+        return fmu.getReal([v.valueReference for v in reals])
+
+    def run(self, fmu, t0, t1, h):
+        """Steps from t0 to t1 with inputs from the driver; returns the outputs per step."""
+        rows = []
+        n = round((t1 - t0) / h)
+        for k in range(n):
+            t = t0 + k * h
+            self.set_inputs(fmu, t)
+            fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            rows.append(self.outputs(fmu))
+        return rows
+
+
+@pytest.fixture(params=FMUS)
+def harness(request, tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("fmu")
+    h = Harness(request.param, tmp)
+    yield h
+    shutil.rmtree(tmp, ignore_errors=True)
