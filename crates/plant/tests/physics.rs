@@ -1,0 +1,478 @@
+//! Physics checks of issue 4 ("How we will know") and a few sign and energy checks.
+//! Run with `cargo test -p plant --release -- --nocapture` to see the measured figures.
+
+mod common;
+
+use common::{all_finite, inputs, plant_with, run};
+use plant::model::tire::TireParams;
+use plant::model::{Plant, PlantInputs, PlantParams};
+
+const V80: f64 = 80.0 / 3.6;
+
+/// Steady-state yaw-rate gain r/delta of the linear single-track model with axle
+/// cornering stiffnesses `cf`, `cr` (N/rad per axle).
+fn linear_yaw_gain(p: &PlantParams, cf: f64, cr: f64, v: f64) -> f64 {
+    let l = p.wheelbase_m();
+    let k = p.mass_kg / (l * l) * (p.lr_m / cf - p.lf_m / cr);
+    (v / l) / (1.0 + k * v * v)
+}
+
+fn yaw_gain_case(cy_f: f64, cy_r: f64) {
+    let mut plant = plant_with(|p| {
+        p.cornering_stiffness_f_n_per_rad = cy_f;
+        p.cornering_stiffness_r_n_per_rad = cy_r;
+    });
+    let delta = 0.004; // road-wheel angle: ay about 0.2-0.5 m/s^2
+    let swa = delta * plant.params().steering_ratio;
+    run(&mut plant, 15.0, 0.01, |_| inputs(swa, 0.85, V80), |_, _| {});
+    let o = plant.outputs();
+    let gain = o.yaw_rate_radps / delta;
+    let expected = linear_yaw_gain(plant.params(), 2.0 * cy_f, 2.0 * cy_r, o.vx_mps);
+    println!(
+        "yaw gain Cy {cy_f}/{cy_r}: plant {gain:.4} 1/s, linear single-track {expected:.4} 1/s \
+         ({:+.2} %), ay {:.3} m/s^2",
+        100.0 * (gain / expected - 1.0),
+        o.ay_mps2
+    );
+    assert!(o.ay_mps2.abs() < 1.0, "not small: {}", o.ay_mps2);
+    assert!((gain / expected - 1.0).abs() < 0.05, "{gain} vs {expected}");
+}
+
+#[test]
+fn yaw_rate_gain_matches_linear_single_track_at_default_stiffness() {
+    yaw_gain_case(19350.0, 19350.0);
+}
+
+#[test]
+fn yaw_rate_gain_follows_the_stiffness_parameters() {
+    // More rear stiffness: stronger understeer, a gain about half the default one.
+    yaw_gain_case(15000.0, 25000.0);
+}
+
+/// Constant-speed skid pad (ISO 4138 steering-ramp method): the steering ramps slowly
+/// at constant set speed; the result is the largest 1 s mean of the body lateral
+/// acceleration before the car breaks away. Returns (ay_max, path acceleration at that
+/// instant, |side slip| there in deg).
+fn skid_pad(mu: f64, cy: f64, road_deg_per_s: f64, t_s: f64) -> (f64, f64, f64) {
+    let v = 15.0;
+    let mut plant = plant_with(|p| {
+        p.initial_speed_mps = v;
+        p.cornering_stiffness_f_n_per_rad = cy;
+        p.cornering_stiffness_r_n_per_rad = cy;
+        // The skid pad measures the tires, not the engine: enough torque to hold speed
+        // against the cornering drag, and a coarser internal step to save test time.
+        p.max_drive_torque_nm = 1500.0;
+        p.internal_step_s = 1e-3;
+    });
+    let rate = road_deg_per_s.to_radians() * plant.params().steering_ratio;
+    let mut window = std::collections::VecDeque::new();
+    let mut best = (0.0, 0.0, 0.0);
+    let mut sum = 0.0;
+    run(
+        &mut plant,
+        t_s,
+        0.01,
+        |t| inputs(rate * t, mu, v),
+        |_, o| {
+            assert!(all_finite(o));
+            window.push_back(o.ay_mps2);
+            sum += o.ay_mps2;
+            if window.len() > 100 {
+                sum -= window.pop_front().unwrap();
+                let mean = sum / 100.0;
+                if mean > best.0 {
+                    best = (mean, o.ax_mps2.hypot(o.ay_mps2), o.sideslip_rad.abs().to_degrees());
+                }
+            }
+        },
+    );
+    println!(
+        "skid pad mu {mu} Cy {cy}: max steady ay {:.3} m/s^2 = {:.3} mu g, path accel {:.3} \
+         = {:.3} mu g, side slip {:.1} deg",
+        best.0,
+        best.0 / (mu * 9.81),
+        best.1,
+        best.1 / (mu * 9.81),
+        best.2
+    );
+    best
+}
+
+#[test]
+fn skid_pad_low_mu_reaches_mu_g() {
+    let (ay, a, _) = skid_pad(0.3, 19350.0, 0.1, 45.0);
+    let mu_g = 0.3 * 9.81;
+    assert!(ay > 0.9 * mu_g && a < 1.02 * mu_g, "{ay} {a}");
+}
+
+#[test]
+fn skid_pad_high_mu_with_ordinary_tire_stiffness_reaches_mu_g() {
+    // 60000 N/rad is about 13 per rad normalized by the wheel load, an ordinary tire.
+    let (ay, a, _) = skid_pad(0.85, 60000.0, 0.15, 60.0);
+    let mu_g = 0.85 * 9.81;
+    assert!(ay > 0.9 * mu_g && a < 1.02 * mu_g, "{ay} {a}");
+    let (ay, a, _) = skid_pad(0.3, 60000.0, 0.05, 60.0);
+    let mu_g = 0.3 * 9.81;
+    assert!(ay > 0.9 * mu_g && a < 1.02 * mu_g, "{ay} {a}");
+}
+
+#[test]
+fn skid_pad_high_mu_with_the_soft_default_tire_is_limited_by_cornering_drag() {
+    // The paper's Cy (4.5 per rad normalized) puts the lateral peak near 28 deg: at the
+    // limit the tire forces tilt back by the slip angle, and the rear axle must spend
+    // part of its grip on the drive force that replaces this drag. The plant therefore
+    // stays below mu g here (see docs/plant.md), but must still get close and never
+    // exceed it.
+    let (ay, a, _) = skid_pad(0.85, 19350.0, 0.25, 40.0);
+    let mu_g = 0.85 * 9.81;
+    assert!(ay > 0.8 * mu_g && a < 1.0 * mu_g, "{ay} {a}");
+}
+
+#[test]
+fn straight_driving_keeps_lateral_motion_zero_and_holds_speed() {
+    let mut plant = Plant::new(PlantParams::default()).unwrap();
+    run(
+        &mut plant,
+        20.0,
+        0.01,
+        |_| PlantInputs::default(),
+        |_, o| {
+            assert_eq!(o.vy_mps, 0.0);
+            assert_eq!(o.yaw_rate_radps, 0.0);
+            assert_eq!(o.ay_mps2, 0.0);
+        },
+    );
+    let o = plant.outputs();
+    assert!((o.vx_mps - V80).abs() < 0.02, "{}", o.vx_mps);
+    // The driver holds speed against drag: traction at the rear, a small positive slip.
+    assert!(o.fx_n[2] > 0.0 && o.kappa[2] > 0.0 && o.torque_nm[2] > 0.0);
+    // New set speed: the driver follows it.
+    run(&mut plant, 30.0, 0.01, |_| inputs(0.0, 0.85, 25.0), |_, _| {});
+    assert!((plant.outputs().vx_mps - 25.0).abs() < 0.1);
+}
+
+#[test]
+fn coast_down_loses_speed_monotonically() {
+    let mut plant = Plant::new(PlantParams::default()).unwrap();
+    let mut last = plant.outputs().vx_mps;
+    run(
+        &mut plant,
+        60.0,
+        0.1,
+        |_| inputs(0.0, 0.85, 0.0),
+        |_, o| {
+            assert!(o.vx_mps < last, "speed rose: {} -> {}", last, o.vx_mps);
+            assert!(o.ax_mps2 < 0.0 && o.torque_nm == [0.0; 4]);
+            last = o.vx_mps;
+        },
+    );
+    assert!(last > 5.0 && last < 20.0, "{last}");
+}
+
+#[test]
+fn braking_stops_the_car_and_holds_it() {
+    let mut plant = Plant::new(PlantParams::default()).unwrap();
+    let brake = PlantInputs {
+        speed_setpoint_mps: 0.0,
+        brake_torque_command_nm: 500.0,
+        ..PlantInputs::default()
+    };
+    let mut min_vx = f64::INFINITY;
+    run(
+        &mut plant,
+        15.0,
+        0.01,
+        |_| brake,
+        |t, o| {
+            assert!(all_finite(o));
+            min_vx = min_vx.min(o.vx_mps);
+            if t > 0.5 && t < 5.0 {
+                // 4 x 500 N m / Reff / m = 3.3 m/s^2 of deceleration, front loaded.
+                assert!((o.ax_mps2 + 3.3).abs() < 0.3, "{}", o.ax_mps2);
+                assert!(o.torque_nm.iter().all(|&t| (t + 500.0).abs() < 1e-9));
+                assert!(o.fx_n.iter().all(|&f| f < 0.0));
+                assert!(o.fz_n[0] > o.fz_n[2]);
+            }
+        },
+    );
+    let o = plant.outputs();
+    assert!(o.vx_mps.abs() < 0.01 && min_vx > -0.05, "{} {}", o.vx_mps, min_vx);
+    assert!(o.omega_radps.iter().all(|w| w.abs() < 0.05));
+}
+
+#[test]
+fn locked_wheels_slide_to_a_stop_on_ice() {
+    let mut plant = plant_with(|p| p.initial_mu_road = 0.3);
+    let brake = PlantInputs {
+        mu_road: 0.3,
+        speed_setpoint_mps: 0.0,
+        brake_torque_command_nm: 3000.0,
+        ..PlantInputs::default()
+    };
+    let mut stopped_at = None;
+    run(
+        &mut plant,
+        15.0,
+        0.01,
+        |_| brake,
+        |t, o| {
+            assert!(all_finite(o));
+            if t > 1.0 && o.vx_mps > 2.0 {
+                assert!(o.kappa.iter().all(|&k| k < -0.9), "{:?}", o.kappa);
+            }
+            if stopped_at.is_none() && o.vx_mps < 0.01 {
+                stopped_at = Some(t);
+            }
+        },
+    );
+    // All four wheels slide at kappa = -1, so the deceleration is the sliding friction of
+    // the Magic Formula there (the asymptote sin(C pi/2) of the curve, about 0.57 mu on
+    // ice) times g; load transfer and drag change it by a few percent only.
+    let p = *plant.params();
+    let tire = TireParams::new(p.static_load_f_n(), p.cornering_stiffness_f_n_per_rad, &p);
+    let fz = p.static_load_f_n();
+    let sliding = -tire.forces(-1.0, 0.0, fz, 0.3).fx_n / (0.3 * fz);
+    let expected = V80 / (sliding * 0.3 * p.gravity_mps2);
+    let t = stopped_at.expect("stops");
+    println!("locked-wheel stop on mu 0.3: {t:.2} s, sliding friction {sliding:.3} mu, expected {expected:.2} s");
+    assert!(sliding > 0.5 && sliding < 0.8, "{sliding}");
+    assert!((t / expected - 1.0).abs() < 0.1, "{t} vs {expected}");
+}
+
+#[test]
+fn starts_from_standstill_and_stands_still() {
+    let mut plant = plant_with(|p| p.initial_speed_mps = 0.0);
+    run(
+        &mut plant,
+        3.0,
+        0.01,
+        |_| inputs(0.0, 0.85, 0.0),
+        |_, o| {
+            assert_eq!(o.vx_mps, 0.0);
+            assert!(all_finite(o));
+        },
+    );
+    let mut last = 0.0;
+    run(
+        &mut plant,
+        25.0,
+        0.01,
+        |_| inputs(0.0, 0.85, 10.0),
+        |_, o| {
+            assert!(all_finite(o) && o.vx_mps >= 0.0);
+            // Monotone until the PI driver first nears its set speed (then it may overshoot).
+            if last < 9.5 {
+                assert!(o.vx_mps >= last - 1e-9, "{last} -> {}", o.vx_mps);
+            }
+            last = o.vx_mps;
+        },
+    );
+    assert!((last - 10.0).abs() < 0.3, "{last}");
+}
+
+#[test]
+fn load_transfer_moves_the_right_way_while_driving() {
+    let p = PlantParams::default();
+    let (sf, sr) = (p.static_load_f_n(), p.static_load_r_n());
+    let mut plant = Plant::new(p).unwrap();
+    // Accelerating: load moves to the rear.
+    run(&mut plant, 1.0, 0.01, |_| inputs(0.0, 0.85, 30.0), |_, _| {});
+    let o = plant.outputs();
+    assert!(o.ax_mps2 > 0.5 && o.fz_n[2] > sr && o.fz_n[0] < sf);
+    // Left turn: load moves to the right (outer) wheels.
+    run(&mut plant, 5.0, 0.01, |_| inputs(0.5, 0.85, 20.0), |_, _| {});
+    let o = plant.outputs();
+    assert!(o.ay_mps2 > 2.0 && o.fz_n[1] > o.fz_n[0] && o.fz_n[3] > o.fz_n[2]);
+    let total: f64 = o.fz_n.iter().sum();
+    assert!((total - p.mass_kg * p.gravity_mps2).abs() < 1e-6 * total);
+}
+
+/// Scenario 5.2 of the paper: 80 deg steering-wheel step at 80 km/h on mu 0.85.
+#[test]
+fn scenario_5_2_step_steer_is_plausible() {
+    let mut plant = Plant::new(PlantParams::default()).unwrap();
+    let swa = 80f64.to_radians();
+    let (mut ay_peak, mut beta_peak, mut r_peak) = (0.0f64, 0.0f64, 0.0f64);
+    let mut min_vx = f64::INFINITY;
+    run(
+        &mut plant,
+        20.0,
+        1e-3,
+        |_| inputs(swa, 0.85, V80),
+        |t, o| {
+            assert!(all_finite(o), "t {t}");
+            ay_peak = ay_peak.max(o.ay_mps2);
+            beta_peak = beta_peak.max(-o.sideslip_rad);
+            r_peak = r_peak.max(o.yaw_rate_radps);
+            min_vx = min_vx.min(o.vx_mps);
+            assert!(o.yaw_rate_radps >= -1e-9, "spun: r {}", o.yaw_rate_radps);
+        },
+    );
+    let o = plant.outputs();
+    println!(
+        "scenario 5.2: peak ay {ay_peak:.2} m/s^2, peak side slip {:.1} deg, peak yaw rate \
+         {r_peak:.3} rad/s; at 20 s: vx {:.2} m/s, ay {:.2} m/s^2, side slip {:.1} deg, yaw \
+         rate {:.3} rad/s",
+        beta_peak.to_degrees(),
+        o.vx_mps,
+        o.ay_mps2,
+        -o.sideslip_rad.to_degrees(),
+        o.yaw_rate_radps
+    );
+    // Plausible for a B-class car on dry road: near but below mu g, the large body slip
+    // that the soft Cy implies (observer.md), no spin.
+    assert!(ay_peak > 6.0 && ay_peak < 0.85 * 9.81, "{ay_peak}");
+    assert!(o.ay_mps2 > 4.0 && o.ay_mps2 < ay_peak);
+    let beta = -o.sideslip_rad.to_degrees();
+    assert!(beta > 2.0 && beta < 12.0, "{beta}");
+    assert!(beta_peak.to_degrees() < 20.0);
+    assert!(min_vx > 12.0);
+}
+
+#[test]
+fn spin_out_on_the_printed_one_metre_track_stays_finite() {
+    // 1 m track, full torque and big steering steps: inner wheels lift, the rear spins
+    // up and the car spins; nothing may become NaN. Then the same on ice.
+    let mut plant = plant_with(|p| {
+        p.track_f_m = 1.0;
+        p.track_r_m = 1.0;
+        p.max_drive_torque_nm = 2000.0;
+    });
+    let mut lifted = false;
+    // Lift needs ay > g b / (2 h) = 10.7 m/s^2, hence a grippy road.
+    run(
+        &mut plant,
+        20.0,
+        1e-3,
+        |t| inputs(if t < 10.0 { 4.0 } else { -4.0 }, 1.3, 40.0),
+        |_, o| {
+            assert!(all_finite(o));
+            lifted |= o.fz_n.contains(&0.0);
+            assert!(o.fz_n.iter().all(|&f| f >= 0.0));
+        },
+    );
+    assert!(lifted, "the 1 m track should lift a wheel in this manoeuvre");
+    let mut plant = plant_with(|p| p.max_drive_torque_nm = 2000.0);
+    run(
+        &mut plant,
+        20.0,
+        1e-3,
+        |_| inputs(8.0, 0.3, 40.0),
+        |_, o| assert!(all_finite(o)),
+    );
+}
+
+#[test]
+fn right_turn_mirrors_left_turn() {
+    let mut left = Plant::new(PlantParams::default()).unwrap();
+    let mut right = Plant::new(PlantParams::default()).unwrap();
+    for _ in 0..3000 {
+        left.step(&inputs(1.0, 0.85, V80), 1e-3).unwrap();
+        right.step(&inputs(-1.0, 0.85, V80), 1e-3).unwrap();
+    }
+    let (l, r) = (left.outputs(), right.outputs());
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs());
+    assert!(l.yaw_rate_radps > 0.1 && l.vy_mps < 0.0);
+    assert!(close(l.yaw_rate_radps, -r.yaw_rate_radps));
+    assert!(close(l.vy_mps, -r.vy_mps) && close(l.ay_mps2, -r.ay_mps2));
+    assert!(close(l.vx_mps, r.vx_mps));
+    assert!(close(l.fz_n[0], r.fz_n[1]) && close(l.fy_n[2], -r.fy_n[3]));
+}
+
+#[test]
+fn road_mu_step_is_followed_and_stays_finite() {
+    let mut plant = Plant::new(PlantParams::default()).unwrap();
+    let mu_at = |t: f64| if t < 3.0 { 0.85 } else { 0.3 };
+    let mut seen_low = false;
+    run(
+        &mut plant,
+        10.0,
+        1e-3,
+        |t| inputs(0.5, mu_at(t), V80),
+        |t, o| {
+            assert!(all_finite(o));
+            assert_eq!(o.mu, mu_at(t - 1e-3));
+            if t > 5.0 {
+                // The lateral force is now bounded by the low mu.
+                let total: f64 = o.fz_n.iter().sum();
+                let fy: f64 = o.fy_n.iter().map(|f| f.abs()).sum();
+                assert!(fy <= 0.3 * 1.1 * total);
+                seen_low = true;
+            }
+        },
+    );
+    assert!(seen_low);
+}
+
+/// The wheel and body equations the observer relies on hold for the reported signals:
+/// `Iw omega' = T - Reff Fx - B omega` and `ax = vx' - r vy`, `ay = vy' + r vx`.
+#[test]
+fn reported_torque_force_and_acceleration_satisfy_the_observer_equations() {
+    let mut plant = Plant::new(PlantParams::default()).unwrap();
+    let manoeuvre = PlantInputs {
+        steering_wheel_angle_rad: 1.0,
+        brake_torque_command_nm: 300.0,
+        speed_setpoint_mps: 30.0,
+        mu_road: 0.85,
+    };
+    run(&mut plant, 1.0, 0.01, |_| manoeuvre, |_, _| {});
+    let p = *plant.params();
+    let h = 1e-5;
+    let a = plant.outputs();
+    plant.step(&manoeuvre, h).unwrap();
+    let b = plant.outputs();
+    for i in 0..4 {
+        let rhs = |o: &plant::model::PlantOutputs| {
+            (o.torque_nm[i] - p.wheel_radius_m * o.fx_n[i] - p.bearing_friction_nms_per_rad * o.omega_radps[i])
+                / p.wheel_inertia_kgm2
+        };
+        let fd = (b.omega_radps[i] - a.omega_radps[i]) / h;
+        let mean = 0.5 * (rhs(&a) + rhs(&b));
+        assert!(
+            (fd - mean).abs() < 1e-3 * (1.0 + mean.abs()),
+            "wheel {i}: {fd} vs {mean}"
+        );
+    }
+    let r = 0.5 * (a.yaw_rate_radps + b.yaw_rate_radps);
+    let ax = (b.vx_mps - a.vx_mps) / h - r * 0.5 * (a.vy_mps + b.vy_mps);
+    let ay = (b.vy_mps - a.vy_mps) / h + r * 0.5 * (a.vx_mps + b.vx_mps);
+    assert!((ax - 0.5 * (a.ax_mps2 + b.ax_mps2)).abs() < 1e-3, "{ax}");
+    assert!((ay - 0.5 * (a.ay_mps2 + b.ay_mps2)).abs() < 1e-3, "{ay}");
+    // Torque sign: brake against forward rotation is negative at the front wheels.
+    assert!(a.torque_nm[0] < 0.0 && a.torque_nm[1] < 0.0);
+}
+
+/// Without drive, drag and bearing friction, the tires can only dissipate: the kinetic
+/// energy of body and wheels must not grow while coasting through a turn.
+#[test]
+fn coasting_through_a_turn_never_gains_energy() {
+    let mut plant = plant_with(|p| {
+        p.drag_area_m2 = 0.0;
+        p.bearing_friction_nms_per_rad = 0.0;
+        p.driver_ki_nm_per_m = 0.0;
+    });
+    let p = *plant.params();
+    let energy = |o: &plant::model::PlantOutputs| {
+        0.5 * p.mass_kg * (o.vx_mps.powi(2) + o.vy_mps.powi(2))
+            + 0.5 * p.yaw_inertia_kgm2 * o.yaw_rate_radps.powi(2)
+            + o.omega_radps
+                .iter()
+                .map(|w| 0.5 * p.wheel_inertia_kgm2 * w * w)
+                .sum::<f64>()
+    };
+    let e0 = energy(&plant.outputs());
+    let mut last = e0;
+    run(
+        &mut plant,
+        10.0,
+        0.01,
+        |t| inputs(2.0 * (t / 2.0).min(1.0), 0.85, 0.0),
+        |_, o| {
+            let e = energy(o);
+            // The relaxed slips store a little spring energy; allow that, nothing more.
+            assert!(e <= last + 1e-6 * e0, "energy rose {last} -> {e}");
+            last = e;
+        },
+    );
+    assert!(last < 0.9 * e0);
+}
