@@ -333,7 +333,7 @@
     </ScalarVariable>
     <!-- 57 -->
     <ScalarVariable name="excitationThreshold" valueReference="225" causality="parameter" variability="fixed" description="Excitation below which mu_est is held and mu_informed is false">
-      <Real unit="1" start="0.1"/>
+      <Real unit="1" start="0.03"/>
     </ScalarVariable>
     <!-- 58 -->
     <ScalarVariable name="yawAccelCutoff" valueReference="226" causality="parameter" variability="fixed" description="Cut-off frequency of the filtered yaw-acceleration derivative (extended mode)">
@@ -341,7 +341,7 @@
     </ScalarVariable>
     <!-- 59 -->
     <ScalarVariable name="muInitStd" valueReference="227" causality="parameter" variability="fixed" description="Standard deviation of the initial mu guess (initial covariance and band before information arrives)">
-      <Real unit="1" start="0.3"/>
+      <Real unit="1" start="0.5"/>
     </ScalarVariable>
     <!-- 60 -->
     <ScalarVariable name="ekfProcessNoise_vx" valueReference="240" causality="parameter" variability="fixed" description="EKF process noise density of vx (accelerometer error)">
@@ -353,37 +353,41 @@
     </ScalarVariable>
     <!-- 62 -->
     <ScalarVariable name="ekfProcessNoise_mu" valueReference="242" causality="parameter" variability="fixed" description="EKF process noise density of mu (how fast the road friction may change)">
-      <Real unit="1/s" start="0.001"/>
+      <Real unit="1/s" start="0.01"/>
     </ScalarVariable>
     <!-- 63 -->
+    <ScalarVariable name="ekfProcessNoise_muInconsistent" valueReference="247" causality="parameter" variability="fixed" description="Extra mu process noise density per unit of excess inconsistency between the axle residuals (lets mu follow a road change)">
+      <Real unit="1/s" start="0.02"/>
+    </ScalarVariable>
+    <!-- 64 -->
     <ScalarVariable name="ekfMeasNoise_vx" valueReference="243" causality="parameter" variability="fixed" description="EKF measurement noise density of the wheel-speed velocity">
       <Real unit="m2/s" start="0.01"/>
     </ScalarVariable>
-    <!-- 64 -->
+    <!-- 65 -->
     <ScalarVariable name="ekfMeasNoise_Fy" valueReference="244" causality="parameter" variability="fixed" description="EKF measurement noise density floor of an axle lateral force">
       <Real unit="N2.s" start="2000"/>
     </ScalarVariable>
-    <!-- 65 -->
+    <!-- 66 -->
     <ScalarVariable name="tireModelErrorRel" valueReference="245" causality="parameter" variability="fixed" description="Relative tire-model error assumed for the axle lateral forces; widens the EKF noise and the band">
       <Real unit="1" start="0.03"/>
     </ScalarVariable>
-    <!-- 66 -->
+    <!-- 67 -->
     <ScalarVariable name="accelFilterTau" valueReference="246" causality="parameter" variability="fixed" description="Time constant of the low-pass on |a| behind the physical bound mu &gt;= |a|/g">
       <Real unit="s" start="0.2"/>
     </ScalarVariable>
-    <!-- 67 -->
+    <!-- 68 -->
     <ScalarVariable name="useWheelSpeed_fl" valueReference="230" causality="parameter" variability="fixed" description="Whether the front-left wheel speed feeds the velocity correction (default: the non-driven front axle)">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- 68 -->
+    <!-- 69 -->
     <ScalarVariable name="useWheelSpeed_fr" valueReference="231" causality="parameter" variability="fixed" description="Whether the front-right wheel speed feeds the velocity correction (default: the non-driven front axle)">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- 69 -->
+    <!-- 70 -->
     <ScalarVariable name="useWheelSpeed_rl" valueReference="232" causality="parameter" variability="fixed" description="Whether the rear-left wheel speed feeds the velocity correction (default: the non-driven front axle)">
       <Boolean start="false"/>
     </ScalarVariable>
-    <!-- 70 -->
+    <!-- 71 -->
     <ScalarVariable name="useWheelSpeed_rr" valueReference="233" causality="parameter" variability="fixed" description="Whether the rear-right wheel speed feeds the velocity correction (default: the non-driven front axle)">
       <Boolean start="false"/>
     </ScalarVariable>

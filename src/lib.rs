@@ -66,6 +66,7 @@ pub fn params_from(values: &Values) -> Params {
         ekf_q_vx_m2ps3: r(real::EKFPROCESSNOISE_VX),
         ekf_q_vy_m2ps3: r(real::EKFPROCESSNOISE_VY),
         ekf_q_mu_1ps: r(real::EKFPROCESSNOISE_MU),
+        ekf_q_mu_inconsistent_1ps: r(real::EKFPROCESSNOISE_MUINCONSISTENT),
         ekf_r_vx_m2s: r(real::EKFMEASNOISE_VX),
         ekf_r_fy_n2s: r(real::EKFMEASNOISE_FY),
         model_error_rel: r(real::TIREMODELERRORREL),
@@ -147,3 +148,18 @@ impl Model for VelocityFrictionObserver {
 }
 
 fmi2::export_fmi2!(VelocityFrictionObserver);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn xml_start_values_are_the_core_defaults() {
+        assert_eq!(params_from(&Values::from_starts(&md::INFO)), Params::default());
+    }
+
+    #[test]
+    fn xml_inputs_start_at_rest() {
+        assert_eq!(inputs_from(&Values::from_starts(&md::INFO)), Inputs::default());
+    }
+}

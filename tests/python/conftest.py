@@ -22,7 +22,7 @@ from fmpy.logging import addLoggerProxy
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 FMU_DIR = ROOT / "fmu"
 # Every FMU `cargo xtask fmu` packages; the contract suite runs over all of them.
-FMUS = ["VelocityFrictionObserver"]
+FMUS = ["VelocityFrictionObserver", "VehiclePlant"]
 
 
 def fmu_path(name):

@@ -10,11 +10,14 @@ use zip::{CompressionMethod, DateTime, ZipWriter};
 
 /// Every FMU of the workspace: the cargo package that builds its cdylib, the library's
 /// file name, and its model description.
-pub const FMUS: &[Fmu] = &[Fmu {
-    package: "velocity-friction-observer",
-    library: "libvelocity_friction_observer.so",
-    description: "modelDescription/VelocityFrictionObserver.xml",
-}];
+pub const FMUS: &[Fmu] = &[
+    Fmu {
+        package: "velocity-friction-observer",
+        library: "libvelocity_friction_observer.so",
+        description: "modelDescription/VelocityFrictionObserver.xml",
+    },
+    Fmu { package: "plant", library: "libplant.so", description: "modelDescription/VehiclePlant.xml" },
+];
 
 pub struct Fmu {
     pub package: &'static str,

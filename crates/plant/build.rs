@@ -1,0 +1,4 @@
+//! Generates the plant FMU's variable table and GUID from its model description.
+fn main() {
+    fmi2_build::generate("../../modelDescription/VehiclePlant.xml", "model_description.rs");
+}
