@@ -103,7 +103,7 @@ mod tests {
             drive_torque_nm: 0.0,
             ..c
         };
-        let t = wheel_torques(&p, &none, 300.0, &[60.0, -60.0, 0.0, 0.5]);
+        let t = wheel_torques(&p, &none, 300.0, &[60.0, -60.0, 0.0, 0.05]);
         assert_eq!(t[0], -300.0);
         assert_eq!(t[1], 300.0);
         assert_eq!(t[2], 0.0);
