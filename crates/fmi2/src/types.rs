@@ -78,3 +78,26 @@ pub struct Fmi2CallbackFunctions {
 
 pub const FMI2_TYPES_PLATFORM: &std::ffi::CStr = c"default";
 pub const FMI2_VERSION: &std::ffi::CStr = c"2.0";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::mem::{offset_of, size_of};
+
+    /// The same numbers tests/python/c_importer.c asserts against the standard's headers.
+    #[test]
+    fn layouts_match_fmi2_function_types_h() {
+        assert_eq!(size_of::<Fmi2Boolean>(), 4);
+        assert_eq!(size_of::<Fmi2ValueReference>(), 4);
+        assert_eq!(size_of::<Fmi2Status>(), 4);
+        assert_eq!(size_of::<Fmi2CallbackFunctions>(), 40);
+        assert_eq!(offset_of!(Fmi2CallbackFunctions, logger), 0);
+        assert_eq!(offset_of!(Fmi2CallbackFunctions, allocate_memory), 8);
+        assert_eq!(offset_of!(Fmi2CallbackFunctions, free_memory), 16);
+        assert_eq!(offset_of!(Fmi2CallbackFunctions, step_finished), 24);
+        assert_eq!(offset_of!(Fmi2CallbackFunctions, component_environment), 32);
+        assert_eq!(Fmi2Status::Pending as i32, 5);
+        assert_eq!((FMI2_MODEL_EXCHANGE, FMI2_CO_SIMULATION), (0, 1));
+        assert_eq!((FMI2_DO_STEP_STATUS, FMI2_PENDING_STATUS, FMI2_LAST_SUCCESSFUL_TIME, FMI2_TERMINATED), (0, 1, 2, 3));
+    }
+}
