@@ -50,6 +50,13 @@ def test_binary_needs_only_the_c_runtime_and_has_no_rpath(harness):
     assert "RPATH" not in out and "RUNPATH" not in out
 
 
+def test_glibc_floor_is_2_35(harness):
+    # The README promises glibc >= 2.35; a newer symbol version would break older hosts.
+    out = subprocess.run(["objdump", "-T", binary(harness)], capture_output=True, text=True, check=True).stdout
+    versions = {tuple(int(x) for x in v.split(".")) for v in re.findall(r"GLIBC_([0-9.]+)", out)}
+    assert max(versions) <= (2, 35), max(versions)
+
+
 def test_archive_layout_and_documentation(harness):
     with zipfile.ZipFile(harness.path) as z:
         names = z.namelist()
