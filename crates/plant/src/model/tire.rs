@@ -75,8 +75,12 @@ impl TireParams {
 
     /// Cornering stiffness dFy/dalpha at zero slip for the load `fz_n`.
     pub fn cornering_stiffness(&self, fz_n: f64) -> f64 {
+        // sin(2 atan(u)) = 2u / (1 + u^2): the same law without transcendental calls.
         let c = self.stiffness_peak_load_factor;
-        let shape = |z: f64| (2.0 * (z / c).atan()).sin();
+        let shape = |z: f64| {
+            let u = z / c;
+            2.0 * u / (1.0 + u * u)
+        };
         self.cornering_stiffness_n_per_rad * shape(fz_n / self.nominal_load_n) / shape(1.0)
     }
 

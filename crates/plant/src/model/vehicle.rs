@@ -365,12 +365,13 @@ impl Plant {
             let change = (ax_new - ax).abs() + (ay_new - ay).abs();
             ax = ax_new;
             ay = ay_new;
-            if change < 1e-9 {
+            if change < 1e-7 {
                 break;
             }
         }
         // The loads above belong to the accelerations of the previous pass; the forces
-        // are consistent with them, and the remaining mismatch is below 1e-9 m/s^2.
+        // are consistent with them, and the remaining mismatch is below 1e-7 m/s^2
+        // (a load error below 1e-4 N).
         aux.ax_mps2 = ax;
         aux.ay_mps2 = ay;
 
