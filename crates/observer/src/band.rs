@@ -11,7 +11,8 @@
 //!   saturation it narrows. observer.md explains why this matters: at 0.4-0.8 of the limit a
 //!   few percent of model error moves a fit 0.2-0.35 along the weak direction.
 //!
-//! The half width is two standard deviations (about 95 %). mu_lower never falls below the
+//! The half width is two standard deviations (about 95 %), plus a term while mu_hat is
+//! still moving. mu_lower never falls below the
 //! filtered |a|/g, the bound physics always gives.
 
 use crate::lateral::{LateralModel, to_axles};
@@ -19,9 +20,9 @@ use crate::params::{ObserverMode, Params};
 
 /// Prior on vy in the identifiability computation: a vy error larger than this would show
 /// in the wheel-speed channel through vx' = r vy.
-const VY_PRIOR_STD_MPS: f64 = 0.5;
+const VY_PRIOR_STD_MPS: f64 = 0.3;
 /// Force-measurement floor of the band, relative to the vehicle weight (sensor noise).
-const FORCE_FLOOR_G: f64 = 0.005;
+const FORCE_FLOOR_G: f64 = 0.002;
 /// Two standard deviations: about 95 % coverage.
 const BAND_SIGMAS: f64 = 2.0;
 
@@ -57,9 +58,14 @@ pub fn identifiability_variance(p: &Params, model: &LateralModel, mode: Observer
     }
 }
 
+/// While mu_hat still moves it has not converged, whatever the covariance says (an EKF
+/// started far off is overconfident on the way): the band also spans the distance mu_hat
+/// would travel in this time at its current (filtered) rate.
+const MU_RATE_HORIZON_S: f64 = 1.0;
+
 /// (mu_lower, mu_upper): contains `mu_hat`, within [mu_min, mu_max], lower >= |a|/g.
-pub fn band(p: &Params, mu_hat: f64, variance: f64, accel_mag_mps2: f64) -> (f64, f64) {
-    let half = BAND_SIGMAS * variance.max(0.0).sqrt();
+pub fn band(p: &Params, mu_hat: f64, variance: f64, mu_rate_1ps: f64, accel_mag_mps2: f64) -> (f64, f64) {
+    let half = BAND_SIGMAS * variance.max(0.0).sqrt() + MU_RATE_HORIZON_S * mu_rate_1ps.abs();
     let physical = (accel_mag_mps2 / p.g_mps2).clamp(p.mu_min, p.mu_max);
     let lower = (mu_hat - half).max(physical).max(p.mu_min).min(mu_hat);
     let upper = (mu_hat + half).min(p.mu_max).max(mu_hat);

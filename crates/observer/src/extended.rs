@@ -4,8 +4,8 @@
 //! Process (eq 1, mu' = 0 + random walk):  vx' = r vy + ax,  vy' = -r vx + ay.
 //! Measurements:
 //!   * vx from the selected wheels by exact rolling kinematics (`wheel_speed_vx_exact_mps`);
-//!   * M1 = m ay - sum Fx_hat sin d and M2 = Iz r' - sum (x sin d - y cos d) Fx_hat, with r'
-//!     the causal filtered yaw acceleration; mapped to axle forces (Yf, Yr) and compared with
+//!   * M1 = m ay - sum Fx sin d and M2 = Iz r' - sum (x sin d - y cos d) Fx, with r'
+//!     the causal filtered yaw acceleration and Fx from the wheel dynamics (eq 11); mapped to axle forces (Yf, Yr) and compared with
 //!     the tire model at the estimate (`lateral.rs`). Two residuals separate vy from mu
 //!     wherever the axles are not equally saturated, which one residual (paper) cannot.
 //!
@@ -33,16 +33,28 @@ pub const MODEL_ERROR_CORR_S: f64 = 0.1;
 pub const VX_INIT_STD_MPS: f64 = 0.5;
 pub const VY_INIT_STD_MPS: f64 = 0.5;
 
+/// Consistency monitor: the axle innovations are low-passed with this time constant ...
+pub const INNOVATION_TAU_S: f64 = 0.2;
+/// ... and when one exceeds this many of its expected standard deviations, the data
+/// contradict the model at the current mu: typically mu_hat is far off in a region where
+/// the linearization is flat (e.g. mu_hat = 1 on a 0.3 road: the model thinks the tires are
+/// linear and dF/dmu is tiny), and the EKF would otherwise become confident at the wrong
+/// value. The mu variance is then re-inflated (`ekf_q_mu_inconsistent_1ps`).
+pub const INCONSISTENCY_SIGMAS: f64 = 3.0;
+
 /// Continuous noise density of one axle-force measurement, N^2 s.
 pub fn axle_noise_density(p: &Params, axle_force_n: f64) -> f64 {
     let model_n = p.model_error_rel * axle_force_n;
     p.ekf_r_fy_n2s + model_n * model_n * MODEL_ERROR_CORR_S
 }
 
-/// Measured (M1, M2) from the filtered channels.
+/// Measured (M1, M2) from the filtered channels; Fx enters through the wheel dynamics,
+/// Fx = (T - B omega)/Reff - (Iw/Reff) omega' (see `observer.rs`, `fx_terms`).
 pub fn measured_generalized_forces(p: &Params, st: &State) -> (f64, f64) {
-    let m1 = st.lateral_filter.y;
-    let m2 = p.iz_kgm2 * st.yaw_filter.dy - st.fx_moment_filter.y;
+    let inertia = p.iw_kgm2 / p.reff_m;
+    let m1 = st.lateral_filter.y + inertia * st.lateral_speed_filter.dy;
+    let fx_moment = st.fx_moment_filter.y - inertia * st.moment_speed_filter.dy;
+    let m2 = p.iz_kgm2 * st.yaw_filter.dy - fx_moment;
     (m1, m2)
 }
 
@@ -131,25 +143,24 @@ pub fn step(p: &Params, geo: &Geometry, st: &mut State, inp: &Inputs, fz_n: &[f6
             hf[k] = f;
             hr[k] = rr;
         }
+        let innovations = [yf_meas - yf_pred, yr_meas - yr_pred];
+        let densities = [axle_noise_density(p, yf_pred), axle_noise_density(p, yr_pred)];
+        let mut worst = 0.0f64;
+        for a in 0..2 {
+            let f = &mut st.innovation_filter[a];
+            f.step(innovations[a], INNOVATION_TAU_S, h_s);
+            // std of white noise of this density averaged over tau
+            worst = worst.max(f.y.abs() / (densities[a] / INNOVATION_TAU_S).sqrt());
+        }
+        if mask[2] && worst > INCONSISTENCY_SIGMAS {
+            let excess = (worst / INCONSISTENCY_SIGMAS).powi(2) - 1.0;
+            cov[(2, 2)] += h_s * p.ekf_q_mu_inconsistent_1ps * excess;
+        }
         let x_lin = x;
-        scalar_update(
-            &mut x,
-            &mut cov,
-            &hf,
-            yf_meas - yf_pred,
-            axle_noise_density(p, yf_pred) / h_s,
-            &mask,
-        );
+        scalar_update(&mut x, &mut cov, &hf, innovations[0], densities[0] / h_s, &mask);
         // the rear prediction follows the front update to first order (no second model call)
         let yr_now = yr_pred + hr.dot(&(x - x_lin));
-        scalar_update(
-            &mut x,
-            &mut cov,
-            &hr,
-            yr_meas - yr_now,
-            axle_noise_density(p, yr_pred) / h_s,
-            &mask,
-        );
+        scalar_update(&mut x, &mut cov, &hr, yr_meas - yr_now, densities[1] / h_s, &mask);
     }
 
     // the prior is the most the filter may be unsure about mu: never exceed it while gated

@@ -16,6 +16,9 @@ use crate::state::State;
 /// stalling the caller for minutes.
 pub const MAX_SUBSTEPS: f64 = 1.0e7;
 
+/// Time constant of the low-pass on mu_hat's rate that widens the band while mu_hat moves.
+pub const MU_RATE_TAU_S: f64 = 0.3;
+
 /// The estimator outputs (interface.md).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Estimate {
@@ -39,17 +42,43 @@ pub struct Observer {
     state: State,
 }
 
-/// The Fx terms of the lateral-force and yaw-moment balances:
-/// (sum Fx sin d, sum (x sin d - y cos d) Fx).
-fn fx_terms(geo: &Geometry, delta_rad: &[f64; 4], fx_n: &[f64; 4]) -> (f64, f64) {
-    let mut lateral = 0.0;
-    let mut moment = 0.0;
+/// The Fx terms of the lateral-force and yaw-moment balances, with Fx eliminated through
+/// the wheel dynamics (eq 11), Fx_i = (T_i - B omega_i)/Reff - (Iw/Reff) omega_i':
+/// weights s_i = sin d_i (lateral) and c_i = x_i sin d_i - y_i cos d_i (moment); returned are
+/// the static parts sum w_i (T_i - B omega_i)/Reff and the speed sums sum w_i omega_i whose
+/// filtered derivatives give the inertial parts.
+///
+/// Why not the super-twisting Fx_hat here: with 3 % wheel-speed noise its estimate carries
+/// about 190 N rms per wheel, concentrated at low frequency (the sign term makes z a
+/// random walk), and b/2 (Fx_r - Fx_l) in the yaw moment then drives mu along its weak
+/// direction. The linear form has a known noise transfer and shares the yaw-acceleration
+/// filter, hence its lag. The paper mode keeps eq 28's Fx_hat as published.
+#[derive(Clone, Copy, Debug)]
+struct FxTerms {
+    lateral_static_n: f64,
+    lateral_speed_radps: f64,
+    moment_static_nm: f64,
+    moment_speed_mradps: f64,
+}
+
+fn fx_terms(p: &Params, geo: &Geometry, inp: &Inputs) -> FxTerms {
+    let mut t = FxTerms {
+        lateral_static_n: 0.0,
+        lateral_speed_radps: 0.0,
+        moment_static_nm: 0.0,
+        moment_speed_mradps: 0.0,
+    };
     for i in 0..4 {
-        let (s, c) = delta_rad[i].sin_cos();
-        lateral += fx_n[i] * s;
-        moment += fx_n[i] * (geo.x_m[i] * s - geo.y_m[i] * c);
+        let (s, c) = inp.delta_rad[i].sin_cos();
+        let arm_m = geo.x_m[i] * s - geo.y_m[i] * c;
+        let omega = inp.omega_radps[i];
+        let static_n = (inp.torque_nm[i] - p.b_nms * omega) / p.reff_m;
+        t.lateral_static_n += s * static_n;
+        t.lateral_speed_radps += s * omega;
+        t.moment_static_nm += arm_m * static_n;
+        t.moment_speed_mradps += arm_m * omega;
     }
-    (lateral, moment)
+    t
 }
 
 fn accel_magnitude(inp: &Inputs) -> f64 {
@@ -110,11 +139,12 @@ impl Observer {
             [0.0, extended::VY_INIT_STD_MPS.powi(2), 0.0],
             [0.0, 0.0, p.mu_init_std * p.mu_init_std],
         ];
-        let fx = st.wheels.map(|w| w.fx_n(p));
-        let (fx_lat, fx_mom) = fx_terms(&self.geo, &inp.delta_rad, &fx);
+        let fx = fx_terms(p, &self.geo, inp);
         st.yaw_filter = SecondOrderLowPass::settled(inp.yaw_rate_radps);
-        st.lateral_filter = SecondOrderLowPass::settled(p.m_kg * inp.ay_mps2 - fx_lat);
-        st.fx_moment_filter = SecondOrderLowPass::settled(fx_mom);
+        st.lateral_filter = SecondOrderLowPass::settled(p.m_kg * inp.ay_mps2 - fx.lateral_static_n);
+        st.lateral_speed_filter = SecondOrderLowPass::settled(fx.lateral_speed_radps);
+        st.fx_moment_filter = SecondOrderLowPass::settled(fx.moment_static_nm);
+        st.moment_speed_filter = SecondOrderLowPass::settled(fx.moment_speed_mradps);
         st.accel_filter = FirstOrderLowPass {
             y: accel_magnitude(inp),
         };
@@ -166,17 +196,22 @@ impl Observer {
             st.wheels[i].step(p, inp.omega_radps[i], inp.torque_nm[i], h_s);
         }
         let fx = st.wheels.map(|w| w.fx_n(p));
-        let (fx_lat, fx_mom) = fx_terms(&self.geo, &inp.delta_rad, &fx);
+        let terms = fx_terms(p, &self.geo, inp);
         let wc = 2.0 * std::f64::consts::PI * p.yaw_accel_cutoff_hz;
         st.yaw_filter.step(inp.yaw_rate_radps, wc, h_s);
-        st.lateral_filter.step(p.m_kg * inp.ay_mps2 - fx_lat, wc, h_s);
-        st.fx_moment_filter.step(fx_mom, wc, h_s);
+        st.lateral_filter
+            .step(p.m_kg * inp.ay_mps2 - terms.lateral_static_n, wc, h_s);
+        st.lateral_speed_filter.step(terms.lateral_speed_radps, wc, h_s);
+        st.fx_moment_filter.step(terms.moment_static_nm, wc, h_s);
+        st.moment_speed_filter.step(terms.moment_speed_mradps, wc, h_s);
         st.accel_filter.step(accel_magnitude(inp), p.accel_filter_tau_s, h_s);
         let fz = normal_loads_n(p, inp.ax_mps2, inp.ay_mps2);
+        let mu_before = st.mu;
         match p.mode {
             ObserverMode::Paper => paper::step(p, &self.geo, st, inp, &fx, &fz, h_s),
             ObserverMode::Extended => extended::step(p, &self.geo, st, inp, &fz, h_s),
         }
+        st.mu_rate_filter.step((st.mu - mu_before) / h_s, MU_RATE_TAU_S, h_s);
     }
 
     /// Outputs at the current state and the last inputs. Before the first step: vx = 0,
@@ -208,7 +243,7 @@ impl Observer {
             ObserverMode::Extended => st.cov[2][2],
         };
         let var = estimator_var + identifiability_variance(p, &model, p.mode);
-        let (mu_lower, mu_upper) = band(p, st.mu, var, st.accel_filter.y);
+        let (mu_lower, mu_upper) = band(p, st.mu, var, st.mu_rate_filter.y, st.accel_filter.y);
         Estimate {
             vx_mps: st.vx_mps,
             vy_mps: st.vy_mps,

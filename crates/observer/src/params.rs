@@ -68,6 +68,9 @@ pub struct Params {
     pub ekf_q_vy_m2ps3: f64,
     /// EKF process noise density of mu (how fast the road may change), 1/s.
     pub ekf_q_mu_1ps: f64,
+    /// Extra mu process noise density per unit of excess inconsistency (see
+    /// `extended::INCONSISTENCY_SIGMAS`), 1/s.
+    pub ekf_q_mu_inconsistent_1ps: f64,
     /// EKF measurement noise density of the wheel-speed vx, (m/s)^2 s.
     pub ekf_r_vx_m2s: f64,
     /// EKF measurement noise density floor of an axle lateral force, N^2 s.
@@ -107,16 +110,17 @@ impl Default for Params {
             mu_max: 1.5,
             vx_min_mps: 3.0,
             internal_step_s: 1.0e-3,
-            excitation_threshold: 0.1,
+            excitation_threshold: 0.03,
             yaw_accel_cutoff_hz: 5.0,
             velocity_wheels: [true, true, false, false],
-            mu_init_std: 0.3,
+            mu_init_std: 0.5,
             ekf_q_vx_m2ps3: 0.05,
             ekf_q_vy_m2ps3: 0.05,
-            ekf_q_mu_1ps: 1.0e-3,
+            ekf_q_mu_1ps: 1.0e-2,
+            ekf_q_mu_inconsistent_1ps: 0.02,
             ekf_r_vx_m2s: 0.01,
-            ekf_r_fy_n2s: 2000.0,
-            model_error_rel: 0.03,
+            ekf_r_fy_n2s: 100.0,
+            model_error_rel: 0.02,
             accel_filter_tau_s: 0.2,
         }
     }
@@ -216,6 +220,7 @@ impl Params {
         non_negative("ekf_q_vx_m2ps3", self.ekf_q_vx_m2ps3)?;
         non_negative("ekf_q_vy_m2ps3", self.ekf_q_vy_m2ps3)?;
         non_negative("ekf_q_mu_1ps", self.ekf_q_mu_1ps)?;
+        non_negative("ekf_q_mu_inconsistent_1ps", self.ekf_q_mu_inconsistent_1ps)?;
         positive("ekf_r_vx_m2s", self.ekf_r_vx_m2s)?;
         positive("ekf_r_fy_n2s", self.ekf_r_fy_n2s)?;
         non_negative("model_error_rel", self.model_error_rel)?;

@@ -19,25 +19,35 @@ pub struct State {
     pub(crate) vx_mps: f64,
     pub(crate) vy_mps: f64,
     pub(crate) mu: f64,
-    /// EKF covariance of (vx, vy, mu); extended mode only, kept (unused) in paper mode
+    /// EKF covariance of (vx, vy, mu); extended mode only, unused in paper mode
     pub(crate) cov: [[f64; 3]; 3],
     pub(crate) wheels: [WheelObserverState; 4],
     /// yaw rate; its `dy` is the filtered yaw acceleration
     pub(crate) yaw_filter: SecondOrderLowPass,
-    /// m ay - sum Fx sin d (measured M1)
+    /// m ay - sum sin d (T - B omega)/Reff (static part of the measured M1)
     pub(crate) lateral_filter: SecondOrderLowPass,
-    /// sum (x sin d - y cos d) Fx (the Fx part of the yaw moment)
+    /// sum sin d omega; its `dy` gives the wheel-inertia part of M1
+    pub(crate) lateral_speed_filter: SecondOrderLowPass,
+    /// sum (x sin d - y cos d) (T - B omega)/Reff (static Fx part of the yaw moment)
     pub(crate) fx_moment_filter: SecondOrderLowPass,
+    /// sum (x sin d - y cos d) omega; its `dy` gives the wheel-inertia part
+    pub(crate) moment_speed_filter: SecondOrderLowPass,
     /// |a| = sqrt(ax^2 + ay^2), behind mu >= |a|/g
     pub(crate) accel_filter: FirstOrderLowPass,
     /// the inputs of the last step, so `estimate()` can evaluate the model
     pub(crate) last_inputs: Inputs,
+    /// low-passed rate of mu_hat, 1/s: a band term while mu_hat is still moving
+    pub(crate) mu_rate_filter: FirstOrderLowPass,
+    /// low-passed front/rear axle innovations of the extended mode (consistency monitor)
+    pub(crate) innovation_filter: [FirstOrderLowPass; 2],
 }
 
 const MAGIC: [u8; 4] = *b"VFOS";
 const VERSION: u16 = 1;
 const HEADER_LEN: usize = 4 + 2 + 4;
-const N_F64: usize = 3 + 9 + 8 + 6 + 1 + 15;
+/// f64 fields: vx, vy, mu (3), cov (9), wheels (8), five 2nd-order filters (10), |a| filter
+/// (1), mu-rate filter (1), innovation filters (2), last inputs (15).
+const N_F64: usize = 3 + 9 + 8 + 10 + 1 + 1 + 2 + 15;
 const PAYLOAD_LEN: usize = 1 + 8 * N_F64;
 
 /// Why bytes are not a `State`.
@@ -83,80 +93,44 @@ impl fmt::Display for DecodeError {
 impl std::error::Error for DecodeError {}
 
 impl State {
-    fn fields(&self) -> [f64; N_F64] {
-        let c = &self.cov;
-        let w = &self.wheels;
-        let i = &self.last_inputs;
-        [
-            self.vx_mps,
-            self.vy_mps,
-            self.mu,
-            c[0][0],
-            c[0][1],
-            c[0][2],
-            c[1][0],
-            c[1][1],
-            c[1][2],
-            c[2][0],
-            c[2][1],
-            c[2][2],
-            w[0].omega_hat_radps,
-            w[0].z_radps2,
-            w[1].omega_hat_radps,
-            w[1].z_radps2,
-            w[2].omega_hat_radps,
-            w[2].z_radps2,
-            w[3].omega_hat_radps,
-            w[3].z_radps2,
-            self.yaw_filter.y,
-            self.yaw_filter.dy,
-            self.lateral_filter.y,
-            self.lateral_filter.dy,
-            self.fx_moment_filter.y,
-            self.fx_moment_filter.dy,
-            self.accel_filter.y,
-            i.ax_mps2,
-            i.ay_mps2,
-            i.yaw_rate_radps,
-            i.delta_rad[0],
-            i.delta_rad[1],
-            i.delta_rad[2],
-            i.delta_rad[3],
-            i.omega_radps[0],
-            i.omega_radps[1],
-            i.omega_radps[2],
-            i.omega_radps[3],
-            i.torque_nm[0],
-            i.torque_nm[1],
-            i.torque_nm[2],
-            i.torque_nm[3],
-        ]
-    }
-
-    fn from_fields(seeded: bool, f: &[f64; N_F64]) -> State {
-        let wheel = |k: usize| WheelObserverState {
-            omega_hat_radps: f[12 + 2 * k],
-            z_radps2: f[13 + 2 * k],
-        };
-        State {
-            seeded,
-            vx_mps: f[0],
-            vy_mps: f[1],
-            mu: f[2],
-            cov: [[f[3], f[4], f[5]], [f[6], f[7], f[8]], [f[9], f[10], f[11]]],
-            wheels: [wheel(0), wheel(1), wheel(2), wheel(3)],
-            yaw_filter: SecondOrderLowPass { y: f[20], dy: f[21] },
-            lateral_filter: SecondOrderLowPass { y: f[22], dy: f[23] },
-            fx_moment_filter: SecondOrderLowPass { y: f[24], dy: f[25] },
-            accel_filter: FirstOrderLowPass { y: f[26] },
-            last_inputs: Inputs {
-                ax_mps2: f[27],
-                ay_mps2: f[28],
-                yaw_rate_radps: f[29],
-                delta_rad: [f[30], f[31], f[32], f[33]],
-                omega_radps: [f[34], f[35], f[36], f[37]],
-                torque_nm: [f[38], f[39], f[40], f[41]],
-            },
+    /// Visits every f64 of the state in the one fixed order of the encoding, so writing and
+    /// reading cannot disagree.
+    fn for_each_f64(&mut self, mut f: impl FnMut(&mut f64)) {
+        f(&mut self.vx_mps);
+        f(&mut self.vy_mps);
+        f(&mut self.mu);
+        for row in &mut self.cov {
+            for v in row {
+                f(v);
+            }
+        }
+        for w in &mut self.wheels {
+            f(&mut w.omega_hat_radps);
+            f(&mut w.z_radps2);
+        }
+        for filt in [
+            &mut self.yaw_filter,
+            &mut self.lateral_filter,
+            &mut self.lateral_speed_filter,
+            &mut self.fx_moment_filter,
+            &mut self.moment_speed_filter,
+        ] {
+            f(&mut filt.y);
+            f(&mut filt.dy);
+        }
+        f(&mut self.accel_filter.y);
+        f(&mut self.mu_rate_filter.y);
+        for filt in &mut self.innovation_filter {
+            f(&mut filt.y);
+        }
+        let i = &mut self.last_inputs;
+        f(&mut i.ax_mps2);
+        f(&mut i.ay_mps2);
+        f(&mut i.yaw_rate_radps);
+        for k in 0..4 {
+            f(&mut i.delta_rad[k]);
+            f(&mut i.omega_radps[k]);
+            f(&mut i.torque_nm[k]);
         }
     }
 
@@ -167,9 +141,8 @@ impl State {
         out.extend_from_slice(&VERSION.to_le_bytes());
         out.extend_from_slice(&(PAYLOAD_LEN as u32).to_le_bytes());
         out.push(u8::from(self.seeded));
-        for v in self.fields() {
-            out.extend_from_slice(&v.to_le_bytes());
-        }
+        let mut copy = *self;
+        copy.for_each_f64(|v| out.extend_from_slice(&v.to_le_bytes()));
         out
     }
 
@@ -208,21 +181,63 @@ impl State {
             1 => true,
             _ => return Err(DecodeError::InvalidValue { index: 0 }),
         };
-        let mut f = [0.0; N_F64];
-        for (k, chunk) in payload[1..].chunks_exact(8).enumerate() {
+        let mut st = State {
+            seeded,
+            ..State::default()
+        };
+        let mut chunks = payload[1..].chunks_exact(8);
+        let mut index = 0;
+        let mut bad = None;
+        st.for_each_f64(|v| {
+            index += 1;
             let mut b = [0u8; 8];
-            b.copy_from_slice(chunk);
-            let v = f64::from_le_bytes(b);
-            if !v.is_finite() {
-                return Err(DecodeError::InvalidValue { index: k + 1 });
+            if let Some(chunk) = chunks.next() {
+                b.copy_from_slice(chunk);
             }
-            f[k] = v;
+            *v = f64::from_le_bytes(b);
+            if !v.is_finite() && bad.is_none() {
+                bad = Some(index);
+            }
+        });
+        match bad {
+            Some(index) => Err(DecodeError::InvalidValue { index }),
+            None => Ok(st),
         }
-        Ok(State::from_fields(seeded, &f))
+    }
+
+    /// EKF covariance of (vx, vy, mu) (extended mode; the seed value in paper mode).
+    pub fn covariance(&self) -> [[f64; 3]; 3] {
+        self.cov
     }
 
     /// Whether the first step has seeded the estimates yet.
     pub fn is_seeded(&self) -> bool {
         self.seeded
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn field_count_matches_the_layout() {
+        let mut n = 0;
+        State::default().for_each_f64(|_| n += 1);
+        assert_eq!(n, N_F64);
+    }
+
+    #[test]
+    fn every_field_round_trips() {
+        let mut st = State {
+            seeded: true,
+            ..State::default()
+        };
+        let mut k = 0.0;
+        st.for_each_f64(|v| {
+            k += 1.0;
+            *v = k * 1.000_000_1;
+        });
+        assert_eq!(State::from_bytes(&st.to_bytes()), Ok(st));
     }
 }

@@ -1,0 +1,100 @@
+//! Prints the convergence matrix (ignored by default: `cargo test -p observer --release
+//! --test explore -- --ignored --nocapture`). Used to produce the figures in
+//! docs/observer-core.md.
+mod support;
+use observer::{ObserverMode, Params};
+use support::*;
+
+#[test]
+#[ignore]
+fn print_matrix() {
+    let env = |k: &str, d: f64| std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d);
+    let d = Params::default();
+    let p = Params {
+        mu_init_std: env("MU_STD", d.mu_init_std),
+        ekf_q_mu_1ps: env("QMU", d.ekf_q_mu_1ps),
+        ekf_q_mu_inconsistent_1ps: env("QINC", d.ekf_q_mu_inconsistent_1ps),
+        ekf_r_fy_n2s: env("RFY", d.ekf_r_fy_n2s),
+        model_error_rel: env("MERR", d.model_error_rel),
+        excitation_threshold: env("THR", d.excitation_threshold),
+        ..d
+    };
+    let only_mu: Option<f64> = std::env::var("MU").ok().and_then(|v| v.parse().ok());
+    let only_noise: Option<f64> = std::env::var("NOISE").ok().and_then(|v| v.parse().ok());
+    for &(mu, uses) in &[(0.85, &[0.5, 0.6, 0.7][..]), (0.3, &[0.5, 0.6, 0.7, 0.85][..])] {
+        if only_mu.is_some_and(|m| m != mu) {
+            continue;
+        }
+        for &u in uses {
+            let d = steer_for_use(&p, mu, u);
+            for &dir in &[1.0, -1.0] {
+                for &mu0 in &[0.5, 1.0] {
+                    for &noise in &[0.0, 0.03] {
+                        if only_noise.is_some_and(|n| n != noise) {
+                            continue;
+                        }
+                        let mut sc = Scenario::new(ObserverMode::Extended, mu, dir * d, mu0);
+                        sc.noise_peak = noise;
+                        let rec = run(&sc, p);
+                        let m = metrics(&rec, sc.onset_s);
+                        println!(
+                            "mu {mu:.2} use {u:.2} ({:.3}) {} mu0 {mu0:.1} noise {noise:.2}: settle0.1 {:.2}s settle0.05 {:.2}s end {:.3} max>5s {:.3} vx {:.3} vy {:.3} cover {:.3} width_end {:.3} width_max>2s {:.3}",
+                            m.steady_use,
+                            if dir > 0.0 { "L" } else { "R" },
+                            m.settle_01_s,
+                            m.settle_005_s,
+                            m.err_end,
+                            m.max_err_after_5s,
+                            m.vx_rmse,
+                            m.vy_rmse,
+                            m.band_coverage,
+                            m.band_width_end,
+                            m.band_width_max_after_2s
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+#[ignore]
+fn print_trace() {
+    let env = |k: &str, d: f64| std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d);
+    let p = Params::default();
+    let mu = env("MU", 0.3);
+    let d = steer_for_use(&p, mu, env("USE", 0.5));
+    let mut sc = Scenario::new(ObserverMode::Extended, mu, d, env("MU0", 1.0));
+    sc.noise_peak = env("NOISE", 0.0);
+    sc.noise_mask = env("MASK", 15.0) as u32;
+    let rec = run(
+        &sc,
+        Params {
+            ekf_r_fy_n2s: env("RFY", p.ekf_r_fy_n2s),
+            ..p
+        },
+    );
+    let late: Vec<_> = rec.iter().filter(|r| r.t > 3.0).collect();
+    for w in 0..4 {
+        let n = late.len() as f64;
+        let mean = late.iter().map(|r| r.est.fx_n[w]).sum::<f64>() / n;
+        let sd = (late.iter().map(|r| (r.est.fx_n[w] - mean).powi(2)).sum::<f64>() / n).sqrt();
+        println!("fx[{w}] mean {mean:.1} sd {sd:.1}");
+    }
+    for r in rec.iter().step_by(250) {
+        println!(
+            "t {:.2} mu {:.3} [{:.3},{:.3}] exc {:.3} inf {} vy {:.3}/{:.3} vx {:.3}/{:.3}",
+            r.t,
+            r.est.mu,
+            r.est.mu_lower,
+            r.est.mu_upper,
+            r.est.excitation,
+            r.est.mu_informed,
+            r.est.vy_mps,
+            r.vy,
+            r.est.vx_mps,
+            r.vx
+        );
+    }
+}
