@@ -365,11 +365,11 @@
     </ScalarVariable>
     <!-- 65 -->
     <ScalarVariable name="ekfMeasNoise_Fy" valueReference="244" causality="parameter" variability="fixed" description="EKF measurement noise density floor of an axle lateral force">
-      <Real unit="N2.s" start="2000"/>
+      <Real unit="N2.s" start="100"/>
     </ScalarVariable>
     <!-- 66 -->
     <ScalarVariable name="tireModelErrorRel" valueReference="245" causality="parameter" variability="fixed" description="Relative tire-model error assumed for the axle lateral forces; widens the EKF noise and the band">
-      <Real unit="1" start="0.03"/>
+      <Real unit="1" start="0.02"/>
     </ScalarVariable>
     <!-- 67 -->
     <ScalarVariable name="accelFilterTau" valueReference="246" causality="parameter" variability="fixed" description="Time constant of the low-pass on |a| behind the physical bound mu &gt;= |a|/g">
