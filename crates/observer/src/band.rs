@@ -5,8 +5,9 @@
 //!   keeps no covariance);
 //! * identifiability: how far mu can move, with vy free to compensate, before the tire
 //!   model's fit worsens by more than the assumed relative model error `model_error_rel`.
-//!   That is the mu entry of the inverse Fisher information of the residuals the mode uses
-//!   (paper: the one lateral residual; extended: both axles), with a weak prior on vy. In
+//!   That is the mu entry of the inverse Fisher information of the two axle residuals,
+//!   with a weak prior on vy (extended mode). Paper mode has one residual for two unknowns:
+//!   its band is the physical range [|a|/g, mu_max]. In
 //!   the linear tire region dF/dmu -> 0 and the band opens to [|a|/g, mu_max]; near
 //!   saturation it narrows. observer.md explains why this matters: at 0.4-0.8 of the limit a
 //!   few percent of model error moves a fit 0.2-0.35 along the weak direction.
@@ -18,8 +19,9 @@
 use crate::lateral::{LateralModel, to_axles};
 use crate::params::{ObserverMode, Params};
 
-/// Prior on vy in the identifiability computation: a vy error larger than this would show
-/// in the wheel-speed channel through vx' = r vy.
+/// Prior on vy in the identifiability computation (extended mode): a vy error larger than
+/// this would show in the wheel-speed channel through vx' = r vy; the EKF's vy is within
+/// 0.1 m/s rms in the convergence tests, so this keeps a 3x margin.
 const VY_PRIOR_STD_MPS: f64 = 0.3;
 /// Force-measurement floor of the band, relative to the vehicle weight (sensor noise).
 const FORCE_FLOOR_G: f64 = 0.002;
@@ -28,6 +30,12 @@ const BAND_SIGMAS: f64 = 2.0;
 
 /// Variance of mu permitted by the tire model's own error, given the residuals of `mode`.
 pub fn identifiability_variance(p: &Params, model: &LateralModel, mode: ObserverMode) -> f64 {
+    if mode == ObserverMode::Paper {
+        // One scalar residual for two unknowns: any mu fits with a compensating vy
+        // (observer.md, defect 2), and paper mode's vy is not otherwise pinned down, so
+        // the data bound mu by physics only.
+        return f64::INFINITY;
+    }
     let floor_n = FORCE_FLOOR_G * p.m_kg * p.g_mps2;
     // information matrix on (vy, mu)
     let mut i00 = 1.0 / (VY_PRIOR_STD_MPS * VY_PRIOR_STD_MPS);
@@ -40,16 +48,11 @@ pub fn identifiability_variance(p: &Params, model: &LateralModel, mode: Observer
         i01 += w * d_vy * d_mu;
         i11 += w * d_mu * d_mu;
     };
-    match mode {
-        ObserverMode::Paper => add(model.m1_n, model.dm1[1], model.dm1[2]),
-        ObserverMode::Extended => {
-            let (yf, yr) = to_axles(p, model.m1_n, model.m2_nm);
-            let (yf_vy, yr_vy) = to_axles(p, model.dm1[1], model.dm2[1]);
-            let (yf_mu, yr_mu) = to_axles(p, model.dm1[2], model.dm2[2]);
-            add(yf, yf_vy, yf_mu);
-            add(yr, yr_vy, yr_mu);
-        }
-    }
+    let (yf, yr) = to_axles(p, model.m1_n, model.m2_nm);
+    let (yf_vy, yr_vy) = to_axles(p, model.dm1[1], model.dm2[1]);
+    let (yf_mu, yr_mu) = to_axles(p, model.dm1[2], model.dm2[2]);
+    add(yf, yf_vy, yf_mu);
+    add(yr, yr_vy, yr_mu);
     let det = i00 * i11 - i01 * i01;
     if det <= f64::MIN_POSITIVE || !det.is_finite() {
         f64::INFINITY
