@@ -50,10 +50,10 @@ impl OperatingPoint {
         delta_front_rad: f64,
         mu: f64,
     ) -> Result<OperatingPoint, &'static str> {
-        if !(vx_mps > p.vx_min_mps) {
+        if !vx_mps.is_finite() || vx_mps <= p.vx_min_mps {
             return Err("speed must exceed vx_min_mps");
         }
-        if !(mu >= p.mu_min && mu <= p.mu_max) {
+        if !(p.mu_min..=p.mu_max).contains(&mu) {
             return Err("mu must lie in [mu_min, mu_max]");
         }
         if !(yaw_rate_radps.is_finite() && delta_front_rad.is_finite()) {
@@ -95,8 +95,7 @@ impl OperatingPoint {
         let mut omega = [0.0; 4];
         for i in 0..4 {
             let (s, c) = delta[i].sin_cos();
-            let hub_mps = (vx_mps - geo.y_m[i] * yaw_rate_radps) * c
-                + (vy + geo.x_m[i] * yaw_rate_radps) * s;
+            let hub_mps = (vx_mps - geo.y_m[i] * yaw_rate_radps) * c + (vy + geo.x_m[i] * yaw_rate_radps) * s;
             omega[i] = hub_mps / p.reff_m;
         }
         Ok(OperatingPoint {
@@ -119,8 +118,7 @@ impl OperatingPoint {
 
     /// `try_steady` for points known to be feasible; panics otherwise (tests, examples).
     pub fn steady(p: &Params, vx_mps: f64, yaw_rate_radps: f64, delta_front_rad: f64, mu: f64) -> Self {
-        Self::try_steady(p, vx_mps, yaw_rate_radps, delta_front_rad, mu)
-            .expect("feasible operating point")
+        Self::try_steady(p, vx_mps, yaw_rate_radps, delta_front_rad, mu).expect("feasible operating point")
     }
 }
 
@@ -228,15 +226,22 @@ fn slowest_eigenvector(a: &Matrix3<f64>, lambda: Complex<f64>) -> [f64; 3] {
     let svd = ac.svd(false, true);
     let vt = svd.v_t.expect("requested v_t");
     // the right singular vector of the smallest singular value spans the null space
-    let (imin, _) = svd
-        .singular_values
-        .iter()
-        .enumerate()
-        .fold((0, f64::INFINITY), |best, (i, &s)| if s < best.1 { (i, s) } else { best });
+    let (imin, _) =
+        svd.singular_values.iter().enumerate().fold(
+            (0, f64::INFINITY),
+            |best, (i, &s)| if s < best.1 { (i, s) } else { best },
+        );
     let v: Vec<Complex<f64>> = (0..3).map(|j| vt[(imin, j)].conj()).collect();
     // rotate the phase so the largest component is real, then keep the real part
-    let big = v.iter().copied().fold(Complex::new(0.0, 0.0), |b, c| if c.norm() > b.norm() { c } else { b });
-    let phase = if big.norm() > 0.0 { big.conj() / big.norm() } else { Complex::new(1.0, 0.0) };
+    let big = v
+        .iter()
+        .copied()
+        .fold(Complex::new(0.0, 0.0), |b, c| if c.norm() > b.norm() { c } else { b });
+    let phase = if big.norm() > 0.0 {
+        big.conj() / big.norm()
+    } else {
+        Complex::new(1.0, 0.0)
+    };
     let re: Vec<f64> = v.iter().map(|c| (c * phase).re).collect();
     let norm = re.iter().map(|x| x * x).sum::<f64>().sqrt().max(f64::MIN_POSITIVE);
     [re[0] / norm, re[1] / norm, re[2] / norm]
@@ -246,7 +251,14 @@ fn slowest_eigenvector(a: &Matrix3<f64>, lambda: Complex<f64>) -> [f64; 3] {
 pub fn linearize(p: &Params, op: &OperatingPoint) -> Linearization {
     let geo = Geometry::new(p);
     let fz = normal_loads_n(p, op.inputs.ax_mps2, op.inputs.ay_mps2);
-    let model = evaluate(p, &geo, &fz, [op.vx_mps, op.vy_mps, op.mu], op.yaw_rate_radps, &op.inputs.delta_rad);
+    let model = evaluate(
+        p,
+        &geo,
+        &fz,
+        [op.vx_mps, op.vy_mps, op.mu],
+        op.yaw_rate_radps,
+        &op.inputs.delta_rad,
+    );
     let exc = excitation(p, &model, op.mu);
     let informed = exc >= p.excitation_threshold;
     let (matrix, eig_c): (Matrix3<f64>, Vec<Complex<f64>>) = match p.mode {

@@ -49,14 +49,22 @@ fn assert_floors(cases: &[Case]) {
         let l = &c.label;
         assert!(m.settle_01_s <= 3.5, "{l}: |mu err| > 0.1 until {:.2} s", m.settle_01_s);
         if !c.noisy {
-            assert!(m.max_err_after_5s <= 0.05, "{l}: max err after 5 s {:.3}", m.max_err_after_5s);
+            assert!(
+                m.max_err_after_5s <= 0.05,
+                "{l}: max err after 5 s {:.3}",
+                m.max_err_after_5s
+            );
         }
         assert!(m.err_end <= 0.1, "{l}: end error {:.3}", m.err_end);
         assert!(m.vx_rmse <= 0.1, "{l}: vx rmse {:.3}", m.vx_rmse);
         assert!(m.vy_rmse <= 0.5, "{l}: vy rmse {:.3}", m.vy_rmse);
         assert!(m.band_coverage >= 0.95, "{l}: band coverage {:.3}", m.band_coverage);
         if c.near_limit {
-            assert!(m.settle_005_s <= 2.0, "{l}: |mu err| > 0.05 until {:.2} s", m.settle_005_s);
+            assert!(
+                m.settle_005_s <= 2.0,
+                "{l}: |mu err| > 0.05 until {:.2} s",
+                m.settle_005_s
+            );
             assert!(
                 m.band_width_max_after_2s <= 0.2,
                 "{l}: band width {:.3}",

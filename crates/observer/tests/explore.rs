@@ -65,7 +65,11 @@ fn print_trace() {
     let p = Params::default();
     let mu = env("MU", 0.3);
     let d = steer_for_use(&p, mu, env("USE", 0.5));
-    let mode = if env("PAPER", 0.0) > 0.0 { ObserverMode::Paper } else { ObserverMode::Extended };
+    let mode = if env("PAPER", 0.0) > 0.0 {
+        ObserverMode::Paper
+    } else {
+        ObserverMode::Extended
+    };
     let mut sc = Scenario::new(mode, mu, env("DIR", 1.0) * d, env("MU0", 1.0));
     sc.noise_peak = env("NOISE", 0.0);
     sc.noise_mask = env("MASK", 15.0) as u32;

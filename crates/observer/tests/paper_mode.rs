@@ -13,7 +13,13 @@ fn right_turn_mirrors_left_turn() {
     let left = run(&Scenario::new(ObserverMode::Paper, 0.85, steer, 0.5), p);
     let right = run(&Scenario::new(ObserverMode::Paper, 0.85, -steer, 0.5), p);
     for (l, r) in left.iter().zip(&right) {
-        assert!((l.est.mu - r.est.mu).abs() < 1e-6, "t {}: {} vs {}", l.t, l.est.mu, r.est.mu);
+        assert!(
+            (l.est.mu - r.est.mu).abs() < 1e-6,
+            "t {}: {} vs {}",
+            l.t,
+            l.est.mu,
+            r.est.mu
+        );
         assert!((l.est.vy_mps + r.est.vy_mps).abs() < 1e-6);
     }
     let end = right.last().unwrap().est.mu;
@@ -40,17 +46,39 @@ fn paper_mode_cannot_separate_vy_from_mu() {
     let (mu_a, vy_a, vy_true) = ends[0];
     let (mu_b, vy_b, _) = ends[1];
     println!("paper mode ends: mu {mu_a:.3} / {mu_b:.3}, vy {vy_a:.2} / {vy_b:.2}, true vy {vy_true:.2}");
-    assert!((mu_b - mu_a).abs() > 0.2, "different starts, different mu: {mu_a} vs {mu_b}");
+    assert!(
+        (mu_b - mu_a).abs() > 0.2,
+        "different starts, different mu: {mu_a} vs {mu_b}"
+    );
     // the lower mu needs a larger slip (more negative vy) to produce the same force
     assert!(vy_a < vy_b);
 
     // the analysis tool sees the same thing: an almost undamped (vy, mu) direction
     let op = OperatingPoint::steady(&p, 22.22, 0.7 * 0.85 * p.g_mps2 / 22.22, steer, 0.85);
-    let paper = linearize(&Params { mode: ObserverMode::Paper, ..p }, &op);
-    let ext = linearize(&Params { mode: ObserverMode::Extended, ..p }, &op);
+    let paper = linearize(
+        &Params {
+            mode: ObserverMode::Paper,
+            ..p
+        },
+        &op,
+    );
+    let ext = linearize(
+        &Params {
+            mode: ObserverMode::Extended,
+            ..p
+        },
+        &op,
+    );
     println!("paper slowest {:?}, extended slowest {:?}", paper.slowest, ext.slowest);
-    assert!(paper.slowest_rate_1ps() < 0.1, "paper slowest rate {}", paper.slowest_rate_1ps());
+    assert!(
+        paper.slowest_rate_1ps() < 0.1,
+        "paper slowest rate {}",
+        paper.slowest_rate_1ps()
+    );
     assert!(ext.slowest_rate_1ps() > 5.0 * paper.slowest_rate_1ps());
     let dir = paper.slowest_direction;
-    assert!(dir[1].abs() > 0.1 && dir[2].abs() > 0.1, "slow direction mixes vy and mu: {dir:?}");
+    assert!(
+        dir[1].abs() > 0.1 && dir[2].abs() > 0.1,
+        "slow direction mixes vy and mu: {dir:?}"
+    );
 }
