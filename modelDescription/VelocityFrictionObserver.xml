@@ -76,6 +76,9 @@
     <Unit name="1/(N.s)">
       <BaseUnit kg="-1" m="-1" s="1"/>
     </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+    </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
     </Unit>
@@ -99,6 +102,12 @@
         <Item name="extended" value="2" description="Front and rear axle residuals with the yaw-moment equation"/>
       </Enumeration>
     </SimpleType>
+    <SimpleType name="InputFaultMode">
+      <Enumeration>
+        <Item name="error" value="1" description="A non-finite or out-of-range input makes fmi2SetReal return fmi2Error"/>
+        <Item name="hold" value="2" description="Such an input, or a wheel-speed jump faster than maxWheelAcceleration, is replaced by its last valid value and counted in heldInputs"/>
+      </Enumeration>
+    </SimpleType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusError" description="Errors: invalid calls, arguments or values"/>
@@ -109,63 +118,63 @@
   <ModelVariables>
     <!-- 1 -->
     <ScalarVariable name="ax" valueReference="1" causality="input" variability="continuous" description="Body longitudinal acceleration (accelerometer at the centre of gravity, x forward)">
-      <Real unit="m/s2" start="0"/>
+      <Real unit="m/s2" start="0" min="-200" max="200"/>
     </ScalarVariable>
     <!-- 2 -->
     <ScalarVariable name="ay" valueReference="2" causality="input" variability="continuous" description="Body lateral acceleration (y left)">
-      <Real unit="m/s2" start="0"/>
+      <Real unit="m/s2" start="0" min="-200" max="200"/>
     </ScalarVariable>
     <!-- 3 -->
     <ScalarVariable name="yawRate" valueReference="3" causality="input" variability="continuous" description="Yaw rate, positive turning left">
-      <Real unit="rad/s" start="0"/>
+      <Real unit="rad/s" start="0" min="-10" max="10"/>
     </ScalarVariable>
     <!-- 4 -->
     <ScalarVariable name="delta_fl" valueReference="4" causality="input" variability="continuous" description="Road-wheel steering angle, front-left (positive to the left)">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" start="0" min="-1.5" max="1.5"/>
     </ScalarVariable>
     <!-- 5 -->
     <ScalarVariable name="delta_fr" valueReference="5" causality="input" variability="continuous" description="Road-wheel steering angle, front-right (positive to the left)">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" start="0" min="-1.5" max="1.5"/>
     </ScalarVariable>
     <!-- 6 -->
     <ScalarVariable name="delta_rl" valueReference="6" causality="input" variability="continuous" description="Road-wheel steering angle, rear-left (positive to the left)">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" start="0" min="-1.5" max="1.5"/>
     </ScalarVariable>
     <!-- 7 -->
     <ScalarVariable name="delta_rr" valueReference="7" causality="input" variability="continuous" description="Road-wheel steering angle, rear-right (positive to the left)">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" start="0" min="-1.5" max="1.5"/>
     </ScalarVariable>
     <!-- 8 -->
     <ScalarVariable name="omega_fl" valueReference="8" causality="input" variability="continuous" description="Wheel angular speed, front-left">
-      <Real unit="rad/s" start="0"/>
+      <Real unit="rad/s" start="0" min="-100" max="1000"/>
     </ScalarVariable>
     <!-- 9 -->
     <ScalarVariable name="omega_fr" valueReference="9" causality="input" variability="continuous" description="Wheel angular speed, front-right">
-      <Real unit="rad/s" start="0"/>
+      <Real unit="rad/s" start="0" min="-100" max="1000"/>
     </ScalarVariable>
     <!-- 10 -->
     <ScalarVariable name="omega_rl" valueReference="10" causality="input" variability="continuous" description="Wheel angular speed, rear-left">
-      <Real unit="rad/s" start="0"/>
+      <Real unit="rad/s" start="0" min="-100" max="1000"/>
     </ScalarVariable>
     <!-- 11 -->
     <ScalarVariable name="omega_rr" valueReference="11" causality="input" variability="continuous" description="Wheel angular speed, rear-right">
-      <Real unit="rad/s" start="0"/>
+      <Real unit="rad/s" start="0" min="-100" max="1000"/>
     </ScalarVariable>
     <!-- 12 -->
     <ScalarVariable name="torque_fl" valueReference="12" causality="input" variability="continuous" description="Drive plus brake torque at the front-left wheel (brake acts against rotation)">
-      <Real unit="N.m" start="0"/>
+      <Real unit="N.m" start="0" min="-20000" max="20000"/>
     </ScalarVariable>
     <!-- 13 -->
     <ScalarVariable name="torque_fr" valueReference="13" causality="input" variability="continuous" description="Drive plus brake torque at the front-right wheel (brake acts against rotation)">
-      <Real unit="N.m" start="0"/>
+      <Real unit="N.m" start="0" min="-20000" max="20000"/>
     </ScalarVariable>
     <!-- 14 -->
     <ScalarVariable name="torque_rl" valueReference="14" causality="input" variability="continuous" description="Drive plus brake torque at the rear-left wheel (brake acts against rotation)">
-      <Real unit="N.m" start="0"/>
+      <Real unit="N.m" start="0" min="-20000" max="20000"/>
     </ScalarVariable>
     <!-- 15 -->
     <ScalarVariable name="torque_rr" valueReference="15" causality="input" variability="continuous" description="Drive plus brake torque at the rear-right wheel (brake acts against rotation)">
-      <Real unit="N.m" start="0"/>
+      <Real unit="N.m" start="0" min="-20000" max="20000"/>
     </ScalarVariable>
     <!-- 16 -->
     <ScalarVariable name="vx_est" valueReference="100" causality="output" variability="continuous" description="Estimated longitudinal velocity of the centre of gravity">
@@ -232,162 +241,174 @@
       <Boolean/>
     </ScalarVariable>
     <!-- 32 -->
+    <ScalarVariable name="heldInputs" valueReference="116" causality="output" variability="discrete" description="How many inputs are currently replaced by their last valid value (inputFaultMode = hold)">
+      <Integer/>
+    </ScalarVariable>
+    <!-- 33 -->
     <ScalarVariable name="observerMode" valueReference="200" causality="parameter" variability="fixed" description="Which observer runs: paper (eq 29-31 with the right-turn fix) or extended (axle-wise residuals, default)">
       <Enumeration declaredType="ObserverMode" start="2"/>
     </ScalarVariable>
-    <!-- 33 -->
+    <!-- 34 -->
     <ScalarVariable name="m" valueReference="201" causality="parameter" variability="fixed" description="Vehicle mass">
       <Real unit="kg" start="1723"/>
     </ScalarVariable>
-    <!-- 34 -->
+    <!-- 35 -->
     <ScalarVariable name="Iz" valueReference="202" causality="parameter" variability="fixed" description="Yaw moment of inertia (extended mode)">
       <Real unit="kg.m2" start="2800"/>
     </ScalarVariable>
-    <!-- 35 -->
+    <!-- 36 -->
     <ScalarVariable name="lf" valueReference="203" causality="parameter" variability="fixed" description="Distance from the centre of gravity to the front axle">
       <Real unit="m" start="1.232"/>
     </ScalarVariable>
-    <!-- 36 -->
+    <!-- 37 -->
     <ScalarVariable name="lr" valueReference="204" causality="parameter" variability="fixed" description="Distance from the centre of gravity to the rear axle">
       <Real unit="m" start="1.468"/>
     </ScalarVariable>
-    <!-- 37 -->
+    <!-- 38 -->
     <ScalarVariable name="bf" valueReference="205" causality="parameter" variability="fixed" description="Front track width (Table 1 prints 1 m; a B-class car has about 1.5 m)">
       <Real unit="m" start="1.5"/>
     </ScalarVariable>
-    <!-- 38 -->
+    <!-- 39 -->
     <ScalarVariable name="br" valueReference="206" causality="parameter" variability="fixed" description="Rear track width">
       <Real unit="m" start="1.5"/>
     </ScalarVariable>
-    <!-- 39 -->
+    <!-- 40 -->
     <ScalarVariable name="Reff" valueReference="207" causality="parameter" variability="fixed" description="Effective tire rolling radius">
       <Real unit="m" start="0.353"/>
     </ScalarVariable>
-    <!-- 40 -->
+    <!-- 41 -->
     <ScalarVariable name="Iw" valueReference="208" causality="parameter" variability="fixed" description="Wheel spin inertia">
       <Real unit="kg.m2" start="1.5"/>
     </ScalarVariable>
-    <!-- 41 -->
+    <!-- 42 -->
     <ScalarVariable name="B" valueReference="209" causality="parameter" variability="fixed" description="Wheel bearing friction coefficient">
       <Real unit="N.m.s/rad" start="0.05"/>
     </ScalarVariable>
-    <!-- 42 -->
+    <!-- 43 -->
     <ScalarVariable name="h" valueReference="210" causality="parameter" variability="fixed" description="Height of the centre of gravity">
       <Real unit="m" start="0.46"/>
     </ScalarVariable>
-    <!-- 43 -->
+    <!-- 44 -->
     <ScalarVariable name="g" valueReference="211" causality="parameter" variability="fixed" description="Gravitational acceleration">
       <Real unit="m/s2" start="9.81"/>
     </ScalarVariable>
-    <!-- 44 -->
+    <!-- 45 -->
     <ScalarVariable name="Cy" valueReference="212" causality="parameter" variability="fixed" description="Lateral cornering stiffness per tire">
       <Real unit="N/rad" start="19350"/>
     </ScalarVariable>
-    <!-- 45 -->
+    <!-- 46 -->
     <ScalarVariable name="k1" valueReference="213" causality="parameter" variability="fixed" description="Force observer gain k1 (square-root term; Theorem 1: k1 &gt; 2 sqrt(b1))">
       <Real unit="rad0.5/s1.5" start="300"/>
     </ScalarVariable>
-    <!-- 46 -->
+    <!-- 47 -->
     <ScalarVariable name="k2" valueReference="214" causality="parameter" variability="fixed" description="Force observer gain k2 (linear term; Theorem 1: k2 &gt; sqrt(b2))">
       <Real unit="1/s" start="30"/>
     </ScalarVariable>
-    <!-- 47 -->
+    <!-- 48 -->
     <ScalarVariable name="k3" valueReference="215" causality="parameter" variability="fixed" description="Force observer gain k3 (integral sign term; Theorem 1: k3 &gt; 0)">
       <Real unit="rad/s3" start="22000"/>
     </ScalarVariable>
-    <!-- 48 -->
+    <!-- 49 -->
     <ScalarVariable name="k4" valueReference="216" causality="parameter" variability="fixed" description="Force observer gain k4 (integral linear term; Theorem 1: k4 &gt; 0)">
       <Real unit="1/s2" start="300"/>
     </ScalarVariable>
-    <!-- 49 -->
+    <!-- 50 -->
     <ScalarVariable name="l1" valueReference="217" causality="parameter" variability="fixed" description="Gain of the wheel-speed correction of vx (eq 30)">
       <Real unit="1/s" start="2"/>
     </ScalarVariable>
-    <!-- 50 -->
+    <!-- 51 -->
     <ScalarVariable name="l2" valueReference="218" causality="parameter" variability="fixed" description="Gain of the lateral-force residual on vy (eq 30)">
       <Real unit="1/kg" start="0.002"/>
     </ScalarVariable>
-    <!-- 51 -->
+    <!-- 52 -->
     <ScalarVariable name="l3" valueReference="219" causality="parameter" variability="fixed" description="Gain of the lateral-force residual on mu (eq 30)">
       <Real unit="1/(N.s)" start="0.0001"/>
     </ScalarVariable>
-    <!-- 52 -->
+    <!-- 53 -->
     <ScalarVariable name="mu_init" valueReference="220" causality="parameter" variability="fixed" description="Initial friction estimate">
       <Real unit="1" start="0.5"/>
     </ScalarVariable>
-    <!-- 53 -->
+    <!-- 54 -->
     <ScalarVariable name="mu_min" valueReference="221" causality="parameter" variability="fixed" description="Lower bound of mu_est">
       <Real unit="1" start="0.05"/>
     </ScalarVariable>
-    <!-- 54 -->
+    <!-- 55 -->
     <ScalarVariable name="mu_max" valueReference="222" causality="parameter" variability="fixed" description="Upper bound of mu_est">
       <Real unit="1" start="1.5"/>
     </ScalarVariable>
-    <!-- 55 -->
+    <!-- 56 -->
     <ScalarVariable name="vx_min" valueReference="223" causality="parameter" variability="fixed" description="Speed below which the vy and mu updates freeze">
       <Real unit="m/s" start="3"/>
     </ScalarVariable>
-    <!-- 56 -->
+    <!-- 57 -->
     <ScalarVariable name="internalStepSize" valueReference="224" causality="parameter" variability="fixed" description="The observer's own fixed integration step; fmi2DoStep sub-steps to it">
       <Real unit="s" start="0.001"/>
     </ScalarVariable>
-    <!-- 57 -->
+    <!-- 58 -->
     <ScalarVariable name="excitationThreshold" valueReference="225" causality="parameter" variability="fixed" description="Excitation below which mu_est is held and mu_informed is false">
       <Real unit="1" start="0.03"/>
     </ScalarVariable>
-    <!-- 58 -->
+    <!-- 59 -->
     <ScalarVariable name="yawAccelCutoff" valueReference="226" causality="parameter" variability="fixed" description="Cut-off frequency of the filtered yaw-acceleration derivative (extended mode)">
       <Real unit="Hz" start="5"/>
     </ScalarVariable>
-    <!-- 59 -->
+    <!-- 60 -->
     <ScalarVariable name="muInitStd" valueReference="227" causality="parameter" variability="fixed" description="Standard deviation of the initial mu guess (initial covariance and band before information arrives)">
       <Real unit="1" start="0.5"/>
     </ScalarVariable>
-    <!-- 60 -->
+    <!-- 61 -->
     <ScalarVariable name="ekfProcessNoise_vx" valueReference="240" causality="parameter" variability="fixed" description="EKF process noise density of vx (accelerometer error)">
       <Real unit="m2/s3" start="0.05"/>
     </ScalarVariable>
-    <!-- 61 -->
+    <!-- 62 -->
     <ScalarVariable name="ekfProcessNoise_vy" valueReference="241" causality="parameter" variability="fixed" description="EKF process noise density of vy">
       <Real unit="m2/s3" start="0.05"/>
     </ScalarVariable>
-    <!-- 62 -->
+    <!-- 63 -->
     <ScalarVariable name="ekfProcessNoise_mu" valueReference="242" causality="parameter" variability="fixed" description="EKF process noise density of mu (how fast the road friction may change)">
       <Real unit="1/s" start="0.01"/>
     </ScalarVariable>
-    <!-- 63 -->
+    <!-- 64 -->
     <ScalarVariable name="ekfProcessNoise_muInconsistent" valueReference="247" causality="parameter" variability="fixed" description="Extra mu process noise density per unit of excess inconsistency between the axle residuals (lets mu follow a road change)">
       <Real unit="1/s" start="0.02"/>
     </ScalarVariable>
-    <!-- 64 -->
+    <!-- 65 -->
     <ScalarVariable name="ekfMeasNoise_vx" valueReference="243" causality="parameter" variability="fixed" description="EKF measurement noise density of the wheel-speed velocity">
       <Real unit="m2/s" start="0.01"/>
     </ScalarVariable>
-    <!-- 65 -->
+    <!-- 66 -->
     <ScalarVariable name="ekfMeasNoise_Fy" valueReference="244" causality="parameter" variability="fixed" description="EKF measurement noise density floor of an axle lateral force">
       <Real unit="N2.s" start="100"/>
     </ScalarVariable>
-    <!-- 66 -->
+    <!-- 67 -->
     <ScalarVariable name="tireModelErrorRel" valueReference="245" causality="parameter" variability="fixed" description="Relative tire-model error assumed for the axle lateral forces; widens the EKF noise and the band">
       <Real unit="1" start="0.02"/>
     </ScalarVariable>
-    <!-- 67 -->
+    <!-- 68 -->
     <ScalarVariable name="accelFilterTau" valueReference="246" causality="parameter" variability="fixed" description="Time constant of the low-pass on |a| behind the physical bound mu &gt;= |a|/g">
       <Real unit="s" start="0.2"/>
     </ScalarVariable>
-    <!-- 68 -->
+    <!-- 69 -->
+    <ScalarVariable name="inputFaultMode" valueReference="250" causality="parameter" variability="fixed" description="What an invalid input does: error (fmi2SetReal fails) or hold (the last valid value is used and counted in heldInputs)">
+      <Enumeration declaredType="InputFaultMode" start="1"/>
+    </ScalarVariable>
+    <!-- 70 -->
+    <ScalarVariable name="maxWheelAcceleration" valueReference="251" causality="parameter" variability="fixed" description="In hold mode, a wheel speed that changed faster than this since its last valid value is a sensor fault and is held">
+      <Real unit="rad/s2" start="5000"/>
+    </ScalarVariable>
+    <!-- 71 -->
     <ScalarVariable name="useWheelSpeed_fl" valueReference="230" causality="parameter" variability="fixed" description="Whether the front-left wheel speed feeds the velocity correction (default: the non-driven front axle)">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- 69 -->
+    <!-- 72 -->
     <ScalarVariable name="useWheelSpeed_fr" valueReference="231" causality="parameter" variability="fixed" description="Whether the front-right wheel speed feeds the velocity correction (default: the non-driven front axle)">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- 70 -->
+    <!-- 73 -->
     <ScalarVariable name="useWheelSpeed_rl" valueReference="232" causality="parameter" variability="fixed" description="Whether the rear-left wheel speed feeds the velocity correction (default: the non-driven front axle)">
       <Boolean start="false"/>
     </ScalarVariable>
-    <!-- 71 -->
+    <!-- 74 -->
     <ScalarVariable name="useWheelSpeed_rr" valueReference="233" causality="parameter" variability="fixed" description="Whether the rear-right wheel speed feeds the velocity correction (default: the non-driven front axle)">
       <Boolean start="false"/>
     </ScalarVariable>
@@ -410,6 +431,7 @@
       <Unknown index="29"/>
       <Unknown index="30"/>
       <Unknown index="31"/>
+      <Unknown index="32"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="16"/>
@@ -428,6 +450,7 @@
       <Unknown index="29"/>
       <Unknown index="30"/>
       <Unknown index="31"/>
+      <Unknown index="32"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

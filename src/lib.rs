@@ -2,7 +2,11 @@
 //! `modelDescription/VelocityFrictionObserver.xml` onto the estimator of the `observer`
 //! crate. The FMI machinery is the generic `fmi2` layer; nothing here sees C.
 
-use fmi2::{Model, ModelInfo, Values};
+pub mod input_guard;
+
+use fmi2::codec::{Reader, Writer};
+use fmi2::{Causality, Model, ModelInfo, Values};
+use input_guard::{CHANNELS, InputGuard};
 use observer::{Estimate, Inputs, Observer, ObserverMode, Params, State};
 
 /// Generated from the XML by build.rs: store positions (`real::AX`, ...), value
@@ -12,10 +16,26 @@ pub mod md {
 }
 use md::{boolean, integer, real};
 
+/// The inputs' store positions in the order of [`input_guard::flatten`].
+const INPUTS: [usize; CHANNELS] = [
+    real::AX,
+    real::AY,
+    real::YAWRATE,
+    real::DELTA_FL,
+    real::DELTA_FR,
+    real::DELTA_RL,
+    real::DELTA_RR,
+    real::OMEGA_FL,
+    real::OMEGA_FR,
+    real::OMEGA_RL,
+    real::OMEGA_RR,
+    real::TORQUE_FL,
+    real::TORQUE_FR,
+    real::TORQUE_RL,
+    real::TORQUE_RR,
+];
+
 const WHEELS: usize = 4;
-const DELTA: [usize; WHEELS] = [real::DELTA_FL, real::DELTA_FR, real::DELTA_RL, real::DELTA_RR];
-const OMEGA: [usize; WHEELS] = [real::OMEGA_FL, real::OMEGA_FR, real::OMEGA_RL, real::OMEGA_RR];
-const TORQUE: [usize; WHEELS] = [real::TORQUE_FL, real::TORQUE_FR, real::TORQUE_RL, real::TORQUE_RR];
 const FX_EST: [usize; WHEELS] = [real::FX_EST_FL, real::FX_EST_FR, real::FX_EST_RL, real::FX_EST_RR];
 const FY_EST: [usize; WHEELS] = [real::FY_EST_FL, real::FY_EST_FR, real::FY_EST_RL, real::FY_EST_RR];
 const USE_WHEEL: [usize; WHEELS] = [
@@ -75,15 +95,24 @@ pub fn params_from(values: &Values) -> Params {
 }
 
 pub fn inputs_from(values: &Values) -> Inputs {
-    let r = |i: usize| values.real[i];
-    Inputs {
-        ax_mps2: r(real::AX),
-        ay_mps2: r(real::AY),
-        yaw_rate_radps: r(real::YAWRATE),
-        delta_rad: DELTA.map(r),
-        omega_radps: OMEGA.map(r),
-        torque_nm: TORQUE.map(r),
-    }
+    input_guard::unflatten(&INPUTS.map(|i| values.real[i]))
+}
+
+/// The inputs' [min, max] from the XML, in the order of [`INPUTS`].
+fn input_ranges() -> [(f64, f64); CHANNELS] {
+    INPUTS.map(|index| {
+        md::INFO
+            .variables
+            .iter()
+            .find(|v| v.causality == Causality::Input && v.index == index && v.base_type == fmi2::BaseType::Real)
+            .map_or((f64::NEG_INFINITY, f64::INFINITY), |v| {
+                (v.min.unwrap_or(f64::NEG_INFINITY), v.max.unwrap_or(f64::INFINITY))
+            })
+    })
+}
+
+fn hold_mode(values: &Values) -> bool {
+    values.integer[integer::INPUTFAULTMODE] == md::inputfaultmode::HOLD
 }
 
 fn write_outputs(values: &mut Values, e: &Estimate) {
@@ -102,10 +131,39 @@ fn write_outputs(values: &mut Values, e: &Estimate) {
     values.boolean[boolean::MU_INFORMED] = e.mu_informed;
 }
 
+/// The running estimator and its input conditioning.
+#[derive(Clone, Debug)]
+struct Running {
+    observer: Observer,
+    guard: InputGuard,
+    hold: bool,
+    max_wheel_accel_radps2: f64,
+    ranges: [(f64, f64); CHANNELS],
+}
+
 /// The FMU's model: no observer until initialization has read the parameters.
 #[derive(Clone, Debug, Default)]
 pub struct VelocityFrictionObserver {
-    observer: Option<Observer>,
+    running: Option<Running>,
+}
+
+const STATE_VERSION: u8 = 1;
+
+fn start(values: &Values) -> Result<Running, String> {
+    let max_wheel_accel_radps2 = values.real[real::MAXWHEELACCELERATION];
+    // The layer has already refused non-finite parameter values.
+    if max_wheel_accel_radps2 <= 0.0 {
+        return Err(format!(
+            "parameter maxWheelAcceleration = {max_wheel_accel_radps2} is invalid: must be > 0"
+        ));
+    }
+    Ok(Running {
+        observer: Observer::new(params_from(values)).map_err(|e| e.to_string())?,
+        guard: InputGuard::new(&inputs_from(&Values::from_starts(&md::INFO))),
+        hold: hold_mode(values),
+        max_wheel_accel_radps2,
+        ranges: input_ranges(),
+    })
 }
 
 impl Model for VelocityFrictionObserver {
@@ -116,22 +174,37 @@ impl Model for VelocityFrictionObserver {
     }
 
     fn exit_initialization(&mut self, values: &mut Values, _start_time_s: f64) -> Result<(), String> {
-        let observer = Observer::new(params_from(values)).map_err(|e| e.to_string())?;
-        write_outputs(values, &observer.estimate());
-        self.observer = Some(observer);
+        let running = start(values)?;
+        write_outputs(values, &running.observer.estimate());
+        values.integer[integer::HELDINPUTS] = 0;
+        self.running = Some(running);
         Ok(())
     }
 
     fn do_step(&mut self, values: &mut Values, h_s: f64) -> Result<(), String> {
-        let observer = self.observer.as_mut().ok_or("the observer is not initialized")?;
-        observer.step(&inputs_from(values), h_s).map_err(|e| e.to_string())?;
-        write_outputs(values, &observer.estimate());
+        let run = self.running.as_mut().ok_or("the observer is not initialized")?;
+        let raw = inputs_from(values);
+        let (inputs, held) = if run.hold {
+            run.guard.condition(&raw, &run.ranges, run.max_wheel_accel_radps2, h_s)
+        } else {
+            (raw, 0)
+        };
+        run.observer.step(&inputs, h_s).map_err(|e| e.to_string())?;
+        write_outputs(values, &run.observer.estimate());
+        values.integer[integer::HELDINPUTS] = held as i32;
         Ok(())
     }
 
+    fn accepts_invalid_inputs(values: &Values) -> bool {
+        hold_mode(values)
+    }
+
     fn serialize(&self, out: &mut Vec<u8>) {
-        if let Some(observer) = &self.observer {
-            out.extend_from_slice(&observer.state().to_bytes());
+        if let Some(run) = &self.running {
+            let mut w = Writer(out);
+            w.u8(STATE_VERSION);
+            w.bytes(&run.observer.state().to_bytes());
+            run.guard.write(&mut w);
         }
     }
 
@@ -139,11 +212,20 @@ impl Model for VelocityFrictionObserver {
         if bytes.is_empty() {
             return Ok(Self::default());
         }
-        let mut observer = Observer::new(params_from(values)).map_err(|e| e.to_string())?;
-        observer.set_state(State::from_bytes(bytes).map_err(|e| e.to_string())?);
-        Ok(Self {
-            observer: Some(observer),
-        })
+        let mut r = Reader::new(bytes);
+        let version = r.u8()?;
+        if version != STATE_VERSION {
+            return Err(format!(
+                "observer state version {version} is not supported (expected {STATE_VERSION})"
+            ));
+        }
+        let mut running = start(values)?;
+        running
+            .observer
+            .set_state(State::from_bytes(r.bytes()?).map_err(|e| e.to_string())?);
+        running.guard = InputGuard::read(&mut r)?;
+        r.finish()?;
+        Ok(Self { running: Some(running) })
     }
 }
 

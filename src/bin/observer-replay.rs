@@ -18,7 +18,10 @@ const OUTPUTS: &str = "time,vx_est,vy_est,mu_est,sideslip_est,Fx_est_fl,Fx_est_f
 
 fn column<'a>(inputs: &'a mut Inputs, name: &str) -> Option<&'a mut f64> {
     const WHEELS: [&str; 4] = ["fl", "fr", "rl", "rr"];
-    let wheel = |prefix: &str| name.strip_prefix(prefix).and_then(|w| WHEELS.iter().position(|x| *x == w));
+    let wheel = |prefix: &str| {
+        name.strip_prefix(prefix)
+            .and_then(|w| WHEELS.iter().position(|x| *x == w))
+    };
     Some(match name {
         "ax" => &mut inputs.ax_mps2,
         "ay" => &mut inputs.ay_mps2,
@@ -73,9 +76,18 @@ fn run(args: &[String]) -> Result<(), String> {
     };
     let file = std::fs::File::open(input).map_err(|e| format!("cannot open {input}: {e}"))?;
     let mut lines = BufReader::new(file).lines();
-    let header = lines.next().ok_or(format!("{input} is empty"))?.map_err(|e| format!("{input}: {e}"))?;
-    let names: Vec<String> = header.split(',').map(|s| s.trim().trim_matches('"').to_string()).collect();
-    let time_col = names.iter().position(|n| n == "time").ok_or(format!("{input}: the header has no time column"))?;
+    let header = lines
+        .next()
+        .ok_or(format!("{input} is empty"))?
+        .map_err(|e| format!("{input}: {e}"))?;
+    let names: Vec<String> = header
+        .split(',')
+        .map(|s| s.trim().trim_matches('"').to_string())
+        .collect();
+    let time_col = names
+        .iter()
+        .position(|n| n == "time")
+        .ok_or(format!("{input}: the header has no time column"))?;
     let mut probe = Inputs::default();
     if let Some(unknown) = names.iter().find(|n| *n != "time" && column(&mut probe, n).is_none()) {
         return Err(format!("{input}: column \"{unknown}\" is not an observer input"));
@@ -93,12 +105,19 @@ fn run(args: &[String]) -> Result<(), String> {
             .enumerate()
             .map(|(i, s)| {
                 s.trim().parse::<f64>().map_err(|_| {
-                    format!("{input}:{line_no}: column {}: \"{s}\" is not a number", names.get(i).map_or("?", |s| s))
+                    format!(
+                        "{input}:{line_no}: column {}: \"{s}\" is not a number",
+                        names.get(i).map_or("?", |s| s)
+                    )
                 })
             })
             .collect::<Result<Vec<f64>, String>>()?;
         if values.len() != names.len() {
-            return Err(format!("{input}:{line_no}: {} fields, the header has {}", values.len(), names.len()));
+            return Err(format!(
+                "{input}:{line_no}: {} fields, the header has {}",
+                values.len(),
+                names.len()
+            ));
         }
         let mut inputs = Inputs::default();
         for (name, &v) in names.iter().zip(&values) {
@@ -108,7 +127,9 @@ fn run(args: &[String]) -> Result<(), String> {
         }
         let t = values[time_col];
         if let Some(t0) = previous_t {
-            observer.step(&inputs, t - t0).map_err(|e| format!("{input}:{line_no}: {e}"))?;
+            observer
+                .step(&inputs, t - t0)
+                .map_err(|e| format!("{input}:{line_no}: {e}"))?;
             out.push_str(&row(t, &observer.estimate()));
             out.push('\n');
         }

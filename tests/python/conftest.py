@@ -7,8 +7,9 @@ import pathlib
 import shutil
 from ctypes import byref
 
+import numpy as np
 import pytest
-from fmpy import extract, read_model_description
+from fmpy import extract, read_model_description, simulate_fmu
 from fmpy import calloc, free
 from fmpy.fmi2 import (
     FMU2Slave,
@@ -152,3 +153,24 @@ def harness(request, tmp_path_factory):
     h = Harness(request.param, tmp)
     yield h
     shutil.rmtree(tmp, ignore_errors=True)
+
+
+SENSORS = ["ax", "ay", "yawRate"] + [f"{p}_{w}" for p in ("delta", "omega", "torque") for w in ("fl", "fr", "rl", "rr")]
+OBSERVER_OUTPUTS = ["vx_est", "vy_est", "mu_est", "sideslip_est"]
+OBSERVER_OUTPUTS += [f"F{a}_est_{w}" for a in "xy" for w in ("fl", "fr", "rl", "rr")]
+OBSERVER_OUTPUTS += ["mu_lower", "mu_upper", "excitation", "mu_informed"]
+H = 0.001
+STOP_5_2 = 6.0
+
+
+@pytest.fixture(scope="session")
+def scenario_5_2():
+    """The plant FMU in the paper's scenario 5.2 (80 deg steering-wheel step at 1 s, 80 km/h,
+    mu 0.85), recorded every 1 ms: its sensor signals are the observer's input table."""
+    t = np.arange(0.0, STOP_5_2 + H / 2, H)
+    swa = np.where(t >= 1.0, math.radians(80.0), 0.0)
+    steer = np.array(list(zip(t, swa)), dtype=[("time", float), ("steeringWheelAngle", float)])
+    return simulate_fmu(
+        str(fmu_path("VehiclePlant")), stop_time=STOP_5_2, step_size=H, output_interval=H, input=steer,
+        output=SENSORS + ["vx", "vy", "mu"],
+    )

@@ -3,30 +3,12 @@ steering-wheel step at 80 km/h, mu 0.85) as tabulated sensor signals, against th
 core run directly on the very inputs the FMU received (target/release/observer-replay)."""
 
 import csv
-import math
-import pathlib
 import subprocess
 
 import numpy as np
-import pytest
 from fmpy import simulate_fmu
 
-from conftest import ROOT, fmu_path
-
-SENSORS = ["ax", "ay", "yawRate"] + [f"{p}_{w}" for p in ("delta", "omega", "torque") for w in ("fl", "fr", "rl", "rr")]
-OUTPUTS = ["vx_est", "vy_est", "mu_est", "sideslip_est"] + [f"F{a}_est_{w}" for a in "xy" for w in ("fl", "fr", "rl", "rr")]
-OUTPUTS += ["mu_lower", "mu_upper", "excitation", "mu_informed"]
-H = 0.001
-STOP = 6.0
-
-
-@pytest.fixture(scope="module")
-def scenario_5_2():
-    t = np.arange(0.0, STOP + H / 2, H)
-    swa = np.where(t >= 1.0, math.radians(80.0), 0.0)
-    steer = np.array(list(zip(t, swa)), dtype=[("time", float), ("steeringWheelAngle", float)])
-    plant = simulate_fmu(str(fmu_path("VehiclePlant")), stop_time=STOP, step_size=H, output_interval=H, input=steer, output=SENSORS + ["vx", "vy", "mu"])
-    return plant
+from conftest import H, OBSERVER_OUTPUTS as OUTPUTS, ROOT, SENSORS, STOP_5_2 as STOP, fmu_path
 
 
 def test_plant_scenario_5_2_is_a_plausible_turn(scenario_5_2):

@@ -344,8 +344,12 @@ impl<M: Model> Instance<M> {
     /// Checks every pair before it writes any, so a rejected call changes nothing.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
         self.require(allowed::SET)?;
+        let lenient = M::accepts_invalid_inputs(&self.values);
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = self.settable(BaseType::Real, vr)?;
+            if lenient && v.causality == Causality::Input {
+                continue;
+            }
             if !x.is_finite() {
                 return Err(format!("{} = {x}: the value is not finite", v.name));
             }

@@ -21,6 +21,13 @@ pub trait Model: Clone + Send + Sized + 'static {
     /// as they are in `values`, then write the outputs. Must not allocate.
     fn do_step(&mut self, values: &mut Values, h_s: f64) -> Result<(), String>;
 
+    /// Whether fmi2SetReal may store a non-finite or out-of-range value into an *input*,
+    /// leaving it to `do_step` to deal with (e.g. hold the last valid value), instead of
+    /// refusing the call. Parameters are always checked. Default: refuse.
+    fn accepts_invalid_inputs(_values: &Values) -> bool {
+        false
+    }
+
     /// Appends the model's evolving state (not the values, which the layer saves itself).
     fn serialize(&self, out: &mut Vec<u8>);
 

@@ -98,6 +98,14 @@ mod tests {
         assert_eq!(offset_of!(Fmi2CallbackFunctions, component_environment), 32);
         assert_eq!(Fmi2Status::Pending as i32, 5);
         assert_eq!((FMI2_MODEL_EXCHANGE, FMI2_CO_SIMULATION), (0, 1));
-        assert_eq!((FMI2_DO_STEP_STATUS, FMI2_PENDING_STATUS, FMI2_LAST_SUCCESSFUL_TIME, FMI2_TERMINATED), (0, 1, 2, 3));
+        assert_eq!(
+            (
+                FMI2_DO_STEP_STATUS,
+                FMI2_PENDING_STATUS,
+                FMI2_LAST_SUCCESSFUL_TIME,
+                FMI2_TERMINATED
+            ),
+            (0, 1, 2, 3)
+        );
     }
 }
