@@ -39,7 +39,7 @@ const VALID: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
 "#;
 
 fn error_of(xml: &str) -> String {
-    Model::from_xml(xml).err().expect("the description must be rejected")
+    Model::from_xml(xml).expect_err("the description must be rejected")
 }
 
 #[test]
@@ -56,7 +56,9 @@ fn the_valid_description_passes_and_generates_code() {
 #[test]
 fn the_guid_follows_every_edit() {
     let a = Model::from_xml(VALID).unwrap().guid;
-    let b = Model::from_xml(&VALID.replace("description=\"gain\"", "description=\"gain!\"")).unwrap().guid;
+    let b = Model::from_xml(&VALID.replace("description=\"gain\"", "description=\"gain!\""))
+        .unwrap()
+        .guid;
     assert_ne!(a, b);
     assert_eq!(a.len(), 38);
 }
@@ -87,7 +89,10 @@ fn missing_start_on_an_input_names_it() {
 
 #[test]
 fn unknown_unit_names_the_variable_and_unit() {
-    let e = error_of(&VALID.replace("<Real unit=\"1\" start=\"2\" min=\"0\"/>", "<Real unit=\"furlong\" start=\"2\"/>"));
+    let e = error_of(&VALID.replace(
+        "<Real unit=\"1\" start=\"2\" min=\"0\"/>",
+        "<Real unit=\"furlong\" start=\"2\"/>",
+    ));
     assert!(e.contains("\"k\"") && e.contains("furlong"), "{e}");
 }
 
@@ -101,7 +106,10 @@ fn start_outside_its_range_is_rejected() {
 
 #[test]
 fn wrong_model_structure_is_rejected() {
-    let e = error_of(&VALID.replace("<Outputs><Unknown index=\"2\"/></Outputs>", "<Outputs><Unknown index=\"1\"/></Outputs>"));
+    let e = error_of(&VALID.replace(
+        "<Outputs><Unknown index=\"2\"/></Outputs>",
+        "<Outputs><Unknown index=\"1\"/></Outputs>",
+    ));
     assert!(e.contains("Outputs"), "{e}");
     let e = error_of(&VALID.replace("<InitialUnknowns><Unknown index=\"2\"/></InitialUnknowns>", ""));
     assert!(e.contains("InitialUnknowns"), "{e}");
@@ -117,7 +125,10 @@ fn a_hand_written_guid_is_refused() {
 fn duplicate_names_bad_causality_and_missing_descriptions() {
     let e = error_of(&VALID.replace("name=\"y\"", "name=\"u\""));
     assert!(e.contains("\"u\"") && e.contains("twice"), "{e}");
-    let e = error_of(&VALID.replace("causality=\"output\" variability=\"continuous\"", "causality=\"output\" variability=\"fixed\""));
+    let e = error_of(&VALID.replace(
+        "causality=\"output\" variability=\"continuous\"",
+        "causality=\"output\" variability=\"fixed\"",
+    ));
     assert!(e.contains("\"y\""), "{e}");
     let e = error_of(&VALID.replace(" description=\"output\"", ""));
     assert!(e.contains("\"y\"") && e.contains("description"), "{e}");
@@ -131,7 +142,10 @@ fn log_categories_must_be_the_layers() {
 
 #[test]
 fn model_exchange_is_not_offered() {
-    let e = error_of(&VALID.replace("<UnitDefinitions>", "<ModelExchange modelIdentifier=\"Tiny\"/>\n  <UnitDefinitions>"));
+    let e = error_of(&VALID.replace(
+        "<UnitDefinitions>",
+        "<ModelExchange modelIdentifier=\"Tiny\"/>\n  <UnitDefinitions>",
+    ));
     assert!(e.contains("ModelExchange"), "{e}");
 }
 
