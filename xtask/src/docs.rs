@@ -5,14 +5,21 @@ use fmi2_build::Model;
 use std::fmt::Write;
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 pub fn index_html(model: &Model) -> String {
     let attr = |k: &str| model.description.attributes.get(k).map_or(String::new(), |s| escape(s));
     let mut html = String::new();
     let w = &mut html;
-    writeln!(w, "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">").unwrap();
+    writeln!(
+        w,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">"
+    )
+    .unwrap();
     writeln!(w, "<title>{}</title>", attr("modelName")).unwrap();
     writeln!(w, "<style>body{{font-family:sans-serif;max-width:75em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:.2em .5em;text-align:left;vertical-align:top}}</style>\n</head>\n<body>").unwrap();
     writeln!(w, "<h1>{}</h1>\n<p>{}</p>", attr("modelName"), attr("description")).unwrap();
@@ -30,7 +37,11 @@ pub fn index_html(model: &Model) -> String {
         ("Parameters", &["parameter", "calculatedParameter"][..]),
         ("Other variables", &["local", "independent"][..]),
     ] {
-        let vars: Vec<_> = model.variables.iter().filter(|v| causalities.contains(&v.causality.as_str())).collect();
+        let vars: Vec<_> = model
+            .variables
+            .iter()
+            .filter(|v| causalities.contains(&v.causality.as_str()))
+            .collect();
         if vars.is_empty() {
             continue;
         }
@@ -54,10 +65,61 @@ pub fn index_html(model: &Model) -> String {
     for t in model.description.simple_types.iter().filter(|t| !t.items.is_empty()) {
         writeln!(w, "<h2>Enumeration {}</h2>\n<ul>", escape(&t.name)).unwrap();
         for (name, value, description) in &t.items {
-            writeln!(w, "<li><code>{value}</code> {}: {}</li>", escape(name), escape(description)).unwrap();
+            writeln!(
+                w,
+                "<li><code>{value}</code> {}: {}</li>",
+                escape(name),
+                escape(description)
+            )
+            .unwrap();
         }
         writeln!(w, "</ul>").unwrap();
     }
     writeln!(w, "</body>\n</html>").unwrap();
     html
+}
+
+/// The variable table of one model as Markdown, for the README.
+pub fn markdown_table(model: &Model) -> String {
+    let mut md =
+        String::from("| name | causality | type | unit | default | description |\n|---|---|---|---|---|---|\n");
+    for v in &model.variables {
+        writeln!(
+            md,
+            "| `{}` | {} | {} | {} | {} | {} |",
+            v.name,
+            v.causality,
+            v.declared_type.as_deref().unwrap_or(v.base_type),
+            v.unit.as_deref().unwrap_or(""),
+            v.start.as_deref().unwrap_or(""),
+            v.description.replace('|', "\\|")
+        )
+        .unwrap();
+    }
+    md
+}
+
+/// README.md with every `<!-- variables:ID -->` ... `<!-- /variables -->` block
+/// regenerated from the XML of the FMU whose model identifier is ID.
+pub fn readme_with_tables(readme: &str, models: &[Model]) -> Result<String, String> {
+    let mut out = String::new();
+    let mut rest = readme;
+    while let Some(start) = rest.find("<!-- variables:") {
+        let open_end = rest[start..].find("-->").ok_or("unterminated <!-- variables: marker")? + start + 3;
+        let id = rest[start + "<!-- variables:".len()..open_end - 3].trim();
+        let model = models
+            .iter()
+            .find(|m| m.model_identifier() == id)
+            .ok_or(format!("README names an unknown FMU \"{id}\""))?;
+        let close = rest[open_end..]
+            .find("<!-- /variables -->")
+            .ok_or("missing <!-- /variables -->")?
+            + open_end;
+        out.push_str(&rest[..open_end]);
+        out.push('\n');
+        out.push_str(&markdown_table(model));
+        rest = &rest[close..];
+    }
+    out.push_str(rest);
+    Ok(out)
 }

@@ -14,7 +14,8 @@ const USAGE: &str = "usage: cargo xtask <command>
 commands:
   fmu     build both FMUs in release mode and write fmu/<modelIdentifier>.fmu
   demo    package, then run the default co-simulation (paper's J-turn), print metrics, write the plot
-  test    run every check CI runs: fmt, clippy, cargo test, packaging, the fmpy suite in .venv";
+  test    run every check CI runs: fmt, clippy, cargo test, packaging, the fmpy suite in .venv
+  docs    regenerate the variable tables in README.md from modelDescription/*.xml";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -22,6 +23,7 @@ fn main() -> ExitCode {
         Some("fmu") => package::package_all().map(|_| ()),
         Some("demo") => run::demo(&args[1..]),
         Some("test") => run::test_all(),
+        Some("docs") => package::update_readme(false),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
             Ok(())
