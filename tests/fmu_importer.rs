@@ -8,17 +8,47 @@ use std::path::Path;
 
 const H_S: f64 = 0.001;
 const INPUTS: [&str; 15] = [
-    "ax", "ay", "yawRate", "delta_fl", "delta_fr", "delta_rl", "delta_rr", "omega_fl", "omega_fr", "omega_rl", "omega_rr",
-    "torque_fl", "torque_fr", "torque_rl", "torque_rr",
+    "ax",
+    "ay",
+    "yawRate",
+    "delta_fl",
+    "delta_fr",
+    "delta_rl",
+    "delta_rr",
+    "omega_fl",
+    "omega_fr",
+    "omega_rl",
+    "omega_rr",
+    "torque_fl",
+    "torque_fr",
+    "torque_rl",
+    "torque_rr",
 ];
 const OUTPUTS: [&str; 15] = [
-    "vx_est", "vy_est", "mu_est", "sideslip_est", "Fx_est_fl", "Fx_est_fr", "Fx_est_rl", "Fx_est_rr", "Fy_est_fl",
-    "Fy_est_fr", "Fy_est_rl", "Fy_est_rr", "mu_lower", "mu_upper", "excitation",
+    "vx_est",
+    "vy_est",
+    "mu_est",
+    "sideslip_est",
+    "Fx_est_fl",
+    "Fx_est_fr",
+    "Fx_est_rl",
+    "Fx_est_rr",
+    "Fy_est_fl",
+    "Fy_est_fr",
+    "Fy_est_rl",
+    "Fy_est_rr",
+    "mu_lower",
+    "mu_upper",
+    "excitation",
 ];
 
 fn fmu() -> Fmu {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("fmu/VelocityFrictionObserver.fmu");
-    assert!(path.exists(), "{} is missing: run `cargo xtask fmu` first", path.display());
+    assert!(
+        path.exists(),
+        "{} is missing: run `cargo xtask fmu` first",
+        path.display()
+    );
     Fmu::load(&path).expect("the packaged FMU loads")
 }
 
@@ -29,8 +59,15 @@ fn turn(t_s: f64) -> Inputs {
     let (vx, vy, r) = (22.22, -0.3, 5.0 / 22.22 * ramp);
     let (lf, lr, b, reff) = (1.232, 1.468, 1.5, 0.353);
     let delta = 0.06 * ramp;
-    let mut inputs = Inputs { ay_mps2: 5.0 * ramp, yaw_rate_radps: r, ..Inputs::default() };
-    for (i, (side, front)) in [(1.0, true), (-1.0, true), (1.0, false), (-1.0, false)].into_iter().enumerate() {
+    let mut inputs = Inputs {
+        ay_mps2: 5.0 * ramp,
+        yaw_rate_radps: r,
+        ..Inputs::default()
+    };
+    for (i, (side, front)) in [(1.0, true), (-1.0, true), (1.0, false), (-1.0, false)]
+        .into_iter()
+        .enumerate()
+    {
         let d = if front { delta } else { 0.0 };
         let vxw = vx - side * b / 2.0 * r;
         let vyw = vy + if front { lf * r } else { -lr * r };
@@ -65,7 +102,11 @@ impl Run {
         instance.enter_initialization_mode().unwrap();
         instance.exit_initialization_mode().unwrap();
         let vrs = |names: &[&str]| names.iter().map(|n| fmu.real_vr(n).unwrap()).collect::<Vec<_>>();
-        Run { instance, inputs: vrs(&INPUTS), outputs: vrs(&OUTPUTS) }
+        Run {
+            instance,
+            inputs: vrs(&INPUTS),
+            outputs: vrs(&OUTPUTS),
+        }
     }
 
     /// Steps [k0, k1) and returns the outputs after each step.
@@ -92,12 +133,29 @@ fn fmu_matches_the_core_called_directly() {
         core.step(&turn(k as f64 * H_S), H_S).unwrap();
         let e = core.estimate();
         let direct = [
-            e.vx_mps, e.vy_mps, e.mu, e.sideslip_rad, e.fx_n[0], e.fx_n[1], e.fx_n[2], e.fx_n[3], e.fy_n[0], e.fy_n[1],
-            e.fy_n[2], e.fy_n[3], e.mu_lower, e.mu_upper, e.excitation,
+            e.vx_mps,
+            e.vy_mps,
+            e.mu,
+            e.sideslip_rad,
+            e.fx_n[0],
+            e.fx_n[1],
+            e.fx_n[2],
+            e.fx_n[3],
+            e.fy_n[0],
+            e.fy_n[1],
+            e.fy_n[2],
+            e.fy_n[3],
+            e.mu_lower,
+            e.mu_upper,
+            e.excitation,
         ];
         for (i, (a, b)) in out.iter().zip(direct).enumerate() {
             assert!(a.is_finite(), "{} not finite at step {k}", OUTPUTS[i]);
-            assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0), "{} differs at step {k}: {a} vs {b}", OUTPUTS[i]);
+            assert!(
+                (a - b).abs() <= 1e-12 * b.abs().max(1.0),
+                "{} differs at step {k}: {a} vs {b}",
+                OUTPUTS[i]
+            );
         }
     }
     // The turn is sensed: vx near the true 22.22 m/s.
@@ -132,9 +190,15 @@ fn serialized_state_continues_bit_for_bit_in_a_new_instance() {
 #[test]
 fn wrong_guid_and_model_exchange_are_refused_with_a_message() {
     let fmu = fmu();
-    let log = fmu.instantiate_raw("x", "{not-the-guid}", CO_SIMULATION).err().expect("refused");
+    let log = fmu
+        .instantiate_raw("x", "{not-the-guid}", CO_SIMULATION)
+        .err()
+        .expect("refused");
     assert!(log.iter().any(|m| m.contains("GUID")), "{log:?}");
-    let log = fmu.instantiate_raw("x", &fmu.guid, MODEL_EXCHANGE).err().expect("refused");
+    let log = fmu
+        .instantiate_raw("x", &fmu.guid, MODEL_EXCHANGE)
+        .err()
+        .expect("refused");
     assert!(log.iter().any(|m| m.contains("ModelExchange")), "{log:?}");
 }
 
@@ -144,9 +208,19 @@ fn errors_are_logged_through_the_callback_and_the_instance_stays_usable() {
     let mut run = Run::start(&fmu, "errors");
     let err = run.instance.do_step(0.0, -1.0).unwrap_err();
     assert_eq!(err.status, 3);
-    assert!(err.log.iter().any(|m| m.contains("fmi2DoStep") && m.contains("communicationStepSize")), "{err}");
+    assert!(
+        err.log
+            .iter()
+            .any(|m| m.contains("fmi2DoStep") && m.contains("communicationStepSize")),
+        "{err}"
+    );
     let err = run.instance.set_real(&[run.inputs[0]], &[f64::NAN]).unwrap_err();
     assert!(err.to_string().contains("not finite"), "{err}");
     run.steps(0, 10);
-    assert!(run.instance.log().iter().all(|(_, category, _)| category == "logStatusError"));
+    assert!(
+        run.instance
+            .log()
+            .iter()
+            .all(|(_, category, _)| category == "logStatusError")
+    );
 }
