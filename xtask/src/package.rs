@@ -1,5 +1,5 @@
-//! `cargo xtask fmu`: the .fmu archives. Same inputs give byte-identical archives: fixed
-//! entry order, timestamps and permissions.
+//! `cargo xtask fmu`: the .fmu archives and the bench system's .ssp. Same inputs give
+//! byte-identical archives: fixed entry order, timestamps and permissions.
 
 use crate::run::{cargo, workspace_root};
 use fmi2_build::Model;
@@ -16,7 +16,11 @@ pub const FMUS: &[Fmu] = &[
         library: "libvelocity_friction_observer.so",
         description: "modelDescription/VelocityFrictionObserver.xml",
     },
-    Fmu { package: "plant", library: "libplant.so", description: "modelDescription/VehiclePlant.xml" },
+    Fmu {
+        package: "plant",
+        library: "libplant.so",
+        description: "modelDescription/VehiclePlant.xml",
+    },
 ];
 
 pub struct Fmu {
@@ -43,15 +47,66 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
         println!("wrote {} (GUID {})", path.display(), model.guid);
         written.push(path);
     }
+    let ssp = out_dir.join(SSP_NAME);
+    write_ssp(&root.join(SSD_SOURCE), &out_dir, &ssp)?;
+    println!("wrote {}", ssp.display());
+    written.push(ssp);
     Ok(written)
+}
+
+/// The bench system (plant + observer) as SSP: the hand-written SSD plus the FMUs it names.
+const SSD_SOURCE: &str = "ssp/SystemStructure.ssd";
+const SSP_NAME: &str = "ObserverBench.ssp";
+
+/// SSP 1.0 archive: SystemStructure.ssd at the root, every FMU the SSD references under
+/// resources/. The FMUs are stored, not deflated again: they are zip files already.
+fn write_ssp(ssd_path: &Path, fmu_dir: &Path, path: &Path) -> Result<(), String> {
+    let ssd = std::fs::read_to_string(ssd_path).map_err(|e| format!("cannot read {}: {e}", ssd_path.display()))?;
+    let mut entries = vec![(
+        "SystemStructure.ssd".to_string(),
+        ssd.clone().into_bytes(),
+        CompressionMethod::Deflated,
+    )];
+    for source in component_sources(&ssd) {
+        let file = source.strip_prefix("resources/").ok_or(format!(
+            "{}: source \"{source}\" is not under resources/",
+            ssd_path.display()
+        ))?;
+        let bytes = std::fs::read(fmu_dir.join(file)).map_err(|e| format!("{}: {source}: {e}", ssd_path.display()))?;
+        entries.push((source.to_string(), bytes, CompressionMethod::Stored));
+    }
+    if entries.len() == 1 {
+        return Err(format!("{} references no FMU", ssd_path.display()));
+    }
+    let out = std::fs::File::create(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+    let mut zip = ZipWriter::new(out);
+    for (name, bytes, method) in entries {
+        let options = SimpleFileOptions::default()
+            .compression_method(method)
+            .last_modified_time(DateTime::default())
+            .unix_permissions(0o644);
+        zip.start_file(name.as_str(), options)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        zip.write_all(&bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    zip.finish().map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(())
 }
 
 fn write_archive(model: &Model, library: &Path, path: &Path) -> Result<(), String> {
     let binary = std::fs::read(library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
     let entries: [(String, Vec<u8>, u32); 3] = [
         ("modelDescription.xml".into(), model.shipped_xml().into_bytes(), 0o644),
-        (format!("binaries/linux64/{}.so", model.model_identifier()), binary, 0o755),
-        ("documentation/index.html".into(), crate::docs::index_html(model).into_bytes(), 0o644),
+        (
+            format!("binaries/linux64/{}.so", model.model_identifier()),
+            binary,
+            0o755,
+        ),
+        (
+            "documentation/index.html".into(),
+            crate::docs::index_html(model).into_bytes(),
+            0o644,
+        ),
     ];
     let file = std::fs::File::create(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
     let mut zip = ZipWriter::new(file);
@@ -60,9 +115,40 @@ fn write_archive(model: &Model, library: &Path, path: &Path) -> Result<(), Strin
             .compression_method(CompressionMethod::Deflated)
             .last_modified_time(DateTime::default())
             .unix_permissions(mode);
-        zip.start_file(name.as_str(), options).map_err(|e| format!("{}: {e}", path.display()))?;
+        zip.start_file(name.as_str(), options)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
         zip.write_all(&bytes).map_err(|e| format!("{}: {e}", path.display()))?;
     }
     zip.finish().map_err(|e| format!("{}: {e}", path.display()))?;
     Ok(())
+}
+
+/// The `source` attribute of every `<ssd:Component ...>` start tag. xtask has no XML parser
+/// of its own; the bench's reader (quick-xml) validates the full SSD when it loads the .ssp.
+fn component_sources(ssd: &str) -> Vec<&str> {
+    ssd.split("<ssd:Component ")
+        .skip(1)
+        .filter_map(|rest| rest.split('>').next())
+        .filter_map(|tag| tag.split("source=\"").nth(1))
+        .filter_map(|rest| rest.split('"').next())
+        .collect()
+}
+
+/// Regenerates README.md's variable tables; with `check_only`, fails if they are stale.
+pub fn update_readme(check_only: bool) -> Result<(), String> {
+    let root = workspace_root();
+    let models = FMUS
+        .iter()
+        .map(|f| Model::load(&root.join(f.description)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let path = root.join("README.md");
+    let readme = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let updated = crate::docs::readme_with_tables(&readme, &models)?;
+    if updated == readme {
+        return Ok(());
+    }
+    if check_only {
+        return Err("README.md's variable tables are stale: run `cargo xtask docs`".into());
+    }
+    std::fs::write(&path, updated).map_err(|e| format!("{}: {e}", path.display()))
 }

@@ -1,4 +1,19 @@
 //! The co-simulation bench: a master that couples FMI 2.0 Co-Simulation FMUs through their
 //! C API only, so any plant whose variables match the connections can be swapped in.
+//!
+//! Layers, each with one job: `ssp` reads the system, `importer` drives one FMU, `master`
+//! steps the coupled system and records it, `scenario` and `signal` say what the driver and
+//! road do, `variant` turns a scenario into an experiment, `metrics` scores a recording,
+//! `plot` and `report` show it, `runner` ties one run together.
 
 pub mod importer;
+pub mod master;
+pub mod metrics;
+pub mod plot;
+pub mod record;
+pub mod report;
+pub mod runner;
+pub mod scenario;
+pub mod signal;
+pub mod ssp;
+pub mod variant;

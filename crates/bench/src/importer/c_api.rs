@@ -47,7 +47,15 @@ impl CallbackFunctions {
 
 pub struct Api {
     _library: Library,
-    pub instantiate: unsafe extern "C" fn(*const c_char, c_int, *const c_char, *const c_char, *const CallbackFunctions, c_int, c_int) -> Component,
+    pub instantiate: unsafe extern "C" fn(
+        *const c_char,
+        c_int,
+        *const c_char,
+        *const c_char,
+        *const CallbackFunctions,
+        c_int,
+        c_int,
+    ) -> Component,
     pub free_instance: unsafe extern "C" fn(Component),
     pub setup_experiment: unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> Status,
     pub enter_initialization_mode: unsafe extern "C" fn(Component) -> Status,
@@ -72,7 +80,8 @@ pub struct Api {
 macro_rules! symbol {
     ($lib:expr, $name:literal) => {
         // SAFETY: the type is the one fmi2FunctionTypes.h gives this symbol.
-        *unsafe { $lib.get($name) }.map_err(|e| format!("missing {}: {e}", String::from_utf8_lossy(&$name[..$name.len() - 1])))?
+        *unsafe { $lib.get($name) }
+            .map_err(|e| format!("missing {}: {e}", String::from_utf8_lossy(&$name[..$name.len() - 1])))?
     };
 }
 

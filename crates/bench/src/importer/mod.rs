@@ -54,14 +54,16 @@ fn unique_dir(stem: &str) -> PathBuf {
 impl Fmu {
     pub fn load(path: &Path) -> Result<Fmu, String> {
         let file = std::fs::File::open(path).map_err(|e| format!("cannot open FMU {}: {e}", path.display()))?;
-        let mut archive = zip::ZipArchive::new(file).map_err(|e| format!("{} is not a zip archive: {e}", path.display()))?;
+        let mut archive =
+            zip::ZipArchive::new(file).map_err(|e| format!("{} is not a zip archive: {e}", path.display()))?;
         let mut xml = String::new();
         archive
             .by_name("modelDescription.xml")
             .map_err(|_| format!("{} has no modelDescription.xml", path.display()))?
             .read_to_string(&mut xml)
             .map_err(|e| format!("{}: modelDescription.xml: {e}", path.display()))?;
-        let description = fmi2_build::parse(&xml).map_err(|e| format!("{}: modelDescription.xml: {e}", path.display()))?;
+        let description =
+            fmi2_build::parse(&xml).map_err(|e| format!("{}: modelDescription.xml: {e}", path.display()))?;
         let model_identifier = description
             .co_simulation
             .as_ref()
@@ -71,13 +73,21 @@ impl Fmu {
         let guid = description.attributes.get("guid").cloned().unwrap_or_default();
         let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("fmu");
         let dir = unique_dir(stem);
-        archive.extract(&dir).map_err(|e| format!("cannot unpack {}: {e}", path.display()))?;
+        archive
+            .extract(&dir)
+            .map_err(|e| format!("cannot unpack {}: {e}", path.display()))?;
         let binary = dir.join("binaries/linux64").join(format!("{model_identifier}.so"));
         let api = Api::load(&binary).map_err(|e| {
             let _ = std::fs::remove_dir_all(&dir);
             format!("{}: {e}", binary.display())
         })?;
-        Ok(Fmu { description, guid, model_identifier, dir, api: Arc::new(api) })
+        Ok(Fmu {
+            description,
+            guid,
+            model_identifier,
+            dir,
+            api: Arc::new(api),
+        })
     }
 
     /// Value reference and base type of the variable `name`.
@@ -92,7 +102,10 @@ impl Fmu {
     pub fn real_vr(&self, name: &str) -> Result<u32, String> {
         match self.variable(name) {
             Some((vr, "Real")) => Ok(vr),
-            Some((_, kind)) => Err(format!("{}: variable \"{name}\" is a {kind}, not a Real", self.model_identifier)),
+            Some((_, kind)) => Err(format!(
+                "{}: variable \"{name}\" is a {kind}, not a Real",
+                self.model_identifier
+            )),
             None => Err(format!("{} has no variable \"{name}\"", self.model_identifier)),
         }
     }
@@ -127,7 +140,13 @@ pub struct Instance {
 // on every call enforces that.
 unsafe impl Send for Instance {}
 
-extern "C" fn log_sink(user: *mut c_void, _instance: *const c_char, status: c_int, category: *const c_char, message: *const c_char) {
+extern "C" fn log_sink(
+    user: *mut c_void,
+    _instance: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
     // SAFETY: `user` is the Arc'd log of a live Instance; the strings are NUL-terminated.
     let log = unsafe { &*(user as *const Mutex<Vec<LogRecord>>) };
     let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
@@ -139,26 +158,56 @@ extern "C" fn log_sink(user: *mut c_void, _instance: *const c_char, status: c_in
 impl Instance {
     fn new(api: Arc<Api>, name: &str, guid: &str, dir: &Path, logging_on: bool) -> Result<Instance, String> {
         Self::with_type(api, name, guid, dir, logging_on, c_api::CO_SIMULATION).map_err(|log| {
-            format!("fmi2Instantiate of \"{name}\" failed: {}", log.last().cloned().unwrap_or_else(|| "no message".into()))
+            format!(
+                "fmi2Instantiate of \"{name}\" failed: {}",
+                log.last().cloned().unwrap_or_else(|| "no message".into())
+            )
         })
     }
 
-    fn with_type(api: Arc<Api>, name: &str, guid: &str, dir: &Path, logging_on: bool, fmu_type: c_int) -> Result<Instance, Vec<String>> {
+    fn with_type(
+        api: Arc<Api>,
+        name: &str,
+        guid: &str,
+        dir: &Path,
+        logging_on: bool,
+        fmu_type: c_int,
+    ) -> Result<Instance, Vec<String>> {
         let log: Arc<Mutex<Vec<LogRecord>>> = Arc::default();
-        let env = Box::new(LogEnv { sink: Some(log_sink), user: Arc::as_ptr(&log) as *mut c_void });
+        let env = Box::new(LogEnv {
+            sink: Some(log_sink),
+            user: Arc::as_ptr(&log) as *mut c_void,
+        });
         let callbacks = Box::new(CallbackFunctions::with_logger(&*env as *const LogEnv as *mut c_void));
         let name_c = CString::new(name).map_err(|_| vec!["instance name contains NUL".to_string()])?;
         let guid_c = CString::new(guid).map_err(|_| vec!["GUID contains NUL".to_string()])?;
         let location = CString::new(format!("file://{}/resources", dir.display())).unwrap_or_default();
         // SAFETY: all pointers are valid for the call; callbacks and env outlive the instance.
         let component = unsafe {
-            (api.instantiate)(name_c.as_ptr(), fmu_type, guid_c.as_ptr(), location.as_ptr(), &*callbacks, 0, c_int::from(logging_on))
+            (api.instantiate)(
+                name_c.as_ptr(),
+                fmu_type,
+                guid_c.as_ptr(),
+                location.as_ptr(),
+                &*callbacks,
+                0,
+                c_int::from(logging_on),
+            )
         };
         if component.is_null() {
-            let messages = log.lock().map(|l| l.iter().map(|r| r.2.clone()).collect()).unwrap_or_default();
+            let messages = log
+                .lock()
+                .map(|l| l.iter().map(|r| r.2.clone()).collect())
+                .unwrap_or_default();
             return Err(messages);
         }
-        Ok(Instance { api, component, _callbacks: callbacks, _env: env, log })
+        Ok(Instance {
+            api,
+            component,
+            _callbacks: callbacks,
+            _env: env,
+            log,
+        })
     }
 
     pub fn log(&self) -> Vec<LogRecord> {
@@ -169,13 +218,24 @@ impl Instance {
         if status <= 1 {
             return Ok(());
         }
-        let log = self.log.lock().map(|l| l.iter().rev().take(3).rev().map(|r| r.2.clone()).collect()).unwrap_or_default();
+        let log = self
+            .log
+            .lock()
+            .map(|l| l.iter().rev().take(3).rev().map(|r| r.2.clone()).collect())
+            .unwrap_or_default();
         Err(CallError { function, status, log })
     }
 
     pub fn setup_experiment(&mut self, start_s: f64, stop_s: Option<f64>) -> Result<(), CallError> {
         let status = unsafe {
-            (self.api.setup_experiment)(self.component, 0, 0.0, start_s, c_int::from(stop_s.is_some()), stop_s.unwrap_or(0.0))
+            (self.api.setup_experiment)(
+                self.component,
+                0,
+                0.0,
+                start_s,
+                c_int::from(stop_s.is_some()),
+                stop_s.unwrap_or(0.0),
+            )
         };
         self.check("fmi2SetupExperiment", status)
     }
@@ -249,10 +309,14 @@ impl Instance {
     /// fmi2GetFMUstate + fmi2SerializeFMUstate + fmi2FreeFMUstate.
     pub fn serialize_state(&mut self) -> Result<Vec<u8>, CallError> {
         let mut state: *mut c_void = std::ptr::null_mut();
-        self.check("fmi2GetFMUstate", unsafe { (self.api.get_fmu_state)(self.component, &mut state) })?;
+        self.check("fmi2GetFMUstate", unsafe {
+            (self.api.get_fmu_state)(self.component, &mut state)
+        })?;
         let mut size = 0usize;
         let result = self
-            .check("fmi2SerializedFMUstateSize", unsafe { (self.api.serialized_fmu_state_size)(self.component, state, &mut size) })
+            .check("fmi2SerializedFMUstateSize", unsafe {
+                (self.api.serialized_fmu_state_size)(self.component, state, &mut size)
+            })
             .and_then(|()| {
                 let mut bytes = vec![0u8; size];
                 self.check("fmi2SerializeFMUstate", unsafe {
@@ -260,7 +324,9 @@ impl Instance {
                 })
                 .map(|()| bytes)
             });
-        self.check("fmi2FreeFMUstate", unsafe { (self.api.free_fmu_state)(self.component, &mut state) })?;
+        self.check("fmi2FreeFMUstate", unsafe {
+            (self.api.free_fmu_state)(self.component, &mut state)
+        })?;
         result
     }
 
@@ -270,8 +336,12 @@ impl Instance {
         self.check("fmi2DeSerializeFMUstate", unsafe {
             (self.api.de_serialize_fmu_state)(self.component, bytes.as_ptr().cast(), bytes.len(), &mut state)
         })?;
-        let result = self.check("fmi2SetFMUstate", unsafe { (self.api.set_fmu_state)(self.component, state) });
-        self.check("fmi2FreeFMUstate", unsafe { (self.api.free_fmu_state)(self.component, &mut state) })?;
+        let result = self.check("fmi2SetFMUstate", unsafe {
+            (self.api.set_fmu_state)(self.component, state)
+        });
+        self.check("fmi2FreeFMUstate", unsafe {
+            (self.api.free_fmu_state)(self.component, &mut state)
+        })?;
         result
     }
 }

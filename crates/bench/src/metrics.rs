@@ -1,0 +1,188 @@
+//! How well the observer tracked the plant in one run. Everything is computed from the
+//! recording, by signal name, so a swapped-in plant only has to produce the same names.
+
+use crate::record::Recording;
+use crate::scenario::Scenario;
+
+/// The recorded signals the evaluation reads (bus names: `Component.variable`).
+pub struct Roles {
+    pub vx: &'static str,
+    pub vy: &'static str,
+    pub mu: &'static str,
+    pub ax: &'static str,
+    pub ay: &'static str,
+    pub sideslip: &'static str,
+    pub vx_est: &'static str,
+    pub vy_est: &'static str,
+    pub mu_est: &'static str,
+    pub mu_lower: &'static str,
+    pub mu_upper: &'static str,
+    pub mu_informed: &'static str,
+    /// The system input a mirrored run negates.
+    pub steering: &'static str,
+}
+
+pub const ROLES: Roles = Roles {
+    vx: "Plant.vx",
+    vy: "Plant.vy",
+    mu: "Plant.mu",
+    ax: "Plant.ax",
+    ay: "Plant.ay",
+    sideslip: "Plant.sideslip",
+    vx_est: "Observer.vx_est",
+    vy_est: "Observer.vy_est",
+    mu_est: "Observer.mu_est",
+    mu_lower: "Observer.mu_lower",
+    mu_upper: "Observer.mu_upper",
+    mu_informed: "Observer.mu_informed",
+    steering: "steeringWheelAngle",
+};
+
+/// |mu_hat - mu| below which mu counts as converged (the 0.05).
+pub const MU_TOLERANCE: f64 = 0.05;
+/// Velocity errors are scored after this time: the observer starts from a guess.
+pub const VELOCITY_SETTLING_S: f64 = 1.0;
+/// Body slip beyond which the car has lost control: a spinning car is no longer a test of
+/// the estimator, so the evaluation window ends there (5.3 "until the car loses control").
+pub const LOSS_OF_CONTROL_SIDESLIP_RAD: f64 = 15.0 * std::f64::consts::PI / 180.0;
+/// Friction use at which the at-the-limit floor applies.
+pub const NEAR_LIMIT_USE: f64 = 0.9;
+/// Time constant of the low-pass on |a| for the friction use, so that 5.5's sensor noise
+/// does not read as friction use.
+const ACCEL_FILTER_S: f64 = 0.05;
+const G: f64 = 9.81;
+
+#[derive(Clone, Debug, Default)]
+pub struct Metrics {
+    pub onset_s: f64,
+    /// End of the evaluation window: the run's end, or where control was lost.
+    pub valid_until_s: f64,
+    pub lost_control_s: Option<f64>,
+    /// Seconds from onset until |mu_hat - mu| <= 0.05 for good (None: never).
+    pub mu_convergence_s: Option<f64>,
+    /// mu_hat - mu at the end of the window.
+    pub final_mu_error: f64,
+    pub max_mu_error_after_onset: f64,
+    pub rmse_vx: f64,
+    pub rmse_vy: f64,
+    pub max_error_vx: f64,
+    pub max_error_vy: f64,
+    /// Share of the samples after onset with mu_lower <= mu <= mu_upper.
+    pub band_coverage: f64,
+    /// Share of the samples after onset with mu_lower <= mu_hat <= mu_upper.
+    pub estimate_in_band: f64,
+    pub mean_band_width: f64,
+    pub min_band_width: f64,
+    /// Widest band from 2 s after onset on, over the samples at friction use >= 0.9 (or all
+    /// of them where the scenario is near the limit by construction); None if there are none.
+    pub near_limit_band_width: Option<f64>,
+    /// Peak of the filtered |a| / (mu g) after onset.
+    pub peak_friction_use: f64,
+    pub informed_share: f64,
+    /// max |mu_hat(t) - mu_hat(onset)| over the window: how far an unobservable mu moved.
+    pub mu_drift: f64,
+}
+
+fn rmse(errors: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (mut sum, mut n, mut max) = (0.0, 0usize, 0.0f64);
+    for e in errors {
+        sum += e * e;
+        n += 1;
+        max = max.max(e.abs());
+    }
+    if n == 0 {
+        (f64::NAN, f64::NAN)
+    } else {
+        ((sum / n as f64).sqrt(), max)
+    }
+}
+
+pub fn evaluate(recording: &Recording, scenario: &Scenario) -> Result<Metrics, String> {
+    let r = &ROLES;
+    let get = |name| recording.require(name);
+    let (t, vx, vy, mu, ax, ay, slip) = (
+        &recording.time,
+        get(r.vx)?,
+        get(r.vy)?,
+        get(r.mu)?,
+        get(r.ax)?,
+        get(r.ay)?,
+        get(r.sideslip)?,
+    );
+    let (vx_est, vy_est, mu_est, lower, upper, informed) = (
+        get(r.vx_est)?,
+        get(r.vy_est)?,
+        get(r.mu_est)?,
+        get(r.mu_lower)?,
+        get(r.mu_upper)?,
+        get(r.mu_informed)?,
+    );
+    if t.len() < 2 {
+        return Err("the run has fewer than two samples".into());
+    }
+    let onset = scenario.onset_s;
+    let lost = (0..t.len()).find(|&k| slip[k].abs() > LOSS_OF_CONTROL_SIDESLIP_RAD);
+    let end = lost.unwrap_or(t.len());
+    let window: Vec<usize> = (0..end).filter(|&k| t[k] >= onset).collect();
+    if window.is_empty() {
+        return Err(format!(
+            "no samples between the onset ({onset} s) and the end of the evaluation"
+        ));
+    }
+    let last = *window.last().unwrap_or(&0);
+    let mu_error = |k: usize| mu_est[k] - mu[k];
+
+    // Converged at the first sample after which every error stays within the tolerance.
+    let mut converged_from = None;
+    for &k in window.iter().rev() {
+        if mu_error(k).abs() > MU_TOLERANCE {
+            break;
+        }
+        converged_from = Some(k);
+    }
+
+    let settled = (0..end).filter(|&k| t[k] >= VELOCITY_SETTLING_S);
+    let (rmse_vx, max_error_vx) = rmse(settled.clone().map(|k| vx_est[k] - vx[k]));
+    let (rmse_vy, max_error_vy) = rmse(settled.map(|k| vy_est[k] - vy[k]));
+
+    let mut use_filtered = (ax[0].hypot(ay[0])) / (mu[0] * G);
+    let mut friction_use = vec![0.0; t.len()];
+    for k in 0..t.len() {
+        let dt = if k == 0 { 0.0 } else { t[k] - t[k - 1] };
+        let alpha = dt / (ACCEL_FILTER_S + dt);
+        use_filtered += alpha * (ax[k].hypot(ay[k]) / (mu[k] * G) - use_filtered);
+        friction_use[k] = use_filtered;
+    }
+
+    let share = |ok: &dyn Fn(usize) -> bool| window.iter().filter(|&&k| ok(k)).count() as f64 / window.len() as f64;
+    let width = |k: usize| upper[k] - lower[k];
+    let near_limit_samples: Vec<usize> = window
+        .iter()
+        .copied()
+        .filter(|&k| t[k] >= onset + 2.0 && (scenario.near_limit || friction_use[k] >= NEAR_LIMIT_USE))
+        .collect();
+
+    Ok(Metrics {
+        onset_s: onset,
+        valid_until_s: t[last],
+        lost_control_s: lost.map(|k| t[k]),
+        mu_convergence_s: converged_from.map(|k| t[k] - onset),
+        final_mu_error: mu_error(last),
+        max_mu_error_after_onset: window.iter().map(|&k| mu_error(k).abs()).fold(0.0, f64::max),
+        rmse_vx,
+        rmse_vy,
+        max_error_vx,
+        max_error_vy,
+        band_coverage: share(&|k| lower[k] <= mu[k] && mu[k] <= upper[k]),
+        estimate_in_band: share(&|k| lower[k] <= mu_est[k] && mu_est[k] <= upper[k]),
+        mean_band_width: window.iter().map(|&k| width(k)).sum::<f64>() / window.len() as f64,
+        min_band_width: window.iter().map(|&k| width(k)).fold(f64::INFINITY, f64::min),
+        near_limit_band_width: near_limit_samples.iter().map(|&k| width(k)).reduce(f64::max),
+        peak_friction_use: window.iter().map(|&k| friction_use[k]).fold(0.0, f64::max),
+        informed_share: share(&|k| informed[k] != 0.0),
+        mu_drift: window
+            .iter()
+            .map(|&k| (mu_est[k] - mu_est[window[0]]).abs())
+            .fold(0.0, f64::max),
+    })
+}

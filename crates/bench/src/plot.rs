@@ -1,0 +1,152 @@
+//! The PNG of one run: true vs estimated vx, vy and mu, the band, and when mu was informed.
+//! Drawn with plotters' bitmap backend and an embedded DejaVu Sans (ab_glyph), so the
+//! machine needs no fontconfig or freetype.
+
+use crate::metrics::ROLES;
+use crate::record::Recording;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+use std::path::Path;
+use std::sync::Once;
+
+const FONT: &str = "sans-serif";
+const TRUTH: RGBColor = RGBColor(20, 20, 20);
+const ESTIMATE: RGBColor = RGBColor(214, 39, 40);
+const BAND: RGBColor = RGBColor(31, 119, 180);
+const INFORMED: RGBColor = RGBColor(44, 160, 44);
+
+fn register_font() -> Result<(), String> {
+    static ONCE: Once = Once::new();
+    let mut result = Ok(());
+    ONCE.call_once(|| {
+        result = plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular())
+            .map_err(|_| "the embedded DejaVu Sans font does not parse".to_string());
+    });
+    result
+}
+
+fn range(series: &[&[f64]], pad: f64) -> (f64, f64) {
+    let (lo, hi) = series
+        .iter()
+        .flat_map(|s| s.iter().copied().filter(|v| v.is_finite()))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    if !lo.is_finite() {
+        return (-1.0, 1.0);
+    }
+    let span = (hi - lo).max(pad);
+    (lo - 0.08 * span, hi + 0.08 * span)
+}
+
+/// Every n-th sample, so that a 20 s run at 1 ms draws 2 000 points per line, not 20 000.
+fn thin<'a>(t: &'a [f64], v: &'a [f64]) -> impl Iterator<Item = (f64, f64)> + 'a {
+    let every = (t.len() / 2000).max(1);
+    t.iter().zip(v).step_by(every).map(|(&a, &b)| (a, b))
+}
+
+pub fn write_png(recording: &Recording, title: &str, path: &Path) -> Result<(), String> {
+    register_font()?;
+    let err = |e: &dyn std::fmt::Display| format!("plot {}: {e}", path.display());
+    let r = &ROLES;
+    let t = recording.time.as_slice();
+    let get = |name| recording.require(name);
+    let root = BitMapBackend::new(path, (1200, 1100)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let root = root.titled(title, (FONT, 24)).map_err(|e| err(&e))?;
+    let panels = root.split_evenly((3, 1));
+    let t_end = t.last().copied().unwrap_or(1.0);
+
+    let signals = [
+        ("vx [m/s]", r.vx, r.vx_est),
+        ("vy [m/s]", r.vy, r.vy_est),
+        ("mu [-]", r.mu, r.mu_est),
+    ];
+    for (panel, (label, truth_name, estimate_name)) in panels.iter().zip(signals) {
+        let truth = get(truth_name)?;
+        let estimate = get(estimate_name)?;
+        let is_mu = truth_name == r.mu;
+        let (lower, upper) = if is_mu {
+            (Some(get(r.mu_lower)?), Some(get(r.mu_upper)?))
+        } else {
+            (None, None)
+        };
+        // The first 2 % of the run are left out of the axis range: estimators report their
+        // initial guess (often 0) at t = 0, which would squash the rest of the curve.
+        let skip = t.len() / 50;
+        let (y0, y1) = if is_mu {
+            (0.0, 1.6)
+        } else {
+            range(&[&truth[skip..], &estimate[skip..]], 0.2)
+        };
+        let mut chart = ChartBuilder::on(panel)
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(64)
+            .build_cartesian_2d(0.0..t_end, y0..y1)
+            .map_err(|e| err(&e))?;
+        chart
+            .configure_mesh()
+            .x_desc("time [s]")
+            .y_desc(label)
+            .label_style((FONT, 15))
+            .axis_desc_style((FONT, 16))
+            .light_line_style(WHITE.mix(0.0))
+            .draw()
+            .map_err(|e| err(&e))?;
+        if let (Some(lower), Some(upper)) = (lower, upper) {
+            let mut outline: Vec<(f64, f64)> = thin(t, upper).collect();
+            outline.extend(thin(t, lower).collect::<Vec<_>>().into_iter().rev());
+            chart
+                .draw_series(std::iter::once(Polygon::new(outline, BAND.mix(0.25).filled())))
+                .map_err(|e| err(&e))?
+                .label("band [mu_lower, mu_upper]")
+                .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], BAND.mix(0.25).filled()));
+            // The informed flag as a strip along the bottom of the mu panel.
+            let informed = get(r.mu_informed)?;
+            let strip = (y1 - y0) * 0.03;
+            let every = (t.len() / 2000).max(1);
+            let bars = (0..t.len().saturating_sub(every))
+                .step_by(every)
+                .filter(|&k| informed[k] != 0.0)
+                .map(|k| {
+                    Rectangle::new(
+                        [(t[k], y0), (t[(k + every).min(t.len() - 1)], y0 + strip)],
+                        INFORMED.filled(),
+                    )
+                });
+            chart
+                .draw_series(bars)
+                .map_err(|e| err(&e))?
+                .label("mu_informed")
+                .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], INFORMED.filled()));
+        }
+        chart
+            .draw_series(LineSeries::new(thin(t, truth), TRUTH.stroke_width(2)))
+            .map_err(|e| err(&e))?
+            .label(format!(
+                "true {}",
+                truth_name.split('.').next_back().unwrap_or(truth_name)
+            ))
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], TRUTH.stroke_width(2)));
+        chart
+            .draw_series(LineSeries::new(thin(t, estimate), ESTIMATE.stroke_width(2)))
+            .map_err(|e| err(&e))?
+            .label(
+                estimate_name
+                    .split('.')
+                    .next_back()
+                    .unwrap_or(estimate_name)
+                    .to_string(),
+            )
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], ESTIMATE.stroke_width(2)));
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font((FONT, 15))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .draw()
+            .map_err(|e| err(&e))?;
+    }
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}

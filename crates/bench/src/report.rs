@@ -1,0 +1,112 @@
+//! Markdown tables of metrics: one row per run for the console and the robustness report,
+//! and the summary with both modes side by side and the paper's figure beside them.
+
+use crate::metrics::Metrics;
+use crate::runner::Run;
+use crate::variant::Mode;
+use std::fmt::Write;
+
+fn seconds(value: Option<f64>) -> String {
+    value.map_or("never".into(), |s| format!("{s:.2} s"))
+}
+
+fn num(value: f64, digits: usize) -> String {
+    if value.is_finite() {
+        format!("{value:.digits$}")
+    } else {
+        "n/a".into()
+    }
+}
+
+fn percent(value: f64) -> String {
+    format!("{:.1} %", value * 100.0)
+}
+
+/// The convergence time, with the reason when there is none to speak of.
+fn convergence(m: &Metrics, unobservable: bool) -> String {
+    if unobservable {
+        "n/a (held)".into()
+    } else {
+        seconds(m.mu_convergence_s)
+    }
+}
+
+pub fn runs_table(runs: &[&Run]) -> String {
+    let mut out = String::from(
+        "| scenario | variant | t(mu ±0.05) | final mu err | RMSE vx | RMSE vy | max err vx / vy | band coverage | mu_est in band | mean band width | peak friction use | informed | lost control |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for run in runs {
+        let m = &run.metrics;
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {:+.3} | {} m/s | {} m/s | {} / {} m/s | {} | {} | {} | {} | {} | {} |",
+            run.scenario.id,
+            run.variant.label(),
+            convergence(m, run.scenario.unobservable),
+            m.final_mu_error,
+            num(m.rmse_vx, 3),
+            num(m.rmse_vy, 3),
+            num(m.max_error_vx, 2),
+            num(m.max_error_vy, 2),
+            percent(m.band_coverage),
+            percent(m.estimate_in_band),
+            num(m.mean_band_width, 3),
+            num(m.peak_friction_use, 2),
+            percent(m.informed_share),
+            m.lost_control_s.map_or("no".into(), |t| format!("at {t:.2} s")),
+        );
+    }
+    out
+}
+
+/// One row per scenario: paper and extended mode side by side, the paper's figure third.
+pub fn summary_table(runs: &[Run]) -> String {
+    let mut out = String::from(
+        "| scenario | peak friction use | t(mu ±0.05) paper | t(mu ±0.05) extended | paper reports | final mu err paper / ext | RMSE vx paper / ext | RMSE vy paper / ext | band coverage paper / ext | band width paper / ext |\n\
+         |---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    let mut ids: Vec<&str> = Vec::new();
+    for run in runs {
+        if !ids.contains(&run.scenario.id.as_str()) {
+            ids.push(&run.scenario.id);
+        }
+    }
+    for id in ids {
+        let find = |mode| runs.iter().find(|r| r.scenario.id == id && r.variant.mode == mode);
+        let (Some(p), Some(e)) = (find(Mode::Paper), find(Mode::Extended)) else {
+            continue;
+        };
+        let (pm, em) = (&p.metrics, &e.metrics);
+        let paper = p
+            .scenario
+            .paper
+            .as_ref()
+            .map_or("—".into(), |f| match f.mu_convergence {
+                Some(s) => format!("{s:.0} s ({})", f.result),
+                None => f.result.clone(),
+            });
+        let unobs = p.scenario.unobservable;
+        let _ = writeln!(
+            out,
+            "| {} {} | {} | {} | {} | {} | {:+.3} / {:+.3} | {} / {} | {} / {} | {} / {} | {} / {} |",
+            id,
+            p.scenario.title.split(':').next().unwrap_or(""),
+            num(em.peak_friction_use, 2),
+            convergence(pm, unobs),
+            convergence(em, unobs),
+            paper,
+            pm.final_mu_error,
+            em.final_mu_error,
+            num(pm.rmse_vx, 3),
+            num(em.rmse_vx, 3),
+            num(pm.rmse_vy, 3),
+            num(em.rmse_vy, 3),
+            percent(pm.band_coverage),
+            percent(em.band_coverage),
+            num(pm.mean_band_width, 2),
+            num(em.mean_band_width, 2),
+        );
+    }
+    out
+}

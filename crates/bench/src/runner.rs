@@ -1,0 +1,68 @@
+//! One scenario in one variant: simulate, evaluate, and write the run's CSV and PNG.
+
+use crate::master::{Timing, simulate};
+use crate::metrics::{Metrics, evaluate};
+use crate::record::Recording;
+use crate::scenario::Scenario;
+use crate::ssp::Ssp;
+use crate::variant::{Options, Variant, experiment};
+use std::path::{Path, PathBuf};
+
+pub struct Run {
+    pub scenario: Scenario,
+    pub variant: Variant,
+    pub recording: Recording,
+    pub metrics: Metrics,
+    pub timing: Timing,
+}
+
+pub fn run(ssp: &Ssp, scenario: &Scenario, variant: &Variant, options: &Options) -> Result<Run, String> {
+    let experiment = experiment(scenario, variant, &ssp.system, options)?;
+    let outcome =
+        simulate(ssp, &experiment).map_err(|e| format!("scenario {} ({}): {e}", scenario.id, variant.label()))?;
+    let metrics = evaluate(&outcome.recording, scenario).map_err(|e| format!("scenario {}: {e}", scenario.id))?;
+    Ok(Run {
+        scenario: scenario.clone(),
+        variant: variant.clone(),
+        recording: outcome.recording,
+        metrics,
+        timing: outcome.timing,
+    })
+}
+
+/// File-name-safe form of a scenario id ("5.4" stays, "mu step" becomes "mu-step").
+pub fn slug(text: &str) -> String {
+    text.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '.' || c == '-' {
+                c
+            } else {
+                '-'
+            }
+        })
+        .collect()
+}
+
+impl Run {
+    /// Writes `<dir>/<scenario>/<variant>.csv` and `.png`; returns both paths.
+    pub fn write(&self, dir: &Path, plot: bool) -> Result<Vec<PathBuf>, String> {
+        let folder = dir.join(slug(&self.scenario.id));
+        std::fs::create_dir_all(&folder).map_err(|e| format!("cannot create {}: {e}", folder.display()))?;
+        let stem = folder.join(slug(&self.variant.label()));
+        let csv = stem.with_extension("csv");
+        self.recording.write_csv(&csv)?;
+        let mut written = vec![csv];
+        if plot {
+            let png = stem.with_extension("png");
+            let title = format!(
+                "{} [{}]: {}",
+                self.scenario.id,
+                self.variant.label(),
+                self.scenario.title
+            );
+            crate::plot::write_png(&self.recording, &title, &png)?;
+            written.push(png);
+        }
+        Ok(written)
+    }
+}

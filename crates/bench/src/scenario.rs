@@ -1,0 +1,395 @@
+//! Scenario files (scenarios/*.toml): what the driver and the road do, which parameters
+//! differ from the SSD's, and what the paper reports. Values may be given in degrees, km/h
+//! or percent; they are converted to SI here, once. Every error names the file, the line
+//! and the key.
+
+use crate::signal::Signal;
+use crate::ssp::Value;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+use toml::Spanned;
+
+/// The paper's own figure for a scenario (section 5), for the summary's third column.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PaperFigure {
+    /// Seconds until mu_hat converged, as the paper reports it.
+    pub mu_convergence: Option<f64>,
+    /// The paper's words.
+    pub result: String,
+}
+
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    pub id: String,
+    pub title: String,
+    pub file: PathBuf,
+    pub duration_s: f64,
+    /// When the manoeuvre starts to excite the tires (or the road changes): the metrics'
+    /// clock for convergence starts here.
+    pub onset_s: f64,
+    /// The at-the-limit floor applies whatever the measured friction use (5.3, mu step).
+    pub near_limit: bool,
+    /// mu is not observable here (straight driving): the observer must hold it.
+    pub unobservable: bool,
+    pub paper: Option<PaperFigure>,
+    pub inputs: BTreeMap<String, Signal>,
+    /// (component, variable, value) in SI units.
+    pub parameters: Vec<(String, String, Value)>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct File {
+    id: String,
+    title: String,
+    duration: Spanned<f64>,
+    onset: Spanned<f64>,
+    #[serde(default)]
+    near_limit: bool,
+    #[serde(default)]
+    unobservable: bool,
+    paper: Option<PaperFigure>,
+    inputs: BTreeMap<Spanned<String>, InputSpec>,
+    #[serde(default)]
+    parameters: BTreeMap<Spanned<String>, Spanned<ParameterSpec>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct InputSpec {
+    unit: Option<Spanned<String>>,
+    value: Option<f64>,
+    points: Option<Spanned<Vec<[f64; 2]>>>,
+    sine: Option<SineSpec>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SineSpec {
+    amplitude: f64,
+    /// Hz
+    frequency: f64,
+    /// s
+    start: f64,
+    cycles: f64,
+    #[serde(default)]
+    offset: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum ParameterSpec {
+    Boolean(bool),
+    Integer(i64),
+    Real(f64),
+    WithUnit { value: f64, unit: String },
+}
+
+/// The units a scenario may use and their factor to SI.
+pub const UNITS: &[(&str, f64)] = &[
+    ("1", 1.0),
+    ("rad", 1.0),
+    ("deg", std::f64::consts::PI / 180.0),
+    ("m/s", 1.0),
+    ("km/h", 1.0 / 3.6),
+    ("%", 0.01),
+    ("N.m", 1.0),
+    ("s", 1.0),
+];
+
+fn unit_factor(unit: &str) -> Option<f64> {
+    UNITS.iter().find(|(u, _)| *u == unit).map(|(_, f)| *f)
+}
+
+fn known_units() -> String {
+    UNITS
+        .iter()
+        .map(|(u, _)| format!("\"{u}\""))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+struct Source<'a> {
+    file: &'a Path,
+    text: &'a str,
+}
+
+impl Source<'_> {
+    fn line(&self, span: &Range<usize>) -> usize {
+        let end = span.start.min(self.text.len());
+        self.text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
+    }
+
+    /// The dotted key whose line holds `span`: the nearest [table] header above it plus the
+    /// key left of `=` (toml's own messages say what is wrong, not always where).
+    fn key_at(&self, span: &Range<usize>) -> Option<String> {
+        let line = self.line(span);
+        let lines: Vec<&str> = self.text.lines().collect();
+        let own = lines.get(line - 1)?;
+        let key = own.split_once('=').map(|(k, _)| k.trim().to_string());
+        let table = lines[..line - 1]
+            .iter()
+            .rev()
+            .map(|l| l.trim())
+            .find(|l| l.starts_with('['))
+            .map(|l| l.trim_matches(|c| c == '[' || c == ']').to_string());
+        match (table, key) {
+            (Some(table), Some(key)) => Some(format!("{table}.{key}")),
+            (None, Some(key)) => Some(key),
+            (Some(table), None) => Some(table),
+            (None, None) => None,
+        }
+    }
+
+    fn error(&self, span: &Range<usize>, key: &str, message: &str) -> String {
+        format!(
+            "{} line {}, key `{key}`: {message}",
+            self.file.display(),
+            self.line(span)
+        )
+    }
+}
+
+fn signal(source: &Source, key: &str, span: &Range<usize>, spec: InputSpec) -> Result<Signal, String> {
+    let factor = match &spec.unit {
+        Some(unit) => unit_factor(unit.get_ref()).ok_or_else(|| {
+            source.error(
+                &unit.span(),
+                &format!("{key}.unit"),
+                &format!("unknown unit \"{}\" (known: {})", unit.get_ref(), known_units()),
+            )
+        })?,
+        None => 1.0,
+    };
+    let raw = match (spec.value, spec.points, spec.sine) {
+        (Some(v), None, None) => Signal::Constant(v),
+        (None, Some(points), None) => {
+            let list = points.get_ref();
+            if list.is_empty() {
+                return Err(source.error(
+                    &points.span(),
+                    &format!("{key}.points"),
+                    "needs at least one [time, value] pair",
+                ));
+            }
+            if let Some(pair) = list.windows(2).find(|w| !(w[1][0] > w[0][0])) {
+                let message = format!(
+                    "times must increase strictly, but {} follows {}",
+                    pair[1][0], pair[0][0]
+                );
+                return Err(source.error(&points.span(), &format!("{key}.points"), &message));
+            }
+            Signal::Points(list.iter().map(|p| (p[0], p[1])).collect())
+        }
+        (None, None, Some(s)) => {
+            if !(s.frequency > 0.0 && s.cycles > 0.0) {
+                return Err(source.error(span, &format!("{key}.sine"), "frequency and cycles must be positive"));
+            }
+            Signal::Sine {
+                offset: s.offset,
+                amplitude: s.amplitude,
+                frequency_hz: s.frequency,
+                start_s: s.start,
+                cycles: s.cycles,
+            }
+        }
+        _ => return Err(source.error(span, key, "give exactly one of `value`, `points` or `sine`")),
+    };
+    Ok(raw.scaled(factor))
+}
+
+fn parameter(
+    source: &Source,
+    key: &Spanned<String>,
+    spec: &Spanned<ParameterSpec>,
+) -> Result<(String, String, Value), String> {
+    let name = key.get_ref();
+    let full_key = format!("parameters.\"{name}\"");
+    let (component, variable) = name.split_once('.').ok_or_else(|| {
+        source.error(
+            &key.span(),
+            &full_key,
+            "parameter names are Component.variable, e.g. \"Plant.initialSpeed\"",
+        )
+    })?;
+    let value = match spec.get_ref() {
+        ParameterSpec::Boolean(b) => Value::Boolean(*b),
+        ParameterSpec::Integer(i) => Value::Integer(*i),
+        ParameterSpec::Real(x) => Value::Real(*x),
+        ParameterSpec::WithUnit { value, unit } => {
+            let factor = unit_factor(unit).ok_or_else(|| {
+                source.error(
+                    &spec.span(),
+                    &full_key,
+                    &format!("unknown unit \"{unit}\" (known: {})", known_units()),
+                )
+            })?;
+            Value::Real(value * factor)
+        }
+    };
+    Ok((component.to_string(), variable.to_string(), value))
+}
+
+impl Scenario {
+    pub fn parse(file: &Path, text: &str) -> Result<Scenario, String> {
+        let source = Source { file, text };
+        let raw: File = toml::from_str(text).map_err(|e| match e.span() {
+            Some(span) => match source.key_at(&span) {
+                Some(key) => source.error(&span, &key, e.message().trim()),
+                None => format!("{} line {}: {}", file.display(), source.line(&span), e.message().trim()),
+            },
+            None => format!("{}: {}", file.display(), e.message().trim()),
+        })?;
+        for (value, key) in [(&raw.duration, "duration"), (&raw.onset, "onset")] {
+            if !(*value.get_ref() >= 0.0 && value.get_ref().is_finite()) {
+                return Err(source.error(&value.span(), key, "must be a finite number of seconds >= 0"));
+            }
+        }
+        if *raw.duration.get_ref() <= *raw.onset.get_ref() {
+            return Err(source.error(&raw.duration.span(), "duration", "must be later than `onset`"));
+        }
+        let mut inputs = BTreeMap::new();
+        for (name, spec) in raw.inputs {
+            let key = format!("inputs.{}", name.get_ref());
+            let signal = signal(&source, &key, &name.span(), spec)?;
+            inputs.insert(name.into_inner(), signal);
+        }
+        let parameters = raw
+            .parameters
+            .iter()
+            .map(|(key, spec)| parameter(&source, key, spec))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Scenario {
+            id: raw.id,
+            title: raw.title,
+            file: file.to_path_buf(),
+            duration_s: raw.duration.into_inner(),
+            onset_s: raw.onset.into_inner(),
+            near_limit: raw.near_limit,
+            unobservable: raw.unobservable,
+            paper: raw.paper,
+            inputs,
+            parameters,
+        })
+    }
+
+    pub fn load(file: &Path) -> Result<Scenario, String> {
+        let text =
+            std::fs::read_to_string(file).map_err(|e| format!("cannot read scenario {}: {e}", file.display()))?;
+        Scenario::parse(file, &text)
+    }
+
+    /// Every scenarios/*.toml in `dir`, sorted by file name.
+    pub fn load_dir(dir: &Path) -> Result<Vec<Scenario>, String> {
+        let entries =
+            std::fs::read_dir(dir).map_err(|e| format!("cannot read scenario directory {}: {e}", dir.display()))?;
+        let mut files: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+            .collect();
+        files.sort();
+        if files.is_empty() {
+            return Err(format!("{} holds no *.toml scenario", dir.display()));
+        }
+        files.iter().map(|f| Scenario::load(f)).collect()
+    }
+
+    /// A scenario by id ("5.4"), file stem ("5.4-j-turn") or path.
+    pub fn find(dir: &Path, name: &str) -> Result<Scenario, String> {
+        let as_path = Path::new(name);
+        if as_path.extension().is_some_and(|x| x == "toml") {
+            return Scenario::load(as_path);
+        }
+        let all = Scenario::load_dir(dir)?;
+        let ids: Vec<String> = all.iter().map(|s| s.id.clone()).collect();
+        all.into_iter()
+            .find(|s| s.id == name || s.file.file_stem().is_some_and(|stem| stem == name))
+            .ok_or_else(|| format!("no scenario \"{name}\" in {} (ids: {})", dir.display(), ids.join(", ")))
+    }
+
+    /// Whether the driver steers at all: turns get a mirrored twin in the sweeps.
+    pub fn steers(&self, steering_input: &str) -> bool {
+        self.inputs.get(steering_input).is_some_and(|s| !s.is_zero())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = r#"
+id = "x"
+title = "test"
+duration = 5
+onset = 1.0
+
+[inputs.steeringWheelAngle]
+unit = "deg"
+points = [[0, 0], [1, 0], [2, 90]]
+
+[inputs.speedSetpoint]
+unit = "km/h"
+value = 72
+
+[parameters]
+"Plant.initialSpeed" = { value = 72, unit = "km/h" }
+"Plant.noiseSeed" = 3
+"Observer.mu_init" = 1.0
+"#;
+
+    fn parse(text: &str) -> Result<Scenario, String> {
+        Scenario::parse(Path::new("s.toml"), text)
+    }
+
+    #[test]
+    fn converts_units() {
+        let s = parse(GOOD).unwrap();
+        assert!((s.inputs["steeringWheelAngle"].value(2.0) - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        assert!((s.inputs["speedSetpoint"].value(0.0) - 20.0).abs() < 1e-12);
+        assert!(
+            s.parameters.contains(
+                &("Plant.noiseSeed"
+                    .split_once('.')
+                    .map(|(a, b)| (a.into(), b.into(), Value::Integer(3)))
+                    .unwrap())
+            )
+        );
+        assert!(
+            s.parameters
+                .iter()
+                .any(|(c, v, x)| c == "Plant" && v == "initialSpeed" && (x.as_f64() - 20.0).abs() < 1e-12)
+        );
+    }
+
+    #[test]
+    fn errors_name_line_and_key() {
+        let bad_unit = GOOD.replace("unit = \"deg\"", "unit = \"degrees\"");
+        let e = parse(&bad_unit).unwrap_err();
+        assert!(
+            e.contains("line 8") && e.contains("inputs.steeringWheelAngle.unit") && e.contains("degrees"),
+            "{e}"
+        );
+
+        let typo = GOOD.replace("duration = 5", "durration = 5");
+        let e = parse(&typo).unwrap_err();
+        assert!(e.contains("line 4") && e.contains("durration"), "{e}");
+
+        let wrong_type = GOOD.replace("onset = 1.0", "onset = \"soon\"");
+        let e = parse(&wrong_type).unwrap_err();
+        assert!(e.contains("line 5") && e.contains("onset"), "{e}");
+
+        let backwards = GOOD.replace("[2, 90]", "[0.5, 90]");
+        let e = parse(&backwards).unwrap_err();
+        assert!(
+            e.contains("line 9") && e.contains("points") && e.contains("increase"),
+            "{e}"
+        );
+
+        let no_component = GOOD.replace("\"Observer.mu_init\"", "\"mu_init\"");
+        let e = parse(&no_component).unwrap_err();
+        assert!(e.contains("line 18") && e.contains("mu_init"), "{e}");
+    }
+}

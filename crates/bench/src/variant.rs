@@ -1,0 +1,149 @@
+//! One way of running a scenario: observer mode, initial mu, turn direction, and an
+//! observer parameter deliberately off from the plant's. Turns a scenario into the
+//! master's experiment.
+
+use crate::master::Experiment;
+use crate::metrics::ROLES;
+use crate::scenario::Scenario;
+use crate::ssp::{System, Value};
+use std::collections::BTreeMap;
+use std::fmt;
+
+/// The observer component's name in the SSD and its mode parameter (interface.md).
+pub const OBSERVER: &str = "Observer";
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Mode {
+    Paper,
+    Extended,
+}
+
+impl Mode {
+    pub const BOTH: [Mode; 2] = [Mode::Paper, Mode::Extended];
+
+    /// The `observerMode` enumeration value (paper = 1, extended = 2).
+    pub fn value(self) -> i64 {
+        match self {
+            Mode::Paper => 1,
+            Mode::Extended => 2,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Paper => "paper",
+            Mode::Extended => "extended",
+        }
+    }
+}
+
+impl fmt::Display for Mode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Variant {
+    pub mode: Mode,
+    /// Observer's mu_init; None keeps the SSD's / FMU's value.
+    pub mu_init: Option<f64>,
+    /// Right-hand version of a turn: the steering input negated.
+    pub mirrored: bool,
+    /// An observer parameter scaled against the value the SSD binds (e.g. ("Cy", 1.2)).
+    pub scale: Option<(String, f64)>,
+}
+
+impl Variant {
+    pub fn new(mode: Mode) -> Variant {
+        Variant {
+            mode,
+            mu_init: None,
+            mirrored: false,
+            scale: None,
+        }
+    }
+
+    /// A short, file-name-safe label: "extended", "extended-mu1.0-right-Cy+20%".
+    pub fn label(&self) -> String {
+        let mut label = self.mode.name().to_string();
+        if let Some(mu) = self.mu_init {
+            label += &format!("-mu{mu:.1}");
+        }
+        if self.mirrored {
+            label += "-right";
+        }
+        if let Some((name, factor)) = &self.scale {
+            label += &format!("-{name}{:+.0}%", (factor - 1.0) * 100.0);
+        }
+        label
+    }
+}
+
+pub struct Options {
+    pub step_s: f64,
+    /// Overrides the scenario's duration (CI runs short horizons).
+    pub duration_s: Option<f64>,
+    /// Extra parameter overrides from the command line, applied last.
+    pub parameters: Vec<(String, String, Value)>,
+    pub replace: BTreeMap<String, std::path::PathBuf>,
+}
+
+impl Default for Options {
+    fn default() -> Options {
+        Options {
+            step_s: 1e-3,
+            duration_s: None,
+            parameters: Vec::new(),
+            replace: BTreeMap::new(),
+        }
+    }
+}
+
+/// The value the SSD binds to `component.variable`, which a scaled variant multiplies.
+fn bound_value(system: &System, component: &str, variable: &str) -> Result<f64, String> {
+    system
+        .component(component)
+        .and_then(|c| c.parameters.iter().rev().find(|(n, _)| n == variable))
+        .map(|(_, v)| v.as_f64())
+        .ok_or(format!(
+            "cannot scale {component}.{variable}: the SSD binds no value to it (bind the plant-consistent value there)"
+        ))
+}
+
+pub fn experiment(
+    scenario: &Scenario,
+    variant: &Variant,
+    system: &System,
+    options: &Options,
+) -> Result<Experiment, String> {
+    let mut inputs = scenario.inputs.clone();
+    if variant.mirrored {
+        let steering = inputs.get_mut(ROLES.steering).ok_or(format!(
+            "scenario {} has no {} input to mirror",
+            scenario.id, ROLES.steering
+        ))?;
+        *steering = steering.scaled(-1.0);
+    }
+    let mut parameters = scenario.parameters.clone();
+    parameters.push((
+        OBSERVER.into(),
+        "observerMode".into(),
+        Value::Integer(variant.mode.value()),
+    ));
+    if let Some(mu) = variant.mu_init {
+        parameters.push((OBSERVER.into(), "mu_init".into(), Value::Real(mu)));
+    }
+    if let Some((name, factor)) = &variant.scale {
+        let base = bound_value(system, OBSERVER, name)?;
+        parameters.push((OBSERVER.into(), name.clone(), Value::Real(base * factor)));
+    }
+    parameters.extend(options.parameters.iter().cloned());
+    Ok(Experiment {
+        stop_s: options.duration_s.unwrap_or(scenario.duration_s),
+        step_s: options.step_s,
+        inputs,
+        parameters,
+        replace: options.replace.clone(),
+    })
+}
