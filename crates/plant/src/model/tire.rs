@@ -111,7 +111,9 @@ impl TireParams {
         // Normalized slips: 1 at the pure-slip peak.
         let kn = kappa * b_x / self.peak_arg_x;
         let an = alpha_rad * b_y / self.peak_arg_y;
-        let s = kn.hypot(an);
+        // Not hypot(): both are far below the overflow range (|kn|, |an| < 1e20 even for a
+        // lifted wheel, where D is floored), and sqrt is one instruction.
+        let s = (kn * kn + an * an).sqrt();
         let fx = d_x * mf_ratio(self.shape_x, self.curvature_x, s * self.peak_arg_x) * self.peak_arg_x * kn;
         let fy = d_y * mf_ratio(self.shape_y, self.curvature_y, s * self.peak_arg_y) * self.peak_arg_y * an;
         TireForces { fx_n: fx, fy_n: fy }

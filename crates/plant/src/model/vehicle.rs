@@ -30,6 +30,12 @@
 //! Quasi-static load transfer depends on the accelerations, which depend on the forces,
 //! which depend on the loads: this algebraic loop is solved by fixed-point iteration in
 //! every right-hand-side evaluation (a contraction: the gain is about mu h / L < 0.3).
+//! The iteration is accelerated (Anderson mixing of depth 1, which is exact for an affine
+//! map) and, inside a step, starts from the accelerations of the previous RK4 stage; the
+//! stopping rule (a pass that changes the accelerations by less than 1e-7 m/s^2) and
+//! what is reported at the fixed point are those of the plain iteration. The solve at
+//! the current state (outputs and sensors) always starts from zero, so the outputs are a
+//! function of the state and the held inputs alone.
 
 use super::io::{MAX_SUBSTEPS, PlantInputs, PlantOutputs, StepError};
 use super::loads::normal_loads;
@@ -55,6 +61,31 @@ const KAPPA: usize = 7;
 const TAN_ALPHA: usize = 11;
 const Z: usize = 15;
 
+/// Most passes of the load fixed point per right-hand side.
+const MAX_LOAD_PASSES: usize = 12;
+/// The fixed point stops after a pass that changes |ax| + |ay| by less than this (m/s^2).
+const LOAD_TOLERANCE_MPS2: f64 = 1e-7;
+
+/// What the right-hand side needs from the inputs that does not change within a step:
+/// the road-wheel angles and their sines and cosines.
+#[derive(Clone, Copy, Debug)]
+struct Steering {
+    delta: [f64; 4],
+    sin_d: [f64; 4],
+    cos_d: [f64; 4],
+}
+
+impl Steering {
+    fn new(p: &PlantParams, u: &PlantInputs) -> Steering {
+        let delta = wheel_angles(p, u.steering_wheel_angle_rad);
+        Steering {
+            delta,
+            sin_d: delta.map(f64::sin),
+            cos_d: delta.map(f64::cos),
+        }
+    }
+}
+
 /// Everything one right-hand-side evaluation produces besides the derivative.
 #[derive(Clone, Copy, Debug, Default)]
 struct Aux {
@@ -78,6 +109,9 @@ pub struct Plant {
     pos_x_m: [f64; 4],
     pos_y_m: [f64; 4],
     state: PlantState,
+    /// The right-hand side's by-products at `state` with `state.inputs` (a function of
+    /// the state alone: recomputed whenever the state changes), for the outputs.
+    current: Aux,
 }
 
 impl Plant {
@@ -98,6 +132,7 @@ impl Plant {
             pos_x_m: [p.lf_m, p.lf_m, -p.lr_m, -p.lr_m],
             pos_y_m: [hf, -hf, hr, -hr],
             state: Plant::initial_state_placeholder(),
+            current: Aux::default(),
         };
         plant.reset();
         Ok(plant)
@@ -132,6 +167,13 @@ impl Plant {
     /// Replaces the complete state (e.g. from [`PlantState::from_bytes`]).
     pub fn set_state(&mut self, s: PlantState) {
         self.state = s;
+        self.current = self.evaluate_current();
+    }
+
+    /// The right-hand side at the current state with the held inputs, solved from rest.
+    fn evaluate_current(&self) -> Aux {
+        let steering = Steering::new(&self.params, &self.state.inputs);
+        self.rhs(&self.pack(), &self.state.inputs, &steering, (0.0, 0.0)).1
     }
 
     /// Back to the initial state of [`Plant::new`], including the noise seed.
@@ -176,8 +218,10 @@ impl Plant {
         let h = dt_s / n as f64;
         let saved = self.state;
         let mut x = self.pack();
+        let steering = Steering::new(&self.params, inputs);
+        let mut accel = (self.current.ax_mps2, self.current.ay_mps2);
         for _ in 0..n {
-            self.rk4(&mut x, inputs, h);
+            self.rk4(&mut x, inputs, &steering, h, &mut accel);
         }
         if x.iter().any(|v| !v.is_finite()) {
             self.state = saved;
@@ -193,8 +237,7 @@ impl Plant {
     /// The outputs at the current state: sensors from the held sample, truth evaluated
     /// from the state and the held inputs. Valid right after `new()`.
     pub fn outputs(&self) -> PlantOutputs {
-        let x = self.pack();
-        let (_, a) = self.rhs(&x, &self.state.inputs);
+        let a = &self.current;
         let s = &self.state;
         PlantOutputs {
             ax_mps2: s.sensor.ax_mps2,
@@ -217,8 +260,8 @@ impl Plant {
 
     /// Draws the sensor sample for the current state (truth plus uniform noise).
     fn sample_sensors(&mut self) {
-        let x = self.pack();
-        let (_, a) = self.rhs(&x, &self.state.inputs);
+        self.current = self.evaluate_current();
+        let a = self.current;
         let p = &self.params;
         let mut rng = Rng { s: self.state.rng };
         // Always seven draws in a fixed order, whatever the noise levels, so the sequence
@@ -267,7 +310,9 @@ impl Plant {
 
     /// One classical RK4 step; the slip bounds are re-imposed afterwards because the
     /// bounded derivative alone cannot stop an RK4 combination from overshooting them.
-    fn rk4(&self, x: &mut [f64; NX], u: &PlantInputs, h: f64) {
+    /// `accel` is the starting point of the load fixed point; it is left at the last
+    /// stage's accelerations for the next call.
+    fn rk4(&self, x: &mut [f64; NX], u: &PlantInputs, steering: &Steering, h: f64, accel: &mut (f64, f64)) {
         let add = |x: &[f64; NX], k: &[f64; NX], c: f64| {
             let mut y = *x;
             for i in 0..NX {
@@ -275,10 +320,11 @@ impl Plant {
             }
             y
         };
-        let (k1, _) = self.rhs(x, u);
-        let (k2, _) = self.rhs(&add(x, &k1, 0.5 * h), u);
-        let (k3, _) = self.rhs(&add(x, &k2, 0.5 * h), u);
-        let (k4, _) = self.rhs(&add(x, &k3, h), u);
+        let (k1, a) = self.rhs(x, u, steering, *accel);
+        let (k2, a) = self.rhs(&add(x, &k1, 0.5 * h), u, steering, (a.ax_mps2, a.ay_mps2));
+        let (k3, a) = self.rhs(&add(x, &k2, 0.5 * h), u, steering, (a.ax_mps2, a.ay_mps2));
+        let (k4, a) = self.rhs(&add(x, &k3, h), u, steering, (a.ax_mps2, a.ay_mps2));
+        *accel = (a.ax_mps2, a.ay_mps2);
         for i in 0..NX {
             x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
@@ -289,10 +335,11 @@ impl Plant {
     }
 
     /// The right-hand side: state derivative and the quantities the outputs need.
-    fn rhs(&self, x: &[f64; NX], u: &PlantInputs) -> ([f64; NX], Aux) {
+    /// `accel0` is where the load fixed point starts.
+    fn rhs(&self, x: &[f64; NX], u: &PlantInputs, steering: &Steering, accel0: (f64, f64)) -> ([f64; NX], Aux) {
         let p = &self.params;
         let (vx, vy, r) = (x[VX], x[VY], x[R]);
-        let delta = wheel_angles(p, u.steering_wheel_angle_rad);
+        let delta = steering.delta;
         let mut omega = [0.0; 4];
         omega.copy_from_slice(&x[OMEGA..OMEGA + 4]);
 
@@ -305,7 +352,7 @@ impl Plant {
             torque_nm: torque,
             ..Aux::default()
         };
-        let (sin_d, cos_d) = (delta.map(f64::sin), delta.map(f64::cos));
+        let (sin_d, cos_d) = (&steering.sin_d, &steering.cos_d);
 
         // Slip dynamics and the effective slips that make the force.
         for i in 0..4 {
@@ -342,10 +389,12 @@ impl Plant {
         let c_drag = 0.5 * p.air_density_kgpm3 * p.drag_area_m2 * v;
         let (drag_x, drag_y) = (c_drag * vx, c_drag * vy);
 
-        // Fixed point of loads <-> accelerations (see the module docs).
-        let (mut ax, mut ay) = (0.0, 0.0);
+        // Fixed point a = F(a) of loads <-> accelerations (see the module docs).
+        let (mut ax, mut ay) = accel0;
         let mut fb = [(0.0, 0.0); 4];
-        for _ in 0..12 {
+        // The previous pass (a, F(a)), for the Anderson step.
+        let mut previous: Option<((f64, f64), (f64, f64))> = None;
+        for pass in 1..=MAX_LOAD_PASSES {
             aux.fz_n = normal_loads(p, ax, ay);
             let (mut sx, mut sy) = (0.0, 0.0);
             for i in 0..4 {
@@ -363,14 +412,17 @@ impl Plant {
             let ax_new = (sx - drag_x) / p.mass_kg;
             let ay_new = (sy - drag_y) / p.mass_kg;
             let change = (ax_new - ax).abs() + (ay_new - ay).abs();
-            ax = ax_new;
-            ay = ay_new;
-            if change < 1e-7 {
+            if change < LOAD_TOLERANCE_MPS2 || pass == MAX_LOAD_PASSES {
+                ax = ax_new;
+                ay = ay_new;
                 break;
             }
+            let next = anderson((ax, ay), (ax_new, ay_new), previous);
+            previous = Some(((ax, ay), (ax_new, ay_new)));
+            (ax, ay) = next;
         }
-        // The loads above belong to the accelerations of the previous pass; the forces
-        // are consistent with them, and the remaining mismatch is below 1e-7 m/s^2
+        // The loads above belong to the accelerations the last pass started from; the
+        // forces are consistent with them, and the remaining mismatch is below 1e-7 m/s^2
         // (a load error below 1e-4 N).
         aux.ax_mps2 = ax;
         aux.ay_mps2 = ay;
@@ -388,4 +440,27 @@ impl Plant {
         dx[Z] = if cmd.integrate { u.speed_setpoint_mps - vx } else { 0.0 };
         (dx, aux)
     }
+}
+
+/// The next point of the fixed-point iteration `a = F(a)` from the current pass
+/// `(a, fa = F(a))` and the previous one: Anderson mixing of depth 1,
+/// `a+ = fa - theta (fa - fa_prev)` with `theta` minimizing the residual
+/// `|r - theta (r - r_prev)|`, `r = F(a) - a`. Exact for an affine map in one dimension,
+/// superlinear here; the plain step `a+ = F(a)` when there is no previous pass or the
+/// residuals did not change.
+fn anderson(a: (f64, f64), fa: (f64, f64), previous: Option<((f64, f64), (f64, f64))>) -> (f64, f64) {
+    let Some((a_prev, fa_prev)) = previous else {
+        return fa;
+    };
+    let r = (fa.0 - a.0, fa.1 - a.1);
+    let dr = (r.0 - (fa_prev.0 - a_prev.0), r.1 - (fa_prev.1 - a_prev.1));
+    let dr2 = dr.0 * dr.0 + dr.1 * dr.1;
+    if !(dr2 > 0.0) {
+        return fa;
+    }
+    let theta = (r.0 * dr.0 + r.1 * dr.1) / dr2;
+    if !theta.is_finite() {
+        return fa;
+    }
+    (fa.0 - theta * (fa.0 - fa_prev.0), fa.1 - theta * (fa.1 - fa_prev.1))
 }
