@@ -152,3 +152,27 @@ pub fn update_readme(check_only: bool) -> Result<(), String> {
     }
     std::fs::write(&path, updated).map_err(|e| format!("{}: {e}", path.display()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn archives_are_byte_identical_for_the_same_inputs() {
+        let root = workspace_root();
+        let model = Model::load(&root.join(FMUS[0].description)).unwrap();
+        let dir = std::env::temp_dir().join(format!("xtask-repro-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let library = dir.join("fake.so");
+        std::fs::write(&library, b"\x7fELF not really a library").unwrap();
+        let (a, b) = (dir.join("a.fmu"), dir.join("b.fmu"));
+        write_archive(&model, &library, &a).unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(1100));
+        write_archive(&model, &library, &b).unwrap();
+        let (a, b) = (std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert_eq!(a, b);
+        // and the shipped description carries the binary's GUID
+        assert!(model.shipped_xml().contains(&model.guid));
+    }
+}
