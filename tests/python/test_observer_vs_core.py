@@ -15,6 +15,8 @@ def test_plant_scenario_5_2_is_a_plausible_turn(scenario_5_2):
     p = scenario_5_2
     late = p["time"] > 4.0
     assert 5.0 < np.mean(p["ay"][late]) < 9.0  # B-class car on dry road, 80 deg at 80 km/h
+    slip = np.degrees(np.arctan2(p["vy"], p["vx"]))
+    assert -16.0 < np.min(slip) < -3.0  # right-hand body slip in a left turn; soft Cy makes it large
     assert all(np.isfinite(p["vx"]))
 
 
