@@ -6,6 +6,7 @@
 //! road do, `variant` turns a scenario into an experiment, `metrics` scores a recording,
 //! `plot` and `report` show it, `runner` ties one run together.
 
+pub mod floors;
 pub mod importer;
 pub mod master;
 pub mod metrics;
@@ -14,6 +15,8 @@ pub mod record;
 pub mod report;
 pub mod runner;
 pub mod scenario;
+pub mod shortfalls;
 pub mod signal;
 pub mod ssp;
+pub mod sweep;
 pub mod variant;

@@ -25,6 +25,19 @@ Exit codes: 0 ok, 1 a run failed, 2 bad input (usage, scenario, SSP, connection)
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    /// Benchmark: wall time of a 20 s J-turn at the communication step, and the share of it
+    /// spent inside each FMU
+    #[arg(long)]
+    bench: bool,
+    /// Repetitions of the benchmark run (the fastest is reported beside the median)
+    #[arg(long, default_value_t = 5, requires = "bench")]
+    repeat: usize,
+    /// Exit with code 3 if a floor is missed beyond the known-shortfall list (floors)
+    #[arg(long, global = true)]
+    check: bool,
+    /// Worker threads for sweeps
+    #[arg(long, global = true)]
+    jobs: Option<usize>,
     #[command(flatten)]
     common: Common,
 }
@@ -36,7 +49,7 @@ struct Common {
     ssp: PathBuf,
     /// Directory of the scenario files
     #[arg(long, global = true, default_value = "scenarios")]
-    scenarios: PathBuf,
+    scenario_dir: PathBuf,
     /// Where CSV, PNG and Markdown files go
     #[arg(long, global = true, default_value = "results")]
     out: PathBuf,
@@ -78,8 +91,8 @@ impl ModeArg {
 enum Command {
     /// Run scenarios (by id, file stem or path) and print their metrics
     Run {
-        #[arg(required = true)]
-        scenarios: Vec<String>,
+        #[arg(required = true, value_name = "SCENARIO")]
+        names: Vec<String>,
         #[arg(long, value_enum, default_value = "both")]
         mode: ModeArg,
         /// Initial friction estimate of the observer
@@ -89,6 +102,20 @@ enum Command {
         #[arg(long)]
         mirror: bool,
     },
+    /// Every scenario in both modes: CSV and PNG per run, results/summary.md
+    All,
+    /// The floor matrix (extended mode, mu_init 0.5 and 1.0, both directions) against the
+    /// known-shortfall list; results/floors.md
+    Floors {
+        /// The known-shortfall list to compare with
+        #[arg(long, default_value = "crates/bench/known-shortfalls.toml")]
+        shortfalls: PathBuf,
+        /// Rewrite the list from this run's misses (keeps the reasons already written)
+        #[arg(long)]
+        write_shortfalls: bool,
+    },
+    /// Floor matrix in both modes plus observer Cy, m, Iz off by ±20 %; results/robustness.md
+    Robustness,
     /// List the scenario files
     List,
 }
@@ -154,20 +181,10 @@ fn open_ssp(common: &Common) -> Result<Ssp, Failure> {
     Ssp::open(&common.ssp).map_err(input_error)
 }
 
-/// Errors found before any FMU steps (names, parameters, connections) are input errors.
-fn classify(message: String) -> Failure {
-    let input = [
-        "has no variable",
-        "has no parameter",
-        "has no input",
-        "SSD line",
-        "no such component",
-        "is declared",
-    ];
-    if input.iter().any(|needle| message.contains(needle)) {
-        input_error(message)
-    } else {
-        run_error(message)
+fn classify(failure: bench::master::Failure) -> Failure {
+    match failure {
+        bench::master::Failure::Setup(message) => input_error(message),
+        bench::master::Failure::Run(message) => run_error(message),
     }
 }
 
@@ -180,7 +197,7 @@ fn run_scenarios(
 ) -> Result<(), Failure> {
     let scenarios = names
         .iter()
-        .map(|n| Scenario::find(&common.scenarios, n))
+        .map(|n| Scenario::find(&common.scenario_dir, n))
         .collect::<Result<Vec<_>, _>>()
         .map_err(input_error)?;
     let ssp = open_ssp(common)?;
@@ -206,8 +223,178 @@ fn run_scenarios(
     Ok(())
 }
 
+fn progress(done: usize, total: usize, run: &Run) {
+    eprintln!(
+        "[{done:>3}/{total}] {:<10} {:<28} {:>6.2} s wall",
+        run.scenario.id,
+        run.variant.label(),
+        run.timing.total.as_secs_f64()
+    );
+}
+
+fn write_text(path: &std::path::Path, text: &str) -> Result<(), Failure> {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| run_error(format!("cannot create {}: {e}", dir.display())))?;
+    }
+    std::fs::write(path, text).map_err(|e| run_error(format!("cannot write {}: {e}", path.display())))?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
+
+fn sweep(
+    common: &Common,
+    jobs: Option<usize>,
+    make: fn(&[Scenario]) -> Vec<bench::sweep::Job>,
+    keep: bool,
+) -> Result<Vec<Run>, Failure> {
+    let scenarios = Scenario::load_dir(&common.scenario_dir).map_err(input_error)?;
+    let ssp = open_ssp(common)?;
+    let options = options(common)?;
+    let threads = jobs.unwrap_or_else(bench::sweep::default_threads);
+    let jobs = make(&scenarios);
+    eprintln!("{} runs on {threads} threads", jobs.len());
+    let runs = bench::sweep::run_jobs(&ssp, &jobs, &options, threads, &|_| keep, &progress).map_err(classify)?;
+    if keep {
+        for run in &runs {
+            run.write(&common.out, !common.no_plot).map_err(run_error)?;
+        }
+    }
+    Ok(runs)
+}
+
+fn command_line() -> String {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.is_empty() {
+        "bench".into()
+    } else {
+        format!("bench {}", args.join(" "))
+    }
+}
+
+fn all(common: &Common, jobs: Option<usize>) -> Result<(), Failure> {
+    let runs = sweep(common, jobs, bench::sweep::summary_jobs, true)?;
+    let text = bench::report::summary_markdown(&runs, &command_line());
+    println!("\n{}", bench::report::summary_table(&runs));
+    write_text(&common.out.join("summary.md"), &text)
+}
+
+fn floors(
+    common: &Common,
+    jobs: Option<usize>,
+    list_path: &std::path::Path,
+    rewrite: bool,
+    check: bool,
+) -> Result<(), Failure> {
+    let runs = sweep(common, jobs, bench::sweep::floor_jobs, false)?;
+    let checks: Vec<(usize, Vec<bench::floors::Check>)> = runs
+        .iter()
+        .enumerate()
+        .map(|(i, r)| (i, bench::floors::check(r)))
+        .collect();
+    let judged: Vec<bench::shortfalls::Judged> = checks
+        .iter()
+        .flat_map(|(i, cs)| {
+            cs.iter().map(|c| bench::shortfalls::Judged {
+                scenario: &runs[*i].scenario.id,
+                variant: runs[*i].variant.label(),
+                check: c,
+            })
+        })
+        .collect();
+    let list = if list_path.exists() {
+        bench::shortfalls::List::load(list_path).map_err(input_error)?
+    } else {
+        bench::shortfalls::List::default()
+    };
+    let findings = list.compare(&judged);
+    write_text(
+        &common.out.join("floors.md"),
+        &bench::report::floors_markdown(&runs, &findings, &command_line()),
+    )?;
+    let missed = judged.iter().filter(|j| !j.check.passed).count();
+    println!(
+        "{} floor checks, {missed} missed, {} listed as known shortfalls",
+        judged.len(),
+        list.shortfalls.len()
+    );
+    for finding in &findings {
+        println!("{finding}");
+    }
+    if rewrite {
+        let text = bench::shortfalls::List::from_measurements(&judged, &list)
+            .to_toml()
+            .map_err(run_error)?;
+        let header = "# Floors of issue 5 that the current observer misses (written by `bench floors --write-shortfalls`).\n\
+                      # crates/bench/tests/floors.rs fails if a miss is added, grows or disappears: update this\n\
+                      # list deliberately, with a reason for every entry.\n\n";
+        write_text(list_path, &format!("{header}{text}"))?;
+    }
+    if check && !findings.is_empty() {
+        return Err(Failure {
+            code: 3,
+            message: format!("{} difference(s) from {}", findings.len(), list_path.display()),
+        });
+    }
+    Ok(())
+}
+
+fn robustness(common: &Common, jobs: Option<usize>) -> Result<(), Failure> {
+    let runs = sweep(common, jobs, bench::sweep::robustness_jobs, false)?;
+    let mut text = format!(
+        "# Robustness runs\n\nProduced by `{}`: every turn in both modes, mu_init 0.5 and 1.0, left and right, \
+         and the observer's Cy, m, Iz off by ±20 % against the plant's.\n\n",
+        command_line()
+    );
+    text += &bench::report::runs_table(&runs.iter().collect::<Vec<_>>());
+    write_text(&common.out.join("robustness.md"), &text)
+}
+
+fn benchmark(common: &Common, repeat: usize) -> Result<(), Failure> {
+    let scenario = Scenario::find(&common.scenario_dir, "5.4").map_err(input_error)?;
+    let ssp = open_ssp(common)?;
+    let mut options = options(common)?;
+    options.duration_s = Some(common.duration.unwrap_or(20.0));
+    let variant = Variant::new(Mode::Extended);
+    let mut timings = Vec::new();
+    for i in 0..repeat.max(1) {
+        let run = run(&ssp, &scenario, &variant, &options).map_err(classify)?;
+        eprintln!("run {}: {:.3} s", i + 1, run.timing.total.as_secs_f64());
+        timings.push(run.timing);
+    }
+    timings.sort_by_key(|t| t.total);
+    let median = &timings[timings.len() / 2];
+    let duration = options.duration_s.unwrap_or(20.0);
+    let steps = (duration / options.step_s).round();
+    println!(
+        "benchmark: 5.4 J-turn, {duration} s simulated at {} ms communication step ({steps} steps), extended mode, {} runs",
+        options.step_s * 1e3,
+        timings.len()
+    );
+    println!(
+        "wall time: median {:.3} s, fastest {:.3} s ({:.0}x real time, {:.1} us per step)",
+        median.total.as_secs_f64(),
+        timings[0].total.as_secs_f64(),
+        duration / median.total.as_secs_f64(),
+        median.total.as_secs_f64() / steps * 1e6
+    );
+    let total = median.total.as_secs_f64();
+    for (name, busy) in &median.components {
+        println!(
+            "  inside {name:<10} {:>7.3} s  {:>5.1} %",
+            busy.as_secs_f64(),
+            busy.as_secs_f64() / total * 100.0
+        );
+    }
+    let master = median.master().as_secs_f64();
+    println!(
+        "  master            {master:>7.3} s  {:>5.1} %  (loading, wiring, signals, recording)",
+        master / total * 100.0
+    );
+    Ok(())
+}
+
 fn list(common: &Common) -> Result<(), Failure> {
-    for s in Scenario::load_dir(&common.scenarios).map_err(input_error)? {
+    for s in Scenario::load_dir(&common.scenario_dir).map_err(input_error)? {
         println!(
             "{:<10} {:<28} {}",
             s.id,
@@ -222,13 +409,20 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let common = &cli.common;
     let result = match &cli.command {
+        _ if cli.bench => benchmark(common, cli.repeat),
+        Some(Command::All) => all(common, cli.jobs),
+        Some(Command::Floors {
+            shortfalls,
+            write_shortfalls,
+        }) => floors(common, cli.jobs, shortfalls, *write_shortfalls, cli.check),
+        Some(Command::Robustness) => robustness(common, cli.jobs),
         None => run_scenarios(common, &["5.4".into()], &Mode::BOTH, None, false),
         Some(Command::Run {
-            scenarios,
+            names,
             mode,
             mu_init,
             mirror,
-        }) => run_scenarios(common, scenarios, &mode.modes(), *mu_init, *mirror),
+        }) => run_scenarios(common, names, &mode.modes(), *mu_init, *mirror),
         Some(Command::List) => list(common),
     };
     match result {

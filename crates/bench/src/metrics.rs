@@ -73,8 +73,9 @@ pub struct Metrics {
     pub estimate_in_band: f64,
     pub mean_band_width: f64,
     pub min_band_width: f64,
-    /// Widest band from 2 s after onset on, over the samples at friction use >= 0.9 (or all
-    /// of them where the scenario is near the limit by construction); None if there are none.
+    /// Widest band from 2 s after onset on (or at the window's last sample, if control was
+    /// lost before), over the samples at friction use >= 0.9 (or all of them where the
+    /// scenario is near the limit by construction); None if there are none.
     pub near_limit_band_width: Option<f64>,
     /// Peak of the filtered |a| / (mu g) after onset.
     pub peak_friction_use: f64,
@@ -159,7 +160,7 @@ pub fn evaluate(recording: &Recording, scenario: &Scenario) -> Result<Metrics, S
     let near_limit_samples: Vec<usize> = window
         .iter()
         .copied()
-        .filter(|&k| t[k] >= onset + 2.0 && (scenario.near_limit || friction_use[k] >= NEAR_LIMIT_USE))
+        .filter(|&k| t[k] >= (onset + 2.0).min(t[last]) && (scenario.near_limit || friction_use[k] >= NEAR_LIMIT_USE))
         .collect();
 
     Ok(Metrics {

@@ -110,3 +110,61 @@ pub fn summary_table(runs: &[Run]) -> String {
     }
     out
 }
+
+/// results/summary.md: what produced it, the side-by-side table, and the per-run details.
+pub fn summary_markdown(runs: &[Run], command: &str) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "# Bench summary\n");
+    let _ = writeln!(
+        out,
+        "Produced by `{command}`: every scenario in both observer modes, from the SSD's parameters"
+    );
+    let _ = writeln!(
+        out,
+        "(observer consistent with the plant, mu_init from the FMU), 1 ms communication step.\n"
+    );
+    let _ = writeln!(
+        out,
+        "t(mu ±0.05): seconds from the scenario's onset until |mu_est - mu| <= 0.05 for good; \"never\" if it does \
+         not stay there until the end of the evaluation window (the run's end, or where |sideslip| > 15 deg). \
+         Friction use: peak of low-passed |a| / (mu g) after onset. Band width: mean of mu_upper - mu_lower after onset.\n"
+    );
+    out += &summary_table(runs);
+    let _ = writeln!(out, "\n## Every run\n");
+    out += &runs_table(&runs.iter().collect::<Vec<_>>());
+    out
+}
+
+/// The floor checks of the floor matrix, one row per check that applies.
+pub fn floors_markdown(runs: &[Run], findings: &[crate::shortfalls::Finding], command: &str) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "# Floors of issue 5\n\nProduced by `{command}` (extended mode, mu_init 0.5 and 1.0, both turn directions).\n"
+    );
+    let _ = writeln!(
+        out,
+        "| scenario | variant | floor | measured | limit | result |\n|---|---|---|---|---|---|"
+    );
+    for run in runs {
+        for check in crate::floors::check(run) {
+            let _ = writeln!(
+                out,
+                "| {} | {} | {} | {} | {} | {} |",
+                run.scenario.id,
+                run.variant.label(),
+                check.floor.description(),
+                num(check.measured, 3),
+                check.limit,
+                if check.passed { "met" } else { "**missed**" }
+            );
+        }
+    }
+    if !findings.is_empty() {
+        let _ = writeln!(out, "\n## Differences from the known-shortfall list\n");
+        for finding in findings {
+            let _ = writeln!(out, "- {finding}");
+        }
+    }
+    out
+}

@@ -1,6 +1,6 @@
 //! One scenario in one variant: simulate, evaluate, and write the run's CSV and PNG.
 
-use crate::master::{Timing, simulate};
+use crate::master::{Failure, Timing, simulate};
 use crate::metrics::{Metrics, evaluate};
 use crate::record::Recording;
 use crate::scenario::Scenario;
@@ -16,11 +16,13 @@ pub struct Run {
     pub timing: Timing,
 }
 
-pub fn run(ssp: &Ssp, scenario: &Scenario, variant: &Variant, options: &Options) -> Result<Run, String> {
-    let experiment = experiment(scenario, variant, &ssp.system, options)?;
-    let outcome =
-        simulate(ssp, &experiment).map_err(|e| format!("scenario {} ({}): {e}", scenario.id, variant.label()))?;
-    let metrics = evaluate(&outcome.recording, scenario).map_err(|e| format!("scenario {}: {e}", scenario.id))?;
+pub fn run(ssp: &Ssp, scenario: &Scenario, variant: &Variant, options: &Options) -> Result<Run, Failure> {
+    let context = format!("scenario {} ({})", scenario.id, variant.label());
+    let setup = |e: String| Failure::Setup(format!("{context}: {e}"));
+    let experiment = experiment(scenario, variant, &ssp.system, options).map_err(setup)?;
+    let outcome = simulate(ssp, &experiment).map_err(|e| e.context(&context))?;
+    // A recording without a signal the evaluation needs means the system does not fit the bench.
+    let metrics = evaluate(&outcome.recording, scenario).map_err(setup)?;
     Ok(Run {
         scenario: scenario.clone(),
         variant: variant.clone(),

@@ -47,6 +47,37 @@ impl Timing {
     }
 }
 
+/// Why a simulation failed. Everything up to the end of initialization is `Setup` (the
+/// system, the experiment or the FMUs do not fit together: fix the input); a failure while
+/// stepping is `Run` (an FMU refused to go on).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Failure {
+    Setup(String),
+    Run(String),
+}
+
+impl Failure {
+    pub fn message(&self) -> &str {
+        match self {
+            Failure::Setup(m) | Failure::Run(m) => m,
+        }
+    }
+
+    /// The same failure with `context: ` in front of its message.
+    pub fn context(self, context: &str) -> Failure {
+        match self {
+            Failure::Setup(m) => Failure::Setup(format!("{context}: {m}")),
+            Failure::Run(m) => Failure::Run(format!("{context}: {m}")),
+        }
+    }
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.message())
+    }
+}
+
 pub struct Outcome {
     pub recording: Recording,
     pub timing: Timing,
@@ -60,10 +91,26 @@ struct Member {
 }
 
 /// Runs the experiment on the system of `ssp`. Errors say which component and time failed.
-pub fn simulate(ssp: &Ssp, experiment: &Experiment) -> Result<Outcome, String> {
+pub fn simulate(ssp: &Ssp, experiment: &Experiment) -> Result<Outcome, Failure> {
     let started = Instant::now();
+    let (mut members, wiring, signals) = set_up(ssp, experiment).map_err(Failure::Setup)?;
+    let recording = step(&mut members, &wiring, &signals, experiment).map_err(Failure::Run)?;
+    for member in &mut members {
+        let _ = member.instance.terminate();
+    }
+    let timing = Timing {
+        components: members.iter().map(|m| (m.name.clone(), m.busy)).collect(),
+        total: started.elapsed(),
+    };
+    Ok(Outcome { recording, timing })
+}
+
+type Prepared<'a> = (Vec<Member>, Wiring, Vec<Option<&'a Signal>>);
+
+/// Loads, wires, parameterizes and initializes every component.
+fn set_up<'a>(ssp: &Ssp, experiment: &'a Experiment) -> Result<Prepared<'a>, String> {
     let system = &ssp.system;
-    let steps = step_count(experiment)?;
+    step_count(experiment)?;
     for name in experiment.inputs.keys() {
         if !system.connectors.iter().any(|c| &c.name == name) {
             let known: Vec<&str> = system.connectors.iter().map(|c| c.name.as_str()).collect();
@@ -136,19 +183,31 @@ pub fn simulate(ssp: &Ssp, experiment: &Experiment) -> Result<Outcome, String> {
             .map_err(|e| format!("component \"{}\": {e}", member.name))?;
     }
 
+    Ok((members, wiring, signals))
+}
+
+/// The communication loop: sample, record, exchange, step.
+fn step(
+    members: &mut [Member],
+    wiring: &Wiring,
+    signals: &[Option<&Signal>],
+    experiment: &Experiment,
+) -> Result<Recording, String> {
+    let steps = step_count(experiment)?;
+    let mut bus = vec![0.0; wiring.slot_names.len()];
     let mut recording = Recording::new(wiring.slot_names.clone());
     for k in 0..=steps {
         // t_k from k, not by accumulation: no drift over 20 000 steps.
         let t = k as f64 * experiment.step_s;
-        sample_inputs(&signals, t, &mut bus);
-        for member in &mut members {
+        sample_inputs(signals, t, &mut bus);
+        for member in members.iter_mut() {
             member.read_outputs(&mut bus, t)?;
         }
         recording.push(t, &bus);
         if k == steps {
             break;
         }
-        for member in &mut members {
+        for member in members.iter_mut() {
             member.write_inputs(&bus, t)?;
             let begin = Instant::now();
             let result = member.instance.do_step(t, experiment.step_s);
@@ -156,14 +215,7 @@ pub fn simulate(ssp: &Ssp, experiment: &Experiment) -> Result<Outcome, String> {
             result.map_err(|e| format!("component \"{}\" at t = {t} s: {e}", member.name))?;
         }
     }
-    for member in &mut members {
-        let _ = member.instance.terminate();
-    }
-    let timing = Timing {
-        components: members.iter().map(|m| (m.name.clone(), m.busy)).collect(),
-        total: started.elapsed(),
-    };
-    Ok(Outcome { recording, timing })
+    Ok(recording)
 }
 
 fn step_count(experiment: &Experiment) -> Result<usize, String> {

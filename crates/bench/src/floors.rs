@@ -1,0 +1,147 @@
+//! Issue 5's floors, judged on one run. They apply to the extended observer; the paper's
+//! observer is measured and reported beside it but has no floor to meet.
+
+use crate::metrics::{MU_TOLERANCE, NEAR_LIMIT_USE};
+use crate::runner::Run;
+use crate::variant::Mode;
+
+/// A floor's stable name, as the known-shortfall list spells it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Floor {
+    /// At or near the limit: |mu_hat - mu| <= 0.05 within 2 s of the onset, and stays.
+    NearLimitConvergence,
+    /// At or near the limit: the band no wider than 0.1 (from 2 s after onset).
+    NearLimitBandWidth,
+    /// The band contains the true mu in >= 95 % of the samples after onset.
+    BandCoverage,
+    /// mu_est inside its own band at every sample after onset.
+    EstimateInBand,
+    RmseVx,
+    RmseVy,
+    /// Straight driving: mu_est moves less than 0.02 in 20 s.
+    HeldWhenUnobservable,
+    /// Straight driving: the band stays wide.
+    BandWideWhenUnobservable,
+}
+
+pub const CONVERGENCE_LIMIT_S: f64 = 2.0;
+pub const NEAR_LIMIT_BAND_WIDTH: f64 = 0.1;
+pub const COVERAGE: f64 = 0.95;
+pub const RMSE_VX: f64 = 0.2;
+pub const RMSE_VY: f64 = 0.5;
+pub const HELD_DRIFT: f64 = 0.02;
+/// "The band stays wide" made a number: never narrower than this while mu is unobservable,
+/// i.e. the observer never claims to know mu better than ±0.25.
+pub const WIDE_BAND: f64 = 0.5;
+
+impl Floor {
+    pub const ALL: [Floor; 8] = [
+        Floor::NearLimitConvergence,
+        Floor::NearLimitBandWidth,
+        Floor::BandCoverage,
+        Floor::EstimateInBand,
+        Floor::RmseVx,
+        Floor::RmseVy,
+        Floor::HeldWhenUnobservable,
+        Floor::BandWideWhenUnobservable,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Floor::NearLimitConvergence => "near-limit-convergence",
+            Floor::NearLimitBandWidth => "near-limit-band-width",
+            Floor::BandCoverage => "band-coverage",
+            Floor::EstimateInBand => "estimate-in-band",
+            Floor::RmseVx => "rmse-vx",
+            Floor::RmseVy => "rmse-vy",
+            Floor::HeldWhenUnobservable => "held-when-unobservable",
+            Floor::BandWideWhenUnobservable => "band-wide-when-unobservable",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Floor> {
+        Floor::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    /// Whether a larger measured value is better (coverage) or worse (errors, times).
+    pub fn higher_is_better(self) -> bool {
+        matches!(
+            self,
+            Floor::BandCoverage | Floor::EstimateInBand | Floor::BandWideWhenUnobservable
+        )
+    }
+
+    pub fn description(self) -> String {
+        match self {
+            Floor::NearLimitConvergence => {
+                format!(
+                    "|mu_hat - mu| <= {MU_TOLERANCE} within {CONVERGENCE_LIMIT_S} s of onset and stays (at the limit)"
+                )
+            }
+            Floor::NearLimitBandWidth => format!("band no wider than {NEAR_LIMIT_BAND_WIDTH} at the limit"),
+            Floor::BandCoverage => format!(
+                "band contains mu in >= {:.0} % of samples after onset",
+                COVERAGE * 100.0
+            ),
+            Floor::EstimateInBand => "mu_est inside its band at every sample after onset".into(),
+            Floor::RmseVx => format!("RMSE vx <= {RMSE_VX} m/s after 1 s"),
+            Floor::RmseVy => format!("RMSE vy <= {RMSE_VY} m/s after 1 s"),
+            Floor::HeldWhenUnobservable => format!("mu_est moves less than {HELD_DRIFT} (straight driving)"),
+            Floor::BandWideWhenUnobservable => format!("band never narrower than {WIDE_BAND} (straight driving)"),
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Check {
+    pub floor: Floor,
+    pub measured: f64,
+    pub limit: f64,
+    pub passed: bool,
+}
+
+/// Whether the at-the-limit floors apply: the scenario says so, or the car reached a
+/// friction use of 0.9.
+pub fn near_limit(run: &Run) -> bool {
+    run.scenario.near_limit || run.metrics.peak_friction_use >= NEAR_LIMIT_USE
+}
+
+/// The floors that apply to `run`, each with its measured value. Empty for paper mode.
+pub fn check(run: &Run) -> Vec<Check> {
+    if run.variant.mode != Mode::Extended {
+        return Vec::new();
+    }
+    let m = &run.metrics;
+    let mut checks = Vec::new();
+    let mut push = |floor: Floor, measured: f64, limit: f64| {
+        let passed = if floor.higher_is_better() {
+            measured >= limit
+        } else {
+            measured <= limit
+        };
+        checks.push(Check {
+            floor,
+            measured,
+            limit,
+            passed,
+        });
+    };
+    if run.scenario.unobservable {
+        push(Floor::HeldWhenUnobservable, m.mu_drift, HELD_DRIFT);
+        push(Floor::BandWideWhenUnobservable, m.min_band_width, WIDE_BAND);
+    } else if near_limit(run) {
+        push(
+            Floor::NearLimitConvergence,
+            m.mu_convergence_s.unwrap_or(f64::INFINITY),
+            CONVERGENCE_LIMIT_S,
+        );
+        if let Some(width) = m.near_limit_band_width {
+            push(Floor::NearLimitBandWidth, width, NEAR_LIMIT_BAND_WIDTH);
+        }
+    }
+    push(Floor::BandCoverage, m.band_coverage, COVERAGE);
+    push(Floor::EstimateInBand, m.estimate_in_band, 1.0);
+    push(Floor::RmseVx, m.rmse_vx, RMSE_VX);
+    push(Floor::RmseVy, m.rmse_vy, RMSE_VY);
+    checks
+}

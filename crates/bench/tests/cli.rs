@@ -1,0 +1,259 @@
+//! The `bench` binary as CI and users meet it: help, the default paths, and clear errors
+//! with the documented exit codes for bad scenarios, broken SSPs and bad connections.
+
+mod common;
+
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bench(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_bench"))
+        .args(args)
+        .current_dir(common::workspace())
+        .output()
+        .expect("bench runs")
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// A copy of the packaged SSP whose SystemStructure.ssd went through `edit`.
+fn ssp_with(name: &str, edit: impl Fn(&str) -> String) -> PathBuf {
+    let mut archive = zip::ZipArchive::new(std::fs::File::open(common::ssp_path()).unwrap()).unwrap();
+    let path = common::temp_dir(name).join("edited.ssp");
+    let mut out = zip::ZipWriter::new(std::fs::File::create(&path).unwrap());
+    for i in 0..archive.len() {
+        let mut entry = archive.by_index(i).unwrap();
+        let name = entry.name().unwrap().to_string();
+        let mut bytes = Vec::new();
+        entry.read_to_end(&mut bytes).unwrap();
+        if name == "SystemStructure.ssd" {
+            bytes = edit(&String::from_utf8(bytes).unwrap()).into_bytes();
+        }
+        out.start_file(name.as_str(), zip::write::SimpleFileOptions::default())
+            .unwrap();
+        out.write_all(&bytes).unwrap();
+    }
+    out.finish().unwrap();
+    path
+}
+
+fn run_short(ssp: &Path) -> Output {
+    let out = ssp.with_extension("results");
+    let (ssp, out) = (ssp.to_str().unwrap(), out.to_str().unwrap());
+    bench(&[
+        "run",
+        "5.4",
+        "--mode",
+        "extended",
+        "--duration",
+        "0.1",
+        "--no-plot",
+        "--ssp",
+        ssp,
+        "--out",
+        out,
+    ])
+}
+
+#[test]
+fn help_lists_the_commands_and_exit_codes() {
+    let out = bench(&["--help"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    for word in ["run", "all", "floors", "robustness", "--bench", "Exit codes"] {
+        assert!(text.contains(word), "--help does not mention {word}:\n{text}");
+    }
+}
+
+#[test]
+fn a_short_run_writes_csv_and_png_and_prints_metrics() {
+    let dir = common::temp_dir("short-run");
+    let out = bench(&[
+        "run",
+        "5.4",
+        "--mode",
+        "both",
+        "--duration",
+        "1.5",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("| 5.4 | paper |") && stdout.contains("| 5.4 | extended |"),
+        "{stdout}"
+    );
+    for file in ["paper.csv", "paper.png", "extended.csv", "extended.png"] {
+        let path = dir.join("5.4").join(file);
+        assert!(
+            std::fs::metadata(&path).map(|m| m.len() > 1000).unwrap_or(false),
+            "{} missing or empty",
+            path.display()
+        );
+    }
+    let csv = std::fs::read_to_string(dir.join("5.4/extended.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    for column in [
+        "time",
+        "steeringWheelAngle",
+        "Plant.vx",
+        "Plant.mu",
+        "Observer.mu_est",
+        "Observer.mu_informed",
+    ] {
+        assert!(header.split(',').any(|c| c == column), "CSV lacks {column}");
+    }
+    assert_eq!(
+        csv.lines().count(),
+        1 + 1501,
+        "1.5 s at 1 ms is 1501 samples plus the header"
+    );
+    let png = std::fs::read(dir.join("5.4/extended.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+}
+
+#[test]
+fn a_bad_scenario_file_names_line_and_key() {
+    let dir = common::temp_dir("bad-scenario");
+    let text = std::fs::read_to_string(common::scenario_dir().join("5.4-j-turn.toml")).unwrap();
+    let cases = [
+        (
+            text.replace("unit = \"deg\"", "unit = \"degree\""),
+            "inputs.steeringWheelAngle.unit",
+            "degree",
+        ),
+        (
+            text.replace("duration = 10.0", "duration = \"ten\""),
+            "duration",
+            "invalid type",
+        ),
+        (
+            text.replace("onset = 1.0", "onset = 1.0\nspeed = 3"),
+            "speed",
+            "unknown field",
+        ),
+    ];
+    for (i, (bad, key, what)) in cases.iter().enumerate() {
+        let file = dir.join(format!("bad{i}.toml"));
+        std::fs::write(&file, bad).unwrap();
+        let out = bench(&["run", file.to_str().unwrap(), "--no-plot"]);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains(" line ") && err.contains(key) && err.contains(what),
+            "case {i}: {err}"
+        );
+    }
+    let out = bench(&["run", "no-such-scenario"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("no scenario \"no-such-scenario\""),
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[test]
+fn a_corrupted_or_missing_ssp_is_refused() {
+    let dir = common::temp_dir("corrupt-ssp");
+    let garbage = dir.join("garbage.ssp");
+    std::fs::write(&garbage, b"this is not a zip archive").unwrap();
+    let out = run_short(&garbage);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("is not a zip archive"), "{}", stderr(&out));
+
+    let out = run_short(&dir.join("missing.ssp"));
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("cannot open SSP") && stderr(&out).contains("cargo xtask fmu"),
+        "{}",
+        stderr(&out)
+    );
+
+    let truncated = ssp_with("truncated-ssd", |ssd| ssd[..ssd.len() / 2].to_string());
+    let out = run_short(&truncated);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("SystemStructure.ssd: line") && stderr(&out).contains("malformed XML"),
+        "{}",
+        stderr(&out)
+    );
+
+    let no_fmu = ssp_with("no-fmu", |ssd| {
+        ssd.replace("resources/VehiclePlant.fmu", "resources/Missing.fmu")
+    });
+    let out = run_short(&no_fmu);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("resources/Missing.fmu, which the archive does not contain"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[test]
+fn an_unknown_variable_in_a_connection_is_named() {
+    let renamed = ssp_with("unknown-variable", |ssd| {
+        ssd.replace(
+            r#"<ssd:Connector name="omega_rl" kind="output">"#,
+            r#"<ssd:Connector name="omega_rear_left" kind="output">"#,
+        )
+        .replace(r#"startConnector="omega_rl""#, r#"startConnector="omega_rear_left""#)
+    });
+    let out = run_short(&renamed);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(
+        err.contains("VehiclePlant.fmu has no variable \"omega_rear_left\"") && err.contains("SSD line"),
+        "{err}"
+    );
+
+    let dangling = ssp_with("dangling-connection", |ssd| {
+        ssd.replace(r#"endConnector="yawRate""#, r#"endConnector="yawrate""#)
+    });
+    let out = run_short(&dangling);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("Observer.yawrate, which is not an input connector"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[test]
+fn a_missing_replacement_fmu_is_an_input_error() {
+    let out = bench(&[
+        "run",
+        "5.4",
+        "--duration",
+        "0.1",
+        "--no-plot",
+        "--replace",
+        "Plant=/nonexistent/Plant.fmu",
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("component \"Plant\": cannot open FMU /nonexistent/Plant.fmu"),
+        "{}",
+        stderr(&out)
+    );
+    let out = bench(&[
+        "run",
+        "5.4",
+        "--duration",
+        "0.1",
+        "--no-plot",
+        "--set",
+        "Observer.noSuchGain=1",
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("has no parameter \"noSuchGain\""),
+        "{}",
+        stderr(&out)
+    );
+}

@@ -1,0 +1,129 @@
+//! Every scenario against issue 5's floors, in extended mode from mu_hat(0) = 0.5 and 1.0
+//! and in both turn directions. A missed floor is not hidden: it must be listed, with the
+//! value measured and the reason, in crates/bench/known-shortfalls.toml, and this test
+//! fails if a miss appears, grows beyond its recorded value, or disappears.
+
+mod common;
+
+use bench::floors::check;
+use bench::shortfalls::{Judged, List};
+use bench::sweep::{default_threads, floor_jobs, run_jobs};
+use bench::variant::Options;
+
+#[test]
+fn floors_match_the_known_shortfall_list() {
+    let ssp = common::ssp();
+    let jobs = floor_jobs(&common::scenarios());
+    let runs = run_jobs(
+        &ssp,
+        &jobs,
+        &Options::default(),
+        default_threads(),
+        &|_| false,
+        &|_, _, _| {},
+    )
+    .unwrap();
+    let checks: Vec<_> = runs.iter().map(check).collect();
+    let judged: Vec<Judged> = runs
+        .iter()
+        .zip(&checks)
+        .flat_map(|(run, cs)| {
+            cs.iter().map(|c| Judged {
+                scenario: &run.scenario.id,
+                variant: run.variant.label(),
+                check: c,
+            })
+        })
+        .collect();
+    // Every run of the matrix is judged on at least coverage and both RMSE floors.
+    assert!(
+        checks.iter().all(|c| c.len() >= 4),
+        "a run was judged on too few floors"
+    );
+    let near_limit = judged
+        .iter()
+        .filter(|j| j.check.floor == bench::floors::Floor::NearLimitConvergence)
+        .count();
+    assert!(
+        near_limit >= 8,
+        "5.3 and the mu step must be judged at the limit (got {near_limit} checks)"
+    );
+
+    let list_path = common::workspace().join("crates/bench/known-shortfalls.toml");
+    let list = List::load(&list_path).unwrap();
+    assert!(
+        list.shortfalls.iter().all(|s| !s.reason.trim().is_empty()),
+        "every known shortfall needs a reason"
+    );
+    for j in judged.iter().filter(|j| !j.check.passed) {
+        eprintln!(
+            "known shortfall: {} [{}] {}: {:.4} vs {}",
+            j.scenario,
+            j.variant,
+            j.check.floor.name(),
+            j.check.measured,
+            j.check.limit
+        );
+    }
+    let findings = list.compare(&judged);
+    let report: Vec<String> = findings.iter().map(ToString::to_string).collect();
+    assert!(
+        findings.is_empty(),
+        "the floors moved against {}:\n{}\n(re-measure with `bench floors --write-shortfalls` and give every entry a reason)",
+        list_path.display(),
+        report.join("\n")
+    );
+}
+
+/// Plant and observer are symmetric, and so must the master be: without sensor noise a
+/// right-hand turn scores exactly like the left-hand one.
+#[test]
+fn mirrored_turns_score_like_the_originals() {
+    let ssp = common::ssp();
+    let noiseless: Vec<_> = common::scenarios()
+        .into_iter()
+        .filter(|s| {
+            !s.parameters
+                .iter()
+                .any(|(_, name, v)| name == "noisePeakFraction" && v.as_f64() > 0.0)
+        })
+        .collect();
+    let jobs: Vec<_> = floor_jobs(&noiseless)
+        .into_iter()
+        .filter(|(_, v)| v.mu_init == Some(0.5))
+        .collect();
+    let runs = run_jobs(
+        &ssp,
+        &jobs,
+        &Options::default(),
+        default_threads(),
+        &|_| false,
+        &|_, _, _| {},
+    )
+    .unwrap();
+    let mut pairs = 0;
+    for left in runs.iter().filter(|r| !r.variant.mirrored) {
+        let Some(right) = runs
+            .iter()
+            .find(|r| r.variant.mirrored && r.scenario.id == left.scenario.id)
+        else {
+            continue;
+        };
+        pairs += 1;
+        let (a, b) = (&left.metrics, &right.metrics);
+        for (name, x, y) in [
+            ("final mu error", a.final_mu_error, b.final_mu_error),
+            ("RMSE vx", a.rmse_vx, b.rmse_vx),
+            ("RMSE vy", a.rmse_vy, b.rmse_vy),
+            ("band coverage", a.band_coverage, b.band_coverage),
+            ("peak friction use", a.peak_friction_use, b.peak_friction_use),
+        ] {
+            assert!(
+                (x - y).abs() <= 1e-6 * x.abs().max(1.0),
+                "{}: {name} left {x} vs right {y}",
+                left.scenario.id
+            );
+        }
+    }
+    assert!(pairs >= 7, "only {pairs} turns were mirrored");
+}
