@@ -4,7 +4,9 @@
 
 use bench::importer::{CO_SIMULATION, Fmu, Instance, MODEL_EXCHANGE};
 use observer::{Inputs, Observer, Params};
+// INPUTS below is in the order of this flattening (the XML's input order).
 use std::path::Path;
+use velocity_friction_observer::input_guard::flatten;
 
 const H_S: f64 = 0.001;
 const INPUTS: [&str; 15] = [
@@ -78,17 +80,6 @@ fn turn(t_s: f64) -> Inputs {
     inputs
 }
 
-fn as_values(inputs: &Inputs) -> [f64; 15] {
-    let mut v = [0.0; 15];
-    v[0] = inputs.ax_mps2;
-    v[1] = inputs.ay_mps2;
-    v[2] = inputs.yaw_rate_radps;
-    v[3..7].copy_from_slice(&inputs.delta_rad);
-    v[7..11].copy_from_slice(&inputs.omega_radps);
-    v[11..15].copy_from_slice(&inputs.torque_nm);
-    v
-}
-
 struct Run {
     instance: Instance,
     inputs: Vec<u32>,
@@ -114,7 +105,7 @@ impl Run {
         (k0..k1)
             .map(|k| {
                 let t = k as f64 * H_S;
-                self.instance.set_real(&self.inputs, &as_values(&turn(t))).unwrap();
+                self.instance.set_real(&self.inputs, &flatten(&turn(t))).unwrap();
                 self.instance.do_step(t, H_S).unwrap();
                 let mut out = [0.0; 15];
                 self.instance.get_real(&self.outputs, &mut out).unwrap();

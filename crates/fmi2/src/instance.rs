@@ -108,6 +108,9 @@ pub struct Instance<M: Model> {
     stop_time_s: Option<f64>,
     values: Values,
     model: M,
+    /// The Reals before the running fmi2DoStep, to roll back to if the model fails or
+    /// hands back a non-finite value (allocated once, so stepping allocates nothing).
+    reals_before_step: Vec<f64>,
 }
 
 /// What a failed call says. The layer logs it with the function's name in front.
@@ -163,6 +166,7 @@ impl<M: Model> Instance<M> {
             stop_time_s: None,
             values: Values::from_starts(M::INFO),
             model: M::instantiate(),
+            reals_before_step: vec![0.0; M::INFO.n_reals],
         };
         instance.event("instantiated");
         Ok(instance)
@@ -294,7 +298,22 @@ impl<M: Model> Instance<M> {
                 "a step to {end_s} passes stopTime = {stop} given in fmi2SetupExperiment"
             ));
         }
-        if let Err(message) = self.model.do_step(&mut self.values, h_s) {
+        self.reals_before_step.clone_from(&self.values.real);
+        let outcome = self.model.do_step(&mut self.values, h_s).and_then(|()| {
+            // Never hand back garbage silently: a model that produced a non-finite value
+            // has failed, whatever it said.
+            match self.values.real.iter().position(|x| !x.is_finite()) {
+                None => Ok(()),
+                Some(i) => Err(format!(
+                    "the model produced the non-finite value {} for {}; values rolled back to before the step",
+                    self.values.real[i],
+                    real_name::<M>(i)
+                )),
+            }
+        });
+        if let Err(message) = outcome {
+            // fmi2GetReal stays allowed in the error state: it must read the last good values.
+            self.values.real.clone_from(&self.reals_before_step);
             self.machine = S::Error;
             return Err(message);
         }
@@ -342,62 +361,63 @@ impl<M: Model> Instance<M> {
     }
 
     /// Checks every pair before it writes any, so a rejected call changes nothing.
-    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
+    fn set<T>(
+        &mut self,
+        base_type: BaseType,
+        vrs: &[u32],
+        values: &[T],
+        check: impl Fn(&Variable, &T) -> CallResult,
+        store: impl Fn(&mut Values, usize, &T),
+    ) -> CallResult {
         self.require(allowed::SET)?;
-        let lenient = M::accepts_invalid_inputs(&self.values);
-        for (&vr, &x) in vrs.iter().zip(values) {
-            let v = self.settable(BaseType::Real, vr)?;
-            if lenient && v.causality == Causality::Input {
-                continue;
-            }
-            if !x.is_finite() {
-                return Err(format!("{} = {x}: the value is not finite", v.name));
-            }
-            check_range(v, x)?;
+        for (&vr, x) in vrs.iter().zip(values) {
+            check(self.settable(base_type, vr)?, x)?;
         }
-        for (&vr, &x) in vrs.iter().zip(values) {
-            let index = self.get_index(BaseType::Real, vr)?;
-            self.values.real[index] = x;
+        for (&vr, x) in vrs.iter().zip(values) {
+            let index = self.get_index(base_type, vr)?;
+            store(&mut self.values, index, x);
         }
         Ok(())
     }
 
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
+        let lenient = M::accepts_invalid_inputs(&self.values);
+        let check = |v: &Variable, &x: &f64| {
+            if lenient && v.causality == Causality::Input {
+                Ok(())
+            } else if !x.is_finite() {
+                Err(format!("{} = {x}: the value is not finite", v.name))
+            } else {
+                check_range(v, x)
+            }
+        };
+        self.set(BaseType::Real, vrs, values, check, |s, i, &x| s.real[i] = x)
+    }
+
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
-        self.require(allowed::SET)?;
-        for (&vr, &x) in vrs.iter().zip(values) {
-            let v = self.settable(BaseType::Integer, vr)?;
-            check_range(v, f64::from(x))?;
-        }
-        for (&vr, &x) in vrs.iter().zip(values) {
-            let index = self.get_index(BaseType::Integer, vr)?;
-            self.values.integer[index] = x;
-        }
-        Ok(())
+        let check = |v: &Variable, &x: &i32| check_range(v, f64::from(x));
+        self.set(BaseType::Integer, vrs, values, check, |s, i, &x| s.integer[i] = x)
     }
 
     /// Takes C `fmi2Boolean`s (any non-zero int is true) to need no conversion buffer.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
-        self.require(allowed::SET)?;
-        for &vr in vrs {
-            self.settable(BaseType::Boolean, vr)?;
-        }
-        for (&vr, &x) in vrs.iter().zip(values) {
-            let index = self.get_index(BaseType::Boolean, vr)?;
-            self.values.boolean[index] = x != 0;
-        }
-        Ok(())
+        self.set(
+            BaseType::Boolean,
+            vrs,
+            values,
+            |_, _| Ok(()),
+            |s, i, &x| s.boolean[i] = x != 0,
+        )
     }
 
     pub fn set_string(&mut self, vrs: &[u32], values: &[CString]) -> CallResult {
-        self.require(allowed::SET)?;
-        for &vr in vrs {
-            self.settable(BaseType::String, vr)?;
-        }
-        for (&vr, x) in vrs.iter().zip(values) {
-            let index = self.get_index(BaseType::String, vr)?;
-            self.values.string[index] = x.clone();
-        }
-        Ok(())
+        self.set(
+            BaseType::String,
+            vrs,
+            values,
+            |_, _| Ok(()),
+            |s, i, x| s.string[i] = x.clone(),
+        )
     }
 
     pub fn require_get(&self) -> CallResult {
@@ -445,6 +465,35 @@ impl<M: Model> Instance<M> {
     pub(crate) fn event_log(&self, message: &str) {
         self.event(message);
     }
+}
+
+/// The name of the Real at store position `index`.
+fn real_name<M: Model>(index: usize) -> &'static str {
+    M::INFO
+        .variables
+        .iter()
+        .find(|v| v.base_type == BaseType::Real && v.index == index)
+        .map_or("an unnamed Real", |v| v.name)
+}
+
+/// A value store read from bytes must hold what fmi2Set* could have put there: finite
+/// Reals, Reals and Integers inside their XML bounds.
+fn check_decoded_values(info: &crate::description::ModelInfo, values: &Values) -> CallResult {
+    for v in info.variables {
+        let x = match v.base_type {
+            BaseType::Real => values.real[v.index],
+            BaseType::Integer => f64::from(values.integer[v.index]),
+            _ => continue,
+        };
+        if !x.is_finite() {
+            return Err(format!(
+                "the serialized FMU state holds {} = {x}, which is not finite",
+                v.name
+            ));
+        }
+        check_range(v, x).map_err(|e| format!("the serialized FMU state is invalid: {e}"))?;
+    }
+    Ok(())
 }
 
 fn check_range(v: &Variable, x: f64) -> CallResult {
@@ -549,6 +598,7 @@ impl<M: Model> Snapshot<M> {
             boolean,
             string,
         };
+        check_decoded_values(info, &values)?;
         let model = M::deserialize(&values, r.bytes()?)?;
         r.finish()?;
         Ok(Snapshot {
