@@ -18,7 +18,7 @@ use nalgebra::{Complex, Matrix3, Vector3};
 
 use crate::extended;
 use crate::inputs::Inputs;
-use crate::kinematics::Geometry;
+use crate::kinematics::{Geometry, Steering};
 use crate::lateral::{evaluate, excitation, to_axles};
 use crate::loads::normal_loads_n;
 use crate::paper;
@@ -61,18 +61,19 @@ impl OperatingPoint {
         }
         let geo = Geometry::new(p);
         let delta = [delta_front_rad, delta_front_rad, 0.0, 0.0];
+        let steer = Steering::new(&delta);
         let ay = yaw_rate_radps * vx_mps;
         let target_n = p.m_kg * ay;
         let lateral = |vy: f64| {
             let model_at = |ax: f64| {
                 let fz = normal_loads_n(p, ax, ay);
-                evaluate(p, &geo, &fz, [vx_mps, vy, mu], yaw_rate_radps, &delta)
+                evaluate(p, &geo, &fz, [vx_mps, vy, mu], yaw_rate_radps, &steer)
             };
             // ax from the same forces; two passes settle the load transfer
             let mut ax = 0.0;
             for _ in 0..2 {
                 let m = model_at(ax);
-                ax = -(0..4).map(|i| m.fy_n[i] * delta[i].sin()).sum::<f64>() / p.m_kg;
+                ax = -(0..4).map(|i| m.fy_n[i] * steer.sin[i]).sum::<f64>() / p.m_kg;
             }
             (model_at(ax), ax)
         };
@@ -94,7 +95,7 @@ impl OperatingPoint {
         let (model, ax) = lateral(vy);
         let mut omega = [0.0; 4];
         for i in 0..4 {
-            let (s, c) = delta[i].sin_cos();
+            let (s, c) = (steer.sin[i], steer.cos[i]);
             let hub_mps = (vx_mps - geo.y_m[i] * yaw_rate_radps) * c + (vy + geo.x_m[i] * yaw_rate_radps) * s;
             omega[i] = hub_mps / p.reff_m;
         }
@@ -146,6 +147,7 @@ impl Linearization {
 fn paper_jacobian(p: &Params, geo: &Geometry, op: &OperatingPoint, fz: &[f64; 4]) -> Matrix3<f64> {
     let x0 = [op.vx_mps, op.vy_mps, op.mu];
     let fx = [0.0; 4];
+    let steer = Steering::new(&op.inputs.delta_rad);
     let mut a = Matrix3::zeros();
     for j in 0..3 {
         let step = 1e-6 * x0[j].abs().max(1.0);
@@ -153,8 +155,8 @@ fn paper_jacobian(p: &Params, geo: &Geometry, op: &OperatingPoint, fz: &[f64; 4]
         let mut xm = x0;
         xp[j] += step;
         xm[j] -= step;
-        let dp = paper::derivatives(p, geo, &op.inputs, &fx, fz, xp);
-        let dm = paper::derivatives(p, geo, &op.inputs, &fx, fz, xm);
+        let dp = paper::derivatives(p, geo, &op.inputs, &steer, &fx, fz, xp);
+        let dm = paper::derivatives(p, geo, &op.inputs, &steer, &fx, fz, xm);
         for i in 0..3 {
             a[(i, j)] = (dp[i] - dm[i]) / (2.0 * step);
         }
@@ -166,13 +168,14 @@ fn paper_jacobian(p: &Params, geo: &Geometry, op: &OperatingPoint, fz: &[f64; 4]
 fn extended_transition(p: &Params, geo: &Geometry, op: &OperatingPoint, fz: &[f64; 4], informed: bool) -> Matrix3<f64> {
     let h = p.internal_step_s;
     let r = op.yaw_rate_radps;
-    let model = evaluate(p, geo, fz, [op.vx_mps, op.vy_mps, op.mu], r, &op.inputs.delta_rad);
+    let steer = Steering::new(&op.inputs.delta_rad);
+    let model = evaluate(p, geo, fz, [op.vx_mps, op.vy_mps, op.mu], r, &steer);
     // rows: wheel-speed vx (its innovation also depends on vy_hat through sin d), axles
     let mut tan_mean = 0.0;
     let mut n = 0.0;
     for i in 0..4 {
         if p.velocity_wheels[i] {
-            tan_mean += op.inputs.delta_rad[i].tan();
+            tan_mean += steer.tan[i];
             n += 1.0;
         }
     }
@@ -257,7 +260,7 @@ pub fn linearize(p: &Params, op: &OperatingPoint) -> Linearization {
         &fz,
         [op.vx_mps, op.vy_mps, op.mu],
         op.yaw_rate_radps,
-        &op.inputs.delta_rad,
+        &Steering::new(&op.inputs.delta_rad),
     );
     let exc = excitation(p, &model, op.mu);
     let informed = exc >= p.excitation_threshold;

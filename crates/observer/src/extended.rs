@@ -18,8 +18,9 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::inputs::Inputs;
-use crate::kinematics::{Geometry, wheel_speed_vx_exact_mps};
+use crate::kinematics::{Geometry, Steering, wheel_speed_vx_exact_mps};
 use crate::lateral::{evaluate, excitation, to_axles};
+use crate::observer::{Held, StepSize};
 use crate::paper::project_mu;
 use crate::params::Params;
 use crate::state::State;
@@ -59,20 +60,12 @@ pub fn measured_generalized_forces(p: &Params, st: &State) -> (f64, f64) {
 }
 
 /// Mean of the selected wheels' rolling-kinematics vx at lateral velocity `vy_mps`.
-pub fn wheel_speed_vx_mps(p: &Params, geo: &Geometry, inp: &Inputs, vy_mps: f64) -> f64 {
+pub fn wheel_speed_vx_mps(p: &Params, geo: &Geometry, inp: &Inputs, steer: &Steering, vy_mps: f64) -> f64 {
     let mut sum = 0.0;
     let mut n = 0.0;
     for i in 0..4 {
         if p.velocity_wheels[i] {
-            sum += wheel_speed_vx_exact_mps(
-                geo,
-                p,
-                i,
-                inp.omega_radps[i],
-                inp.yaw_rate_radps,
-                inp.delta_rad[i],
-                vy_mps,
-            );
+            sum += wheel_speed_vx_exact_mps(geo, p, i, inp.omega_radps[i], inp.yaw_rate_radps, steer, vy_mps);
             n += 1.0;
         }
     }
@@ -90,6 +83,12 @@ fn scalar_update(
     let ph = *cov * h;
     let s = h.dot(&ph) + r_discrete;
     let mut k = ph / s;
+    if mask.iter().all(|&m| m) {
+        // optimal gain: P+ = P - P h h' P / s (symmetric by construction, 9 products)
+        *x += k * innovation;
+        *cov -= k * ph.transpose();
+        return;
+    }
     for j in 0..3 {
         if !mask[j] {
             k[j] = 0.0;
@@ -102,7 +101,10 @@ fn scalar_update(
 }
 
 /// One predict/update cycle of length `h_s`.
-pub fn step(p: &Params, geo: &Geometry, st: &mut State, inp: &Inputs, fz_n: &[f64; 4], h_s: f64) {
+pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step: &StepSize) {
+    let h_s = step.h_s;
+    let inp = &held.inputs;
+    let fz_n = &held.fz_n;
     let r = inp.yaw_rate_radps;
     let low_speed = st.vx_mps < p.vx_min_mps;
     let mut x = Vector3::new(st.vx_mps, st.vy_mps, st.mu);
@@ -118,21 +120,25 @@ pub fn step(p: &Params, geo: &Geometry, st: &mut State, inp: &Inputs, fz_n: &[f6
     cov = phi * cov * phi.transpose() + q * h_s;
 
     let mut mask = [true, !low_speed, false];
+    // One linearization at the prediction serves all three updates; later ones see the
+    // earlier corrections to first order. This also keeps the tire model off the
+    // critical path of the vx update.
+    let x_lin = x;
+    let model = (!low_speed).then(|| evaluate(p, geo, fz_n, [x[0], x[1], x[2]], r, &held.steer));
 
     // wheel-speed vx
-    let vx_innovation = wheel_speed_vx_mps(p, geo, inp, x[1]) - x[0];
+    let vx_innovation = wheel_speed_vx_mps(p, geo, inp, &held.steer, x[1]) - x[0];
     scalar_update(
         &mut x,
         &mut cov,
         &Vector3::new(1.0, 0.0, 0.0),
         vx_innovation,
-        p.ekf_r_vx_m2s / h_s,
+        p.ekf_r_vx_m2s * step.inv_h,
         &mask,
     );
 
-    if !low_speed {
-        let model = evaluate(p, geo, fz_n, [x[0], x[1], x[2]], r, &inp.delta_rad);
-        mask[2] = excitation(p, &model, x[2]) >= p.excitation_threshold;
+    if let Some(model) = model {
+        mask[2] = excitation(p, &model, x_lin[2]) >= p.excitation_threshold;
         let (m1, m2) = measured_generalized_forces(p, st);
         let (yf_meas, yr_meas) = to_axles(p, m1, m2);
         let (yf_pred, yr_pred) = to_axles(p, model.m1_n, model.m2_nm);
@@ -148,7 +154,7 @@ pub fn step(p: &Params, geo: &Geometry, st: &mut State, inp: &Inputs, fz_n: &[f6
         let mut worst = 0.0f64;
         for a in 0..2 {
             let f = &mut st.innovation_filter[a];
-            f.step(innovations[a], INNOVATION_TAU_S, h_s);
+            f.step_gain(innovations[a], step.innovation_gain);
             // std of white noise of this density averaged over tau
             worst = worst.max(f.y.abs() / (densities[a] / INNOVATION_TAU_S).sqrt());
         }
@@ -156,11 +162,10 @@ pub fn step(p: &Params, geo: &Geometry, st: &mut State, inp: &Inputs, fz_n: &[f6
             let excess = (worst / INCONSISTENCY_SIGMAS).powi(2) - 1.0;
             cov[(2, 2)] += h_s * p.ekf_q_mu_inconsistent_1ps * excess;
         }
-        let x_lin = x;
-        scalar_update(&mut x, &mut cov, &hf, innovations[0], densities[0] / h_s, &mask);
-        // the rear prediction follows the front update to first order (no second model call)
-        let yr_now = yr_pred + hr.dot(&(x - x_lin));
-        scalar_update(&mut x, &mut cov, &hr, yr_meas - yr_now, densities[1] / h_s, &mask);
+        let yf_now = innovations[0] - hf.dot(&(x - x_lin));
+        scalar_update(&mut x, &mut cov, &hf, yf_now, densities[0] * step.inv_h, &mask);
+        let yr_now = innovations[1] - hr.dot(&(x - x_lin));
+        scalar_update(&mut x, &mut cov, &hr, yr_now, densities[1] * step.inv_h, &mask);
     }
 
     // the prior is the most the filter may be unsure about mu: never exceed it while gated

@@ -18,10 +18,38 @@ impl SecondOrderLowPass {
     }
 
     pub fn step(&mut self, u: f64, wc_radps: f64, h_s: f64) {
-        let wc2 = wc_radps * wc_radps;
-        self.dy = (self.dy + h_s * wc2 * (u - self.y)) / (1.0 + h_s * h_s * wc2 + 2.0 * FILTER_ZETA * wc_radps * h_s);
-        self.y += h_s * self.dy;
+        self.step_with(u, &SecondOrderCoeffs::new(wc_radps, h_s));
     }
+
+    /// One step with coefficients precomputed for this step size (no division).
+    pub fn step_with(&mut self, u: f64, c: &SecondOrderCoeffs) {
+        self.dy = (self.dy + c.h_wc2 * (u - self.y)) * c.inv_den;
+        self.y += c.h_s * self.dy;
+    }
+}
+
+/// Backward-Euler coefficients of `SecondOrderLowPass` for one cut-off and step size.
+#[derive(Clone, Copy, Debug)]
+pub struct SecondOrderCoeffs {
+    h_s: f64,
+    h_wc2: f64,
+    inv_den: f64,
+}
+
+impl SecondOrderCoeffs {
+    pub fn new(wc_radps: f64, h_s: f64) -> Self {
+        let wc2 = wc_radps * wc_radps;
+        SecondOrderCoeffs {
+            h_s,
+            h_wc2: h_s * wc2,
+            inv_den: 1.0 / (1.0 + h_s * h_s * wc2 + 2.0 * FILTER_ZETA * wc_radps * h_s),
+        }
+    }
+}
+
+/// Backward-Euler gain h/(tau + h) of a first-order low-pass.
+pub fn first_order_gain(tau_s: f64, h_s: f64) -> f64 {
+    h_s / (tau_s + h_s)
 }
 
 /// First-order low-pass tau y' = u - y.
@@ -32,7 +60,11 @@ pub struct FirstOrderLowPass {
 
 impl FirstOrderLowPass {
     pub fn step(&mut self, u: f64, tau_s: f64, h_s: f64) {
-        self.y += h_s / (tau_s + h_s) * (u - self.y);
+        self.step_gain(u, first_order_gain(tau_s, h_s));
+    }
+
+    pub fn step_gain(&mut self, u: f64, gain: f64) {
+        self.y += gain * (u - self.y);
     }
 }
 

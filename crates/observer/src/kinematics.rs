@@ -18,35 +18,76 @@ impl Geometry {
     }
 }
 
-/// A slip angle and its partial derivatives with respect to the body velocities.
+/// Steering angles are clamped to this magnitude for the models: beyond it the geometry
+/// (tan, 1/cos) degenerates, and no road wheel steers that far.
+pub const STEER_LIMIT_RAD: f64 = 1.4;
+
+/// sin, cos and tan of the (clamped) steering angles: constant while the inputs are held,
+/// so computed once per `step`, not per sub-step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Steering {
+    pub sin: [f64; 4],
+    pub cos: [f64; 4],
+    pub tan: [f64; 4],
+}
+
+impl Steering {
+    pub fn new(delta_rad: &[f64; 4]) -> Self {
+        let mut s = Steering::default();
+        for i in 0..4 {
+            let d = delta_rad[i].clamp(-STEER_LIMIT_RAD, STEER_LIMIT_RAD);
+            let (sn, cs) = d.sin_cos();
+            s.sin[i] = sn;
+            s.cos[i] = cs;
+            s.tan[i] = sn / cs;
+        }
+        s
+    }
+}
+
+/// The tangent of a slip angle and the slip angle's partial derivatives with respect to the
+/// body velocities (the tire model needs only tan alpha, which avoids atan and tan).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct SlipAngle {
-    pub alpha_rad: f64,
+    pub tan_alpha: f64,
     pub dalpha_dvx: f64,
     pub dalpha_dvy: f64,
 }
 
-/// Eq 6: alpha_i = delta_i - atan((vy + x_i r) / (vx - y_i r)). The wheel's forward speed is
-/// floored at `vx_floor_mps` so a vanishing speed never produces a singular angle (the
-/// updates that use it are frozen there anyway, see `vx_min_mps`).
+/// |tan alpha| limit (alpha = 1.4 rad): keeps the tire model finite for nonsense estimates.
+pub const TAN_ALPHA_LIMIT: f64 = 5.8;
+
+/// Eq 6: alpha_i = delta_i - atan((vy + x_i r) / (vx - y_i r)), returned as
+/// tan alpha = (tan d - t) / (1 + t tan d) with t = (vy + x_i r)/(vx - y_i r). The wheel's
+/// forward speed is floored at `vx_floor_mps` so a vanishing speed never produces a singular
+/// angle (the updates that use it are frozen there anyway, see `vx_min_mps`).
 pub fn slip_angle(
     geo: &Geometry,
     i: usize,
     vx_mps: f64,
     vy_mps: f64,
     r_radps: f64,
-    delta_rad: f64,
+    steer: &Steering,
     vx_floor_mps: f64,
 ) -> SlipAngle {
     let num = vy_mps + geo.x_m[i] * r_radps;
     let raw_den = vx_mps - geo.y_m[i] * r_radps;
     let floored = raw_den < vx_floor_mps;
     let den = raw_den.max(vx_floor_mps);
-    let n2 = num * num + den * den;
+    let inv_n2 = 1.0 / (num * num + den * den);
+    let td = steer.tan[i];
+    // tan(d - atan(num/den)) = (td den - num)/(den + num td): one division, and den > 0
+    let (top, bottom) = (td * den - num, den + num * td);
+    // bottom <= 0 means |alpha| >= 90 deg: saturate with the sign of delta - atan(t)
+    let tan_alpha = if bottom > top.abs() / TAN_ALPHA_LIMIT {
+        top / bottom
+    } else {
+        TAN_ALPHA_LIMIT * top.signum()
+    };
     SlipAngle {
-        alpha_rad: delta_rad - (num / den).atan(),
-        dalpha_dvx: if floored { 0.0 } else { num / n2 },
-        dalpha_dvy: -den / n2,
+        tan_alpha,
+        dalpha_dvx: if floored { 0.0 } else { num * inv_n2 },
+        dalpha_dvy: -den * inv_n2,
     }
 }
 
@@ -57,26 +98,25 @@ pub fn wheel_speed_vx_paper_mps(
     i: usize,
     omega_radps: f64,
     r_radps: f64,
-    delta_rad: f64,
+    steer: &Steering,
 ) -> f64 {
-    omega_radps * p.reff_m * delta_rad.cos() + geo.y_m[i] * r_radps
+    omega_radps * p.reff_m * steer.cos[i] + geo.y_m[i] * r_radps
 }
 
 /// Exact rolling kinematics used by the extended mode: a free-rolling wheel turns with the
 /// hub speed along its heading, omega Reff = (vx - y r) cos d + (vy + x r) sin d. Solving for
 /// vx removes the cos^2 d bias eq 31 has on steered wheels (about 0.06 m/s at 80 km/h and
-/// 3 deg). cos d is floored for absurd steering angles.
+/// 3 deg).
 pub fn wheel_speed_vx_exact_mps(
     geo: &Geometry,
     p: &Params,
     i: usize,
     omega_radps: f64,
     r_radps: f64,
-    delta_rad: f64,
+    steer: &Steering,
     vy_mps: f64,
 ) -> f64 {
-    let c = delta_rad.cos().max(0.1);
-    (omega_radps * p.reff_m - (vy_mps + geo.x_m[i] * r_radps) * delta_rad.sin()) / c + geo.y_m[i] * r_radps
+    (omega_radps * p.reff_m - (vy_mps + geo.x_m[i] * r_radps) * steer.sin[i]) / steer.cos[i] + geo.y_m[i] * r_radps
 }
 
 #[cfg(test)]
@@ -91,8 +131,10 @@ mod tests {
         let (vx, vy, r, d) = (22.0, -0.3, 0.2, 0.05);
         for i in 0..4 {
             let delta = if i < 2 { d } else { 0.0 };
-            let s = slip_angle(&geo, i, vx, vy, r, delta, 1.0);
-            assert!(s.alpha_rad > 0.0, "wheel {i} must push left in a left turn");
+            let s = slip_angle(&geo, i, vx, vy, r, &Steering::new(&[delta; 4]), 1.0);
+            assert!(s.tan_alpha > 0.0, "wheel {i} must push left in a left turn");
+            let alpha = delta - ((vy + geo.x_m[i] * r) / (vx - geo.y_m[i] * r)).atan();
+            assert!((s.tan_alpha - alpha.tan()).abs() < 1e-12);
             assert!(s.dalpha_dvy < 0.0, "Lemma 1: alpha falls as vy rises");
         }
     }
@@ -107,9 +149,10 @@ mod tests {
             // hub speed along the wheel heading of a free-rolling wheel
             let u = (vx - geo.y_m[i] * r) * delta.cos() + (vy + geo.x_m[i] * r) * delta.sin();
             let omega = u / p.reff_m;
-            let exact = wheel_speed_vx_exact_mps(&geo, &p, i, omega, r, delta, vy);
+            let steer = Steering::new(&[delta; 4]);
+            let exact = wheel_speed_vx_exact_mps(&geo, &p, i, omega, r, &steer, vy);
             assert!((exact - vx).abs() < 1e-9, "wheel {i}: {exact} vs {vx}");
-            let paper = wheel_speed_vx_paper_mps(&geo, &p, i, omega, r, delta);
+            let paper = wheel_speed_vx_paper_mps(&geo, &p, i, omega, r, &steer);
             if i >= 2 {
                 assert!((paper - vx).abs() < 1e-9, "unsteered wheel {i} exact in eq 31");
             } else {

@@ -7,9 +7,9 @@
 //!   M2 = sum (x_i cos d_i + y_i sin d_i) Fy_i  (= Iz r' - sum (x_i sin d_i - y_i cos d_i) Fx_i)
 //! and the front/rear axle forces follow from them exactly by a 2x2 change of basis.
 
-use crate::kinematics::{Geometry, slip_angle};
+use crate::kinematics::{Geometry, Steering, slip_angle};
 use crate::params::Params;
-use crate::tire::lateral_force;
+use crate::tire::lateral_force_tan;
 
 /// Model outputs at one estimate; derivatives are ordered (vx, vy, mu).
 #[derive(Clone, Copy, Debug, Default)]
@@ -31,15 +31,15 @@ pub fn evaluate(
     fz_n: &[f64; 4],
     x: [f64; 3],
     r_radps: f64,
-    delta_rad: &[f64; 4],
+    steer: &Steering,
 ) -> LateralModel {
     let mut out = LateralModel::default();
     let [vx_mps, vy_mps, mu] = x;
     let mu = mu.max(p.mu_min);
     for i in 0..4 {
-        let s = slip_angle(geo, i, vx_mps, vy_mps, r_radps, delta_rad[i], p.vx_min_mps);
-        let f = lateral_force(s.alpha_rad, fz_n[i], mu, p.cy_npr);
-        let (sd, cd) = delta_rad[i].sin_cos();
+        let s = slip_angle(geo, i, vx_mps, vy_mps, r_radps, steer, p.vx_min_mps);
+        let f = lateral_force_tan(s.tan_alpha, fz_n[i], mu, p.cy_npr);
+        let (sd, cd) = (steer.sin[i], steer.cos[i]);
         let arm_m = geo.x_m[i] * cd + geo.y_m[i] * sd;
         let grad = [
             f.dfy_dalpha_npr * s.dalpha_dvx,

@@ -2,10 +2,10 @@
 
 use crate::band::{band, identifiability_variance};
 use crate::extended;
-use crate::filters::{FirstOrderLowPass, SecondOrderLowPass};
+use crate::filters::{FirstOrderLowPass, SecondOrderCoeffs, SecondOrderLowPass, first_order_gain};
 use crate::force_observer::WheelObserverState;
 use crate::inputs::{Inputs, StepError};
-use crate::kinematics::Geometry;
+use crate::kinematics::{Geometry, Steering};
 use crate::lateral::{evaluate, excitation};
 use crate::loads::normal_loads_n;
 use crate::paper;
@@ -61,7 +61,7 @@ struct FxTerms {
     moment_speed_mradps: f64,
 }
 
-fn fx_terms(p: &Params, geo: &Geometry, inp: &Inputs) -> FxTerms {
+fn fx_terms(p: &Params, geo: &Geometry, inp: &Inputs, steer: &Steering) -> FxTerms {
     let mut t = FxTerms {
         lateral_static_n: 0.0,
         lateral_speed_radps: 0.0,
@@ -69,7 +69,7 @@ fn fx_terms(p: &Params, geo: &Geometry, inp: &Inputs) -> FxTerms {
         moment_speed_mradps: 0.0,
     };
     for i in 0..4 {
-        let (s, c) = inp.delta_rad[i].sin_cos();
+        let (s, c) = (steer.sin[i], steer.cos[i]);
         let arm_m = geo.x_m[i] * s - geo.y_m[i] * c;
         let omega = inp.omega_radps[i];
         let static_n = (inp.torque_nm[i] - p.b_nms * omega) / p.reff_m;
@@ -83,6 +83,56 @@ fn fx_terms(p: &Params, geo: &Geometry, inp: &Inputs) -> FxTerms {
 
 fn accel_magnitude(inp: &Inputs) -> f64 {
     inp.ax_mps2.hypot(inp.ay_mps2)
+}
+
+/// Everything that depends on the step size only: divisions done once per `step`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct StepSize {
+    pub h_s: f64,
+    pub inv_h: f64,
+    filter: SecondOrderCoeffs,
+    accel_gain: f64,
+    mu_rate_gain: f64,
+    pub innovation_gain: f64,
+}
+
+impl StepSize {
+    fn new(p: &Params, h_s: f64) -> Self {
+        let wc = 2.0 * std::f64::consts::PI * p.yaw_accel_cutoff_hz;
+        StepSize {
+            h_s,
+            inv_h: 1.0 / h_s,
+            filter: SecondOrderCoeffs::new(wc, h_s),
+            accel_gain: first_order_gain(p.accel_filter_tau_s, h_s),
+            mu_rate_gain: first_order_gain(MU_RATE_TAU_S, h_s),
+            innovation_gain: first_order_gain(extended::INNOVATION_TAU_S, h_s),
+        }
+    }
+}
+
+/// Everything that depends on the inputs only: computed once per `step` and shared by its
+/// sub-steps (the inputs are held), which keeps trigonometry out of the inner loop.
+/// Crate-internal: `Observer::step` builds it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Held {
+    pub inputs: Inputs,
+    pub steer: Steering,
+    pub fz_n: [f64; 4],
+    fx: FxTerms,
+    accel_mps2: f64,
+}
+
+impl Held {
+    fn new(p: &Params, geo: &Geometry, inputs: &Inputs) -> Self {
+        let steer = Steering::new(&inputs.delta_rad);
+        Held {
+            inputs: *inputs,
+            steer,
+            fz_n: normal_loads_n(p, inputs.ax_mps2, inputs.ay_mps2),
+            fx: fx_terms(p, geo, inputs, &steer),
+            accel_mps2: accel_magnitude(inputs),
+        }
+    }
 }
 
 impl Observer {
@@ -122,15 +172,16 @@ impl Observer {
     /// First-step seeding: vx from the selected wheels' speeds (vy taken as 0), vy = 0,
     /// mu = mu_init, omega_hat = omega and Fx from the quasi-steady torque balance, filters
     /// at rest on the current signals (no start-up transient in the yaw derivative).
-    fn seed(&mut self, inp: &Inputs) {
+    fn seed(&mut self, held: &Held) {
         let p = &self.params;
+        let inp = &held.inputs;
         let st = &mut self.state;
         for i in 0..4 {
             st.wheels[i] = WheelObserverState::seeded(p, inp.omega_radps[i], inp.torque_nm[i]);
         }
         st.vx_mps = match p.mode {
-            ObserverMode::Paper => paper::wheel_speed_vx_mps(p, &self.geo, inp),
-            ObserverMode::Extended => extended::wheel_speed_vx_mps(p, &self.geo, inp, 0.0),
+            ObserverMode::Paper => paper::wheel_speed_vx_mps(p, &self.geo, inp, &held.steer),
+            ObserverMode::Extended => extended::wheel_speed_vx_mps(p, &self.geo, inp, &held.steer, 0.0),
         };
         st.vy_mps = 0.0;
         st.mu = p.mu_init;
@@ -139,15 +190,13 @@ impl Observer {
             [0.0, extended::VY_INIT_STD_MPS.powi(2), 0.0],
             [0.0, 0.0, p.mu_init_std * p.mu_init_std],
         ];
-        let fx = fx_terms(p, &self.geo, inp);
+        let fx = &held.fx;
         st.yaw_filter = SecondOrderLowPass::settled(inp.yaw_rate_radps);
         st.lateral_filter = SecondOrderLowPass::settled(p.m_kg * inp.ay_mps2 - fx.lateral_static_n);
         st.lateral_speed_filter = SecondOrderLowPass::settled(fx.lateral_speed_radps);
         st.fx_moment_filter = SecondOrderLowPass::settled(fx.moment_static_nm);
         st.moment_speed_filter = SecondOrderLowPass::settled(fx.moment_speed_mradps);
-        st.accel_filter = FirstOrderLowPass {
-            y: accel_magnitude(inp),
-        };
+        st.accel_filter = FirstOrderLowPass { y: held.accel_mps2 };
         st.last_inputs = *inp;
         st.seeded = true;
     }
@@ -174,44 +223,48 @@ impl Observer {
         }
         let n_full = (ratio + 1e-9).floor();
         let rest_s = dt_s - n_full * h;
+        let held = Held::new(&self.params, &self.geo, inputs);
         if !self.state.seeded {
-            self.seed(inputs);
+            self.seed(&held);
         }
+        let full = StepSize::new(&self.params, h);
         for _ in 0..n_full as u64 {
-            self.substep(inputs, h);
+            self.substep(&held, &full);
         }
         if rest_s > 1e-9 * h {
-            self.substep(inputs, rest_s);
+            self.substep(&held, &StepSize::new(&self.params, rest_s));
         } else if n_full == 0.0 {
-            self.substep(inputs, dt_s);
+            self.substep(&held, &StepSize::new(&self.params, dt_s));
         }
         self.state.last_inputs = *inputs;
         Ok(())
     }
 
-    fn substep(&mut self, inp: &Inputs, h_s: f64) {
+    fn substep(&mut self, held: &Held, step: &StepSize) {
+        let h_s = step.h_s;
         let p = &self.params;
+        let inp = &held.inputs;
         let st = &mut self.state;
         for i in 0..4 {
             st.wheels[i].step(p, inp.omega_radps[i], inp.torque_nm[i], h_s);
         }
         let fx = st.wheels.map(|w| w.fx_n(p));
-        let terms = fx_terms(p, &self.geo, inp);
-        let wc = 2.0 * std::f64::consts::PI * p.yaw_accel_cutoff_hz;
-        st.yaw_filter.step(inp.yaw_rate_radps, wc, h_s);
+        let terms = &held.fx;
+        let c = &step.filter;
+        st.yaw_filter.step_with(inp.yaw_rate_radps, c);
         st.lateral_filter
-            .step(p.m_kg * inp.ay_mps2 - terms.lateral_static_n, wc, h_s);
-        st.lateral_speed_filter.step(terms.lateral_speed_radps, wc, h_s);
-        st.fx_moment_filter.step(terms.moment_static_nm, wc, h_s);
-        st.moment_speed_filter.step(terms.moment_speed_mradps, wc, h_s);
-        st.accel_filter.step(accel_magnitude(inp), p.accel_filter_tau_s, h_s);
-        let fz = normal_loads_n(p, inp.ax_mps2, inp.ay_mps2);
+            .step_with(p.m_kg * inp.ay_mps2 - terms.lateral_static_n, c);
+        st.lateral_speed_filter.step_with(terms.lateral_speed_radps, c);
+        st.fx_moment_filter.step_with(terms.moment_static_nm, c);
+        st.moment_speed_filter.step_with(terms.moment_speed_mradps, c);
+        st.accel_filter.step_gain(held.accel_mps2, step.accel_gain);
         let mu_before = st.mu;
         match p.mode {
-            ObserverMode::Paper => paper::step(p, &self.geo, st, inp, &fx, &fz, h_s),
-            ObserverMode::Extended => extended::step(p, &self.geo, st, inp, &fz, h_s),
+            ObserverMode::Paper => paper::step(p, &self.geo, st, held, &fx, h_s),
+            ObserverMode::Extended => extended::step(p, &self.geo, st, held, step),
         }
-        st.mu_rate_filter.step((st.mu - mu_before) / h_s, MU_RATE_TAU_S, h_s);
+        st.mu_rate_filter
+            .step_gain((st.mu - mu_before) * step.inv_h, step.mu_rate_gain);
     }
 
     /// Outputs at the current state and the last inputs. Before the first step: vx = 0,
@@ -236,7 +289,8 @@ impl Observer {
         let inp = &st.last_inputs;
         let fz = normal_loads_n(p, inp.ax_mps2, inp.ay_mps2);
         let x = [st.vx_mps, st.vy_mps, st.mu];
-        let model = evaluate(p, &self.geo, &fz, x, inp.yaw_rate_radps, &inp.delta_rad);
+        let steer = Steering::new(&inp.delta_rad);
+        let model = evaluate(p, &self.geo, &fz, x, inp.yaw_rate_radps, &steer);
         let exc = excitation(p, &model, st.mu);
         let estimator_var = match p.mode {
             ObserverMode::Paper => 0.0,

@@ -13,18 +13,19 @@
 //! dFy/dvy <= 0 whatever the turn direction, so -l2 res always pushes vy the right way.
 
 use crate::inputs::Inputs;
-use crate::kinematics::{Geometry, wheel_speed_vx_paper_mps};
+use crate::kinematics::{Geometry, Steering, wheel_speed_vx_paper_mps};
 use crate::lateral::{evaluate, excitation};
+use crate::observer::Held;
 use crate::params::Params;
 use crate::state::State;
 
 /// Mean of the selected wheels' eq 31 velocities.
-pub fn wheel_speed_vx_mps(p: &Params, geo: &Geometry, inp: &Inputs) -> f64 {
+pub fn wheel_speed_vx_mps(p: &Params, geo: &Geometry, inp: &Inputs, steer: &Steering) -> f64 {
     let mut sum = 0.0;
     let mut n = 0.0;
     for i in 0..4 {
         if p.velocity_wheels[i] {
-            sum += wheel_speed_vx_paper_mps(geo, p, i, inp.omega_radps[i], inp.yaw_rate_radps, inp.delta_rad[i]);
+            sum += wheel_speed_vx_paper_mps(geo, p, i, inp.omega_radps[i], inp.yaw_rate_radps, steer);
             n += 1.0;
         }
     }
@@ -36,13 +37,14 @@ pub fn derivatives(
     p: &Params,
     geo: &Geometry,
     inp: &Inputs,
+    steer: &Steering,
     fx_n: &[f64; 4],
     fz_n: &[f64; 4],
     x: [f64; 3],
 ) -> [f64; 3] {
     let [vx, vy, mu] = x;
     let r = inp.yaw_rate_radps;
-    let vw = wheel_speed_vx_mps(p, geo, inp);
+    let vw = wheel_speed_vx_mps(p, geo, inp, steer);
     let dvx = r * vy + inp.ax_mps2 + p.l1 * (vw - vx);
     if vx < p.vx_min_mps {
         // low-speed guard: slip angles are meaningless, freeze vy and mu
@@ -50,9 +52,9 @@ pub fn derivatives(
     }
     let mut h_y = p.m_kg * inp.ay_mps2;
     for i in 0..4 {
-        h_y -= fx_n[i] * inp.delta_rad[i].sin();
+        h_y -= fx_n[i] * steer.sin[i];
     }
-    let model = evaluate(p, geo, fz_n, x, r, &inp.delta_rad);
+    let model = evaluate(p, geo, fz_n, x, r, steer);
     let res = h_y - model.m1_n;
     let dvy = -r * vx + inp.ay_mps2 - p.l2 * res;
     let dmu = if excitation(p, &model, mu) >= p.excitation_threshold {
@@ -65,8 +67,9 @@ pub fn derivatives(
 
 /// One explicit Euler step; mu is projected onto [max(mu_min, |a|/g), mu_max]. Projection
 /// (not an integrator clamp) means there is nothing to wind up.
-pub fn step(p: &Params, geo: &Geometry, st: &mut State, inp: &Inputs, fx_n: &[f64; 4], fz_n: &[f64; 4], h_s: f64) {
-    let d = derivatives(p, geo, inp, fx_n, fz_n, [st.vx_mps, st.vy_mps, st.mu]);
+pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, fx_n: &[f64; 4], h_s: f64) {
+    let x = [st.vx_mps, st.vy_mps, st.mu];
+    let d = derivatives(p, geo, &held.inputs, &held.steer, fx_n, &held.fz_n, x);
     st.vx_mps += h_s * d[0];
     st.vy_mps += h_s * d[1];
     st.mu = project_mu(p, st.mu + h_s * d[2], st.accel_filter.y);

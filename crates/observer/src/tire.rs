@@ -3,9 +3,7 @@
 /// |q| beyond which the tire is saturated (g(3) = 1).
 pub const Q_SATURATION: f64 = 3.0;
 
-/// Slip angles are clamped to this magnitude before `tan` so the model stays finite even
-/// for nonsense estimates; real slip angles are far smaller.
-const ALPHA_LIMIT_RAD: f64 = 1.4;
+use crate::kinematics::TAN_ALPHA_LIMIT;
 
 /// Normalized force curve g(q) of eq 4 (odd, g(3) = 1, flat beyond).
 pub fn g(q: f64) -> f64 {
@@ -36,18 +34,22 @@ pub struct LateralForce {
     pub dfy_dmu_n: f64,
 }
 
-/// Eq 3-4 with the sign the paper drops in saturation. `fz_n` must be positive and `mu` > 0
-/// (callers clamp both).
+/// Eq 3-4 for a slip angle in radians (see `lateral_force_tan`).
 pub fn lateral_force(alpha_rad: f64, fz_n: f64, mu: f64, cy_npr: f64) -> LateralForce {
-    let alpha = alpha_rad.clamp(-ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD);
-    let tan_a = alpha.tan();
+    lateral_force_tan(alpha_rad.tan(), fz_n, mu, cy_npr)
+}
+
+/// Eq 3-4 with the sign the paper drops in saturation, from tan(alpha). `fz_n` must be
+/// positive and `mu` > 0 (callers clamp both).
+pub fn lateral_force_tan(tan_alpha: f64, fz_n: f64, mu: f64, cy_npr: f64) -> LateralForce {
+    let tan_a = tan_alpha.clamp(-TAN_ALPHA_LIMIT, TAN_ALPHA_LIMIT);
     let cap_n = mu * fz_n;
     let q = cy_npr * tan_a / cap_n;
     if q.abs() > Q_SATURATION {
         LateralForce {
-            fy_n: cap_n * alpha.signum(),
+            fy_n: cap_n * tan_a.signum(),
             dfy_dalpha_npr: 0.0,
-            dfy_dmu_n: fz_n * alpha.signum(),
+            dfy_dmu_n: fz_n * tan_a.signum(),
         }
     } else {
         let gq = g(q);
