@@ -62,7 +62,12 @@ pub fn test_all() -> Result<(), String> {
     Ok(())
 }
 
-pub fn demo(_args: &[String]) -> Result<(), String> {
+/// The main job: package both FMUs and the .ssp, then the bench's default run (the paper's
+/// J-turn in both observer modes: metrics on stdout, CSV and PNG under results/). Extra
+/// arguments go to the bench, e.g. `cargo xtask demo run 5.3`.
+pub fn demo(args: &[String]) -> Result<(), String> {
     crate::package::package_all()?;
-    Err("the co-simulation bench is not built yet".into())
+    let mut command = vec!["run", "--release", "-p", "bench", "--bin", "bench", "--"];
+    command.extend(args.iter().map(String::as_str));
+    cargo(&command)
 }

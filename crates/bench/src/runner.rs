@@ -32,15 +32,14 @@ pub fn run(ssp: &Ssp, scenario: &Scenario, variant: &Variant, options: &Options)
     })
 }
 
-/// File-name-safe form of a scenario id ("5.4" stays, "mu step" becomes "mu-step").
+/// File-name-safe form of an id or label: "5.4" stays, "Cy+20%" becomes "Cy+20pct",
+/// anything else outside [A-Za-z0-9.+-] becomes '-'.
 pub fn slug(text: &str) -> String {
     text.chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '.' || c == '-' {
-                c
-            } else {
-                '-'
-            }
+        .map(|c| match c {
+            '%' => "pct".to_string(),
+            c if c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '+') => c.to_string(),
+            _ => "-".to_string(),
         })
         .collect()
 }
@@ -50,12 +49,13 @@ impl Run {
     pub fn write(&self, dir: &Path, plot: bool) -> Result<Vec<PathBuf>, String> {
         let folder = dir.join(slug(&self.scenario.id));
         std::fs::create_dir_all(&folder).map_err(|e| format!("cannot create {}: {e}", folder.display()))?;
-        let stem = folder.join(slug(&self.variant.label()));
-        let csv = stem.with_extension("csv");
+        // Not Path::with_extension: a label like "extended-mu1.0" would lose its ".0".
+        let stem = slug(&self.variant.label());
+        let csv = folder.join(format!("{stem}.csv"));
         self.recording.write_csv(&csv)?;
         let mut written = vec![csv];
         if plot {
-            let png = stem.with_extension("png");
+            let png = folder.join(format!("{stem}.png"));
             let title = format!(
                 "{} [{}]: {}",
                 self.scenario.id,

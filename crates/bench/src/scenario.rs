@@ -175,7 +175,10 @@ fn signal(source: &Source, key: &str, span: &Range<usize>, spec: InputSpec) -> R
                     "needs at least one [time, value] pair",
                 ));
             }
-            if let Some(pair) = list.windows(2).find(|w| !(w[1][0] > w[0][0])) {
+            if let Some(pair) = list
+                .windows(2)
+                .find(|w| w[1][0].partial_cmp(&w[0][0]) != Some(std::cmp::Ordering::Greater))
+            {
                 let message = format!(
                     "times must increase strictly, but {} follows {}",
                     pair[1][0], pair[0][0]
