@@ -254,6 +254,13 @@ impl<M: Model> Instance<M> {
         let mut values = self.values.clone();
         let mut model = self.model.clone();
         model.exit_initialization(&mut values, self.time_s)?;
+        if let Some(i) = values.real.iter().position(|x| !x.is_finite()) {
+            return Err(format!(
+                "with these parameters the model's initial {} is {}: check the parameters",
+                real_name::<M>(i),
+                values.real[i]
+            ));
+        }
         self.values = values;
         self.model = model;
         self.machine = S::StepComplete;
