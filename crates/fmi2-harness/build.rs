@@ -1,0 +1,7 @@
+fn main() {
+    println!("cargo::rerun-if-changed=src/logger.c");
+    cc::Build::new()
+        .file("src/logger.c")
+        .warnings(true)
+        .compile("fmi2_harness_logger");
+}

@@ -1,0 +1,275 @@
+//! The FMI 2.0 Co-Simulation C API as a table of function pointers, filled either from the
+//! symbols linked into this process ([`crate::linked_api!`], an FMU crate linked as rlib)
+//! or from a shared library loaded at run time ([`Loaded`], e.g. the `.so` of a packaged
+//! `.fmu`). Every check and benchmark of this crate runs against such a table, so the same
+//! code exercises the in-process symbols and the shipped binary.
+
+use fmi2::types::*;
+use libloading::Library;
+use std::ffi::c_void;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+pub type Vr = Fmi2ValueReference;
+
+#[derive(Clone, Copy)]
+pub struct Api {
+    pub get_types_platform: unsafe extern "C" fn() -> Fmi2String,
+    pub get_version: unsafe extern "C" fn() -> Fmi2String,
+    pub set_debug_logging: unsafe extern "C" fn(Fmi2Component, Fmi2Boolean, usize, *const Fmi2String) -> Fmi2Status,
+    pub instantiate: unsafe extern "C" fn(
+        Fmi2String,
+        Fmi2Type,
+        Fmi2String,
+        Fmi2String,
+        *const Fmi2CallbackFunctions,
+        Fmi2Boolean,
+        Fmi2Boolean,
+    ) -> Fmi2Component,
+    pub free_instance: unsafe extern "C" fn(Fmi2Component),
+    pub setup_experiment: unsafe extern "C" fn(Fmi2Component, Fmi2Boolean, f64, f64, Fmi2Boolean, f64) -> Fmi2Status,
+    pub enter_initialization_mode: unsafe extern "C" fn(Fmi2Component) -> Fmi2Status,
+    pub exit_initialization_mode: unsafe extern "C" fn(Fmi2Component) -> Fmi2Status,
+    pub terminate: unsafe extern "C" fn(Fmi2Component) -> Fmi2Status,
+    pub reset: unsafe extern "C" fn(Fmi2Component) -> Fmi2Status,
+    pub get_real: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *mut f64) -> Fmi2Status,
+    pub get_integer: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *mut Fmi2Integer) -> Fmi2Status,
+    pub get_boolean: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *mut Fmi2Boolean) -> Fmi2Status,
+    pub get_string: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *mut Fmi2String) -> Fmi2Status,
+    pub set_real: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *const f64) -> Fmi2Status,
+    pub set_integer: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *const Fmi2Integer) -> Fmi2Status,
+    pub set_boolean: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *const Fmi2Boolean) -> Fmi2Status,
+    pub set_string: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *const Fmi2String) -> Fmi2Status,
+    pub get_fmu_state: unsafe extern "C" fn(Fmi2Component, *mut Fmi2FmuState) -> Fmi2Status,
+    pub set_fmu_state: unsafe extern "C" fn(Fmi2Component, Fmi2FmuState) -> Fmi2Status,
+    pub free_fmu_state: unsafe extern "C" fn(Fmi2Component, *mut Fmi2FmuState) -> Fmi2Status,
+    pub serialized_fmu_state_size: unsafe extern "C" fn(Fmi2Component, Fmi2FmuState, *mut usize) -> Fmi2Status,
+    pub serialize_fmu_state: unsafe extern "C" fn(Fmi2Component, Fmi2FmuState, *mut Fmi2Byte, usize) -> Fmi2Status,
+    pub de_serialize_fmu_state:
+        unsafe extern "C" fn(Fmi2Component, *const Fmi2Byte, usize, *mut Fmi2FmuState) -> Fmi2Status,
+    pub do_step: unsafe extern "C" fn(Fmi2Component, f64, f64, Fmi2Boolean) -> Fmi2Status,
+    pub cancel_step: unsafe extern "C" fn(Fmi2Component) -> Fmi2Status,
+    pub get_status: unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Status) -> Fmi2Status,
+    pub get_real_status: unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut f64) -> Fmi2Status,
+    pub get_integer_status: unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Integer) -> Fmi2Status,
+    pub get_boolean_status: unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Boolean) -> Fmi2Status,
+    pub get_string_status: unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2String) -> Fmi2Status,
+    pub get_directional_derivative:
+        unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *const Vr, usize, *const f64, *mut f64) -> Fmi2Status,
+}
+
+/// The function table of the FMU crate linked into the calling binary (as rlib, e.g. a
+/// dev-dependency named with `use plant as _;`). Expands to `extern` declarations in the
+/// caller, so the linker resolves them against that crate's `#[no_mangle]` functions.
+#[macro_export]
+macro_rules! linked_api {
+    () => {{
+        use $crate::Vr;
+        use $crate::fmi2_types::*;
+        #[allow(clashing_extern_declarations)]
+        unsafe extern "C" {
+            fn fmi2GetTypesPlatform() -> Fmi2String;
+            fn fmi2GetVersion() -> Fmi2String;
+            fn fmi2SetDebugLogging(c: Fmi2Component, on: Fmi2Boolean, n: usize, cats: *const Fmi2String) -> Fmi2Status;
+            fn fmi2Instantiate(
+                name: Fmi2String,
+                kind: Fmi2Type,
+                guid: Fmi2String,
+                location: Fmi2String,
+                functions: *const Fmi2CallbackFunctions,
+                visible: Fmi2Boolean,
+                logging_on: Fmi2Boolean,
+            ) -> Fmi2Component;
+            fn fmi2FreeInstance(c: Fmi2Component);
+            fn fmi2SetupExperiment(
+                c: Fmi2Component,
+                td: Fmi2Boolean,
+                tol: f64,
+                t0: f64,
+                sd: Fmi2Boolean,
+                t1: f64,
+            ) -> Fmi2Status;
+            fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status;
+            fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status;
+            fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status;
+            fn fmi2Reset(c: Fmi2Component) -> Fmi2Status;
+            fn fmi2GetReal(c: Fmi2Component, vr: *const Vr, n: usize, v: *mut f64) -> Fmi2Status;
+            fn fmi2GetInteger(c: Fmi2Component, vr: *const Vr, n: usize, v: *mut Fmi2Integer) -> Fmi2Status;
+            fn fmi2GetBoolean(c: Fmi2Component, vr: *const Vr, n: usize, v: *mut Fmi2Boolean) -> Fmi2Status;
+            fn fmi2GetString(c: Fmi2Component, vr: *const Vr, n: usize, v: *mut Fmi2String) -> Fmi2Status;
+            fn fmi2SetReal(c: Fmi2Component, vr: *const Vr, n: usize, v: *const f64) -> Fmi2Status;
+            fn fmi2SetInteger(c: Fmi2Component, vr: *const Vr, n: usize, v: *const Fmi2Integer) -> Fmi2Status;
+            fn fmi2SetBoolean(c: Fmi2Component, vr: *const Vr, n: usize, v: *const Fmi2Boolean) -> Fmi2Status;
+            fn fmi2SetString(c: Fmi2Component, vr: *const Vr, n: usize, v: *const Fmi2String) -> Fmi2Status;
+            fn fmi2GetFMUstate(c: Fmi2Component, s: *mut Fmi2FmuState) -> Fmi2Status;
+            fn fmi2SetFMUstate(c: Fmi2Component, s: Fmi2FmuState) -> Fmi2Status;
+            fn fmi2FreeFMUstate(c: Fmi2Component, s: *mut Fmi2FmuState) -> Fmi2Status;
+            fn fmi2SerializedFMUstateSize(c: Fmi2Component, s: Fmi2FmuState, n: *mut usize) -> Fmi2Status;
+            fn fmi2SerializeFMUstate(c: Fmi2Component, s: Fmi2FmuState, b: *mut Fmi2Byte, n: usize) -> Fmi2Status;
+            fn fmi2DeSerializeFMUstate(
+                c: Fmi2Component,
+                b: *const Fmi2Byte,
+                n: usize,
+                s: *mut Fmi2FmuState,
+            ) -> Fmi2Status;
+            fn fmi2DoStep(c: Fmi2Component, t: f64, h: f64, no_prior: Fmi2Boolean) -> Fmi2Status;
+            fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status;
+            fn fmi2GetStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2Status) -> Fmi2Status;
+            fn fmi2GetRealStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut f64) -> Fmi2Status;
+            fn fmi2GetIntegerStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2Integer) -> Fmi2Status;
+            fn fmi2GetBooleanStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2Boolean) -> Fmi2Status;
+            fn fmi2GetStringStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2String) -> Fmi2Status;
+            fn fmi2GetDirectionalDerivative(
+                c: Fmi2Component,
+                u: *const Vr,
+                nu: usize,
+                z: *const Vr,
+                nz: usize,
+                dz: *const f64,
+                du: *mut f64,
+            ) -> Fmi2Status;
+        }
+        $crate::Api {
+            get_types_platform: fmi2GetTypesPlatform,
+            get_version: fmi2GetVersion,
+            set_debug_logging: fmi2SetDebugLogging,
+            instantiate: fmi2Instantiate,
+            free_instance: fmi2FreeInstance,
+            setup_experiment: fmi2SetupExperiment,
+            enter_initialization_mode: fmi2EnterInitializationMode,
+            exit_initialization_mode: fmi2ExitInitializationMode,
+            terminate: fmi2Terminate,
+            reset: fmi2Reset,
+            get_real: fmi2GetReal,
+            get_integer: fmi2GetInteger,
+            get_boolean: fmi2GetBoolean,
+            get_string: fmi2GetString,
+            set_real: fmi2SetReal,
+            set_integer: fmi2SetInteger,
+            set_boolean: fmi2SetBoolean,
+            set_string: fmi2SetString,
+            get_fmu_state: fmi2GetFMUstate,
+            set_fmu_state: fmi2SetFMUstate,
+            free_fmu_state: fmi2FreeFMUstate,
+            serialized_fmu_state_size: fmi2SerializedFMUstateSize,
+            serialize_fmu_state: fmi2SerializeFMUstate,
+            de_serialize_fmu_state: fmi2DeSerializeFMUstate,
+            do_step: fmi2DoStep,
+            cancel_step: fmi2CancelStep,
+            get_status: fmi2GetStatus,
+            get_real_status: fmi2GetRealStatus,
+            get_integer_status: fmi2GetIntegerStatus,
+            get_boolean_status: fmi2GetBooleanStatus,
+            get_string_status: fmi2GetStringStatus,
+            get_directional_derivative: fmi2GetDirectionalDerivative,
+        }
+    }};
+}
+
+/// A shared library loaded at run time and its function table. The table's pointers are
+/// valid while this value lives.
+pub struct Loaded {
+    pub api: Api,
+    _library: Library,
+}
+
+macro_rules! symbol {
+    ($lib:expr, $name:literal) => {
+        // SAFETY: the pointer type is the one fmi2FunctionTypes.h gives this symbol.
+        *unsafe { $lib.get($name) }.map_err(|e| format!("missing {}: {e}", String::from_utf8_lossy($name)))?
+    };
+}
+
+impl Loaded {
+    pub fn load(path: &Path) -> Result<Loaded, String> {
+        // SAFETY: loading an FMU binary runs its initializers; that is what importing means.
+        let lib = unsafe { Library::new(path) }.map_err(|e| format!("cannot load {}: {e}", path.display()))?;
+        let api = Api {
+            get_types_platform: symbol!(lib, b"fmi2GetTypesPlatform"),
+            get_version: symbol!(lib, b"fmi2GetVersion"),
+            set_debug_logging: symbol!(lib, b"fmi2SetDebugLogging"),
+            instantiate: symbol!(lib, b"fmi2Instantiate"),
+            free_instance: symbol!(lib, b"fmi2FreeInstance"),
+            setup_experiment: symbol!(lib, b"fmi2SetupExperiment"),
+            enter_initialization_mode: symbol!(lib, b"fmi2EnterInitializationMode"),
+            exit_initialization_mode: symbol!(lib, b"fmi2ExitInitializationMode"),
+            terminate: symbol!(lib, b"fmi2Terminate"),
+            reset: symbol!(lib, b"fmi2Reset"),
+            get_real: symbol!(lib, b"fmi2GetReal"),
+            get_integer: symbol!(lib, b"fmi2GetInteger"),
+            get_boolean: symbol!(lib, b"fmi2GetBoolean"),
+            get_string: symbol!(lib, b"fmi2GetString"),
+            set_real: symbol!(lib, b"fmi2SetReal"),
+            set_integer: symbol!(lib, b"fmi2SetInteger"),
+            set_boolean: symbol!(lib, b"fmi2SetBoolean"),
+            set_string: symbol!(lib, b"fmi2SetString"),
+            get_fmu_state: symbol!(lib, b"fmi2GetFMUstate"),
+            set_fmu_state: symbol!(lib, b"fmi2SetFMUstate"),
+            free_fmu_state: symbol!(lib, b"fmi2FreeFMUstate"),
+            serialized_fmu_state_size: symbol!(lib, b"fmi2SerializedFMUstateSize"),
+            serialize_fmu_state: symbol!(lib, b"fmi2SerializeFMUstate"),
+            de_serialize_fmu_state: symbol!(lib, b"fmi2DeSerializeFMUstate"),
+            do_step: symbol!(lib, b"fmi2DoStep"),
+            cancel_step: symbol!(lib, b"fmi2CancelStep"),
+            get_status: symbol!(lib, b"fmi2GetStatus"),
+            get_real_status: symbol!(lib, b"fmi2GetRealStatus"),
+            get_integer_status: symbol!(lib, b"fmi2GetIntegerStatus"),
+            get_boolean_status: symbol!(lib, b"fmi2GetBooleanStatus"),
+            get_string_status: symbol!(lib, b"fmi2GetStringStatus"),
+            get_directional_derivative: symbol!(lib, b"fmi2GetDirectionalDerivative"),
+        };
+        Ok(Loaded { api, _library: lib })
+    }
+}
+
+/// The parts of a `.fmu` a harness needs, unpacked into a private directory that is
+/// removed on drop: the linux64 binary and the shipped modelDescription.xml.
+pub struct Unpacked {
+    pub dir: PathBuf,
+    pub binary: PathBuf,
+    pub model_description: String,
+}
+
+impl Unpacked {
+    pub fn new(fmu: &Path) -> Result<Unpacked, String> {
+        let file = std::fs::File::open(fmu).map_err(|e| format!("cannot open {}: {e}", fmu.display()))?;
+        let mut archive = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", fmu.display()))?;
+        let mut model_description = String::new();
+        archive
+            .by_name("modelDescription.xml")
+            .map_err(|e| format!("{}: modelDescription.xml: {e}", fmu.display()))?
+            .read_to_string(&mut model_description)
+            .map_err(|e| format!("{}: {e}", fmu.display()))?;
+        let binary_name = (0..archive.len())
+            .filter_map(|i| archive.name_for_index(i).and_then(Result::ok).map(|n| n.to_string()))
+            .find(|n| n.starts_with("binaries/linux64/") && n.ends_with(".so"))
+            .ok_or(format!("{} has no binaries/linux64/*.so", fmu.display()))?;
+        use std::sync::atomic::{AtomicU64, Ordering};
+        static COUNTER: AtomicU64 = AtomicU64::new(0);
+        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+        let dir = std::env::temp_dir().join(format!("fmi2-harness-{}-{n}", std::process::id()));
+        archive
+            .extract(&dir)
+            .map_err(|e| format!("cannot unpack {}: {e}", fmu.display()))?;
+        Ok(Unpacked {
+            binary: dir.join(&binary_name),
+            dir,
+            model_description,
+        })
+    }
+
+    /// The `guid` attribute of the shipped modelDescription.xml.
+    pub fn guid(&self) -> Option<&str> {
+        let rest = self.model_description.split("guid=\"").nth(1)?;
+        rest.split('"').next()
+    }
+}
+
+impl Drop for Unpacked {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+/// Keeps `c_void` in the public vocabulary of the macro users.
+pub type Component = *mut c_void;

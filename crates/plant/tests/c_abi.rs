@@ -1,0 +1,79 @@
+//! The VehiclePlant FMU through its C functions, linked into this test binary as rlib:
+//! no heap allocation on the step path, 8 concurrent instances bit-identical to sequential
+//! ones, importer quirks, arbitrary FMU-state bytes and random call sequences (a bounded,
+//! deterministic version of the fuzz targets in fuzz/).
+
+use fmi2_harness::{CountingAlloc, Spec, checks, linked_api, program};
+use plant as _;
+use proptest::prelude::*;
+
+#[global_allocator]
+static ALLOC: CountingAlloc = CountingAlloc;
+
+/// A slalom: each instance `k` steers, brakes and drives a little differently.
+fn drive(name: &str, t_s: f64, k: usize) -> f64 {
+    let k = k as f64;
+    match name {
+        "steeringWheelAngle" => (0.6 + 0.1 * k) * (std::f64::consts::TAU * 0.5 * t_s).sin(),
+        "mu_road" => 0.85 - 0.05 * k,
+        "speedSetpoint" => 22.0 + 0.5 * k,
+        "brakeTorqueCommand" => {
+            if t_s > 0.5 {
+                20.0 * k
+            } else {
+                0.0
+            }
+        }
+        other => panic!("unexpected input {other}"),
+    }
+}
+
+fn spec() -> Spec {
+    Spec::new(&plant::md::INFO, drive)
+}
+
+#[test]
+fn no_heap_allocation_on_the_step_path() {
+    checks::no_heap_allocation_on_the_step_path(&linked_api!(), &spec());
+}
+
+#[test]
+fn eight_concurrent_instances_are_bit_identical_to_sequential_ones() {
+    checks::concurrent_equals_sequential(&linked_api!(), &spec(), 1000);
+}
+
+#[test]
+fn importer_quirks() {
+    checks::importer_quirks(&linked_api!(), &spec());
+}
+
+#[test]
+fn instantiate_free_cycles() {
+    checks::instantiate_free_cycles(&linked_api!(), &spec(), 200);
+}
+
+/// A fixed set of programs: besides the invariants, they must really step, restore and
+/// deserialize, or the random-sequence checks would prove little.
+#[test]
+fn seeded_call_sequences_keep_the_invariants_and_reach_the_interesting_calls() {
+    let stats = program::run_seeded(&linked_api!(), &spec(), 0x5eed, 300, 400);
+    println!("{stats:?}");
+    assert!(stats.steps_ok > 400, "{stats:?}");
+    assert!(stats.restores_compared > 50, "{stats:?}");
+    assert!(stats.deserialized_ok > 20, "{stats:?}");
+    assert!(stats.errors > 1000, "{stats:?}");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 200, max_shrink_iters: 2000, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_call_sequences_keep_the_invariants(data in proptest::collection::vec(any::<u8>(), 0..600)) {
+        let _ = program::run_program(&linked_api!(), &spec(), &data);
+    }
+
+    #[test]
+    fn arbitrary_state_bytes_are_rejected_or_sane(data in proptest::collection::vec(any::<u8>(), 0..700)) {
+        checks::deserialize_arbitrary(&linked_api!(), &spec(), &data);
+    }
+}
