@@ -220,6 +220,22 @@ fn run_scenarios(
     }
     println!();
     println!("{}", bench::report::runs_table(&runs.iter().collect::<Vec<_>>()));
+    for scenario in &scenarios {
+        if let Some(paper) = &scenario.paper {
+            println!("{}: the paper reports {}", scenario.id, paper.result);
+        }
+    }
+    for run in &runs {
+        for check in bench::floors::check(run).iter().filter(|c| !c.passed) {
+            println!(
+                "{} [{}] misses a floor: {} (measured {:.3})",
+                run.scenario.id,
+                run.variant.label(),
+                check.floor.description(),
+                check.measured
+            );
+        }
+    }
     Ok(())
 }
 
@@ -380,16 +396,16 @@ fn benchmark(common: &Common, repeat: usize) -> Result<(), Failure> {
     let total = median.total.as_secs_f64();
     for (name, busy) in &median.components {
         println!(
-            "  inside {name:<10} {:>7.3} s  {:>5.1} %",
+            "  inside {name:<10} {:>7.3} s  {:>5.1} %  (doStep, get/set)",
             busy.as_secs_f64(),
             busy.as_secs_f64() / total * 100.0
         );
     }
+    let setup = median.setup.as_secs_f64();
+    let share = |x: f64| x / total * 100.0;
+    println!("  setup             {setup:>7.3} s  {:>5.1} %  (unpacking, loading, instantiating, initializing)", share(setup));
     let master = median.master().as_secs_f64();
-    println!(
-        "  master            {master:>7.3} s  {:>5.1} %  (loading, wiring, signals, recording)",
-        master / total * 100.0
-    );
+    println!("  master loop       {master:>7.3} s  {:>5.1} %  (signals, exchange bookkeeping, recording)", share(master));
     Ok(())
 }
 

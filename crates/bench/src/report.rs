@@ -153,7 +153,7 @@ pub fn floors_markdown(runs: &[Run], findings: &[crate::shortfalls::Finding], co
                 "| {} | {} | {} | {} | {} | {} |",
                 run.scenario.id,
                 run.variant.label(),
-                check.floor.description(),
+                check.floor.description().replace('|', "\\|"),
                 num(check.measured, 3),
                 check.limit,
                 if check.passed { "met" } else { "**missed**" }

@@ -33,17 +33,20 @@ pub struct Experiment {
     pub replace: BTreeMap<String, PathBuf>,
 }
 
-/// Wall time spent inside each component's FMI calls (doStep and the exchange) and in all.
+/// Wall time of a run: setting up (unpacking, loading, instantiating, initializing), and
+/// within the communication loop the time inside each component's FMI calls (doStep and
+/// the exchange).
 #[derive(Clone, Debug, Default)]
 pub struct Timing {
+    pub setup: Duration,
     pub components: Vec<(String, Duration)>,
     pub total: Duration,
 }
 
 impl Timing {
-    /// What is left for the master itself: signal evaluation, copying, recording.
+    /// The master's own share of the loop: signal evaluation, copying, recording.
     pub fn master(&self) -> Duration {
-        self.total.saturating_sub(self.components.iter().map(|(_, d)| *d).sum())
+        self.total.saturating_sub(self.setup).saturating_sub(self.components.iter().map(|(_, d)| *d).sum())
     }
 }
 
@@ -94,11 +97,15 @@ struct Member {
 pub fn simulate(ssp: &Ssp, experiment: &Experiment) -> Result<Outcome, Failure> {
     let started = Instant::now();
     let (mut members, wiring, signals) = set_up(ssp, experiment).map_err(Failure::Setup)?;
+    let setup = started.elapsed();
+    // Initialization calls are setup, not loop time.
+    members.iter_mut().for_each(|m| m.busy = Duration::ZERO);
     let recording = step(&mut members, &wiring, &signals, experiment).map_err(Failure::Run)?;
     for member in &mut members {
         let _ = member.instance.terminate();
     }
     let timing = Timing {
+        setup,
         components: members.iter().map(|m| (m.name.clone(), m.busy)).collect(),
         total: started.elapsed(),
     };
@@ -254,7 +261,7 @@ fn set_parameter(instance: &mut Instance, fmu: &Fmu, name: &str, value: Value) -
             instance.set_integer(&[vr], &[i])
         }
         ("Boolean", Value::Boolean(b)) => instance.set_boolean(&[vr], &[b]),
-        (kind, value) => return Err(format!("parameter \"{name}\" is a {kind}; {value:?} does not fit")),
+        (kind, value) => return Err(format!("parameter \"{name}\" has FMI type {kind}; {value:?} does not fit it")),
     };
     result.map_err(|e| format!("setting parameter \"{name}\": {e}"))
 }

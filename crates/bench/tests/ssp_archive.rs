@@ -1,0 +1,65 @@
+//! fmu/ObserverBench.ssp as `cargo xtask fmu` writes it: the committed SSD and the packaged
+//! FMUs, byte for byte, with fixed timestamps; and an SSD whose bindings fit both FMUs.
+
+mod common;
+
+use bench::importer::Fmu;
+use std::io::Read;
+
+#[test]
+fn the_archive_holds_the_committed_ssd_and_the_packaged_fmus() {
+    let mut archive = zip::ZipArchive::new(std::fs::File::open(common::ssp_path()).unwrap()).unwrap();
+    let root = common::workspace();
+    let expected = [
+        ("SystemStructure.ssd", root.join("ssp/SystemStructure.ssd")),
+        ("resources/VehiclePlant.fmu", root.join("fmu/VehiclePlant.fmu")),
+        ("resources/VelocityFrictionObserver.fmu", root.join("fmu/VelocityFrictionObserver.fmu")),
+    ];
+    assert_eq!(archive.len(), expected.len());
+    for (i, (name, source)) in expected.iter().enumerate() {
+        let mut entry = archive.by_index(i).unwrap();
+        assert_eq!(entry.name().unwrap(), *name, "entry order is fixed");
+        let stamp = entry.last_modified().expect("a timestamp");
+        assert_eq!((stamp.year(), stamp.month(), stamp.day()), (1980, 1, 1), "{name}: timestamps are fixed");
+        let mut bytes = Vec::new();
+        entry.read_to_end(&mut bytes).unwrap();
+        assert!(bytes == std::fs::read(source).unwrap(), "{name} differs from {}: run `cargo xtask fmu`", source.display());
+    }
+}
+
+#[test]
+fn every_binding_names_a_parameter_of_its_fmu_and_the_vehicle_agrees() {
+    let ssp = common::ssp();
+    for (i, component) in ssp.system.components.iter().enumerate() {
+        let fmu = Fmu::load(&ssp.fmu_path(i)).unwrap();
+        for (name, _) in &component.parameters {
+            let variable = fmu.description.variables.iter().find(|v| &v.name == name);
+            assert!(
+                variable.is_some_and(|v| v.causality == "parameter"),
+                "{}.{name} is bound in the SSD but is not a parameter of the FMU",
+                component.name
+            );
+        }
+    }
+    // The observer knows the plant it watches: the same vehicle on both sides.
+    let value = |component: &str, name: &str| {
+        let c = ssp.system.component(component).unwrap();
+        c.parameters.iter().find(|(n, _)| n == name).map(|(_, v)| v.as_f64()).unwrap()
+    };
+    for (plant, observer) in [
+        ("mass", "m"),
+        ("yawInertia", "Iz"),
+        ("lf", "lf"),
+        ("lr", "lr"),
+        ("trackFront", "bf"),
+        ("trackRear", "br"),
+        ("cgHeight", "h"),
+        ("wheelRadius", "Reff"),
+        ("wheelInertia", "Iw"),
+        ("bearingFriction", "B"),
+        ("g", "g"),
+        ("corneringStiffnessFront", "Cy"),
+    ] {
+        assert_eq!(value("Plant", plant), value("Observer", observer), "Plant.{plant} vs Observer.{observer}");
+    }
+}
