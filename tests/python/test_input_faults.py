@@ -77,3 +77,24 @@ def test_nan_and_out_of_range_inputs_are_held_not_fatal(observer, scenario_5_2):
     assert held[bad_step + 5] == 0
     assert all(math.isfinite(m) for m in faulty)
     assert max(abs(a - b) for a, b in zip(clean, faulty)) <= 0.05
+
+
+def test_state_with_a_held_nan_input_serializes_and_restores(observer):
+    fmu = observer.instantiate(logging_on=False)
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.setInteger([observer.vr("inputFaultMode")], [HOLD])
+    fmu.exitInitializationMode()
+    observer.run(fmu, 0.0, 0.1, H)
+    fmu.setReal([observer.vr("ay")], [math.nan])
+    fmu.doStep(currentCommunicationPoint=0.1, communicationStepSize=H)
+    assert fmu.getInteger([observer.vr("heldInputs")]) == [1]
+    state = fmu.getFMUstate()
+    blob = fmu.serializeFMUstate(state)
+    restored = fmu.deSerializeFMUstate(blob)
+    fmu.setFMUstate(restored)
+    fmu.doStep(currentCommunicationPoint=0.1 + H, communicationStepSize=H)
+    assert fmu.getInteger([observer.vr("heldInputs")]) == [1]
+    fmu.freeFMUstate(state)
+    fmu.freeFMUstate(restored)
+    fmu.freeInstance()

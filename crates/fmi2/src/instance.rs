@@ -254,7 +254,7 @@ impl<M: Model> Instance<M> {
         let mut values = self.values.clone();
         let mut model = self.model.clone();
         model.exit_initialization(&mut values, self.time_s)?;
-        if let Some(i) = values.real.iter().position(|x| !x.is_finite()) {
+        if let Some(i) = first_non_finite_produced::<M>(&values) {
             return Err(format!(
                 "with these parameters the model's initial {} is {}: check the parameters",
                 real_name::<M>(i),
@@ -309,7 +309,7 @@ impl<M: Model> Instance<M> {
         let outcome = self.model.do_step(&mut self.values, h_s).and_then(|()| {
             // Never hand back garbage silently: a model that produced a non-finite value
             // has failed, whatever it said.
-            match self.values.real.iter().position(|x| !x.is_finite()) {
+            match first_non_finite_produced::<M>(&self.values) {
                 None => Ok(()),
                 Some(i) => Err(format!(
                     "the model produced the non-finite value {} for {}; values rolled back to before the step",
@@ -475,6 +475,18 @@ impl<M: Model> Instance<M> {
 }
 
 /// The name of the Real at store position `index`.
+/// The first Real the model computes (anything but an input, which holds what the
+/// importer set and which a lenient model, see `Model::accepts_invalid_inputs`, may
+/// allow to be non-finite) that is not finite.
+fn first_non_finite_produced<M: Model>(values: &Values) -> Option<usize> {
+    M::INFO
+        .variables
+        .iter()
+        .filter(|v| v.base_type == BaseType::Real && v.causality != Causality::Input)
+        .map(|v| v.index)
+        .find(|&i| !values.real[i].is_finite())
+}
+
 fn real_name<M: Model>(index: usize) -> &'static str {
     M::INFO
         .variables
@@ -484,9 +496,14 @@ fn real_name<M: Model>(index: usize) -> &'static str {
 }
 
 /// A value store read from bytes must hold what fmi2Set* could have put there: finite
-/// Reals, Reals and Integers inside their XML bounds.
-fn check_decoded_values(info: &crate::description::ModelInfo, values: &Values) -> CallResult {
-    for v in info.variables {
+/// Reals, Reals and Integers inside their XML bounds (inputs excepted where the model
+/// accepts invalid inputs).
+fn check_decoded_values<M: Model>(values: &Values) -> CallResult {
+    let lenient = M::accepts_invalid_inputs(values);
+    for v in M::INFO.variables {
+        if lenient && v.causality == Causality::Input {
+            continue;
+        }
         let x = match v.base_type {
             BaseType::Real => values.real[v.index],
             BaseType::Integer => f64::from(values.integer[v.index]),
@@ -605,7 +622,7 @@ impl<M: Model> Snapshot<M> {
             boolean,
             string,
         };
-        check_decoded_values(info, &values)?;
+        check_decoded_values::<M>(&values)?;
         let model = M::deserialize(&values, r.bytes()?)?;
         r.finish()?;
         Ok(Snapshot {
