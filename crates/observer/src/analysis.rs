@@ -181,11 +181,11 @@ fn extended_transition(p: &Params, geo: &Geometry, op: &OperatingPoint, fz: &[f6
     }
     let mut rows = [Vector3::new(1.0, tan_mean / n, 0.0), Vector3::zeros(), Vector3::zeros()];
     for k in 0..3 {
-        let (f, rr) = to_axles(p, model.dm1[k], model.dm2[k]);
+        let (f, rr) = to_axles(geo, model.dm1[k], model.dm2[k]);
         rows[1][k] = f;
         rows[2][k] = rr;
     }
-    let (yf, yr) = to_axles(p, model.m1_n, model.m2_nm);
+    let (yf, yr) = to_axles(geo, model.m1_n, model.m2_nm);
     let noise = [
         p.ekf_r_vx_m2s / h,
         extended::axle_noise_density(p, yf) / h,

@@ -16,6 +16,7 @@
 //! still moving. mu_lower never falls below the
 //! filtered |a|/g, the bound physics always gives.
 
+use crate::kinematics::Geometry;
 use crate::lateral::{LateralModel, to_axles};
 use crate::params::{ObserverMode, Params};
 
@@ -29,7 +30,7 @@ const FORCE_FLOOR_G: f64 = 0.002;
 const BAND_SIGMAS: f64 = 2.0;
 
 /// Variance of mu permitted by the tire model's own error, given the residuals of `mode`.
-pub fn identifiability_variance(p: &Params, model: &LateralModel, mode: ObserverMode) -> f64 {
+pub fn identifiability_variance(p: &Params, geo: &Geometry, model: &LateralModel, mode: ObserverMode) -> f64 {
     if mode == ObserverMode::Paper {
         // One scalar residual for two unknowns: any mu fits with a compensating vy
         // (observer.md, defect 2), and paper mode's vy is not otherwise pinned down, so
@@ -48,9 +49,9 @@ pub fn identifiability_variance(p: &Params, model: &LateralModel, mode: Observer
         i01 += w * d_vy * d_mu;
         i11 += w * d_mu * d_mu;
     };
-    let (yf, yr) = to_axles(p, model.m1_n, model.m2_nm);
-    let (yf_vy, yr_vy) = to_axles(p, model.dm1[1], model.dm2[1]);
-    let (yf_mu, yr_mu) = to_axles(p, model.dm1[2], model.dm2[2]);
+    let (yf, yr) = to_axles(geo, model.m1_n, model.m2_nm);
+    let (yf_vy, yr_vy) = to_axles(geo, model.dm1[1], model.dm2[1]);
+    let (yf_mu, yr_mu) = to_axles(geo, model.dm1[2], model.dm2[2]);
     add(yf, yf_vy, yf_mu);
     add(yr, yr_vy, yr_mu);
     let det = i00 * i11 - i01 * i01;

@@ -15,11 +15,9 @@
 //! threshold the mu row of each gain is zeroed (mu held, not informed); the Joseph form
 //! keeps the covariance right for such a deliberately suboptimal gain.
 
-use nalgebra::{Matrix3, Vector3};
-
 use crate::inputs::Inputs;
 use crate::kinematics::{Geometry, Steering, wheel_speed_vx_exact_mps};
-use crate::lateral::{evaluate, excitation, to_axles};
+use crate::lateral::{evaluate, is_excited, to_axles};
 use crate::observer::{Held, StepSize};
 use crate::paper::project_mu;
 use crate::params::Params;
@@ -62,42 +60,87 @@ pub fn measured_generalized_forces(p: &Params, st: &State) -> (f64, f64) {
 /// Mean of the selected wheels' rolling-kinematics vx at lateral velocity `vy_mps`.
 pub fn wheel_speed_vx_mps(p: &Params, geo: &Geometry, inp: &Inputs, steer: &Steering, vy_mps: f64) -> f64 {
     let mut sum = 0.0;
-    let mut n = 0.0;
     for i in 0..4 {
         if p.velocity_wheels[i] {
             sum += wheel_speed_vx_exact_mps(geo, p, i, inp.omega_radps[i], inp.yaw_rate_radps, steer, vy_mps);
-            n += 1.0;
         }
     }
-    sum / n
+    sum * geo.inv_velocity_wheels
 }
 
-fn scalar_update(
-    x: &mut Vector3<f64>,
-    cov: &mut Matrix3<f64>,
-    h: &Vector3<f64>,
-    innovation: f64,
-    r_discrete: f64,
-    mask: &[bool; 3],
-) {
-    let ph = *cov * h;
-    let s = h.dot(&ph) + r_discrete;
-    let mut k = ph / s;
+type Vec3 = [f64; 3];
+type Mat3 = [[f64; 3]; 3];
+
+fn dot(a: &Vec3, b: &Vec3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn mat_vec(m: &Mat3, v: &Vec3) -> Vec3 {
+    [dot(&m[0], v), dot(&m[1], v), dot(&m[2], v)]
+}
+
+/// P -> Phi P Phi' + Q h for Phi = [[1, a, 0], [b, 1, 0], [0, 0, 1]] (written out: the
+/// generic 3x3 products were a third of the cycle's cost).
+fn predict_covariance(cov: &mut Mat3, a: f64, b: f64, q_h: &Vec3) {
+    let p = *cov;
+    // rows of Phi P
+    let m0 = [p[0][0] + a * p[1][0], p[0][1] + a * p[1][1], p[0][2] + a * p[1][2]];
+    let m1 = [b * p[0][0] + p[1][0], b * p[0][1] + p[1][1], b * p[0][2] + p[1][2]];
+    let m2 = p[2];
+    let p00 = m0[0] + a * m0[1] + q_h[0];
+    let p01 = b * m0[0] + m0[1];
+    let p02 = m0[2];
+    let p11 = b * m1[0] + m1[1] + q_h[1];
+    let p12 = m1[2];
+    let p22 = m2[2] + q_h[2];
+    *cov = [[p00, p01, p02], [p01, p11, p12], [p02, p12, p22]];
+}
+
+fn scalar_update(x: &mut Vec3, cov: &mut Mat3, h: &Vec3, innovation: f64, r_discrete: f64, mask: &[bool; 3]) {
+    let ph = mat_vec(cov, h);
+    let inv_s = 1.0 / (dot(h, &ph) + r_discrete);
+    let mut k = [ph[0] * inv_s, ph[1] * inv_s, ph[2] * inv_s];
     if mask.iter().all(|&m| m) {
-        // optimal gain: P+ = P - P h h' P / s (symmetric by construction, 9 products)
-        *x += k * innovation;
-        *cov -= k * ph.transpose();
+        // optimal gain: P+ = P - P h h' P / s (symmetric by construction)
+        for i in 0..3 {
+            x[i] += k[i] * innovation;
+            for j in 0..3 {
+                cov[i][j] -= k[i] * ph[j];
+            }
+        }
         return;
     }
     for j in 0..3 {
         if !mask[j] {
             k[j] = 0.0;
         }
+        x[j] += k[j] * innovation;
     }
-    *x += k * innovation;
-    let a = Matrix3::identity() - k * h.transpose();
-    let joseph = a * *cov * a.transpose() + k * k.transpose() * r_discrete;
-    *cov = (joseph + joseph.transpose()) * 0.5;
+    // Joseph form for the masked (suboptimal) gain: (I - k h') P (I - k h')' + k r k'
+    let mut a = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            a[i][j] = f64::from(u8::from(i == j)) - k[i] * h[j];
+        }
+    }
+    let mut ap = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            ap[i][j] = a[i][0] * cov[0][j] + a[i][1] * cov[1][j] + a[i][2] * cov[2][j];
+        }
+    }
+    for i in 0..3 {
+        for j in 0..3 {
+            cov[i][j] = dot(&ap[i], &a[j]) + k[i] * k[j] * r_discrete;
+        }
+    }
+    for i in 0..3 {
+        for j in 0..i {
+            let m = 0.5 * (cov[i][j] + cov[j][i]);
+            cov[i][j] = m;
+            cov[j][i] = m;
+        }
+    }
 }
 
 /// One predict/update cycle of length `h_s`.
@@ -107,17 +150,16 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let fz_n = &held.fz_n;
     let r = inp.yaw_rate_radps;
     let low_speed = st.vx_mps < p.vx_min_mps;
-    let mut x = Vector3::new(st.vx_mps, st.vy_mps, st.mu);
-    let mut cov = Matrix3::from(st.cov);
+    let mut x = [st.vx_mps, st.vy_mps, st.mu];
+    let mut cov = st.cov;
 
     // predict (explicit Euler; h r is tiny, so the transition is accurate to O(h^2))
     let vy_rate = if low_speed { 0.0 } else { -r * x[0] + inp.ay_mps2 };
     x[0] += h_s * (r * x[1] + inp.ax_mps2);
     x[1] += h_s * vy_rate;
     let vy_coupling = if low_speed { 0.0 } else { -h_s * r };
-    let phi = Matrix3::new(1.0, h_s * r, 0.0, vy_coupling, 1.0, 0.0, 0.0, 0.0, 1.0);
-    let q = Matrix3::from_diagonal(&Vector3::new(p.ekf_q_vx_m2ps3, p.ekf_q_vy_m2ps3, p.ekf_q_mu_1ps));
-    cov = phi * cov * phi.transpose() + q * h_s;
+    let q_h = [p.ekf_q_vx_m2ps3 * h_s, p.ekf_q_vy_m2ps3 * h_s, p.ekf_q_mu_1ps * h_s];
+    predict_covariance(&mut cov, h_s * r, vy_coupling, &q_h);
 
     let mut mask = [true, !low_speed, false];
     // One linearization at the prediction serves all three updates; later ones see the
@@ -131,54 +173,57 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     scalar_update(
         &mut x,
         &mut cov,
-        &Vector3::new(1.0, 0.0, 0.0),
+        &[1.0, 0.0, 0.0],
         vx_innovation,
         p.ekf_r_vx_m2s * step.inv_h,
         &mask,
     );
 
     if let Some(model) = model {
-        mask[2] = excitation(p, &model, x_lin[2]) >= p.excitation_threshold;
+        mask[2] = is_excited(p, &model, x_lin[2]);
         let (m1, m2) = measured_generalized_forces(p, st);
-        let (yf_meas, yr_meas) = to_axles(p, m1, m2);
-        let (yf_pred, yr_pred) = to_axles(p, model.m1_n, model.m2_nm);
-        let mut hf = Vector3::zeros();
-        let mut hr = Vector3::zeros();
+        let (yf_meas, yr_meas) = to_axles(geo, m1, m2);
+        let (yf_pred, yr_pred) = to_axles(geo, model.m1_n, model.m2_nm);
+        let mut hf = [0.0; 3];
+        let mut hr = [0.0; 3];
         for k in 0..3 {
-            let (f, rr) = to_axles(p, model.dm1[k], model.dm2[k]);
+            let (f, rr) = to_axles(geo, model.dm1[k], model.dm2[k]);
             hf[k] = f;
             hr[k] = rr;
         }
         let innovations = [yf_meas - yf_pred, yr_meas - yr_pred];
         let densities = [axle_noise_density(p, yf_pred), axle_noise_density(p, yr_pred)];
-        let mut worst = 0.0f64;
+        // squared normalized mean innovation: the std of white noise of this density
+        // averaged over tau is sqrt(density / tau)
+        let mut worst_sq = 0.0f64;
         for a in 0..2 {
             let f = &mut st.innovation_filter[a];
             f.step_gain(innovations[a], step.innovation_gain);
-            // std of white noise of this density averaged over tau
-            worst = worst.max(f.y.abs() / (densities[a] / INNOVATION_TAU_S).sqrt());
+            worst_sq = worst_sq.max(f.y * f.y * INNOVATION_TAU_S / densities[a]);
         }
-        if mask[2] && worst > INCONSISTENCY_SIGMAS {
-            let excess = (worst / INCONSISTENCY_SIGMAS).powi(2) - 1.0;
-            cov[(2, 2)] += h_s * p.ekf_q_mu_inconsistent_1ps * excess;
+        let limit_sq = INCONSISTENCY_SIGMAS * INCONSISTENCY_SIGMAS;
+        if mask[2] && worst_sq > limit_sq {
+            let excess = worst_sq / limit_sq - 1.0;
+            cov[2][2] += h_s * p.ekf_q_mu_inconsistent_1ps * excess;
         }
-        let yf_now = innovations[0] - hf.dot(&(x - x_lin));
+        let moved = |x: &Vec3| [x[0] - x_lin[0], x[1] - x_lin[1], x[2] - x_lin[2]];
+        let yf_now = innovations[0] - dot(&hf, &moved(&x));
         scalar_update(&mut x, &mut cov, &hf, yf_now, densities[0] * step.inv_h, &mask);
-        let yr_now = innovations[1] - hr.dot(&(x - x_lin));
+        let yr_now = innovations[1] - dot(&hr, &moved(&x));
         scalar_update(&mut x, &mut cov, &hr, yr_now, densities[1] * step.inv_h, &mask);
     }
 
     // the prior is the most the filter may be unsure about mu: never exceed it while gated
     let mu_var_cap = p.mu_init_std * p.mu_init_std;
-    if cov[(2, 2)] > mu_var_cap {
-        let scale = (mu_var_cap / cov[(2, 2)]).sqrt();
+    if cov[2][2] > mu_var_cap {
+        let scale = (mu_var_cap / cov[2][2]).sqrt();
         for j in 0..3 {
-            cov[(2, j)] *= scale;
-            cov[(j, 2)] *= scale;
+            cov[2][j] *= scale;
+            cov[j][2] *= scale;
         }
     }
     st.vx_mps = x[0];
     st.vy_mps = x[1];
-    st.mu = project_mu(p, x[2], st.accel_filter.y);
-    st.cov = cov.into();
+    st.mu = project_mu(p, geo, x[2], st.accel_filter.y);
+    st.cov = cov;
 }

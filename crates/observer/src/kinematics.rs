@@ -7,13 +7,25 @@ use crate::params::Params;
 pub struct Geometry {
     pub x_m: [f64; 4],
     pub y_m: [f64; 4],
+    pub lf_m: f64,
+    pub lr_m: f64,
+    /// reciprocals the inner loop multiplies by instead of dividing
+    pub inv_wheelbase_1pm: f64,
+    pub inv_g_s2pm: f64,
+    pub inv_velocity_wheels: f64,
 }
 
 impl Geometry {
     pub fn new(p: &Params) -> Self {
+        let selected = p.velocity_wheels.iter().filter(|&&w| w).count().max(1);
         Geometry {
             x_m: [p.lf_m, p.lf_m, -p.lr_m, -p.lr_m],
             y_m: [p.bf_m / 2.0, -p.bf_m / 2.0, p.br_m / 2.0, -p.br_m / 2.0],
+            lf_m: p.lf_m,
+            lr_m: p.lr_m,
+            inv_wheelbase_1pm: 1.0 / (p.lf_m + p.lr_m),
+            inv_g_s2pm: 1.0 / p.g_mps2,
+            inv_velocity_wheels: 1.0 / selected as f64,
         }
     }
 }
@@ -29,6 +41,7 @@ pub struct Steering {
     pub sin: [f64; 4],
     pub cos: [f64; 4],
     pub tan: [f64; 4],
+    pub inv_cos: [f64; 4],
 }
 
 impl Steering {
@@ -40,6 +53,7 @@ impl Steering {
             s.sin[i] = sn;
             s.cos[i] = cs;
             s.tan[i] = sn / cs;
+            s.inv_cos[i] = 1.0 / cs;
         }
         s
     }
@@ -79,7 +93,7 @@ pub fn slip_angle(
     // tan(d - atan(num/den)) = (td den - num)/(den + num td): one division, and den > 0
     let (top, bottom) = (td * den - num, den + num * td);
     // bottom <= 0 means |alpha| >= 90 deg: saturate with the sign of delta - atan(t)
-    let tan_alpha = if bottom > top.abs() / TAN_ALPHA_LIMIT {
+    let tan_alpha = if bottom * TAN_ALPHA_LIMIT > top.abs() {
         top / bottom
     } else {
         TAN_ALPHA_LIMIT * top.signum()

@@ -59,9 +59,9 @@ pub fn evaluate(
 }
 
 /// (front, rear) axle forces from (M1, M2): Yf = (M2 + lr M1)/L, Yr = (lf M1 - M2)/L.
-pub fn to_axles(p: &Params, m1: f64, m2: f64) -> (f64, f64) {
-    let l = p.wheelbase_m();
-    ((m2 + p.lr_m * m1) / l, (p.lf_m * m1 - m2) / l)
+pub fn to_axles(geo: &Geometry, m1: f64, m2: f64) -> (f64, f64) {
+    let inv_l = geo.inv_wheelbase_1pm;
+    ((m2 + geo.lr_m * m1) * inv_l, (geo.lf_m * m1 - m2) * inv_l)
 }
 
 /// Below this total lateral force the excitation is measured against it instead, so
@@ -72,6 +72,14 @@ const EXCITATION_FLOOR_G: f64 = 0.01;
 /// mu |dM1/dmu| / sum |Fy cos d|. 0 in the linear tire region (Fy independent of mu),
 /// 1 when all tires are saturated (Fy = mu Fz).
 pub fn excitation(p: &Params, model: &LateralModel, mu: f64) -> f64 {
-    let floor_n = EXCITATION_FLOOR_G * p.m_kg * p.g_mps2;
-    (mu * model.dm1[2].abs() / model.abs_m1_n.max(floor_n)).clamp(0.0, 1.0)
+    (mu * model.dm1[2].abs() / excitation_scale_n(p, model)).clamp(0.0, 1.0)
+}
+
+fn excitation_scale_n(p: &Params, model: &LateralModel) -> f64 {
+    model.abs_m1_n.max(EXCITATION_FLOOR_G * p.m_kg * p.g_mps2)
+}
+
+/// `excitation(..) >= excitation_threshold`, without the division (inner loop).
+pub fn is_excited(p: &Params, model: &LateralModel, mu: f64) -> bool {
+    mu * model.dm1[2].abs() >= p.excitation_threshold * excitation_scale_n(p, model)
 }

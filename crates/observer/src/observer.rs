@@ -296,7 +296,7 @@ impl Observer {
             ObserverMode::Paper => 0.0,
             ObserverMode::Extended => st.cov[2][2],
         };
-        let var = estimator_var + identifiability_variance(p, &model, p.mode);
+        let var = estimator_var + identifiability_variance(p, &self.geo, &model, p.mode);
         let (mu_lower, mu_upper) = band(p, st.mu, var, st.mu_rate_filter.y, st.accel_filter.y);
         Estimate {
             vx_mps: st.vx_mps,

@@ -14,7 +14,7 @@
 
 use crate::inputs::Inputs;
 use crate::kinematics::{Geometry, Steering, wheel_speed_vx_paper_mps};
-use crate::lateral::{evaluate, excitation};
+use crate::lateral::{evaluate, is_excited};
 use crate::observer::Held;
 use crate::params::Params;
 use crate::state::State;
@@ -22,14 +22,12 @@ use crate::state::State;
 /// Mean of the selected wheels' eq 31 velocities.
 pub fn wheel_speed_vx_mps(p: &Params, geo: &Geometry, inp: &Inputs, steer: &Steering) -> f64 {
     let mut sum = 0.0;
-    let mut n = 0.0;
     for i in 0..4 {
         if p.velocity_wheels[i] {
             sum += wheel_speed_vx_paper_mps(geo, p, i, inp.omega_radps[i], inp.yaw_rate_radps, steer);
-            n += 1.0;
         }
     }
-    sum / n
+    sum * geo.inv_velocity_wheels
 }
 
 /// Right-hand side (vx', vy', mu') of the paper observer at `x`; shared with the analysis.
@@ -57,7 +55,7 @@ pub fn derivatives(
     let model = evaluate(p, geo, fz_n, x, r, steer);
     let res = h_y - model.m1_n;
     let dvy = -r * vx + inp.ay_mps2 - p.l2 * res;
-    let dmu = if excitation(p, &model, mu) >= p.excitation_threshold {
+    let dmu = if is_excited(p, &model, mu) {
         p.l3 * model.dm1[2] / (p.m_kg * p.g_mps2) * res
     } else {
         0.0
@@ -72,11 +70,11 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, fx_n
     let d = derivatives(p, geo, &held.inputs, &held.steer, fx_n, &held.fz_n, x);
     st.vx_mps += h_s * d[0];
     st.vy_mps += h_s * d[1];
-    st.mu = project_mu(p, st.mu + h_s * d[2], st.accel_filter.y);
+    st.mu = project_mu(p, geo, st.mu + h_s * d[2], st.accel_filter.y);
 }
 
 /// Physical range of mu: [mu_min, mu_max] and never below the filtered |a|/g.
-pub fn project_mu(p: &Params, mu: f64, accel_mag_mps2: f64) -> f64 {
-    let lower = (accel_mag_mps2 / p.g_mps2).clamp(p.mu_min, p.mu_max);
+pub fn project_mu(p: &Params, geo: &Geometry, mu: f64, accel_mag_mps2: f64) -> f64 {
+    let lower = (accel_mag_mps2 * geo.inv_g_s2pm).clamp(p.mu_min, p.mu_max);
     mu.clamp(lower, p.mu_max)
 }

@@ -1,5 +1,7 @@
 //! Lateral tire model, eq 3-4 of observer.md, with its partial derivatives.
 
+const THIRD: f64 = 1.0 / 3.0;
+
 /// |q| beyond which the tire is saturated (g(3) = 1).
 pub const Q_SATURATION: f64 = 3.0;
 
@@ -11,7 +13,8 @@ pub fn g(q: f64) -> f64 {
     if a >= Q_SATURATION {
         q.signum()
     } else {
-        (a - a * a / 3.0 + a * a * a / 27.0) * q.signum()
+        // multiplications by 1/3 and 1/27: divisions by constants stall the model
+        (a * (1.0 - a * THIRD + a * a * (THIRD * THIRD * THIRD))) * q.signum()
     }
 }
 
@@ -21,7 +24,7 @@ pub fn dg_dq(q: f64) -> f64 {
     if a >= Q_SATURATION {
         0.0
     } else {
-        let s = 1.0 - a / 3.0;
+        let s = 1.0 - a * THIRD;
         s * s
     }
 }
@@ -44,7 +47,9 @@ pub fn lateral_force(alpha_rad: f64, fz_n: f64, mu: f64, cy_npr: f64) -> Lateral
 pub fn lateral_force_tan(tan_alpha: f64, fz_n: f64, mu: f64, cy_npr: f64) -> LateralForce {
     let tan_a = tan_alpha.clamp(-TAN_ALPHA_LIMIT, TAN_ALPHA_LIMIT);
     let cap_n = mu * fz_n;
-    let q = cy_npr * tan_a / cap_n;
+    // the reciprocal does not depend on the slip angle, so it is off the critical path
+    let inv_cap = 1.0 / cap_n;
+    let q = cy_npr * tan_a * inv_cap;
     if q.abs() > Q_SATURATION {
         LateralForce {
             fy_n: cap_n * tan_a.signum(),

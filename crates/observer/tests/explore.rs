@@ -103,3 +103,32 @@ fn print_trace() {
         );
     }
 }
+
+#[test]
+#[ignore]
+fn time_steps() {
+    use observer::{Inputs, Observer};
+    let inp = Inputs {
+        ax_mps2: -0.3,
+        ay_mps2: 5.0,
+        yaw_rate_radps: 0.22,
+        delta_rad: [0.06, 0.06, 0.0, 0.0],
+        omega_radps: [62.0, 64.0, 62.5, 63.5],
+        torque_nm: [0.0, 0.0, 180.0, 180.0],
+    };
+    for mode in [ObserverMode::Extended, ObserverMode::Paper] {
+        let mut obs = Observer::new(Params {
+            mode,
+            ..Params::default()
+        })
+        .unwrap();
+        obs.step(&inp, 1.0).unwrap();
+        let n = 200_000;
+        let t0 = std::time::Instant::now();
+        for _ in 0..n {
+            obs.step(std::hint::black_box(&inp), 0.01).unwrap();
+        }
+        let dt = t0.elapsed().as_secs_f64();
+        println!("{mode:?}: {:.1} ns per sub-step", dt / (10.0 * n as f64) * 1e9);
+    }
+}
