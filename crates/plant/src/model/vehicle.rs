@@ -86,6 +86,17 @@ impl Steering {
     }
 }
 
+/// Where the load fixed points of the next RK4 sub-step start (a prediction only: each is
+/// solved to the same tolerance from wherever it starts). Carried across the sub-steps
+/// of one step, never across steps, so a step depends on the state alone.
+#[derive(Clone, Copy, Debug)]
+struct StageGuess {
+    /// Accelerations of the last stage (or at the current state).
+    end: (f64, f64),
+    /// Stage 2 minus stage 1 accelerations of the previous sub-step.
+    k2_offset: Option<(f64, f64)>,
+}
+
 /// Everything one right-hand-side evaluation produces besides the derivative.
 #[derive(Clone, Copy, Debug, Default)]
 struct Aux {
@@ -219,9 +230,12 @@ impl Plant {
         let saved = self.state;
         let mut x = self.pack();
         let steering = Steering::new(&self.params, inputs);
-        let mut accel = (self.current.ax_mps2, self.current.ay_mps2);
+        let mut guess = StageGuess {
+            end: (self.current.ax_mps2, self.current.ay_mps2),
+            k2_offset: None,
+        };
         for _ in 0..n {
-            self.rk4(&mut x, inputs, &steering, h, &mut accel);
+            self.rk4(&mut x, inputs, &steering, h, &mut guess);
         }
         if x.iter().any(|v| !v.is_finite()) {
             self.state = saved;
@@ -310,9 +324,9 @@ impl Plant {
 
     /// One classical RK4 step; the slip bounds are re-imposed afterwards because the
     /// bounded derivative alone cannot stop an RK4 combination from overshooting them.
-    /// `accel` is the starting point of the load fixed point; it is left at the last
-    /// stage's accelerations for the next call.
-    fn rk4(&self, x: &mut [f64; NX], u: &PlantInputs, steering: &Steering, h: f64, accel: &mut (f64, f64)) {
+    /// `guess` predicts where each stage's load fixed point starts; it is updated for the
+    /// next sub-step of the same step.
+    fn rk4(&self, x: &mut [f64; NX], u: &PlantInputs, steering: &Steering, h: f64, guess: &mut StageGuess) {
         let add = |x: &[f64; NX], k: &[f64; NX], c: f64| {
             let mut y = *x;
             for i in 0..NX {
@@ -320,11 +334,22 @@ impl Plant {
             }
             y
         };
-        let (k1, a) = self.rhs(x, u, steering, *accel);
-        let (k2, a) = self.rhs(&add(x, &k1, 0.5 * h), u, steering, (a.ax_mps2, a.ay_mps2));
-        let (k3, a) = self.rhs(&add(x, &k2, 0.5 * h), u, steering, (a.ax_mps2, a.ay_mps2));
-        let (k4, a) = self.rhs(&add(x, &k3, h), u, steering, (a.ax_mps2, a.ay_mps2));
-        *accel = (a.ax_mps2, a.ay_mps2);
+        let acc = |a: &Aux| (a.ax_mps2, a.ay_mps2);
+        let (k1, a1) = self.rhs(x, u, steering, guess.end);
+        let a1 = acc(&a1);
+        // Stage 2 sits where it sat in the previous sub-step relative to stage 1; stage 3
+        // is at the same time as stage 2; stage 4 is twice as far from stage 1 as stage 3.
+        let g2 = guess.k2_offset.map_or(a1, |d| (a1.0 + d.0, a1.1 + d.1));
+        let (k2, a2) = self.rhs(&add(x, &k1, 0.5 * h), u, steering, g2);
+        let a2 = acc(&a2);
+        let (k3, a3) = self.rhs(&add(x, &k2, 0.5 * h), u, steering, a2);
+        let a3 = acc(&a3);
+        let g4 = (2.0 * a3.0 - a1.0, 2.0 * a3.1 - a1.1);
+        let (k4, a4) = self.rhs(&add(x, &k3, h), u, steering, g4);
+        *guess = StageGuess {
+            end: acc(&a4),
+            k2_offset: Some((a2.0 - a1.0, a2.1 - a1.1)),
+        };
         for i in 0..NX {
             x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
@@ -455,7 +480,7 @@ fn anderson(a: (f64, f64), fa: (f64, f64), previous: Option<((f64, f64), (f64, f
     let r = (fa.0 - a.0, fa.1 - a.1);
     let dr = (r.0 - (fa_prev.0 - a_prev.0), r.1 - (fa_prev.1 - a_prev.1));
     let dr2 = dr.0 * dr.0 + dr.1 * dr.1;
-    if !(dr2 > 0.0) {
+    if dr2.is_nan() || dr2 <= 0.0 {
         return fa;
     }
     let theta = (r.0 * dr.0 + r.1 * dr.1) / dr2;
