@@ -3,47 +3,15 @@
 //! sequential ones, importer quirks, arbitrary FMU-state bytes and random call sequences
 //! (a bounded, deterministic version of the fuzz targets in fuzz/).
 
-use fmi2_harness::{CountingAlloc, Spec, checks, linked_api, program};
+use fmi2_harness::{CountingAlloc, Spec, checks, linked_api, program, signals};
 use proptest::prelude::*;
 use velocity_friction_observer as _;
 
 #[global_allocator]
 static ALLOC: CountingAlloc = CountingAlloc;
 
-/// Sensor signals of a left turn from rigid-body kinematics, ramped in over 0.5 s; each
-/// instance `k` drives a little faster and turns a little harder.
-fn drive(name: &str, t_s: f64, k: usize) -> f64 {
-    let k = k as f64;
-    let ramp = (t_s / 0.5).min(1.0);
-    let (vx, vy) = (20.0 + 0.5 * k, -0.3);
-    let ay = (3.0 + 0.3 * k) * ramp;
-    let r = ay / vx;
-    let (lf, lr, b, reff) = (1.232, 1.468, 1.5, 0.353);
-    let delta = 0.05 * ramp * (1.0 + 0.05 * k);
-    let wheel = |side: f64, front: bool| {
-        let d = if front { delta } else { 0.0 };
-        let vxw = vx - side * b / 2.0 * r;
-        let vyw = vy + if front { lf * r } else { -lr * r };
-        (vxw * d.cos() + vyw * d.sin()) / reff
-    };
-    match name {
-        "ax" => 0.1 * (t_s * 3.0).sin(),
-        "ay" => ay,
-        "yawRate" => r,
-        "delta_fl" | "delta_fr" => delta,
-        "delta_rl" | "delta_rr" => 0.0,
-        "omega_fl" => wheel(1.0, true),
-        "omega_fr" => wheel(-1.0, true),
-        "omega_rl" => wheel(1.0, false),
-        "omega_rr" => wheel(-1.0, false),
-        "torque_fl" | "torque_fr" => 0.0,
-        "torque_rl" | "torque_rr" => 60.0 + 5.0 * k,
-        other => panic!("unexpected input {other}"),
-    }
-}
-
 fn spec() -> Spec {
-    Spec::new(&velocity_friction_observer::md::INFO, drive)
+    Spec::new(&velocity_friction_observer::md::INFO, signals::observer)
 }
 
 #[test]

@@ -6,8 +6,10 @@
 pub mod alloc;
 pub mod api;
 pub mod checks;
+pub mod driver;
 pub mod program;
 pub mod session;
+pub mod signals;
 
 pub use alloc::{CountingAlloc, count_allocations};
 pub use api::{Api, Loaded, Unpacked, Vr};

@@ -151,12 +151,12 @@ impl<'a> Runner<'a> {
     fn start(&mut self, b: &mut Bytes) {
         self.free_slots();
         self.session = None;
-        self.logger = if b.u8() % 4 == 0 {
+        self.logger = if b.u8().is_multiple_of(4) {
             LoggerKind::Null
         } else {
             LoggerKind::Recording
         };
-        let logging_on = b.u8() % 2 == 0;
+        let logging_on = b.u8().is_multiple_of(2);
         let location = match b.u8() % 3 {
             0 => None,
             1 => Some("http://example.com/resources"),
@@ -173,7 +173,7 @@ impl<'a> Runner<'a> {
         self.time_s = 0.0;
         self.errors_reported = true;
         // Most programs start initialized, or few would ever reach fmi2DoStep.
-        if b.u8() % 4 != 0 {
+        if !b.u8().is_multiple_of(4) {
             let start = f64::from(b.u8() % 3);
             let s = self.session_mut();
             let ok = s.setup_experiment(start, None) == Fmi2Status::Ok
@@ -250,7 +250,7 @@ impl<'a> Runner<'a> {
                 (format!("fmi2SetReal({vrs:?}, {values:?})"), s)
             }
             4 | 5 => {
-                let all = b.u8() % 2 == 0;
+                let all = b.u8().is_multiple_of(2);
                 let vrs: Vec<Vr> = if all {
                     self.all_reals.clone()
                 } else {
@@ -435,7 +435,7 @@ impl<'a> Runner<'a> {
                 let base = [BaseType::Integer, BaseType::Boolean, BaseType::String][usize::from(b.u8() % 3)];
                 let n = usize::from(b.u8() % 3);
                 let vrs: Vec<Vr> = (0..n).map(|_| self.vr(b, base)).collect();
-                let set = b.u8() % 2 == 0;
+                let set = b.u8().is_multiple_of(2);
                 let c = self.session_mut().c;
                 let s = match (base, set) {
                     (BaseType::String, true) => {
@@ -478,7 +478,7 @@ impl<'a> Runner<'a> {
                 (format!("{} {base:?} {vrs:?}", if set { "set" } else { "get" }), s)
             }
             21 => {
-                let on = b.u8() % 2 == 0;
+                let on = b.u8().is_multiple_of(2);
                 let n = usize::from(b.u8() % 4);
                 let names: Vec<&str> = (0..n)
                     .map(|_| {

@@ -3,33 +3,15 @@
 //! ones, importer quirks, arbitrary FMU-state bytes and random call sequences (a bounded,
 //! deterministic version of the fuzz targets in fuzz/).
 
-use fmi2_harness::{CountingAlloc, Spec, checks, linked_api, program};
+use fmi2_harness::{CountingAlloc, Spec, checks, linked_api, program, signals};
 use plant as _;
 use proptest::prelude::*;
 
 #[global_allocator]
 static ALLOC: CountingAlloc = CountingAlloc;
 
-/// A slalom: each instance `k` steers, brakes and drives a little differently.
-fn drive(name: &str, t_s: f64, k: usize) -> f64 {
-    let k = k as f64;
-    match name {
-        "steeringWheelAngle" => (0.6 + 0.1 * k) * (std::f64::consts::TAU * 0.5 * t_s).sin(),
-        "mu_road" => 0.85 - 0.05 * k,
-        "speedSetpoint" => 22.0 + 0.5 * k,
-        "brakeTorqueCommand" => {
-            if t_s > 0.5 {
-                20.0 * k
-            } else {
-                0.0
-            }
-        }
-        other => panic!("unexpected input {other}"),
-    }
-}
-
 fn spec() -> Spec {
-    Spec::new(&plant::md::INFO, drive)
+    Spec::new(&plant::md::INFO, signals::plant)
 }
 
 #[test]
