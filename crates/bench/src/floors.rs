@@ -22,6 +22,8 @@ pub enum Floor {
     HeldWhenUnobservable,
     /// Straight driving: the band stays wide.
     BandWideWhenUnobservable,
+    /// Straight driving: the observer says mu is not informed ("must say so and hold").
+    UninformedWhenUnobservable,
 }
 
 pub const CONVERGENCE_LIMIT_S: f64 = 2.0;
@@ -33,9 +35,11 @@ pub const HELD_DRIFT: f64 = 0.02;
 /// "The band stays wide" made a number: never narrower than this while mu is unobservable,
 /// i.e. the observer never claims to know mu better than ±0.25.
 pub const WIDE_BAND: f64 = 0.5;
+/// Share of samples mu_informed may be true in straight driving (noise-free: none).
+pub const INFORMED_WHEN_UNOBSERVABLE: f64 = 0.01;
 
 impl Floor {
-    pub const ALL: [Floor; 8] = [
+    pub const ALL: [Floor; 9] = [
         Floor::NearLimitConvergence,
         Floor::NearLimitBandWidth,
         Floor::BandCoverage,
@@ -44,6 +48,7 @@ impl Floor {
         Floor::RmseVy,
         Floor::HeldWhenUnobservable,
         Floor::BandWideWhenUnobservable,
+        Floor::UninformedWhenUnobservable,
     ];
 
     pub fn name(self) -> &'static str {
@@ -56,6 +61,7 @@ impl Floor {
             Floor::RmseVy => "rmse-vy",
             Floor::HeldWhenUnobservable => "held-when-unobservable",
             Floor::BandWideWhenUnobservable => "band-wide-when-unobservable",
+            Floor::UninformedWhenUnobservable => "uninformed-when-unobservable",
         }
     }
 
@@ -88,6 +94,10 @@ impl Floor {
             Floor::RmseVy => format!("RMSE vy <= {RMSE_VY} m/s after 1 s"),
             Floor::HeldWhenUnobservable => format!("mu_est moves less than {HELD_DRIFT} (straight driving)"),
             Floor::BandWideWhenUnobservable => format!("band never narrower than {WIDE_BAND} (straight driving)"),
+            Floor::UninformedWhenUnobservable => format!(
+                "mu_informed true in at most {:.0} % of samples (straight driving)",
+                INFORMED_WHEN_UNOBSERVABLE * 100.0
+            ),
         }
     }
 }
@@ -129,6 +139,11 @@ pub fn check(run: &Run) -> Vec<Check> {
     if run.scenario.unobservable {
         push(Floor::HeldWhenUnobservable, m.mu_drift, HELD_DRIFT);
         push(Floor::BandWideWhenUnobservable, m.min_band_width, WIDE_BAND);
+        push(
+            Floor::UninformedWhenUnobservable,
+            m.informed_share,
+            INFORMED_WHEN_UNOBSERVABLE,
+        );
     } else if near_limit(run) {
         push(
             Floor::NearLimitConvergence,

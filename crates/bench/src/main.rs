@@ -403,9 +403,15 @@ fn benchmark(common: &Common, repeat: usize) -> Result<(), Failure> {
     }
     let setup = median.setup.as_secs_f64();
     let share = |x: f64| x / total * 100.0;
-    println!("  setup             {setup:>7.3} s  {:>5.1} %  (unpacking, loading, instantiating, initializing)", share(setup));
+    println!(
+        "  setup             {setup:>7.3} s  {:>5.1} %  (unpacking, loading, instantiating, initializing)",
+        share(setup)
+    );
     let master = median.master().as_secs_f64();
-    println!("  master loop       {master:>7.3} s  {:>5.1} %  (signals, exchange bookkeeping, recording)", share(master));
+    println!(
+        "  master loop       {master:>7.3} s  {:>5.1} %  (signals, exchange bookkeeping, recording)",
+        share(master)
+    );
     Ok(())
 }
 

@@ -14,6 +14,7 @@ const TRUTH: RGBColor = RGBColor(20, 20, 20);
 const ESTIMATE: RGBColor = RGBColor(214, 39, 40);
 const BAND: RGBColor = RGBColor(31, 119, 180);
 const INFORMED: RGBColor = RGBColor(44, 160, 44);
+const MARKER: RGBColor = RGBColor(120, 120, 120);
 
 fn register_font() -> Result<(), String> {
     static ONCE: Once = Once::new();
@@ -43,7 +44,8 @@ fn thin<'a>(t: &'a [f64], v: &'a [f64]) -> impl Iterator<Item = (f64, f64)> + 'a
     t.iter().zip(v).step_by(every).map(|(&a, &b)| (a, b))
 }
 
-pub fn write_png(recording: &Recording, title: &str, path: &Path) -> Result<(), String> {
+/// `markers`: vertical lines with a label at the top of each panel (onset, loss of control).
+pub fn write_png(recording: &Recording, title: &str, markers: &[(f64, String)], path: &Path) -> Result<(), String> {
     register_font()?;
     let err = |e: &dyn std::fmt::Display| format!("plot {}: {e}", path.display());
     let r = &ROLES;
@@ -118,6 +120,12 @@ pub fn write_png(recording: &Recording, title: &str, path: &Path) -> Result<(), 
                 .map_err(|e| err(&e))?
                 .label("mu_informed")
                 .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], INFORMED.filled()));
+        }
+        for (at, label) in markers {
+            let line = PathElement::new([(*at, y0), (*at, y1)], MARKER.stroke_width(1));
+            let text = Text::new(label.clone(), (*at, y1), (FONT, 14).into_font().color(&MARKER));
+            chart.draw_series([line]).map_err(|e| err(&e))?;
+            chart.draw_series([text]).map_err(|e| err(&e))?;
         }
         chart
             .draw_series(LineSeries::new(thin(t, truth), TRUTH.stroke_width(2)))

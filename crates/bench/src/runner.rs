@@ -62,7 +62,11 @@ impl Run {
                 self.variant.label(),
                 self.scenario.title
             );
-            crate::plot::write_png(&self.recording, &title, &png)?;
+            let mut markers = vec![(self.metrics.onset_s, " onset".to_string())];
+            if let Some(t) = self.metrics.lost_control_s {
+                markers.push((t, " control lost".to_string()));
+            }
+            crate::plot::write_png(&self.recording, &title, &markers, &png)?;
             written.push(png);
         }
         Ok(written)

@@ -10,7 +10,10 @@ use std::collections::BTreeMap;
 
 fn experiment(stop_s: f64) -> Experiment {
     let mut inputs = BTreeMap::new();
-    inputs.insert("steeringWheelAngle".to_string(), Signal::Points(vec![(0.0, 0.0), (0.2, 0.0), (0.5, 1.0)]));
+    inputs.insert(
+        "steeringWheelAngle".to_string(),
+        Signal::Points(vec![(0.0, 0.0), (0.2, 0.0), (0.5, 1.0)]),
+    );
     inputs.insert("speedSetpoint".to_string(), Signal::Constant(20.0));
     inputs.insert("mu_road".to_string(), Signal::Constant(0.6));
     Experiment {
@@ -30,7 +33,10 @@ fn the_same_experiment_gives_the_same_bits() {
     assert_eq!(a.names, b.names);
     assert_eq!(a.len(), 1001);
     for (name, (x, y)) in a.names.iter().zip(a.columns.iter().zip(&b.columns)) {
-        assert!(x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits()), "{name} differs between two runs");
+        assert!(
+            x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits()),
+            "{name} differs between two runs"
+        );
     }
 }
 
@@ -41,7 +47,10 @@ fn inputs_are_sampled_at_the_communication_points_and_outputs_recorded_there() {
     let steering = rec.require("steeringWheelAngle").unwrap();
     for (k, &t) in rec.time.iter().enumerate() {
         assert_eq!(t, k as f64 * 1e-3, "t_k = k h, not accumulated");
-        assert_eq!(steering[k], Signal::Points(vec![(0.0, 0.0), (0.2, 0.0), (0.5, 1.0)]).value(t));
+        assert_eq!(
+            steering[k],
+            Signal::Points(vec![(0.0, 0.0), (0.2, 0.0), (0.5, 1.0)]).value(t)
+        );
     }
     // The plant's road-wheel angle follows the steering one step later: at t_k it has
     // integrated [t_(k-1), t_k] with the input sampled at t_(k-1), so it is still 0 at 0.201 s
@@ -70,13 +79,25 @@ fn a_swapped_in_fmu_is_used_for_its_component() {
     let reference = simulate(&ssp, &e).unwrap().recording;
     e.replace.insert("Plant".into(), packaged);
     let swapped = simulate(&ssp, &e).unwrap().recording;
-    assert_eq!(reference.columns, swapped.columns, "the same plant FMU, loaded from fmu/, runs the same");
-    e.replace.insert("Plant".into(), common::workspace().join("fmu/VelocityFrictionObserver.fmu"));
+    assert_eq!(
+        reference.columns, swapped.columns,
+        "the same plant FMU, loaded from fmu/, runs the same"
+    );
+    e.replace.insert(
+        "Plant".into(),
+        common::workspace().join("fmu/VelocityFrictionObserver.fmu"),
+    );
     match simulate(&ssp, &e) {
         Err(Failure::Setup(message)) => {
-            assert!(message.contains("VelocityFrictionObserver.fmu has no variable \"steeringWheelAngle\""), "{message}")
+            assert!(
+                message.contains("VelocityFrictionObserver.fmu has no variable \"steeringWheelAngle\""),
+                "{message}"
+            )
         }
-        other => panic!("an observer in the plant's place must be refused before stepping, got {:?}", other.err()),
+        other => panic!(
+            "an observer in the plant's place must be refused before stepping, got {:?}",
+            other.err()
+        ),
     }
 }
 
@@ -84,16 +105,29 @@ fn a_swapped_in_fmu_is_used_for_its_component() {
 fn bad_experiments_are_refused_before_stepping() {
     let ssp = common::ssp();
     let mut e = experiment(0.0105);
-    let Err(Failure::Setup(message)) = simulate(&ssp, &e) else { panic!("0.0105 s is not a whole number of 1 ms steps") };
+    let Err(Failure::Setup(message)) = simulate(&ssp, &e) else {
+        panic!("0.0105 s is not a whole number of 1 ms steps")
+    };
     assert!(message.contains("not a whole number"), "{message}");
     e.stop_s = 0.1;
     e.inputs.insert("throttle".into(), Signal::Constant(1.0));
-    let Err(Failure::Setup(message)) = simulate(&ssp, &e) else { panic!("unknown system input accepted") };
-    assert!(message.contains("no input \"throttle\"") && message.contains("steeringWheelAngle"), "{message}");
+    let Err(Failure::Setup(message)) = simulate(&ssp, &e) else {
+        panic!("unknown system input accepted")
+    };
+    assert!(
+        message.contains("no input \"throttle\"") && message.contains("steeringWheelAngle"),
+        "{message}"
+    );
     e.inputs.remove("throttle");
-    e.parameters.push(("Plant".into(), "noiseSeed".into(), Value::Real(2.5)));
-    let Err(Failure::Setup(message)) = simulate(&ssp, &e) else { panic!("a Real for an Integer parameter was accepted") };
-    assert!(message.contains("\"noiseSeed\" has FMI type Integer; Real(2.5) does not fit"), "{message}");
+    e.parameters
+        .push(("Plant".into(), "noiseSeed".into(), Value::Real(2.5)));
+    let Err(Failure::Setup(message)) = simulate(&ssp, &e) else {
+        panic!("a Real for an Integer parameter was accepted")
+    };
+    assert!(
+        message.contains("\"noiseSeed\" has FMI type Integer; Real(2.5) does not fit"),
+        "{message}"
+    );
 }
 
 #[test]
@@ -102,7 +136,10 @@ fn a_plant_that_fails_mid_run_is_a_run_failure_naming_component_and_time() {
     let mut e = experiment(0.2);
     // A non-finite road friction from 0.1 s: the plant must refuse it (interface.md: SI,
     // finite inputs), and the master must say who refused and when.
-    e.inputs.insert("mu_road".into(), Signal::Points(vec![(0.0, 0.6), (0.1, 0.6), (0.1005, f64::NAN)]));
+    e.inputs.insert(
+        "mu_road".into(),
+        Signal::Points(vec![(0.0, 0.6), (0.1, 0.6), (0.1005, f64::NAN)]),
+    );
     match simulate(&ssp, &e) {
         Err(Failure::Run(message)) => assert!(message.contains("component \"Plant\" at t = 0.1"), "{message}"),
         other => panic!("expected a run failure, got {:?}", other.err()),

@@ -13,17 +13,28 @@ fn the_archive_holds_the_committed_ssd_and_the_packaged_fmus() {
     let expected = [
         ("SystemStructure.ssd", root.join("ssp/SystemStructure.ssd")),
         ("resources/VehiclePlant.fmu", root.join("fmu/VehiclePlant.fmu")),
-        ("resources/VelocityFrictionObserver.fmu", root.join("fmu/VelocityFrictionObserver.fmu")),
+        (
+            "resources/VelocityFrictionObserver.fmu",
+            root.join("fmu/VelocityFrictionObserver.fmu"),
+        ),
     ];
     assert_eq!(archive.len(), expected.len());
     for (i, (name, source)) in expected.iter().enumerate() {
         let mut entry = archive.by_index(i).unwrap();
         assert_eq!(entry.name().unwrap(), *name, "entry order is fixed");
         let stamp = entry.last_modified().expect("a timestamp");
-        assert_eq!((stamp.year(), stamp.month(), stamp.day()), (1980, 1, 1), "{name}: timestamps are fixed");
+        assert_eq!(
+            (stamp.year(), stamp.month(), stamp.day()),
+            (1980, 1, 1),
+            "{name}: timestamps are fixed"
+        );
         let mut bytes = Vec::new();
         entry.read_to_end(&mut bytes).unwrap();
-        assert!(bytes == std::fs::read(source).unwrap(), "{name} differs from {}: run `cargo xtask fmu`", source.display());
+        assert!(
+            bytes == std::fs::read(source).unwrap(),
+            "{name} differs from {}: run `cargo xtask fmu`",
+            source.display()
+        );
     }
 }
 
@@ -44,7 +55,11 @@ fn every_binding_names_a_parameter_of_its_fmu_and_the_vehicle_agrees() {
     // The observer knows the plant it watches: the same vehicle on both sides.
     let value = |component: &str, name: &str| {
         let c = ssp.system.component(component).unwrap();
-        c.parameters.iter().find(|(n, _)| n == name).map(|(_, v)| v.as_f64()).unwrap()
+        c.parameters
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.as_f64())
+            .unwrap()
     };
     for (plant, observer) in [
         ("mass", "m"),
@@ -60,6 +75,10 @@ fn every_binding_names_a_parameter_of_its_fmu_and_the_vehicle_agrees() {
         ("g", "g"),
         ("corneringStiffnessFront", "Cy"),
     ] {
-        assert_eq!(value("Plant", plant), value("Observer", observer), "Plant.{plant} vs Observer.{observer}");
+        assert_eq!(
+            value("Plant", plant),
+            value("Observer", observer),
+            "Plant.{plant} vs Observer.{observer}"
+        );
     }
 }

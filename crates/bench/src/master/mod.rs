@@ -46,7 +46,9 @@ pub struct Timing {
 impl Timing {
     /// The master's own share of the loop: signal evaluation, copying, recording.
     pub fn master(&self) -> Duration {
-        self.total.saturating_sub(self.setup).saturating_sub(self.components.iter().map(|(_, d)| *d).sum())
+        self.total
+            .saturating_sub(self.setup)
+            .saturating_sub(self.components.iter().map(|(_, d)| *d).sum())
     }
 }
 
@@ -261,7 +263,11 @@ fn set_parameter(instance: &mut Instance, fmu: &Fmu, name: &str, value: Value) -
             instance.set_integer(&[vr], &[i])
         }
         ("Boolean", Value::Boolean(b)) => instance.set_boolean(&[vr], &[b]),
-        (kind, value) => return Err(format!("parameter \"{name}\" has FMI type {kind}; {value:?} does not fit it")),
+        (kind, value) => {
+            return Err(format!(
+                "parameter \"{name}\" has FMI type {kind}; {value:?} does not fit it"
+            ));
+        }
     };
     result.map_err(|e| format!("setting parameter \"{name}\": {e}"))
 }
