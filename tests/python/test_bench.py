@@ -169,7 +169,12 @@ def python_master(ssp_path, scenario_file, mode, duration, step=1e-3, mu_init=No
         member.fmu.enterInitializationMode()
 
     system_inputs = [c.name for c in system.connectors if c.kind == "input"]
+    # An unplayed system input records the start value of the first FMU input it drives.
     bus = {name: 0.0 for name in system_inputs}
+    for c in reversed(system.connections):
+        if c.startElement is None and c.startConnector in bus:
+            start = by_name[c.endElement].vars[c.endConnector].start
+            bus[c.startConnector] = float(start) if start is not None else 0.0
     for name, f in signals.items():
         bus[name] = f(0.0)
     for m in members:

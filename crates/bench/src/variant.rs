@@ -139,8 +139,15 @@ pub fn experiment(
         parameters.push((OBSERVER.into(), name.clone(), Value::Real(base * factor)));
     }
     parameters.extend(options.parameters.iter().cloned());
+    let stop_s = options.duration_s.unwrap_or(scenario.duration_s);
+    if stop_s <= scenario.onset_s {
+        return Err(format!(
+            "a {stop_s} s run ends before the scenario's onset at {} s: there would be nothing to evaluate",
+            scenario.onset_s
+        ));
+    }
     Ok(Experiment {
-        stop_s: options.duration_s.unwrap_or(scenario.duration_s),
+        stop_s,
         step_s: options.step_s,
         inputs,
         parameters,

@@ -49,7 +49,7 @@ fn run_short(ssp: &Path) -> Output {
         "--mode",
         "extended",
         "--duration",
-        "0.1",
+        "1.1",
         "--no-plot",
         "--ssp",
         ssp,
@@ -230,7 +230,7 @@ fn a_missing_replacement_fmu_is_an_input_error() {
         "run",
         "5.4",
         "--duration",
-        "0.1",
+        "1.1",
         "--no-plot",
         "--replace",
         "Plant=/nonexistent/Plant.fmu",
@@ -245,7 +245,7 @@ fn a_missing_replacement_fmu_is_an_input_error() {
         "run",
         "5.4",
         "--duration",
-        "0.1",
+        "1.1",
         "--no-plot",
         "--set",
         "Observer.noSuchGain=1",
@@ -253,6 +253,17 @@ fn a_missing_replacement_fmu_is_an_input_error() {
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert!(
         stderr(&out).contains("has no parameter \"noSuchGain\""),
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[test]
+fn a_run_shorter_than_the_onset_is_refused_before_simulating() {
+    let out = bench(&["run", "5.4", "--duration", "0.5", "--no-plot"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("ends before the scenario's onset at 1 s"),
         "{}",
         stderr(&out)
     );

@@ -67,8 +67,10 @@ fn an_input_the_experiment_does_not_play_keeps_its_start_value() {
     let mut e = experiment(0.05);
     e.inputs.remove("mu_road");
     let rec = simulate(&ssp, &e).unwrap().recording;
-    // VehiclePlant.xml: mu_road start = 0.85; the bus default (0) must not reach the plant.
+    // VehiclePlant.xml: mu_road start = 0.85; the bus default (0) must not reach the plant,
+    // and the recorded system input shows what the plant uses.
     assert!(rec.require("Plant.mu").unwrap().iter().all(|&mu| mu == 0.85));
+    assert!(rec.require("mu_road").unwrap().iter().all(|&mu| mu == 0.85));
 }
 
 #[test]

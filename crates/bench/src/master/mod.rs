@@ -177,7 +177,7 @@ fn set_up<'a>(ssp: &Ssp, experiment: &'a Experiment) -> Result<Prepared<'a>, Str
         });
     }
 
-    let mut bus = vec![0.0; wiring.slot_names.len()];
+    let mut bus = initial_bus(&wiring);
     // Inputs are set once inside initialization mode so that the FMUs initialize from the
     // scenario's t = 0 values (the plant takes its road friction from there).
     sample_inputs(&signals, 0.0, &mut bus);
@@ -203,7 +203,7 @@ fn step(
     experiment: &Experiment,
 ) -> Result<Recording, String> {
     let steps = step_count(experiment)?;
-    let mut bus = vec![0.0; wiring.slot_names.len()];
+    let mut bus = initial_bus(wiring);
     let mut recording = Recording::new(wiring.slot_names.clone());
     for k in 0..=steps {
         // t_k from k, not by accumulation: no drift over 20 000 steps.
@@ -242,6 +242,12 @@ fn step_count(experiment: &Experiment) -> Result<usize, String> {
         ));
     }
     Ok(n as usize)
+}
+
+fn initial_bus(wiring: &Wiring) -> Vec<f64> {
+    let mut bus = vec![0.0; wiring.slot_names.len()];
+    bus[..wiring.system_inputs].copy_from_slice(&wiring.start_values);
+    bus
 }
 
 fn sample_inputs(signals: &[Option<&Signal>], t: f64, bus: &mut [f64]) {

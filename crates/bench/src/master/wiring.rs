@@ -34,6 +34,9 @@ pub struct Wiring {
     pub slot_names: Vec<String>,
     /// How many leading slots are system inputs (the rest are component outputs).
     pub system_inputs: usize,
+    /// Per system input: the start value of the first FMU input it drives (0 if none), so
+    /// that an input the experiment does not play records what the FMU actually uses.
+    pub start_values: Vec<f64>,
     pub ports: Vec<Ports>,
 }
 
@@ -49,6 +52,22 @@ impl Wiring {
                 group.slots.retain(|_| *flags.next().unwrap_or(&true));
             }
         }
+    }
+}
+
+/// The declared start value of an FMU variable as a bus value (Booleans 0/1; 0 if none).
+fn start_value(fmu: &Fmu, name: &str) -> f64 {
+    let start = fmu
+        .description
+        .variables
+        .iter()
+        .find(|v| v.name == name)
+        .and_then(|v| v.attr("start"));
+    match start {
+        Some("true") => 1.0,
+        Some("false") => 0.0,
+        Some(text) => text.trim().parse().unwrap_or(0.0),
+        None => 0.0,
     }
 }
 
@@ -152,6 +171,8 @@ pub fn wire(system: &System, fmus: &[Fmu]) -> Result<Wiring, String> {
         input_vrs.push(inputs);
     }
 
+    wiring.start_values = vec![0.0; wiring.system_inputs];
+    let mut started = vec![false; wiring.system_inputs];
     let mut driven: BTreeMap<&Endpoint, usize> = BTreeMap::new();
     for connection in &system.connections {
         let line = connection.line;
@@ -175,6 +196,10 @@ pub fn wire(system: &System, fmus: &[Fmu]) -> Result<Wiring, String> {
                 "SSD line {line}: {} is already driven by the connection on line {previous}",
                 connection.end
             ));
+        }
+        if slot < wiring.system_inputs && !started[slot] {
+            started[slot] = true;
+            wiring.start_values[slot] = start_value(&fmus[index], &connection.end.connector);
         }
         let group = &mut wiring.ports[index].inputs[type_index(value_type)];
         group.vrs.push(vr);
