@@ -252,3 +252,30 @@ fn observer_is_send_and_clone() {
     check::<Observer>();
     check::<State>();
 }
+
+#[test]
+fn low_speed_freezes_vy_and_mu() {
+    for mode in [ObserverMode::Paper, ObserverMode::Extended] {
+        let p = Params {
+            mode,
+            ..Params::default()
+        };
+        let mut obs = Observer::new(p).unwrap();
+        let omega = 2.0 / p.reff_m;
+        let inp = Inputs {
+            ax_mps2: 0.0,
+            ay_mps2: 0.6,
+            yaw_rate_radps: 0.3,
+            delta_rad: [0.3, 0.3, 0.0, 0.0],
+            omega_radps: [omega; 4],
+            torque_nm: [0.0; 4],
+        };
+        for _ in 0..200 {
+            obs.step(&inp, 0.01).unwrap();
+        }
+        let e = obs.estimate();
+        assert!(e.vx_mps < p.vx_min_mps && e.vx_mps > 1.0, "vx {}", e.vx_mps);
+        assert_eq!((e.vy_mps, e.mu, e.mu_informed), (0.0, p.mu_init, false), "{mode:?}");
+        assert!(e.fy_n.iter().all(|f| f.is_finite()));
+    }
+}

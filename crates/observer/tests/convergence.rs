@@ -121,3 +121,19 @@ fn straight_driving_with_noise_holds_mu_paper() {
     let drift = rec.iter().map(|r| (r.est.mu - 0.5).abs()).fold(0.0, f64::max);
     assert!(drift < 0.02, "mu drifted {drift}");
 }
+
+/// A bound below the truth: mu_hat sits on it, never beyond, and the band respects it.
+#[test]
+fn mu_is_bounded_without_wind_up() {
+    let p = Params {
+        mu_max: 0.7,
+        ..Params::default()
+    };
+    let steer = steer_for_use(&p, 0.85, 0.7);
+    let rec = run(&Scenario::new(ObserverMode::Extended, 0.85, steer, 0.5), p);
+    assert!(rec.iter().all(|r| r.est.mu <= 0.7 && r.est.mu_upper <= 0.7));
+    let last = rec.last().unwrap();
+    assert_eq!(last.est.mu, 0.7, "pinned at the bound");
+    // and never below the physical bound |a|/g (filtered): 0.7 use of 0.85 is 0.595
+    assert!(rec.iter().skip(2000).all(|r| r.est.mu_lower >= 0.55));
+}
