@@ -98,7 +98,9 @@ fn predict_covariance(cov: &mut Mat3, a: f64, b: f64, q_h: &Vec3) {
 
 fn scalar_update(x: &mut Vec3, cov: &mut Mat3, h: &Vec3, innovation: f64, r_discrete: f64, mask: &[bool; 3]) {
     let ph = mat_vec(cov, h);
-    let inv_s = 1.0 / (dot(h, &ph) + r_discrete);
+    // for a positive semi-definite P the innovation variance is >= r; the floor keeps a
+    // covariance damaged by a foreign state from dividing by ~0
+    let inv_s = 1.0 / (dot(h, &ph) + r_discrete).max(r_discrete);
     let mut k = [ph[0] * inv_s, ph[1] * inv_s, ph[2] * inv_s];
     if mask.iter().all(|&m| m) {
         // optimal gain: P+ = P - P h h' P / s (symmetric by construction)

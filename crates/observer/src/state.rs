@@ -199,10 +199,20 @@ impl State {
                 bad = Some(index);
             }
         });
-        match bad {
-            Some(index) => Err(DecodeError::InvalidValue { index }),
-            None => Ok(st),
+        if let Some(index) = bad {
+            return Err(DecodeError::InvalidValue { index });
         }
+        // finite is not enough for the estimator: a non-positive mu or a negative variance
+        // would turn into NaN a few steps later (field indices as in `for_each_f64`)
+        if st.mu <= 0.0 {
+            return Err(DecodeError::InvalidValue { index: 3 });
+        }
+        for i in 0..3 {
+            if st.cov[i][i] < 0.0 {
+                return Err(DecodeError::InvalidValue { index: 4 + 4 * i });
+            }
+        }
+        Ok(st)
     }
 
     /// EKF covariance of (vx, vy, mu) (extended mode; the seed value in paper mode).

@@ -279,3 +279,24 @@ fn low_speed_freezes_vy_and_mu() {
         assert!(e.fy_n.iter().all(|f| f.is_finite()));
     }
 }
+
+#[test]
+fn finite_but_impossible_states_are_refused() {
+    let mut obs = Observer::new(Params::default()).unwrap();
+    obs.step(&cruising(0.1, 0.02), 0.01).unwrap();
+    let good = obs.state().to_bytes();
+    // payload: header 10 bytes, flag byte, then f64 fields vx, vy, mu, cov[0][0] ...
+    let field = |k: usize| 11 + 8 * k;
+    let mut neg_mu = good.clone();
+    neg_mu[field(2)..field(3)].copy_from_slice(&(-0.5f64).to_le_bytes());
+    assert!(matches!(
+        State::from_bytes(&neg_mu),
+        Err(DecodeError::InvalidValue { index: 3 })
+    ));
+    let mut neg_var = good.clone();
+    neg_var[field(3)..field(4)].copy_from_slice(&(-1.0f64).to_le_bytes());
+    assert!(matches!(
+        State::from_bytes(&neg_var),
+        Err(DecodeError::InvalidValue { index: 4 })
+    ));
+}
