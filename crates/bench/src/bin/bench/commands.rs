@@ -1,124 +1,11 @@
-//! `bench`: the co-simulation bench's command line. See `bench --help`.
-//!
-//! Exit codes: 0 success; 1 a run failed (FMU error, I/O); 2 bad input (usage, scenario
-//! file, SSP, connections); 3 the runs completed but `--check` found a floor missed.
+//! What each command does: build the runs, hand them to the library, write and print.
 
+use crate::{Common, Failure};
 use bench::runner::{Run, run};
 use bench::scenario::Scenario;
 use bench::ssp::Ssp;
 use bench::variant::{Mode, Options, Variant};
-use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
-use std::process::ExitCode;
-
-#[derive(Parser)]
-#[command(
-    name = "bench",
-    version,
-    about = "Co-simulation bench: VehiclePlant.fmu drives VelocityFrictionObserver.fmu through the FMI 2.0 C API",
-    long_about = "Co-simulation bench: couples the FMUs of an SSP archive (default fmu/ObserverBench.ssp, written by \
-`cargo xtask fmu`), plays scenario files (scenarios/*.toml) into it and scores the observer against the plant's truth.\n\n\
-Without a command it runs the paper's J-turn (5.4) in both observer modes, prints the metrics and writes CSV and PNG \
-files under results/.\n\n\
-Exit codes: 0 ok, 1 a run failed, 2 bad input (usage, scenario, SSP, connection), 3 a floor was missed (--check)."
-)]
-struct Cli {
-    #[command(subcommand)]
-    command: Option<Command>,
-    /// Benchmark: wall time of a 20 s J-turn at the communication step, and the share of it
-    /// spent inside each FMU
-    #[arg(long)]
-    bench: bool,
-    /// Repetitions of the benchmark run (the fastest is reported beside the median)
-    #[arg(long, default_value_t = 5, requires = "bench")]
-    repeat: usize,
-    /// Exit with code 3 if a floor is missed beyond the known-shortfall list (floors)
-    #[arg(long, global = true)]
-    check: bool,
-    /// Worker threads for sweeps
-    #[arg(long, global = true)]
-    jobs: Option<usize>,
-    #[command(flatten)]
-    common: Common,
-}
-
-#[derive(clap::Args, Clone)]
-struct Common {
-    /// The system to simulate (SSP archive)
-    #[arg(long, global = true, default_value = "fmu/ObserverBench.ssp")]
-    ssp: PathBuf,
-    /// Directory of the scenario files
-    #[arg(long, global = true, default_value = "scenarios")]
-    scenario_dir: PathBuf,
-    /// Where CSV, PNG and Markdown files go
-    #[arg(long, global = true, default_value = "results")]
-    out: PathBuf,
-    /// Communication step [s]
-    #[arg(long, global = true, default_value_t = 1e-3)]
-    step: f64,
-    /// Simulate this long instead of the scenario's duration [s]
-    #[arg(long, global = true)]
-    duration: Option<f64>,
-    /// Set a parameter, e.g. --set Observer.Cy=23220 (repeatable; applied last)
-    #[arg(long = "set", global = true, value_name = "COMPONENT.VAR=VALUE")]
-    set: Vec<String>,
-    /// Use another FMU for a component, e.g. --replace Plant=my_plant.fmu
-    #[arg(long, global = true, value_name = "COMPONENT=FMU")]
-    replace: Vec<String>,
-    /// Skip the PNG plots
-    #[arg(long, global = true)]
-    no_plot: bool,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum ModeArg {
-    Paper,
-    Extended,
-    Both,
-}
-
-impl ModeArg {
-    fn modes(self) -> Vec<Mode> {
-        match self {
-            ModeArg::Paper => vec![Mode::Paper],
-            ModeArg::Extended => vec![Mode::Extended],
-            ModeArg::Both => Mode::BOTH.to_vec(),
-        }
-    }
-}
-
-#[derive(Subcommand)]
-enum Command {
-    /// Run scenarios (by id, file stem or path) and print their metrics
-    Run {
-        #[arg(required = true, value_name = "SCENARIO")]
-        names: Vec<String>,
-        #[arg(long, value_enum, default_value = "both")]
-        mode: ModeArg,
-        /// Initial friction estimate of the observer
-        #[arg(long)]
-        mu_init: Option<f64>,
-        /// Right-hand version of the turn (steering negated)
-        #[arg(long)]
-        mirror: bool,
-    },
-    /// Every scenario in both modes: CSV and PNG per run, results/summary.md
-    All,
-    /// The floor matrix (extended mode, mu_init 0.5 and 1.0, both directions) against the
-    /// known-shortfall list; results/floors.md
-    Floors {
-        /// The known-shortfall list to compare with
-        #[arg(long, default_value = "crates/bench/known-shortfalls.toml")]
-        shortfalls: PathBuf,
-        /// Rewrite the list from this run's misses (keeps the reasons already written)
-        #[arg(long)]
-        write_shortfalls: bool,
-    },
-    /// Floor matrix in both modes plus observer Cy, m, Iz off by ±20 %; results/robustness.md
-    Robustness,
-    /// List the scenario files
-    List,
-}
 
 fn parse_set(text: &str) -> Result<(String, String, bench::ssp::Value), String> {
     let (key, value) = text
@@ -139,12 +26,6 @@ fn parse_set(text: &str) -> Result<(String, String, bench::ssp::Value), String> 
         },
     };
     Ok((component.into(), variable.into(), value))
-}
-
-/// A failure and the exit code it maps to.
-struct Failure {
-    code: u8,
-    message: String,
 }
 
 fn input_error(message: String) -> Failure {
@@ -188,7 +69,7 @@ fn classify(failure: bench::master::Failure) -> Failure {
     }
 }
 
-fn run_scenarios(
+pub fn run_scenarios(
     common: &Common,
     names: &[String],
     modes: &[Mode],
@@ -287,14 +168,14 @@ fn command_line() -> String {
     }
 }
 
-fn all(common: &Common, jobs: Option<usize>) -> Result<(), Failure> {
+pub fn all(common: &Common, jobs: Option<usize>) -> Result<(), Failure> {
     let runs = sweep(common, jobs, bench::sweep::summary_jobs, true)?;
     let text = bench::report::summary_markdown(&runs, &command_line());
     println!("\n{}", bench::report::summary_table(&runs));
     write_text(&common.out.join("summary.md"), &text)
 }
 
-fn floors(
+pub fn floors(
     common: &Common,
     jobs: Option<usize>,
     list_path: &std::path::Path,
@@ -354,7 +235,7 @@ fn floors(
     Ok(())
 }
 
-fn robustness(common: &Common, jobs: Option<usize>) -> Result<(), Failure> {
+pub fn robustness(common: &Common, jobs: Option<usize>) -> Result<(), Failure> {
     let runs = sweep(common, jobs, bench::sweep::robustness_jobs, false)?;
     let mut text = format!(
         "# Robustness runs\n\nProduced by `{}`: every turn in both modes, mu_init 0.5 and 1.0, left and right, \
@@ -365,7 +246,7 @@ fn robustness(common: &Common, jobs: Option<usize>) -> Result<(), Failure> {
     write_text(&common.out.join("robustness.md"), &text)
 }
 
-fn benchmark(common: &Common, repeat: usize) -> Result<(), Failure> {
+pub fn benchmark(common: &Common, repeat: usize) -> Result<(), Failure> {
     let scenario = Scenario::find(&common.scenario_dir, "5.4").map_err(input_error)?;
     let ssp = open_ssp(common)?;
     let mut options = options(common)?;
@@ -415,7 +296,7 @@ fn benchmark(common: &Common, repeat: usize) -> Result<(), Failure> {
     Ok(())
 }
 
-fn list(common: &Common) -> Result<(), Failure> {
+pub fn list(common: &Common) -> Result<(), Failure> {
     for s in Scenario::load_dir(&common.scenario_dir).map_err(input_error)? {
         println!(
             "{:<10} {:<28} {}",
@@ -425,33 +306,4 @@ fn list(common: &Common) -> Result<(), Failure> {
         );
     }
     Ok(())
-}
-
-fn main() -> ExitCode {
-    let cli = Cli::parse();
-    let common = &cli.common;
-    let result = match &cli.command {
-        _ if cli.bench => benchmark(common, cli.repeat),
-        Some(Command::All) => all(common, cli.jobs),
-        Some(Command::Floors {
-            shortfalls,
-            write_shortfalls,
-        }) => floors(common, cli.jobs, shortfalls, *write_shortfalls, cli.check),
-        Some(Command::Robustness) => robustness(common, cli.jobs),
-        None => run_scenarios(common, &["5.4".into()], &Mode::BOTH, None, false),
-        Some(Command::Run {
-            names,
-            mode,
-            mu_init,
-            mirror,
-        }) => run_scenarios(common, names, &mode.modes(), *mu_init, *mirror),
-        Some(Command::List) => list(common),
-    };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(failure) => {
-            eprintln!("bench: error: {}", failure.message);
-            ExitCode::from(failure.code)
-        }
-    }
 }

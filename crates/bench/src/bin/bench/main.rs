@@ -1,0 +1,156 @@
+//! `bench`: the co-simulation bench's command line. See `bench --help`.
+//!
+//! Exit codes: 0 success; 1 a run failed while stepping (FMU error, I/O); 2 bad input
+//! (usage, scenario file, SSP, FMU, connections, parameters); 3 `--check` found the floors
+//! differ from the known-shortfall list.
+
+mod commands;
+
+use bench::variant::Mode;
+use clap::{Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "bench",
+    version,
+    about = "Co-simulation bench: VehiclePlant.fmu drives VelocityFrictionObserver.fmu through the FMI 2.0 C API",
+    long_about = "Co-simulation bench: couples the FMUs of an SSP archive (default fmu/ObserverBench.ssp, written by \
+`cargo xtask fmu`), plays scenario files (scenarios/*.toml) into it and scores the observer against the plant's truth.\n\n\
+Without a command it runs the paper's J-turn (5.4) in both observer modes, prints the metrics and writes CSV and PNG \
+files under results/.\n\n\
+Exit codes: 0 ok, 1 a run failed, 2 bad input (usage, scenario, SSP, connection), 3 a floor was missed (--check)."
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+    /// Benchmark: wall time of a 20 s J-turn at the communication step, and the share of it
+    /// spent inside each FMU
+    #[arg(long)]
+    bench: bool,
+    /// Repetitions of the benchmark run (the fastest is reported beside the median)
+    #[arg(long, default_value_t = 5, requires = "bench")]
+    repeat: usize,
+    /// Exit with code 3 if a floor is missed beyond the known-shortfall list (floors)
+    #[arg(long, global = true)]
+    check: bool,
+    /// Worker threads for sweeps
+    #[arg(long, global = true)]
+    jobs: Option<usize>,
+    #[command(flatten)]
+    common: Common,
+}
+
+#[derive(clap::Args, Clone)]
+pub struct Common {
+    /// The system to simulate (SSP archive)
+    #[arg(long, global = true, default_value = "fmu/ObserverBench.ssp")]
+    ssp: PathBuf,
+    /// Directory of the scenario files
+    #[arg(long, global = true, default_value = "scenarios")]
+    scenario_dir: PathBuf,
+    /// Where CSV, PNG and Markdown files go
+    #[arg(long, global = true, default_value = "results")]
+    out: PathBuf,
+    /// Communication step [s]
+    #[arg(long, global = true, default_value_t = 1e-3)]
+    step: f64,
+    /// Simulate this long instead of the scenario's duration [s]
+    #[arg(long, global = true)]
+    duration: Option<f64>,
+    /// Set a parameter, e.g. --set Observer.Cy=23220 (repeatable; applied last)
+    #[arg(long = "set", global = true, value_name = "COMPONENT.VAR=VALUE")]
+    set: Vec<String>,
+    /// Use another FMU for a component, e.g. --replace Plant=my_plant.fmu
+    #[arg(long, global = true, value_name = "COMPONENT=FMU")]
+    replace: Vec<String>,
+    /// Skip the PNG plots
+    #[arg(long, global = true)]
+    no_plot: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ModeArg {
+    Paper,
+    Extended,
+    Both,
+}
+
+impl ModeArg {
+    fn modes(self) -> Vec<Mode> {
+        match self {
+            ModeArg::Paper => vec![Mode::Paper],
+            ModeArg::Extended => vec![Mode::Extended],
+            ModeArg::Both => Mode::BOTH.to_vec(),
+        }
+    }
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// Run scenarios (by id, file stem or path) and print their metrics
+    Run {
+        #[arg(required = true, value_name = "SCENARIO")]
+        names: Vec<String>,
+        #[arg(long, value_enum, default_value = "both")]
+        mode: ModeArg,
+        /// Initial friction estimate of the observer
+        #[arg(long)]
+        mu_init: Option<f64>,
+        /// Right-hand version of the turn (steering negated)
+        #[arg(long)]
+        mirror: bool,
+    },
+    /// Every scenario in both modes: CSV and PNG per run, results/summary.md
+    All,
+    /// The floor matrix (extended mode, mu_init 0.5 and 1.0, both directions) against the
+    /// known-shortfall list; results/floors.md
+    Floors {
+        /// The known-shortfall list to compare with
+        #[arg(long, default_value = "crates/bench/known-shortfalls.toml")]
+        shortfalls: PathBuf,
+        /// Rewrite the list from this run's misses (keeps the reasons already written)
+        #[arg(long)]
+        write_shortfalls: bool,
+    },
+    /// Floor matrix in both modes plus observer Cy, m, Iz off by ±20 %; results/robustness.md
+    Robustness,
+    /// List the scenario files
+    List,
+}
+
+/// A failure and the exit code it maps to.
+pub struct Failure {
+    pub code: u8,
+    pub message: String,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let common = &cli.common;
+    let result = match &cli.command {
+        _ if cli.bench => commands::benchmark(common, cli.repeat),
+        Some(Command::All) => commands::all(common, cli.jobs),
+        Some(Command::Floors {
+            shortfalls,
+            write_shortfalls,
+        }) => commands::floors(common, cli.jobs, shortfalls, *write_shortfalls, cli.check),
+        Some(Command::Robustness) => commands::robustness(common, cli.jobs),
+        None => commands::run_scenarios(common, &["5.4".into()], &Mode::BOTH, None, false),
+        Some(Command::Run {
+            names,
+            mode,
+            mu_init,
+            mirror,
+        }) => commands::run_scenarios(common, names, &mode.modes(), *mu_init, *mirror),
+        Some(Command::List) => commands::list(common),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(failure) => {
+            eprintln!("bench: error: {}", failure.message);
+            ExitCode::from(failure.code)
+        }
+    }
+}
