@@ -20,6 +20,7 @@ pub mod band;
 pub mod extended;
 pub mod filters;
 pub mod force_observer;
+pub mod gauss_newton;
 pub mod inputs;
 pub mod kinematics;
 pub mod lateral;
@@ -32,5 +33,5 @@ pub mod tire;
 
 pub use inputs::{InputError, Inputs, StepError};
 pub use observer::{Estimate, MAX_SUBSTEPS, Observer};
-pub use params::{ObserverMode, ParamError, Params};
+pub use params::{ExtendedEstimator, ObserverMode, ParamError, Params};
 pub use state::{DecodeError, State};

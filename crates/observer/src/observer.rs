@@ -4,12 +4,13 @@ use crate::band::{band, identifiability_variance};
 use crate::extended;
 use crate::filters::{FirstOrderLowPass, SecondOrderCoeffs, SecondOrderLowPass, first_order_gain};
 use crate::force_observer::WheelObserverState;
+use crate::gauss_newton;
 use crate::inputs::{Inputs, StepError};
 use crate::kinematics::{Geometry, Steering};
 use crate::lateral::{evaluate, excitation};
 use crate::loads::normal_loads_n;
 use crate::paper;
-use crate::params::{ObserverMode, ParamError, Params};
+use crate::params::{ExtendedEstimator, ObserverMode, ParamError, Params};
 use crate::state::State;
 
 /// A `step` may sub-step at most this many times; beyond it dt is refused rather than
@@ -261,7 +262,10 @@ impl Observer {
         let mu_before = st.mu;
         match p.mode {
             ObserverMode::Paper => paper::step(p, &self.geo, st, held, &fx, h_s),
-            ObserverMode::Extended => extended::step(p, &self.geo, st, held, step),
+            ObserverMode::Extended => match p.extended_estimator {
+                ExtendedEstimator::Ekf => extended::step(p, &self.geo, st, held, step),
+                ExtendedEstimator::GaussNewton => gauss_newton::step(p, &self.geo, st, held, step),
+            },
         }
         st.mu_rate_filter
             .step_gain((st.mu - mu_before) * step.inv_h, step.mu_rate_gain);
@@ -294,7 +298,9 @@ impl Observer {
         let exc = excitation(p, &model, st.mu);
         let estimator_var = match p.mode {
             ObserverMode::Paper => 0.0,
-            ObserverMode::Extended => st.cov[2][2],
+            ObserverMode::Extended if p.extended_estimator == ExtendedEstimator::Ekf => st.cov[2][2],
+            // the GN law keeps no covariance: identifiability and the rate term only
+            ObserverMode::Extended => 0.0,
         };
         let var = estimator_var + identifiability_variance(p, &self.geo, &model, p.mode);
         let (mu_lower, mu_upper) = band(p, st.mu, var, st.mu_rate_filter.y, st.accel_filter.y);

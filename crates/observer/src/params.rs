@@ -13,11 +13,28 @@ pub enum ObserverMode {
     Extended,
 }
 
+/// How extended mode updates (vy, mu) from the two axle residuals. Both were built and
+/// measured on the same truth (docs/observer-core.md); the EKF is the default because it
+/// measured better.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ExtendedEstimator {
+    /// EKF on [vx, vy, mu] (`extended.rs`).
+    #[default]
+    Ekf,
+    /// Damped Gauss-Newton law on (vy, mu) at rate `gn_rate_1ps`, eq 30's kinematic
+    /// prediction and l1 wheel-speed correction for vx (`gauss_newton.rs`).
+    GaussNewton,
+}
+
 /// All parameters of the observer. `Default` is Table 1 of observer.md with the product's
 /// corrections (bf = br = 1.5 m, Iz = 2800 kg m^2, B = 0.05 N m s).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
     pub mode: ObserverMode,
+    /// The (vy, mu) update of extended mode.
+    pub extended_estimator: ExtendedEstimator,
+    /// Rate of the Gauss-Newton law (fraction of the GN step taken per second), 1/s.
+    pub gn_rate_1ps: f64,
     pub m_kg: f64,
     pub iz_kgm2: f64,
     pub lf_m: f64,
@@ -86,6 +103,8 @@ impl Default for Params {
     fn default() -> Self {
         Params {
             mode: ObserverMode::Extended,
+            extended_estimator: ExtendedEstimator::Ekf,
+            gn_rate_1ps: 3.0,
             m_kg: 1723.0,
             iz_kgm2: 2800.0,
             lf_m: 1.232,
@@ -217,6 +236,7 @@ impl Params {
             });
         }
         positive("mu_init_std", self.mu_init_std)?;
+        positive("gn_rate_1ps", self.gn_rate_1ps)?;
         non_negative("ekf_q_vx_m2ps3", self.ekf_q_vx_m2ps3)?;
         non_negative("ekf_q_vy_m2ps3", self.ekf_q_vy_m2ps3)?;
         non_negative("ekf_q_mu_1ps", self.ekf_q_mu_1ps)?;

@@ -14,7 +14,10 @@ struct Case {
 }
 
 fn run_matrix(mu: f64, uses: &[f64], noise_peak: f64) -> Vec<Case> {
-    let p = Params::default();
+    run_matrix_with(Params::default(), mu, uses, noise_peak)
+}
+
+fn run_matrix_with(p: Params, mu: f64, uses: &[f64], noise_peak: f64) -> Vec<Case> {
     let mut out = Vec::new();
     for &u in uses {
         let steer = steer_for_use(&p, mu, u);
@@ -92,6 +95,17 @@ fn low_friction_clean() {
 #[test]
 fn low_friction_noisy() {
     assert_floors(&run_matrix(0.3, &[0.5, 0.6, 0.7, 0.85], 0.03));
+}
+
+/// The alternative Gauss-Newton law (kept for the measured comparison) meets the floors too.
+#[test]
+fn gauss_newton_alternative_meets_the_floors() {
+    let p = Params {
+        extended_estimator: observer::ExtendedEstimator::GaussNewton,
+        ..Params::default()
+    };
+    assert_floors(&run_matrix_with(p, 0.3, &[0.5, 0.85], 0.03));
+    assert_floors(&run_matrix_with(p, 0.85, &[0.6], 0.0));
 }
 
 /// Straight driving with noise: mu is unobservable, so it must be held (gating).

@@ -17,6 +17,12 @@ fn print_matrix() {
         ekf_r_fy_n2s: env("RFY", d.ekf_r_fy_n2s),
         model_error_rel: env("MERR", d.model_error_rel),
         excitation_threshold: env("THR", d.excitation_threshold),
+        extended_estimator: if env("GN", 0.0) > 0.0 {
+            observer::ExtendedEstimator::GaussNewton
+        } else {
+            observer::ExtendedEstimator::Ekf
+        },
+        gn_rate_1ps: env("GNRATE", d.gn_rate_1ps),
         ..d
     };
     let only_mu: Option<f64> = std::env::var("MU").ok().and_then(|v| v.parse().ok());
