@@ -60,11 +60,24 @@ pub fn runs_table(runs: &[&Run]) -> String {
     out
 }
 
+/// Whether a run converged within the time the paper reports for its scenario.
+fn reproduced(run: &Run) -> &'static str {
+    match (
+        run.scenario.paper.as_ref().and_then(|p| p.mu_convergence),
+        run.metrics.mu_convergence_s,
+    ) {
+        (None, _) => "—",
+        (Some(paper), Some(t)) if t <= paper => "yes",
+        (Some(_), Some(_)) => "slower",
+        (Some(_), None) => "no",
+    }
+}
+
 /// One row per scenario: paper and extended mode side by side, the paper's figure third.
 pub fn summary_table(runs: &[Run]) -> String {
     let mut out = String::from(
-        "| scenario | peak friction use | t(mu ±0.05) paper | t(mu ±0.05) extended | paper reports | final mu err paper / ext | RMSE vx paper / ext | RMSE vy paper / ext | band coverage paper / ext | band width paper / ext |\n\
-         |---|---|---|---|---|---|---|---|---|---|\n",
+        "| scenario | peak friction use | t(mu ±0.05) paper | t(mu ±0.05) extended | paper reports | paper's time reproduced (paper / ext) | final mu err paper / ext | RMSE vx paper / ext | RMSE vy paper / ext | band coverage paper / ext | band width paper / ext |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     let mut ids: Vec<&str> = Vec::new();
     for run in runs {
@@ -89,13 +102,14 @@ pub fn summary_table(runs: &[Run]) -> String {
         let unobs = p.scenario.unobservable;
         let _ = writeln!(
             out,
-            "| {} {} | {} | {} | {} | {} | {:+.3} / {:+.3} | {} / {} | {} / {} | {} / {} | {} / {} |",
+            "| {} {} | {} | {} | {} | {} | {} | {:+.3} / {:+.3} | {} / {} | {} / {} | {} / {} | {} / {} |",
             id,
             p.scenario.title.split(':').next().unwrap_or(""),
             num(em.peak_friction_use, 2),
             convergence(pm, unobs),
             convergence(em, unobs),
             paper,
+            format!("{} / {}", reproduced(p), reproduced(e)),
             pm.final_mu_error,
             em.final_mu_error,
             num(pm.rmse_vx, 3),

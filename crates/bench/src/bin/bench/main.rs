@@ -20,7 +20,7 @@ use std::process::ExitCode;
 `cargo xtask fmu`), plays scenario files (scenarios/*.toml) into it and scores the observer against the plant's truth.\n\n\
 Without a command it runs the paper's J-turn (5.4) in both observer modes, prints the metrics and writes CSV and PNG \
 files under results/.\n\n\
-Exit codes: 0 ok, 1 a run failed, 2 bad input (usage, scenario, SSP, connection), 3 a floor was missed (--check)."
+Exit codes: 0 ok, 1 a run failed, 2 bad input (usage, scenario, SSP, connection), 3 the floors differ from the known-shortfall list (floors --check)."
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -91,6 +91,7 @@ impl ModeArg {
 pub enum Command {
     /// Run scenarios (by id, file stem or path) and print their metrics
     Run {
+        /// Scenario ids (5.4), file stems (5.4-j-turn) or paths to .toml files
         #[arg(required = true, value_name = "SCENARIO")]
         names: Vec<String>,
         #[arg(long, value_enum, default_value = "both")]
