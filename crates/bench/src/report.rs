@@ -102,14 +102,15 @@ pub fn summary_table(runs: &[Run]) -> String {
         let unobs = p.scenario.unobservable;
         let _ = writeln!(
             out,
-            "| {} {} | {} | {} | {} | {} | {} | {:+.3} / {:+.3} | {} / {} | {} / {} | {} / {} | {} / {} |",
+            "| {} {} | {} | {} | {} | {} | {} / {} | {:+.3} / {:+.3} | {} / {} | {} / {} | {} / {} | {} / {} |",
             id,
             p.scenario.title.split(':').next().unwrap_or(""),
             num(em.peak_friction_use, 2),
             convergence(pm, unobs),
             convergence(em, unobs),
             paper,
-            format!("{} / {}", reproduced(p), reproduced(e)),
+            reproduced(p),
+            reproduced(e),
             pm.final_mu_error,
             em.final_mu_error,
             num(pm.rmse_vx, 3),
