@@ -7,7 +7,8 @@
 //! dynamics, so the error e = x_hat - x* obeys e' = A e + O(e^2) with A = df/dx_hat.
 //! * paper mode: A is the Jacobian of eq 30 (with the right-turn fix), by central
 //!   differences of `paper::derivatives`;
-//! * extended mode: the EKF's covariance is iterated to its steady state at the operating
+//! * extended mode (its default EKF estimator; the Gauss-Newton alternative is not
+//!   analysed here): the EKF's covariance is iterated to its steady state at the operating
 //!   point, and the error transition of one internal step,
 //!   M = (I - K3 H3)(I - K2 H2)(I - K1 H1) Phi, gives continuous rates ln(eig M)/h.
 //!
