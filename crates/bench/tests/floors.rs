@@ -127,3 +127,49 @@ fn mirrored_turns_score_like_the_originals() {
     }
     assert!(pairs >= 7, "only {pairs} turns were mirrored");
 }
+
+/// The robustness matrix reaches the observer: every turn gets Cy, m and Iz at ±20 % in
+/// both modes, and a mismatched parameter changes the estimate (the override is not lost).
+#[test]
+fn robustness_variants_change_the_observer_only() {
+    let scenarios = common::scenarios();
+    let jobs = bench::sweep::robustness_jobs(&scenarios);
+    let turns = scenarios
+        .iter()
+        .filter(|s| s.steers(bench::metrics::ROLES.steering))
+        .count();
+    let floor_runs = floor_jobs(&scenarios).len();
+    assert_eq!(jobs.len(), 2 * (floor_runs + turns * 6));
+
+    let ssp = common::ssp();
+    let s53 = scenarios.iter().find(|s| s.id == "5.3").unwrap().clone();
+    let base = bench::variant::Variant::new(bench::variant::Mode::Extended);
+    let stiff = bench::variant::Variant {
+        scale: Some(("Cy".into(), 1.2)),
+        ..base.clone()
+    };
+    let options = Options {
+        duration_s: Some(2.5),
+        ..Options::default()
+    };
+    let runs = run_jobs(
+        &ssp,
+        &[(s53.clone(), base), (s53, stiff)],
+        &options,
+        2,
+        &|_| true,
+        &|_, _, _| {},
+    )
+    .unwrap();
+    let (a, b) = (&runs[0].recording, &runs[1].recording);
+    assert_eq!(
+        a.require("Plant.vy").unwrap(),
+        b.require("Plant.vy").unwrap(),
+        "the plant must not see the change"
+    );
+    assert_ne!(
+        a.require("Observer.vy_est").unwrap(),
+        b.require("Observer.vy_est").unwrap(),
+        "Cy +20 % had no effect"
+    );
+}
