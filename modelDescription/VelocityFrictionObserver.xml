@@ -102,6 +102,12 @@
         <Item name="extended" value="2" description="Front and rear axle residuals with the yaw-moment equation"/>
       </Enumeration>
     </SimpleType>
+    <SimpleType name="ExtendedEstimator">
+      <Enumeration>
+        <Item name="ekf" value="1" description="Extended Kalman filter on [vx, vy, mu] with front and rear axle residuals"/>
+        <Item name="gaussNewton" value="2" description="Damped Gauss-Newton law on (vy, mu) on the same residuals"/>
+      </Enumeration>
+    </SimpleType>
     <SimpleType name="InputFaultMode">
       <Enumeration>
         <Item name="error" value="1" description="A non-finite or out-of-range input makes fmi2SetReal return fmi2Error"/>
@@ -389,26 +395,34 @@
       <Real unit="s" start="0.2"/>
     </ScalarVariable>
     <!-- 69 -->
+    <ScalarVariable name="extendedEstimator" valueReference="252" causality="parameter" variability="fixed" description="The estimator of extended mode: an EKF on [vx, vy, mu] (default) or a damped Gauss-Newton law on (vy, mu)">
+      <Enumeration declaredType="ExtendedEstimator" start="1"/>
+    </ScalarVariable>
+    <!-- 70 -->
+    <ScalarVariable name="gnRate" valueReference="253" causality="parameter" variability="fixed" description="Rate of the Gauss-Newton law (extendedEstimator = gaussNewton)">
+      <Real unit="1/s" start="3"/>
+    </ScalarVariable>
+    <!-- 71 -->
     <ScalarVariable name="inputFaultMode" valueReference="250" causality="parameter" variability="fixed" description="What an invalid input does: error (fmi2SetReal fails) or hold (the last valid value is used and counted in heldInputs)">
       <Enumeration declaredType="InputFaultMode" start="1"/>
     </ScalarVariable>
-    <!-- 70 -->
+    <!-- 72 -->
     <ScalarVariable name="maxWheelAcceleration" valueReference="251" causality="parameter" variability="fixed" description="In hold mode, a wheel speed that changed faster than this since its last valid value is a sensor fault and is held">
       <Real unit="rad/s2" start="5000"/>
     </ScalarVariable>
-    <!-- 71 -->
+    <!-- 73 -->
     <ScalarVariable name="useWheelSpeed_fl" valueReference="230" causality="parameter" variability="fixed" description="Whether the front-left wheel speed feeds the velocity correction (default: the non-driven front axle)">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- 72 -->
+    <!-- 74 -->
     <ScalarVariable name="useWheelSpeed_fr" valueReference="231" causality="parameter" variability="fixed" description="Whether the front-right wheel speed feeds the velocity correction (default: the non-driven front axle)">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- 73 -->
+    <!-- 75 -->
     <ScalarVariable name="useWheelSpeed_rl" valueReference="232" causality="parameter" variability="fixed" description="Whether the rear-left wheel speed feeds the velocity correction (default: the non-driven front axle)">
       <Boolean start="false"/>
     </ScalarVariable>
-    <!-- 74 -->
+    <!-- 76 -->
     <ScalarVariable name="useWheelSpeed_rr" valueReference="233" causality="parameter" variability="fixed" description="Whether the rear-right wheel speed feeds the velocity correction (default: the non-driven front axle)">
       <Boolean start="false"/>
     </ScalarVariable>

@@ -7,7 +7,7 @@ pub mod input_guard;
 use fmi2::codec::{Reader, Writer};
 use fmi2::{Causality, Model, ModelInfo, Values};
 use input_guard::{CHANNELS, InputGuard};
-use observer::{Estimate, Inputs, Observer, ObserverMode, Params, State};
+use observer::{Estimate, ExtendedEstimator, Inputs, Observer, ObserverMode, Params, State};
 
 /// Generated from the XML by build.rs: store positions (`real::AX`, ...), value
 /// references (`vr::AX`, ...), `GUID` and `INFO`.
@@ -55,6 +55,12 @@ pub fn params_from(values: &Values) -> Params {
         } else {
             ObserverMode::Extended
         },
+        extended_estimator: if values.integer[integer::EXTENDEDESTIMATOR] == md::extendedestimator::GAUSSNEWTON {
+            ExtendedEstimator::GaussNewton
+        } else {
+            ExtendedEstimator::Ekf
+        },
+        gn_rate_1ps: r(real::GNRATE),
         m_kg: r(real::M),
         iz_kgm2: r(real::IZ),
         lf_m: r(real::LF),
