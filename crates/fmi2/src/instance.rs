@@ -111,6 +111,37 @@ pub struct Instance<M: Model> {
     /// The Reals before the running fmi2DoStep, to roll back to if the model fails or
     /// hands back a non-finite value (allocated once, so stepping allocates nothing).
     reals_before_step: Vec<f64>,
+    /// Per base type, value reference -> position in `M::INFO.variables` (`u32::MAX`:
+    /// none), so that fmi2Get/Set find a variable in O(1) instead of a binary search per
+    /// value. Empty when the value references are too sparse; then the search is used.
+    vr_index: [Vec<u32>; 4],
+}
+
+/// The largest value reference for which [`dense_index`] builds a direct table.
+const DENSE_VR_LIMIT: u32 = 1 << 16;
+
+fn dense_index(info: &crate::description::ModelInfo, base_type: BaseType) -> Vec<u32> {
+    let table = info.table(base_type);
+    let Some(&max) = table.value_references.last() else {
+        return Vec::new();
+    };
+    if max >= DENSE_VR_LIMIT {
+        return Vec::new();
+    }
+    let mut index = vec![u32::MAX; max as usize + 1];
+    for (&vr, &position) in table.value_references.iter().zip(table.variables) {
+        index[vr as usize] = u32::try_from(position).unwrap_or(u32::MAX);
+    }
+    index
+}
+
+fn base_slot(base_type: BaseType) -> usize {
+    match base_type {
+        BaseType::Real => 0,
+        BaseType::Integer => 1,
+        BaseType::Boolean => 2,
+        BaseType::String => 3,
+    }
 }
 
 /// What a failed call says. The layer logs it with the function's name in front.
@@ -167,6 +198,8 @@ impl<M: Model> Instance<M> {
             values: Values::from_starts(M::INFO),
             model: M::instantiate(),
             reals_before_step: vec![0.0; M::INFO.n_reals],
+            vr_index: [BaseType::Real, BaseType::Integer, BaseType::Boolean, BaseType::String]
+                .map(|t| dense_index(M::INFO, t)),
         };
         instance.event("instantiated");
         Ok(instance)
@@ -329,9 +362,16 @@ impl<M: Model> Instance<M> {
     }
 
     fn lookup(&self, base_type: BaseType, vr: u32) -> CallResult<&'static Variable> {
-        M::INFO
-            .find(base_type, vr)
-            .ok_or_else(|| format!("no {} variable has value reference {vr}", base_type.name()))
+        let index = &self.vr_index[base_slot(base_type)];
+        let found = if index.is_empty() {
+            M::INFO.find(base_type, vr)
+        } else {
+            let variables = M::INFO.variables;
+            index
+                .get(vr as usize)
+                .and_then(|&position| variables.get(position as usize))
+        };
+        found.ok_or_else(|| format!("no {} variable has value reference {vr}", base_type.name()))
     }
 
     /// Index into the value store of `vr`, for reading.
@@ -474,11 +514,17 @@ impl<M: Model> Instance<M> {
     }
 }
 
-/// The name of the Real at store position `index`.
 /// The first Real the model computes (anything but an input, which holds what the
 /// importer set and which a lenient model, see `Model::accepts_invalid_inputs`, may
 /// allow to be non-finite) that is not finite.
 fn first_non_finite_produced<M: Model>(values: &Values) -> Option<usize> {
+    // Fast path for every step: one branch-free pass over all Reals (x * 0 is 0 for a
+    // finite x, NaN otherwise; the sum vectorizes). Only if something is not finite are
+    // the variables walked to find a computed one.
+    let probe: f64 = values.real.iter().map(|&x| x * 0.0).sum();
+    if probe == 0.0 {
+        return None;
+    }
     M::INFO
         .variables
         .iter()
@@ -487,6 +533,7 @@ fn first_non_finite_produced<M: Model>(values: &Values) -> Option<usize> {
         .find(|&i| !values.real[i].is_finite())
 }
 
+/// The name of the Real at store position `index`.
 fn real_name<M: Model>(index: usize) -> &'static str {
     M::INFO
         .variables
@@ -589,7 +636,11 @@ impl<M: Model> Snapshot<M> {
 
         let info = M::INFO;
         let mut r = Reader::new(payload);
-        let machine = MachineState::from_code(r.u8()?).ok_or("invalid machine state code")?;
+        // fmi2GetFMUstate is refused in the fatal state, so no genuine state holds it; a
+        // forged one must not be able to make the instance unusable.
+        let machine = MachineState::from_code(r.u8()?)
+            .filter(|&m| m != S::Fatal)
+            .ok_or("invalid machine state code")?;
         let time_s = r.f64()?;
         let has_stop = r.u8()? != 0;
         let stop = r.f64()?;
