@@ -54,12 +54,33 @@ pub fn test_all() -> Result<(), String> {
     cargo(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
     crate::package::package_all()?;
     cargo(&["test", "--workspace", "--release"])?;
+    memcheck()?;
     // The fmpy suite compares the FMU with the core run by this tool.
     cargo(&["build", "--release", "--bin", "observer-replay"])?;
     let python = python_venv()?;
     run(Command::new(python).args(["-m", "pytest", "-q", "tests/python"]))?;
     println!("all checks passed");
     Ok(())
+}
+
+/// Memory: a Rust importer run of both packaged FMUs (dlopen, full life cycle, error
+/// paths, FMU state, instantiate/free cycles) under valgrind memcheck, which must report
+/// no invalid access and nothing definitely lost; then 10,000 cycles without valgrind,
+/// which must not grow the resident set (the workload asserts it). About a minute.
+fn memcheck() -> Result<(), String> {
+    cargo(&["build", "--release", "-p", "fmi2-harness", "--example", "memcheck"])?;
+    let binary = workspace_root().join("target/release/examples/memcheck");
+    run(Command::new("valgrind")
+        .args([
+            "--quiet",
+            "--error-exitcode=99",
+            "--leak-check=full",
+            "--errors-for-leak-kinds=definite",
+            "--show-leak-kinds=definite",
+        ])
+        .arg(&binary)
+        .arg("200"))?;
+    run(Command::new(&binary).args(["10000", "--check-growth"]))
 }
 
 /// The main job: package both FMUs and the .ssp, then the bench's default run (the paper's

@@ -340,10 +340,19 @@ pub fn deserialize_arbitrary(api: &Api, spec: &Spec, data: &[u8]) {
             continue;
         }
         let mut reals = vec![0.0; all.len()];
+        let computed_finite = |reals: &[f64]| {
+            all.iter().zip(reals).all(|(&vr, x)| {
+                x.is_finite()
+                    || spec
+                        .info
+                        .find(fmi2::BaseType::Real, vr)
+                        .is_some_and(|v| v.causality == fmi2::Causality::Input)
+            })
+        };
         let st = s.get_real(all, &mut reals);
         if st == Fmi2Status::Ok {
             assert!(
-                reals.iter().all(|x| x.is_finite()),
+                computed_finite(&reals),
                 "an accepted FMU state hands back non-finite Reals: {reals:?}"
             );
         }
@@ -353,9 +362,47 @@ pub fn deserialize_arbitrary(api: &Api, spec: &Spec, data: &[u8]) {
         assert!(matches!(step, Fmi2Status::Ok | Fmi2Status::Error), "{step:?}");
         if step == Fmi2Status::Ok {
             let st = s.get_real(all, &mut reals);
-            assert!(st != Fmi2Status::Ok || reals.iter().all(|x| x.is_finite()));
+            assert!(st != Fmi2Status::Ok || computed_finite(&reals));
         }
         // Back to a sane state for the next candidate.
         assert_eq!(s.restore_state(&valid), Fmi2Status::Ok);
+    }
+}
+
+/// Every value reference of the XML reads, with the value the store holds for it, and
+/// every other one (each gap, around the ends, far out) is refused: the layer's O(1)
+/// value-reference index agrees with the XML's table.
+pub fn value_references_resolve_exactly(api: &Api, spec: &Spec) {
+    use fmi2::BaseType;
+    let mut s = Session::initialized(api, spec.guid(), "vrs");
+    for base in [BaseType::Real, BaseType::Integer, BaseType::Boolean, BaseType::String] {
+        let known = spec.info.table(base).value_references;
+        let max = known.last().copied().unwrap_or(0);
+        let probes = (0..=max.saturating_add(3)).chain([1 << 16, (1 << 16) + 1, u32::MAX - 1, u32::MAX]);
+        for vr in probes {
+            let status = match base {
+                BaseType::Real => {
+                    let mut x = [0.0];
+                    let st = s.get_real(&[vr], &mut x);
+                    if st == Fmi2Status::Ok {
+                        let v = spec.info.find(base, vr).expect("a known vr");
+                        assert!(x[0].is_finite(), "{} = {}", v.name, x[0]);
+                    }
+                    st
+                }
+                BaseType::Integer => s.get_integer(&[vr], &mut [0]),
+                BaseType::Boolean => s.get_boolean(&[vr], &mut [0]),
+                BaseType::String => {
+                    let mut p = [std::ptr::null()];
+                    unsafe { (api.get_string)(s.c, [vr].as_ptr(), 1, p.as_mut_ptr()) }
+                }
+            };
+            let expected = if known.contains(&vr) {
+                Fmi2Status::Ok
+            } else {
+                Fmi2Status::Error
+            };
+            assert_eq!(status, expected, "{base:?} value reference {vr}");
+        }
     }
 }

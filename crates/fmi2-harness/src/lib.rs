@@ -8,6 +8,7 @@ pub mod api;
 pub mod checks;
 pub mod driver;
 pub mod program;
+pub mod regressions;
 pub mod session;
 pub mod signals;
 

@@ -260,7 +260,17 @@ impl<'a> Runner<'a> {
                 };
                 let mut values = vec![0.0; vrs.len()];
                 let s = self.session_mut().get_real(&vrs, &mut values);
-                if s == Fmi2Status::Ok && values.iter().any(|x| !x.is_finite()) {
+                // Inputs hold what the importer set (a model with a lenient input mode
+                // may take NaN); everything the FMU computes must be finite.
+                let computed_non_finite = vrs.iter().zip(&values).any(|(&vr, x)| {
+                    let input = self
+                        .spec
+                        .info
+                        .find(BaseType::Real, vr)
+                        .is_some_and(|v| v.causality == fmi2::Causality::Input);
+                    !input && !x.is_finite()
+                });
+                if s == Fmi2Status::Ok && computed_non_finite {
                     self.fail(&format!("fmi2GetReal({vrs:?}) returned fmi2OK with {values:?}"));
                 }
                 (format!("fmi2GetReal({} vrs)", vrs.len()), s)

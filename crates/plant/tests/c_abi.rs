@@ -30,6 +30,11 @@ fn importer_quirks() {
 }
 
 #[test]
+fn value_references_resolve_exactly() {
+    checks::value_references_resolve_exactly(&linked_api!(), &spec());
+}
+
+#[test]
 fn instantiate_free_cycles() {
     checks::instantiate_free_cycles(&linked_api!(), &spec(), 200);
 }
@@ -44,6 +49,16 @@ fn seeded_call_sequences_keep_the_invariants_and_reach_the_interesting_calls() {
     assert!(stats.restores_compared > 50, "{stats:?}");
     assert!(stats.deserialized_ok > 20, "{stats:?}");
     assert!(stats.errors > 1000, "{stats:?}");
+}
+
+#[test]
+fn fuzz_findings_stay_fixed() {
+    for data in fmi2_harness::regressions::CALLS {
+        let _ = program::run_program(&linked_api!(), &spec(), data);
+    }
+    for data in fmi2_harness::regressions::STATE_BYTES {
+        checks::deserialize_arbitrary(&linked_api!(), &spec(), data);
+    }
 }
 
 proptest! {
