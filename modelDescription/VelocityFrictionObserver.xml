@@ -387,42 +387,46 @@
       <Real unit="N2.s" start="100"/>
     </ScalarVariable>
     <!-- 67 -->
-    <ScalarVariable name="tireModelErrorRel" valueReference="245" causality="parameter" variability="fixed" description="Relative tire-model error assumed for the axle lateral forces; widens the EKF noise and the band">
+    <ScalarVariable name="tireModelErrorRel" valueReference="245" causality="parameter" variability="fixed" description="Relative tire-model error assumed for the axle lateral forces in the EKF measurement noise">
       <Real unit="1" start="0.02"/>
     </ScalarVariable>
     <!-- 68 -->
+    <ScalarVariable name="bandTireModelErrorRel" valueReference="254" causality="parameter" variability="fixed" description="Relative tire-model error behind the width of the band [mu_lower, mu_upper] (5 %: measured against the Magic Formula plant)">
+      <Real unit="1" start="0.05"/>
+    </ScalarVariable>
+    <!-- 69 -->
     <ScalarVariable name="accelFilterTau" valueReference="246" causality="parameter" variability="fixed" description="Time constant of the low-pass on |a| behind the physical bound mu &gt;= |a|/g">
       <Real unit="s" start="0.2"/>
     </ScalarVariable>
-    <!-- 69 -->
+    <!-- 70 -->
     <ScalarVariable name="extendedEstimator" valueReference="252" causality="parameter" variability="fixed" description="The estimator of extended mode: an EKF on [vx, vy, mu] (default) or a damped Gauss-Newton law on (vy, mu)">
       <Enumeration declaredType="ExtendedEstimator" start="1"/>
     </ScalarVariable>
-    <!-- 70 -->
+    <!-- 71 -->
     <ScalarVariable name="gnRate" valueReference="253" causality="parameter" variability="fixed" description="Rate of the Gauss-Newton law (extendedEstimator = gaussNewton)">
       <Real unit="1/s" start="3"/>
     </ScalarVariable>
-    <!-- 71 -->
+    <!-- 72 -->
     <ScalarVariable name="inputFaultMode" valueReference="250" causality="parameter" variability="fixed" description="What an invalid input does: error (fmi2SetReal fails) or hold (the last valid value is used and counted in heldInputs)">
       <Enumeration declaredType="InputFaultMode" start="1"/>
     </ScalarVariable>
-    <!-- 72 -->
+    <!-- 73 -->
     <ScalarVariable name="maxWheelAcceleration" valueReference="251" causality="parameter" variability="fixed" description="In hold mode, a wheel speed that changed faster than this since its last valid value is a sensor fault and is held">
       <Real unit="rad/s2" start="5000"/>
     </ScalarVariable>
-    <!-- 73 -->
+    <!-- 74 -->
     <ScalarVariable name="useWheelSpeed_fl" valueReference="230" causality="parameter" variability="fixed" description="Whether the front-left wheel speed feeds the velocity correction (default: the non-driven front axle)">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- 74 -->
+    <!-- 75 -->
     <ScalarVariable name="useWheelSpeed_fr" valueReference="231" causality="parameter" variability="fixed" description="Whether the front-right wheel speed feeds the velocity correction (default: the non-driven front axle)">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- 75 -->
+    <!-- 76 -->
     <ScalarVariable name="useWheelSpeed_rl" valueReference="232" causality="parameter" variability="fixed" description="Whether the rear-left wheel speed feeds the velocity correction (default: the non-driven front axle)">
       <Boolean start="false"/>
     </ScalarVariable>
-    <!-- 76 -->
+    <!-- 77 -->
     <ScalarVariable name="useWheelSpeed_rr" valueReference="233" causality="parameter" variability="fixed" description="Whether the rear-right wheel speed feeds the velocity correction (default: the non-driven front axle)">
       <Boolean start="false"/>
     </ScalarVariable>

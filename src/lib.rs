@@ -96,6 +96,7 @@ pub fn params_from(values: &Values) -> Params {
         ekf_r_vx_m2s: r(real::EKFMEASNOISE_VX),
         ekf_r_fy_n2s: r(real::EKFMEASNOISE_FY),
         model_error_rel: r(real::TIREMODELERRORREL),
+        band_model_error_rel: r(real::BANDTIREMODELERRORREL),
         accel_filter_tau_s: r(real::ACCELFILTERTAU),
     }
 }

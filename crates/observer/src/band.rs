@@ -4,7 +4,7 @@
 //! * what the estimator itself still does not know (the EKF's P_mu; 0 in paper mode, which
 //!   keeps no covariance);
 //! * identifiability: how far mu can move, with vy free to compensate, before the tire
-//!   model's fit worsens by more than the assumed relative model error `model_error_rel`.
+//!   model's fit worsens by more than the assumed relative model error `band_model_error_rel`.
 //!   That is the mu entry of the inverse Fisher information of the two axle residuals,
 //!   with a weak prior on vy (extended mode). Paper mode has one residual for two unknowns:
 //!   its band is the physical range [|a|/g, mu_max]. In
@@ -43,7 +43,7 @@ pub fn identifiability_variance(p: &Params, geo: &Geometry, model: &LateralModel
     let mut i01 = 0.0;
     let mut i11 = 0.0;
     let mut add = |force_n: f64, d_vy: f64, d_mu: f64| {
-        let sigma_n = p.model_error_rel * force_n.abs() + floor_n;
+        let sigma_n = p.band_model_error_rel * force_n.abs() + floor_n;
         let w = 1.0 / (sigma_n * sigma_n);
         i00 += w * d_vy * d_vy;
         i01 += w * d_vy * d_mu;

@@ -92,9 +92,15 @@ pub struct Params {
     pub ekf_r_vx_m2s: f64,
     /// EKF measurement noise density floor of an axle lateral force, N^2 s.
     pub ekf_r_fy_n2s: f64,
-    /// Relative tire-model error assumed for the axle lateral forces (1 = 100 %). It adds to
-    /// the EKF measurement noise and sets the width of the band [mu_lower, mu_upper].
+    /// Relative tire-model error assumed for the axle lateral forces (1 = 100 %); it adds to
+    /// the EKF measurement noise.
     pub model_error_rel: f64,
+    /// Relative tire-model error behind the width of the band [mu_lower, mu_upper]. Larger
+    /// than `model_error_rel`: the EKF is tuned on the observer's own tire model, the band
+    /// must stay honest against a real tire. 5 % is what the bench measured against the
+    /// Magic Formula plant (docs/bench-results.md): with 2 % the band missed the true mu in
+    /// up to 8 % of the samples of scenarios 5.2, 5.4 and 5.5.
+    pub band_model_error_rel: f64,
     /// Time constant of the low-pass on |a| behind the physical bound mu >= |a|/g.
     pub accel_filter_tau_s: f64,
 }
@@ -140,6 +146,7 @@ impl Default for Params {
             ekf_r_vx_m2s: 0.01,
             ekf_r_fy_n2s: 100.0,
             model_error_rel: 0.02,
+            band_model_error_rel: 0.05,
             accel_filter_tau_s: 0.2,
         }
     }
@@ -244,6 +251,7 @@ impl Params {
         positive("ekf_r_vx_m2s", self.ekf_r_vx_m2s)?;
         positive("ekf_r_fy_n2s", self.ekf_r_fy_n2s)?;
         non_negative("model_error_rel", self.model_error_rel)?;
+        non_negative("band_model_error_rel", self.band_model_error_rel)?;
         positive("accel_filter_tau_s", self.accel_filter_tau_s)?;
         Ok(())
     }
