@@ -15,6 +15,9 @@ use crate::state::State;
 
 /// A `step` may sub-step at most this many times; beyond it dt is refused rather than
 /// stalling the caller for minutes.
+/// Sub-steps shorter than this fraction of the internal step are skipped.
+const MIN_SUBSTEP_FRACTION: f64 = 1e-9;
+
 pub const MAX_SUBSTEPS: f64 = 1.0e7;
 
 /// Time constant of the low-pass on mu_hat's rate that widens the band while mu_hat moves.
@@ -232,9 +235,12 @@ impl Observer {
         for _ in 0..n_full as u64 {
             self.substep(&held, &full);
         }
-        if rest_s > 1e-9 * h {
+        // A sliver below 1e-9 internal steps is not integrated: the filters divide by the
+        // step, and a master's rounding step (even 1e-300 s, which fuzzing sent) would turn
+        // the yaw-acceleration derivative into inf and the state into NaN.
+        if rest_s > MIN_SUBSTEP_FRACTION * h {
             self.substep(&held, &StepSize::new(&self.params, rest_s));
-        } else if n_full == 0.0 {
+        } else if n_full == 0.0 && dt_s > MIN_SUBSTEP_FRACTION * h {
             self.substep(&held, &StepSize::new(&self.params, dt_s));
         }
         self.state.last_inputs = *inputs;
