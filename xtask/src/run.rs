@@ -23,8 +23,14 @@ fn run(command: &mut Command) -> Result<(), String> {
     }
 }
 
+const PROPTEST_SEED: &str = "20261214";
+
+fn cargo_binary() -> String {
+    std::env::var("CARGO").unwrap_or_else(|_| "cargo".into())
+}
+
 pub fn cargo(args: &[&str]) -> Result<(), String> {
-    run(Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into())).args(args))
+    run(Command::new(cargo_binary()).args(args))
 }
 
 /// The Python environment of the fmpy suite: .venv with the pinned packages of
@@ -53,7 +59,11 @@ pub fn test_all() -> Result<(), String> {
     crate::package::update_readme(true)?;
     cargo(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
     crate::package::package_all()?;
-    cargo(&["test", "--workspace", "--release"])?;
+    // A fixed seed makes the property tests the same bounded, deterministic check on every
+    // run (`cargo test` without it explores new cases each time).
+    run(Command::new(cargo_binary())
+        .args(["test", "--workspace", "--release"])
+        .env("PROPTEST_RNG_SEED", PROPTEST_SEED))?;
     memcheck()?;
     // The fmpy suite compares the FMU with the core run by this tool.
     cargo(&["build", "--release", "--bin", "observer-replay"])?;
