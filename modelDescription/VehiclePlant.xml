@@ -325,8 +325,8 @@
       <Real unit="N/rad" start="19350"/>
     </ScalarVariable>
     <!-- 62 -->
-    <ScalarVariable name="corneringStiffnessPeakLoadFactor" valueReference="218" causality="parameter" variability="fixed" description="Load, as a multiple of the static wheel load, at which the cornering stiffness peaks (Pacejka p_Ky2)">
-      <Real unit="1" start="2"/>
+    <ScalarVariable name="corneringStiffnessPeakLoadFactor" valueReference="218" causality="parameter" variability="fixed" description="Load, as a multiple of the static wheel load, at which the cornering stiffness peaks (Pacejka p_Ky2, &gt;= 0.5)">
+      <Real unit="1" start="2" min="0.5"/>
     </ScalarVariable>
     <!-- 63 -->
     <ScalarVariable name="slipStiffnessPerLoad" valueReference="219" causality="parameter" variability="fixed" description="Longitudinal slip stiffness dFx/dkappa at zero slip divided by the wheel load">

@@ -236,6 +236,14 @@ impl PlantParams {
         for (name, v) in positive {
             check(name, v, v > 0.0, POS)?;
         }
+        // A vanishing peak load makes sin(2 atan(Fz / (p Fz0))) a step: every force NaN
+        // (a fuzzer found 5e-324). Car tires have p_Ky2 of about 1.5-3.
+        check(
+            "cornering_stiffness_peak_load_factor",
+            self.cornering_stiffness_peak_load_factor,
+            self.cornering_stiffness_peak_load_factor >= 0.5,
+            "must be >= 0.5",
+        )?;
         let nonneg = [
             ("cg_height_m", self.cg_height_m),
             ("air_density_kgpm3", self.air_density_kgpm3),
@@ -341,6 +349,15 @@ mod tests {
         };
         let e = p.validate().unwrap_err();
         assert_eq!(e.to_string(), "parameter mass_kg = -1 is invalid: must be > 0");
+    }
+
+    #[test]
+    fn a_degenerate_peak_load_factor_is_rejected() {
+        let p = PlantParams {
+            cornering_stiffness_peak_load_factor: 5e-324,
+            ..PlantParams::default()
+        };
+        assert_eq!(p.validate().unwrap_err().name, "cornering_stiffness_peak_load_factor");
     }
 
     #[test]
