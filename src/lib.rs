@@ -181,7 +181,11 @@ impl Model for VelocityFrictionObserver {
     }
 
     fn exit_initialization(&mut self, values: &mut Values, _start_time_s: f64) -> Result<(), String> {
-        let running = start(values)?;
+        let mut running = start(values)?;
+        // Inputs the importer set in initialization mode seed the estimate, so the outputs
+        // at the start time are not vx = 0. An invalid one (possible in hold mode) leaves
+        // the seeding to the first step, as does a car at rest.
+        running.observer.seed_from(&inputs_from(values)).ok();
         write_outputs(values, &running.observer.estimate());
         values.integer[integer::HELDINPUTS] = 0;
         self.running = Some(running);

@@ -5,7 +5,8 @@
 //! INPUTS.csv has a header with `time` and the observer's input names (ax, ay, yawRate,
 //! delta_fl .. delta_rr, omega_fl .. omega_rr, torque_fl .. torque_rr; missing columns
 //! are 0). Row k's values are held from the previous row's time to row k's time, as an
-//! FMI master holds inputs over a communication step; the first row only seeds the time.
+//! FMI master holds inputs over a communication step; the first row holds the inputs at the
+//! start time, which seed the estimate (as the FMU's initialization does).
 //! The output has `time` and the FMU's output names, one row per input row after the
 //! first, with every number printed so that it parses back to the same bits.
 
@@ -126,6 +127,12 @@ fn run(args: &[String]) -> Result<(), String> {
             }
         }
         let t = values[time_col];
+        if previous_t.is_none() {
+            // as the FMU does with the inputs set in initialization mode
+            observer
+                .seed_from(&inputs)
+                .map_err(|e| format!("{input}:{line_no}: {e}"))?;
+        }
         if let Some(t0) = previous_t {
             observer
                 .step(&inputs, t - t0)

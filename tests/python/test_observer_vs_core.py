@@ -48,5 +48,7 @@ def test_fmu_outputs_match_the_core_to_1e_12(scenario_5_2, tmp_path):
             a, b = float(fmu_row[name]), float(core_row[name])
             worst = max(worst, abs(a - b) / max(1.0, abs(b)))
     assert worst <= 1e-12, worst
+    # the outputs at the start time are already an estimate (seeded at initialization)
+    assert abs(result["vx_est"][0] - p["vx"][0]) < 0.1
     # and the estimate is sane: vx within 0.5 m/s of the truth at the end
     assert abs(result["vx_est"][-1] - p["vx"][-1]) < 0.5

@@ -5,7 +5,7 @@ use crate::extended;
 use crate::filters::{FirstOrderLowPass, SecondOrderCoeffs, SecondOrderLowPass, first_order_gain};
 use crate::force_observer::WheelObserverState;
 use crate::gauss_newton;
-use crate::inputs::{Inputs, StepError};
+use crate::inputs::{InputError, Inputs, StepError};
 use crate::kinematics::{Geometry, Steering};
 use crate::lateral::{evaluate, excitation};
 use crate::loads::normal_loads_n;
@@ -203,6 +203,25 @@ impl Observer {
         st.accel_filter = FirstOrderLowPass { y: held.accel_mps2 };
         st.last_inputs = *inp;
         st.seeded = true;
+    }
+
+    /// Seeds the estimator from inputs sampled before the first step (an FMU's inputs at the
+    /// end of initialization), so that the very first outputs are already an estimate and
+    /// not vx = 0. Does nothing, and returns false, when already seeded or when the
+    /// wheel-speed velocity is below `vx_min_mps` (inputs not set yet, or a car at rest):
+    /// the first `step` seeds then, as it always does.
+    pub fn seed_from(&mut self, inputs: &Inputs) -> Result<bool, InputError> {
+        inputs.validate()?;
+        if self.state.seeded {
+            return Ok(false);
+        }
+        let before = self.state;
+        self.seed(&Held::new(&self.params, &self.geo, inputs));
+        if self.state.vx_mps < self.params.vx_min_mps {
+            self.state = before;
+            return Ok(false);
+        }
+        Ok(true)
     }
 
     /// Advance by `dt_s` with `inputs` held, in sub-steps of `internal_step_s` (the last one

@@ -27,3 +27,21 @@ fn slivers_of_a_step_leave_the_state_finite_and_decodable() {
         assert_eq!(State::from_bytes(&o.state().to_bytes()), Ok(o.state()), "dt {dt}");
     }
 }
+
+#[test]
+fn seeding_from_initial_inputs_gives_an_estimate_before_the_first_step() {
+    let mut at_rest = Observer::new(Params::default()).unwrap();
+    assert_eq!(at_rest.seed_from(&Inputs::default()), Ok(false));
+    assert!(!at_rest.state().is_seeded());
+
+    let mut o = Observer::new(Params::default()).unwrap();
+    assert_eq!(o.seed_from(&turn(0.2)), Ok(true));
+    assert!((o.estimate().vx_mps - 63.0 * 0.353).abs() < 0.3);
+    // seeding once more changes nothing; the first step continues from the seed
+    let seeded = o.state();
+    assert_eq!(o.seed_from(&turn(0.3)), Ok(false));
+    assert_eq!(o.state(), seeded);
+    let mut nan = turn(0.2);
+    nan.ay_mps2 = f64::NAN;
+    assert!(Observer::new(Params::default()).unwrap().seed_from(&nan).is_err());
+}
