@@ -362,3 +362,18 @@ def test_status_queries(harness):
     with pytest.raises(FMICallException):
         fmu.getStatus(0)
     fmu.freeInstance()
+
+
+def test_outputs_in_initialization_mode_are_computed_initial_values(harness):
+    # FMI 2.0: in initialization mode fmi2Get* returns the initial unknowns computed from what
+    # was set so far, so a master can propagate them before fmi2ExitInitializationMode.
+    fmu = harness.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    harness.set_inputs(fmu, 1.0)
+    during = harness.outputs(fmu)
+    fmu.exitInitializationMode()
+    assert during == harness.outputs(fmu)
+    speed = "vx" if harness.name == "VehiclePlant" else "vx_est"
+    assert fmu.getReal([harness.vr(speed)])[0] == pytest.approx(22.2, abs=0.3)
+    fmu.freeInstance()

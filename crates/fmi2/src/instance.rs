@@ -115,6 +115,10 @@ pub struct Instance<M: Model> {
     /// none), so that fmi2Get/Set find a variable in O(1) instead of a binary search per
     /// value. Empty when the value references are too sparse; then the search is used.
     vr_index: [Vec<u32>; 4],
+    /// In initialization mode: the values a trial initialization computes from what the
+    /// importer has set so far, so that fmi2Get* returns real initial outputs (FMI 2.0:
+    /// the initial unknowns) and a master can propagate them before exiting.
+    init_preview: Option<Values>,
 }
 
 /// The largest value reference for which [`dense_index`] builds a direct table.
@@ -200,6 +204,7 @@ impl<M: Model> Instance<M> {
             reals_before_step: vec![0.0; M::INFO.n_reals],
             vr_index: [BaseType::Real, BaseType::Integer, BaseType::Boolean, BaseType::String]
                 .map(|t| dense_index(M::INFO, t)),
+            init_preview: None,
         };
         instance.event("instantiated");
         Ok(instance)
@@ -213,8 +218,13 @@ impl<M: Model> Instance<M> {
         self.time_s
     }
 
+    /// The values fmi2Get* reads: in initialization mode those of the last trial
+    /// initialization ([`Instance::require_get`]), else the store.
     pub fn values(&self) -> &Values {
-        &self.values
+        match (&self.init_preview, self.machine) {
+            (Some(preview), S::InitializationMode) => preview,
+            _ => &self.values,
+        }
     }
 
     pub(crate) fn log_error(&self, function: &str, message: &str) {
@@ -467,8 +477,23 @@ impl<M: Model> Instance<M> {
         )
     }
 
-    pub fn require_get(&self) -> CallResult {
-        self.require(allowed::GET)
+    /// Checks that fmi2Get* is allowed now; in initialization mode it also computes the
+    /// initial outputs from the parameters and inputs set so far, on copies, so nothing
+    /// changes. If the model cannot initialize yet (parameters not yet consistent), the
+    /// start values are read, as before (likewise if it would compute a non-finite value).
+    pub fn require_get(&mut self) -> CallResult {
+        self.require(allowed::GET)?;
+        self.init_preview = None;
+        if self.machine == S::InitializationMode {
+            let mut values = self.values.clone();
+            let mut model = self.model.clone();
+            let initialized = model.exit_initialization(&mut values, self.time_s).is_ok();
+            // the same rule as the real exit: never hand back a non-finite computed value
+            if initialized && first_non_finite_produced::<M>(&values).is_none() {
+                self.init_preview = Some(values);
+            }
+        }
+        Ok(())
     }
 
     pub fn snapshot(&self) -> CallResult<Snapshot<M>> {
