@@ -11,6 +11,7 @@ pub mod program;
 pub mod regressions;
 pub mod session;
 pub mod signals;
+mod suite;
 
 pub use alloc::{CountingAlloc, count_allocations};
 pub use api::{Api, Loaded, Unpacked, Vr};
@@ -18,3 +19,5 @@ pub use session::{Callbacks, LoggerKind, Record, Session, Spec};
 
 /// For [`linked_api!`].
 pub use fmi2::types as fmi2_types;
+/// Re-exported for [`c_abi_suite!`].
+pub use proptest;
