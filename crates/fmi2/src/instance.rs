@@ -290,10 +290,9 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    pub fn exit_initialization_mode(&mut self) -> CallResult {
-        self.require(allowed::EXIT_INIT)?;
-        // A model that rejects its parameters leaves the instance in initialization mode,
-        // so the importer can correct them and try again.
+    /// The model initialized from what has been set so far, on copies: nothing changes.
+    /// Never hands back a non-finite computed value.
+    fn trial_initialization(&self) -> CallResult<(Values, M)> {
         let mut values = self.values.clone();
         let mut model = self.model.clone();
         model.exit_initialization(&mut values, self.time_s)?;
@@ -304,6 +303,14 @@ impl<M: Model> Instance<M> {
                 values.real[i]
             ));
         }
+        Ok((values, model))
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> CallResult {
+        self.require(allowed::EXIT_INIT)?;
+        // A model that rejects its parameters leaves the instance in initialization mode,
+        // so the importer can correct them and try again.
+        let (values, model) = self.trial_initialization()?;
         self.values = values;
         self.model = model;
         self.machine = S::StepComplete;
@@ -485,13 +492,7 @@ impl<M: Model> Instance<M> {
         self.require(allowed::GET)?;
         self.init_preview = None;
         if self.machine == S::InitializationMode {
-            let mut values = self.values.clone();
-            let mut model = self.model.clone();
-            let initialized = model.exit_initialization(&mut values, self.time_s).is_ok();
-            // the same rule as the real exit: never hand back a non-finite computed value
-            if initialized && first_non_finite_produced::<M>(&values).is_none() {
-                self.init_preview = Some(values);
-            }
+            self.init_preview = self.trial_initialization().ok().map(|(values, _)| values);
         }
         Ok(())
     }
