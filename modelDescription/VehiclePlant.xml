@@ -414,7 +414,7 @@
     </ScalarVariable>
     <!-- 84 -->
     <ScalarVariable name="internalStepSize" valueReference="240" causality="parameter" variability="fixed" description="Fixed internal RK4 step; fmi2DoStep sub-steps to it">
-      <Real unit="s" start="0.0005"/>
+      <Real unit="s" start="0.001"/>
     </ScalarVariable>
     <!-- 85 -->
     <ScalarVariable name="noiseSeed" valueReference="260" causality="parameter" variability="fixed" description="Seed of the sensor-noise generator: the same seed gives the same run bit for bit">

@@ -172,7 +172,7 @@ impl Default for PlantParams {
             noise_seed: 0,
             initial_speed_mps: 80.0 / 3.6,
             initial_mu_road: 0.85,
-            internal_step_s: 0.5e-3,
+            internal_step_s: 1.0e-3,
         }
     }
 }
