@@ -93,7 +93,10 @@ mod tests {
     fn rear_drive_and_brakes_oppose_rotation() {
         // the smoothing band grows with the internal step (stability); pin the step so the
         // 0.1 rad/s band of the parameter is the one in force
-        let p = PlantParams { internal_step_s: 0.5e-3, ..PlantParams::default() };
+        let p = PlantParams {
+            internal_step_s: 0.5e-3,
+            ..PlantParams::default()
+        };
         let c = DriverCommand {
             drive_torque_nm: 400.0,
             brake_torque_nm: 0.0,
