@@ -206,6 +206,12 @@ impl Model for VelocityFrictionObserver {
         Ok(())
     }
 
+    fn max_step_s(&self) -> f64 {
+        self.running.as_ref().map_or(f64::INFINITY, |run| {
+            run.observer.params().internal_step_s * observer::MAX_SUBSTEPS
+        })
+    }
+
     fn accepts_invalid_inputs(values: &Values) -> bool {
         hold_mode(values)
     }

@@ -377,3 +377,12 @@ def test_outputs_in_initialization_mode_are_computed_initial_values(harness):
     speed = "vx" if harness.name == "VehiclePlant" else "vx_est"
     assert fmu.getReal([harness.vr(speed)])[0] == pytest.approx(22.2, abs=0.3)
     fmu.freeInstance()
+
+
+def test_a_step_longer_than_the_model_allows_is_a_bad_argument(harness):
+    fmu = harness.initialized()
+    with pytest.raises(FMICallException):
+        fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=1e12)
+    assert any("longest step" in m for m in fmu.log.errors())
+    fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.001)  # still usable
+    fmu.freeInstance()

@@ -349,6 +349,12 @@ impl<M: Model> Instance<M> {
                 self.time_s
             ));
         }
+        let max_step_s = self.model.max_step_s();
+        if h_s > max_step_s {
+            return Err(format!(
+                "communicationStepSize = {h_s} is longer than this model's longest step {max_step_s} s"
+            ));
+        }
         let end_s = current_time_s + h_s;
         if let Some(stop) = self.stop_time_s.filter(|&stop| end_s > stop && !same_time(end_s, stop)) {
             return Err(format!(

@@ -21,6 +21,12 @@ pub trait Model: Clone + Send + Sized + 'static {
     /// as they are in `values`, then write the outputs. Must not allocate.
     fn do_step(&mut self, values: &mut Values, h_s: f64) -> Result<(), String>;
 
+    /// The longest communication step `do_step` accepts. The layer refuses a longer one
+    /// as a bad argument, before the model sees it, so the instance stays usable.
+    fn max_step_s(&self) -> f64 {
+        f64::INFINITY
+    }
+
     /// Whether fmi2SetReal may store a non-finite or out-of-range value into an *input*,
     /// leaving it to `do_step` to deal with (e.g. hold the last valid value), instead of
     /// refusing the call. Parameters are always checked. Default: refuse.

@@ -133,6 +133,12 @@ impl Model for VehiclePlant {
         Ok(())
     }
 
+    fn max_step_s(&self) -> f64 {
+        self.plant
+            .as_ref()
+            .map_or(f64::INFINITY, |p| p.params().internal_step_s * model::MAX_SUBSTEPS)
+    }
+
     fn serialize(&self, out: &mut Vec<u8>) {
         if let Some(plant) = &self.plant {
             out.extend_from_slice(&plant.state().to_bytes());
