@@ -10,6 +10,10 @@ mod parse;
 pub use check::{Checked, GUID_PLACEHOLDER, check};
 pub use codegen::constant_name;
 pub use parse::{ModelDescription, ScalarVariable, SimpleType, Unit, parse};
+/// XML helpers shared with other readers in the workspace (the bench's SSD reader).
+pub mod xml {
+    pub use crate::parse::{attributes, line_of};
+}
 
 use sha2::{Digest, Sha256};
 use std::path::Path;

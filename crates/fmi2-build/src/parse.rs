@@ -69,11 +69,13 @@ pub struct Unknown {
     pub line: usize,
 }
 
-fn attributes(e: &BytesStart, line: usize) -> Result<BTreeMap<String, String>, String> {
+/// An element's attributes by local name (a namespace prefix dropped), unescaped; `line`
+/// goes into the error. Shared with the bench's SSD reader.
+pub fn attributes(e: &BytesStart, line: usize) -> Result<BTreeMap<String, String>, String> {
     let mut map = BTreeMap::new();
     for attr in e.attributes() {
         let attr = attr.map_err(|err| format!("line {line}: malformed attribute: {err}"))?;
-        let key = attr.key.as_ref().to_string();
+        let key = attr.key.local_name().as_ref().to_string();
         let value = attr
             .normalized_value(quick_xml::XmlVersion::Implicit1_0)
             .map_err(|err| format!("line {line}: attribute {key}: {err}"))?
@@ -83,7 +85,8 @@ fn attributes(e: &BytesStart, line: usize) -> Result<BTreeMap<String, String>, S
     Ok(map)
 }
 
-fn line_of(xml: &str, offset: u64) -> usize {
+/// The 1-based line of a byte offset into `xml`.
+pub fn line_of(xml: &str, offset: u64) -> usize {
     let end = usize::try_from(offset).unwrap_or(xml.len()).min(xml.len());
     xml.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
 }

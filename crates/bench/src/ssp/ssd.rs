@@ -2,8 +2,9 @@
 //! needs: system inputs, components with their connectors and parameter bindings, and the
 //! connections. Elements are matched by local name, so any namespace prefix works.
 
+use fmi2_build::xml::{attributes, line_of};
 use quick_xml::Reader;
-use quick_xml::events::{BytesStart, Event};
+use quick_xml::events::Event;
 use std::collections::BTreeMap;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -92,25 +93,6 @@ impl System {
     pub fn component(&self, name: &str) -> Option<&Component> {
         self.components.iter().find(|c| c.name == name)
     }
-}
-
-fn line_of(xml: &str, offset: u64) -> usize {
-    let end = usize::try_from(offset).unwrap_or(xml.len()).min(xml.len());
-    xml.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
-}
-
-fn attributes(e: &BytesStart, line: usize) -> Result<BTreeMap<String, String>, String> {
-    let mut map = BTreeMap::new();
-    for attr in e.attributes() {
-        let attr = attr.map_err(|err| format!("line {line}: malformed attribute: {err}"))?;
-        let key = attr.key.local_name().as_ref().to_string();
-        let value = attr
-            .normalized_value(quick_xml::XmlVersion::Implicit1_0)
-            .map_err(|err| format!("line {line}: attribute {key}: {err}"))?
-            .into_owned();
-        map.insert(key, value);
-    }
-    Ok(map)
 }
 
 fn required(attrs: &BTreeMap<String, String>, key: &str, element: &str, line: usize) -> Result<String, String> {
