@@ -4,41 +4,27 @@
 //!
 //! INPUTS.csv has a header with `time` and the observer's input names (ax, ay, yawRate,
 //! delta_fl .. delta_rr, omega_fl .. omega_rr, torque_fl .. torque_rr; missing columns
-//! are 0). Row k's values are held from the previous row's time to row k's time, as an
-//! FMI master holds inputs over a communication step; the first row holds the inputs at the
+//! keep their XML start values, 0). Row k's values are held from the previous row's time
+//! to row k's time, as an FMI master holds inputs over a communication step; the first row holds the inputs at the
 //! start time, which seed the estimate (as the FMU's initialization does).
 //! The output has `time` and the FMU's output names, one row per input row after the
 //! first, with every number printed so that it parses back to the same bits.
 
-use observer::{Estimate, Inputs, Observer, ObserverMode, Params};
+use fmi2::Values;
+use observer::{Estimate, Observer, ObserverMode, Params};
 use std::io::{BufRead, BufReader, Write};
 use std::process::ExitCode;
+use velocity_friction_observer::{inputs_from, md};
 
 const USAGE: &str = "usage: observer-replay [--mode paper|extended] INPUTS.csv [OUTPUTS.csv]";
 const OUTPUTS: &str = "time,vx_est,vy_est,mu_est,sideslip_est,Fx_est_fl,Fx_est_fr,Fx_est_rl,Fx_est_rr,Fy_est_fl,Fy_est_fr,Fy_est_rl,Fy_est_rr,mu_lower,mu_upper,excitation,mu_informed";
 
-fn column<'a>(inputs: &'a mut Inputs, name: &str) -> Option<&'a mut f64> {
-    const WHEELS: [&str; 4] = ["fl", "fr", "rl", "rr"];
-    let wheel = |prefix: &str| {
-        name.strip_prefix(prefix)
-            .and_then(|w| WHEELS.iter().position(|x| *x == w))
-    };
-    Some(match name {
-        "ax" => &mut inputs.ax_mps2,
-        "ay" => &mut inputs.ay_mps2,
-        "yawRate" => &mut inputs.yaw_rate_radps,
-        _ => {
-            if let Some(i) = wheel("delta_") {
-                &mut inputs.delta_rad[i]
-            } else if let Some(i) = wheel("omega_") {
-                &mut inputs.omega_radps[i]
-            } else if let Some(i) = wheel("torque_") {
-                &mut inputs.torque_nm[i]
-            } else {
-                return None;
-            }
-        }
-    })
+/// The value-store position of the observer input called `name` in the FMU's XML.
+fn input_index(name: &str) -> Option<usize> {
+    md::INFO
+        .by_name(name)
+        .filter(|v| v.causality == fmi2::Causality::Input && v.base_type == fmi2::BaseType::Real)
+        .map(|v| v.index)
 }
 
 fn row(t: f64, e: &Estimate) -> String {
@@ -89,10 +75,16 @@ fn run(args: &[String]) -> Result<(), String> {
         .iter()
         .position(|n| n == "time")
         .ok_or(format!("{input}: the header has no time column"))?;
-    let mut probe = Inputs::default();
-    if let Some(unknown) = names.iter().find(|n| *n != "time" && column(&mut probe, n).is_none()) {
-        return Err(format!("{input}: column \"{unknown}\" is not an observer input"));
-    }
+    let columns = names
+        .iter()
+        .map(|n| match (n.as_str(), input_index(n)) {
+            ("time", _) => Ok(None),
+            (_, Some(index)) => Ok(Some(index)),
+            _ => Err(format!("{input}: column \"{n}\" is not an observer input")),
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    // Inputs without a column keep their XML start values, as in the FMU.
+    let mut store = Values::from_starts(&md::INFO);
 
     let mut observer = Observer::new(params).map_err(|e| e.to_string())?;
     let mut out = String::from(OUTPUTS);
@@ -120,12 +112,12 @@ fn run(args: &[String]) -> Result<(), String> {
                 names.len()
             ));
         }
-        let mut inputs = Inputs::default();
-        for (name, &v) in names.iter().zip(&values) {
-            if let Some(slot) = column(&mut inputs, name) {
-                *slot = v;
+        for (column, &v) in columns.iter().zip(&values) {
+            if let Some(index) = column {
+                store.real[*index] = v;
             }
         }
+        let inputs = inputs_from(&store);
         let t = values[time_col];
         if previous_t.is_none() {
             // as the FMU does with the inputs set in initialization mode
