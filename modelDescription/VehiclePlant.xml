@@ -417,6 +417,10 @@
       <Real unit="s" start="0.001"/>
     </ScalarVariable>
     <!-- 85 -->
+    <ScalarVariable name="differentialLockRatio" valueReference="241" causality="parameter" variability="fixed" description="Locking ratio of the rear limited-slip differential: the share of the drive torque its clutch can move from the faster to the slower rear wheel (0 = open differential)">
+      <Real unit="1" start="0" min="0" max="0.95"/>
+    </ScalarVariable>
+    <!-- 86 -->
     <ScalarVariable name="noiseSeed" valueReference="260" causality="parameter" variability="fixed" description="Seed of the sensor-noise generator: the same seed gives the same run bit for bit">
       <Integer start="0" min="0"/>
     </ScalarVariable>

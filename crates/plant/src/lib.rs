@@ -61,6 +61,7 @@ pub fn params_from(values: &Values) -> PlantParams {
         driver_kp_nms_per_m: r(real::DRIVERKP),
         driver_ki_nm_per_m: r(real::DRIVERKI),
         driver_max_brake_torque_nm: r(real::DRIVERMAXBRAKETORQUE),
+        differential_lock_ratio: r(real::DIFFERENTIALLOCKRATIO),
         brake_balance_front: r(real::BRAKEBALANCEFRONT),
         brake_smoothing_radps: r(real::BRAKESMOOTHING),
         noise_peak_fraction: r(real::NOISEPEAKFRACTION),

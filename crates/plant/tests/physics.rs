@@ -53,9 +53,10 @@ fn yaw_rate_gain_follows_the_stiffness_parameters() {
 /// at constant set speed; the result is the largest 1 s mean of the body lateral
 /// acceleration before the car breaks away. Returns (ay_max, path acceleration at that
 /// instant, |side slip| there in deg).
-fn skid_pad(mu: f64, cy: f64, road_deg_per_s: f64, t_s: f64) -> (f64, f64, f64) {
+fn skid_pad(mu: f64, cy: f64, lock_ratio: f64, road_deg_per_s: f64, t_s: f64) -> (f64, f64, f64) {
     let v = 15.0;
     let mut plant = plant_with(|p| {
+        p.differential_lock_ratio = lock_ratio;
         p.initial_speed_mps = v;
         p.cornering_stiffness_f_n_per_rad = cy;
         p.cornering_stiffness_r_n_per_rad = cy;
@@ -87,7 +88,7 @@ fn skid_pad(mu: f64, cy: f64, road_deg_per_s: f64, t_s: f64) -> (f64, f64, f64) 
         },
     );
     println!(
-        "skid pad mu {mu} Cy {cy}: max steady ay {:.3} m/s^2 = {:.3} mu g, path accel {:.3} \
+        "skid pad mu {mu} Cy {cy} lock {lock_ratio}: max steady ay {:.3} m/s^2 = {:.3} mu g, path accel {:.3} \
          = {:.3} mu g, side slip {:.1} deg",
         best.0,
         best.0 / (mu * 9.81),
@@ -100,7 +101,7 @@ fn skid_pad(mu: f64, cy: f64, road_deg_per_s: f64, t_s: f64) -> (f64, f64, f64) 
 
 #[test]
 fn skid_pad_low_mu_reaches_mu_g() {
-    let (ay, a, _) = skid_pad(0.3, 19350.0, 0.1, 45.0);
+    let (ay, a, _) = skid_pad(0.3, 19350.0, 0.0, 0.1, 45.0);
     let mu_g = 0.3 * 9.81;
     assert!(ay > 0.9 * mu_g && a < 1.02 * mu_g, "{ay} {a}");
 }
@@ -108,10 +109,10 @@ fn skid_pad_low_mu_reaches_mu_g() {
 #[test]
 fn skid_pad_high_mu_with_ordinary_tire_stiffness_reaches_mu_g() {
     // 60000 N/rad is about 13 per rad normalized by the wheel load, an ordinary tire.
-    let (ay, a, _) = skid_pad(0.85, 60000.0, 0.15, 60.0);
+    let (ay, a, _) = skid_pad(0.85, 60000.0, 0.0, 0.15, 60.0);
     let mu_g = 0.85 * 9.81;
     assert!(ay > 0.9 * mu_g && a < 1.02 * mu_g, "{ay} {a}");
-    let (ay, a, _) = skid_pad(0.3, 60000.0, 0.05, 60.0);
+    let (ay, a, _) = skid_pad(0.3, 60000.0, 0.0, 0.05, 60.0);
     let mu_g = 0.3 * 9.81;
     assert!(ay > 0.9 * mu_g && a < 1.02 * mu_g, "{ay} {a}");
 }
@@ -123,9 +124,45 @@ fn skid_pad_high_mu_with_the_soft_default_tire_is_limited_by_cornering_drag() {
     // part of its grip on the drive force that replaces this drag. The plant therefore
     // stays below mu g here (see docs/plant.md), but must still get close and never
     // exceed it.
-    let (ay, a, _) = skid_pad(0.85, 19350.0, 0.25, 40.0);
+    let (ay, a, _) = skid_pad(0.85, 19350.0, 0.0, 0.25, 40.0);
     let mu_g = 0.85 * 9.81;
     assert!(ay > 0.8 * mu_g && a < 1.0 * mu_g, "{ay} {a}");
+    // A limited-slip differential keeps the inner rear wheel from spinning up and gains
+    // some of the gap, not all: the undriven front axle caps the car (next test).
+    let (ay_lsd, a_lsd, _) = skid_pad(0.85, 19350.0, 0.4, 0.25, 40.0);
+    assert!(
+        ay_lsd > ay + 0.015 * mu_g && a_lsd < 1.0 * mu_g,
+        "{ay_lsd} vs open {ay}"
+    );
+}
+
+/// The largest force an undriven tire can put across its own direction of travel,
+/// `max over alpha of Fy(alpha) cos(alpha)`, as a fraction of its peak `mu Fz`: the
+/// force tilts back by the slip angle, and the drive of another axle must replace the
+/// drag `Fy sin(alpha)`. At static load on mu 0.85.
+fn path_normal_share_of_an_undriven_tire(cy: f64) -> f64 {
+    let p = PlantParams::default();
+    let tire = TireParams::new(p.static_load_f_n(), cy, &p);
+    let fz = p.static_load_f_n();
+    let peak = tire.peak_mu(fz, 0.85) * fz;
+    (1..=900)
+        .map(|k| {
+            let alpha = (k as f64 * 0.05).to_radians();
+            tire.forces(0.0, alpha, fz, 0.85).fy_n * alpha.cos() / peak
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn the_soft_default_tire_cannot_hold_mu_g_across_the_path_on_an_undriven_axle() {
+    // Why the skid pad above stays near 0.85 mu g with the paper's Cy even with a locked
+    // differential: the front tires peak at slip angles around 20 deg, where their force
+    // points back by that much. An ordinary tire peaks at a few degrees and loses almost
+    // nothing.
+    let soft = path_normal_share_of_an_undriven_tire(19350.0);
+    let ordinary = path_normal_share_of_an_undriven_tire(60000.0);
+    println!("undriven tire, largest path-normal force / peak force: Cy 19350 {soft:.3}, Cy 60000 {ordinary:.3}");
+    assert!(soft < 0.95 && ordinary > 0.98, "{soft} {ordinary}");
 }
 
 #[test]

@@ -98,6 +98,11 @@ pub struct PlantParams {
     pub driver_ki_nm_per_m: f64,
     /// Largest total brake torque the driver applies when too fast; 0 = throttle-only driver.
     pub driver_max_brake_torque_nm: f64,
+    /// Locking ratio of the rear differential's clutch pack (a power-type limited-slip
+    /// differential): under drive it can move up to this fraction of the drive torque from
+    /// the faster rear wheel to the slower one, a torque bias ratio of (1 + r) / (1 - r).
+    /// 0 is an open differential, values near 1 approach a locked one.
+    pub differential_lock_ratio: f64,
     /// Share of the driver's brake torque on the front axle.
     pub brake_balance_front: f64,
     /// Wheel speed over which a brake torque builds up from 0 to its full value, so that a
@@ -163,6 +168,7 @@ impl Default for PlantParams {
             driver_kp_nms_per_m: 400.0,
             driver_ki_nm_per_m: 100.0,
             driver_max_brake_torque_nm: 0.0,
+            differential_lock_ratio: 0.0,
             brake_balance_front: 0.6,
             brake_smoothing_radps: 0.1,
             noise_peak_fraction: 0.0,
@@ -271,6 +277,12 @@ impl PlantParams {
         for (name, v) in unit {
             check(name, v, (0.0..=1.0).contains(&v), "must be in [0, 1]")?;
         }
+        check(
+            "differential_lock_ratio",
+            self.differential_lock_ratio,
+            (0.0..=0.95).contains(&self.differential_lock_ratio),
+            "must be in [0, 0.95]",
+        )?;
         check(
             "max_road_wheel_angle_rad",
             self.max_road_wheel_angle_rad,

@@ -5,8 +5,13 @@
 //!   anti-windup (z stops when u is saturated and the error pushes further out).
 //!   `u > 0` is drive torque, `u < 0` driver braking (only if
 //!   `driver_max_brake_torque_nm > 0`; the default driver only lifts off).
-//! * Rear-wheel drive through an open differential without inertia: both rear wheels get
-//!   half the drive torque (an open differential transmits equal torques).
+//! * Rear-wheel drive through a differential without inertia. An open one gives both rear
+//!   wheels half the drive torque. With `differential_lock_ratio` r > 0 it is a power-type
+//!   (ramp and clutch pack) limited-slip differential: the clutch moves torque from the
+//!   faster wheel to the slower one, `T_l - T_r = -r T_drive sat((omega_l - omega_r) / eps)`,
+//!   so that `|T_l - T_r| <= r (T_l + T_r)` (torque bias ratio (1 + r) / (1 - r); Milliken
+//!   and Milliken, *Race Car Vehicle Dynamics*, ch. 20). The saturation band `eps` is the
+//!   brakes' one below, for the same reason.
 //! * Brakes on all four wheels: per wheel the external command plus the driver's share
 //!   (`brake_balance_front` on the front axle). A brake torque opposes the wheel's
 //!   rotation; it builds up linearly over `|omega| < omega_eps`, so that it holds a wheel at
@@ -46,16 +51,26 @@ pub fn wheel_torques(p: &PlantParams, cmd: &DriverCommand, brake_command_nm: f64
     let front = 0.5 * p.brake_balance_front * cmd.brake_torque_nm;
     let rear = 0.5 * (1.0 - p.brake_balance_front) * cmd.brake_torque_nm;
     let brake = [front, front, rear, rear].map(|b| b + brake_command_nm);
-    let drive = [0.0, 0.0, 0.5 * cmd.drive_torque_nm, 0.5 * cmd.drive_torque_nm];
+    let clutch_nm = p.differential_lock_ratio * cmd.drive_torque_nm;
+    let transfer_nm = clutch_nm * saturated(p, clutch_nm, omega_radps[2] - omega_radps[3]);
+    let half = 0.5 * cmd.drive_torque_nm;
+    let drive = [0.0, 0.0, half - 0.5 * transfer_nm, half + 0.5 * transfer_nm];
     let mut t = [0.0; 4];
     for i in 0..4 {
-        let eps = p
-            .brake_smoothing_radps
-            .max(brake[i] * p.internal_step_s / p.wheel_inertia_kgm2);
-        let direction = (omega_radps[i] / eps).clamp(-1.0, 1.0);
-        t[i] = drive[i] - brake[i] * direction;
+        t[i] = drive[i] - brake[i] * saturated(p, brake[i], omega_radps[i]);
     }
     t
+}
+
+/// `sat(omega / eps)` in [-1, 1] for a friction torque `torque_nm` that opposes the slip
+/// speed `omega_radps`. The band `eps` grows to `T h / Iw` for large torques: the
+/// torque's own eigenvalue on the wheel is then at most 1/h, so the explicit integrator
+/// stays stable instead of chattering across zero slip.
+fn saturated(p: &PlantParams, torque_nm: f64, omega_radps: f64) -> f64 {
+    let eps = p
+        .brake_smoothing_radps
+        .max(torque_nm * p.internal_step_s / p.wheel_inertia_kgm2);
+    (omega_radps / eps).clamp(-1.0, 1.0)
 }
 
 #[cfg(test)]
@@ -87,6 +102,34 @@ mod tests {
         assert_eq!(c.brake_torque_nm, 400.0);
         let t = wheel_torques(&p, &c, 0.0, &[60.0; 4]);
         assert!((t[0] + 0.3 * 400.0).abs() < 1e-12 && (t[3] + 0.2 * 400.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn limited_slip_differential_biases_torque_to_the_slower_wheel_within_its_ratio() {
+        let p = PlantParams {
+            differential_lock_ratio: 0.5,
+            ..PlantParams::default()
+        };
+        let c = DriverCommand {
+            drive_torque_nm: 400.0,
+            brake_torque_nm: 0.0,
+            integrate: true,
+        };
+        // Inner (left) rear wheel spinning: the slower right one gets (1 + r) / 2 of it.
+        let t = wheel_torques(&p, &c, 0.0, &[60.0, 60.0, 70.0, 60.0]);
+        assert_eq!([t[2], t[3]], [100.0, 300.0]);
+        let t = wheel_torques(&p, &c, 0.0, &[60.0, 60.0, 60.0, 70.0]);
+        assert_eq!([t[2], t[3]], [300.0, 100.0]);
+        // Equal speeds: an even split, as the open differential; total torque kept always.
+        assert_eq!(wheel_torques(&p, &c, 0.0, &[60.0; 4]), [0.0, 0.0, 200.0, 200.0]);
+        let t = wheel_torques(&p, &c, 0.0, &[60.0, 60.0, 60.01, 60.0]);
+        assert!(t[2] < 200.0 && t[3] > 200.0 && (t[2] + t[3] - 400.0).abs() < 1e-12);
+        // No drive, no locking torque (a power-type differential).
+        let coast = DriverCommand {
+            drive_torque_nm: 0.0,
+            ..c
+        };
+        assert_eq!(wheel_torques(&p, &coast, 0.0, &[60.0, 60.0, 70.0, 60.0]), [0.0; 4]);
     }
 
     #[test]
