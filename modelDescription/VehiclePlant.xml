@@ -421,6 +421,10 @@
       <Real unit="1" start="0" min="0" max="0.95"/>
     </ScalarVariable>
     <!-- 86 -->
+    <ScalarVariable name="loadTransferTimeConstant" valueReference="242" causality="parameter" variability="fixed" description="Time constant of the first-order lag through which the wheel loads follow the body accelerations (suspension response); 0 = quasi-static load transfer, solved as an algebraic loop (about 3x the cost)">
+      <Real unit="s" start="0.02" min="0" max="1"/>
+    </ScalarVariable>
+    <!-- 87 -->
     <ScalarVariable name="noiseSeed" valueReference="260" causality="parameter" variability="fixed" description="Seed of the sensor-noise generator: the same seed gives the same run bit for bit">
       <Integer start="0" min="0"/>
     </ScalarVariable>

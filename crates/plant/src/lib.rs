@@ -73,6 +73,7 @@ pub fn params_from(values: &Values) -> PlantParams {
         initial_speed_mps: r(real::INITIALSPEED),
         initial_mu_road: r(real::MU_ROAD),
         internal_step_s: r(real::INTERNALSTEPSIZE),
+        load_transfer_time_constant_s: r(real::LOADTRANSFERTIMECONSTANT),
     }
 }
 

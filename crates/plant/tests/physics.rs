@@ -513,3 +513,45 @@ fn coasting_through_a_turn_never_gains_energy() {
     );
     assert!(last < 0.9 * e0);
 }
+
+#[test]
+fn lagged_load_transfer_follows_the_quasi_static_one() {
+    // The default first-order lag against the algebraic (quasi-static) load transfer in a
+    // 5.2-like step steer: the same trajectory within a few percent while the loads move,
+    // the same loads once the turn is steady.
+    let lagged = |tau: f64| {
+        let mut plant = plant_with(|p| p.load_transfer_time_constant_s = tau);
+        let mut trace = Vec::new();
+        run(
+            &mut plant,
+            6.0,
+            1e-3,
+            |t| inputs(if t < 0.5 { 0.0 } else { 40f64.to_radians() }, 0.85, V80),
+            |_, o| trace.push(*o),
+        );
+        trace
+    };
+    let quasi_static = lagged(0.0);
+    let default = lagged(PlantParams::default().load_transfer_time_constant_s);
+    let mut worst = (0.0f64, 0.0f64, 0.0f64);
+    for (q, d) in quasi_static.iter().zip(&default) {
+        worst.0 = worst.0.max((q.ay_mps2 - d.ay_mps2).abs());
+        worst.1 = worst.1.max((q.yaw_rate_radps - d.yaw_rate_radps).abs());
+        let fz = (0..4).map(|i| (q.fz_n[i] - d.fz_n[i]).abs()).fold(0.0, f64::max);
+        worst.2 = worst.2.max(fz);
+    }
+    let (q, d) = (quasi_static.last().unwrap(), default.last().unwrap());
+    let steady_fz = (0..4).map(|i| (q.fz_n[i] - d.fz_n[i]).abs()).fold(0.0, f64::max);
+    println!(
+        "load-transfer lag {} s vs quasi-static, 40 deg step at 80 km/h: largest difference ay \
+         {:.3} m/s^2 (peak {:.2}), yaw rate {:.4} rad/s, wheel load {:.0} N; at 6 s wheel load {steady_fz:.2} N",
+        PlantParams::default().load_transfer_time_constant_s,
+        worst.0,
+        quasi_static.iter().map(|o| o.ay_mps2).fold(0.0, f64::max),
+        worst.1,
+        worst.2
+    );
+    assert!(worst.0 < 0.02 && worst.1 < 0.001, "{worst:?}");
+    assert!(worst.2 > 10.0, "the lag must be visible in the loads: {worst:?}");
+    assert!(steady_fz < 1.0, "{steady_fz}");
+}

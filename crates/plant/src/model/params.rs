@@ -130,6 +130,11 @@ pub struct PlantParams {
     pub initial_mu_road: f64,
     /// Fixed internal RK4 step; `step(dt)` sub-steps to it.
     pub internal_step_s: f64,
+    /// Time constant of the load transfer: the loads follow the body accelerations
+    /// through a first-order lag (the suspension's roll and pitch response, simplified).
+    /// 0 makes the load transfer quasi-static, an algebraic loop solved by iteration in
+    /// every right-hand side (about 3x the cost per step).
+    pub load_transfer_time_constant_s: f64,
 }
 
 impl Default for PlantParams {
@@ -179,6 +184,7 @@ impl Default for PlantParams {
             initial_speed_mps: 80.0 / 3.6,
             initial_mu_road: 0.85,
             internal_step_s: 1.0e-3,
+            load_transfer_time_constant_s: 0.02,
         }
     }
 }
@@ -324,6 +330,15 @@ impl PlantParams {
             self.internal_step_s,
             self.internal_step_s > 0.0 && self.internal_step_s <= 0.01,
             "must be in (0, 0.01]",
+        )?;
+        // The lag's own eigenvalue -1/tau must stay well inside RK4's stability region
+        // (h/tau <= 2.78 on the real axis): tau >= h leaves room for the loop gain.
+        let tau = self.load_transfer_time_constant_s;
+        check(
+            "load_transfer_time_constant_s",
+            tau,
+            tau == 0.0 || (tau >= self.internal_step_s && tau <= 1.0),
+            "must be 0 (quasi-static) or in [internal_step_s, 1]",
         )?;
         Ok(())
     }

@@ -38,6 +38,9 @@ pub struct PlantState {
     pub tan_alpha: [f64; 4],
     /// Integral of the driver's speed error.
     pub driver_integral_m: f64,
+    /// Body accelerations (ax, ay) that set the load transfer when it lags
+    /// (`load_transfer_time_constant_s > 0`); unused, and kept at 0, when it is quasi-static.
+    pub load_transfer_accel_mps2: [f64; 2],
     /// Inputs of the last step (or the initial ones): the outputs are evaluated with them.
     pub inputs: PlantInputs,
     /// xoshiro256** state of the sensor noise.
@@ -79,9 +82,10 @@ impl fmt::Display for DecodeError {
 impl Error for DecodeError {}
 
 const MAGIC: [u8; 4] = *b"VPLT";
-const VERSION: u32 = 1;
+// Version 2 added the lagged load-transfer accelerations.
+const VERSION: u32 = 2;
 const HEADER: usize = 12;
-const N_F64: usize = 1 + 3 + 4 + 4 + 4 + 1 + 4 + 3 + 4;
+const N_F64: usize = 1 + 3 + 4 + 4 + 4 + 1 + 2 + 4 + 3 + 4;
 const PAYLOAD: usize = N_F64 * 8 + 4 * 8;
 
 impl PlantState {
@@ -103,6 +107,7 @@ impl PlantState {
         self.kappa.iter().for_each(|&x| push(x));
         self.tan_alpha.iter().for_each(|&x| push(x));
         push(self.driver_integral_m);
+        self.load_transfer_accel_mps2.iter().for_each(|&x| push(x));
         push(self.inputs.steering_wheel_angle_rad);
         push(self.inputs.mu_road);
         push(self.inputs.speed_setpoint_mps);
@@ -172,17 +177,18 @@ impl PlantState {
             kappa: four(8),
             tan_alpha: four(12),
             driver_integral_m: f(16),
+            load_transfer_accel_mps2: [f(17), f(18)],
             inputs: PlantInputs {
-                steering_wheel_angle_rad: f(17),
-                mu_road: f(18),
-                speed_setpoint_mps: f(19),
-                brake_torque_command_nm: f(20),
+                steering_wheel_angle_rad: f(19),
+                mu_road: f(20),
+                speed_setpoint_mps: f(21),
+                brake_torque_command_nm: f(22),
             },
             sensor: SensorSample {
-                ax_mps2: f(21),
-                ay_mps2: f(22),
-                yaw_rate_radps: f(23),
-                omega_radps: four(24),
+                ax_mps2: f(23),
+                ay_mps2: f(24),
+                yaw_rate_radps: f(25),
+                omega_radps: four(26),
             },
             rng: [u64_at(N_F64), u64_at(N_F64 + 1), u64_at(N_F64 + 2), u64_at(N_F64 + 3)],
         })
@@ -209,6 +215,7 @@ mod tests {
             kappa: [next(), -0.0, next(), next()],
             tan_alpha: [next(), next(), f64::MIN_POSITIVE, next()],
             driver_integral_m: next(),
+            load_transfer_accel_mps2: [-next(), next()],
             inputs: PlantInputs {
                 steering_wheel_angle_rad: next(),
                 mu_road: next(),

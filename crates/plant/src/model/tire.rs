@@ -122,7 +122,10 @@ impl TireParams {
 
 /// `sin(C atan(x - E (x - atan x)))`, the normalized Magic Formula (D = 1, B = 1).
 pub fn magic_formula(c: f64, e: f64, x: f64) -> f64 {
-    (c * (x - e * (x - x.atan())).atan()).sin()
+    // E = 0 (the default longitudinal curve) needs no inner atan: the same value, one
+    // libm call fewer per tire and right-hand side.
+    let y = if e == 0.0 { x } else { x - e * (x - x.atan()) };
+    (c * y.atan()).sin()
 }
 
 /// `magic_formula(x) / x` for `x >= 0`, continued by its limit C at 0, so that the

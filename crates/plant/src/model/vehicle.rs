@@ -27,9 +27,14 @@
 //! (|kappa| <= 1.5, |tan alpha| <= 6), far beyond the force peaks, so a spinning or
 //! sliding wheel cannot wind them up without limit.
 //!
-//! Quasi-static load transfer depends on the accelerations, which depend on the forces,
-//! which depend on the loads: this algebraic loop is solved by fixed-point iteration in
-//! every right-hand-side evaluation (a contraction: the gain is about mu h / L < 0.3).
+//! Load transfer follows the body accelerations through a first-order lag by default,
+//! `tau a_lt' = a - a_lt` with the loads set by `a_lt` (two more states; tau =
+//! `load_transfer_time_constant_s`, the suspension's roll and pitch response reduced to
+//! one time constant). Each right-hand side is then one pass of the four tires.
+//!
+//! With tau = 0 the load transfer is quasi-static: it depends on the accelerations, which
+//! depend on the forces, which depend on the loads, and this algebraic loop is solved by
+//! fixed-point iteration in every right-hand-side evaluation (a contraction: the gain is about mu h / L < 0.3).
 //! The iteration is accelerated (Anderson mixing of depth 1, which is exact for an affine
 //! map) and, inside a step, starts from the accelerations of the previous RK4 stage; the
 //! stopping rule (a pass that changes the accelerations by less than 1e-7 m/s^2) and
@@ -51,7 +56,7 @@ const KAPPA_LIMIT: f64 = 1.5;
 /// Bound of the relaxed tan(alpha) (about 80 deg).
 const TAN_ALPHA_LIMIT: f64 = 6.0;
 /// Length of the integrated state vector.
-const NX: usize = 16;
+const NX: usize = 18;
 // Layout of the integrated state vector.
 const VX: usize = 0;
 const VY: usize = 1;
@@ -60,6 +65,8 @@ const OMEGA: usize = 3;
 const KAPPA: usize = 7;
 const TAN_ALPHA: usize = 11;
 const Z: usize = 15;
+const AX_LT: usize = 16;
+const AY_LT: usize = 17;
 
 /// Most passes of the load fixed point per right-hand side.
 const MAX_LOAD_PASSES: usize = 12;
@@ -159,6 +166,7 @@ impl Plant {
             kappa: [0.0; 4],
             tan_alpha: [0.0; 4],
             driver_integral_m: 0.0,
+            load_transfer_accel_mps2: [0.0; 2],
             inputs: PlantInputs::default(),
             rng: [0; 4],
             sensor: SensorSample::default(),
@@ -308,6 +316,8 @@ impl Plant {
         x[KAPPA..KAPPA + 4].copy_from_slice(&s.kappa);
         x[TAN_ALPHA..TAN_ALPHA + 4].copy_from_slice(&s.tan_alpha);
         x[Z] = s.driver_integral_m;
+        x[AX_LT] = s.load_transfer_accel_mps2[0];
+        x[AY_LT] = s.load_transfer_accel_mps2[1];
         x
     }
 
@@ -320,6 +330,7 @@ impl Plant {
         s.kappa.copy_from_slice(&x[KAPPA..KAPPA + 4]);
         s.tan_alpha.copy_from_slice(&x[TAN_ALPHA..TAN_ALPHA + 4]);
         s.driver_integral_m = x[Z];
+        s.load_transfer_accel_mps2 = [x[AX_LT], x[AY_LT]];
     }
 
     /// One classical RK4 step; the slip bounds are re-imposed afterwards because the
@@ -414,41 +425,17 @@ impl Plant {
         let c_drag = 0.5 * p.air_density_kgpm3 * p.drag_area_m2 * v;
         let (drag_x, drag_y) = (c_drag * vx, c_drag * vy);
 
-        // Fixed point a = F(a) of loads <-> accelerations (see the module docs).
-        let (mut ax, mut ay) = accel0;
         let mut fb = [(0.0, 0.0); 4];
-        // The previous pass (a, F(a)), for the Anderson step.
-        let mut previous: Option<((f64, f64), (f64, f64))> = None;
-        for pass in 1..=MAX_LOAD_PASSES {
-            aux.fz_n = normal_loads(p, ax, ay);
-            let (mut sx, mut sy) = (0.0, 0.0);
-            for i in 0..4 {
-                let tire = &self.tires[i / 2];
-                let f = tire.forces(aux.kappa[i], aux.alpha_rad[i], aux.fz_n[i], u.mu_road);
-                aux.fx_n[i] = f.fx_n;
-                aux.fy_n[i] = f.fy_n;
-                fb[i] = (
-                    f.fx_n * cos_d[i] - f.fy_n * sin_d[i],
-                    f.fx_n * sin_d[i] + f.fy_n * cos_d[i],
-                );
-                sx += fb[i].0;
-                sy += fb[i].1;
-            }
-            let ax_new = (sx - drag_x) / p.mass_kg;
-            let ay_new = (sy - drag_y) / p.mass_kg;
-            let change = (ax_new - ax).abs() + (ay_new - ay).abs();
-            if change < LOAD_TOLERANCE_MPS2 || pass == MAX_LOAD_PASSES {
-                ax = ax_new;
-                ay = ay_new;
-                break;
-            }
-            let next = anderson((ax, ay), (ax_new, ay_new), previous);
-            previous = Some(((ax, ay), (ax_new, ay_new)));
-            (ax, ay) = next;
-        }
-        // The loads above belong to the accelerations the last pass started from; the
-        // forces are consistent with them, and the remaining mismatch is below 1e-7 m/s^2
-        // (a load error below 1e-4 N).
+        let tau = p.load_transfer_time_constant_s;
+        let (ax, ay) = if tau > 0.0 {
+            let a_lt = (x[AX_LT], x[AY_LT]);
+            let a = self.tire_pass(&mut aux, &mut fb, u, steering, a_lt, (drag_x, drag_y));
+            dx[AX_LT] = (a.0 - a_lt.0) / tau;
+            dx[AY_LT] = (a.1 - a_lt.1) / tau;
+            a
+        } else {
+            self.load_fixed_point(&mut aux, &mut fb, u, steering, accel0, (drag_x, drag_y))
+        };
         aux.ax_mps2 = ax;
         aux.ay_mps2 = ay;
 
@@ -464,6 +451,69 @@ impl Plant {
         }
         dx[Z] = if cmd.integrate { u.speed_setpoint_mps - vx } else { 0.0 };
         (dx, aux)
+    }
+}
+
+impl Plant {
+    /// One pass of the four tires with the loads of body accelerations `accel_lt`: fills
+    /// the loads and tire forces of `aux` and the body-frame forces `fb`, and returns the
+    /// body accelerations these forces and the drag give.
+    fn tire_pass(
+        &self,
+        aux: &mut Aux,
+        fb: &mut [(f64, f64); 4],
+        u: &PlantInputs,
+        steering: &Steering,
+        accel_lt: (f64, f64),
+        drag_n: (f64, f64),
+    ) -> (f64, f64) {
+        let p = &self.params;
+        let (sin_d, cos_d) = (&steering.sin_d, &steering.cos_d);
+        aux.fz_n = normal_loads(p, accel_lt.0, accel_lt.1);
+        let (mut sx, mut sy) = (0.0, 0.0);
+        for i in 0..4 {
+            let tire = &self.tires[i / 2];
+            let f = tire.forces(aux.kappa[i], aux.alpha_rad[i], aux.fz_n[i], u.mu_road);
+            aux.fx_n[i] = f.fx_n;
+            aux.fy_n[i] = f.fy_n;
+            fb[i] = (
+                f.fx_n * cos_d[i] - f.fy_n * sin_d[i],
+                f.fx_n * sin_d[i] + f.fy_n * cos_d[i],
+            );
+            sx += fb[i].0;
+            sy += fb[i].1;
+        }
+        ((sx - drag_n.0) / p.mass_kg, (sy - drag_n.1) / p.mass_kg)
+    }
+
+    /// Quasi-static load transfer: the fixed point `a = F(a)` of loads <-> accelerations
+    /// (see the module docs), started at `accel0`.
+    fn load_fixed_point(
+        &self,
+        aux: &mut Aux,
+        fb: &mut [(f64, f64); 4],
+        u: &PlantInputs,
+        steering: &Steering,
+        accel0: (f64, f64),
+        drag_n: (f64, f64),
+    ) -> (f64, f64) {
+        let (mut ax, mut ay) = accel0;
+        // The previous pass (a, F(a)), for the Anderson step.
+        let mut previous: Option<((f64, f64), (f64, f64))> = None;
+        for pass in 1..=MAX_LOAD_PASSES {
+            let (ax_new, ay_new) = self.tire_pass(aux, fb, u, steering, (ax, ay), drag_n);
+            let change = (ax_new - ax).abs() + (ay_new - ay).abs();
+            if change < LOAD_TOLERANCE_MPS2 || pass == MAX_LOAD_PASSES {
+                // The loads belong to the accelerations this pass started from; the
+                // forces are consistent with them, and the remaining mismatch is below
+                // 1e-7 m/s^2 (a load error below 1e-4 N).
+                return (ax_new, ay_new);
+            }
+            let next = anderson((ax, ay), (ax_new, ay_new), previous);
+            previous = Some(((ax, ay), (ax_new, ay_new)));
+            (ax, ay) = next;
+        }
+        (ax, ay)
     }
 }
 
