@@ -1,8 +1,9 @@
 //! Quasi-static normal loads with longitudinal and lateral load transfer.
 //!
-//! A rigid body on a flat road (no suspension dynamics): pitch and roll moments of the
-//! inertial force `m a` acting at the CG height h are taken by the axles instantaneously
-//! (Pacejka, *Tire and Vehicle Dynamics*, ch. 1; these are eq 7-10 of the observer page).
+//! A rigid body on a flat road: pitch and roll moments of the inertial force `m a` acting
+//! at the CG height h are taken by the axles (Pacejka, *Tire and Vehicle Dynamics*, ch. 1;
+//! these are eq 7-10 of the observer page). Which accelerations go in, the current ones
+//! (quasi-static) or lagged ones (the default), is the vehicle's choice (`vehicle.rs`).
 //!
 //! ```text
 //! Fzf = m (lr g - h ax) / L          Fzr = m (lf g + h ax) / L
