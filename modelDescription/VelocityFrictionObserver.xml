@@ -368,7 +368,7 @@
     </ScalarVariable>
     <!-- 62 -->
     <ScalarVariable name="ekfProcessNoise_vy" valueReference="241" causality="parameter" variability="fixed" description="EKF process noise density of vy">
-      <Real unit="m2/s3" start="0.05"/>
+      <Real unit="m2/s3" start="0.001"/>
     </ScalarVariable>
     <!-- 63 -->
     <ScalarVariable name="ekfProcessNoise_mu" valueReference="242" causality="parameter" variability="fixed" description="EKF process noise density of mu (how fast the road friction may change)">

@@ -140,7 +140,7 @@ impl Default for Params {
             velocity_wheels: [true, true, false, false],
             mu_init_std: 0.5,
             ekf_q_vx_m2ps3: 0.05,
-            ekf_q_vy_m2ps3: 0.05,
+            ekf_q_vy_m2ps3: 0.001,
             ekf_q_mu_1ps: 1.0e-2,
             ekf_q_mu_inconsistent_1ps: 0.02,
             ekf_r_vx_m2s: 0.01,
