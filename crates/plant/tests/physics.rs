@@ -99,22 +99,24 @@ fn skid_pad(mu: f64, cy: f64, lock_ratio: f64, road_deg_per_s: f64, t_s: f64) ->
     best
 }
 
+/// The skid pad of `skid_pad` with an open differential reaches at least 90 % of mu g and
+/// never more than mu g (2 % for the 1 s averaging).
+fn assert_reaches_mu_g(mu: f64, cy: f64, road_deg_per_s: f64, t_s: f64) {
+    let (ay, a, _) = skid_pad(mu, cy, 0.0, road_deg_per_s, t_s);
+    let mu_g = mu * 9.81;
+    assert!(ay > 0.9 * mu_g && a < 1.02 * mu_g, "mu {mu} Cy {cy}: {ay} {a}");
+}
+
 #[test]
 fn skid_pad_low_mu_reaches_mu_g() {
-    let (ay, a, _) = skid_pad(0.3, 19350.0, 0.0, 0.1, 45.0);
-    let mu_g = 0.3 * 9.81;
-    assert!(ay > 0.9 * mu_g && a < 1.02 * mu_g, "{ay} {a}");
+    assert_reaches_mu_g(0.3, 19350.0, 0.1, 45.0);
 }
 
 #[test]
 fn skid_pad_high_mu_with_ordinary_tire_stiffness_reaches_mu_g() {
     // 60000 N/rad is about 13 per rad normalized by the wheel load, an ordinary tire.
-    let (ay, a, _) = skid_pad(0.85, 60000.0, 0.0, 0.15, 60.0);
-    let mu_g = 0.85 * 9.81;
-    assert!(ay > 0.9 * mu_g && a < 1.02 * mu_g, "{ay} {a}");
-    let (ay, a, _) = skid_pad(0.3, 60000.0, 0.0, 0.05, 60.0);
-    let mu_g = 0.3 * 9.81;
-    assert!(ay > 0.9 * mu_g && a < 1.02 * mu_g, "{ay} {a}");
+    assert_reaches_mu_g(0.85, 60000.0, 0.15, 60.0);
+    assert_reaches_mu_g(0.3, 60000.0, 0.05, 60.0);
 }
 
 #[test]
