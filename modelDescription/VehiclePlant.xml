@@ -425,6 +425,18 @@
       <Real unit="s" start="0.02" min="0" max="1"/>
     </ScalarVariable>
     <!-- 87 -->
+    <ScalarVariable name="sensorBiasAx" valueReference="243" causality="parameter" variability="fixed" description="Constant offset on the ax signal (uncalibrated sensor, or gravity from pitch or grade); 0 = none">
+      <Real unit="m/s2" start="0"/>
+    </ScalarVariable>
+    <!-- 88 -->
+    <ScalarVariable name="sensorBiasAy" valueReference="244" causality="parameter" variability="fixed" description="Constant offset on the ay signal (uncalibrated sensor, or gravity from body roll or road bank); 0 = none">
+      <Real unit="m/s2" start="0"/>
+    </ScalarVariable>
+    <!-- 89 -->
+    <ScalarVariable name="sensorBiasYawRate" valueReference="245" causality="parameter" variability="fixed" description="Constant offset on the yaw-rate signal; 0 = none">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- 90 -->
     <ScalarVariable name="noiseSeed" valueReference="260" causality="parameter" variability="fixed" description="Seed of the sensor-noise generator: the same seed gives the same run bit for bit">
       <Integer start="0" min="0"/>
     </ScalarVariable>

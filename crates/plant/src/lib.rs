@@ -68,6 +68,9 @@ pub fn params_from(values: &Values) -> PlantParams {
         noise_accel_peak_mps2: r(real::NOISEACCELPEAK),
         noise_yaw_rate_peak_radps: r(real::NOISEYAWRATEPEAK),
         noise_omega_peak_radps: r(real::NOISEOMEGAPEAK),
+        sensor_bias_ax_mps2: r(real::SENSORBIASAX),
+        sensor_bias_ay_mps2: r(real::SENSORBIASAY),
+        sensor_bias_yaw_rate_radps: r(real::SENSORBIASYAWRATE),
         // The XML bounds the seed to min = 0, so the conversion never fails.
         noise_seed: u64::try_from(values.integer[integer::NOISESEED]).unwrap_or(0),
         initial_speed_mps: r(real::INITIALSPEED),

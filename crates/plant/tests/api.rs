@@ -200,6 +200,30 @@ fn noise_has_the_configured_peak_and_does_not_touch_the_truth() {
 }
 
 #[test]
+fn sensor_bias_offsets_the_signals_and_not_the_truth() {
+    let mut biased = Plant::new(PlantParams {
+        sensor_bias_ax_mps2: -0.2,
+        sensor_bias_ay_mps2: 0.5,
+        sensor_bias_yaw_rate_radps: 0.01,
+        ..PlantParams::default()
+    })
+    .unwrap();
+    let mut clean = Plant::new(PlantParams::default()).unwrap();
+    for k in 0..1000 {
+        let u = inputs(if k > 200 { 1.0 } else { 0.0 }, 0.85, V80);
+        biased.step(&u, 1e-3).unwrap();
+        clean.step(&u, 1e-3).unwrap();
+        let (b, c) = (biased.outputs(), clean.outputs());
+        assert_eq!(b.vy_mps.to_bits(), c.vy_mps.to_bits());
+        assert_eq!(b.fy_n, c.fy_n);
+        assert_eq!(b.omega_radps, c.omega_radps);
+        assert!((b.ax_mps2 - c.ax_mps2 + 0.2).abs() < 1e-12);
+        assert!((b.ay_mps2 - c.ay_mps2 - 0.5).abs() < 1e-12);
+        assert!((b.yaw_rate_radps - c.yaw_rate_radps - 0.01).abs() < 1e-15);
+    }
+}
+
+#[test]
 fn state_round_trip_continues_bit_identically() {
     let mut a = Plant::new(noisy_params(11)).unwrap();
     sensor_trace(&mut a, 700);

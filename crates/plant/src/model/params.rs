@@ -120,6 +120,12 @@ pub struct PlantParams {
     pub noise_yaw_rate_peak_radps: f64,
     /// Additional absolute uniform noise peak on the wheel speeds.
     pub noise_omega_peak_radps: f64,
+    /// Constant offsets on the ax, ay and yaw-rate signals: an uncalibrated sensor, or the
+    /// gravity a body roll or road bank would put into a body-fixed accelerometer (the
+    /// plant itself has neither). 0 = none.
+    pub sensor_bias_ax_mps2: f64,
+    pub sensor_bias_ay_mps2: f64,
+    pub sensor_bias_yaw_rate_radps: f64,
     /// Seed of the noise generator; the same seed gives the same run bit for bit.
     pub noise_seed: u64,
 
@@ -180,6 +186,9 @@ impl Default for PlantParams {
             noise_accel_peak_mps2: 0.0,
             noise_yaw_rate_peak_radps: 0.0,
             noise_omega_peak_radps: 0.0,
+            sensor_bias_ax_mps2: 0.0,
+            sensor_bias_ay_mps2: 0.0,
+            sensor_bias_yaw_rate_radps: 0.0,
             noise_seed: 0,
             initial_speed_mps: 80.0 / 3.6,
             initial_mu_road: 0.85,

@@ -290,9 +290,9 @@ impl Plant {
         // does not depend on which noise is switched on.
         let mut noisy = |v: f64, frac: f64, abs: f64| v + rng.uniform_pm1() * (frac * v.abs() + abs);
         let f = p.noise_peak_fraction;
-        let ax = noisy(a.ax_mps2, f, p.noise_accel_peak_mps2);
-        let ay = noisy(a.ay_mps2, f, p.noise_accel_peak_mps2);
-        let r = noisy(self.state.yaw_rate_radps, 0.0, p.noise_yaw_rate_peak_radps);
+        let ax = noisy(a.ax_mps2, f, p.noise_accel_peak_mps2) + p.sensor_bias_ax_mps2;
+        let ay = noisy(a.ay_mps2, f, p.noise_accel_peak_mps2) + p.sensor_bias_ay_mps2;
+        let r = noisy(self.state.yaw_rate_radps, 0.0, p.noise_yaw_rate_peak_radps) + p.sensor_bias_yaw_rate_radps;
         let mut omega = self.state.omega_radps;
         for w in omega.iter_mut() {
             *w = noisy(*w, f, p.noise_omega_peak_radps);
