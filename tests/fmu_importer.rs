@@ -208,10 +208,5 @@ fn errors_are_logged_through_the_callback_and_the_instance_stays_usable() {
     let err = run.instance.set_real(&[run.inputs[0]], &[f64::NAN]).unwrap_err();
     assert!(err.to_string().contains("not finite"), "{err}");
     run.steps(0, 10);
-    assert!(
-        run.instance
-            .log()
-            .iter()
-            .all(|(_, category, _)| category == "logStatusError")
-    );
+    assert!(run.instance.log().iter().all(|r| r.category == "logStatusError"));
 }

@@ -2,10 +2,11 @@
 //! each FMU crate's tests call them with its own linked symbols.
 
 use crate::alloc::count_allocations;
-use crate::api::{Api, Vr};
-use crate::session::{LoggerKind, Session, Spec};
+use crate::session::{Session, Spec};
 use fmi2::codec::{Writer, fnv1a};
 use fmi2::types::*;
+use fmi2_import::LoggerKind;
+use fmi2_import::{Api, Vr};
 use std::ffi::CString;
 
 /// What a master does each communication step: set all inputs, step, get all outputs.
@@ -133,7 +134,7 @@ pub fn importer_quirks(api: &Api, spec: &Spec) {
     // NULL callbacks struct, NULL GUID, NULL instance name: NULL, no crash.
     let name = CString::new("q").unwrap();
     let g = CString::new(guid).unwrap();
-    let cb = crate::session::Callbacks::new(LoggerKind::Recording);
+    let cb = fmi2_import::Callbacks::new(LoggerKind::Recording);
     let null = |n: Fmi2String, g: Fmi2String, f: *const Fmi2CallbackFunctions| unsafe {
         (api.instantiate)(n, FMI2_CO_SIMULATION, g, std::ptr::null(), f, FMI2_FALSE, FMI2_FALSE)
     };
@@ -245,7 +246,7 @@ pub fn importer_quirks(api: &Api, spec: &Spec) {
     assert_eq!(s.reset(), Fmi2Status::Ok);
 }
 
-fn has_log(cb: &crate::session::Callbacks, needle: &str) -> bool {
+fn has_log(cb: &fmi2_import::Callbacks, needle: &str) -> bool {
     cb.records().iter().any(|r| r.message.contains(needle))
 }
 

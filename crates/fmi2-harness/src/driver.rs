@@ -3,14 +3,15 @@
 //! fmi2DoStep, all outputs read, with no allocation per step. Used by the benchmarks, the
 //! callgrind driver and the memcheck run.
 
-use crate::api::{Loaded, Unpacked, Vr};
 use crate::session::Session;
 use fmi2::types::Fmi2Status;
+use fmi2_import::{Loaded, Unpacked, Vr};
 use std::path::Path;
 
 /// The master-facing variables of one FMU, from its XML.
 pub struct Ports {
     pub guid: String,
+    pub model_identifier: String,
     pub input_names: Vec<String>,
     pub input_vrs: Vec<Vr>,
     pub output_names: Vec<String>,
@@ -22,6 +23,12 @@ impl Ports {
     pub fn from_xml(xml: &str) -> Result<Ports, String> {
         let d = fmi2_build::parse(xml)?;
         let guid = d.attributes.get("guid").cloned().ok_or("no guid")?;
+        let model_identifier = d
+            .co_simulation
+            .as_ref()
+            .and_then(|cs| cs.get("modelIdentifier"))
+            .cloned()
+            .ok_or("no Co-Simulation modelIdentifier")?;
         let pick = |causality: &str, kind: &str| -> Vec<(String, Vr)> {
             d.variables
                 .iter()
@@ -34,6 +41,7 @@ impl Ports {
         let boolean_output_vrs = pick("output", "Boolean").into_iter().map(|(_, vr)| vr).collect();
         Ok(Ports {
             guid,
+            model_identifier,
             input_names,
             input_vrs,
             output_names,
@@ -54,8 +62,8 @@ impl Target {
     /// A packaged `.fmu`: unpacked into a temporary directory, its `.so` loaded.
     pub fn fmu(path: &Path) -> Result<Target, String> {
         let unpacked = Unpacked::new(path)?;
-        let loaded = Loaded::load(&unpacked.binary)?;
         let ports = Ports::from_xml(&unpacked.model_description)?;
+        let loaded = Loaded::load(&unpacked.binary(&ports.model_identifier))?;
         Ok(Target {
             loaded,
             ports,

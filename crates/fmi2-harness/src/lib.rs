@@ -1,10 +1,10 @@
 //! Test, fuzz and benchmark harness for FMI 2.0 Co-Simulation FMUs built on the `fmi2`
 //! layer. Everything goes through the C functions of the standard, taken either from an
 //! FMU crate linked into the binary ([`linked_api!`]) or from a `.so` loaded at run time
-//! ([`Loaded`]).
+//! ([`Loaded`]); the importer side (function table, unpacking, recording logger) is the
+//! `fmi2-import` crate, which the bench's master uses too.
 
 pub mod alloc;
-pub mod api;
 pub mod checks;
 pub mod driver;
 pub mod program;
@@ -14,10 +14,7 @@ pub mod signals;
 mod suite;
 
 pub use alloc::{CountingAlloc, count_allocations};
-pub use api::{Api, Loaded, Unpacked, Vr};
-pub use session::{Callbacks, LoggerKind, Record, Session, Spec};
-
-/// For [`linked_api!`].
-pub use fmi2::types as fmi2_types;
+pub use fmi2_import::{Api, Callbacks, Loaded, LoggerKind, Record, Unpacked, Vr, linked_api};
 /// Re-exported for [`c_abi_suite!`].
 pub use proptest;
+pub use session::{Session, Spec};

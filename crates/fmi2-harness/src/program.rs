@@ -3,10 +3,11 @@
 //! call. A violated invariant panics with the call trace; the FMU itself must never crash,
 //! hang, return fmi2Fatal, fail without saying why, or hand back a non-finite Real.
 
-use crate::api::{Api, Vr};
-use crate::session::{LoggerKind, Session, Spec};
+use crate::session::{Session, Spec};
 use fmi2::types::*;
 use fmi2::{BaseType, LOG_CATEGORIES};
+use fmi2_import::LoggerKind;
+use fmi2_import::{Api, Vr};
 use std::ffi::{CStr, CString};
 
 /// A cursor over the input bytes; reads past the end give zeros.

@@ -2,26 +2,22 @@
 //! drives it through the standard's C functions only. It knows no model: variables are
 //! found by name in the archive's modelDescription.xml.
 
-mod c_api;
-
-use c_api::{Api, CallbackFunctions, LogEnv, Status};
-pub use c_api::{CO_SIMULATION, MODEL_EXCHANGE};
 use fmi2_build::ModelDescription;
-use std::ffi::{CStr, CString, c_char, c_int, c_void};
-use std::io::Read;
-use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex};
-
-/// One log line: (status, category, message).
-pub type LogRecord = (i32, String, String);
+pub use fmi2_import::fmi2_types::{FMI2_CO_SIMULATION as CO_SIMULATION, FMI2_MODEL_EXCHANGE as MODEL_EXCHANGE};
+use fmi2_import::fmi2_types::{Fmi2Component, Fmi2Status, Fmi2Type};
+use fmi2_import::{Api, Callbacks, Loaded, LoggerKind, Record, Unpacked};
+use std::ffi::{CString, c_int, c_void};
+use std::path::Path;
+use std::sync::Arc;
 
 /// A `.fmu` unpacked into a private directory with its binary loaded.
 pub struct Fmu {
     pub description: ModelDescription,
     pub guid: String,
     pub model_identifier: String,
-    dir: PathBuf,
-    api: Arc<Api>,
+    // Field order: the library is unloaded before its directory is removed.
+    loaded: Arc<Loaded>,
+    unpacked: Unpacked,
 }
 
 /// The error of a failed FMI call: which function, which status, and what the FMU logged.
@@ -44,26 +40,11 @@ impl std::fmt::Display for CallError {
 
 impl std::error::Error for CallError {}
 
-fn unique_dir(stem: &str) -> PathBuf {
-    use std::sync::atomic::{AtomicU64, Ordering};
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    std::env::temp_dir().join(format!("fmu-{stem}-{}-{n}", std::process::id()))
-}
-
 impl Fmu {
     pub fn load(path: &Path) -> Result<Fmu, String> {
-        let file = std::fs::File::open(path).map_err(|e| format!("cannot open FMU {}: {e}", path.display()))?;
-        let mut archive =
-            zip::ZipArchive::new(file).map_err(|e| format!("{} is not a zip archive: {e}", path.display()))?;
-        let mut xml = String::new();
-        archive
-            .by_name("modelDescription.xml")
-            .map_err(|_| format!("{} has no modelDescription.xml", path.display()))?
-            .read_to_string(&mut xml)
+        let unpacked = Unpacked::new(path)?;
+        let description = fmi2_build::parse(&unpacked.model_description)
             .map_err(|e| format!("{}: modelDescription.xml: {e}", path.display()))?;
-        let description =
-            fmi2_build::parse(&xml).map_err(|e| format!("{}: modelDescription.xml: {e}", path.display()))?;
         let model_identifier = description
             .co_simulation
             .as_ref()
@@ -71,22 +52,14 @@ impl Fmu {
             .cloned()
             .ok_or(format!("{} declares no Co-Simulation interface", path.display()))?;
         let guid = description.attributes.get("guid").cloned().unwrap_or_default();
-        let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("fmu");
-        let dir = unique_dir(stem);
-        archive
-            .extract(&dir)
-            .map_err(|e| format!("cannot unpack {}: {e}", path.display()))?;
-        let binary = dir.join("binaries/linux64").join(format!("{model_identifier}.so"));
-        let api = Api::load(&binary).map_err(|e| {
-            let _ = std::fs::remove_dir_all(&dir);
-            format!("{}: {e}", binary.display())
-        })?;
+        let binary = unpacked.binary(&model_identifier);
+        let loaded = Loaded::load(&binary)?;
         Ok(Fmu {
             description,
             guid,
             model_identifier,
-            dir,
-            api: Arc::new(api),
+            loaded: Arc::new(loaded),
+            unpacked,
         })
     }
 
@@ -111,124 +84,93 @@ impl Fmu {
     }
 
     pub fn instantiate(&self, instance_name: &str, logging_on: bool) -> Result<Instance, String> {
-        Instance::new(self.api.clone(), instance_name, &self.guid, &self.dir, logging_on)
+        Instance::with_type(self, instance_name, &self.guid, logging_on, CO_SIMULATION).map_err(|log| {
+            format!(
+                "fmi2Instantiate of \"{instance_name}\" failed: {}",
+                log.last().cloned().unwrap_or_else(|| "no message".into())
+            )
+        })
     }
 
     /// For tests of the refusal paths: instantiate with any GUID and type.
-    pub fn instantiate_raw(&self, instance_name: &str, guid: &str, fmu_type: c_int) -> Result<Instance, Vec<String>> {
-        Instance::with_type(self.api.clone(), instance_name, guid, &self.dir, true, fmu_type)
+    pub fn instantiate_raw(
+        &self,
+        instance_name: &str,
+        guid: &str,
+        fmu_type: Fmi2Type,
+    ) -> Result<Instance, Vec<String>> {
+        Instance::with_type(self, instance_name, guid, true, fmu_type)
     }
 }
 
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.dir);
-    }
-}
-
-/// One instance. The log sink and callbacks live in boxes so their addresses stay fixed
-/// for the FMU, which keeps the pointers.
+/// One instance; it keeps its FMU's library loaded.
 pub struct Instance {
-    api: Arc<Api>,
-    component: *mut c_void,
-    _callbacks: Box<CallbackFunctions>,
-    _env: Box<LogEnv>,
-    log: Arc<Mutex<Vec<LogRecord>>>,
+    loaded: Arc<Loaded>,
+    component: Fmi2Component,
+    callbacks: Box<Callbacks>,
 }
 
 // SAFETY: FMI allows an instance to be used from any one thread at a time; `&mut self`
 // on every call enforces that.
 unsafe impl Send for Instance {}
 
-extern "C" fn log_sink(
-    user: *mut c_void,
-    _instance: *const c_char,
-    status: c_int,
-    category: *const c_char,
-    message: *const c_char,
-) {
-    // SAFETY: `user` is the Arc'd log of a live Instance; the strings are NUL-terminated.
-    let log = unsafe { &*(user as *const Mutex<Vec<LogRecord>>) };
-    let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
-    if let Ok(mut log) = log.lock() {
-        log.push((status, text(category), text(message)));
-    }
-}
-
 impl Instance {
-    fn new(api: Arc<Api>, name: &str, guid: &str, dir: &Path, logging_on: bool) -> Result<Instance, String> {
-        Self::with_type(api, name, guid, dir, logging_on, c_api::CO_SIMULATION).map_err(|log| {
-            format!(
-                "fmi2Instantiate of \"{name}\" failed: {}",
-                log.last().cloned().unwrap_or_else(|| "no message".into())
-            )
-        })
-    }
-
     fn with_type(
-        api: Arc<Api>,
+        fmu: &Fmu,
         name: &str,
         guid: &str,
-        dir: &Path,
         logging_on: bool,
-        fmu_type: c_int,
+        fmu_type: Fmi2Type,
     ) -> Result<Instance, Vec<String>> {
-        let log: Arc<Mutex<Vec<LogRecord>>> = Arc::default();
-        let env = Box::new(LogEnv {
-            sink: Some(log_sink),
-            user: Arc::as_ptr(&log) as *mut c_void,
-        });
-        let callbacks = Box::new(CallbackFunctions::with_logger(&*env as *const LogEnv as *mut c_void));
+        let callbacks = Callbacks::new(LoggerKind::Recording);
         let name_c = CString::new(name).map_err(|_| vec!["instance name contains NUL".to_string()])?;
         let guid_c = CString::new(guid).map_err(|_| vec!["GUID contains NUL".to_string()])?;
-        let location = CString::new(format!("file://{}/resources", dir.display())).unwrap_or_default();
-        // SAFETY: all pointers are valid for the call; callbacks and env outlive the instance.
+        let location = CString::new(fmu.unpacked.resource_location()).unwrap_or_default();
+        // SAFETY: all pointers are valid for the call; the callbacks outlive the instance.
         let component = unsafe {
-            (api.instantiate)(
+            (fmu.loaded.api.instantiate)(
                 name_c.as_ptr(),
                 fmu_type,
                 guid_c.as_ptr(),
                 location.as_ptr(),
-                &*callbacks,
+                &callbacks.functions,
                 0,
                 c_int::from(logging_on),
             )
         };
         if component.is_null() {
-            let messages = log
-                .lock()
-                .map(|l| l.iter().map(|r| r.2.clone()).collect())
-                .unwrap_or_default();
-            return Err(messages);
+            return Err(callbacks.last_messages(usize::MAX));
         }
         Ok(Instance {
-            api,
+            loaded: fmu.loaded.clone(),
             component,
-            _callbacks: callbacks,
-            _env: env,
+            callbacks,
+        })
+    }
+
+    fn api(&self) -> &Api {
+        &self.loaded.api
+    }
+
+    pub fn log(&self) -> Vec<Record> {
+        self.callbacks.records()
+    }
+
+    fn check(&self, function: &'static str, status: Fmi2Status) -> Result<(), CallError> {
+        if matches!(status, Fmi2Status::Ok | Fmi2Status::Warning) {
+            return Ok(());
+        }
+        let log = self.callbacks.last_messages(3);
+        Err(CallError {
+            function,
+            status: status as i32,
             log,
         })
     }
 
-    pub fn log(&self) -> Vec<LogRecord> {
-        self.log.lock().map(|l| l.clone()).unwrap_or_default()
-    }
-
-    fn check(&self, function: &'static str, status: Status) -> Result<(), CallError> {
-        if status <= 1 {
-            return Ok(());
-        }
-        let log = self
-            .log
-            .lock()
-            .map(|l| l.iter().rev().take(3).rev().map(|r| r.2.clone()).collect())
-            .unwrap_or_default();
-        Err(CallError { function, status, log })
-    }
-
     pub fn setup_experiment(&mut self, start_s: f64, stop_s: Option<f64>) -> Result<(), CallError> {
         let status = unsafe {
-            (self.api.setup_experiment)(
+            (self.api().setup_experiment)(
                 self.component,
                 0,
                 0.0,
@@ -241,65 +183,65 @@ impl Instance {
     }
 
     pub fn enter_initialization_mode(&mut self) -> Result<(), CallError> {
-        let status = unsafe { (self.api.enter_initialization_mode)(self.component) };
+        let status = unsafe { (self.api().enter_initialization_mode)(self.component) };
         self.check("fmi2EnterInitializationMode", status)
     }
 
     pub fn exit_initialization_mode(&mut self) -> Result<(), CallError> {
-        let status = unsafe { (self.api.exit_initialization_mode)(self.component) };
+        let status = unsafe { (self.api().exit_initialization_mode)(self.component) };
         self.check("fmi2ExitInitializationMode", status)
     }
 
     pub fn do_step(&mut self, t_s: f64, h_s: f64) -> Result<(), CallError> {
-        let status = unsafe { (self.api.do_step)(self.component, t_s, h_s, 1) };
+        let status = unsafe { (self.api().do_step)(self.component, t_s, h_s, 1) };
         self.check("fmi2DoStep", status)
     }
 
     pub fn terminate(&mut self) -> Result<(), CallError> {
-        let status = unsafe { (self.api.terminate)(self.component) };
+        let status = unsafe { (self.api().terminate)(self.component) };
         self.check("fmi2Terminate", status)
     }
 
     pub fn reset(&mut self) -> Result<(), CallError> {
-        let status = unsafe { (self.api.reset)(self.component) };
+        let status = unsafe { (self.api().reset)(self.component) };
         self.check("fmi2Reset", status)
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), CallError> {
         assert_eq!(vrs.len(), values.len());
-        let status = unsafe { (self.api.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
+        let status = unsafe { (self.api().set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
         self.check("fmi2SetReal", status)
     }
 
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), CallError> {
         assert_eq!(vrs.len(), values.len());
-        let status = unsafe { (self.api.get_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
+        let status = unsafe { (self.api().get_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
         self.check("fmi2GetReal", status)
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), CallError> {
         assert_eq!(vrs.len(), values.len());
-        let status = unsafe { (self.api.set_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
+        let status = unsafe { (self.api().set_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
         self.check("fmi2SetInteger", status)
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), CallError> {
         assert_eq!(vrs.len(), values.len());
-        let status = unsafe { (self.api.get_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
+        let status = unsafe { (self.api().get_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
         self.check("fmi2GetInteger", status)
     }
 
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), CallError> {
         assert_eq!(vrs.len(), values.len());
         let ints: Vec<c_int> = values.iter().map(|&b| c_int::from(b)).collect();
-        let status = unsafe { (self.api.set_boolean)(self.component, vrs.as_ptr(), vrs.len(), ints.as_ptr()) };
+        let status = unsafe { (self.api().set_boolean)(self.component, vrs.as_ptr(), vrs.len(), ints.as_ptr()) };
         self.check("fmi2SetBoolean", status)
     }
 
     pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Result<(), CallError> {
         assert_eq!(vrs.len(), values.len());
         let mut ints = vec![0 as c_int; vrs.len()];
-        let status = unsafe { (self.api.get_boolean)(self.component, vrs.as_ptr(), vrs.len(), ints.as_mut_ptr()) };
+        let status = unsafe { (self.api().get_boolean)(self.component, vrs.as_ptr(), vrs.len(), ints.as_mut_ptr()) };
         for (b, i) in values.iter_mut().zip(ints) {
             *b = i != 0;
         }
@@ -310,22 +252,22 @@ impl Instance {
     pub fn serialize_state(&mut self) -> Result<Vec<u8>, CallError> {
         let mut state: *mut c_void = std::ptr::null_mut();
         self.check("fmi2GetFMUstate", unsafe {
-            (self.api.get_fmu_state)(self.component, &mut state)
+            (self.api().get_fmu_state)(self.component, &mut state)
         })?;
         let mut size = 0usize;
         let result = self
             .check("fmi2SerializedFMUstateSize", unsafe {
-                (self.api.serialized_fmu_state_size)(self.component, state, &mut size)
+                (self.api().serialized_fmu_state_size)(self.component, state, &mut size)
             })
             .and_then(|()| {
                 let mut bytes = vec![0u8; size];
                 self.check("fmi2SerializeFMUstate", unsafe {
-                    (self.api.serialize_fmu_state)(self.component, state, bytes.as_mut_ptr().cast(), size)
+                    (self.api().serialize_fmu_state)(self.component, state, bytes.as_mut_ptr().cast(), size)
                 })
                 .map(|()| bytes)
             });
         self.check("fmi2FreeFMUstate", unsafe {
-            (self.api.free_fmu_state)(self.component, &mut state)
+            (self.api().free_fmu_state)(self.component, &mut state)
         })?;
         result
     }
@@ -334,13 +276,13 @@ impl Instance {
     pub fn restore_state(&mut self, bytes: &[u8]) -> Result<(), CallError> {
         let mut state: *mut c_void = std::ptr::null_mut();
         self.check("fmi2DeSerializeFMUstate", unsafe {
-            (self.api.de_serialize_fmu_state)(self.component, bytes.as_ptr().cast(), bytes.len(), &mut state)
+            (self.api().de_serialize_fmu_state)(self.component, bytes.as_ptr().cast(), bytes.len(), &mut state)
         })?;
         let result = self.check("fmi2SetFMUstate", unsafe {
-            (self.api.set_fmu_state)(self.component, state)
+            (self.api().set_fmu_state)(self.component, state)
         });
         self.check("fmi2FreeFMUstate", unsafe {
-            (self.api.free_fmu_state)(self.component, &mut state)
+            (self.api().free_fmu_state)(self.component, &mut state)
         })?;
         result
     }
@@ -349,6 +291,6 @@ impl Instance {
 impl Drop for Instance {
     fn drop(&mut self) {
         // SAFETY: the component came from this library's fmi2Instantiate and is freed once.
-        unsafe { (self.api.free_instance)(self.component) };
+        unsafe { (self.api().free_instance)(self.component) };
     }
 }

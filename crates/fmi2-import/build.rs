@@ -3,5 +3,5 @@ fn main() {
     cc::Build::new()
         .file("src/logger.c")
         .warnings(true)
-        .compile("fmi2_harness_logger");
+        .compile("fmi2_import_logger");
 }

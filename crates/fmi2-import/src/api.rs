@@ -1,14 +1,13 @@
 //! The FMI 2.0 Co-Simulation C API as a table of function pointers, filled either from the
 //! symbols linked into this process ([`crate::linked_api!`], an FMU crate linked as rlib)
 //! or from a shared library loaded at run time ([`Loaded`], e.g. the `.so` of a packaged
-//! `.fmu`). Every check and benchmark of this crate runs against such a table, so the same
-//! code exercises the in-process symbols and the shipped binary.
+//! `.fmu`). The test harness runs every check against such a table, so the same code
+//! exercises the in-process symbols and the shipped binary; the bench's master drives the
+//! FMUs of a system through it.
 
 use fmi2::types::*;
 use libloading::Library;
-use std::ffi::c_void;
-use std::io::Read;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 pub type Vr = Fmi2ValueReference;
 
@@ -221,55 +220,3 @@ impl Loaded {
         Ok(Loaded { api, _library: lib })
     }
 }
-
-/// The parts of a `.fmu` a harness needs, unpacked into a private directory that is
-/// removed on drop: the linux64 binary and the shipped modelDescription.xml.
-pub struct Unpacked {
-    pub dir: PathBuf,
-    pub binary: PathBuf,
-    pub model_description: String,
-}
-
-impl Unpacked {
-    pub fn new(fmu: &Path) -> Result<Unpacked, String> {
-        let file = std::fs::File::open(fmu).map_err(|e| format!("cannot open {}: {e}", fmu.display()))?;
-        let mut archive = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", fmu.display()))?;
-        let mut model_description = String::new();
-        archive
-            .by_name("modelDescription.xml")
-            .map_err(|e| format!("{}: modelDescription.xml: {e}", fmu.display()))?
-            .read_to_string(&mut model_description)
-            .map_err(|e| format!("{}: {e}", fmu.display()))?;
-        let binary_name = (0..archive.len())
-            .filter_map(|i| archive.name_for_index(i).and_then(Result::ok).map(|n| n.to_string()))
-            .find(|n| n.starts_with("binaries/linux64/") && n.ends_with(".so"))
-            .ok_or(format!("{} has no binaries/linux64/*.so", fmu.display()))?;
-        use std::sync::atomic::{AtomicU64, Ordering};
-        static COUNTER: AtomicU64 = AtomicU64::new(0);
-        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-        let dir = std::env::temp_dir().join(format!("fmi2-harness-{}-{n}", std::process::id()));
-        archive
-            .extract(&dir)
-            .map_err(|e| format!("cannot unpack {}: {e}", fmu.display()))?;
-        Ok(Unpacked {
-            binary: dir.join(&binary_name),
-            dir,
-            model_description,
-        })
-    }
-
-    /// The `guid` attribute of the shipped modelDescription.xml.
-    pub fn guid(&self) -> Option<&str> {
-        let rest = self.model_description.split("guid=\"").nth(1)?;
-        rest.split('"').next()
-    }
-}
-
-impl Drop for Unpacked {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.dir);
-    }
-}
-
-/// Keeps `c_void` in the public vocabulary of the macro users.
-pub type Component = *mut c_void;

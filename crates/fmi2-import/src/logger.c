@@ -4,14 +4,14 @@
 #include <stdarg.h>
 #include <stdio.h>
 
-typedef void (*harness_log_sink)(void *user, int status, const char *category, const char *message);
+typedef void (*import_log_sink)(void *user, int status, const char *category, const char *message);
 
-struct harness_log_env {
-    harness_log_sink sink;
+struct import_log_env {
+    import_log_sink sink;
     void *user;
 };
 
-void fmi2_harness_logger(void *env, const char *instance, int status, const char *category,
+void fmi2_import_logger(void *env, const char *instance, int status, const char *category,
                          const char *format, ...) {
     char message[4096];
     va_list args;
@@ -19,7 +19,7 @@ void fmi2_harness_logger(void *env, const char *instance, int status, const char
     va_start(args, format);
     vsnprintf(message, sizeof message, format ? format : "", args);
     va_end(args);
-    struct harness_log_env *e = env;
+    struct import_log_env *e = env;
     if (e && e->sink) {
         e->sink(e->user, status, category ? category : "", message);
     }

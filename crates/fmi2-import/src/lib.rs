@@ -1,0 +1,15 @@
+//! The importer side of FMI 2.0 Co-Simulation, written once for the bench's master and the
+//! test harness: the C API as a function table ([`Api`], dlopened by [`Loaded`] or linked
+//! in by [`linked_api!`]), a `.fmu` unpacked into a temporary directory ([`Unpacked`]),
+//! and callbacks whose logger records what the FMU says ([`Callbacks`]). It knows no model.
+
+pub mod api;
+pub mod logger;
+pub mod unpack;
+
+pub use api::{Api, Loaded, Vr};
+pub use logger::{Callbacks, LoggerKind, Record};
+pub use unpack::Unpacked;
+
+/// For [`linked_api!`].
+pub use fmi2::types as fmi2_types;
