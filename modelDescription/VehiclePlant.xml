@@ -421,8 +421,8 @@
       <Real unit="1" start="0" min="0" max="0.95"/>
     </ScalarVariable>
     <!-- 86 -->
-    <ScalarVariable name="loadTransferTimeConstant" valueReference="242" causality="parameter" variability="fixed" description="Time constant of the first-order lag through which the wheel loads follow the body accelerations (suspension response); 0 = quasi-static load transfer, solved as an algebraic loop (about 3x the cost)">
-      <Real unit="s" start="0.02" min="0" max="1"/>
+    <ScalarVariable name="loadTransferTimeConstant" valueReference="242" causality="parameter" variability="fixed" description="Time constant of the first-order lag through which the wheel loads follow the body accelerations (the default 5 ms only breaks the algebraic loop; larger values mimic a suspension); 0 = exactly quasi-static load transfer, solved as an algebraic loop (about 2x the cost)">
+      <Real unit="s" start="0.005" min="0" max="1"/>
     </ScalarVariable>
     <!-- 87 -->
     <ScalarVariable name="sensorBiasAx" valueReference="243" causality="parameter" variability="fixed" description="Constant offset on the ax signal (uncalibrated sensor, or gravity from pitch or grade); 0 = none">

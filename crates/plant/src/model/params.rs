@@ -137,9 +137,10 @@ pub struct PlantParams {
     /// Fixed internal RK4 step; `step(dt)` sub-steps to it.
     pub internal_step_s: f64,
     /// Time constant of the load transfer: the loads follow the body accelerations
-    /// through a first-order lag (the suspension's roll and pitch response, simplified).
-    /// 0 makes the load transfer quasi-static, an algebraic loop solved by iteration in
-    /// every right-hand side (about 3x the cost per step).
+    /// through a first-order lag. The default 5 ms only breaks the algebraic loop (far
+    /// below any vehicle mode); larger values mimic a suspension's response. 0 makes the
+    /// load transfer exactly quasi-static, an algebraic loop solved by iteration in every
+    /// right-hand side (about 2x the cost per step).
     pub load_transfer_time_constant_s: f64,
 }
 
@@ -193,7 +194,7 @@ impl Default for PlantParams {
             initial_speed_mps: 80.0 / 3.6,
             initial_mu_road: 0.85,
             internal_step_s: 1.0e-3,
-            load_transfer_time_constant_s: 0.02,
+            load_transfer_time_constant_s: 0.005,
         }
     }
 }

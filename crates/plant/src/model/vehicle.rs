@@ -29,8 +29,8 @@
 //!
 //! Load transfer follows the body accelerations through a first-order lag by default,
 //! `tau a_lt' = a - a_lt` with the loads set by `a_lt` (two more states; tau =
-//! `load_transfer_time_constant_s`, the suspension's roll and pitch response reduced to
-//! one time constant). Each right-hand side is then one pass of the four tires.
+//! `load_transfer_time_constant_s`, 5 ms: far below every vehicle mode, so the transfer is
+//! quasi-static to within that lag). Each right-hand side is then one pass of the four tires.
 //!
 //! With tau = 0 the load transfer is quasi-static: it depends on the accelerations, which
 //! depend on the forces, which depend on the loads, and this algebraic loop is solved by
