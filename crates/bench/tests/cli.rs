@@ -19,6 +19,16 @@ fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
+/// The command was refused as bad input (exit code 2), naming every one of `needles`.
+fn assert_input_error(out: &Output, needles: &[&str]) {
+    let err = stderr(out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        needles.iter().all(|n| err.contains(n)),
+        "expected {needles:?} in: {err}"
+    );
+}
+
 /// A copy of the packaged SSP whose SystemStructure.ssd went through `edit`.
 fn ssp_with(name: &str, edit: impl Fn(&str) -> String) -> PathBuf {
     let mut archive = zip::ZipArchive::new(std::fs::File::open(common::ssp_path()).unwrap()).unwrap();
@@ -141,20 +151,10 @@ fn a_bad_scenario_file_names_line_and_key() {
         let file = dir.join(format!("bad{i}.toml"));
         std::fs::write(&file, bad).unwrap();
         let out = bench(&["run", file.to_str().unwrap(), "--no-plot"]);
-        let err = stderr(&out);
-        assert_eq!(out.status.code(), Some(2), "{err}");
-        assert!(
-            err.contains(" line ") && err.contains(key) && err.contains(what),
-            "case {i}: {err}"
-        );
+        assert_input_error(&out, &[" line ", key, what]);
     }
     let out = bench(&["run", "no-such-scenario"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        stderr(&out).contains("no scenario \"no-such-scenario\""),
-        "{}",
-        stderr(&out)
-    );
+    assert_input_error(&out, &["no scenario \"no-such-scenario\""]);
 }
 
 #[test]
@@ -163,36 +163,20 @@ fn a_corrupted_or_missing_ssp_is_refused() {
     let garbage = dir.join("garbage.ssp");
     std::fs::write(&garbage, b"this is not a zip archive").unwrap();
     let out = run_short(&garbage);
-    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert!(stderr(&out).contains("is not a zip archive"), "{}", stderr(&out));
+    assert_input_error(&out, &["is not a zip archive"]);
 
     let out = run_short(&dir.join("missing.ssp"));
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        stderr(&out).contains("cannot open SSP") && stderr(&out).contains("cargo xtask fmu"),
-        "{}",
-        stderr(&out)
-    );
+    assert_input_error(&out, &["cannot open SSP", "cargo xtask fmu"]);
 
     let truncated = ssp_with("truncated-ssd", |ssd| ssd[..ssd.len() / 2].to_string());
     let out = run_short(&truncated);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        stderr(&out).contains("SystemStructure.ssd: line") && stderr(&out).contains("malformed XML"),
-        "{}",
-        stderr(&out)
-    );
+    assert_input_error(&out, &["SystemStructure.ssd: line", "malformed XML"]);
 
     let no_fmu = ssp_with("no-fmu", |ssd| {
         ssd.replace("resources/VehiclePlant.fmu", "resources/Missing.fmu")
     });
     let out = run_short(&no_fmu);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        stderr(&out).contains("resources/Missing.fmu, which the archive does not contain"),
-        "{}",
-        stderr(&out)
-    );
+    assert_input_error(&out, &["resources/Missing.fmu, which the archive does not contain"]);
 }
 
 #[test]
@@ -205,23 +189,16 @@ fn an_unknown_variable_in_a_connection_is_named() {
         .replace(r#"startConnector="omega_rl""#, r#"startConnector="omega_rear_left""#)
     });
     let out = run_short(&renamed);
-    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    let err = stderr(&out);
-    assert!(
-        err.contains("VehiclePlant.fmu has no variable \"omega_rear_left\"") && err.contains("SSD line"),
-        "{err}"
+    assert_input_error(
+        &out,
+        &["VehiclePlant.fmu has no variable \"omega_rear_left\"", "SSD line"],
     );
 
     let dangling = ssp_with("dangling-connection", |ssd| {
         ssd.replace(r#"endConnector="yawRate""#, r#"endConnector="yawrate""#)
     });
     let out = run_short(&dangling);
-    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert!(
-        stderr(&out).contains("Observer.yawrate, which is not an input connector"),
-        "{}",
-        stderr(&out)
-    );
+    assert_input_error(&out, &["Observer.yawrate, which is not an input connector"]);
 }
 
 #[test]
@@ -235,12 +212,7 @@ fn a_missing_replacement_fmu_is_an_input_error() {
         "--replace",
         "Plant=/nonexistent/Plant.fmu",
     ]);
-    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert!(
-        stderr(&out).contains("component \"Plant\": cannot open FMU /nonexistent/Plant.fmu"),
-        "{}",
-        stderr(&out)
-    );
+    assert_input_error(&out, &["component \"Plant\": cannot open FMU /nonexistent/Plant.fmu"]);
     let out = bench(&[
         "run",
         "5.4",
@@ -250,21 +222,11 @@ fn a_missing_replacement_fmu_is_an_input_error() {
         "--set",
         "Observer.noSuchGain=1",
     ]);
-    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert!(
-        stderr(&out).contains("has no parameter \"noSuchGain\""),
-        "{}",
-        stderr(&out)
-    );
+    assert_input_error(&out, &["has no parameter \"noSuchGain\""]);
 }
 
 #[test]
 fn a_run_shorter_than_the_onset_is_refused_before_simulating() {
     let out = bench(&["run", "5.4", "--duration", "0.5", "--no-plot"]);
-    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert!(
-        stderr(&out).contains("ends before the scenario's onset at 1 s"),
-        "{}",
-        stderr(&out)
-    );
+    assert_input_error(&out, &["ends before the scenario's onset at 1 s"]);
 }
