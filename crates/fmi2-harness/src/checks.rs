@@ -191,7 +191,7 @@ pub fn importer_quirks(api: &Api, spec: &Spec) {
         !s.callbacks.records().iter().any(|r| r.category == "logEvents"),
         "a rejected fmi2SetDebugLogging must not switch any category"
     );
-    let status = unsafe { (api.set_debug_logging)(s.c, FMI2_TRUE, 2, std::ptr::null()) };
+    let status = unsafe { (api.set_debug_logging)(s.c, FMI2_TRUE, 2, std::ptr::null()) }.expect_known();
     assert_eq!(status, Fmi2Status::Error);
     assert_eq!(s.exit_initialization_mode(), Fmi2Status::Ok);
 
@@ -358,7 +358,7 @@ pub fn deserialize_arbitrary(api: &Api, spec: &Spec, data: &[u8]) {
             );
         }
         let mut t = 0.0;
-        let _ = unsafe { (api.get_real_status)(s.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) };
+        let _ = unsafe { (api.get_real_status)(s.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) }.expect_known();
         let step = s.do_step(t, 1e-3);
         assert!(matches!(step, Fmi2Status::Ok | Fmi2Status::Error), "{step:?}");
         if step == Fmi2Status::Ok {
@@ -395,7 +395,7 @@ pub fn value_references_resolve_exactly(api: &Api, spec: &Spec) {
                 BaseType::Boolean => s.get_boolean(&[vr], &mut [0]),
                 BaseType::String => {
                     let mut p = [std::ptr::null()];
-                    unsafe { (api.get_string)(s.c, [vr].as_ptr(), 1, p.as_mut_ptr()) }
+                    unsafe { (api.get_string)(s.c, [vr].as_ptr(), 1, p.as_mut_ptr()) }.expect_known()
                 }
             };
             let expected = if known.contains(&vr) {

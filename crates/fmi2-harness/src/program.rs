@@ -193,7 +193,7 @@ impl<'a> Runner<'a> {
             if let Some(mut slot) = self.slots[i].take()
                 && let Some(s) = &self.session
             {
-                unsafe { (self.api.free_fmu_state)(s.c, &mut slot.state) };
+                unsafe { (self.api.free_fmu_state)(s.c, &mut slot.state) }.expect_known();
             }
         }
     }
@@ -299,7 +299,7 @@ impl<'a> Runner<'a> {
                 let i = usize::from(b.u8()) % self.slots.len();
                 let mut state = self.slots[i].as_ref().map_or(std::ptr::null_mut(), |s| s.state);
                 let c = self.session_mut().c;
-                let s = unsafe { (self.api.get_fmu_state)(c, &mut state) };
+                let s = unsafe { (self.api.get_fmu_state)(c, &mut state) }.expect_known();
                 if s == Fmi2Status::Ok {
                     let mut reals = vec![0.0; self.all_reals.len()];
                     let all = self.all_reals.clone();
@@ -318,7 +318,7 @@ impl<'a> Runner<'a> {
                 let i = usize::from(b.u8()) % self.slots.len();
                 let c = self.session_mut().c;
                 let state = self.slots[i].as_ref().map_or(std::ptr::null_mut(), |s| s.state);
-                let s = unsafe { (self.api.set_fmu_state)(c, state) };
+                let s = unsafe { (self.api.set_fmu_state)(c, state) }.expect_known();
                 if s == Fmi2Status::Ok
                     && let Some(slot) = &self.slots[i]
                 {
@@ -342,7 +342,7 @@ impl<'a> Runner<'a> {
                 let i = usize::from(b.u8()) % self.slots.len();
                 let c = self.session_mut().c;
                 let mut state = self.slots[i].take().map_or(std::ptr::null_mut(), |s| s.state);
-                let s = unsafe { (self.api.free_fmu_state)(c, &mut state) };
+                let s = unsafe { (self.api.free_fmu_state)(c, &mut state) }.expect_known();
                 if !state.is_null() {
                     self.fail("fmi2FreeFMUstate did not set the pointer to NULL");
                 }
@@ -353,10 +353,11 @@ impl<'a> Runner<'a> {
                 let c = self.session_mut().c;
                 let state = self.slots[i].as_ref().map_or(std::ptr::null_mut(), |s| s.state);
                 let mut size = 0usize;
-                let mut s = unsafe { (self.api.serialized_fmu_state_size)(c, state, &mut size) };
+                let mut s = unsafe { (self.api.serialized_fmu_state_size)(c, state, &mut size) }.expect_known();
                 if s == Fmi2Status::Ok {
                     let mut bytes = vec![0u8; size];
-                    s = unsafe { (self.api.serialize_fmu_state)(c, state, bytes.as_mut_ptr().cast(), size) };
+                    s = unsafe { (self.api.serialize_fmu_state)(c, state, bytes.as_mut_ptr().cast(), size) }
+                        .expect_known();
                     if s == Fmi2Status::Ok {
                         self.serialized = bytes;
                     }
@@ -382,7 +383,8 @@ impl<'a> Runner<'a> {
                 let intact = bytes == self.serialized && !bytes.is_empty();
                 let c = self.session_mut().c;
                 let mut state = self.slots[i].as_ref().map_or(std::ptr::null_mut(), |s| s.state);
-                let s = unsafe { (self.api.de_serialize_fmu_state)(c, bytes.as_ptr().cast(), bytes.len(), &mut state) };
+                let s = unsafe { (self.api.de_serialize_fmu_state)(c, bytes.as_ptr().cast(), bytes.len(), &mut state) }
+                    .expect_known();
                 if s == Fmi2Status::Ok {
                     self.stats.deserialized_ok += 1;
                     // A fresh state (or the slot's, overwritten): its Reals are unknown here.
@@ -393,9 +395,9 @@ impl<'a> Runner<'a> {
                     });
                     // Bytes that deserialize serialize back to themselves.
                     let mut size = 0usize;
-                    unsafe { (self.api.serialized_fmu_state_size)(c, state, &mut size) };
+                    unsafe { (self.api.serialized_fmu_state_size)(c, state, &mut size) }.expect_known();
                     let mut again = vec![0u8; size];
-                    unsafe { (self.api.serialize_fmu_state)(c, state, again.as_mut_ptr().cast(), size) };
+                    unsafe { (self.api.serialize_fmu_state)(c, state, again.as_mut_ptr().cast(), size) }.expect_known();
                     if again != bytes {
                         self.fail("a deserialized state does not serialize back to the same bytes");
                     }
@@ -454,11 +456,11 @@ impl<'a> Runner<'a> {
                             .map(|_| CString::new(format!("s{}", b.u8())).unwrap_or_default())
                             .collect();
                         let ptrs: Vec<Fmi2String> = owned.iter().map(|s| s.as_ptr()).collect();
-                        unsafe { (self.api.set_string)(c, vrs.as_ptr(), n, ptrs.as_ptr()) }
+                        unsafe { (self.api.set_string)(c, vrs.as_ptr(), n, ptrs.as_ptr()) }.expect_known()
                     }
                     (BaseType::String, false) => {
                         let mut out = vec![std::ptr::null(); n];
-                        let s = unsafe { (self.api.get_string)(c, vrs.as_ptr(), n, out.as_mut_ptr()) };
+                        let s = unsafe { (self.api.get_string)(c, vrs.as_ptr(), n, out.as_mut_ptr()) }.expect_known();
                         if s == Fmi2Status::Ok {
                             for p in out {
                                 if p.is_null() {
@@ -472,17 +474,17 @@ impl<'a> Runner<'a> {
                     (_, true) => {
                         let values: Vec<i32> = (0..n).map(|_| b.u32() as i32 % 8).collect();
                         if base == BaseType::Integer {
-                            unsafe { (self.api.set_integer)(c, vrs.as_ptr(), n, values.as_ptr()) }
+                            unsafe { (self.api.set_integer)(c, vrs.as_ptr(), n, values.as_ptr()) }.expect_known()
                         } else {
-                            unsafe { (self.api.set_boolean)(c, vrs.as_ptr(), n, values.as_ptr()) }
+                            unsafe { (self.api.set_boolean)(c, vrs.as_ptr(), n, values.as_ptr()) }.expect_known()
                         }
                     }
                     (_, false) => {
                         let mut values = vec![0; n];
                         if base == BaseType::Integer {
-                            unsafe { (self.api.get_integer)(c, vrs.as_ptr(), n, values.as_mut_ptr()) }
+                            unsafe { (self.api.get_integer)(c, vrs.as_ptr(), n, values.as_mut_ptr()) }.expect_known()
                         } else {
-                            unsafe { (self.api.get_boolean)(c, vrs.as_ptr(), n, values.as_mut_ptr()) }
+                            unsafe { (self.api.get_boolean)(c, vrs.as_ptr(), n, values.as_mut_ptr()) }.expect_known()
                         }
                     }
                 };
@@ -508,12 +510,12 @@ impl<'a> Runner<'a> {
                 let kind = Fmi2StatusKind::from(b.u8() % 5);
                 let (mut r, mut i, mut bo, mut st, mut s0) = (0.0, 0, 0, std::ptr::null(), Fmi2Status::Ok);
                 let s = match b.u8() % 6 {
-                    0 => unsafe { (self.api.get_real_status)(c, kind, &mut r) },
-                    1 => unsafe { (self.api.get_boolean_status)(c, kind, &mut bo) },
-                    2 => unsafe { (self.api.get_integer_status)(c, kind, &mut i) },
-                    3 => unsafe { (self.api.get_string_status)(c, kind, &mut st) },
-                    4 => unsafe { (self.api.get_status)(c, kind, &mut s0) },
-                    _ => unsafe { (self.api.cancel_step)(c) },
+                    0 => unsafe { (self.api.get_real_status)(c, kind, &mut r) }.expect_known(),
+                    1 => unsafe { (self.api.get_boolean_status)(c, kind, &mut bo) }.expect_known(),
+                    2 => unsafe { (self.api.get_integer_status)(c, kind, &mut i) }.expect_known(),
+                    3 => unsafe { (self.api.get_string_status)(c, kind, &mut st) }.expect_known(),
+                    4 => unsafe { (self.api.get_status)(c, kind, &mut s0) }.expect_known(),
+                    _ => unsafe { (self.api.cancel_step)(c) }.expect_known(),
                 };
                 (format!("status query kind {kind}"), s)
             }

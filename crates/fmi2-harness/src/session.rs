@@ -76,45 +76,46 @@ impl<'a> Session<'a> {
     pub fn setup_experiment(&mut self, start_s: f64, stop_s: Option<f64>) -> Fmi2Status {
         let defined = c_int::from(stop_s.is_some());
         unsafe { (self.api.setup_experiment)(self.c, FMI2_FALSE, 0.0, start_s, defined, stop_s.unwrap_or(0.0)) }
+            .expect_known()
     }
     pub fn enter_initialization_mode(&mut self) -> Fmi2Status {
-        unsafe { (self.api.enter_initialization_mode)(self.c) }
+        unsafe { (self.api.enter_initialization_mode)(self.c) }.expect_known()
     }
     pub fn exit_initialization_mode(&mut self) -> Fmi2Status {
-        unsafe { (self.api.exit_initialization_mode)(self.c) }
+        unsafe { (self.api.exit_initialization_mode)(self.c) }.expect_known()
     }
     pub fn terminate(&mut self) -> Fmi2Status {
-        unsafe { (self.api.terminate)(self.c) }
+        unsafe { (self.api.terminate)(self.c) }.expect_known()
     }
     pub fn reset(&mut self) -> Fmi2Status {
-        unsafe { (self.api.reset)(self.c) }
+        unsafe { (self.api.reset)(self.c) }.expect_known()
     }
     pub fn do_step(&mut self, t_s: f64, h_s: f64) -> Fmi2Status {
-        unsafe { (self.api.do_step)(self.c, t_s, h_s, FMI2_TRUE) }
+        unsafe { (self.api.do_step)(self.c, t_s, h_s, FMI2_TRUE) }.expect_known()
     }
     pub fn set_real(&mut self, vrs: &[Vr], values: &[f64]) -> Fmi2Status {
         assert_eq!(vrs.len(), values.len());
-        unsafe { (self.api.set_real)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+        unsafe { (self.api.set_real)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }.expect_known()
     }
     pub fn get_real(&mut self, vrs: &[Vr], values: &mut [f64]) -> Fmi2Status {
         assert_eq!(vrs.len(), values.len());
-        unsafe { (self.api.get_real)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) }
+        unsafe { (self.api.get_real)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) }.expect_known()
     }
     pub fn set_integer(&mut self, vrs: &[Vr], values: &[i32]) -> Fmi2Status {
         assert_eq!(vrs.len(), values.len());
-        unsafe { (self.api.set_integer)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+        unsafe { (self.api.set_integer)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }.expect_known()
     }
     pub fn get_integer(&mut self, vrs: &[Vr], values: &mut [i32]) -> Fmi2Status {
         assert_eq!(vrs.len(), values.len());
-        unsafe { (self.api.get_integer)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) }
+        unsafe { (self.api.get_integer)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) }.expect_known()
     }
     pub fn set_boolean(&mut self, vrs: &[Vr], values: &[i32]) -> Fmi2Status {
         assert_eq!(vrs.len(), values.len());
-        unsafe { (self.api.set_boolean)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+        unsafe { (self.api.set_boolean)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }.expect_known()
     }
     pub fn get_boolean(&mut self, vrs: &[Vr], values: &mut [i32]) -> Fmi2Status {
         assert_eq!(vrs.len(), values.len());
-        unsafe { (self.api.get_boolean)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) }
+        unsafe { (self.api.get_boolean)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) }.expect_known()
     }
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Fmi2Status {
         let owned: Vec<CString> = categories
@@ -127,36 +128,38 @@ impl<'a> Session<'a> {
         } else {
             ptrs.as_ptr()
         };
-        unsafe { (self.api.set_debug_logging)(self.c, c_int::from(on), ptrs.len(), p) }
+        unsafe { (self.api.set_debug_logging)(self.c, c_int::from(on), ptrs.len(), p) }.expect_known()
     }
 
     /// fmi2GetFMUstate + size + serialize + free.
     pub fn serialize_state(&mut self) -> Result<Vec<u8>, Fmi2Status> {
         let mut state: Fmi2FmuState = std::ptr::null_mut();
-        let s = unsafe { (self.api.get_fmu_state)(self.c, &mut state) };
+        let s = unsafe { (self.api.get_fmu_state)(self.c, &mut state) }.expect_known();
         if s != Fmi2Status::Ok {
             return Err(s);
         }
         let mut size = 0;
-        let mut result = Err(unsafe { (self.api.serialized_fmu_state_size)(self.c, state, &mut size) });
+        let mut result = Err(unsafe { (self.api.serialized_fmu_state_size)(self.c, state, &mut size) }.expect_known());
         if result == Err(Fmi2Status::Ok) {
             let mut bytes = vec![0u8; size];
-            let s = unsafe { (self.api.serialize_fmu_state)(self.c, state, bytes.as_mut_ptr().cast(), size) };
+            let s = unsafe { (self.api.serialize_fmu_state)(self.c, state, bytes.as_mut_ptr().cast(), size) }
+                .expect_known();
             result = if s == Fmi2Status::Ok { Ok(bytes) } else { Err(s) };
         }
-        unsafe { (self.api.free_fmu_state)(self.c, &mut state) };
+        unsafe { (self.api.free_fmu_state)(self.c, &mut state) }.expect_known();
         result
     }
 
     /// fmi2DeSerializeFMUstate + set + free.
     pub fn restore_state(&mut self, bytes: &[u8]) -> Fmi2Status {
         let mut state: Fmi2FmuState = std::ptr::null_mut();
-        let s = unsafe { (self.api.de_serialize_fmu_state)(self.c, bytes.as_ptr().cast(), bytes.len(), &mut state) };
+        let s = unsafe { (self.api.de_serialize_fmu_state)(self.c, bytes.as_ptr().cast(), bytes.len(), &mut state) }
+            .expect_known();
         if s != Fmi2Status::Ok {
             return s;
         }
-        let s = unsafe { (self.api.set_fmu_state)(self.c, state) };
-        unsafe { (self.api.free_fmu_state)(self.c, &mut state) };
+        let s = unsafe { (self.api.set_fmu_state)(self.c, state) }.expect_known();
+        unsafe { (self.api.free_fmu_state)(self.c, &mut state) }.expect_known();
         s
     }
 }

@@ -7,15 +7,64 @@
 
 use fmi2::types::*;
 use libloading::Library;
+use std::ffi::c_int;
 use std::path::Path;
 
 pub type Vr = Fmi2ValueReference;
+
+/// What an FMU returned as `fmi2Status`: the C int as it came, not trusted to be one of
+/// the six values (a Rust enum holding anything else would be undefined behaviour).
+#[repr(transparent)]
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub struct Status(pub c_int);
+
+impl Status {
+    /// The status, if it is one the standard defines.
+    pub fn known(self) -> Option<Fmi2Status> {
+        [
+            Fmi2Status::Ok,
+            Fmi2Status::Warning,
+            Fmi2Status::Discard,
+            Fmi2Status::Error,
+            Fmi2Status::Fatal,
+            Fmi2Status::Pending,
+        ]
+        .into_iter()
+        .find(|&s| s as c_int == self.0)
+    }
+
+    /// For tests of our own FMUs, which must only return defined statuses.
+    #[track_caller]
+    pub fn expect_known(self) -> Fmi2Status {
+        self.known().unwrap_or_else(|| {
+            panic!(
+                "the FMU returned {} as fmi2Status, which the standard does not define",
+                self.0
+            )
+        })
+    }
+}
+
+impl PartialEq<Fmi2Status> for Status {
+    fn eq(&self, other: &Fmi2Status) -> bool {
+        self.0 == *other as c_int
+    }
+}
+
+impl std::fmt::Debug for Status {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.known() {
+            Some(s) => write!(f, "{}", s.name()),
+            None => write!(f, "invalid fmi2Status {}", self.0),
+        }
+    }
+}
 
 #[derive(Clone, Copy)]
 pub struct Api {
     pub get_types_platform: unsafe extern "C" fn() -> Fmi2String,
     pub get_version: unsafe extern "C" fn() -> Fmi2String,
-    pub set_debug_logging: unsafe extern "C" fn(Fmi2Component, Fmi2Boolean, usize, *const Fmi2String) -> Fmi2Status,
+    pub set_debug_logging: unsafe extern "C" fn(Fmi2Component, Fmi2Boolean, usize, *const Fmi2String) -> Status,
     pub instantiate: unsafe extern "C" fn(
         Fmi2String,
         Fmi2Type,
@@ -26,35 +75,35 @@ pub struct Api {
         Fmi2Boolean,
     ) -> Fmi2Component,
     pub free_instance: unsafe extern "C" fn(Fmi2Component),
-    pub setup_experiment: unsafe extern "C" fn(Fmi2Component, Fmi2Boolean, f64, f64, Fmi2Boolean, f64) -> Fmi2Status,
-    pub enter_initialization_mode: unsafe extern "C" fn(Fmi2Component) -> Fmi2Status,
-    pub exit_initialization_mode: unsafe extern "C" fn(Fmi2Component) -> Fmi2Status,
-    pub terminate: unsafe extern "C" fn(Fmi2Component) -> Fmi2Status,
-    pub reset: unsafe extern "C" fn(Fmi2Component) -> Fmi2Status,
-    pub get_real: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *mut f64) -> Fmi2Status,
-    pub get_integer: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *mut Fmi2Integer) -> Fmi2Status,
-    pub get_boolean: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *mut Fmi2Boolean) -> Fmi2Status,
-    pub get_string: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *mut Fmi2String) -> Fmi2Status,
-    pub set_real: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *const f64) -> Fmi2Status,
-    pub set_integer: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *const Fmi2Integer) -> Fmi2Status,
-    pub set_boolean: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *const Fmi2Boolean) -> Fmi2Status,
-    pub set_string: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *const Fmi2String) -> Fmi2Status,
-    pub get_fmu_state: unsafe extern "C" fn(Fmi2Component, *mut Fmi2FmuState) -> Fmi2Status,
-    pub set_fmu_state: unsafe extern "C" fn(Fmi2Component, Fmi2FmuState) -> Fmi2Status,
-    pub free_fmu_state: unsafe extern "C" fn(Fmi2Component, *mut Fmi2FmuState) -> Fmi2Status,
-    pub serialized_fmu_state_size: unsafe extern "C" fn(Fmi2Component, Fmi2FmuState, *mut usize) -> Fmi2Status,
-    pub serialize_fmu_state: unsafe extern "C" fn(Fmi2Component, Fmi2FmuState, *mut Fmi2Byte, usize) -> Fmi2Status,
+    pub setup_experiment: unsafe extern "C" fn(Fmi2Component, Fmi2Boolean, f64, f64, Fmi2Boolean, f64) -> Status,
+    pub enter_initialization_mode: unsafe extern "C" fn(Fmi2Component) -> Status,
+    pub exit_initialization_mode: unsafe extern "C" fn(Fmi2Component) -> Status,
+    pub terminate: unsafe extern "C" fn(Fmi2Component) -> Status,
+    pub reset: unsafe extern "C" fn(Fmi2Component) -> Status,
+    pub get_real: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *mut f64) -> Status,
+    pub get_integer: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *mut Fmi2Integer) -> Status,
+    pub get_boolean: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *mut Fmi2Boolean) -> Status,
+    pub get_string: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *mut Fmi2String) -> Status,
+    pub set_real: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *const f64) -> Status,
+    pub set_integer: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *const Fmi2Integer) -> Status,
+    pub set_boolean: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *const Fmi2Boolean) -> Status,
+    pub set_string: unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *const Fmi2String) -> Status,
+    pub get_fmu_state: unsafe extern "C" fn(Fmi2Component, *mut Fmi2FmuState) -> Status,
+    pub set_fmu_state: unsafe extern "C" fn(Fmi2Component, Fmi2FmuState) -> Status,
+    pub free_fmu_state: unsafe extern "C" fn(Fmi2Component, *mut Fmi2FmuState) -> Status,
+    pub serialized_fmu_state_size: unsafe extern "C" fn(Fmi2Component, Fmi2FmuState, *mut usize) -> Status,
+    pub serialize_fmu_state: unsafe extern "C" fn(Fmi2Component, Fmi2FmuState, *mut Fmi2Byte, usize) -> Status,
     pub de_serialize_fmu_state:
-        unsafe extern "C" fn(Fmi2Component, *const Fmi2Byte, usize, *mut Fmi2FmuState) -> Fmi2Status,
-    pub do_step: unsafe extern "C" fn(Fmi2Component, f64, f64, Fmi2Boolean) -> Fmi2Status,
-    pub cancel_step: unsafe extern "C" fn(Fmi2Component) -> Fmi2Status,
-    pub get_status: unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Status) -> Fmi2Status,
-    pub get_real_status: unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut f64) -> Fmi2Status,
-    pub get_integer_status: unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Integer) -> Fmi2Status,
-    pub get_boolean_status: unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Boolean) -> Fmi2Status,
-    pub get_string_status: unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2String) -> Fmi2Status,
+        unsafe extern "C" fn(Fmi2Component, *const Fmi2Byte, usize, *mut Fmi2FmuState) -> Status,
+    pub do_step: unsafe extern "C" fn(Fmi2Component, f64, f64, Fmi2Boolean) -> Status,
+    pub cancel_step: unsafe extern "C" fn(Fmi2Component) -> Status,
+    pub get_status: unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Status) -> Status,
+    pub get_real_status: unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut f64) -> Status,
+    pub get_integer_status: unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Integer) -> Status,
+    pub get_boolean_status: unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Boolean) -> Status,
+    pub get_string_status: unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2String) -> Status,
     pub get_directional_derivative:
-        unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *const Vr, usize, *const f64, *mut f64) -> Fmi2Status,
+        unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *const Vr, usize, *const f64, *mut f64) -> Status,
 }
 
 /// The function table of the FMU crate linked into the calling binary (as rlib, e.g. a
@@ -63,13 +112,13 @@ pub struct Api {
 #[macro_export]
 macro_rules! linked_api {
     () => {{
-        use $crate::Vr;
         use $crate::fmi2_types::*;
+        use $crate::{Status, Vr};
         #[allow(clashing_extern_declarations)]
         unsafe extern "C" {
             fn fmi2GetTypesPlatform() -> Fmi2String;
             fn fmi2GetVersion() -> Fmi2String;
-            fn fmi2SetDebugLogging(c: Fmi2Component, on: Fmi2Boolean, n: usize, cats: *const Fmi2String) -> Fmi2Status;
+            fn fmi2SetDebugLogging(c: Fmi2Component, on: Fmi2Boolean, n: usize, cats: *const Fmi2String) -> Status;
             fn fmi2Instantiate(
                 name: Fmi2String,
                 kind: Fmi2Type,
@@ -87,37 +136,32 @@ macro_rules! linked_api {
                 t0: f64,
                 sd: Fmi2Boolean,
                 t1: f64,
-            ) -> Fmi2Status;
-            fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status;
-            fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status;
-            fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status;
-            fn fmi2Reset(c: Fmi2Component) -> Fmi2Status;
-            fn fmi2GetReal(c: Fmi2Component, vr: *const Vr, n: usize, v: *mut f64) -> Fmi2Status;
-            fn fmi2GetInteger(c: Fmi2Component, vr: *const Vr, n: usize, v: *mut Fmi2Integer) -> Fmi2Status;
-            fn fmi2GetBoolean(c: Fmi2Component, vr: *const Vr, n: usize, v: *mut Fmi2Boolean) -> Fmi2Status;
-            fn fmi2GetString(c: Fmi2Component, vr: *const Vr, n: usize, v: *mut Fmi2String) -> Fmi2Status;
-            fn fmi2SetReal(c: Fmi2Component, vr: *const Vr, n: usize, v: *const f64) -> Fmi2Status;
-            fn fmi2SetInteger(c: Fmi2Component, vr: *const Vr, n: usize, v: *const Fmi2Integer) -> Fmi2Status;
-            fn fmi2SetBoolean(c: Fmi2Component, vr: *const Vr, n: usize, v: *const Fmi2Boolean) -> Fmi2Status;
-            fn fmi2SetString(c: Fmi2Component, vr: *const Vr, n: usize, v: *const Fmi2String) -> Fmi2Status;
-            fn fmi2GetFMUstate(c: Fmi2Component, s: *mut Fmi2FmuState) -> Fmi2Status;
-            fn fmi2SetFMUstate(c: Fmi2Component, s: Fmi2FmuState) -> Fmi2Status;
-            fn fmi2FreeFMUstate(c: Fmi2Component, s: *mut Fmi2FmuState) -> Fmi2Status;
-            fn fmi2SerializedFMUstateSize(c: Fmi2Component, s: Fmi2FmuState, n: *mut usize) -> Fmi2Status;
-            fn fmi2SerializeFMUstate(c: Fmi2Component, s: Fmi2FmuState, b: *mut Fmi2Byte, n: usize) -> Fmi2Status;
-            fn fmi2DeSerializeFMUstate(
-                c: Fmi2Component,
-                b: *const Fmi2Byte,
-                n: usize,
-                s: *mut Fmi2FmuState,
-            ) -> Fmi2Status;
-            fn fmi2DoStep(c: Fmi2Component, t: f64, h: f64, no_prior: Fmi2Boolean) -> Fmi2Status;
-            fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status;
-            fn fmi2GetStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2Status) -> Fmi2Status;
-            fn fmi2GetRealStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut f64) -> Fmi2Status;
-            fn fmi2GetIntegerStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2Integer) -> Fmi2Status;
-            fn fmi2GetBooleanStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2Boolean) -> Fmi2Status;
-            fn fmi2GetStringStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2String) -> Fmi2Status;
+            ) -> Status;
+            fn fmi2EnterInitializationMode(c: Fmi2Component) -> Status;
+            fn fmi2ExitInitializationMode(c: Fmi2Component) -> Status;
+            fn fmi2Terminate(c: Fmi2Component) -> Status;
+            fn fmi2Reset(c: Fmi2Component) -> Status;
+            fn fmi2GetReal(c: Fmi2Component, vr: *const Vr, n: usize, v: *mut f64) -> Status;
+            fn fmi2GetInteger(c: Fmi2Component, vr: *const Vr, n: usize, v: *mut Fmi2Integer) -> Status;
+            fn fmi2GetBoolean(c: Fmi2Component, vr: *const Vr, n: usize, v: *mut Fmi2Boolean) -> Status;
+            fn fmi2GetString(c: Fmi2Component, vr: *const Vr, n: usize, v: *mut Fmi2String) -> Status;
+            fn fmi2SetReal(c: Fmi2Component, vr: *const Vr, n: usize, v: *const f64) -> Status;
+            fn fmi2SetInteger(c: Fmi2Component, vr: *const Vr, n: usize, v: *const Fmi2Integer) -> Status;
+            fn fmi2SetBoolean(c: Fmi2Component, vr: *const Vr, n: usize, v: *const Fmi2Boolean) -> Status;
+            fn fmi2SetString(c: Fmi2Component, vr: *const Vr, n: usize, v: *const Fmi2String) -> Status;
+            fn fmi2GetFMUstate(c: Fmi2Component, s: *mut Fmi2FmuState) -> Status;
+            fn fmi2SetFMUstate(c: Fmi2Component, s: Fmi2FmuState) -> Status;
+            fn fmi2FreeFMUstate(c: Fmi2Component, s: *mut Fmi2FmuState) -> Status;
+            fn fmi2SerializedFMUstateSize(c: Fmi2Component, s: Fmi2FmuState, n: *mut usize) -> Status;
+            fn fmi2SerializeFMUstate(c: Fmi2Component, s: Fmi2FmuState, b: *mut Fmi2Byte, n: usize) -> Status;
+            fn fmi2DeSerializeFMUstate(c: Fmi2Component, b: *const Fmi2Byte, n: usize, s: *mut Fmi2FmuState) -> Status;
+            fn fmi2DoStep(c: Fmi2Component, t: f64, h: f64, no_prior: Fmi2Boolean) -> Status;
+            fn fmi2CancelStep(c: Fmi2Component) -> Status;
+            fn fmi2GetStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2Status) -> Status;
+            fn fmi2GetRealStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut f64) -> Status;
+            fn fmi2GetIntegerStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2Integer) -> Status;
+            fn fmi2GetBooleanStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2Boolean) -> Status;
+            fn fmi2GetStringStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2String) -> Status;
             fn fmi2GetDirectionalDerivative(
                 c: Fmi2Component,
                 u: *const Vr,
@@ -126,7 +170,7 @@ macro_rules! linked_api {
                 nz: usize,
                 dz: *const f64,
                 du: *mut f64,
-            ) -> Fmi2Status;
+            ) -> Status;
         }
         $crate::Api {
             get_types_platform: fmi2GetTypesPlatform,
@@ -218,5 +262,34 @@ impl Loaded {
             get_directional_derivative: symbol!(lib, b"fmi2GetDirectionalDerivative"),
         };
         Ok(Loaded { api, _library: lib })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_the_six_defined_statuses_are_known() {
+        for (raw, name) in [
+            "fmi2OK",
+            "fmi2Warning",
+            "fmi2Discard",
+            "fmi2Error",
+            "fmi2Fatal",
+            "fmi2Pending",
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let s = Status(raw as c_int);
+            assert_eq!(s.known().map(Fmi2Status::name), Some(name));
+            assert_eq!(format!("{s:?}"), name);
+        }
+        for raw in [-1, 6, 42, c_int::MAX] {
+            assert_eq!(Status(raw).known(), None);
+            assert_eq!(format!("{:?}", Status(raw)), format!("invalid fmi2Status {raw}"));
+        }
+        assert!(Status(3) == Fmi2Status::Error && Status(3) != Fmi2Status::Ok);
     }
 }

@@ -7,7 +7,7 @@ pub mod api;
 pub mod logger;
 pub mod unpack;
 
-pub use api::{Api, Loaded, Vr};
+pub use api::{Api, Loaded, Status, Vr};
 pub use logger::{Callbacks, LoggerKind, Record};
 pub use unpack::Unpacked;
 

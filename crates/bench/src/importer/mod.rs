@@ -5,7 +5,7 @@
 use fmi2_build::ModelDescription;
 pub use fmi2_import::fmi2_types::{FMI2_CO_SIMULATION as CO_SIMULATION, FMI2_MODEL_EXCHANGE as MODEL_EXCHANGE};
 use fmi2_import::fmi2_types::{Fmi2Component, Fmi2Status, Fmi2Type};
-use fmi2_import::{Api, Callbacks, Loaded, LoggerKind, Record, Unpacked};
+use fmi2_import::{Api, Callbacks, Loaded, LoggerKind, Record, Status, Unpacked};
 use std::ffi::{CString, c_int, c_void};
 use std::path::Path;
 use std::sync::Arc;
@@ -156,14 +156,16 @@ impl Instance {
         self.callbacks.records()
     }
 
-    fn check(&self, function: &'static str, status: Fmi2Status) -> Result<(), CallError> {
-        if matches!(status, Fmi2Status::Ok | Fmi2Status::Warning) {
+    /// fmi2OK and fmi2Warning pass; anything else, including a value the standard does not
+    /// define (a foreign FMU's bug), is an error carrying the FMU's last messages.
+    fn check(&self, function: &'static str, status: Status) -> Result<(), CallError> {
+        if matches!(status.known(), Some(Fmi2Status::Ok | Fmi2Status::Warning)) {
             return Ok(());
         }
         let log = self.callbacks.last_messages(3);
         Err(CallError {
             function,
-            status: status as i32,
+            status: status.0,
             log,
         })
     }
