@@ -34,13 +34,13 @@
 //!
 //! With tau = 0 the load transfer is quasi-static: it depends on the accelerations, which
 //! depend on the forces, which depend on the loads, and this algebraic loop is solved by
-//! fixed-point iteration in every right-hand-side evaluation (a contraction: the gain is about mu h / L < 0.3).
-//! The iteration is accelerated (Anderson mixing of depth 1, which is exact for an affine
-//! map) and, inside a step, starts from the accelerations of the previous RK4 stage; the
-//! stopping rule (a pass that changes the accelerations by less than 1e-7 m/s^2) and
-//! what is reported at the fixed point are those of the plain iteration. The solve at
-//! the current state (outputs and sensors) always starts from zero, so the outputs are a
-//! function of the state and the held inputs alone.
+//! fixed-point iteration in every right-hand-side evaluation (a contraction: the gain is
+//! about mu h / L < 0.3). The iteration is accelerated (Anderson mixing of depth 1, which
+//! is exact for an affine map) and, inside a step, starts from the accelerations of the
+//! previous RK4 stage; the stopping rule (a pass that changes the accelerations by less
+//! than 1e-7 m/s^2) and what is reported at the fixed point are those of the plain
+//! iteration. The solve at the current state (outputs and sensors) always starts from
+//! zero, so the outputs are a function of the state and the held inputs alone.
 
 use super::io::{MAX_SUBSTEPS, PlantInputs, PlantOutputs, StepError};
 use super::loads::normal_loads;
