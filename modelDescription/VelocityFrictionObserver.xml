@@ -367,7 +367,7 @@
       <Real unit="m2/s3" start="0.05"/>
     </ScalarVariable>
     <!-- 62 -->
-    <ScalarVariable name="ekfProcessNoise_vy" valueReference="241" causality="parameter" variability="fixed" description="EKF process noise density of vy">
+    <ScalarVariable name="ekfProcessNoise_vy" valueReference="241" causality="parameter" variability="fixed" description="EKF process noise density of vy: how far the kinematic integration vy' = ay - r vx may drift (the default assumes an ay free of roll, bank and bias)">
       <Real unit="m2/s3" start="0.001"/>
     </ScalarVariable>
     <!-- 63 -->

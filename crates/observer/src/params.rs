@@ -81,7 +81,10 @@ pub struct Params {
     pub mu_init_std: f64,
     /// EKF process noise density of vx (accelerometer error), (m/s)^2/s.
     pub ekf_q_vx_m2ps3: f64,
-    /// EKF process noise density of vy, (m/s)^2/s.
+    /// EKF process noise density of vy, (m/s)^2/s: how far the kinematic integration
+    /// `vy' = ay - r vx` may drift. The default 0.001 (a white ay error of 3 mg/sqrt(Hz))
+    /// lets the kinematics hold vy where the tire model alone cannot, e.g. after a road
+    /// change; it assumes an ay free of roll, bank and bias (docs/bench-results.md).
     pub ekf_q_vy_m2ps3: f64,
     /// EKF process noise density of mu (how fast the road may change), 1/s.
     pub ekf_q_mu_1ps: f64,
