@@ -94,6 +94,9 @@
     <Unit name="N2.s">
       <BaseUnit kg="2" m="2" s="-3"/>
     </Unit>
+    <Unit name="m2/s5">
+      <BaseUnit m="2" s="-5"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="ObserverMode">
@@ -430,6 +433,18 @@
     <ScalarVariable name="useWheelSpeed_rr" valueReference="233" causality="parameter" variability="fixed" description="Whether the rear-right wheel speed feeds the velocity correction (default: the non-driven front axle)">
       <Boolean start="false"/>
     </ScalarVariable>
+    <!-- 78 -->
+    <ScalarVariable name="ekfAyBiasInitStd" valueReference="255" causality="parameter" variability="fixed" description="Prior standard deviation of a constant lateral-accelerometer offset (sensor bias, or gravity from body roll or road bank); greater than 0 makes the offset a fourth EKF state, 0 (default) keeps the three-state filter">
+      <Real unit="m/s2" start="0" min="0"/>
+    </ScalarVariable>
+    <!-- 79 -->
+    <ScalarVariable name="ekfProcessNoise_ayBias" valueReference="256" causality="parameter" variability="fixed" description="Process noise density of the lateral-accelerometer offset (how fast it may drift), used when ekfAyBiasInitStd is greater than 0">
+      <Real unit="m2/s5" start="0.0001" min="0"/>
+    </ScalarVariable>
+    <!-- 80 -->
+    <ScalarVariable name="ay_bias_est" valueReference="117" causality="output" variability="continuous" description="Estimated constant offset of the lateral accelerometer (0 unless ekfAyBiasInitStd is greater than 0)">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -450,6 +465,7 @@
       <Unknown index="30"/>
       <Unknown index="31"/>
       <Unknown index="32"/>
+      <Unknown index="80"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="16"/>
@@ -469,6 +485,7 @@
       <Unknown index="30"/>
       <Unknown index="31"/>
       <Unknown index="32"/>
+      <Unknown index="80"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -92,6 +92,8 @@ pub fn params_from(values: &Values) -> Params {
         ekf_q_vx_m2ps3: r(real::EKFPROCESSNOISE_VX),
         ekf_q_vy_m2ps3: r(real::EKFPROCESSNOISE_VY),
         ekf_q_mu_1ps: r(real::EKFPROCESSNOISE_MU),
+        ekf_ay_bias_init_std_mps2: r(real::EKFAYBIASINITSTD),
+        ekf_q_ay_bias_m2ps5: r(real::EKFPROCESSNOISE_AYBIAS),
         ekf_q_mu_inconsistent_1ps: r(real::EKFPROCESSNOISE_MUINCONSISTENT),
         ekf_r_vx_m2s: r(real::EKFMEASNOISE_VX),
         ekf_r_fy_n2s: r(real::EKFMEASNOISE_FY),
@@ -135,6 +137,7 @@ fn write_outputs(values: &mut Values, e: &Estimate) {
     v[real::MU_LOWER] = e.mu_lower;
     v[real::MU_UPPER] = e.mu_upper;
     v[real::EXCITATION] = e.excitation;
+    v[real::AY_BIAS_EST] = e.ay_bias_mps2;
     values.boolean[boolean::MU_INFORMED] = e.mu_informed;
 }
 

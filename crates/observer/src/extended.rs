@@ -1,7 +1,14 @@
-//! Extended mode: an EKF on x = [vx, vy, mu] whose measurements are the wheel-speed vx and
-//! the front- and rear-axle lateral forces (observer.md, defect 3).
+//! Extended mode: an EKF on x = [vx, vy, mu, b] whose measurements are the wheel-speed vx
+//! and the front- and rear-axle lateral forces (observer.md, defect 3). b is a constant
+//! offset of the lateral accelerometer; it is estimated only when
+//! `ekf_ay_bias_init_std_mps2 > 0` (otherwise its variance is 0 and it stays 0, which is
+//! exactly the three-state filter).
 //!
-//! Process (eq 1, mu' = 0 + random walk):  vx' = r vy + ax,  vy' = -r vx + ay.
+//! Process (eq 1, mu' = 0 + random walk, b' = 0 + random walk):
+//! vx' = r vy + ax,  vy' = -r vx + (ay - b).
+//! The measured M1 contains m ay, hence m b: the model side of the M1 residual is
+//! M1(vx, vy, mu) + m b. The yaw-moment residual does not see b, which is what separates
+//! an offset from a lateral velocity.
 //! Measurements:
 //!   * vx from the selected wheels by exact rolling kinematics (`wheel_speed_vx_exact_mps`);
 //!   * M1 = m ay - sum Fx sin d and M2 = Iz r' - sum (x sin d - y cos d) Fx, with r'
@@ -68,75 +75,80 @@ pub fn wheel_speed_vx_mps(p: &Params, geo: &Geometry, inp: &Inputs, steer: &Stee
     sum * geo.inv_velocity_wheels
 }
 
-type Vec3 = [f64; 3];
-type Mat3 = [[f64; 3]; 3];
+const N: usize = 4;
+type Vec4 = [f64; N];
+type Mat4 = [[f64; N]; N];
 
-fn dot(a: &Vec3, b: &Vec3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+fn dot(a: &Vec4, b: &Vec4) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
 }
 
-fn mat_vec(m: &Mat3, v: &Vec3) -> Vec3 {
-    [dot(&m[0], v), dot(&m[1], v), dot(&m[2], v)]
+fn mat_vec(m: &Mat4, v: &Vec4) -> Vec4 {
+    [dot(&m[0], v), dot(&m[1], v), dot(&m[2], v), dot(&m[3], v)]
 }
 
-/// P -> Phi P Phi' + Q h for Phi = [[1, a, 0], [b, 1, 0], [0, 0, 1]] (written out: the
-/// generic 3x3 products were a third of the cycle's cost).
-fn predict_covariance(cov: &mut Mat3, a: f64, b: f64, q_h: &Vec3) {
+/// P -> Phi P Phi' + Q h for Phi = [[1, a, 0, 0], [b, 1, 0, c], [0, 0, 1, 0], [0, 0, 0, 1]]
+/// (written out: the generic products were a third of the cycle's cost).
+fn predict_covariance(cov: &mut Mat4, a: f64, b: f64, c: f64, q_h: &Vec4) {
     let p = *cov;
     // rows of Phi P
-    let m0 = [p[0][0] + a * p[1][0], p[0][1] + a * p[1][1], p[0][2] + a * p[1][2]];
-    let m1 = [b * p[0][0] + p[1][0], b * p[0][1] + p[1][1], b * p[0][2] + p[1][2]];
-    let m2 = p[2];
+    let m0: Vec4 = std::array::from_fn(|k| p[0][k] + a * p[1][k]);
+    let m1: Vec4 = std::array::from_fn(|k| b * p[0][k] + p[1][k] + c * p[3][k]);
+    let (m2, m3) = (p[2], p[3]);
     let p00 = m0[0] + a * m0[1] + q_h[0];
-    let p01 = b * m0[0] + m0[1];
-    let p02 = m0[2];
-    let p11 = b * m1[0] + m1[1] + q_h[1];
-    let p12 = m1[2];
-    let p22 = m2[2] + q_h[2];
-    *cov = [[p00, p01, p02], [p01, p11, p12], [p02, p12, p22]];
+    let p01 = b * m0[0] + m0[1] + c * m0[3];
+    let p11 = b * m1[0] + m1[1] + c * m1[3] + q_h[1];
+    let (p02, p03, p12, p13) = (m0[2], m0[3], m1[2], m1[3]);
+    let (p22, p23, p33) = (m2[2] + q_h[2], m2[3], m3[3] + q_h[3]);
+    *cov = [
+        [p00, p01, p02, p03],
+        [p01, p11, p12, p13],
+        [p02, p12, p22, p23],
+        [p03, p13, p23, p33],
+    ];
 }
 
-fn scalar_update(x: &mut Vec3, cov: &mut Mat3, h: &Vec3, innovation: f64, r_discrete: f64, mask: &[bool; 3]) {
+fn scalar_update(x: &mut Vec4, cov: &mut Mat4, h: &Vec4, innovation: f64, r_discrete: f64, mask: &[bool; N]) {
     let ph = mat_vec(cov, h);
     // for a positive semi-definite P the innovation variance is >= r; the floor keeps a
     // covariance damaged by a foreign state from dividing by ~0
     let inv_s = 1.0 / (dot(h, &ph) + r_discrete).max(r_discrete);
-    let mut k = [ph[0] * inv_s, ph[1] * inv_s, ph[2] * inv_s];
+    let mut k: Vec4 = std::array::from_fn(|i| ph[i] * inv_s);
     if mask.iter().all(|&m| m) {
         // optimal gain: P+ = P - P h h' P / s (symmetric by construction)
-        for i in 0..3 {
+        for i in 0..N {
             x[i] += k[i] * innovation;
-            for j in 0..3 {
+            for j in 0..N {
                 cov[i][j] -= k[i] * ph[j];
             }
         }
         return;
     }
-    for j in 0..3 {
+    for j in 0..N {
         if !mask[j] {
             k[j] = 0.0;
         }
         x[j] += k[j] * innovation;
     }
     // Joseph form for the masked (suboptimal) gain: (I - k h') P (I - k h')' + k r k'
-    let mut a = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
+    let mut a = [[0.0; N]; N];
+    for i in 0..N {
+        for j in 0..N {
             a[i][j] = f64::from(u8::from(i == j)) - k[i] * h[j];
         }
     }
-    let mut ap = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            ap[i][j] = a[i][0] * cov[0][j] + a[i][1] * cov[1][j] + a[i][2] * cov[2][j];
+    let mut ap = [[0.0; N]; N];
+    for i in 0..N {
+        for j in 0..N {
+            ap[i][j] = a[i][0] * cov[0][j] + a[i][1] * cov[1][j] + a[i][2] * cov[2][j] + a[i][3] * cov[3][j];
         }
     }
-    for i in 0..3 {
-        for j in 0..3 {
+    for i in 0..N {
+        for j in 0..N {
             cov[i][j] = dot(&ap[i], &a[j]) + k[i] * k[j] * r_discrete;
         }
     }
-    for i in 0..3 {
+    for i in 0..N {
         for j in 0..i {
             let m = 0.5 * (cov[i][j] + cov[j][i]);
             cov[i][j] = m;
@@ -152,18 +164,32 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let fz_n = &held.fz_n;
     let r = inp.yaw_rate_radps;
     let low_speed = st.vx_mps < p.vx_min_mps;
-    let mut x = [st.vx_mps, st.vy_mps, st.mu];
+    let bias_on = p.ekf_ay_bias_init_std_mps2 > 0.0;
+    let mut x = [st.vx_mps, st.vy_mps, st.mu, st.ay_bias_mps2];
     let mut cov = st.cov;
 
     // predict (explicit Euler; h r is tiny, so the transition is accurate to O(h^2))
-    let vy_rate = if low_speed { 0.0 } else { -r * x[0] + inp.ay_mps2 };
+    let vy_rate = if low_speed {
+        0.0
+    } else {
+        -r * x[0] + (inp.ay_mps2 - x[3])
+    };
     x[0] += h_s * (r * x[1] + inp.ax_mps2);
     x[1] += h_s * vy_rate;
     let vy_coupling = if low_speed { 0.0 } else { -h_s * r };
-    let q_h = [p.ekf_q_vx_m2ps3 * h_s, p.ekf_q_vy_m2ps3 * h_s, p.ekf_q_mu_1ps * h_s];
-    predict_covariance(&mut cov, h_s * r, vy_coupling, &q_h);
+    let bias_coupling = if low_speed || !bias_on { 0.0 } else { -h_s };
+    let q_bias = if bias_on { p.ekf_q_ay_bias_m2ps5 * h_s } else { 0.0 };
+    let q_h = [
+        p.ekf_q_vx_m2ps3 * h_s,
+        p.ekf_q_vy_m2ps3 * h_s,
+        p.ekf_q_mu_1ps * h_s,
+        q_bias,
+    ];
+    predict_covariance(&mut cov, h_s * r, vy_coupling, bias_coupling, &q_h);
 
-    let mut mask = [true, !low_speed, false];
+    // Without the offset state its variance is 0, so its gain is 0 whatever the mask says;
+    // `true` then keeps the optimal-gain path of the three-state filter.
+    let mut mask = [true, !low_speed, false, !(bias_on && low_speed)];
     // One linearization at the prediction serves all three updates; later ones see the
     // earlier corrections to first order. This also keeps the tire model off the
     // critical path of the vx update.
@@ -175,7 +201,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     scalar_update(
         &mut x,
         &mut cov,
-        &[1.0, 0.0, 0.0],
+        &[1.0, 0.0, 0.0, 0.0],
         vx_innovation,
         p.ekf_r_vx_m2s * step.inv_h,
         &mask,
@@ -185,14 +211,19 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         mask[2] = is_excited(p, &model, x_lin[2]);
         let (m1, m2) = measured_generalized_forces(p, st);
         let (yf_meas, yr_meas) = to_axles(geo, m1, m2);
-        let (yf_pred, yr_pred) = to_axles(geo, model.m1_n, model.m2_nm);
-        let mut hf = [0.0; 3];
-        let mut hr = [0.0; 3];
+        let (yf_model, yr_model) = to_axles(geo, model.m1_n, model.m2_nm);
+        let mut hf = [0.0; N];
+        let mut hr = [0.0; N];
         for k in 0..3 {
             let (f, rr) = to_axles(geo, model.dm1[k], model.dm2[k]);
             hf[k] = f;
             hr[k] = rr;
         }
+        // the offset enters the measured M1 as m b
+        if bias_on {
+            (hf[3], hr[3]) = to_axles(geo, p.m_kg, 0.0);
+        }
+        let (yf_pred, yr_pred) = (yf_model + hf[3] * x_lin[3], yr_model + hr[3] * x_lin[3]);
         let innovations = [yf_meas - yf_pred, yr_meas - yr_pred];
         let densities = [axle_noise_density(p, yf_pred), axle_noise_density(p, yr_pred)];
         // squared normalized mean innovation: the std of white noise of this density
@@ -208,7 +239,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
             let excess = worst_sq / limit_sq - 1.0;
             cov[2][2] += h_s * p.ekf_q_mu_inconsistent_1ps * excess;
         }
-        let moved = |x: &Vec3| [x[0] - x_lin[0], x[1] - x_lin[1], x[2] - x_lin[2]];
+        let moved = |x: &Vec4| -> Vec4 { std::array::from_fn(|k| x[k] - x_lin[k]) };
         let yf_now = innovations[0] - dot(&hf, &moved(&x));
         scalar_update(&mut x, &mut cov, &hf, yf_now, densities[0] * step.inv_h, &mask);
         let yr_now = innovations[1] - dot(&hr, &moved(&x));
@@ -219,7 +250,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let mu_var_cap = p.mu_init_std * p.mu_init_std;
     if cov[2][2] > mu_var_cap {
         let scale = (mu_var_cap / cov[2][2]).sqrt();
-        for j in 0..3 {
+        for j in 0..N {
             cov[2][j] *= scale;
             cov[j][2] *= scale;
         }
@@ -227,5 +258,6 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     st.vx_mps = x[0];
     st.vy_mps = x[1];
     st.mu = project_mu(p, geo, x[2], st.accel_filter.y);
+    st.ay_bias_mps2 = x[3];
     st.cov = cov;
 }

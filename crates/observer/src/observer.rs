@@ -36,6 +36,8 @@ pub struct Estimate {
     pub mu_upper: f64,
     pub mu_informed: bool,
     pub excitation: f64,
+    /// Estimated lateral-accelerometer offset (0 unless the EKF estimates it).
+    pub ay_bias_mps2: f64,
 }
 
 /// Velocity and friction observer (one of the two modes of `Params::mode`).
@@ -190,10 +192,12 @@ impl Observer {
         st.vy_mps = 0.0;
         st.mu = p.mu_init;
         st.cov = [
-            [extended::VX_INIT_STD_MPS.powi(2), 0.0, 0.0],
-            [0.0, extended::VY_INIT_STD_MPS.powi(2), 0.0],
-            [0.0, 0.0, p.mu_init_std * p.mu_init_std],
+            [extended::VX_INIT_STD_MPS.powi(2), 0.0, 0.0, 0.0],
+            [0.0, extended::VY_INIT_STD_MPS.powi(2), 0.0, 0.0],
+            [0.0, 0.0, p.mu_init_std * p.mu_init_std, 0.0],
+            [0.0, 0.0, 0.0, p.ekf_ay_bias_init_std_mps2.powi(2)],
         ];
+        st.ay_bias_mps2 = 0.0;
         let fx = &held.fx;
         st.yaw_filter = SecondOrderLowPass::settled(inp.yaw_rate_radps);
         st.lateral_filter = SecondOrderLowPass::settled(p.m_kg * inp.ay_mps2 - fx.lateral_static_n);
@@ -313,6 +317,7 @@ impl Observer {
                 mu_upper: p.mu_max,
                 mu_informed: false,
                 excitation: 0.0,
+                ay_bias_mps2: 0.0,
             };
         }
         let inp = &st.last_inputs;
@@ -340,6 +345,7 @@ impl Observer {
             mu_upper,
             mu_informed: st.vx_mps >= p.vx_min_mps && exc >= p.excitation_threshold,
             excitation: exc,
+            ay_bias_mps2: st.ay_bias_mps2,
         }
     }
 }

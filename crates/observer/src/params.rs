@@ -88,6 +88,12 @@ pub struct Params {
     pub ekf_q_vy_m2ps3: f64,
     /// EKF process noise density of mu (how fast the road may change), 1/s.
     pub ekf_q_mu_1ps: f64,
+    /// Prior standard deviation of a constant lateral-accelerometer offset (sensor bias, or
+    /// the gravity of body roll or road bank). > 0 adds the offset as a fourth EKF state;
+    /// 0 (the default) keeps the three-state filter.
+    pub ekf_ay_bias_init_std_mps2: f64,
+    /// Process noise density of that offset (how fast it may drift), (m/s^2)^2/s.
+    pub ekf_q_ay_bias_m2ps5: f64,
     /// Extra mu process noise density per unit of excess inconsistency (see
     /// `extended::INCONSISTENCY_SIGMAS`), 1/s.
     pub ekf_q_mu_inconsistent_1ps: f64,
@@ -145,6 +151,8 @@ impl Default for Params {
             ekf_q_vx_m2ps3: 0.05,
             ekf_q_vy_m2ps3: 0.001,
             ekf_q_mu_1ps: 1.0e-2,
+            ekf_ay_bias_init_std_mps2: 0.0,
+            ekf_q_ay_bias_m2ps5: 1.0e-4,
             ekf_q_mu_inconsistent_1ps: 0.02,
             ekf_r_vx_m2s: 0.01,
             ekf_r_fy_n2s: 100.0,
@@ -251,6 +259,8 @@ impl Params {
         non_negative("ekf_q_vy_m2ps3", self.ekf_q_vy_m2ps3)?;
         non_negative("ekf_q_mu_1ps", self.ekf_q_mu_1ps)?;
         non_negative("ekf_q_mu_inconsistent_1ps", self.ekf_q_mu_inconsistent_1ps)?;
+        non_negative("ekf_ay_bias_init_std_mps2", self.ekf_ay_bias_init_std_mps2)?;
+        non_negative("ekf_q_ay_bias_m2ps5", self.ekf_q_ay_bias_m2ps5)?;
         positive("ekf_r_vx_m2s", self.ekf_r_vx_m2s)?;
         positive("ekf_r_fy_n2s", self.ekf_r_fy_n2s)?;
         non_negative("model_error_rel", self.model_error_rel)?;

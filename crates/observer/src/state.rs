@@ -19,8 +19,11 @@ pub struct State {
     pub(crate) vx_mps: f64,
     pub(crate) vy_mps: f64,
     pub(crate) mu: f64,
-    /// EKF covariance of (vx, vy, mu); extended mode only, unused in paper mode
-    pub(crate) cov: [[f64; 3]; 3],
+    /// EKF covariance of (vx, vy, mu, ay offset); extended mode only, unused in paper mode
+    pub(crate) cov: [[f64; 4]; 4],
+    /// estimated constant offset of the lateral accelerometer, m/s^2 (extended mode with
+    /// `ekf_ay_bias_init_std_mps2 > 0`; stays 0 otherwise)
+    pub(crate) ay_bias_mps2: f64,
     pub(crate) wheels: [WheelObserverState; 4],
     /// yaw rate; its `dy` is the filtered yaw acceleration
     pub(crate) yaw_filter: SecondOrderLowPass,
@@ -43,11 +46,12 @@ pub struct State {
 }
 
 const MAGIC: [u8; 4] = *b"VFOS";
-const VERSION: u16 = 1;
+// Version 2: the EKF got the lateral-accelerometer offset (4x4 covariance, one more f64).
+const VERSION: u16 = 2;
 const HEADER_LEN: usize = 4 + 2 + 4;
-/// f64 fields: vx, vy, mu (3), cov (9), wheels (8), five 2nd-order filters (10), |a| filter
-/// (1), mu-rate filter (1), innovation filters (2), last inputs (15).
-const N_F64: usize = 3 + 9 + 8 + 10 + 1 + 1 + 2 + 15;
+/// f64 fields: vx, vy, mu (3), cov (16), wheels (8), five 2nd-order filters (10), |a| filter
+/// (1), mu-rate filter (1), innovation filters (2), last inputs (15), ay offset (1).
+const N_F64: usize = 3 + 16 + 8 + 10 + 1 + 1 + 2 + 15 + 1;
 const PAYLOAD_LEN: usize = 1 + 8 * N_F64;
 
 /// Why bytes are not a `State`.
@@ -132,6 +136,7 @@ impl State {
             f(&mut i.omega_radps[k]);
             f(&mut i.torque_nm[k]);
         }
+        f(&mut self.ay_bias_mps2);
     }
 
     /// Versioned encoding; `from_bytes(&s.to_bytes()) == Ok(s)` bit for bit.
@@ -207,9 +212,9 @@ impl State {
         if st.mu <= 0.0 {
             return Err(DecodeError::InvalidValue { index: 3 });
         }
-        for i in 0..3 {
+        for i in 0..4 {
             if st.cov[i][i] < 0.0 {
-                return Err(DecodeError::InvalidValue { index: 4 + 4 * i });
+                return Err(DecodeError::InvalidValue { index: 4 + 5 * i });
             }
         }
         Ok(st)
@@ -217,7 +222,17 @@ impl State {
 
     /// EKF covariance of (vx, vy, mu) (extended mode; the seed value in paper mode).
     pub fn covariance(&self) -> [[f64; 3]; 3] {
-        self.cov
+        let c = &self.cov;
+        [
+            [c[0][0], c[0][1], c[0][2]],
+            [c[1][0], c[1][1], c[1][2]],
+            [c[2][0], c[2][1], c[2][2]],
+        ]
+    }
+
+    /// Estimated offset of the lateral accelerometer, m/s^2 (0 unless the EKF estimates it).
+    pub fn ay_bias_mps2(&self) -> f64 {
+        self.ay_bias_mps2
     }
 
     /// Whether the first step has seeded the estimates yet.

@@ -1,0 +1,84 @@
+//! The lateral-accelerometer offset state of the extended EKF (`ekf_ay_bias_init_std_mps2`),
+//! against the synthetic truth with a constant offset added to the ay signal: straight
+//! driving first (where the offset is all there is), then a steady left turn.
+mod support;
+
+use observer::{Observer, ObserverMode, Params};
+use support::*;
+
+const ONSET_S: f64 = 3.0;
+const DURATION_S: f64 = 10.0;
+
+struct Outcome {
+    bias_end: f64,
+    vy_rmse: f64,
+    mu_err_end: f64,
+}
+
+fn run_with_offset(offset_mps2: f64, bias_prior_std: f64) -> Outcome {
+    let base = Params::default();
+    let steer = steer_for_use(&base, 0.85, 0.7);
+    let p = Params {
+        mode: ObserverMode::Extended,
+        ekf_ay_bias_init_std_mps2: bias_prior_std,
+        ..base
+    };
+    let mut obs = Observer::new(p).unwrap();
+    let mut truth = Truth::new(
+        p,
+        0.85,
+        SPEED_80_KMH_MPS,
+        Steer {
+            onset_s: ONSET_S,
+            ramp_s: 0.3,
+            target_rad: steer,
+        },
+    );
+    let (mut sq, mut n) = (0.0, 0);
+    let n_steps = (DURATION_S / SAMPLE_S).round() as usize;
+    let mut last = None;
+    for _ in 0..n_steps {
+        let s = truth.advance();
+        let mut inp = s.inputs;
+        inp.ay_mps2 += offset_mps2;
+        obs.step(&inp, SAMPLE_S).unwrap();
+        let e = obs.estimate();
+        if s.t >= 1.0 {
+            sq += (e.vy_mps - s.state.vy).powi(2);
+            n += 1;
+        }
+        last = Some((e, s.mu));
+    }
+    let (e, mu) = last.unwrap();
+    Outcome {
+        bias_end: e.ay_bias_mps2,
+        vy_rmse: (sq / f64::from(n)).sqrt(),
+        mu_err_end: e.mu - mu,
+    }
+}
+
+#[test]
+fn the_offset_state_learns_a_constant_ay_offset_and_keeps_vy() {
+    let off = run_with_offset(0.3, 0.0);
+    let on = run_with_offset(0.3, 0.5);
+    println!(
+        "ay offset 0.3 m/s^2: without the offset state vy RMSE {:.3} m/s, mu error {:+.3}; \
+         with it b_hat {:.3} m/s^2, vy RMSE {:.3} m/s, mu error {:+.3}",
+        off.vy_rmse, off.mu_err_end, on.bias_end, on.vy_rmse, on.mu_err_end
+    );
+    assert_eq!(off.bias_end, 0.0, "without the state the offset stays exactly 0");
+    assert!((on.bias_end - 0.3).abs() < 0.05, "{}", on.bias_end);
+    assert!(on.vy_rmse < 0.5 * off.vy_rmse, "{} vs {}", on.vy_rmse, off.vy_rmse);
+}
+
+#[test]
+fn without_an_offset_the_state_stays_near_zero() {
+    let clean = run_with_offset(0.0, 0.5);
+    let reference = run_with_offset(0.0, 0.0);
+    println!(
+        "no offset: b_hat {:.4} m/s^2, vy RMSE {:.3} m/s (three-state filter {:.3} m/s)",
+        clean.bias_end, clean.vy_rmse, reference.vy_rmse
+    );
+    assert!(clean.bias_end.abs() < 0.05, "{}", clean.bias_end);
+    assert!(clean.vy_rmse < 0.1, "{}", clean.vy_rmse);
+}
