@@ -35,6 +35,11 @@ use crate::state::State;
 /// over many samples cannot make the filter trust the model beyond what it is worth.
 pub const MODEL_ERROR_CORR_S: f64 = 0.1;
 
+/// Driving straight, for learning the accelerometer offset: |yaw rate| and every steering
+/// angle below these.
+const STRAIGHT_YAW_RATE_RADPS: f64 = 0.01;
+const STRAIGHT_STEER_RAD: f64 = 0.005;
+
 /// Initial standard deviations of vx and vy after seeding.
 pub const VX_INIT_STD_MPS: f64 = 0.5;
 pub const VY_INIT_STD_MPS: f64 = 0.5;
@@ -167,6 +172,24 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let bias_on = p.ekf_ay_bias_init_std_mps2 > 0.0;
     let mut x = [st.vx_mps, st.vy_mps, st.mu, st.ay_bias_mps2];
     let mut cov = st.cov;
+    // The offset is learned only while driving straight, where nothing but an offset can
+    // explain a lateral acceleration. In a turn a slowly growing vy looks the same for
+    // seconds (a slide after a road change), and that must stay vy's and mu's: there the
+    // learned offset is applied as known, the filter is the three-state one on ay - b, and
+    // b's own variance is set aside (growing by its random walk) until the next straight.
+    let straight =
+        r.abs() < STRAIGHT_YAW_RATE_RADPS && inp.delta_rad.iter().all(|d| d.abs() < STRAIGHT_STEER_RAD);
+    let learn_bias = bias_on && straight && !low_speed;
+    let set_aside_bias_var = if bias_on && !learn_bias {
+        let var = cov[3][3];
+        for j in 0..N {
+            cov[3][j] = 0.0;
+            cov[j][3] = 0.0;
+        }
+        Some(var)
+    } else {
+        None
+    };
 
     // predict (explicit Euler; h r is tiny, so the transition is accurate to O(h^2))
     let vy_rate = if low_speed {
@@ -177,8 +200,8 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     x[0] += h_s * (r * x[1] + inp.ax_mps2);
     x[1] += h_s * vy_rate;
     let vy_coupling = if low_speed { 0.0 } else { -h_s * r };
-    let bias_coupling = if low_speed || !bias_on { 0.0 } else { -h_s };
-    let q_bias = if bias_on { p.ekf_q_ay_bias_m2ps5 * h_s } else { 0.0 };
+    let bias_coupling = if learn_bias { -h_s } else { 0.0 };
+    let q_bias = if learn_bias { p.ekf_q_ay_bias_m2ps5 * h_s } else { 0.0 };
     let q_h = [
         p.ekf_q_vx_m2ps3 * h_s,
         p.ekf_q_vy_m2ps3 * h_s,
@@ -187,9 +210,9 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     ];
     predict_covariance(&mut cov, h_s * r, vy_coupling, bias_coupling, &q_h);
 
-    // Without the offset state its variance is 0, so its gain is 0 whatever the mask says;
-    // `true` then keeps the optimal-gain path of the three-state filter.
-    let mut mask = [true, !low_speed, false, !(bias_on && low_speed)];
+    // With b's variance 0 (off, or set aside) its gain is 0 whatever the mask says; `true`
+    // then keeps the optimal-gain path of the three-state filter.
+    let mut mask = [true, !low_speed, false, true];
     // One linearization at the prediction serves all three updates; later ones see the
     // earlier corrections to first order. This also keeps the tire model off the
     // critical path of the vx update.
@@ -259,5 +282,8 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     st.vy_mps = x[1];
     st.mu = project_mu(p, geo, x[2], st.accel_filter.y);
     st.ay_bias_mps2 = x[3];
+    if let Some(var) = set_aside_bias_var {
+        cov[3][3] = var + p.ekf_q_ay_bias_m2ps5 * h_s;
+    }
     st.cov = cov;
 }
