@@ -7,8 +7,8 @@
 //! Process (eq 1, mu' = 0 + random walk, b' = 0 + random walk):
 //! vx' = r vy + ax,  vy' = -r vx + (ay - b).
 //! The measured M1 contains m ay, hence m b: the model side of the M1 residual is
-//! M1(vx, vy, mu) + m b. The yaw-moment residual does not see b, which is what separates
-//! an offset from a lateral velocity.
+//! M1(vx, vy, mu) + m b. b is learned only while driving straight and held as known in
+//! turns (see `step`).
 //! Measurements:
 //!   * vx from the selected wheels by exact rolling kinematics (`wheel_speed_vx_exact_mps`);
 //!   * M1 = m ay - sum Fx sin d and M2 = Iz r' - sum (x sin d - y cos d) Fx, with r'
@@ -177,8 +177,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     // seconds (a slide after a road change), and that must stay vy's and mu's: there the
     // learned offset is applied as known, the filter is the three-state one on ay - b, and
     // b's own variance is set aside (growing by its random walk) until the next straight.
-    let straight =
-        r.abs() < STRAIGHT_YAW_RATE_RADPS && inp.delta_rad.iter().all(|d| d.abs() < STRAIGHT_STEER_RAD);
+    let straight = r.abs() < STRAIGHT_YAW_RATE_RADPS && inp.delta_rad.iter().all(|d| d.abs() < STRAIGHT_STEER_RAD);
     let learn_bias = bias_on && straight && !low_speed;
     let set_aside_bias_var = if bias_on && !learn_bias {
         let var = cov[3][3];
