@@ -434,7 +434,7 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- 78 -->
-    <ScalarVariable name="ekfAyBiasInitStd" valueReference="255" causality="parameter" variability="fixed" description="Prior standard deviation of a constant lateral-accelerometer offset (sensor bias, or gravity from body roll or road bank); greater than 0 makes the offset a fourth EKF state, 0 (default) keeps the three-state filter">
+    <ScalarVariable name="ekfAyBiasInitStd" valueReference="255" causality="parameter" variability="fixed" description="Prior standard deviation of a constant lateral-accelerometer offset (sensor bias, or gravity from body roll or road bank); greater than 0 makes the offset a fourth EKF state, learned while driving straight and applied in turns; 0 (default) keeps the three-state filter">
       <Real unit="m/s2" start="0" min="0"/>
     </ScalarVariable>
     <!-- 79 -->

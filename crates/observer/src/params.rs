@@ -89,8 +89,9 @@ pub struct Params {
     /// EKF process noise density of mu (how fast the road may change), 1/s.
     pub ekf_q_mu_1ps: f64,
     /// Prior standard deviation of a constant lateral-accelerometer offset (sensor bias, or
-    /// the gravity of body roll or road bank). > 0 adds the offset as a fourth EKF state;
-    /// 0 (the default) keeps the three-state filter.
+    /// the gravity of body roll or road bank). > 0 adds the offset as a fourth EKF state,
+    /// learned while driving straight and applied as known in turns; 0 (the default) keeps
+    /// the three-state filter (it needs enough straight driving first, docs/bench-results.md).
     pub ekf_ay_bias_init_std_mps2: f64,
     /// Process noise density of that offset (how fast it may drift), (m/s^2)^2/s.
     pub ekf_q_ay_bias_m2ps5: f64,
