@@ -82,3 +82,41 @@ fn without_an_offset_the_state_stays_near_zero() {
     assert!(clean.bias_end.abs() < 0.05, "{}", clean.bias_end);
     assert!(clean.vy_rmse < 0.1, "{}", clean.vy_rmse);
 }
+
+#[test]
+fn a_learned_offset_survives_a_state_round_trip_bit_for_bit() {
+    let p = Params {
+        mode: ObserverMode::Extended,
+        ekf_ay_bias_init_std_mps2: 0.5,
+        ..Params::default()
+    };
+    let steer = Steer {
+        onset_s: 1.0,
+        ramp_s: 0.3,
+        target_rad: 0.03,
+    };
+    let mut truth = Truth::new(p, 0.85, SPEED_80_KMH_MPS, steer);
+    let mut obs = Observer::new(p).unwrap();
+    let mut samples = Vec::new();
+    for _ in 0..3000 {
+        let mut inp = truth.advance().inputs;
+        inp.ay_mps2 += 0.2;
+        samples.push(inp);
+    }
+    for inp in &samples[..1500] {
+        obs.step(inp, SAMPLE_S).unwrap();
+    }
+    let bytes = obs.state().to_bytes();
+    let mut restored = Observer::new(p).unwrap();
+    restored.set_state(observer::State::from_bytes(&bytes).unwrap());
+    assert!(
+        obs.state().ay_bias_mps2() > 0.1,
+        "learned {}",
+        obs.state().ay_bias_mps2()
+    );
+    for inp in &samples[1500..] {
+        obs.step(inp, SAMPLE_S).unwrap();
+        restored.step(inp, SAMPLE_S).unwrap();
+    }
+    assert_eq!(obs.state().to_bytes(), restored.state().to_bytes());
+}
