@@ -17,43 +17,27 @@ struct Outcome {
 
 fn run_with_offset(offset_mps2: f64, bias_prior_std: f64) -> Outcome {
     let base = Params::default();
-    let steer = steer_for_use(&base, 0.85, 0.7);
-    let p = Params {
-        mode: ObserverMode::Extended,
-        ekf_ay_bias_init_std_mps2: bias_prior_std,
-        ..base
-    };
-    let mut obs = Observer::new(p).unwrap();
-    let mut truth = Truth::new(
-        p,
+    let mut sc = Scenario::new(
+        ObserverMode::Extended,
         0.85,
-        SPEED_80_KMH_MPS,
-        Steer {
-            onset_s: ONSET_S,
-            ramp_s: 0.3,
-            target_rad: steer,
+        steer_for_use(&base, 0.85, 0.7),
+        base.mu_init,
+    );
+    sc.onset_s = ONSET_S;
+    sc.duration_s = DURATION_S;
+    sc.ay_offset_mps2 = offset_mps2;
+    let rec = run(
+        &sc,
+        Params {
+            ekf_ay_bias_init_std_mps2: bias_prior_std,
+            ..base
         },
     );
-    let (mut sq, mut n) = (0.0, 0);
-    let n_steps = (DURATION_S / SAMPLE_S).round() as usize;
-    let mut last = None;
-    for _ in 0..n_steps {
-        let s = truth.advance();
-        let mut inp = s.inputs;
-        inp.ay_mps2 += offset_mps2;
-        obs.step(&inp, SAMPLE_S).unwrap();
-        let e = obs.estimate();
-        if s.t >= 1.0 {
-            sq += (e.vy_mps - s.state.vy).powi(2);
-            n += 1;
-        }
-        last = Some((e, s.mu));
-    }
-    let (e, mu) = last.unwrap();
+    let last = rec.last().unwrap();
     Outcome {
-        bias_end: e.ay_bias_mps2,
-        vy_rmse: (sq / f64::from(n)).sqrt(),
-        mu_err_end: e.mu - mu,
+        bias_end: last.est.ay_bias_mps2,
+        vy_rmse: metrics(&rec, ONSET_S).vy_rmse,
+        mu_err_end: last.est.mu - last.mu,
     }
 }
 

@@ -320,6 +320,8 @@ pub struct Scenario {
     pub noise_mask: u32,
     pub onset_s: f64,
     pub duration_s: f64,
+    /// constant offset added to the ay signal the observer sees (a biased sensor)
+    pub ay_offset_mps2: f64,
 }
 
 impl Scenario {
@@ -334,6 +336,7 @@ impl Scenario {
             noise_mask: NOISE_ALL,
             onset_s: 0.5,
             duration_s: 8.5,
+            ay_offset_mps2: 0.0,
         }
     }
 }
@@ -360,11 +363,12 @@ pub fn run(sc: &Scenario, params: Params) -> Vec<Record> {
     let mut out = Vec::with_capacity(n);
     for _ in 0..n {
         let s = tr.advance();
-        let inp = if sc.noise_peak > 0.0 {
+        let mut inp = if sc.noise_peak > 0.0 {
             add_noise_on(&s.inputs, &mut rng, sc.noise_peak, sc.noise_mask)
         } else {
             s.inputs
         };
+        inp.ay_mps2 += sc.ay_offset_mps2;
         obs.step(&inp, SAMPLE_S).expect("finite inputs");
         out.push(Record {
             t: s.t,
