@@ -21,16 +21,15 @@ pub struct Status(pub c_int);
 impl Status {
     /// The status, if it is one the standard defines.
     pub fn known(self) -> Option<Fmi2Status> {
-        [
-            Fmi2Status::Ok,
-            Fmi2Status::Warning,
-            Fmi2Status::Discard,
-            Fmi2Status::Error,
-            Fmi2Status::Fatal,
-            Fmi2Status::Pending,
-        ]
-        .into_iter()
-        .find(|&s| s as c_int == self.0)
+        match self.0 {
+            0 => Some(Fmi2Status::Ok),
+            1 => Some(Fmi2Status::Warning),
+            2 => Some(Fmi2Status::Discard),
+            3 => Some(Fmi2Status::Error),
+            4 => Some(Fmi2Status::Fatal),
+            5 => Some(Fmi2Status::Pending),
+            _ => None,
+        }
     }
 
     /// For tests of our own FMUs, which must only return defined statuses.

@@ -177,8 +177,10 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     // seconds (a slide after a road change), and that must stay vy's and mu's: there the
     // learned offset is applied as known, the filter is the three-state one on ay - b, and
     // b's own variance is set aside (growing by its random walk) until the next straight.
-    let straight = r.abs() < STRAIGHT_YAW_RATE_RADPS && inp.delta_rad.iter().all(|d| d.abs() < STRAIGHT_STEER_RAD);
-    let learn_bias = bias_on && straight && !low_speed;
+    let learn_bias = bias_on
+        && !low_speed
+        && r.abs() < STRAIGHT_YAW_RATE_RADPS
+        && inp.delta_rad.iter().all(|d| d.abs() < STRAIGHT_STEER_RAD);
     let set_aside_bias_var = if bias_on && !learn_bias {
         let var = cov[3][3];
         for j in 0..N {
