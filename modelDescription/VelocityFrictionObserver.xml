@@ -111,6 +111,12 @@
         <Item name="gaussNewton" value="2" description="Damped Gauss-Newton law on (vy, mu) on the same residuals"/>
       </Enumeration>
     </SimpleType>
+    <SimpleType name="TireCurve">
+      <Enumeration>
+        <Item name="paper" value="1" description="Eq 4 of the paper: a cubic in the normalized slip, flat from its peak on"/>
+        <Item name="magicFormula" value="2" description="Pacejka's Magic Formula with mfShape and mfCurvature, same cornering stiffness Cy and peak mu Fz: peaks earlier and falls off beyond the peak"/>
+      </Enumeration>
+    </SimpleType>
     <SimpleType name="InputFaultMode">
       <Enumeration>
         <Item name="error" value="1" description="A non-finite or out-of-range input makes fmi2SetReal return fmi2Error"/>
@@ -444,6 +450,18 @@
     <!-- 80 -->
     <ScalarVariable name="ay_bias_est" valueReference="117" causality="output" variability="continuous" description="Estimated constant offset of the lateral accelerometer (0 unless ekfAyBiasInitStd is greater than 0)">
       <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 81 -->
+    <ScalarVariable name="tireCurve" valueReference="257" causality="parameter" variability="fixed" description="Normalized lateral force curve of the observer's tire model: the paper's eq 4 (default) or a Magic Formula fitted to the car's tires">
+      <Enumeration declaredType="TireCurve" start="1"/>
+    </ScalarVariable>
+    <!-- 82 -->
+    <ScalarVariable name="mfShape" valueReference="258" causality="parameter" variability="fixed" description="Magic Formula shape factor C of the lateral force (tireCurve = magicFormula; 1 &lt;= C &lt; 2)">
+      <Real unit="1" start="1.3" min="1"/>
+    </ScalarVariable>
+    <!-- 83 -->
+    <ScalarVariable name="mfCurvature" valueReference="259" causality="parameter" variability="fixed" description="Magic Formula curvature factor E of the lateral force (tireCurve = magicFormula; E &lt; 1)">
+      <Real unit="1" start="-1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -7,7 +7,7 @@ pub mod input_guard;
 use fmi2::codec::{Reader, Writer};
 use fmi2::{Causality, Model, ModelInfo, Values};
 use input_guard::{CHANNELS, InputGuard};
-use observer::{Estimate, ExtendedEstimator, Inputs, Observer, ObserverMode, Params, State};
+use observer::{Estimate, ExtendedEstimator, Inputs, Observer, ObserverMode, Params, State, TireCurve};
 
 /// Generated from the XML by build.rs: store positions (`real::AX`, ...), value
 /// references (`vr::AX`, ...), `GUID` and `INFO`.
@@ -73,6 +73,14 @@ pub fn params_from(values: &Values) -> Params {
         h_m: r(real::H),
         g_mps2: r(real::G),
         cy_npr: r(real::CY),
+        tire_curve: if values.integer[integer::TIRECURVE] == md::tirecurve::MAGICFORMULA {
+            TireCurve::MagicFormula {
+                shape_c: r(real::MFSHAPE),
+                curvature_e: r(real::MFCURVATURE),
+            }
+        } else {
+            TireCurve::Paper
+        },
         k1: r(real::K1),
         k2: r(real::K2),
         k3: r(real::K3),

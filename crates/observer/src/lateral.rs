@@ -38,7 +38,7 @@ pub fn evaluate(
     let mu = mu.max(p.mu_min);
     for i in 0..4 {
         let s = slip_angle(geo, i, vx_mps, vy_mps, r_radps, steer, p.vx_min_mps);
-        let f = lateral_force_tan(s.tan_alpha, fz_n[i], mu, p.cy_npr);
+        let f = lateral_force_tan(s.tan_alpha, fz_n[i], mu, p.cy_npr, &p.tire_curve);
         let (sd, cd) = (steer.sin[i], steer.cos[i]);
         let arm_m = geo.x_m[i] * cd + geo.y_m[i] * sd;
         let grad = [

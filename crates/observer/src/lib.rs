@@ -35,3 +35,4 @@ pub use inputs::{InputError, Inputs, StepError};
 pub use observer::{Estimate, MAX_SUBSTEPS, Observer};
 pub use params::{ExtendedEstimator, ObserverMode, ParamError, Params};
 pub use state::{DecodeError, State};
+pub use tire::TireCurve;

@@ -2,6 +2,8 @@
 
 use std::fmt;
 
+use crate::tire::TireCurve;
+
 /// Which velocity/friction observer runs (observer.md, "Three defects of eq 30").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum ObserverMode {
@@ -49,6 +51,9 @@ pub struct Params {
     pub g_mps2: f64,
     /// Cornering stiffness Cy of eq 3, N/rad, per tire.
     pub cy_npr: f64,
+    /// The normalized lateral force curve: eq 4 (default) or a Magic Formula fitted to the
+    /// car's tires, like Cy.
+    pub tire_curve: TireCurve,
     /// Super-twisting gains of eq 14 (same for all wheels).
     pub k1: f64,
     pub k2: f64,
@@ -133,6 +138,7 @@ impl Default for Params {
             h_m: 0.46,
             g_mps2: 9.81,
             cy_npr: 19350.0,
+            tire_curve: TireCurve::Paper,
             k1: 300.0,
             k2: 30.0,
             k3: 22000.0,
@@ -213,6 +219,15 @@ impl Params {
         non_negative("h_m", self.h_m)?;
         positive("g_mps2", self.g_mps2)?;
         positive("cy_npr", self.cy_npr)?;
+        if let TireCurve::MagicFormula { shape_c, curvature_e } = self.tire_curve {
+            check(
+                "tire_shape_c",
+                shape_c,
+                (1.0..2.0).contains(&shape_c),
+                "must lie in [1, 2)",
+            )?;
+            check("tire_curvature_e", curvature_e, curvature_e < 1.0, "must be < 1")?;
+        }
         // Theorem 1 needs every force-observer gain strictly positive.
         positive("k1", self.k1)?;
         positive("k2", self.k2)?;

@@ -1,7 +1,7 @@
 //! The public API contract: validation, sub-stepping, seeding, reset and state handling.
 
 use observer::{
-    DecodeError, Estimate, InputError, Inputs, Observer, ObserverMode, ParamError, Params, State, StepError,
+    DecodeError, Estimate, InputError, Inputs, Observer, ObserverMode, ParamError, Params, State, StepError, TireCurve,
 };
 
 fn cruising(r: f64, delta: f64) -> Inputs {
@@ -30,6 +30,10 @@ fn param_error_names_parameter_value_and_rule() {
 #[test]
 fn every_non_physical_parameter_is_rejected() {
     let d = Params::default();
+    let mf = |shape_c, curvature_e| Params {
+        tire_curve: TireCurve::MagicFormula { shape_c, curvature_e },
+        ..d
+    };
     let cases: Vec<(Params, &str)> = vec![
         (Params { m_kg: 0.0, ..d }, "m_kg"),
         (Params { reff_m: 0.0, ..d }, "reff_m"),
@@ -85,6 +89,10 @@ fn every_non_physical_parameter_is_rejected() {
             },
             "cy_npr",
         ),
+        (mf(0.9, -1.0), "tire_shape_c"),
+        (mf(2.0, -1.0), "tire_shape_c"),
+        (mf(1.3, 1.0), "tire_curvature_e"),
+        (mf(1.3, f64::NAN), "tire_curvature_e"),
     ];
     for (p, name) in cases {
         let e: ParamError = p.validate().unwrap_err();

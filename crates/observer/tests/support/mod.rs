@@ -36,12 +36,34 @@ fn g_curve(q: f64) -> f64 {
     (a - a * a / 3.0 + a * a * a / 27.0) * q.signum()
 }
 
-fn tire_fy(p: &Params, alpha: f64, fz: f64, mu: f64) -> f64 {
-    let q = p.cy_npr * alpha.tan() / (mu * fz);
-    if q.abs() > 3.0 {
-        mu * fz * alpha.signum()
-    } else {
-        mu * fz * g_curve(q)
+/// The truth's lateral tire: eq 3-4 (the observer's default model), or a Magic Formula
+/// written in Pacejka's own form in the slip angle itself (the observer's uses tan alpha).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum TruthTire {
+    #[default]
+    Eq4,
+    MagicFormula {
+        c: f64,
+        e: f64,
+    },
+}
+
+fn tire_fy(p: &Params, tire: TruthTire, alpha: f64, fz: f64, mu: f64) -> f64 {
+    match tire {
+        TruthTire::Eq4 => {
+            let q = p.cy_npr * alpha.tan() / (mu * fz);
+            if q.abs() > 3.0 {
+                mu * fz * alpha.signum()
+            } else {
+                mu * fz * g_curve(q)
+            }
+        }
+        TruthTire::MagicFormula { c, e } => {
+            let d = mu * fz;
+            let b = p.cy_npr / (c * d);
+            let bx = b * alpha;
+            d * (c * (bx - e * (bx - bx.atan())).atan()).sin()
+        }
     }
 }
 
@@ -76,6 +98,7 @@ pub struct TruthSample {
 /// Vehicle with a speed controller on the rear (driven) axle and a steering profile.
 pub struct Truth {
     pub p: Params,
+    pub tire: TruthTire,
     pub mu: f64,
     pub x: TruthState,
     pub t: f64,
@@ -117,6 +140,7 @@ impl Truth {
         let omega = speed / p.reff_m;
         Truth {
             p,
+            tire: TruthTire::Eq4,
             mu,
             x: TruthState {
                 vx: speed,
@@ -155,7 +179,7 @@ impl Truth {
                 let num = x.vy + xs[i] * x.r;
                 let den = x.vx - ys[i] * x.r;
                 let alpha = delta[i] - (num / den).atan();
-                fy[i] = tire_fy(p, alpha, fz[i], self.mu);
+                fy[i] = tire_fy(p, self.tire, alpha, fz[i], self.mu);
                 let (s, c) = delta[i].sin_cos();
                 let u = den * c + num * s;
                 let kappa = (x.omega[i] * p.reff_m - u) / u.abs().max(0.5);
@@ -244,6 +268,11 @@ impl Truth {
 
 /// Friction use |a|/(mu g) in the steady turn reached with front steering `delta_rad`.
 pub fn steady_use(p: &Params, mu: f64, delta_rad: f64) -> f64 {
+    steady_use_on(p, TruthTire::Eq4, mu, delta_rad)
+}
+
+/// `steady_use` with the truth's tire `tire`.
+pub fn steady_use_on(p: &Params, tire: TruthTire, mu: f64, delta_rad: f64) -> f64 {
     let mut tr = Truth::new(
         *p,
         mu,
@@ -254,6 +283,7 @@ pub fn steady_use(p: &Params, mu: f64, delta_rad: f64) -> f64 {
             target_rad: delta_rad,
         },
     );
+    tr.tire = tire;
     let mut s = tr.advance();
     for _ in 0..4000 {
         s = tr.advance();
@@ -264,10 +294,15 @@ pub fn steady_use(p: &Params, mu: f64, delta_rad: f64) -> f64 {
 /// Front steering angle (> 0, left turn) giving the friction use `target` in a steady turn at
 /// 80 km/h, by bisection on the simulated steady state.
 pub fn steer_for_use(p: &Params, mu: f64, target: f64) -> f64 {
+    steer_for_use_on(p, TruthTire::Eq4, mu, target)
+}
+
+/// `steer_for_use` with the truth's tire `tire`.
+pub fn steer_for_use_on(p: &Params, tire: TruthTire, mu: f64, target: f64) -> f64 {
     let (mut lo, mut hi) = (0.0, 0.15);
     for _ in 0..18 {
         let mid = 0.5 * (lo + hi);
-        if steady_use(p, mu, mid) < target {
+        if steady_use_on(p, tire, mu, mid) < target {
             lo = mid;
         } else {
             hi = mid;
@@ -322,6 +357,7 @@ pub struct Scenario {
     pub duration_s: f64,
     /// constant offset added to the ay signal the observer sees (a biased sensor)
     pub ay_offset_mps2: f64,
+    pub truth_tire: TruthTire,
 }
 
 impl Scenario {
@@ -337,6 +373,7 @@ impl Scenario {
             onset_s: 0.5,
             duration_s: 8.5,
             ay_offset_mps2: 0.0,
+            truth_tire: TruthTire::Eq4,
         }
     }
 }
@@ -358,6 +395,7 @@ pub fn run(sc: &Scenario, params: Params) -> Vec<Record> {
             target_rad: sc.steer_rad,
         },
     );
+    tr.tire = sc.truth_tire;
     let mut rng = Rng::new(sc.seed);
     let n = (sc.duration_s / SAMPLE_S).round() as usize;
     let mut out = Vec::with_capacity(n);
