@@ -15,8 +15,9 @@ pub type Job = (Scenario, Variant);
 
 /// Initial friction estimates the floors must hold from (issue 5).
 pub const MU_INITS: [f64; 2] = [0.5, 1.0];
-/// Observer parameters the robustness runs put off by ±20 % against the plant's.
-pub const MISMATCHED: [&str; 3] = ["Cy", "m", "Iz"];
+/// Observer parameters the robustness runs put off by ±20 % against the plant's: the
+/// vehicle data of issue 5 and the shape of the tire curve (C, E of the Magic Formula).
+pub const MISMATCHED: [&str; 5] = ["Cy", "m", "Iz", "mfShape", "mfCurvature"];
 pub const MISMATCH: f64 = 0.2;
 
 /// Both modes of every scenario, as the scenario and the SSD define them.

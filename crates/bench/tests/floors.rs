@@ -128,8 +128,9 @@ fn mirrored_turns_score_like_the_originals() {
     assert!(pairs >= 7, "only {pairs} turns were mirrored");
 }
 
-/// The robustness matrix reaches the observer: every turn gets Cy, m and Iz at ±20 % in
-/// both modes, and a mismatched parameter changes the estimate (the override is not lost).
+/// The robustness matrix reaches the observer: every turn gets each mismatched parameter
+/// (Cy, m, Iz, the tire curve's C and E) at ±20 % in both modes, and a mismatched parameter
+/// changes the estimate (the override is not lost).
 #[test]
 fn robustness_variants_change_the_observer_only() {
     let scenarios = common::scenarios();
@@ -139,7 +140,10 @@ fn robustness_variants_change_the_observer_only() {
         .filter(|s| s.steers(bench::metrics::ROLES.steering))
         .count();
     let floor_runs = floor_jobs(&scenarios).len();
-    assert_eq!(jobs.len(), 2 * (floor_runs + turns * 6));
+    assert_eq!(
+        jobs.len(),
+        2 * (floor_runs + turns * 2 * bench::sweep::MISMATCHED.len())
+    );
 
     let ssp = common::ssp();
     let s53 = scenarios.iter().find(|s| s.id == "5.3").unwrap().clone();
@@ -148,13 +152,17 @@ fn robustness_variants_change_the_observer_only() {
         scale: Some(("Cy".into(), 1.2)),
         ..base.clone()
     };
+    let sharper = bench::variant::Variant {
+        scale: Some(("mfShape".into(), 1.2)),
+        ..base.clone()
+    };
     let options = Options {
         duration_s: Some(2.5),
         ..Options::default()
     };
     let runs = run_jobs(
         &ssp,
-        &[(s53.clone(), base), (s53, stiff)],
+        &[(s53.clone(), base), (s53.clone(), stiff), (s53, sharper)],
         &options,
         2,
         &|_| true,
@@ -171,5 +179,12 @@ fn robustness_variants_change_the_observer_only() {
         a.require("Observer.vy_est").unwrap(),
         b.require("Observer.vy_est").unwrap(),
         "Cy +20 % had no effect"
+    );
+    let c = &runs[2].recording;
+    assert_eq!(a.require("Plant.vy").unwrap(), c.require("Plant.vy").unwrap());
+    assert_ne!(
+        a.require("Observer.mu_est").unwrap(),
+        c.require("Observer.mu_est").unwrap(),
+        "the tire curve's C +20 % had no effect (is the SSD's tireCurve the Magic Formula?)"
     );
 }

@@ -239,7 +239,7 @@ pub fn robustness(common: &Common, jobs: Option<usize>) -> Result<(), Failure> {
     let runs = sweep(common, jobs, bench::sweep::robustness_jobs, false)?;
     let mut text = format!(
         "# Robustness runs\n\nProduced by `{}`: every turn in both modes, mu_init 0.5 and 1.0, left and right, \
-         and the observer's Cy, m, Iz off by ±20 % against the plant's.\n\n",
+         and the observer's Cy, m, Iz and tire-curve shape (mfShape, mfCurvature) off by ±20 % against the plant's.\n\n",
         command_line()
     );
     text += &bench::report::runs_table(&runs.iter().collect::<Vec<_>>());

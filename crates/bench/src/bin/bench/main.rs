@@ -115,7 +115,7 @@ pub enum Command {
         #[arg(long)]
         write_shortfalls: bool,
     },
-    /// Floor matrix in both modes plus observer Cy, m, Iz off by ±20 %; results/robustness.md
+    /// Floor matrix in both modes plus observer Cy, m, Iz, tire C and E off by ±20 %; results/robustness.md
     Robustness,
     /// List the scenario files
     List,
