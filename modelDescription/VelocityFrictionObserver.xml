@@ -463,6 +463,10 @@
     <ScalarVariable name="mfCurvature" valueReference="259" causality="parameter" variability="fixed" description="Magic Formula curvature factor E of the lateral force (tireCurve = magicFormula; E &lt; 1)">
       <Real unit="1" start="-1"/>
     </ScalarVariable>
+    <!-- 84 -->
+    <ScalarVariable name="combinedSlipErrorWeight" valueReference="260" causality="parameter" variability="fixed" description="Weight of an axle's combined-slip error (friction-ellipse gap mu Fz - sqrt((mu Fz)^2 - Fx^2) of its tires, Fx from the force observer) in the extended-mode measurement noise and in the band; 0 ignores combined slip">
+      <Real unit="1" start="1" min="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

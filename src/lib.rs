@@ -107,6 +107,7 @@ pub fn params_from(values: &Values) -> Params {
         ekf_r_fy_n2s: r(real::EKFMEASNOISE_FY),
         model_error_rel: r(real::TIREMODELERRORREL),
         band_model_error_rel: r(real::BANDTIREMODELERRORREL),
+        combined_slip_error_weight: r(real::COMBINEDSLIPERRORWEIGHT),
         accel_filter_tau_s: r(real::ACCELFILTERTAU),
     }
 }
@@ -266,6 +267,24 @@ mod tests {
     #[test]
     fn xml_start_values_are_the_core_defaults() {
         assert_eq!(params_from(&Values::from_starts(&md::INFO)), Params::default());
+    }
+
+    #[test]
+    fn every_real_parameter_of_the_xml_reaches_the_core() {
+        // the Magic Formula's C and E count only with that curve selected
+        let mut starts = Values::from_starts(&md::INFO);
+        starts.integer[integer::TIRECURVE] = md::tirecurve::MAGICFORMULA;
+        let reference = params_from(&starts);
+        for v in md::INFO.variables.iter().filter(|v| {
+            v.causality == Causality::Parameter
+                && v.base_type == fmi2::BaseType::Real
+                // the FMU's input guard reads it, not the core
+                && v.index != real::MAXWHEELACCELERATION
+        }) {
+            let mut values = starts.clone();
+            values.real[v.index] = values.real[v.index] * 1.5 + 0.25;
+            assert_ne!(params_from(&values), reference, "{} is not mapped", v.name);
+        }
     }
 
     #[test]

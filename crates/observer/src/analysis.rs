@@ -189,8 +189,9 @@ fn extended_transition(p: &Params, geo: &Geometry, op: &OperatingPoint, fz: &[f6
     let (yf, yr) = to_axles(geo, model.m1_n, model.m2_nm);
     let noise = [
         p.ekf_r_vx_m2s / h,
-        extended::axle_noise_density(p, yf) / h,
-        extended::axle_noise_density(p, yr) / h,
+        // free-rolling wheels (Fx = 0, as in `paper_jacobian`): no combined-slip error
+        extended::axle_noise_density(p, yf, 0.0) / h,
+        extended::axle_noise_density(p, yr, 0.0) / h,
     ];
     let mask = [true, true, informed];
     let phi = Matrix3::new(1.0, h * r, 0.0, -h * r, 1.0, 0.0, 0.0, 0.0, 1.0);

@@ -4,7 +4,8 @@
 //! * what the estimator itself still does not know (the EKF's P_mu; 0 in paper mode, which
 //!   keeps no covariance);
 //! * identifiability: how far mu can move, with vy free to compensate, before the tire
-//!   model's fit worsens by more than the assumed relative model error `band_model_error_rel`.
+//!   model's fit worsens by more than the assumed relative model error `band_model_error_rel`
+//!   plus, on an axle whose tires carry longitudinal force, its combined-slip error.
 //!   That is the mu entry of the inverse Fisher information of the two axle residuals,
 //!   with a weak prior on vy (extended mode). Paper mode has one residual for two unknowns:
 //!   its band is the physical range [|a|/g, mu_max]. In
@@ -29,8 +30,17 @@ const FORCE_FLOOR_G: f64 = 0.002;
 /// Two standard deviations: about 95 % coverage.
 const BAND_SIGMAS: f64 = 2.0;
 
-/// Variance of mu permitted by the tire model's own error, given the residuals of `mode`.
-pub fn identifiability_variance(p: &Params, geo: &Geometry, model: &LateralModel, mode: ObserverMode) -> f64 {
+/// Variance of mu permitted by the tire model's own error, given the residuals of `mode`;
+/// `combined_slip_error_n` is each axle's combined-slip error
+/// (`lateral::combined_slip_error_n`), weighted as in the EKF so that the band doubts an
+/// axle exactly when the filter does.
+pub fn identifiability_variance(
+    p: &Params,
+    geo: &Geometry,
+    model: &LateralModel,
+    mode: ObserverMode,
+    combined_slip_error_n: [f64; 2],
+) -> f64 {
     if mode == ObserverMode::Paper {
         // One scalar residual for two unknowns: any mu fits with a compensating vy
         // (observer.md, defect 2), and paper mode's vy is not otherwise pinned down, so
@@ -42,8 +52,8 @@ pub fn identifiability_variance(p: &Params, geo: &Geometry, model: &LateralModel
     let mut i00 = 1.0 / (VY_PRIOR_STD_MPS * VY_PRIOR_STD_MPS);
     let mut i01 = 0.0;
     let mut i11 = 0.0;
-    let mut add = |force_n: f64, d_vy: f64, d_mu: f64| {
-        let sigma_n = p.band_model_error_rel * force_n.abs() + floor_n;
+    let mut add = |force_n: f64, combined_n: f64, d_vy: f64, d_mu: f64| {
+        let sigma_n = p.band_model_error_rel * force_n.abs() + floor_n + combined_n;
         let w = 1.0 / (sigma_n * sigma_n);
         i00 += w * d_vy * d_vy;
         i01 += w * d_vy * d_mu;
@@ -52,8 +62,9 @@ pub fn identifiability_variance(p: &Params, geo: &Geometry, model: &LateralModel
     let (yf, yr) = to_axles(geo, model.m1_n, model.m2_nm);
     let (yf_vy, yr_vy) = to_axles(geo, model.dm1[1], model.dm2[1]);
     let (yf_mu, yr_mu) = to_axles(geo, model.dm1[2], model.dm2[2]);
-    add(yf, yf_vy, yf_mu);
-    add(yr, yr_vy, yr_mu);
+    let [combined_f, combined_r] = combined_slip_error_n.map(|e| p.combined_slip_error_weight * e);
+    add(yf, combined_f, yf_vy, yf_mu);
+    add(yr, combined_r, yr_vy, yr_mu);
     let det = i00 * i11 - i01 * i01;
     if det <= f64::MIN_POSITIVE || !det.is_finite() {
         f64::INFINITY

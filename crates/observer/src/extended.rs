@@ -24,7 +24,7 @@
 
 use crate::inputs::Inputs;
 use crate::kinematics::{Geometry, Steering, wheel_speed_vx_exact_mps};
-use crate::lateral::{evaluate, is_excited, to_axles};
+use crate::lateral::{combined_slip_error_n, evaluate, is_excited, to_axles};
 use crate::observer::{Held, StepSize};
 use crate::paper::project_mu;
 use crate::params::Params;
@@ -53,10 +53,12 @@ pub const INNOVATION_TAU_S: f64 = 0.2;
 /// value. The mu variance is then re-inflated (`ekf_q_mu_inconsistent_1ps`).
 pub const INCONSISTENCY_SIGMAS: f64 = 3.0;
 
-/// Continuous noise density of one axle-force measurement, N^2 s.
-pub fn axle_noise_density(p: &Params, axle_force_n: f64) -> f64 {
+/// Continuous noise density of one axle-force measurement, N^2 s: the floor, the relative
+/// tire-model error and the axle's combined-slip error (`lateral::combined_slip_error_n`).
+pub fn axle_noise_density(p: &Params, axle_force_n: f64, combined_slip_error_n: f64) -> f64 {
     let model_n = p.model_error_rel * axle_force_n;
-    p.ekf_r_fy_n2s + model_n * model_n * MODEL_ERROR_CORR_S
+    let combined_n = p.combined_slip_error_weight * combined_slip_error_n;
+    p.ekf_r_fy_n2s + (model_n * model_n + combined_n * combined_n) * MODEL_ERROR_CORR_S
 }
 
 /// Measured (M1, M2) from the filtered channels; Fx enters through the wheel dynamics,
@@ -249,7 +251,11 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         }
         let (yf_pred, yr_pred) = (yf_model + hf[3] * x_lin[3], yr_model + hr[3] * x_lin[3]);
         let innovations = [yf_meas - yf_pred, yr_meas - yr_pred];
-        let densities = [axle_noise_density(p, yf_pred), axle_noise_density(p, yr_pred)];
+        let combined = combined_slip_error_n(fz_n, x_lin[2].max(p.mu_min), &st.filtered_fx_n());
+        let densities = [
+            axle_noise_density(p, yf_pred, combined[0]),
+            axle_noise_density(p, yr_pred, combined[1]),
+        ];
         // squared normalized mean innovation: the std of white noise of this density
         // averaged over tau is sqrt(density / tau)
         let mut worst_sq = 0.0f64;

@@ -10,7 +10,7 @@
 
 use crate::extended::{axle_noise_density, measured_generalized_forces, wheel_speed_vx_mps};
 use crate::kinematics::Geometry;
-use crate::lateral::{evaluate, is_excited, to_axles};
+use crate::lateral::{combined_slip_error_n, evaluate, is_excited, to_axles};
 use crate::observer::{Held, StepSize};
 use crate::paper::project_mu;
 use crate::params::Params;
@@ -37,8 +37,9 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let (yf_p, yr_p) = to_axles(geo, model.m1_n, model.m2_nm);
     let (f_vy, r_vy) = to_axles(geo, model.dm1[1], model.dm2[1]);
     let (f_mu, r_mu) = to_axles(geo, model.dm1[2], model.dm2[2]);
-    let wf = 1.0 / axle_noise_density(p, yf_p);
-    let wr = 1.0 / axle_noise_density(p, yr_p);
+    let combined = combined_slip_error_n(&held.fz_n, mu.max(p.mu_min), &st.filtered_fx_n());
+    let wf = 1.0 / axle_noise_density(p, yf_p, combined[0]);
+    let wr = 1.0 / axle_noise_density(p, yr_p, combined[1]);
     let (ef, er) = (yf_m - yf_p, yr_m - yr_p);
     // normal equations (J' W J + D) d = J' W e
     let a00 = wf * f_vy * f_vy + wr * r_vy * r_vy + 1.0 / (VY_DAMPING_MPS * VY_DAMPING_MPS);

@@ -64,6 +64,26 @@ pub fn to_axles(geo: &Geometry, m1: f64, m2: f64) -> (f64, f64) {
     ((m2 + geo.lr_m * m1) * inv_l, (geo.lf_m * m1 - m2) * inv_l)
 }
 
+/// The lateral-force error of the pure-slip tire model (eq 3-4) on the (front, rear) axle
+/// while its tires also carry longitudinal force. A tire's force stays inside its friction
+/// ellipse (Fx/D)^2 + (Fy/D)^2 <= 1 with D = mu Fz (Pacejka, Tire and Vehicle Dynamics,
+/// ch. 4; the plant's combined slip keeps it there too), so with Fx it can give at most
+/// sqrt(D^2 - Fx^2) sideways where eq 4 allows D. That gap, summed over the axle's wheels
+/// (their errors share a sign), is taken as the size of the model's error, not as a
+/// correction of the model: measured as a correction it overshot under braking
+/// (docs/bench-results.md). `fx_n` is the force observer's, filtered; `mu` the estimate.
+pub fn combined_slip_error_n(fz_n: &[f64; 4], mu: f64, fx_n: &[f64; 4]) -> [f64; 2] {
+    let gap = |i: usize| {
+        let peak_n = mu * fz_n[i].max(0.0);
+        if peak_n <= 0.0 {
+            return 0.0;
+        }
+        let use_x = (fx_n[i].abs() / peak_n).min(1.0);
+        peak_n * (1.0 - (1.0 - use_x * use_x).sqrt())
+    };
+    [gap(0) + gap(1), gap(2) + gap(3)]
+}
+
 /// Below this total lateral force the excitation is measured against it instead, so
 /// straight driving reads as unexcited rather than as 0/0.
 const EXCITATION_FLOOR_G: f64 = 0.01;
@@ -82,4 +102,41 @@ fn excitation_scale_n(p: &Params, model: &LateralModel) -> f64 {
 /// `excitation(..) >= excitation_threshold`, without the division (inner loop).
 pub fn is_excited(p: &Params, model: &LateralModel, mu: f64) -> bool {
     mu * model.dm1[2].abs() >= p.excitation_threshold * excitation_scale_n(p, model)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::combined_slip_error_n;
+
+    const FZ_N: [f64; 4] = [4000.0, 4000.0, 4500.0, 4500.0];
+
+    #[test]
+    fn free_rolling_tires_have_no_combined_slip_error() {
+        assert_eq!(combined_slip_error_n(&FZ_N, 0.85, &[0.0; 4]), [0.0, 0.0]);
+    }
+
+    #[test]
+    fn the_error_is_the_friction_ellipse_gap_of_the_axle_that_carries_fx() {
+        // rear tires at 0.6 of their peak longitudinally: sideways at most 0.8 of it
+        let peak_r = 0.3 * 4500.0;
+        let fx = [0.0, 0.0, 0.6 * peak_r, -0.6 * peak_r];
+        let [front, rear] = combined_slip_error_n(&FZ_N, 0.3, &fx);
+        assert_eq!(front, 0.0);
+        assert!((rear - 2.0 * 0.2 * peak_r).abs() < 1e-9, "{rear}");
+    }
+
+    #[test]
+    fn a_tire_using_all_its_friction_longitudinally_has_nothing_left_sideways() {
+        let peak_f = 0.85 * 4000.0;
+        let fx = [-2.0 * peak_f, 0.0, 0.0, 0.0];
+        let [front, rear] = combined_slip_error_n(&FZ_N, 0.85, &fx);
+        assert!((front - peak_f).abs() < 1e-9 && rear == 0.0, "{front} {rear}");
+    }
+
+    #[test]
+    fn a_lifted_wheel_contributes_nothing() {
+        let fz = [0.0, 4000.0, -10.0, 4500.0];
+        let [front, rear] = combined_slip_error_n(&fz, 0.85, &[500.0, 0.0, 500.0, 0.0]);
+        assert_eq!((front, rear), (0.0, 0.0));
+    }
 }

@@ -7,7 +7,7 @@ use crate::force_observer::WheelObserverState;
 use crate::gauss_newton;
 use crate::inputs::{InputError, Inputs, StepError};
 use crate::kinematics::{Geometry, Steering};
-use crate::lateral::{evaluate, excitation};
+use crate::lateral::{combined_slip_error_n, evaluate, excitation};
 use crate::loads::normal_loads_n;
 use crate::paper;
 use crate::params::{ExtendedEstimator, ObserverMode, ParamError, Params};
@@ -205,6 +205,7 @@ impl Observer {
         st.fx_moment_filter = SecondOrderLowPass::settled(fx.moment_static_nm);
         st.moment_speed_filter = SecondOrderLowPass::settled(fx.moment_speed_mradps);
         st.accel_filter = FirstOrderLowPass { y: held.accel_mps2 };
+        st.fx_filter = st.wheels.map(|w| SecondOrderLowPass::settled(w.fx_n(p)));
         st.last_inputs = *inp;
         st.seeded = true;
     }
@@ -288,6 +289,9 @@ impl Observer {
         st.fx_moment_filter.step_with(terms.moment_static_nm, c);
         st.moment_speed_filter.step_with(terms.moment_speed_mradps, c);
         st.accel_filter.step_gain(held.accel_mps2, step.accel_gain);
+        for (filt, &fx_n) in st.fx_filter.iter_mut().zip(&fx) {
+            filt.step_with(fx_n, c);
+        }
         let mu_before = st.mu;
         match p.mode {
             ObserverMode::Paper => paper::step(p, &self.geo, st, held, &fx, h_s),
@@ -332,7 +336,8 @@ impl Observer {
             // the GN law keeps no covariance: identifiability and the rate term only
             ObserverMode::Extended => 0.0,
         };
-        let var = estimator_var + identifiability_variance(p, &self.geo, &model, p.mode);
+        let combined = combined_slip_error_n(&fz, st.mu.max(p.mu_min), &st.filtered_fx_n());
+        let var = estimator_var + identifiability_variance(p, &self.geo, &model, p.mode, combined);
         let (mu_lower, mu_upper) = band(p, st.mu, var, st.mu_rate_filter.y, st.accel_filter.y);
         Estimate {
             vx_mps: st.vx_mps,

@@ -116,6 +116,11 @@ pub struct Params {
     /// Magic Formula plant (docs/bench-results.md): with 2 % the band missed the true mu in
     /// up to 8 % of the samples of scenarios 5.2, 5.4 and 5.5.
     pub band_model_error_rel: f64,
+    /// Weight of the combined-slip error of an axle whose tires carry longitudinal force
+    /// (`lateral::combined_slip_error_n`, the friction-ellipse gap) in the extended mode's
+    /// measurement noise and in the band: 1 takes the gap as one standard deviation of the
+    /// EKF's axle force and adds it to the band's model error; 0 ignores combined slip.
+    pub combined_slip_error_weight: f64,
     /// Time constant of the low-pass on |a| behind the physical bound mu >= |a|/g.
     pub accel_filter_tau_s: f64,
 }
@@ -165,6 +170,7 @@ impl Default for Params {
             ekf_r_fy_n2s: 100.0,
             model_error_rel: 0.02,
             band_model_error_rel: 0.05,
+            combined_slip_error_weight: 1.0,
             accel_filter_tau_s: 0.2,
         }
     }
@@ -281,6 +287,7 @@ impl Params {
         positive("ekf_r_fy_n2s", self.ekf_r_fy_n2s)?;
         non_negative("model_error_rel", self.model_error_rel)?;
         non_negative("band_model_error_rel", self.band_model_error_rel)?;
+        non_negative("combined_slip_error_weight", self.combined_slip_error_weight)?;
         positive("accel_filter_tau_s", self.accel_filter_tau_s)?;
         Ok(())
     }

@@ -43,15 +43,21 @@ pub struct State {
     pub(crate) mu_rate_filter: FirstOrderLowPass,
     /// low-passed front/rear axle innovations of the extended mode (consistency monitor)
     pub(crate) innovation_filter: [FirstOrderLowPass; 2],
+    /// the force observer's Fx per wheel through the filter of the measured M1/M2, so the
+    /// combined-slip error (`lateral::combined_slip_error_n`) sees the same lag and not
+    /// the sliding-mode estimate's noise
+    pub(crate) fx_filter: [SecondOrderLowPass; 4],
 }
 
 const MAGIC: [u8; 4] = *b"VFOS";
 // Version 2: the EKF got the lateral-accelerometer offset (4x4 covariance, one more f64).
-const VERSION: u16 = 2;
+// Version 3: the filtered Fx of the four wheels (8 more f64).
+const VERSION: u16 = 3;
 const HEADER_LEN: usize = 4 + 2 + 4;
 /// f64 fields: vx, vy, mu (3), cov (16), wheels (8), five 2nd-order filters (10), |a| filter
-/// (1), mu-rate filter (1), innovation filters (2), last inputs (15), ay offset (1).
-const N_F64: usize = 3 + 16 + 8 + 10 + 1 + 1 + 2 + 15 + 1;
+/// (1), mu-rate filter (1), innovation filters (2), last inputs (15), ay offset (1), Fx
+/// filters (8).
+const N_F64: usize = 3 + 16 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8;
 const PAYLOAD_LEN: usize = 1 + 8 * N_F64;
 
 /// Why bytes are not a `State`.
@@ -137,6 +143,15 @@ impl State {
             f(&mut i.torque_nm[k]);
         }
         f(&mut self.ay_bias_mps2);
+        for filt in &mut self.fx_filter {
+            f(&mut filt.y);
+            f(&mut filt.dy);
+        }
+    }
+
+    /// The filtered Fx of the four wheels, N.
+    pub(crate) fn filtered_fx_n(&self) -> [f64; 4] {
+        self.fx_filter.map(|f| f.y)
     }
 
     /// Versioned encoding; `from_bytes(&s.to_bytes()) == Ok(s)` bit for bit.

@@ -99,6 +99,9 @@ pub struct TruthSample {
 pub struct Truth {
     pub p: Params,
     pub tire: TruthTire,
+    /// combined slip: the side force shrinks with the drive force as on a friction ellipse,
+    /// Fy = Fy_pure sqrt(1 - (Fx / mu Fz)^2); off, the tires carry both at full size
+    pub friction_ellipse: bool,
     pub mu: f64,
     pub x: TruthState,
     pub t: f64,
@@ -141,6 +144,7 @@ impl Truth {
         Truth {
             p,
             tire: TruthTire::Eq4,
+            friction_ellipse: false,
             mu,
             x: TruthState {
                 vx: speed,
@@ -179,11 +183,15 @@ impl Truth {
                 let num = x.vy + xs[i] * x.r;
                 let den = x.vx - ys[i] * x.r;
                 let alpha = delta[i] - (num / den).atan();
-                fy[i] = tire_fy(p, self.tire, alpha, fz[i], self.mu);
                 let (s, c) = delta[i].sin_cos();
                 let u = den * c + num * s;
                 let kappa = (x.omega[i] * p.reff_m - u) / u.abs().max(0.5);
                 fx[i] = self.mu * fz[i] * (CX_NORM * kappa / self.mu).tanh();
+                fy[i] = tire_fy(p, self.tire, alpha, fz[i], self.mu);
+                if self.friction_ellipse {
+                    let use_x = (fx[i] / (self.mu * fz[i])).clamp(-1.0, 1.0);
+                    fy[i] *= (1.0 - use_x * use_x).sqrt();
+                }
                 sx += fx[i] * c - fy[i] * s;
                 sy += fx[i] * s + fy[i] * c;
             }
@@ -358,6 +366,10 @@ pub struct Scenario {
     /// constant offset added to the ay signal the observer sees (a biased sensor)
     pub ay_offset_mps2: f64,
     pub truth_tire: TruthTire,
+    /// see `Truth::friction_ellipse`
+    pub friction_ellipse: bool,
+    /// (time s, new set speed m/s): the driver's speed setpoint steps, e.g. throttle in a turn
+    pub speed_step: Option<(f64, f64)>,
 }
 
 impl Scenario {
@@ -374,6 +386,8 @@ impl Scenario {
             duration_s: 8.5,
             ay_offset_mps2: 0.0,
             truth_tire: TruthTire::Eq4,
+            friction_ellipse: false,
+            speed_step: None,
         }
     }
 }
@@ -396,10 +410,16 @@ pub fn run(sc: &Scenario, params: Params) -> Vec<Record> {
         },
     );
     tr.tire = sc.truth_tire;
+    tr.friction_ellipse = sc.friction_ellipse;
     let mut rng = Rng::new(sc.seed);
     let n = (sc.duration_s / SAMPLE_S).round() as usize;
     let mut out = Vec::with_capacity(n);
     for _ in 0..n {
+        if let Some((t_s, speed_mps)) = sc.speed_step
+            && tr.t >= t_s
+        {
+            tr.speed_set = speed_mps;
+        }
         let s = tr.advance();
         let mut inp = if sc.noise_peak > 0.0 {
             add_noise_on(&s.inputs, &mut rng, sc.noise_peak, sc.noise_mask)
