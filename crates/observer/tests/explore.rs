@@ -16,6 +16,7 @@ fn print_matrix() {
         ekf_q_mu_inconsistent_1ps: env("QINC", d.ekf_q_mu_inconsistent_1ps),
         ekf_r_fy_n2s: env("RFY", d.ekf_r_fy_n2s),
         model_error_rel: env("MERR", d.model_error_rel),
+        combined_slip_error_weight: env("CSW", d.combined_slip_error_weight),
         excitation_threshold: env("THR", d.excitation_threshold),
         extended_estimator: if env("GN", 0.0) > 0.0 {
             observer::ExtendedEstimator::GaussNewton
