@@ -22,9 +22,10 @@
 //! threshold the mu row of each gain is zeroed (mu held, not informed); the Joseph form
 //! keeps the covariance right for such a deliberately suboptimal gain.
 
+use crate::filters::{SecondOrderCoeffs, SecondOrderLowPass};
 use crate::inputs::Inputs;
 use crate::kinematics::{Geometry, Steering, wheel_speed_vx_exact_mps};
-use crate::lateral::{combined_slip_error_n, evaluate, is_excited, to_axles};
+use crate::lateral::{LateralModel, combined_slip_error_n, evaluate, is_excited, to_axles};
 use crate::observer::{Held, StepSize};
 use crate::paper::project_mu;
 use crate::params::Params;
@@ -69,6 +70,35 @@ pub fn measured_generalized_forces(p: &Params, st: &State) -> (f64, f64) {
     let fx_moment = st.fx_moment_filter.y - inertia * st.moment_speed_filter.dy;
     let m2 = p.iz_kgm2 * st.yaw_filter.dy - fx_moment;
     (m1, m2)
+}
+
+/// The model's (M1, M2) at the estimate through the filter of the measured channels, one
+/// step on. Both sides of an innovation then carry the same lag: compared unfiltered, while
+/// the forces rise (a steering ramp or step) the lagged measurement reads as less force than
+/// the model gives, and the filter answered with a lower mu (5.4's dip to 0.30 at the first
+/// excitation) and a vy that lagged the slide. After an update `shift_lagged_model` moves the
+/// filtered model at once by the update's linear effect, as if the corrected estimate had
+/// been the trajectory, so the lag acts on what the inputs drive and stays out of the
+/// correction loop (inside it, mu oscillated by +-0.04 at 5 Hz in 5.3).
+pub fn lagged_model(st: &mut State, model: &LateralModel, c: &SecondOrderCoeffs) -> (f64, f64) {
+    let [m1, m2] = &mut st.model_filter;
+    m1.step_with(model.m1_n, c);
+    m2.step_with(model.m2_nm, c);
+    (m1.y, m2.y)
+}
+
+/// See `lagged_model`: the estimate moved by `dx` (vx, vy, mu) in an update.
+pub fn shift_lagged_model(st: &mut State, model: &LateralModel, dx: [f64; 3]) {
+    let effect = |d: &[f64; 3]| d[0] * dx[0] + d[1] * dx[1] + d[2] * dx[2];
+    st.model_filter[0].y += effect(&model.dm1);
+    st.model_filter[1].y += effect(&model.dm2);
+}
+
+/// Restarts the lagged model on the measured channels (zero innovation): at seeding, and
+/// while the low-speed guard keeps the model unevaluated.
+pub fn reset_lagged_model(p: &Params, st: &mut State) {
+    let (m1, m2) = measured_generalized_forces(p, st);
+    st.model_filter = [SecondOrderLowPass::settled(m1), SecondOrderLowPass::settled(m2)];
 }
 
 /// Mean of the selected wheels' rolling-kinematics vx at lateral velocity `vy_mps`.
@@ -237,7 +267,8 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         mask[2] = is_excited(p, &model, x_lin[2]);
         let (m1, m2) = measured_generalized_forces(p, st);
         let (yf_meas, yr_meas) = to_axles(geo, m1, m2);
-        let (yf_model, yr_model) = to_axles(geo, model.m1_n, model.m2_nm);
+        let (m1_model, m2_model) = lagged_model(st, &model, &step.filter);
+        let (yf_model, yr_model) = to_axles(geo, m1_model, m2_model);
         let mut hf = [0.0; N];
         let mut hr = [0.0; N];
         for k in 0..3 {
@@ -274,6 +305,10 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         scalar_update(&mut x, &mut cov, &hf, yf_now, densities[0] * step.inv_h, &mask);
         let yr_now = innovations[1] - dot(&hr, &moved(&x));
         scalar_update(&mut x, &mut cov, &hr, yr_now, densities[1] * step.inv_h, &mask);
+        let dx = moved(&x);
+        shift_lagged_model(st, &model, [dx[0], dx[1], dx[2]]);
+    } else {
+        reset_lagged_model(p, st);
     }
 
     // the prior is the most the filter may be unsure about mu: never exceed it while gated

@@ -8,7 +8,10 @@
 //! `gn_rate_1ps`. Gated like the EKF: below the excitation threshold only vy moves.
 //! Kept so that the choice of the EKF stays measured (docs/observer-core.md).
 
-use crate::extended::{axle_noise_density, measured_generalized_forces, wheel_speed_vx_mps};
+use crate::extended::{
+    axle_noise_density, lagged_model, measured_generalized_forces, reset_lagged_model, shift_lagged_model,
+    wheel_speed_vx_mps,
+};
 use crate::kinematics::Geometry;
 use crate::lateral::{combined_slip_error_n, evaluate, is_excited, to_axles};
 use crate::observer::{Held, StepSize};
@@ -29,12 +32,14 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let vw = wheel_speed_vx_mps(p, geo, inp, &held.steer, vy);
     st.vx_mps = vx + h_s * (r * vy + inp.ax_mps2 + p.l1 * (vw - vx));
     if vx < p.vx_min_mps {
+        reset_lagged_model(p, st);
         return;
     }
     let model = evaluate(p, geo, &held.fz_n, [vx, vy, mu], r, &held.steer);
     let (m1, m2) = measured_generalized_forces(p, st);
     let (yf_m, yr_m) = to_axles(geo, m1, m2);
-    let (yf_p, yr_p) = to_axles(geo, model.m1_n, model.m2_nm);
+    let (m1_lagged, m2_lagged) = lagged_model(st, &model, &step.filter);
+    let (yf_p, yr_p) = to_axles(geo, m1_lagged, m2_lagged);
     let (f_vy, r_vy) = to_axles(geo, model.dm1[1], model.dm2[1]);
     let (f_mu, r_mu) = to_axles(geo, model.dm1[2], model.dm2[2]);
     let combined = combined_slip_error_n(&held.fz_n, mu.max(p.mu_min), &st.filtered_fx_n());
@@ -55,4 +60,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     };
     st.vy_mps = vy + h_s * (-r * vx + inp.ay_mps2 + p.gn_rate_1ps * d_vy);
     st.mu = project_mu(p, geo, mu + h_s * p.gn_rate_1ps * d_mu, st.accel_filter.y);
+    // the corrections, not the kinematics, move the lagged model at once
+    let corrections = [h_s * p.l1 * (vw - vx), h_s * p.gn_rate_1ps * d_vy, st.mu - mu];
+    shift_lagged_model(st, &model, corrections);
 }

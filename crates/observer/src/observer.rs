@@ -21,7 +21,11 @@ const MIN_SUBSTEP_FRACTION: f64 = 1e-9;
 pub const MAX_SUBSTEPS: f64 = 1.0e7;
 
 /// Time constant of the low-pass on mu_hat's rate that widens the band while mu_hat moves.
-pub const MU_RATE_TAU_S: f64 = 0.3;
+/// Its memory of a fast drop outlasts the drop: from mu_hat(0) = 1.0 in 5.3, 1.2 s after the
+/// estimate had settled, 0.3 s (the value until session 4, never measured) still added 0.018
+/// to the band. Swept 0.1 / 0.2 / 0.3 / 0.5 s on the bench (docs/bench-results.md): 0.1 and
+/// 0.2 meet every floor and differ by < 0.02 elsewhere; 0.2 keeps twice the smoothing.
+pub const MU_RATE_TAU_S: f64 = 0.2;
 
 /// The estimator outputs (interface.md).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -96,7 +100,7 @@ fn accel_magnitude(inp: &Inputs) -> f64 {
 pub(crate) struct StepSize {
     pub h_s: f64,
     pub inv_h: f64,
-    filter: SecondOrderCoeffs,
+    pub filter: SecondOrderCoeffs,
     accel_gain: f64,
     mu_rate_gain: f64,
     pub innovation_gain: f64,
@@ -206,6 +210,7 @@ impl Observer {
         st.moment_speed_filter = SecondOrderLowPass::settled(fx.moment_speed_mradps);
         st.accel_filter = FirstOrderLowPass { y: held.accel_mps2 };
         st.fx_filter = st.wheels.map(|w| SecondOrderLowPass::settled(w.fx_n(p)));
+        extended::reset_lagged_model(p, st);
         st.last_inputs = *inp;
         st.seeded = true;
     }
@@ -339,6 +344,7 @@ impl Observer {
         let combined = combined_slip_error_n(&fz, st.mu.max(p.mu_min), &st.filtered_fx_n());
         let var = estimator_var + identifiability_variance(p, &self.geo, &model, p.mode, combined);
         let (mu_lower, mu_upper) = band(p, st.mu, var, st.mu_rate_filter.y, st.accel_filter.y);
+
         Estimate {
             vx_mps: st.vx_mps,
             vy_mps: st.vy_mps,

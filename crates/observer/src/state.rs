@@ -47,17 +47,20 @@ pub struct State {
     /// combined-slip error (`lateral::combined_slip_error_n`) sees the same lag and not
     /// the sliding-mode estimate's noise
     pub(crate) fx_filter: [SecondOrderLowPass; 4],
+    /// the model's (M1, M2) at the estimate through the same filter, so an extended-mode
+    /// innovation compares equal lags (`extended::lagged_model`)
+    pub(crate) model_filter: [SecondOrderLowPass; 2],
 }
 
 const MAGIC: [u8; 4] = *b"VFOS";
 // Version 2: the EKF got the lateral-accelerometer offset (4x4 covariance, one more f64).
-// Version 3: the filtered Fx of the four wheels (8 more f64).
+// Version 3: the filtered Fx of the four wheels and the lagged model (M1, M2) (12 more f64).
 const VERSION: u16 = 3;
 const HEADER_LEN: usize = 4 + 2 + 4;
 /// f64 fields: vx, vy, mu (3), cov (16), wheels (8), five 2nd-order filters (10), |a| filter
 /// (1), mu-rate filter (1), innovation filters (2), last inputs (15), ay offset (1), Fx
-/// filters (8).
-const N_F64: usize = 3 + 16 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8;
+/// filters (8), lagged model (4).
+const N_F64: usize = 3 + 16 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4;
 const PAYLOAD_LEN: usize = 1 + 8 * N_F64;
 
 /// Why bytes are not a `State`.
@@ -143,7 +146,7 @@ impl State {
             f(&mut i.torque_nm[k]);
         }
         f(&mut self.ay_bias_mps2);
-        for filt in &mut self.fx_filter {
+        for filt in self.fx_filter.iter_mut().chain(self.model_filter.iter_mut()) {
             f(&mut filt.y);
             f(&mut filt.dy);
         }

@@ -370,6 +370,8 @@ pub struct Scenario {
     pub friction_ellipse: bool,
     /// (time s, new set speed m/s): the driver's speed setpoint steps, e.g. throttle in a turn
     pub speed_step: Option<(f64, f64)>,
+    /// duration of the steering ramp from 0 to `steer_rad`
+    pub steer_ramp_s: f64,
 }
 
 impl Scenario {
@@ -388,6 +390,7 @@ impl Scenario {
             truth_tire: TruthTire::Eq4,
             friction_ellipse: false,
             speed_step: None,
+            steer_ramp_s: 0.3,
         }
     }
 }
@@ -405,7 +408,7 @@ pub fn run(sc: &Scenario, params: Params) -> Vec<Record> {
         SPEED_80_KMH_MPS,
         Steer {
             onset_s: sc.onset_s,
-            ramp_s: 0.3,
+            ramp_s: sc.steer_ramp_s,
             target_rad: sc.steer_rad,
         },
     );
