@@ -16,7 +16,8 @@
 //!     the tire model at the estimate (`lateral.rs`). Two residuals separate vy from mu
 //!     wherever the axles are not equally saturated, which one residual (paper) cannot.
 //!
-//! The measured M1/M2 pass through the same second-order filter, so they share one lag.
+//! The measured M1/M2 pass through the same second-order filter, so they share one lag,
+//! and so does the model they are compared with (`lagged_model`).
 //! The three scalar measurements are applied sequentially (their noises are taken as
 //! independent), which needs no matrix inverse. While the excitation is below the
 //! threshold the mu row of each gain is zeroed (mu held, not informed); the Joseph form
@@ -305,8 +306,9 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         scalar_update(&mut x, &mut cov, &hf, yf_now, densities[0] * step.inv_h, &mask);
         let yr_now = innovations[1] - dot(&hr, &moved(&x));
         scalar_update(&mut x, &mut cov, &hr, yr_now, densities[1] * step.inv_h, &mask);
-        let dx = moved(&x);
-        shift_lagged_model(st, &model, [dx[0], dx[1], dx[2]]);
+        // mu as it will be stored, after the projection below
+        let mu_stored = project_mu(p, geo, x[2], st.accel_filter.y);
+        shift_lagged_model(st, &model, [x[0] - x_lin[0], x[1] - x_lin[1], mu_stored - x_lin[2]]);
     } else {
         reset_lagged_model(p, st);
     }
