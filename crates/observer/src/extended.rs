@@ -121,10 +121,6 @@ fn dot(a: &Vec4, b: &Vec4) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
 }
 
-fn mat_vec(m: &Mat4, v: &Vec4) -> Vec4 {
-    [dot(&m[0], v), dot(&m[1], v), dot(&m[2], v), dot(&m[3], v)]
-}
-
 /// P -> Phi P Phi' + Q h for Phi = [[1, a, 0, 0], [b, 1, 0, c], [0, 0, 1, 0], [0, 0, 0, 1]]
 /// (written out: the generic products were a third of the cycle's cost).
 fn predict_covariance(cov: &mut Mat4, a: f64, b: f64, c: f64, q_h: &Vec4) {
@@ -146,23 +142,46 @@ fn predict_covariance(cov: &mut Mat4, a: f64, b: f64, c: f64, q_h: &Vec4) {
     ];
 }
 
-fn scalar_update(x: &mut Vec4, cov: &mut Mat4, h: &Vec4, innovation: f64, r_discrete: f64, mask: &[bool; N]) {
-    let ph = mat_vec(cov, h);
+/// `a . b` over the first `M` entries, summed in index order.
+fn dot_first<const M: usize>(a: &Vec4, b: &Vec4) -> f64 {
+    let mut sum = a[0] * b[0];
+    for j in 1..M {
+        sum += a[j] * b[j];
+    }
+    sum
+}
+
+/// One scalar measurement update of the first `M` states. `M` = 3 while the offset's variance
+/// is 0 (off, or set aside): its row and column of P are then zero, so its gain and every
+/// term it adds are exactly 0, and the 3x3 loops give the same bits as the 4x4 ones for two
+/// thirds of the work (this update was the largest single cost of a sub-step).
+fn scalar_update<const M: usize>(
+    x: &mut Vec4,
+    cov: &mut Mat4,
+    h: &Vec4,
+    innovation: f64,
+    r_discrete: f64,
+    mask: &[bool; N],
+) {
+    let mut ph = [0.0; N];
+    for i in 0..M {
+        ph[i] = dot_first::<M>(&cov[i], h);
+    }
     // for a positive semi-definite P the innovation variance is >= r; the floor keeps a
     // covariance damaged by a foreign state from dividing by ~0
-    let inv_s = 1.0 / (dot(h, &ph) + r_discrete).max(r_discrete);
+    let inv_s = 1.0 / (dot_first::<M>(h, &ph) + r_discrete).max(r_discrete);
     let mut k: Vec4 = std::array::from_fn(|i| ph[i] * inv_s);
-    if mask.iter().all(|&m| m) {
+    if mask[..M].iter().all(|&m| m) {
         // optimal gain: P+ = P - P h h' P / s (symmetric by construction)
-        for i in 0..N {
+        for i in 0..M {
             x[i] += k[i] * innovation;
-            for j in 0..N {
+            for j in 0..M {
                 cov[i][j] -= k[i] * ph[j];
             }
         }
         return;
     }
-    for j in 0..N {
+    for j in 0..M {
         if !mask[j] {
             k[j] = 0.0;
         }
@@ -170,23 +189,27 @@ fn scalar_update(x: &mut Vec4, cov: &mut Mat4, h: &Vec4, innovation: f64, r_disc
     }
     // Joseph form for the masked (suboptimal) gain: (I - k h') P (I - k h')' + k r k'
     let mut a = [[0.0; N]; N];
-    for i in 0..N {
-        for j in 0..N {
+    for i in 0..M {
+        for j in 0..M {
             a[i][j] = f64::from(u8::from(i == j)) - k[i] * h[j];
         }
     }
     let mut ap = [[0.0; N]; N];
-    for i in 0..N {
-        for j in 0..N {
-            ap[i][j] = a[i][0] * cov[0][j] + a[i][1] * cov[1][j] + a[i][2] * cov[2][j] + a[i][3] * cov[3][j];
+    for i in 0..M {
+        for j in 0..M {
+            let mut sum = a[i][0] * cov[0][j];
+            for l in 1..M {
+                sum += a[i][l] * cov[l][j];
+            }
+            ap[i][j] = sum;
         }
     }
-    for i in 0..N {
-        for j in 0..N {
-            cov[i][j] = dot(&ap[i], &a[j]) + k[i] * k[j] * r_discrete;
+    for i in 0..M {
+        for j in 0..M {
+            cov[i][j] = dot_first::<M>(&ap[i], &a[j]) + k[i] * k[j] * r_discrete;
         }
     }
-    for i in 0..N {
+    for i in 0..M {
         for j in 0..i {
             let m = 0.5 * (cov[i][j] + cov[j][i]);
             cov[i][j] = m;
@@ -253,9 +276,16 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let x_lin = x;
     let model = (!low_speed).then(|| evaluate(p, geo, fz_n, [x[0], x[1], x[2]], r, &held.steer));
 
+    // the offset's row and column of P are zero unless it is being learned
+    let update = if learn_bias {
+        scalar_update::<4>
+    } else {
+        scalar_update::<3>
+    };
+
     // wheel-speed vx
     let vx_innovation = wheel_speed_vx_mps(p, geo, inp, &held.steer, x[1]) - x[0];
-    scalar_update(
+    update(
         &mut x,
         &mut cov,
         &[1.0, 0.0, 0.0, 0.0],
@@ -303,9 +333,9 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         }
         let moved = |x: &Vec4| -> Vec4 { std::array::from_fn(|k| x[k] - x_lin[k]) };
         let yf_now = innovations[0] - dot(&hf, &moved(&x));
-        scalar_update(&mut x, &mut cov, &hf, yf_now, densities[0] * step.inv_h, &mask);
+        update(&mut x, &mut cov, &hf, yf_now, densities[0] * step.inv_h, &mask);
         let yr_now = innovations[1] - dot(&hr, &moved(&x));
-        scalar_update(&mut x, &mut cov, &hr, yr_now, densities[1] * step.inv_h, &mask);
+        update(&mut x, &mut cov, &hr, yr_now, densities[1] * step.inv_h, &mask);
         // mu as it will be stored, after the projection below
         let mu_stored = project_mu(p, geo, x[2], st.accel_filter.y);
         shift_lagged_model(st, &model, [x[0] - x_lin[0], x[1] - x_lin[1], mu_stored - x_lin[2]]);
