@@ -467,6 +467,14 @@
     <ScalarVariable name="combinedSlipErrorWeight" valueReference="260" causality="parameter" variability="fixed" description="Weight of an axle's combined-slip error (friction-ellipse gap mu Fz - sqrt((mu Fz)^2 - Fx^2) of its tires, Fx from the force observer) in the extended-mode measurement noise and in the band; 0 ignores combined slip">
       <Real unit="1" start="1" min="0"/>
     </ScalarVariable>
+    <!-- 85 -->
+    <ScalarVariable name="ekfCyFactorInitStd" valueReference="261" causality="parameter" variability="fixed" description="Initial standard deviation of a factor on the cornering stiffness Cy that the extended-mode EKF estimates (the factor starts at 1); 0 keeps Cy as given">
+      <Real unit="1" start="0" min="0"/>
+    </ScalarVariable>
+    <!-- 86 -->
+    <ScalarVariable name="ekfProcessNoise_cyFactor" valueReference="262" causality="parameter" variability="fixed" description="Process noise density of the cornering-stiffness factor (how fast it may drift), used when ekfCyFactorInitStd is greater than 0">
+      <Real unit="1/s" start="0.0001" min="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

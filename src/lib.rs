@@ -102,6 +102,8 @@ pub fn params_from(values: &Values) -> Params {
         ekf_q_mu_1ps: r(real::EKFPROCESSNOISE_MU),
         ekf_ay_bias_init_std_mps2: r(real::EKFAYBIASINITSTD),
         ekf_q_ay_bias_m2ps5: r(real::EKFPROCESSNOISE_AYBIAS),
+        ekf_cy_factor_init_std: r(real::EKFCYFACTORINITSTD),
+        ekf_q_cy_factor_1ps: r(real::EKFPROCESSNOISE_CYFACTOR),
         ekf_q_mu_inconsistent_1ps: r(real::EKFPROCESSNOISE_MUINCONSISTENT),
         ekf_r_vx_m2s: r(real::EKFMEASNOISE_VX),
         ekf_r_fy_n2s: r(real::EKFMEASNOISE_FY),

@@ -26,7 +26,7 @@
 use crate::filters::{SecondOrderCoeffs, SecondOrderLowPass};
 use crate::inputs::Inputs;
 use crate::kinematics::{Geometry, Steering, wheel_speed_vx_exact_mps};
-use crate::lateral::{LateralModel, combined_slip_error_n, evaluate, is_excited, to_axles};
+use crate::lateral::{LateralModel, combined_slip_error_n, evaluate_scaled, is_excited, to_axles};
 use crate::observer::{Held, StepSize};
 use crate::paper::project_mu;
 use crate::params::Params;
@@ -88,11 +88,11 @@ pub fn lagged_model(st: &mut State, model: &LateralModel, c: &SecondOrderCoeffs)
     (m1.y, m2.y)
 }
 
-/// See `lagged_model`: the estimate moved by `dx` (vx, vy, mu) in an update.
-pub fn shift_lagged_model(st: &mut State, model: &LateralModel, dx: [f64; 3]) {
-    let effect = |d: &[f64; 3]| d[0] * dx[0] + d[1] * dx[1] + d[2] * dx[2];
-    st.model_filter[0].y += effect(&model.dm1);
-    st.model_filter[1].y += effect(&model.dm2);
+/// See `lagged_model`: the estimate moved by `dx` (vx, vy, mu, Cy factor) in an update.
+pub fn shift_lagged_model(st: &mut State, model: &LateralModel, dx: [f64; 4]) {
+    let effect = |d: &[f64; 3], d_cy: f64| d[0] * dx[0] + d[1] * dx[1] + d[2] * dx[2] + d_cy * dx[3];
+    st.model_filter[0].y += effect(&model.dm1, model.dm1_cy);
+    st.model_filter[1].y += effect(&model.dm2, model.dm2_cy);
 }
 
 /// Restarts the lagged model on the measured channels (zero innovation): at seeding, and
@@ -113,37 +113,45 @@ pub fn wheel_speed_vx_mps(p: &Params, geo: &Geometry, inp: &Inputs, steer: &Stee
     sum * geo.inv_velocity_wheels
 }
 
-const N: usize = 4;
-type Vec4 = [f64; N];
-type Mat4 = [[f64; N]; N];
+/// States: vx, vy, mu, the accelerometer offset b, the cornering-stiffness factor.
+const N: usize = 5;
+type Vector = [f64; N];
+type Matrix = [[f64; N]; N];
 
-fn dot(a: &Vec4, b: &Vec4) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
+/// Bounds of the cornering-stiffness factor: a tire off by more than 2x is not a tuning
+/// question, and the bound keeps a diverging factor from zeroing the model's slope.
+const CY_FACTOR_MIN: f64 = 0.5;
+const CY_FACTOR_MAX: f64 = 2.0;
+
+fn dot(a: &Vector, b: &Vector) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4]
 }
 
-/// P -> Phi P Phi' + Q h for Phi = [[1, a, 0, 0], [b, 1, 0, c], [0, 0, 1, 0], [0, 0, 0, 1]]
+/// P -> Phi P Phi' + Q h for Phi = I except Phi[0][1] = a, Phi[1][0] = b, Phi[1][3] = c
 /// (written out: the generic products were a third of the cycle's cost).
-fn predict_covariance(cov: &mut Mat4, a: f64, b: f64, c: f64, q_h: &Vec4) {
+fn predict_covariance(cov: &mut Matrix, a: f64, b: f64, c: f64, q_h: &Vector) {
     let p = *cov;
     // rows of Phi P
-    let m0: Vec4 = std::array::from_fn(|k| p[0][k] + a * p[1][k]);
-    let m1: Vec4 = std::array::from_fn(|k| b * p[0][k] + p[1][k] + c * p[3][k]);
-    let (m2, m3) = (p[2], p[3]);
+    let m0: Vector = std::array::from_fn(|k| p[0][k] + a * p[1][k]);
+    let m1: Vector = std::array::from_fn(|k| b * p[0][k] + p[1][k] + c * p[3][k]);
+    let (m2, m3, m4) = (p[2], p[3], p[4]);
     let p00 = m0[0] + a * m0[1] + q_h[0];
     let p01 = b * m0[0] + m0[1] + c * m0[3];
     let p11 = b * m1[0] + m1[1] + c * m1[3] + q_h[1];
-    let (p02, p03, p12, p13) = (m0[2], m0[3], m1[2], m1[3]);
-    let (p22, p23, p33) = (m2[2] + q_h[2], m2[3], m3[3] + q_h[3]);
+    let (p02, p03, p04, p12, p13, p14) = (m0[2], m0[3], m0[4], m1[2], m1[3], m1[4]);
+    let (p22, p23, p24, p33, p34) = (m2[2] + q_h[2], m2[3], m2[4], m3[3] + q_h[3], m3[4]);
+    let p44 = m4[4] + q_h[4];
     *cov = [
-        [p00, p01, p02, p03],
-        [p01, p11, p12, p13],
-        [p02, p12, p22, p23],
-        [p03, p13, p23, p33],
+        [p00, p01, p02, p03, p04],
+        [p01, p11, p12, p13, p14],
+        [p02, p12, p22, p23, p24],
+        [p03, p13, p23, p33, p34],
+        [p04, p14, p24, p34, p44],
     ];
 }
 
 /// `a . b` over the first `M` entries, summed in index order.
-fn dot_first<const M: usize>(a: &Vec4, b: &Vec4) -> f64 {
+fn dot_first<const M: usize>(a: &Vector, b: &Vector) -> f64 {
     let mut sum = a[0] * b[0];
     for j in 1..M {
         sum += a[j] * b[j];
@@ -151,14 +159,15 @@ fn dot_first<const M: usize>(a: &Vec4, b: &Vec4) -> f64 {
     sum
 }
 
-/// One scalar measurement update of the first `M` states. `M` = 3 while the offset's variance
-/// is 0 (off, or set aside): its row and column of P are then zero, so its gain and every
-/// term it adds are exactly 0, and the 3x3 loops give the same bits as the 4x4 ones for two
-/// thirds of the work (this update was the largest single cost of a sub-step).
+/// One scalar measurement update of the first `M` states. A state whose row and column of P
+/// are zero (the offset while off or set aside, the stiffness factor while off) has gain 0
+/// and adds exactly 0 to every term, so leaving trailing ones out gives the same bits: `M` =
+/// 3 with both off saves two thirds of the work of the 5x5 loops (this update was the
+/// largest single cost of a sub-step).
 fn scalar_update<const M: usize>(
-    x: &mut Vec4,
-    cov: &mut Mat4,
-    h: &Vec4,
+    x: &mut Vector,
+    cov: &mut Matrix,
+    h: &Vector,
     innovation: f64,
     r_discrete: f64,
     mask: &[bool; N],
@@ -170,7 +179,7 @@ fn scalar_update<const M: usize>(
     // for a positive semi-definite P the innovation variance is >= r; the floor keeps a
     // covariance damaged by a foreign state from dividing by ~0
     let inv_s = 1.0 / (dot_first::<M>(h, &ph) + r_discrete).max(r_discrete);
-    let mut k: Vec4 = std::array::from_fn(|i| ph[i] * inv_s);
+    let mut k: Vector = std::array::from_fn(|i| ph[i] * inv_s);
     if mask[..M].iter().all(|&m| m) {
         // optimal gain: P+ = P - P h h' P / s (symmetric by construction)
         for i in 0..M {
@@ -226,7 +235,8 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let r = inp.yaw_rate_radps;
     let low_speed = st.vx_mps < p.vx_min_mps;
     let bias_on = p.ekf_ay_bias_init_std_mps2 > 0.0;
-    let mut x = [st.vx_mps, st.vy_mps, st.mu, st.ay_bias_mps2];
+    let cy_on = p.ekf_cy_factor_init_std > 0.0;
+    let mut x = [st.vx_mps, st.vy_mps, st.mu, st.ay_bias_mps2, st.cy_factor];
     let mut cov = st.cov;
     // The offset is learned only while driving straight, where nothing but an offset can
     // explain a lateral acceleration. In a turn a slowly growing vy looks the same for
@@ -259,25 +269,30 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let vy_coupling = if low_speed { 0.0 } else { -h_s * r };
     let bias_coupling = if learn_bias { -h_s } else { 0.0 };
     let q_bias = if learn_bias { p.ekf_q_ay_bias_m2ps5 * h_s } else { 0.0 };
+    let q_cy = if cy_on { p.ekf_q_cy_factor_1ps * h_s } else { 0.0 };
     let q_h = [
         p.ekf_q_vx_m2ps3 * h_s,
         p.ekf_q_vy_m2ps3 * h_s,
         p.ekf_q_mu_1ps * h_s,
         q_bias,
+        q_cy,
     ];
     predict_covariance(&mut cov, h_s * r, vy_coupling, bias_coupling, &q_h);
 
     // With b's variance 0 (off, or set aside) its gain is 0 whatever the mask says; `true`
     // then keeps the optimal-gain path of the three-state filter.
-    let mut mask = [true, !low_speed, false, true];
+    let mut mask = [true, !low_speed, false, true, !low_speed];
     // One linearization at the prediction serves all three updates; later ones see the
     // earlier corrections to first order. This also keeps the tire model off the
     // critical path of the vx update.
     let x_lin = x;
-    let model = (!low_speed).then(|| evaluate(p, geo, fz_n, [x[0], x[1], x[2]], r, &held.steer));
+    let model = (!low_speed).then(|| evaluate_scaled(p, geo, fz_n, [x[0], x[1], x[2]], r, &held.steer, x[4]));
 
-    // the offset's row and column of P are zero unless it is being learned
-    let update = if learn_bias {
+    // the offset's row and column of P are zero unless it is being learned, the factor's
+    // unless it is on
+    let update = if cy_on {
+        scalar_update::<5>
+    } else if learn_bias {
         scalar_update::<4>
     } else {
         scalar_update::<3>
@@ -288,7 +303,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     update(
         &mut x,
         &mut cov,
-        &[1.0, 0.0, 0.0, 0.0],
+        &[1.0, 0.0, 0.0, 0.0, 0.0],
         vx_innovation,
         p.ekf_r_vx_m2s * step.inv_h,
         &mask,
@@ -311,6 +326,9 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         if bias_on {
             (hf[3], hr[3]) = to_axles(geo, p.m_kg, 0.0);
         }
+        if cy_on {
+            (hf[4], hr[4]) = to_axles(geo, model.dm1_cy, model.dm2_cy);
+        }
         let (yf_pred, yr_pred) = (yf_model + hf[3] * x_lin[3], yr_model + hr[3] * x_lin[3]);
         let innovations = [yf_meas - yf_pred, yr_meas - yr_pred];
         let combined = combined_slip_error_n(fz_n, x_lin[2].max(p.mu_min), &st.filtered_fx_n());
@@ -331,14 +349,21 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
             let excess = worst_sq / limit_sq - 1.0;
             cov[2][2] += h_s * p.ekf_q_mu_inconsistent_1ps * excess;
         }
-        let moved = |x: &Vec4| -> Vec4 { std::array::from_fn(|k| x[k] - x_lin[k]) };
+        let moved = |x: &Vector| -> Vector { std::array::from_fn(|k| x[k] - x_lin[k]) };
         let yf_now = innovations[0] - dot(&hf, &moved(&x));
         update(&mut x, &mut cov, &hf, yf_now, densities[0] * step.inv_h, &mask);
         let yr_now = innovations[1] - dot(&hr, &moved(&x));
         update(&mut x, &mut cov, &hr, yr_now, densities[1] * step.inv_h, &mask);
-        // mu as it will be stored, after the projection below
+        // mu and the factor as they will be stored, after the projections below
         let mu_stored = project_mu(p, geo, x[2], st.accel_filter.y);
-        shift_lagged_model(st, &model, [x[0] - x_lin[0], x[1] - x_lin[1], mu_stored - x_lin[2]]);
+        let cy_stored = x[4].clamp(CY_FACTOR_MIN, CY_FACTOR_MAX);
+        let moved_by = [
+            x[0] - x_lin[0],
+            x[1] - x_lin[1],
+            mu_stored - x_lin[2],
+            cy_stored - x_lin[4],
+        ];
+        shift_lagged_model(st, &model, moved_by);
     } else {
         reset_lagged_model(p, st);
     }
@@ -356,6 +381,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     st.vy_mps = x[1];
     st.mu = project_mu(p, geo, x[2], st.accel_filter.y);
     st.ay_bias_mps2 = x[3];
+    st.cy_factor = x[4].clamp(CY_FACTOR_MIN, CY_FACTOR_MAX);
     if let Some(var) = set_aside_bias_var {
         cov[3][3] = var + p.ekf_q_ay_bias_m2ps5 * h_s;
     }

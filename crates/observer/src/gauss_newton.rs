@@ -61,6 +61,6 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     st.vy_mps = vy + h_s * (-r * vx + inp.ay_mps2 + p.gn_rate_1ps * d_vy);
     st.mu = project_mu(p, geo, mu + h_s * p.gn_rate_1ps * d_mu, st.accel_filter.y);
     // the corrections, not the kinematics, move the lagged model at once
-    let corrections = [h_s * p.l1 * (vw - vx), h_s * p.gn_rate_1ps * d_vy, st.mu - mu];
+    let corrections = [h_s * p.l1 * (vw - vx), h_s * p.gn_rate_1ps * d_vy, st.mu - mu, 0.0];
     shift_lagged_model(st, &model, corrections);
 }

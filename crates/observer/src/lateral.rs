@@ -19,6 +19,9 @@ pub struct LateralModel {
     pub m2_nm: f64,
     pub dm1: [f64; 3],
     pub dm2: [f64; 3],
+    /// derivatives of M1 and M2 by the cornering-stiffness factor (Cy = factor * Params::cy_npr)
+    pub dm1_cy: f64,
+    pub dm2_cy: f64,
     /// sum |Fy_i cos d_i|, the scale of the excitation measure
     pub abs_m1_n: f64,
 }
@@ -33,12 +36,27 @@ pub fn evaluate(
     r_radps: f64,
     steer: &Steering,
 ) -> LateralModel {
+    evaluate_scaled(p, geo, fz_n, x, r_radps, steer, 1.0)
+}
+
+/// `evaluate` with the cornering stiffness `cy_factor * p.cy_npr` (the extended mode's
+/// optional stiffness state).
+pub fn evaluate_scaled(
+    p: &Params,
+    geo: &Geometry,
+    fz_n: &[f64; 4],
+    x: [f64; 3],
+    r_radps: f64,
+    steer: &Steering,
+    cy_factor: f64,
+) -> LateralModel {
+    let cy_npr = cy_factor * p.cy_npr;
     let mut out = LateralModel::default();
     let [vx_mps, vy_mps, mu] = x;
     let mu = mu.max(p.mu_min);
     for i in 0..4 {
         let s = slip_angle(geo, i, vx_mps, vy_mps, r_radps, steer, p.vx_min_mps);
-        let f = lateral_force_tan(s.tan_alpha, fz_n[i], mu, p.cy_npr, &p.tire_curve);
+        let f = lateral_force_tan(s.tan_alpha, fz_n[i], mu, cy_npr, &p.tire_curve);
         let (sd, cd) = (steer.sin[i], steer.cos[i]);
         let arm_m = geo.x_m[i] * cd + geo.y_m[i] * sd;
         let grad = [
@@ -54,6 +72,9 @@ pub fn evaluate(
             out.dm1[k] += grad[k] * cd;
             out.dm2[k] += grad[k] * arm_m;
         }
+        let dfy_dfactor = p.cy_npr * f.dfy_dcy_rad;
+        out.dm1_cy += dfy_dfactor * cd;
+        out.dm2_cy += dfy_dfactor * arm_m;
     }
     out
 }

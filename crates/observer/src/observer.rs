@@ -7,7 +7,7 @@ use crate::force_observer::WheelObserverState;
 use crate::gauss_newton;
 use crate::inputs::{InputError, Inputs, StepError};
 use crate::kinematics::{Geometry, Steering};
-use crate::lateral::{combined_slip_error_n, evaluate, excitation};
+use crate::lateral::{combined_slip_error_n, evaluate_scaled, excitation};
 use crate::loads::normal_loads_n;
 use crate::paper;
 use crate::params::{ExtendedEstimator, ObserverMode, ParamError, Params};
@@ -158,6 +158,7 @@ impl Observer {
     fn initial_state(p: &Params) -> State {
         State {
             mu: p.mu_init,
+            cy_factor: 1.0,
             ..State::default()
         }
     }
@@ -196,12 +197,14 @@ impl Observer {
         st.vy_mps = 0.0;
         st.mu = p.mu_init;
         st.cov = [
-            [extended::VX_INIT_STD_MPS.powi(2), 0.0, 0.0, 0.0],
-            [0.0, extended::VY_INIT_STD_MPS.powi(2), 0.0, 0.0],
-            [0.0, 0.0, p.mu_init_std * p.mu_init_std, 0.0],
-            [0.0, 0.0, 0.0, p.ekf_ay_bias_init_std_mps2.powi(2)],
+            [extended::VX_INIT_STD_MPS.powi(2), 0.0, 0.0, 0.0, 0.0],
+            [0.0, extended::VY_INIT_STD_MPS.powi(2), 0.0, 0.0, 0.0],
+            [0.0, 0.0, p.mu_init_std * p.mu_init_std, 0.0, 0.0],
+            [0.0, 0.0, 0.0, p.ekf_ay_bias_init_std_mps2.powi(2), 0.0],
+            [0.0, 0.0, 0.0, 0.0, p.ekf_cy_factor_init_std.powi(2)],
         ];
         st.ay_bias_mps2 = 0.0;
+        st.cy_factor = 1.0;
         let fx = &held.fx;
         st.yaw_filter = SecondOrderLowPass::settled(inp.yaw_rate_radps);
         st.lateral_filter = SecondOrderLowPass::settled(p.m_kg * inp.ay_mps2 - fx.lateral_static_n);
@@ -333,7 +336,7 @@ impl Observer {
         let fz = normal_loads_n(p, inp.ax_mps2, inp.ay_mps2);
         let x = [st.vx_mps, st.vy_mps, st.mu];
         let steer = Steering::new(&inp.delta_rad);
-        let model = evaluate(p, &self.geo, &fz, x, inp.yaw_rate_radps, &steer);
+        let model = evaluate_scaled(p, &self.geo, &fz, x, inp.yaw_rate_radps, &steer, st.cy_factor);
         let exc = excitation(p, &model, st.mu);
         let estimator_var = match p.mode {
             ObserverMode::Paper => 0.0,

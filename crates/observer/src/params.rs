@@ -100,6 +100,12 @@ pub struct Params {
     pub ekf_ay_bias_init_std_mps2: f64,
     /// Process noise density of that offset (how fast it may drift), (m/s^2)^2/s.
     pub ekf_q_ay_bias_m2ps5: f64,
+    /// Initial standard deviation of a factor on the cornering stiffness (Cy = factor *
+    /// `cy_npr`, factor 1 at the start) that the EKF then estimates (extended mode); 0 keeps
+    /// Cy as given (default).
+    pub ekf_cy_factor_init_std: f64,
+    /// Process noise density of that factor, 1/s.
+    pub ekf_q_cy_factor_1ps: f64,
     /// Extra mu process noise density per unit of excess inconsistency (see
     /// `extended::INCONSISTENCY_SIGMAS`), 1/s.
     pub ekf_q_mu_inconsistent_1ps: f64,
@@ -165,6 +171,8 @@ impl Default for Params {
             ekf_q_mu_1ps: 1.0e-2,
             ekf_ay_bias_init_std_mps2: 0.0,
             ekf_q_ay_bias_m2ps5: 1.0e-4,
+            ekf_cy_factor_init_std: 0.0,
+            ekf_q_cy_factor_1ps: 1.0e-4,
             ekf_q_mu_inconsistent_1ps: 0.02,
             ekf_r_vx_m2s: 0.01,
             ekf_r_fy_n2s: 100.0,
@@ -283,6 +291,8 @@ impl Params {
         non_negative("ekf_q_mu_inconsistent_1ps", self.ekf_q_mu_inconsistent_1ps)?;
         non_negative("ekf_ay_bias_init_std_mps2", self.ekf_ay_bias_init_std_mps2)?;
         non_negative("ekf_q_ay_bias_m2ps5", self.ekf_q_ay_bias_m2ps5)?;
+        non_negative("ekf_cy_factor_init_std", self.ekf_cy_factor_init_std)?;
+        non_negative("ekf_q_cy_factor_1ps", self.ekf_q_cy_factor_1ps)?;
         positive("ekf_r_vx_m2s", self.ekf_r_vx_m2s)?;
         positive("ekf_r_fy_n2s", self.ekf_r_fy_n2s)?;
         non_negative("model_error_rel", self.model_error_rel)?;

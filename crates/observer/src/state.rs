@@ -19,11 +19,15 @@ pub struct State {
     pub(crate) vx_mps: f64,
     pub(crate) vy_mps: f64,
     pub(crate) mu: f64,
-    /// EKF covariance of (vx, vy, mu, ay offset); extended mode only, unused in paper mode
-    pub(crate) cov: [[f64; 4]; 4],
+    /// EKF covariance of (vx, vy, mu, ay offset, Cy factor); extended mode only, unused in
+    /// paper mode
+    pub(crate) cov: [[f64; 5]; 5],
     /// estimated constant offset of the lateral accelerometer, m/s^2 (extended mode with
     /// `ekf_ay_bias_init_std_mps2 > 0`; stays 0 otherwise)
     pub(crate) ay_bias_mps2: f64,
+    /// estimated factor on the cornering stiffness (extended mode with
+    /// `ekf_cy_factor_init_std > 0`; stays 1 otherwise)
+    pub(crate) cy_factor: f64,
     pub(crate) wheels: [WheelObserverState; 4],
     /// yaw rate; its `dy` is the filtered yaw acceleration
     pub(crate) yaw_filter: SecondOrderLowPass,
@@ -54,13 +58,14 @@ pub struct State {
 
 const MAGIC: [u8; 4] = *b"VFOS";
 // Version 2: the EKF got the lateral-accelerometer offset (4x4 covariance, one more f64).
-// Version 3: the filtered Fx of the four wheels and the lagged model (M1, M2) (12 more f64).
+// Version 3: the filtered Fx of the four wheels, the lagged model (M1, M2) and the
+// cornering-stiffness factor with its 5x5 covariance (22 more f64).
 const VERSION: u16 = 3;
 const HEADER_LEN: usize = 4 + 2 + 4;
-/// f64 fields: vx, vy, mu (3), cov (16), wheels (8), five 2nd-order filters (10), |a| filter
+/// f64 fields: vx, vy, mu (3), cov (25), wheels (8), five 2nd-order filters (10), |a| filter
 /// (1), mu-rate filter (1), innovation filters (2), last inputs (15), ay offset (1), Fx
-/// filters (8), lagged model (4).
-const N_F64: usize = 3 + 16 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4;
+/// filters (8), lagged model (4), Cy factor (1).
+const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1;
 const PAYLOAD_LEN: usize = 1 + 8 * N_F64;
 
 /// Why bytes are not a `State`.
@@ -150,6 +155,7 @@ impl State {
             f(&mut filt.y);
             f(&mut filt.dy);
         }
+        f(&mut self.cy_factor);
     }
 
     /// The filtered Fx of the four wheels, N.
@@ -230,10 +236,13 @@ impl State {
         if st.mu <= 0.0 {
             return Err(DecodeError::InvalidValue { index: 3 });
         }
-        for i in 0..4 {
+        for i in 0..5 {
             if st.cov[i][i] < 0.0 {
-                return Err(DecodeError::InvalidValue { index: 4 + 5 * i });
+                return Err(DecodeError::InvalidValue { index: 4 + 6 * i });
             }
+        }
+        if st.cy_factor <= 0.0 {
+            return Err(DecodeError::InvalidValue { index: N_F64 });
         }
         Ok(st)
     }
@@ -251,6 +260,11 @@ impl State {
     /// Estimated offset of the lateral accelerometer, m/s^2 (0 unless the EKF estimates it).
     pub fn ay_bias_mps2(&self) -> f64 {
         self.ay_bias_mps2
+    }
+
+    /// The estimated factor on the cornering stiffness (1 unless the EKF estimates it).
+    pub fn cy_factor(&self) -> f64 {
+        self.cy_factor
     }
 
     /// Whether the first step has seeded the estimates yet.

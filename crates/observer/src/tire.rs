@@ -70,6 +70,8 @@ pub struct LateralForce {
     pub fy_n: f64,
     pub dfy_dalpha_npr: f64,
     pub dfy_dmu_n: f64,
+    /// d Fy / d Cy = g'(q) tan(alpha): newtons per N/rad of cornering stiffness, i.e. rad
+    pub dfy_dcy_rad: f64,
 }
 
 /// Eq 3-4 for a slip angle in radians (see `lateral_force_tan`).
@@ -92,6 +94,8 @@ pub fn lateral_force_tan(tan_alpha: f64, fz_n: f64, mu: f64, cy_npr: f64, curve:
         dfy_dalpha_npr: cy_npr * (1.0 + tan_a * tan_a) * dg,
         // dq/dmu = -q/mu, so d(mu Fz g)/dmu = Fz (g - q g'); Fz sign(alpha) in saturation
         dfy_dmu_n: fz_n * (gq - q * dg),
+        // dq/dCy = q/Cy, so d(mu Fz g)/dCy = g'(q) tan(alpha)
+        dfy_dcy_rad: tan_a * dg,
     }
 }
 
@@ -140,6 +144,15 @@ mod tests {
                 let da = (f(alpha + h, mu).fy_n - f(alpha - h, mu).fy_n) / (2.0 * h);
                 let dm = (f(alpha, mu + h).fy_n - f(alpha, mu - h).fy_n) / (2.0 * h);
                 let at = f(alpha, mu);
+                let hc = 1e-3;
+                let dc = (lateral_force(alpha, fz, mu, cy + hc, &curve).fy_n
+                    - lateral_force(alpha, fz, mu, cy - hc, &curve).fy_n)
+                    / (2.0 * hc);
+                assert!(
+                    (dc - at.dfy_dcy_rad).abs() < 1e-3 * dc.abs().max(1e-3),
+                    "{curve:?} {alpha} {mu}: {dc} {}",
+                    at.dfy_dcy_rad
+                );
                 assert!(
                     (da - at.dfy_dalpha_npr).abs() < 1e-3 * da.abs().max(1.0),
                     "{curve:?} {alpha} {mu}"

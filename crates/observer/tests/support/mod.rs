@@ -372,6 +372,8 @@ pub struct Scenario {
     pub speed_step: Option<(f64, f64)>,
     /// duration of the steering ramp from 0 to `steer_rad`
     pub steer_ramp_s: f64,
+    /// the observer's cornering stiffness over the truth's (a Cy error)
+    pub observer_cy_scale: f64,
 }
 
 impl Scenario {
@@ -391,6 +393,7 @@ impl Scenario {
             friction_ellipse: false,
             speed_step: None,
             steer_ramp_s: 0.3,
+            observer_cy_scale: 1.0,
         }
     }
 }
@@ -401,7 +404,11 @@ pub fn run(sc: &Scenario, params: Params) -> Vec<Record> {
         mu_init: sc.mu_init,
         ..params
     };
-    let mut obs = Observer::new(p).expect("valid params");
+    let mut obs = Observer::new(Params {
+        cy_npr: p.cy_npr * sc.observer_cy_scale,
+        ..p
+    })
+    .expect("valid params");
     let mut tr = Truth::new(
         p,
         sc.mu,
