@@ -475,6 +475,10 @@
     <ScalarVariable name="ekfProcessNoise_cyFactor" valueReference="262" causality="parameter" variability="fixed" description="Process noise density of the cornering-stiffness factor (how fast it may drift), used when ekfCyFactorInitStd is greater than 0">
       <Real unit="1/s" start="0.0001" min="0"/>
     </ScalarVariable>
+    <!-- 87 -->
+    <ScalarVariable name="cyFactor_est" valueReference="263" causality="output" variability="continuous" description="Estimated factor on the cornering stiffness Cy (1 unless ekfCyFactorInitStd is greater than 0)">
+      <Real unit="1"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -496,6 +500,7 @@
       <Unknown index="31"/>
       <Unknown index="32"/>
       <Unknown index="80"/>
+      <Unknown index="87"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="16"/>
@@ -516,6 +521,7 @@
       <Unknown index="31"/>
       <Unknown index="32"/>
       <Unknown index="80"/>
+      <Unknown index="87"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -149,6 +149,7 @@ fn write_outputs(values: &mut Values, e: &Estimate) {
     v[real::MU_UPPER] = e.mu_upper;
     v[real::EXCITATION] = e.excitation;
     v[real::AY_BIAS_EST] = e.ay_bias_mps2;
+    v[real::CYFACTOR_EST] = e.cy_factor;
     values.boolean[boolean::MU_INFORMED] = e.mu_informed;
 }
 

@@ -42,6 +42,8 @@ pub struct Estimate {
     pub excitation: f64,
     /// Estimated lateral-accelerometer offset (0 unless the EKF estimates it).
     pub ay_bias_mps2: f64,
+    /// Estimated factor on the cornering stiffness (1 unless the EKF estimates it).
+    pub cy_factor: f64,
 }
 
 /// Velocity and friction observer (one of the two modes of `Params::mode`).
@@ -330,6 +332,7 @@ impl Observer {
                 mu_informed: false,
                 excitation: 0.0,
                 ay_bias_mps2: 0.0,
+                cy_factor: 1.0,
             };
         }
         let inp = &st.last_inputs;
@@ -347,7 +350,6 @@ impl Observer {
         let combined = combined_slip_error_n(&fz, st.mu.max(p.mu_min), &st.filtered_fx_n());
         let var = estimator_var + identifiability_variance(p, &self.geo, &model, p.mode, combined);
         let (mu_lower, mu_upper) = band(p, st.mu, var, st.mu_rate_filter.y, st.accel_filter.y);
-
         Estimate {
             vx_mps: st.vx_mps,
             vy_mps: st.vy_mps,
@@ -360,6 +362,7 @@ impl Observer {
             mu_informed: st.vx_mps >= p.vx_min_mps && exc >= p.excitation_threshold,
             excitation: exc,
             ay_bias_mps2: st.ay_bias_mps2,
+            cy_factor: st.cy_factor,
         }
     }
 }
