@@ -89,9 +89,9 @@ pub fn to_axles(geo: &Geometry, m1: f64, m2: f64) -> (f64, f64) {
 /// while its tires also carry longitudinal force. A tire's force stays inside its friction
 /// ellipse (Fx/D)^2 + (Fy/D)^2 <= 1 with D = mu Fz (Pacejka, Tire and Vehicle Dynamics,
 /// ch. 4; the plant's combined slip keeps it there too), so with Fx it can give at most
-/// sqrt(D^2 - Fx^2) sideways where eq 4 allows D. That gap, summed over the axle's wheels
-/// (their errors share a sign), is taken as the size of the model's error, not as a
-/// correction of the model: measured as a correction it overshot under braking
+/// sqrt(D^2 - Fx^2) sideways where the pure-slip curve allows D. That gap, summed over the
+/// axle's wheels (their errors share a sign), is taken as the size of the model's error,
+/// not as a correction of the model: measured as a correction it overshot under braking
 /// (docs/bench-results.md). `fx_n` is the force observer's, filtered; `mu` the estimate.
 pub fn combined_slip_error_n(fz_n: &[f64; 4], mu: f64, fx_n: &[f64; 4]) -> [f64; 2] {
     let gap = |i: usize| {
