@@ -354,18 +354,6 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         update(&mut x, &mut cov, &hf, yf_now, densities[0] * step.inv_h, &mask);
         let yr_now = innovations[1] - dot(&hr, &moved(&x));
         update(&mut x, &mut cov, &hr, yr_now, densities[1] * step.inv_h, &mask);
-        // mu and the factor as they will be stored, after the projections below
-        let mu_stored = project_mu(p, geo, x[2], st.accel_filter.y);
-        let cy_stored = x[4].clamp(CY_FACTOR_MIN, CY_FACTOR_MAX);
-        let moved_by = [
-            x[0] - x_lin[0],
-            x[1] - x_lin[1],
-            mu_stored - x_lin[2],
-            cy_stored - x_lin[4],
-        ];
-        shift_lagged_model(st, &model, moved_by);
-    } else {
-        reset_lagged_model(p, st);
     }
 
     // the prior is the most the filter may be unsure about mu: never exceed it while gated
@@ -382,6 +370,19 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     st.mu = project_mu(p, geo, x[2], st.accel_filter.y);
     st.ay_bias_mps2 = x[3];
     st.cy_factor = x[4].clamp(CY_FACTOR_MIN, CY_FACTOR_MAX);
+    // the update's effect on the lagged model, with mu and the factor as stored (projected)
+    match model {
+        Some(model) => {
+            let moved_by = [
+                st.vx_mps - x_lin[0],
+                st.vy_mps - x_lin[1],
+                st.mu - x_lin[2],
+                st.cy_factor - x_lin[4],
+            ];
+            shift_lagged_model(st, &model, moved_by);
+        }
+        None => reset_lagged_model(p, st),
+    }
     if let Some(var) = set_aside_bias_var {
         cov[3][3] = var + p.ekf_q_ay_bias_m2ps5 * h_s;
     }

@@ -299,16 +299,19 @@ impl Observer {
         st.fx_moment_filter.step_with(terms.moment_static_nm, c);
         st.moment_speed_filter.step_with(terms.moment_speed_mradps, c);
         st.accel_filter.step_gain(held.accel_mps2, step.accel_gain);
-        for (filt, &fx_n) in st.fx_filter.iter_mut().zip(&fx) {
-            filt.step_with(fx_n, c);
-        }
         let mu_before = st.mu;
         match p.mode {
             ObserverMode::Paper => paper::step(p, &self.geo, st, held, &fx, h_s),
-            ObserverMode::Extended => match p.extended_estimator {
-                ExtendedEstimator::Ekf => extended::step(p, &self.geo, st, held, step),
-                ExtendedEstimator::GaussNewton => gauss_newton::step(p, &self.geo, st, held, step),
-            },
+            ObserverMode::Extended => {
+                // only the extended residuals weigh combined slip
+                for (filt, &fx_n) in st.fx_filter.iter_mut().zip(&fx) {
+                    filt.step_with(fx_n, c);
+                }
+                match p.extended_estimator {
+                    ExtendedEstimator::Ekf => extended::step(p, &self.geo, st, held, step),
+                    ExtendedEstimator::GaussNewton => gauss_newton::step(p, &self.geo, st, held, step),
+                }
+            }
         }
         st.mu_rate_filter
             .step_gain((st.mu - mu_before) * step.inv_h, step.mu_rate_gain);
@@ -347,7 +350,11 @@ impl Observer {
             // the GN law keeps no covariance: identifiability and the rate term only
             ObserverMode::Extended => 0.0,
         };
-        let combined = combined_slip_error_n(&fz, st.mu.max(p.mu_min), &st.filtered_fx_n());
+        let combined = match p.mode {
+            // paper mode's band is the physical range and never weighs an axle
+            ObserverMode::Paper => [0.0; 2],
+            ObserverMode::Extended => combined_slip_error_n(&fz, st.mu.max(p.mu_min), &st.filtered_fx_n()),
+        };
         let var = estimator_var + identifiability_variance(p, &self.geo, &model, p.mode, combined);
         let (mu_lower, mu_upper) = band(p, st.mu, var, st.mu_rate_filter.y, st.accel_filter.y);
         Estimate {
