@@ -308,8 +308,8 @@
       <Real unit="m/s2" start="9.81"/>
     </ScalarVariable>
     <!-- 45 -->
-    <ScalarVariable name="Cy" valueReference="212" causality="parameter" variability="fixed" description="Lateral cornering stiffness per tire">
-      <Real unit="N/rad" start="19350"/>
+    <ScalarVariable name="Cy" valueReference="212" causality="parameter" variability="fixed" description="Deprecated (use CyFront and CyRear): when greater than 0, the cornering stiffness of every tire, overriding CyFront and CyRear; 0 = unused">
+      <Real unit="N/rad" start="0" min="0"/>
     </ScalarVariable>
     <!-- 46 -->
     <ScalarVariable name="k1" valueReference="213" causality="parameter" variability="fixed" description="Force observer gain k1 (square-root term; Theorem 1: k1 &gt; 2 sqrt(b1))">
@@ -478,6 +478,38 @@
     <!-- 87 -->
     <ScalarVariable name="cyFactor_est" valueReference="263" causality="output" variability="continuous" description="Estimated factor on the cornering stiffness Cy (1 unless ekfCyFactorInitStd is greater than 0)">
       <Real unit="1"/>
+    </ScalarVariable>
+    <!-- 88 -->
+    <ScalarVariable name="CyFront" valueReference="264" causality="parameter" variability="fixed" description="Cornering stiffness of each front tire at zero slip (Fy = Cy alpha for small slip angles)">
+      <Real unit="N/rad" start="19350" min="0"/>
+    </ScalarVariable>
+    <!-- 89 -->
+    <ScalarVariable name="CyRear" valueReference="265" causality="parameter" variability="fixed" description="Cornering stiffness of each rear tire at zero slip; real cars differ front to rear by 1.2-2x">
+      <Real unit="N/rad" start="19350" min="0"/>
+    </ScalarVariable>
+    <!-- 90 -->
+    <ScalarVariable name="uncertaintyCyFront" valueReference="266" causality="parameter" variability="fixed" description="How well CyFront is known: relative 1-sigma error that the extended-mode EKF considers without estimating it (a tire datasheet Cy holds to 10-20 % on the car); 0 = exact">
+      <Real unit="1" start="0.1" min="0"/>
+    </ScalarVariable>
+    <!-- 91 -->
+    <ScalarVariable name="uncertaintyCyRear" valueReference="267" causality="parameter" variability="fixed" description="How well CyRear is known: relative 1-sigma error, independent of the front's; 0 = exact">
+      <Real unit="1" start="0.1" min="0"/>
+    </ScalarVariable>
+    <!-- 92 -->
+    <ScalarVariable name="uncertaintyTireShape" valueReference="268" causality="parameter" variability="fixed" description="How well the Magic Formula's shape factor mfShape is known: relative 1-sigma error (no effect with the eq 4 curve, whose shape is fixed); 0 = exact">
+      <Real unit="1" start="0.1" min="0"/>
+    </ScalarVariable>
+    <!-- 93 -->
+    <ScalarVariable name="uncertaintyMass" valueReference="269" causality="parameter" variability="fixed" description="How well m is known: relative 1-sigma error (driver only to fully loaded is about 5 %); 0 = exact">
+      <Real unit="1" start="0.05" min="0"/>
+    </ScalarVariable>
+    <!-- 94 -->
+    <ScalarVariable name="uncertaintyYawInertia" valueReference="270" causality="parameter" variability="fixed" description="How well Iz is known: relative 1-sigma error (usually estimated, not measured); 0 = exact">
+      <Real unit="1" start="0.1" min="0"/>
+    </ScalarVariable>
+    <!-- 95 -->
+    <ScalarVariable name="uncertaintyCgPosition" valueReference="271" causality="parameter" variability="fixed" description="How well the longitudinal position of the centre of gravity (lf, lr) is known: 1-sigma error; 0 = exact">
+      <Real unit="m" start="0.05" min="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

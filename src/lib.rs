@@ -7,7 +7,7 @@ pub mod input_guard;
 use fmi2::codec::{Reader, Writer};
 use fmi2::{Causality, Model, ModelInfo, Values};
 use input_guard::{CHANNELS, InputGuard};
-use observer::{Estimate, ExtendedEstimator, Inputs, Observer, ObserverMode, Params, State, TireCurve};
+use observer::{Estimate, ExtendedEstimator, Inputs, Observer, ObserverMode, Params, State, TireCurve, Uncertainty};
 
 /// Generated from the XML by build.rs: store positions (`real::AX`, ...), value
 /// references (`vr::AX`, ...), `GUID` and `INFO`.
@@ -72,7 +72,17 @@ pub fn params_from(values: &Values) -> Params {
         b_nms: r(real::B),
         h_m: r(real::H),
         g_mps2: r(real::G),
-        cy_npr: r(real::CY),
+        // the deprecated single Cy, when set, stands for both axles
+        cy_front_npr: if r(real::CY) > 0.0 {
+            r(real::CY)
+        } else {
+            r(real::CYFRONT)
+        },
+        cy_rear_npr: if r(real::CY) > 0.0 {
+            r(real::CY)
+        } else {
+            r(real::CYREAR)
+        },
         tire_curve: if values.integer[integer::TIRECURVE] == md::tirecurve::MAGICFORMULA {
             TireCurve::MagicFormula {
                 shape_c: r(real::MFSHAPE),
@@ -111,6 +121,14 @@ pub fn params_from(values: &Values) -> Params {
         band_model_error_rel: r(real::BANDTIREMODELERRORREL),
         combined_slip_error_weight: r(real::COMBINEDSLIPERRORWEIGHT),
         accel_filter_tau_s: r(real::ACCELFILTERTAU),
+        uncertainty: Uncertainty {
+            cy_front_rel: r(real::UNCERTAINTYCYFRONT),
+            cy_rear_rel: r(real::UNCERTAINTYCYREAR),
+            tire_shape_rel: r(real::UNCERTAINTYTIRESHAPE),
+            mass_rel: r(real::UNCERTAINTYMASS),
+            yaw_inertia_rel: r(real::UNCERTAINTYYAWINERTIA),
+            cg_position_m: r(real::UNCERTAINTYCGPOSITION),
+        },
     }
 }
 

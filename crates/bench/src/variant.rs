@@ -100,6 +100,19 @@ impl Default for Options {
     }
 }
 
+/// Names a scaled variant may use for several parameters at once: "Cy" is every tire's
+/// cornering stiffness (the observer's deprecated single Cy), front and rear alike.
+const GROUPS: [(&str, &[&str]); 1] = [("Cy", &["CyFront", "CyRear"])];
+
+fn members(name: &str) -> Vec<String> {
+    GROUPS
+        .iter()
+        .find(|(group, _)| *group == name)
+        .map_or(vec![name.to_string()], |(_, names)| {
+            names.iter().map(|n| n.to_string()).collect()
+        })
+}
+
 /// The value the SSD binds to `component.variable`, which a scaled variant multiplies.
 fn bound_value(system: &System, component: &str, variable: &str) -> Result<f64, String> {
     system
@@ -135,8 +148,10 @@ pub fn experiment(
         parameters.push((OBSERVER.into(), "mu_init".into(), Value::Real(mu)));
     }
     if let Some((name, factor)) = &variant.scale {
-        let base = bound_value(system, OBSERVER, name)?;
-        parameters.push((OBSERVER.into(), name.clone(), Value::Real(base * factor)));
+        for member in members(name) {
+            let base = bound_value(system, OBSERVER, &member)?;
+            parameters.push((OBSERVER.into(), member, Value::Real(base * factor)));
+        }
     }
     parameters.extend(options.parameters.iter().cloned());
     let stop_s = options.duration_s.unwrap_or(scenario.duration_s);

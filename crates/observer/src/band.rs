@@ -20,6 +20,7 @@
 use crate::kinematics::Geometry;
 use crate::lateral::{LateralModel, to_axles};
 use crate::params::{ObserverMode, Params};
+use crate::saturation::{AxleEvidence, SaturationTable, axle_bounds};
 
 /// Prior on vy in the identifiability computation (extended mode): a vy error larger than
 /// this would show in the wheel-speed channel through vx' = r vy; the EKF's vy is within
@@ -85,4 +86,54 @@ pub fn band(p: &Params, mu_hat: f64, variance: f64, mu_rate_1ps: f64, accel_mag_
     let lower = (mu_hat - half).max(physical).max(p.mu_min).min(mu_hat);
     let upper = (mu_hat + half).min(p.mu_max).max(mu_hat);
     (lower, upper)
+}
+
+/// Inputs of the saturation bounds that the estimator's state holds.
+#[derive(Clone, Copy, Debug)]
+pub struct Evidence {
+    /// measured (M1, M2), filtered
+    pub measured: (f64, f64),
+    /// linear-tire (M1, M2) at the estimate, equally filtered
+    pub linear: (f64, f64),
+    pub fz_n: [f64; 4],
+    pub fx_n: [f64; 4],
+    /// the filtered yaw acceleration, rad/s^2
+    pub yaw_accel_radps2: f64,
+}
+
+/// (lower, upper) on mu from both axles' saturation evidence (`saturation.rs`) under the
+/// declared car-parameter errors: each axle bounds the one mu, so the bounds intersect.
+/// The stiffness factor's doubt per axle combines, in variance, that axle's Cy error, the
+/// mass error (the measured force scales with m), the tire model's own error
+/// (`band_model_error_rel`), the load a CG error moves onto or off the axle, the share
+/// of the axle force an Iz error moves between the axles (Iz r' / L), and the force floor.
+pub fn saturation_bounds(p: &Params, geo: &Geometry, table: &SaturationTable, e: &Evidence) -> (f64, f64) {
+    let u = &p.uncertainty;
+    let y = to_axles(geo, e.measured.0, e.measured.1);
+    let lin = to_axles(geo, e.linear.0, e.linear.1);
+    let floor_n = FORCE_FLOOR_G * p.m_kg * p.g_mps2;
+    let weight_shift_n = u.cg_position_m * p.m_kg * p.g_mps2 * geo.inv_wheelbase_1pm;
+    let yaw_share_n = u.yaw_inertia_rel * (p.iz_kgm2 * e.yaw_accel_radps2).abs() * geo.inv_wheelbase_1pm;
+    let axle = |a: usize, y_n: f64, lin_n: f64, cy_rel: f64| {
+        let fz_n = e.fz_n[2 * a] + e.fz_n[2 * a + 1];
+        let fx_abs_n = e.fx_n[2 * a].abs() + e.fx_n[2 * a + 1].abs();
+        let rel = |force_n: f64, of_n: f64| if of_n > 0.0 { force_n / of_n } else { 1.0 };
+        let var = cy_rel * cy_rel
+            + u.mass_rel * u.mass_rel
+            + p.band_model_error_rel * p.band_model_error_rel
+            + rel(weight_shift_n, fz_n).powi(2)
+            + rel(yaw_share_n, y_n.abs()).min(1.0).powi(2)
+            + rel(floor_n, lin_n.abs()).min(1.0).powi(2);
+        let evidence = AxleEvidence {
+            y_meas_n: y_n,
+            linear_n: lin_n,
+            fz_n,
+            fx_abs_n,
+            factor_std: var.sqrt(),
+        };
+        axle_bounds(table, &evidence, BAND_SIGMAS)
+    };
+    let (lo_f, up_f) = axle(0, y.0, lin.0, u.cy_front_rel);
+    let (lo_r, up_r) = axle(1, y.1, lin.1, u.cy_rear_rel);
+    (lo_f.max(lo_r), up_f.min(up_r))
 }

@@ -23,6 +23,7 @@
 //! threshold the mu row of each gain is zeroed (mu held, not informed); the Joseph form
 //! keeps the covariance right for such a deliberately suboptimal gain.
 
+use crate::consider::{self, CrossCov, N_PARAMS};
 use crate::filters::{SecondOrderCoeffs, SecondOrderLowPass};
 use crate::inputs::Inputs;
 use crate::kinematics::{Geometry, Steering, wheel_speed_vx_exact_mps};
@@ -114,7 +115,7 @@ pub fn wheel_speed_vx_mps(p: &Params, geo: &Geometry, inp: &Inputs, steer: &Stee
 }
 
 /// States: vx, vy, mu, the accelerometer offset b, the cornering-stiffness factor.
-const N: usize = 5;
+const N: usize = consider::N_STATES;
 type Vector = [f64; N];
 type Matrix = [[f64; N]; N];
 
@@ -227,6 +228,32 @@ fn scalar_update<const M: usize>(
     }
 }
 
+/// The scalar update over the first `m_states` states: the plain one while no car
+/// parameter is considered (`hp` and `cross` are then all zero and stay so), the consider
+/// update otherwise.
+#[allow(clippy::too_many_arguments)]
+fn update(
+    m_states: usize,
+    considered: Option<&[f64; N_PARAMS]>,
+    x: &mut Vector,
+    cov: &mut Matrix,
+    cross: &mut CrossCov,
+    h: &Vector,
+    hp: &[f64; N_PARAMS],
+    innovation: f64,
+    r_discrete: f64,
+    mask: &[bool; N],
+) {
+    match (considered, m_states) {
+        (None, 5) => scalar_update::<5>(x, cov, h, innovation, r_discrete, mask),
+        (None, 4) => scalar_update::<4>(x, cov, h, innovation, r_discrete, mask),
+        (None, _) => scalar_update::<3>(x, cov, h, innovation, r_discrete, mask),
+        (Some(var_p), 5) => consider::scalar_update::<5>(x, cov, cross, h, hp, var_p, innovation, r_discrete, mask),
+        (Some(var_p), 4) => consider::scalar_update::<4>(x, cov, cross, h, hp, var_p, innovation, r_discrete, mask),
+        (Some(var_p), _) => consider::scalar_update::<3>(x, cov, cross, h, hp, var_p, innovation, r_discrete, mask),
+    }
+}
+
 /// One predict/update cycle of length `h_s`.
 pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step: &StepSize) {
     let h_s = step.h_s;
@@ -238,6 +265,9 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let cy_on = p.ekf_cy_factor_init_std > 0.0;
     let mut x = [st.vx_mps, st.vy_mps, st.mu, st.ay_bias_mps2, st.cy_factor];
     let mut cov = st.cov;
+    let var_p = consider::variances(p);
+    let considered = (!p.uncertainty.is_none()).then_some(&var_p);
+    let mut cross = st.cross_cov;
     // The offset is learned only while driving straight, where nothing but an offset can
     // explain a lateral acceleration. In a turn a slowly growing vy looks the same for
     // seconds (a slide after a road change), and that must stay vy's and mu's: there the
@@ -253,6 +283,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
             cov[3][j] = 0.0;
             cov[j][3] = 0.0;
         }
+        cross[3] = [0.0; N_PARAMS];
         Some(var)
     } else {
         None
@@ -278,6 +309,9 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         q_cy,
     ];
     predict_covariance(&mut cov, h_s * r, vy_coupling, bias_coupling, &q_h);
+    if considered.is_some() {
+        consider::predict(&mut cross, h_s * r, vy_coupling, bias_coupling);
+    }
 
     // With b's variance 0 (off, or set aside) its gain is 0 whatever the mask says; `true`
     // then keeps the optimal-gain path of the three-state filter.
@@ -286,24 +320,39 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     // earlier corrections to first order. This also keeps the tire model off the
     // critical path of the vx update.
     let x_lin = x;
-    let model = (!low_speed).then(|| evaluate_scaled(p, geo, fz_n, [x[0], x[1], x[2]], r, &held.steer, x[4]));
+    let model = (!low_speed).then(|| {
+        evaluate_scaled(
+            p,
+            geo,
+            fz_n,
+            &held.dfz_dcg_npm,
+            [x[0], x[1], x[2]],
+            r,
+            &held.steer,
+            x[4],
+        )
+    });
 
     // the offset's row and column of P are zero unless it is being learned, the factor's
     // unless it is on
-    let update = if cy_on {
-        scalar_update::<5>
+    let m_states = if cy_on {
+        5
     } else if learn_bias {
-        scalar_update::<4>
+        4
     } else {
-        scalar_update::<3>
+        3
     };
 
-    // wheel-speed vx
+    // wheel-speed vx (no considered parameter enters it)
     let vx_innovation = wheel_speed_vx_mps(p, geo, inp, &held.steer, x[1]) - x[0];
     update(
+        m_states,
+        considered,
         &mut x,
         &mut cov,
+        &mut cross,
         &[1.0, 0.0, 0.0, 0.0, 0.0],
+        &[0.0; N_PARAMS],
         vx_innovation,
         p.ekf_r_vx_m2s * step.inv_h,
         &mask,
@@ -336,13 +385,24 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
             axle_noise_density(p, yf_pred, combined[0]),
             axle_noise_density(p, yr_pred, combined[1]),
         ];
+        let hp = match considered {
+            Some(_) => {
+                let meas = consider::Measured::new(p, inp.ay_mps2, st.yaw_filter.dy, &st.filtered_fx_n(), &held.steer);
+                consider::axle_sensitivities(geo, &model, &meas)
+            }
+            None => [[0.0; N_PARAMS]; 2],
+        };
         // squared normalized mean innovation: the std of white noise of this density
-        // averaged over tau is sqrt(density / tau)
+        // averaged over tau is sqrt(density / tau); a parameter error does not average out
         let mut worst_sq = 0.0f64;
         for a in 0..2 {
             let f = &mut st.innovation_filter[a];
             f.step_gain(innovations[a], step.innovation_gain);
-            worst_sq = worst_sq.max(f.y * f.y * INNOVATION_TAU_S / densities[a]);
+            let expected = match considered {
+                Some(var_p) => densities[a] + INNOVATION_TAU_S * consider::parameter_variance(&hp[a], var_p),
+                None => densities[a],
+            };
+            worst_sq = worst_sq.max(f.y * f.y * INNOVATION_TAU_S / expected);
         }
         let limit_sq = INCONSISTENCY_SIGMAS * INCONSISTENCY_SIGMAS;
         if mask[2] && worst_sq > limit_sq {
@@ -351,9 +411,15 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         }
         let moved = |x: &Vector| -> Vector { std::array::from_fn(|k| x[k] - x_lin[k]) };
         let yf_now = innovations[0] - dot(&hf, &moved(&x));
-        update(&mut x, &mut cov, &hf, yf_now, densities[0] * step.inv_h, &mask);
+        let r_front = densities[0] * step.inv_h;
+        update(
+            m_states, considered, &mut x, &mut cov, &mut cross, &hf, &hp[0], yf_now, r_front, &mask,
+        );
         let yr_now = innovations[1] - dot(&hr, &moved(&x));
-        update(&mut x, &mut cov, &hr, yr_now, densities[1] * step.inv_h, &mask);
+        let r_rear = densities[1] * step.inv_h;
+        update(
+            m_states, considered, &mut x, &mut cov, &mut cross, &hr, &hp[1], yr_now, r_rear, &mask,
+        );
     }
 
     // the prior is the most the filter may be unsure about mu: never exceed it while gated
@@ -364,6 +430,9 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
             cov[2][j] *= scale;
             cov[j][2] *= scale;
         }
+        for c in &mut cross[2] {
+            *c *= scale;
+        }
     }
     st.vx_mps = x[0];
     st.vy_mps = x[1];
@@ -373,6 +442,9 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     // the update's effect on the lagged model, with mu and the factor as stored (projected)
     match model {
         Some(model) => {
+            let [m1, m2] = &mut st.linear_filter;
+            m1.step_with(model.linear_m1_n, &step.filter);
+            m2.step_with(model.linear_m2_nm, &step.filter);
             let moved_by = [
                 st.vx_mps - x_lin[0],
                 st.vy_mps - x_lin[1],
@@ -381,10 +453,14 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
             ];
             shift_lagged_model(st, &model, moved_by);
         }
-        None => reset_lagged_model(p, st),
+        None => {
+            reset_lagged_model(p, st);
+            st.linear_filter = Default::default();
+        }
     }
     if let Some(var) = set_aside_bias_var {
         cov[3][3] = var + p.ekf_q_ay_bias_m2ps5 * h_s;
     }
     st.cov = cov;
+    st.cross_cov = cross;
 }

@@ -7,6 +7,7 @@
 //!   M2 = sum (x_i cos d_i + y_i sin d_i) Fy_i  (= Iz r' - sum (x_i sin d_i - y_i cos d_i) Fx_i)
 //! and the front/rear axle forces follow from them exactly by a 2x2 change of basis.
 
+use crate::consider::{CG, CY_FRONT, CY_REAR, MASS, N_PARAMS, SHAPE};
 use crate::kinematics::{Geometry, Steering, slip_angle};
 use crate::params::Params;
 use crate::tire::lateral_force_tan;
@@ -24,6 +25,14 @@ pub struct LateralModel {
     pub dm2_cy: f64,
     /// sum |Fy_i cos d_i|, the scale of the excitation measure
     pub abs_m1_n: f64,
+    /// derivatives of the model's M1 and M2 by the considered car parameters
+    /// (`consider`'s order; the measured side's share is added there)
+    pub dm1_p: [f64; N_PARAMS],
+    pub dm2_p: [f64; N_PARAMS],
+    /// M1 and M2 of linear tires with the nominal Cy at the same slip angles,
+    /// sum Cy tan(alpha) (cos d, arm): what `saturation` compares the measurement with
+    pub linear_m1_n: f64,
+    pub linear_m2_nm: f64,
 }
 
 /// Evaluate eq 3-6 at `x` = (vx_mps, vy_mps, mu) with the measured yaw rate and steering,
@@ -36,26 +45,29 @@ pub fn evaluate(
     r_radps: f64,
     steer: &Steering,
 ) -> LateralModel {
-    evaluate_scaled(p, geo, fz_n, x, r_radps, steer, 1.0)
+    evaluate_scaled(p, geo, fz_n, &[0.0; 4], x, r_radps, steer, 1.0)
 }
 
-/// `evaluate` with the cornering stiffness `cy_factor * p.cy_npr` (the extended mode's
-/// optional stiffness state).
+/// `evaluate` with the cornering stiffnesses scaled by `cy_factor` (the extended mode's
+/// optional stiffness state) and the loads' shift per metre of CG error `dfz_dcg_npm`
+/// (`loads::load_shift_per_cg_npm`), which the CG-position sensitivity needs.
+#[allow(clippy::too_many_arguments)]
 pub fn evaluate_scaled(
     p: &Params,
     geo: &Geometry,
     fz_n: &[f64; 4],
+    dfz_dcg_npm: &[f64; 4],
     x: [f64; 3],
     r_radps: f64,
     steer: &Steering,
     cy_factor: f64,
 ) -> LateralModel {
-    let cy_npr = cy_factor * p.cy_npr;
     let mut out = LateralModel::default();
     let [vx_mps, vy_mps, mu] = x;
     let mu = mu.max(p.mu_min);
     for i in 0..4 {
         let s = slip_angle(geo, i, vx_mps, vy_mps, r_radps, steer, p.vx_min_mps);
+        let cy_npr = cy_factor * geo.cy_npr[i];
         let f = lateral_force_tan(s.tan_alpha, fz_n[i], mu, cy_npr, &p.tire_curve);
         let (sd, cd) = (steer.sin[i], steer.cos[i]);
         let arm_m = geo.x_m[i] * cd + geo.y_m[i] * sd;
@@ -72,9 +84,30 @@ pub fn evaluate_scaled(
             out.dm1[k] += grad[k] * cd;
             out.dm2[k] += grad[k] * arm_m;
         }
-        let dfy_dfactor = p.cy_npr * f.dfy_dcy_rad;
+        let dfy_dfactor = geo.cy_npr[i] * f.dfy_dcy_rad;
         out.dm1_cy += dfy_dfactor * cd;
         out.dm2_cy += dfy_dfactor * arm_m;
+        let dfy_dcy_rel = cy_factor * dfy_dfactor;
+        // Consider sensitivities, d Fy_i / d p_k, for the relative errors of Cy (this
+        // wheel's axle), of the curve's shape and of the mass (every load scales with it,
+        // at fixed Cy: Fz dFy/dFz), and for a CG 1 m further back (lf + 1, lr - 1): the loads
+        // move (dfz_dcg), every wheel sits 1 m further forward of it, so its slip angle sees
+        // vy + (x_i + 1) r (hence r dFy/dvy) and its lever arm x_i grows by 1 (M2 gains
+        // Fy cos d).
+        let cy_axle = if i < 2 { CY_FRONT } else { CY_REAR };
+        let mut dfy_dp = [0.0; N_PARAMS];
+        dfy_dp[cy_axle] = dfy_dcy_rel;
+        dfy_dp[SHAPE] = f.dfy_dshape_n;
+        dfy_dp[MASS] = fz_n[i] * f.dfy_dfz;
+        dfy_dp[CG] = f.dfy_dfz * dfz_dcg_npm[i] + grad[1] * r_radps;
+        for k in 0..N_PARAMS {
+            out.dm1_p[k] += dfy_dp[k] * cd;
+            out.dm2_p[k] += dfy_dp[k] * arm_m;
+        }
+        out.dm2_p[CG] += f.fy_n * cd;
+        let linear_n = geo.cy_npr[i] * s.tan_alpha;
+        out.linear_m1_n += linear_n * cd;
+        out.linear_m2_nm += linear_n * arm_m;
     }
     out
 }

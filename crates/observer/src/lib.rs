@@ -6,6 +6,7 @@
 //! * `force_observer`: per-wheel super-twisting force observer (eq 11-14, 28), implicit.
 //! * `paper`: eq 29-31 as published with the right-turn fix.
 //! * `extended` (default): EKF on [vx, vy, mu] with front/rear axle residuals.
+//! * `consider`: the car parameters the EKF considers (Schmidt-Kalman) without estimating.
 //! * `band`: the honest uncertainty band around mu_est.
 //! * `analysis`: linearized error dynamics and Theorem 1 checks.
 //!
@@ -17,6 +18,7 @@
 
 pub mod analysis;
 pub mod band;
+pub mod consider;
 pub mod extended;
 pub mod filters;
 pub mod force_observer;
@@ -28,11 +30,12 @@ pub mod loads;
 mod observer;
 pub mod paper;
 pub mod params;
+pub mod saturation;
 pub mod state;
 pub mod tire;
 
 pub use inputs::{InputError, Inputs, StepError};
 pub use observer::{Estimate, MAX_SUBSTEPS, Observer};
-pub use params::{ExtendedEstimator, ObserverMode, ParamError, Params};
+pub use params::{ExtendedEstimator, ObserverMode, ParamError, Params, Uncertainty};
 pub use state::{DecodeError, State};
 pub use tire::TireCurve;

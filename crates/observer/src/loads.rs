@@ -24,9 +24,49 @@ pub fn normal_loads_n(p: &Params, ax_mps2: f64, ay_mps2: f64) -> [f64; 4] {
     .map(|fz| fz.max(floor_n))
 }
 
+/// d Fz_i / d delta for a centre of gravity delta metres further back than `p` says
+/// (lf + delta, lr - delta, wheelbase fixed), from eq 7-10: the static share moves m g/(2L)
+/// per metre to each front wheel, and the lateral transfer, proportional to each axle's
+/// static load, moves with it. The consider filter's CG sensitivity (`consider.rs`).
+pub fn load_shift_per_cg_npm(p: &Params, ay_mps2: f64) -> [f64; 4] {
+    let per_m = p.m_kg / p.wheelbase_m();
+    let half_n = 0.5 * per_m * p.g_mps2;
+    let transfer_f = per_m * p.h_m * ay_mps2 / p.bf_m;
+    let transfer_r = per_m * p.h_m * ay_mps2 / p.br_m;
+    [
+        -half_n + transfer_f,
+        -half_n - transfer_f,
+        half_n - transfer_r,
+        half_n + transfer_r,
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn load_shift_per_cg_metre_is_the_derivative_of_the_loads() {
+        let (ax, ay) = (-2.0, 5.0);
+        let p = Params::default();
+        let at = |delta: f64| {
+            let moved = Params {
+                lf_m: p.lf_m + delta,
+                lr_m: p.lr_m - delta,
+                ..p
+            };
+            normal_loads_n(&moved, ax, ay)
+        };
+        let (plus, minus) = (at(1e-4), at(-1e-4));
+        let shift = load_shift_per_cg_npm(&p, ay);
+        for i in 0..4 {
+            let fd = (plus[i] - minus[i]) / 2e-4;
+            assert!((fd - shift[i]).abs() < 1e-3 * fd.abs(), "wheel {i}: {fd} {}", shift[i]);
+        }
+        // moving the CG back unloads the front axle by what it loads the rear with
+        assert!(shift[0] + shift[1] < 0.0);
+        assert!((shift.iter().sum::<f64>()).abs() < 1e-9);
+    }
 
     #[test]
     fn loads_sum_to_weight_and_shift_the_right_way() {

@@ -1,6 +1,6 @@
 //! The observer: validated inputs, fixed internal sub-steps, seeding and outputs.
 
-use crate::band::{band, identifiability_variance};
+use crate::band::{Evidence, band, identifiability_variance, saturation_bounds};
 use crate::extended;
 use crate::filters::{FirstOrderLowPass, SecondOrderCoeffs, SecondOrderLowPass, first_order_gain};
 use crate::force_observer::WheelObserverState;
@@ -8,9 +8,10 @@ use crate::gauss_newton;
 use crate::inputs::{InputError, Inputs, StepError};
 use crate::kinematics::{Geometry, Steering};
 use crate::lateral::{combined_slip_error_n, evaluate_scaled, excitation};
-use crate::loads::normal_loads_n;
+use crate::loads::{load_shift_per_cg_npm, normal_loads_n};
 use crate::paper;
 use crate::params::{ExtendedEstimator, ObserverMode, ParamError, Params};
+use crate::saturation::SaturationTable;
 use crate::state::State;
 
 /// A `step` may sub-step at most this many times; beyond it dt is refused rather than
@@ -51,6 +52,8 @@ pub struct Estimate {
 pub struct Observer {
     params: Params,
     geo: Geometry,
+    /// the tire curve's inverse behind the saturation bounds (`saturation.rs`)
+    table: SaturationTable,
     state: State,
 }
 
@@ -130,6 +133,8 @@ pub(crate) struct Held {
     pub inputs: Inputs,
     pub steer: Steering,
     pub fz_n: [f64; 4],
+    /// the loads' shift per metre of CG error (the consider filter's CG sensitivity)
+    pub dfz_dcg_npm: [f64; 4],
     fx: FxTerms,
     accel_mps2: f64,
 }
@@ -141,6 +146,7 @@ impl Held {
             inputs: *inputs,
             steer,
             fz_n: normal_loads_n(p, inputs.ax_mps2, inputs.ay_mps2),
+            dfz_dcg_npm: load_shift_per_cg_npm(p, inputs.ay_mps2),
             fx: fx_terms(p, geo, inputs, &steer),
             accel_mps2: accel_magnitude(inputs),
         }
@@ -153,6 +159,7 @@ impl Observer {
         Ok(Observer {
             params,
             geo: Geometry::new(&params),
+            table: SaturationTable::new(&params.tire_curve),
             state: Self::initial_state(&params),
         })
     }
@@ -205,6 +212,7 @@ impl Observer {
             [0.0, 0.0, 0.0, p.ekf_ay_bias_init_std_mps2.powi(2), 0.0],
             [0.0, 0.0, 0.0, 0.0, p.ekf_cy_factor_init_std.powi(2)],
         ];
+        st.cross_cov = Default::default();
         st.ay_bias_mps2 = 0.0;
         st.cy_factor = 1.0;
         let fx = &held.fx;
@@ -317,6 +325,13 @@ impl Observer {
             .step_gain((st.mu - mu_before) * step.inv_h, step.mu_rate_gain);
     }
 
+    /// Whether the declared car-parameter errors are considered: extended mode's EKF with
+    /// any uncertainty above 0 (the EKF alone keeps the consider covariance).
+    fn considers_parameters(&self) -> bool {
+        let p = &self.params;
+        p.mode == ObserverMode::Extended && p.extended_estimator == ExtendedEstimator::Ekf && !p.uncertainty.is_none()
+    }
+
     /// Outputs at the current state and the last inputs. Before the first step: vx = 0,
     /// mu = mu_init, not informed, band [mu_min, mu_max].
     pub fn estimate(&self) -> Estimate {
@@ -342,7 +357,16 @@ impl Observer {
         let fz = normal_loads_n(p, inp.ax_mps2, inp.ay_mps2);
         let x = [st.vx_mps, st.vy_mps, st.mu];
         let steer = Steering::new(&inp.delta_rad);
-        let model = evaluate_scaled(p, &self.geo, &fz, x, inp.yaw_rate_radps, &steer, st.cy_factor);
+        let model = evaluate_scaled(
+            p,
+            &self.geo,
+            &fz,
+            &[0.0; 4],
+            x,
+            inp.yaw_rate_radps,
+            &steer,
+            st.cy_factor,
+        );
         let exc = excitation(p, &model, st.mu);
         let estimator_var = match p.mode {
             ObserverMode::Paper => 0.0,
@@ -356,7 +380,31 @@ impl Observer {
             ObserverMode::Extended => combined_slip_error_n(&fz, st.mu.max(p.mu_min), &st.filtered_fx_n()),
         };
         let var = estimator_var + identifiability_variance(p, &self.geo, &model, p.mode, combined);
-        let (mu_lower, mu_upper) = band(p, st.mu, var, st.mu_rate_filter.y, st.accel_filter.y);
+        let (mut mu_lower, mut mu_upper) = band(p, st.mu, var, st.mu_rate_filter.y, st.accel_filter.y);
+        let moving = st.vx_mps >= p.vx_min_mps;
+        let mut informed = moving && exc >= p.excitation_threshold;
+        if self.considers_parameters() {
+            // The band is the union of the consider covariance's interval and the
+            // saturation bounds: the first is local and fails where a wrong mu makes the
+            // model believe it saturates, the second rests on approximations of its own
+            // (`saturation.rs`). mu counts as informed once the data bound it from above.
+            let (lower, upper) = if moving {
+                let evidence = Evidence {
+                    measured: extended::measured_generalized_forces(p, st),
+                    linear: (st.linear_filter[0].y, st.linear_filter[1].y),
+                    fz_n: fz,
+                    fx_n: st.filtered_fx_n(),
+                    yaw_accel_radps2: st.yaw_filter.dy,
+                };
+                saturation_bounds(p, &self.geo, &self.table, &evidence)
+            } else {
+                (0.0, f64::INFINITY)
+            };
+            informed = upper < p.mu_max;
+            let physical = (st.accel_filter.y / p.g_mps2).clamp(p.mu_min, p.mu_max);
+            mu_lower = mu_lower.min(lower.max(physical));
+            mu_upper = mu_upper.max(upper.min(p.mu_max));
+        }
         Estimate {
             vx_mps: st.vx_mps,
             vy_mps: st.vy_mps,
@@ -366,7 +414,7 @@ impl Observer {
             fy_n: model.fy_n,
             mu_lower,
             mu_upper,
-            mu_informed: st.vx_mps >= p.vx_min_mps && exc >= p.excitation_threshold,
+            mu_informed: informed,
             excitation: exc,
             ay_bias_mps2: st.ay_bias_mps2,
             cy_factor: st.cy_factor,

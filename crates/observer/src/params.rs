@@ -49,8 +49,10 @@ pub struct Params {
     pub b_nms: f64,
     pub h_m: f64,
     pub g_mps2: f64,
-    /// Cornering stiffness Cy of eq 3, N/rad, per tire.
-    pub cy_npr: f64,
+    /// Cornering stiffness Cy of eq 3, N/rad, per tire of the front axle ...
+    pub cy_front_npr: f64,
+    /// ... and of the rear axle: real cars differ front to rear by 1.2-2x.
+    pub cy_rear_npr: f64,
     /// The normalized lateral force curve: eq 4 (default) or a Magic Formula fitted to the
     /// car's tires, like Cy.
     pub tire_curve: TireCurve,
@@ -129,6 +131,70 @@ pub struct Params {
     pub combined_slip_error_weight: f64,
     /// Time constant of the low-pass on |a| behind the physical bound mu >= |a|/g.
     pub accel_filter_tau_s: f64,
+    /// How well the car is known: the extended EKF considers these errors (`consider.rs`).
+    pub uncertainty: Uncertainty,
+}
+
+/// One-sigma uncertainties of the car data that the extended mode's EKF considers without
+/// estimating them (a Schmidt-Kalman filter, observer.md "Uncertain car parameters"):
+/// relative (0.1 = 10 %) unless the unit says otherwise. All 0 gives the plain EKF.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Uncertainty {
+    /// Front tires' cornering stiffness. A datasheet Cy holds to 10-20 % on the car:
+    /// inflation pressure, temperature, wear and rim width move it by that much.
+    pub cy_front_rel: f64,
+    /// Rear tires' cornering stiffness, independent of the front's.
+    pub cy_rear_rel: f64,
+    /// The Magic Formula's shape factor C (the curve's fall beyond the peak); with eq 4,
+    /// whose shape is fixed, it has no effect.
+    pub tire_shape_rel: f64,
+    /// Vehicle mass: a driver and full tank to four passengers and luggage is about +-5 %.
+    pub mass_rel: f64,
+    /// Yaw inertia: rarely measured, estimated from mass and wheelbase to about 10 %.
+    pub yaw_inertia_rel: f64,
+    /// Longitudinal position of the centre of gravity, m (loading shifts it by centimetres).
+    pub cg_position_m: f64,
+}
+
+impl Uncertainty {
+    /// Nothing considered: the plain EKF.
+    pub const NONE: Uncertainty = Uncertainty {
+        cy_front_rel: 0.0,
+        cy_rear_rel: 0.0,
+        tire_shape_rel: 0.0,
+        mass_rel: 0.0,
+        yaw_inertia_rel: 0.0,
+        cg_position_m: 0.0,
+    };
+
+    /// The standard deviations in the order of `consider::Param`.
+    pub fn std_devs(&self) -> [f64; 6] {
+        [
+            self.cy_front_rel,
+            self.cy_rear_rel,
+            self.tire_shape_rel,
+            self.mass_rel,
+            self.yaw_inertia_rel,
+            self.cg_position_m,
+        ]
+    }
+
+    pub fn is_none(&self) -> bool {
+        self.std_devs().iter().all(|&s| s == 0.0)
+    }
+}
+
+impl Default for Uncertainty {
+    fn default() -> Self {
+        Uncertainty {
+            cy_front_rel: 0.1,
+            cy_rear_rel: 0.1,
+            tire_shape_rel: 0.1,
+            mass_rel: 0.05,
+            yaw_inertia_rel: 0.1,
+            cg_position_m: 0.05,
+        }
+    }
 }
 
 impl Default for Params {
@@ -148,7 +214,8 @@ impl Default for Params {
             b_nms: 0.05,
             h_m: 0.46,
             g_mps2: 9.81,
-            cy_npr: 19350.0,
+            cy_front_npr: 19350.0,
+            cy_rear_npr: 19350.0,
             tire_curve: TireCurve::Paper,
             k1: 300.0,
             k2: 30.0,
@@ -180,6 +247,7 @@ impl Default for Params {
             band_model_error_rel: 0.05,
             combined_slip_error_weight: 1.0,
             accel_filter_tau_s: 0.2,
+            uncertainty: Uncertainty::default(),
         }
     }
 }
@@ -232,7 +300,8 @@ impl Params {
         non_negative("b_nms", self.b_nms)?;
         non_negative("h_m", self.h_m)?;
         positive("g_mps2", self.g_mps2)?;
-        positive("cy_npr", self.cy_npr)?;
+        positive("cy_front_npr", self.cy_front_npr)?;
+        positive("cy_rear_npr", self.cy_rear_npr)?;
         if let TireCurve::MagicFormula { shape_c, curvature_e } = self.tire_curve {
             check(
                 "tire_shape_c",
@@ -299,6 +368,13 @@ impl Params {
         non_negative("band_model_error_rel", self.band_model_error_rel)?;
         non_negative("combined_slip_error_weight", self.combined_slip_error_weight)?;
         positive("accel_filter_tau_s", self.accel_filter_tau_s)?;
+        let u = &self.uncertainty;
+        non_negative("uncertainty.cy_front_rel", u.cy_front_rel)?;
+        non_negative("uncertainty.cy_rear_rel", u.cy_rear_rel)?;
+        non_negative("uncertainty.tire_shape_rel", u.tire_shape_rel)?;
+        non_negative("uncertainty.mass_rel", u.mass_rel)?;
+        non_negative("uncertainty.yaw_inertia_rel", u.yaw_inertia_rel)?;
+        non_negative("uncertainty.cg_position_m", u.cg_position_m)?;
         Ok(())
     }
 

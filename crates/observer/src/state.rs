@@ -6,6 +6,7 @@
 
 use std::fmt;
 
+use crate::consider::{CrossCov, N_PARAMS, N_STATES};
 use crate::filters::{FirstOrderLowPass, SecondOrderLowPass};
 use crate::force_observer::WheelObserverState;
 use crate::inputs::Inputs;
@@ -54,18 +55,27 @@ pub struct State {
     /// the model's (M1, M2) at the estimate through the same filter, so an extended-mode
     /// innovation compares equal lags (`extended::lagged_model`)
     pub(crate) model_filter: [SecondOrderLowPass; 2],
+    /// cov(x, p) of the EKF's states with the considered car parameters (`consider.rs`);
+    /// zero while nothing is considered
+    pub(crate) cross_cov: CrossCov,
+    /// the linear-tire (M1, M2) at the estimate through the filter of the measured channels
+    /// (`saturation.rs`)
+    pub(crate) linear_filter: [SecondOrderLowPass; 2],
 }
 
 const MAGIC: [u8; 4] = *b"VFOS";
 // Version 2: the EKF got the lateral-accelerometer offset (4x4 covariance, one more f64).
 // Version 3: the filtered Fx of the four wheels, the lagged model (M1, M2) and the
 // cornering-stiffness factor with its 5x5 covariance (22 more f64).
-const VERSION: u16 = 3;
+// Version 4: the cross-covariance with the considered car parameters (5 x 6 f64) and the
+// filtered linear-tire forces (4 f64).
+const VERSION: u16 = 4;
 const HEADER_LEN: usize = 4 + 2 + 4;
 /// f64 fields: vx, vy, mu (3), cov (25), wheels (8), five 2nd-order filters (10), |a| filter
 /// (1), mu-rate filter (1), innovation filters (2), last inputs (15), ay offset (1), Fx
-/// filters (8), lagged model (4), Cy factor (1).
-const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1;
+/// filters (8), lagged model (4), Cy factor (1), cross-covariance (30), linear-tire filters (4).
+const N_CROSS: usize = N_STATES * N_PARAMS;
+const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4;
 const PAYLOAD_LEN: usize = 1 + 8 * N_F64;
 
 /// Why bytes are not a `State`.
@@ -156,6 +166,15 @@ impl State {
             f(&mut filt.dy);
         }
         f(&mut self.cy_factor);
+        for row in &mut self.cross_cov {
+            for v in row {
+                f(v);
+            }
+        }
+        for filt in &mut self.linear_filter {
+            f(&mut filt.y);
+            f(&mut filt.dy);
+        }
     }
 
     /// The filtered Fx of the four wheels, N.
@@ -242,7 +261,9 @@ impl State {
             }
         }
         if st.cy_factor <= 0.0 {
-            return Err(DecodeError::InvalidValue { index: N_F64 });
+            return Err(DecodeError::InvalidValue {
+                index: N_F64 - N_CROSS - 4,
+            });
         }
         Ok(st)
     }

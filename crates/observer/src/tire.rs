@@ -25,15 +25,25 @@ pub enum TireCurve {
 impl TireCurve {
     /// (g(q), dg/dq).
     pub fn eval(&self, q: f64) -> (f64, f64) {
+        let (gq, dg, _) = self.eval_with_shape(q);
+        (gq, dg)
+    }
+
+    /// (g(q), dg/dq, C dg/dC): the last is the curve's sensitivity to a relative change of
+    /// its shape factor at fixed q, 0 for eq 4 (whose shape is fixed). With x = q/C and
+    /// phi = C atan(u): C dg/dC = cos(phi) (phi + C^2 atan'(u) du/dC) = cos(phi) phi - q dg/dq.
+    pub fn eval_with_shape(&self, q: f64) -> (f64, f64, f64) {
         match *self {
-            TireCurve::Paper => (g(q), dg_dq(q)),
+            TireCurve::Paper => (g(q), dg_dq(q), 0.0),
             TireCurve::MagicFormula { shape_c, curvature_e } => {
                 let x = q / shape_c;
                 let inv_1px2 = 1.0 / (1.0 + x * x);
                 let u = x - curvature_e * (x - x.atan());
                 let du_dq = (1.0 - curvature_e + curvature_e * inv_1px2) / shape_c;
-                let (sin_phi, cos_phi) = (shape_c * u.atan()).sin_cos();
-                (sin_phi, cos_phi * shape_c / (1.0 + u * u) * du_dq)
+                let phi = shape_c * u.atan();
+                let (sin_phi, cos_phi) = phi.sin_cos();
+                let dg = cos_phi * shape_c / (1.0 + u * u) * du_dq;
+                (sin_phi, dg, cos_phi * phi - q * dg)
             }
         }
     }
@@ -72,6 +82,10 @@ pub struct LateralForce {
     pub dfy_dmu_n: f64,
     /// d Fy / d Cy = g'(q) tan(alpha): newtons per N/rad of cornering stiffness, i.e. rad
     pub dfy_dcy_rad: f64,
+    /// d Fy / d Fz at fixed Cy = mu (g - q g'): how a load error moves the force
+    pub dfy_dfz: f64,
+    /// d Fy / d ln C: the force's sensitivity to a relative error of the curve's shape
+    pub dfy_dshape_n: f64,
 }
 
 /// Eq 3-4 for a slip angle in radians (see `lateral_force_tan`).
@@ -87,15 +101,19 @@ pub fn lateral_force_tan(tan_alpha: f64, fz_n: f64, mu: f64, cy_npr: f64, curve:
     // the reciprocal does not depend on the slip angle, so it is off the critical path
     let inv_cap = 1.0 / cap_n;
     let q = cy_npr * tan_a * inv_cap;
-    let (gq, dg) = curve.eval(q);
+    let (gq, dg, dg_dshape) = curve.eval_with_shape(q);
+    let g_minus_qdg = gq - q * dg;
     LateralForce {
         fy_n: cap_n * gq,
         // d(mu Fz g(q))/d alpha = mu Fz g'(q) Cy sec^2 / (mu Fz)
         dfy_dalpha_npr: cy_npr * (1.0 + tan_a * tan_a) * dg,
         // dq/dmu = -q/mu, so d(mu Fz g)/dmu = Fz (g - q g'); Fz sign(alpha) in saturation
-        dfy_dmu_n: fz_n * (gq - q * dg),
+        dfy_dmu_n: fz_n * g_minus_qdg,
         // dq/dCy = q/Cy, so d(mu Fz g)/dCy = g'(q) tan(alpha)
         dfy_dcy_rad: tan_a * dg,
+        // dq/dFz = -q/Fz: the same form as mu's
+        dfy_dfz: mu * g_minus_qdg,
+        dfy_dshape_n: cap_n * dg_dshape,
     }
 }
 
@@ -148,6 +166,31 @@ mod tests {
                 let dc = (lateral_force(alpha, fz, mu, cy + hc, &curve).fy_n
                     - lateral_force(alpha, fz, mu, cy - hc, &curve).fy_n)
                     / (2.0 * hc);
+                let dz = (lateral_force(alpha, fz + 1e-3, mu, cy, &curve).fy_n
+                    - lateral_force(alpha, fz - 1e-3, mu, cy, &curve).fy_n)
+                    / 2e-3;
+                assert!(
+                    (dz - at.dfy_dfz).abs() < 1e-5,
+                    "{curve:?} {alpha} {mu}: {dz} {}",
+                    at.dfy_dfz
+                );
+                if let TireCurve::MagicFormula { shape_c, curvature_e } = curve {
+                    let with_c = |c: f64| {
+                        let curve = TireCurve::MagicFormula {
+                            shape_c: c,
+                            curvature_e,
+                        };
+                        lateral_force(alpha, fz, mu, cy, &curve).fy_n
+                    };
+                    let ds = (with_c(shape_c * (1.0 + 1e-6)) - with_c(shape_c * (1.0 - 1e-6))) / 2e-6;
+                    assert!(
+                        (ds - at.dfy_dshape_n).abs() < 1e-4 * ds.abs().max(1.0),
+                        "{curve:?} {alpha} {mu}: {ds} {}",
+                        at.dfy_dshape_n
+                    );
+                } else {
+                    assert_eq!(at.dfy_dshape_n, 0.0, "eq 4 has no shape to be wrong");
+                }
                 assert!(
                     (dc - at.dfy_dcy_rad).abs() < 1e-3 * dc.abs().max(1e-3),
                     "{curve:?} {alpha} {mu}: {dc} {}",

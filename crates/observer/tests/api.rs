@@ -84,10 +84,10 @@ fn every_non_physical_parameter_is_rejected() {
         ),
         (
             Params {
-                cy_npr: f64::INFINITY,
+                cy_rear_npr: f64::INFINITY,
                 ..d
             },
-            "cy_npr",
+            "cy_rear_npr",
         ),
         (mf(0.9, -1.0), "tire_shape_c"),
         (mf(2.0, -1.0), "tire_shape_c"),
@@ -107,7 +107,10 @@ fn defaults_are_table_1_with_the_product_corrections() {
     let d = Params::default();
     assert_eq!(d.mode, ObserverMode::Extended);
     assert_eq!(ObserverMode::default(), ObserverMode::Extended);
-    assert_eq!((d.m_kg, d.cy_npr, d.lf_m, d.lr_m), (1723.0, 19350.0, 1.232, 1.468));
+    assert_eq!(
+        (d.m_kg, d.cy_front_npr, d.cy_rear_npr, d.lf_m, d.lr_m),
+        (1723.0, 19350.0, 19350.0, 1.232, 1.468)
+    );
     assert_eq!((d.reff_m, d.iw_kgm2, d.h_m, d.g_mps2), (0.353, 1.5, 0.46, 9.81));
     assert_eq!((d.bf_m, d.br_m, d.iz_kgm2, d.b_nms), (1.5, 1.5, 2800.0, 0.05));
     assert_eq!(d.velocity_wheels, [true, true, false, false]);

@@ -3,8 +3,18 @@
 //! clean and with 3 % peak white noise. Asserts the floors of issue 2.
 mod support;
 
-use observer::{ObserverMode, Params};
+use observer::{ObserverMode, Params, Uncertainty};
 use support::*;
+
+/// The synthetic truth is the observer's own model: here the car is known exactly, so no
+/// parameter error is declared (issue 2's floors; the declared errors are tested in
+/// `honest_band.rs`).
+fn exact_car() -> Params {
+    Params {
+        uncertainty: Uncertainty::NONE,
+        ..Params::default()
+    }
+}
 
 struct Case {
     label: String,
@@ -14,7 +24,7 @@ struct Case {
 }
 
 fn run_matrix(mu: f64, uses: &[f64], noise_peak: f64) -> Vec<Case> {
-    run_matrix_with(Params::default(), mu, uses, noise_peak)
+    run_matrix_with(exact_car(), mu, uses, noise_peak)
 }
 
 fn run_matrix_with(p: Params, mu: f64, uses: &[f64], noise_peak: f64) -> Vec<Case> {
@@ -102,7 +112,7 @@ fn low_friction_noisy() {
 fn gauss_newton_alternative_meets_the_floors() {
     let p = Params {
         extended_estimator: observer::ExtendedEstimator::GaussNewton,
-        ..Params::default()
+        ..exact_car()
     };
     assert_floors(&run_matrix_with(p, 0.3, &[0.5, 0.85], 0.03));
     assert_floors(&run_matrix_with(p, 0.85, &[0.6], 0.0));

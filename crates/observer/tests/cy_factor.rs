@@ -5,7 +5,7 @@
 //! free the end value is still low (mu is not identified there), but the band now says so.
 mod support;
 
-use observer::{ObserverMode, Params};
+use observer::{ObserverMode, Params, Uncertainty};
 use support::*;
 
 const MU: f64 = 0.85;
@@ -15,7 +15,11 @@ const STIFFER: f64 = 1.2;
 const FACTOR_STD: f64 = 0.2;
 
 fn moderate_turn(cy_factor_std: f64, mu_init: f64) -> Metrics {
-    let base = Params::default();
+    // the factor is the alternative to declaring Cy's error: measured without the latter
+    let base = Params {
+        uncertainty: Uncertainty::NONE,
+        ..Params::default()
+    };
     let steer = steer_for_use(&base, MU, 0.5);
     let mut sc = Scenario::new(ObserverMode::Extended, MU, steer, mu_init);
     sc.observer_cy_scale = STIFFER;
@@ -54,7 +58,10 @@ fn a_free_stiffness_factor_keeps_the_band_honest_when_cy_is_too_stiff() {
 fn with_the_right_cy_the_free_factor_costs_little_near_the_limit() {
     // mu 0.3 at 0.85 use, Cy right: issue 2's near-limit floor still holds with the factor
     // free; the end error rises from within 0.001 (Cy fixed, docs/observer-core.md) to 0.020
-    let base = Params::default();
+    let base = Params {
+        uncertainty: Uncertainty::NONE,
+        ..Params::default()
+    };
     for mu_init in [0.5, 1.0] {
         let steer = steer_for_use(&base, 0.3, 0.85);
         let sc = Scenario::new(ObserverMode::Extended, 0.3, steer, mu_init);

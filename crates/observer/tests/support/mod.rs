@@ -48,10 +48,10 @@ pub enum TruthTire {
     },
 }
 
-fn tire_fy(p: &Params, tire: TruthTire, alpha: f64, fz: f64, mu: f64) -> f64 {
+fn tire_fy(cy_npr: f64, tire: TruthTire, alpha: f64, fz: f64, mu: f64) -> f64 {
     match tire {
         TruthTire::Eq4 => {
-            let q = p.cy_npr * alpha.tan() / (mu * fz);
+            let q = cy_npr * alpha.tan() / (mu * fz);
             if q.abs() > 3.0 {
                 mu * fz * alpha.signum()
             } else {
@@ -60,7 +60,7 @@ fn tire_fy(p: &Params, tire: TruthTire, alpha: f64, fz: f64, mu: f64) -> f64 {
         }
         TruthTire::MagicFormula { c, e } => {
             let d = mu * fz;
-            let b = p.cy_npr / (c * d);
+            let b = cy_npr / (c * d);
             let bx = b * alpha;
             d * (c * (bx - e * (bx - bx.atan())).atan()).sin()
         }
@@ -187,7 +187,8 @@ impl Truth {
                 let u = den * c + num * s;
                 let kappa = (x.omega[i] * p.reff_m - u) / u.abs().max(0.5);
                 fx[i] = self.mu * fz[i] * (CX_NORM * kappa / self.mu).tanh();
-                fy[i] = tire_fy(p, self.tire, alpha, fz[i], self.mu);
+                let cy_npr = if i < 2 { p.cy_front_npr } else { p.cy_rear_npr };
+                fy[i] = tire_fy(cy_npr, self.tire, alpha, fz[i], self.mu);
                 if self.friction_ellipse {
                     let use_x = (fx[i] / (self.mu * fz[i])).clamp(-1.0, 1.0);
                     fy[i] *= (1.0 - use_x * use_x).sqrt();
@@ -405,7 +406,8 @@ pub fn run(sc: &Scenario, params: Params) -> Vec<Record> {
         ..params
     };
     let mut obs = Observer::new(Params {
-        cy_npr: p.cy_npr * sc.observer_cy_scale,
+        cy_front_npr: p.cy_front_npr * sc.observer_cy_scale,
+        cy_rear_npr: p.cy_rear_npr * sc.observer_cy_scale,
         ..p
     })
     .expect("valid params");

@@ -1,0 +1,199 @@
+//! How far along its force curve each axle is, as far as the data can tell under the
+//! declared car-parameter errors: the band's bounds that do not rest on a linearization.
+//!
+//! The EKF's band is local: at a wrong mu its Jacobians describe a different tire. With the
+//! front and rear Cy 20 % too stiff in a moderate turn (0.4 of the limit), mu = 0.43 with
+//! the stiff Cy explains the forces as well as the true 0.85 with the true Cy, and at 0.43
+//! the model believes its tires are near saturation, where Cy no longer matters: the
+//! linearized band is then narrow and wrong (5 % coverage on the bench). What the data do
+//! show, whatever mu is, is the ratio of each axle's measured lateral force Y to the force
+//! L = sum Cy tan(alpha) cos(d) a linear tire with the nominal Cy would give at the
+//! estimated slip angles. Eq 3 with the true stiffness c Cy gives, per axle treated as one
+//! tire of load Fz,
+//!     rho = Y / L = c g(q) / q,   q = c Cy tan(alpha) / (mu Fz),   mu = Y / (Fz g(q)).
+//! g(q)/q falls from 1 (linear) towards 0 (saturated), so for a stiffness factor c the data
+//! fix q, hence mu. Over the plausible factors c in [1 - k s, 1 + k s] (s: the declared
+//! relative errors of Cy and mass, which scales the measured force, and the tire model's
+//! own error, combined), the softest c gives the largest mu and the stiffest the smallest:
+//! that is the band the data allow. Its upper end is finite only once rho < 1 - k s, when
+//! the forces fall short of what any plausible linear tire gives: that, and not a
+//! derivative at the estimate, is when the data inform mu.
+//!
+//! Approximations, each on the safe side or second order: an axle's two tires are taken as
+//! one (load transfer within an axle is second order in its imbalance); for the upper end
+//! the axle's longitudinal force is added to Y (a tire carrying Fx has less side force left,
+//! which would read as saturation); the filtered measurement is compared with an equally
+//! filtered L (equal lags, as in `extended.rs`).
+
+use crate::tire::TireCurve;
+
+/// Entries of the inverse table, uniform in s = sqrt(1 - t) for t = g(q)/q in [0, 1]: near
+/// the linear end 1 - t grows like q^2 (Magic Formula) or q (eq 4), so q is smooth in s
+/// where it is not in t.
+const TABLE_N: usize = 1024;
+/// The forward samples behind it: q from 1e-3 to 1e3, logarithmically.
+const SAMPLES: usize = 8192;
+const Q_MIN: f64 = 1e-3;
+const Q_MAX: f64 = 1e3;
+
+/// y(t) = g(q) at the q where g(q)/q = t, tabulated once per tire curve (over s, see
+/// `TABLE_N`), so that the band needs no root search at run time.
+#[derive(Clone, Debug)]
+pub struct SaturationTable {
+    y: Box<[f64; TABLE_N + 1]>,
+}
+
+impl SaturationTable {
+    /// Needs g(q)/q strictly decreasing for q > 0, i.e. g - q g' > 0 (dFy/dmu > 0), which
+    /// eq 4 and the Magic Formula with 1 <= C < 2, E < 1 satisfy (`tests`).
+    pub fn new(curve: &TireCurve) -> Self {
+        let ln_step = (Q_MAX / Q_MIN).ln() / (SAMPLES - 1) as f64;
+        let q_at = |j: usize| Q_MIN * (ln_step * j as f64).exp();
+        let ratio = |q: f64| curve.eval(q).0 / q;
+        let mut y = Box::new([0.0; TABLE_N + 1]);
+        // s = 0 (t = 1): linear, q -> 0, g -> 0
+        y[0] = 0.0;
+        // s = 1 (t = 0): fully sliding, q -> infinity
+        y[TABLE_N] = curve.eval(Q_MAX).0;
+        // walk q upwards while t decreases, i.e. s increases
+        let mut j = 0;
+        for k in 1..TABLE_N {
+            let s = k as f64 / TABLE_N as f64;
+            let t = 1.0 - s * s;
+            while j + 1 < SAMPLES && ratio(q_at(j + 1)) > t {
+                j += 1;
+            }
+            let (q0, q1) = (q_at(j), q_at((j + 1).min(SAMPLES - 1)));
+            let (t0, t1) = (ratio(q0), ratio(q1));
+            let w = if t0 > t1 {
+                ((t0 - t) / (t0 - t1)).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let q = q0 + w * (q1 - q0);
+            y[k] = curve.eval(q).0;
+        }
+        SaturationTable { y }
+    }
+
+    /// g(q) where g(q)/q = t; 0 for t >= 1 (a linear tire), the sliding value for t <= 0.
+    pub fn g_at_ratio(&self, t: f64) -> f64 {
+        if t >= 1.0 {
+            return 0.0;
+        }
+        let pos = (1.0 - t.max(0.0)).sqrt() * TABLE_N as f64;
+        let k = (pos as usize).min(TABLE_N - 1);
+        let w = pos - k as f64;
+        self.y[k] + w * (self.y[k + 1] - self.y[k])
+    }
+}
+
+/// One axle's evidence: filtered measured lateral force, the equally filtered linear-tire
+/// force at the nominal Cy, the axle's load and the sum of its tires' |Fx|.
+#[derive(Clone, Copy, Debug)]
+pub struct AxleEvidence {
+    pub y_meas_n: f64,
+    pub linear_n: f64,
+    pub fz_n: f64,
+    pub fx_abs_n: f64,
+    /// combined relative 1-sigma of the stiffness factor c (Cy, mass, model error, ...)
+    pub factor_std: f64,
+}
+
+/// Below this linear force per load the slip angles are too small to say anything.
+const MIN_LINEAR_PER_LOAD: f64 = 0.05;
+
+/// (lower, upper) bound on mu from one axle at `sigmas` standard deviations of the
+/// stiffness factor; (0, infinity) where the axle says nothing.
+pub fn axle_bounds(table: &SaturationTable, e: &AxleEvidence, sigmas: f64) -> (f64, f64) {
+    let none = (0.0, f64::INFINITY);
+    if e.fz_n <= 0.0 || e.linear_n.abs() < MIN_LINEAR_PER_LOAD * e.fz_n {
+        return none;
+    }
+    let rho = e.y_meas_n / e.linear_n;
+    if rho <= 0.0 {
+        // force and slip disagree in sign: a transient the filters have not caught up with
+        return none;
+    }
+    let c_soft = (1.0 - sigmas * e.factor_std).max(0.05);
+    let c_stiff = 1.0 + sigmas * e.factor_std;
+    let y_abs = e.y_meas_n.abs();
+    let y_total = y_abs.hypot(e.fx_abs_n);
+    let upper = {
+        let g = table.g_at_ratio(y_total / e.linear_n.abs() / c_soft);
+        if g > 0.0 { y_total / (e.fz_n * g) } else { f64::INFINITY }
+    };
+    let lower = {
+        let g = table.g_at_ratio(rho / c_stiff);
+        if g > 0.0 { y_abs / (e.fz_n * g) } else { 0.0 }
+    };
+    (lower, upper)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MF: TireCurve = TireCurve::MagicFormula {
+        shape_c: 1.3,
+        curvature_e: -1.0,
+    };
+
+    #[test]
+    fn the_table_inverts_g_over_q() {
+        for curve in [TireCurve::Paper, MF] {
+            let table = SaturationTable::new(&curve);
+            let mut last = f64::INFINITY;
+            for &q in &[0.05, 0.2, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 5.0, 10.0] {
+                let (g, _) = curve.eval(q);
+                let t = g / q;
+                assert!(t < last, "{curve:?}: g/q not decreasing at {q}");
+                last = t;
+                let back = table.g_at_ratio(t);
+                assert!((back - g).abs() < 2e-3, "{curve:?} q {q}: {back} vs {g}");
+            }
+        }
+    }
+
+    /// One axle of two tires at load 4000 N each, true stiffness `c_true` times nominal.
+    fn evidence(curve: &TireCurve, mu: f64, alpha: f64, c_true: f64, factor_std: f64) -> AxleEvidence {
+        let (cy, fz) = (19350.0, 8000.0);
+        let q = c_true * cy * alpha.tan() / (mu * fz);
+        AxleEvidence {
+            y_meas_n: mu * fz * curve.eval(q).0,
+            linear_n: cy * alpha.tan(),
+            fz_n: fz,
+            fx_abs_n: 0.0,
+            factor_std,
+        }
+    }
+
+    #[test]
+    fn the_bounds_hold_the_truth_for_any_stiffness_within_them() {
+        for curve in [TireCurve::Paper, MF] {
+            let table = SaturationTable::new(&curve);
+            for &mu in &[0.3, 0.85] {
+                for &alpha in &[0.01, 0.03, 0.06, 0.12] {
+                    for &c in &[0.75, 1.0, 1.25] {
+                        let (lo, up) = axle_bounds(&table, &evidence(&curve, mu, alpha, c, 0.15), 2.0);
+                        assert!(
+                            lo <= mu * 1.01 && mu <= up * 1.01,
+                            "{curve:?} mu {mu} alpha {alpha} c {c}: [{lo}, {up}]"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_linear_tire_bounds_mu_only_from_below_and_a_saturated_one_from_both_sides() {
+        let table = SaturationTable::new(&MF);
+        // 0.85 road, small slip: the tire is linear, and a 15 % Cy doubt leaves mu open above
+        let (lo, up) = axle_bounds(&table, &evidence(&MF, 0.85, 0.01, 1.0, 0.15), 2.0);
+        assert!(up.is_infinite() && lo < 0.85, "[{lo}, {up}]");
+        // 0.3 road, slip past the peak: narrow
+        let (lo, up) = axle_bounds(&table, &evidence(&MF, 0.3, 0.3, 1.0, 0.15), 2.0);
+        assert!(up - lo < 0.08, "[{lo}, {up}]");
+    }
+}
