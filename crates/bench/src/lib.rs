@@ -6,6 +6,7 @@
 //! road do, `variant` turns a scenario into an experiment, `metrics` scores a recording,
 //! `plot` and `report` show it, `runner` ties one run together.
 
+pub mod dispersion;
 pub mod floors;
 pub mod importer;
 pub mod master;

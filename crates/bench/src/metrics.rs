@@ -82,7 +82,30 @@ pub struct Metrics {
     pub informed_share: f64,
     /// max |mu_hat(t) - mu_hat(onset)| over the window: how far an unobservable mu moved.
     pub mu_drift: f64,
+    /// Band coverage from `COVERAGE_SETTLING_S` after onset on (the dispersion floors).
+    pub band_coverage_settled: f64,
+    /// RMSE of the trivial estimate vy = 0 over the samples of `rmse_vy`.
+    pub rmse_vy_trivial: f64,
+    /// Share of the window's samples where mu_informed is true, |mu_hat - mu| > 0.1 and the
+    /// band misses mu: the observer claims to know and is wrong.
+    pub confidently_wrong_share: f64,
+    /// Mean band width over the window's samples in each friction-use bin of
+    /// `USE_BINS` (None: the run never was in that bin).
+    pub band_width_by_use: [Option<f64>; USE_BINS.len()],
 }
+
+/// Coverage for the dispersion floors counts from this long after onset.
+pub const COVERAGE_SETTLING_S: f64 = 0.5;
+/// |mu_hat - mu| beyond which an informed estimate must have the truth in its band.
+pub const CONFIDENTLY_WRONG_ERROR: f64 = 0.1;
+/// Friction-use bins (centre, lower edge, upper edge) for the band width against use.
+pub const USE_BINS: [(f64, f64, f64); 5] = [
+    (0.3, 0.2, 0.4),
+    (0.5, 0.4, 0.6),
+    (0.7, 0.6, 0.8),
+    (0.9, 0.8, 0.95),
+    (1.0, 0.95, f64::INFINITY),
+];
 
 fn rmse(errors: impl Iterator<Item = f64>) -> (f64, f64) {
     let (mut sum, mut n, mut max) = (0.0, 0usize, 0.0f64);
@@ -144,7 +167,8 @@ pub fn evaluate(recording: &Recording, scenario: &Scenario) -> Result<Metrics, S
 
     let settled = (0..end).filter(|&k| t[k] >= VELOCITY_SETTLING_S);
     let (rmse_vx, max_error_vx) = rmse(settled.clone().map(|k| vx_est[k] - vx[k]));
-    let (rmse_vy, max_error_vy) = rmse(settled.map(|k| vy_est[k] - vy[k]));
+    let (rmse_vy, max_error_vy) = rmse(settled.clone().map(|k| vy_est[k] - vy[k]));
+    let (rmse_vy_trivial, _) = rmse(settled.map(|k| vy[k]));
 
     let mut use_filtered = (ax[0].hypot(ay[0])) / (mu[0] * G);
     let mut friction_use = vec![0.0; t.len()];
@@ -163,8 +187,34 @@ pub fn evaluate(recording: &Recording, scenario: &Scenario) -> Result<Metrics, S
         .filter(|&k| t[k] >= (onset + 2.0).min(t[last]) && (scenario.near_limit || friction_use[k] >= NEAR_LIMIT_USE))
         .collect();
 
+    let in_band = |k: usize| lower[k] <= mu[k] && mu[k] <= upper[k];
+    let settled_window: Vec<usize> = window
+        .iter()
+        .copied()
+        .filter(|&k| t[k] >= onset + COVERAGE_SETTLING_S)
+        .collect();
+    let band_coverage_settled = if settled_window.is_empty() {
+        f64::NAN
+    } else {
+        settled_window.iter().filter(|&&k| in_band(k)).count() as f64 / settled_window.len() as f64
+    };
+    let band_width_by_use = USE_BINS.map(|(_, lo, hi)| {
+        let widths: Vec<f64> = window
+            .iter()
+            .filter(|&&k| friction_use[k] >= lo && friction_use[k] < hi)
+            .map(|&k| width(k))
+            .collect();
+        (!widths.is_empty()).then(|| widths.iter().sum::<f64>() / widths.len() as f64)
+    });
+
     Ok(Metrics {
         onset_s: onset,
+        band_coverage_settled,
+        rmse_vy_trivial,
+        confidently_wrong_share: share(&|k| {
+            informed[k] != 0.0 && mu_error(k).abs() > CONFIDENTLY_WRONG_ERROR && !in_band(k)
+        }),
+        band_width_by_use,
         valid_until_s: t[last],
         lost_control_s: lost.map(|k| t[k]),
         mu_convergence_s: converged_from.map(|k| t[k] - onset),

@@ -158,3 +158,55 @@ pub fn write_png(recording: &Recording, title: &str, markers: &[(f64, String)], 
     root.present().map_err(|e| err(&e))?;
     Ok(())
 }
+
+/// The dispersion campaign's scatter: each run's band coverage against its peak friction
+/// use; `points` are (use, coverage, car within 2 sigma everywhere).
+pub fn write_coverage_png(points: &[(f64, f64, bool)], title: &str, path: &Path) -> Result<(), String> {
+    register_font()?;
+    let err = |e: &dyn std::fmt::Display| format!("plot {}: {e}", path.display());
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| err(&e))?;
+    }
+    let root = BitMapBackend::new(path, (1000, 650)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let x_max = points.iter().map(|p| p.0).fold(1.0, f64::max) * 1.05;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, (FONT, 22))
+        .margin(16)
+        .x_label_area_size(40)
+        .y_label_area_size(64)
+        .build_cartesian_2d(0.0..x_max, 0.0..105.0)
+        .map_err(|e| err(&e))?;
+    chart
+        .configure_mesh()
+        .x_desc("peak friction use |a| / (mu g)")
+        .y_desc("band coverage from 0.5 s after onset [%]")
+        .label_style((FONT, 15))
+        .axis_desc_style((FONT, 16))
+        .draw()
+        .map_err(|e| err(&e))?;
+    let floor = PathElement::new([(0.0, 95.0), (x_max, 95.0)], MARKER.stroke_width(1));
+    chart.draw_series([floor]).map_err(|e| err(&e))?;
+    for (within, colour, label) in [(true, BAND, "car within 2 sigma"), (false, ESTIMATE, "car beyond 2 sigma")] {
+        chart
+            .draw_series(
+                points
+                    .iter()
+                    .filter(|p| p.2 == within && p.1.is_finite())
+                    .map(|p| Circle::new((p.0, p.1 * 100.0), 3, colour.mix(0.6).filled())),
+            )
+            .map_err(|e| err(&e))?
+            .label(label)
+            .legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerLeft)
+        .label_font((FONT, 15))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.3))
+        .draw()
+        .map_err(|e| err(&e))?;
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}

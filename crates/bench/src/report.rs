@@ -183,3 +183,86 @@ pub fn floors_markdown(runs: &[Run], findings: &[crate::shortfalls::Finding], co
     }
     out
 }
+
+/// The dispersion campaign's tables: per scenario, and the band width against friction use.
+pub fn dispersion_markdown(
+    summaries: &[crate::dispersion::ScenarioSummary],
+    by_use: &[(f64, Option<f64>, usize)],
+    cars: usize,
+    seed: u64,
+    command: &str,
+) -> String {
+    use crate::dispersion as d;
+    let pct = |x: f64| format!("{:.1} %", x * 100.0);
+    let opt_pct = |x: Option<f64>| x.map_or("—".to_string(), pct);
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "# Dispersion campaign\n\nProduced by `{command}`: {cars} cars (seed {seed}), every declared uncertain plant parameter \
+         and the tire properties the observer lacks dispersed at once, the observer told the nominal car. Coverage: share \
+         of the samples from {} s after onset with mu_lower <= mu <= mu_upper. Floors: coverage >= {:.0} % in >= {:.0} % of \
+         the runs, >= {:.0} % in every run within 2 sigma, never informed and wrong by > 0.1 outside the band; at the limit \
+         within 0.05 in {} s and a band <= {} in >= {:.0} % of the runs; vy RMSE <= {} m/s and <= {} of vy = 0's.\n",
+        crate::metrics::COVERAGE_SETTLING_S,
+        d::COVERAGE_SAMPLES * 100.0,
+        d::COVERAGE_RUNS * 100.0,
+        d::COVERAGE_WITHIN_2_SIGMA * 100.0,
+        d::LIMIT_CONVERGENCE_S,
+        d::LIMIT_BAND_WIDTH,
+        d::LIMIT_RUNS * 100.0,
+        d::RMSE_VY_MPS,
+        d::RMSE_VY_OF_TRIVIAL,
+    );
+    let _ = writeln!(
+        out,
+        "| scenario | runs | peak use (median) | coverage lowest / 5th pct / median | runs >= 95 % | lowest within 2 sigma | \
+         informed and wrong | at the limit: t <= 1 s / band <= 0.1 (widest) | final mu err median / worst | band width median | \
+         RMSE vx / vy max | vy RMSE / trivial max | floors |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    );
+    for s in summaries {
+        let limit = match (s.limit_converged, s.limit_band_narrow) {
+            (Some(c), Some(b)) => format!(
+                "{} / {} ({})",
+                pct(c),
+                pct(b),
+                s.limit_band_width_max.map_or("—".into(), |w| num(w, 3))
+            ),
+            _ => "—".into(),
+        };
+        let missed = d::misses(s).len();
+        let _ = writeln!(
+            out,
+            "| {} | {} | {:.2} | {} / {} / {} | {} | {} | {} | {} | {:+.3} / {:+.3} | {:.3} | {:.3} / {:.3} m/s | {:.2} | {} |",
+            s.scenario,
+            s.runs,
+            s.peak_use_median,
+            pct(s.coverage_min),
+            pct(s.coverage_p5),
+            pct(s.coverage_median),
+            pct(s.runs_covered),
+            opt_pct(s.coverage_within_2_sigma),
+            pct(s.confidently_wrong_max),
+            limit,
+            s.final_error_median,
+            s.final_error_worst,
+            s.band_width_median,
+            s.rmse_vx_max,
+            s.rmse_vy_max,
+            s.rmse_vy_of_trivial_max,
+            if missed == 0 { "met".to_string() } else { format!("**{missed} missed**") }
+        );
+    }
+    let _ = writeln!(
+        out,
+        "\nMedian band width against friction use (mean width of each run's samples in the bin, median over the runs \
+         that reached it):\n\n| friction use | median band width | runs |\n|---|---|---|"
+    );
+    for &(centre, width, n) in by_use {
+        let _ = writeln!(
+            out,
+            "| {centre:.1} | {} | {n} |",
+            width.map_or("—".to_string(), |w| num(w, 3))
+        );
+    }
+    out
+}

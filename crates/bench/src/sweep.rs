@@ -45,6 +45,7 @@ pub fn floor_jobs(scenarios: &[Scenario]) -> Vec<Job> {
                     mu_init: Some(mu_init),
                     mirrored,
                     scale: None,
+                    car: None,
                 };
                 jobs.push((s.clone(), variant));
             }
@@ -69,6 +70,7 @@ pub fn robustness_jobs(scenarios: &[Scenario]) -> Vec<Job> {
                         mu_init: None,
                         mirrored: false,
                         scale: Some((name.into(), factor)),
+                        car: None,
                     };
                     jobs.push((s.clone(), variant));
                 }

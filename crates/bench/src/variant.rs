@@ -52,6 +52,9 @@ pub struct Variant {
     pub mirrored: bool,
     /// An observer parameter scaled against the value the SSD binds (e.g. ("Cy", 1.2)).
     pub scale: Option<(String, f64)>,
+    /// A dispersed car: its number in the campaign and the parameters drawn for it
+    /// (component, variable, value), applied after the scenario's.
+    pub car: Option<(usize, Vec<(String, String, Value)>)>,
 }
 
 impl Variant {
@@ -61,6 +64,7 @@ impl Variant {
             mu_init: None,
             mirrored: false,
             scale: None,
+            car: None,
         }
     }
 
@@ -75,6 +79,9 @@ impl Variant {
         }
         if let Some((name, factor)) = &self.scale {
             label += &format!("-{name}{:+.0}%", (factor - 1.0) * 100.0);
+        }
+        if let Some((index, _)) = &self.car {
+            label += &format!("-car{index}");
         }
         label
     }
@@ -152,6 +159,9 @@ pub fn experiment(
             let base = bound_value(system, OBSERVER, &member)?;
             parameters.push((OBSERVER.into(), member, Value::Real(base * factor)));
         }
+    }
+    if let Some((_, drawn)) = &variant.car {
+        parameters.extend(drawn.iter().cloned());
     }
     parameters.extend(options.parameters.iter().cloned());
     let stop_s = options.duration_s.unwrap_or(scenario.duration_s);

@@ -150,10 +150,12 @@ fn robustness_variants_change_the_observer_only() {
     let base = bench::variant::Variant::new(bench::variant::Mode::Extended);
     let stiff = bench::variant::Variant {
         scale: Some(("Cy".into(), 1.2)),
+        car: None,
         ..base.clone()
     };
     let sharper = bench::variant::Variant {
         scale: Some(("mfShape".into(), 1.2)),
+        car: None,
         ..base.clone()
     };
     let options = Options {

@@ -29,7 +29,11 @@ const VY_PRIOR_STD_MPS: f64 = 0.3;
 /// Force-measurement floor of the band, relative to the vehicle weight (sensor noise).
 const FORCE_FLOOR_G: f64 = 0.002;
 /// Two standard deviations: about 95 % coverage.
-const BAND_SIGMAS: f64 = 2.0;
+pub const BAND_SIGMAS: f64 = 2.0;
+/// How far off in its declared parameters the car may be for `mu_informed` still to hold:
+/// a claim a controller acts on must survive more than the band's 2 sigma. Measured on the
+/// dispersion campaign (docs/bench-results.md, "Dispersion").
+pub const INFORMED_SIGMAS: f64 = 3.0;
 
 /// Variance of mu permitted by the tire model's own error, given the residuals of `mode`;
 /// `combined_slip_error_n` is each axle's combined-slip error
@@ -99,6 +103,10 @@ pub struct Evidence {
     pub fx_n: [f64; 4],
     /// the filtered yaw acceleration, rad/s^2
     pub yaw_accel_radps2: f64,
+    /// the estimate's vx and the EKF's standard deviation of vy: a vy error tilts every
+    /// slip angle by vy/vx, so it scales the linear force like a Cy error (large at low speed)
+    pub vx_mps: f64,
+    pub vy_std_mps: f64,
 }
 
 /// (lower, upper) on mu from both axles' saturation evidence (`saturation.rs`) under the
@@ -106,14 +114,20 @@ pub struct Evidence {
 /// The stiffness factor's doubt per axle combines, in variance, that axle's Cy error, the
 /// mass error (the measured force scales with m), the tire model's own error
 /// (`band_model_error_rel`), the load a CG error moves onto or off the axle, the share
-/// of the axle force an Iz error moves between the axles (Iz r' / L), and the force floor.
-pub fn saturation_bounds(p: &Params, geo: &Geometry, table: &SaturationTable, e: &Evidence) -> (f64, f64) {
+/// of the axle force an Iz error moves between the axles (Iz r' / L), the linear force a
+/// vy error moves (each tire's Cy vy/vx), and the force floor.
+pub fn saturation_bounds(p: &Params, geo: &Geometry, table: &SaturationTable, e: &Evidence, sigmas: f64) -> (f64, f64) {
     let u = &p.uncertainty;
     let y = to_axles(geo, e.measured.0, e.measured.1);
     let lin = to_axles(geo, e.linear.0, e.linear.1);
     let floor_n = FORCE_FLOOR_G * p.m_kg * p.g_mps2;
     let weight_shift_n = u.cg_position_m * p.m_kg * p.g_mps2 * geo.inv_wheelbase_1pm;
     let yaw_share_n = u.yaw_inertia_rel * (p.iz_kgm2 * e.yaw_accel_radps2).abs() * geo.inv_wheelbase_1pm;
+    let vy_tilt_rad = e.vy_std_mps / e.vx_mps.max(p.vx_min_mps);
+    let vy_tilt_n = [
+        2.0 * p.cy_front_npr * vy_tilt_rad,
+        2.0 * p.cy_rear_npr * vy_tilt_rad,
+    ];
     let axle = |a: usize, y_n: f64, lin_n: f64, cy_rel: f64| {
         let fz_n = e.fz_n[2 * a] + e.fz_n[2 * a + 1];
         let fx_abs_n = e.fx_n[2 * a].abs() + e.fx_n[2 * a + 1].abs();
@@ -123,7 +137,8 @@ pub fn saturation_bounds(p: &Params, geo: &Geometry, table: &SaturationTable, e:
             + p.band_model_error_rel * p.band_model_error_rel
             + rel(weight_shift_n, fz_n).powi(2)
             + rel(yaw_share_n, y_n.abs()).min(1.0).powi(2)
-            + rel(floor_n, lin_n.abs()).min(1.0).powi(2);
+            + rel(floor_n, lin_n.abs()).min(1.0).powi(2)
+            + rel(vy_tilt_n[a], lin_n.abs()).min(1.0).powi(2);
         let evidence = AxleEvidence {
             y_meas_n: y_n,
             linear_n: lin_n,
@@ -131,7 +146,7 @@ pub fn saturation_bounds(p: &Params, geo: &Geometry, table: &SaturationTable, e:
             fx_abs_n,
             factor_std: var.sqrt(),
         };
-        axle_bounds(table, &evidence, BAND_SIGMAS)
+        axle_bounds(table, &evidence, sigmas)
     };
     let (lo_f, up_f) = axle(0, y.0, lin.0, u.cy_front_rel);
     let (lo_r, up_r) = axle(1, y.1, lin.1, u.cy_rear_rel);

@@ -23,6 +23,7 @@
 //! threshold the mu row of each gain is zeroed (mu held, not informed); the Joseph form
 //! keeps the covariance right for such a deliberately suboptimal gain.
 
+use crate::band::Evidence;
 use crate::consider::{self, CrossCov, N_PARAMS};
 use crate::filters::{SecondOrderCoeffs, SecondOrderLowPass};
 use crate::inputs::Inputs;
@@ -101,6 +102,19 @@ pub fn shift_lagged_model(st: &mut State, model: &LateralModel, dx: [f64; 4]) {
 pub fn reset_lagged_model(p: &Params, st: &mut State) {
     let (m1, m2) = measured_generalized_forces(p, st);
     st.model_filter = [SecondOrderLowPass::settled(m1), SecondOrderLowPass::settled(m2)];
+}
+
+/// What the saturation bounds read from the state (`band::saturation_bounds`).
+pub fn saturation_evidence(p: &Params, st: &State, fz_n: &[f64; 4]) -> Evidence {
+    Evidence {
+        measured: measured_generalized_forces(p, st),
+        linear: (st.linear_filter[0].y, st.linear_filter[1].y),
+        fz_n: *fz_n,
+        fx_n: st.filtered_fx_n(),
+        yaw_accel_radps2: st.yaw_filter.dy,
+        vx_mps: st.vx_mps,
+        vy_std_mps: st.cov[1][1].max(0.0).sqrt(),
+    }
 }
 
 /// Mean of the selected wheels' rolling-kinematics vx at lateral velocity `vy_mps`.
@@ -436,7 +450,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     }
     st.vx_mps = x[0];
     st.vy_mps = x[1];
-    st.mu = project_mu(p, geo, x[2], st.accel_filter.y);
+    st.mu = project_mu(p, geo, x[2], st.accel_bound_mps2(considered.is_some()));
     st.ay_bias_mps2 = x[3];
     st.cy_factor = x[4].clamp(CY_FACTOR_MIN, CY_FACTOR_MAX);
     // the update's effect on the lagged model, with mu and the factor as stored (projected)

@@ -1,6 +1,6 @@
 //! The observer: validated inputs, fixed internal sub-steps, seeding and outputs.
 
-use crate::band::{Evidence, band, identifiability_variance, saturation_bounds};
+use crate::band::{BAND_SIGMAS, INFORMED_SIGMAS, band, identifiability_variance, saturation_bounds};
 use crate::extended;
 use crate::filters::{FirstOrderLowPass, SecondOrderCoeffs, SecondOrderLowPass, first_order_gain};
 use crate::force_observer::WheelObserverState;
@@ -27,6 +27,10 @@ pub const MAX_SUBSTEPS: f64 = 1.0e7;
 /// to the band. Swept 0.1 / 0.2 / 0.3 / 0.5 s on the bench (docs/bench-results.md): 0.1 and
 /// 0.2 meet every floor and differ by < 0.02 elsewhere; 0.2 keeps twice the smoothing.
 pub const MU_RATE_TAU_S: f64 = 0.2;
+
+/// Time constant of the fast |a| filter (`State::accel_bound_mps2`): 20 ms follows a road
+/// change within the force filters' own lag and still averages 5.5's sensor noise down by 6.
+pub const ACCEL_FAST_TAU_S: f64 = 0.02;
 
 /// The estimator outputs (interface.md).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -107,6 +111,7 @@ pub(crate) struct StepSize {
     pub inv_h: f64,
     pub filter: SecondOrderCoeffs,
     accel_gain: f64,
+    accel_fast_gain: f64,
     mu_rate_gain: f64,
     pub innovation_gain: f64,
 }
@@ -119,6 +124,7 @@ impl StepSize {
             inv_h: 1.0 / h_s,
             filter: SecondOrderCoeffs::new(wc, h_s),
             accel_gain: first_order_gain(p.accel_filter_tau_s, h_s),
+            accel_fast_gain: first_order_gain(ACCEL_FAST_TAU_S, h_s),
             mu_rate_gain: first_order_gain(MU_RATE_TAU_S, h_s),
             innovation_gain: first_order_gain(extended::INNOVATION_TAU_S, h_s),
         }
@@ -222,6 +228,7 @@ impl Observer {
         st.fx_moment_filter = SecondOrderLowPass::settled(fx.moment_static_nm);
         st.moment_speed_filter = SecondOrderLowPass::settled(fx.moment_speed_mradps);
         st.accel_filter = FirstOrderLowPass { y: held.accel_mps2 };
+        st.accel_fast_filter = FirstOrderLowPass { y: held.accel_mps2 };
         st.fx_filter = st.wheels.map(|w| SecondOrderLowPass::settled(w.fx_n(p)));
         extended::reset_lagged_model(p, st);
         st.last_inputs = *inp;
@@ -307,6 +314,7 @@ impl Observer {
         st.fx_moment_filter.step_with(terms.moment_static_nm, c);
         st.moment_speed_filter.step_with(terms.moment_speed_mradps, c);
         st.accel_filter.step_gain(held.accel_mps2, step.accel_gain);
+        st.accel_fast_filter.step_gain(held.accel_mps2, step.accel_fast_gain);
         let mu_before = st.mu;
         match p.mode {
             ObserverMode::Paper => paper::step(p, &self.geo, st, held, &fx, h_s),
@@ -380,28 +388,28 @@ impl Observer {
             ObserverMode::Extended => combined_slip_error_n(&fz, st.mu.max(p.mu_min), &st.filtered_fx_n()),
         };
         let var = estimator_var + identifiability_variance(p, &self.geo, &model, p.mode, combined);
-        let (mut mu_lower, mut mu_upper) = band(p, st.mu, var, st.mu_rate_filter.y, st.accel_filter.y);
+        let accel_bound = st.accel_bound_mps2(self.considers_parameters());
+        let (mut mu_lower, mut mu_upper) = band(p, st.mu, var, st.mu_rate_filter.y, accel_bound);
         let moving = st.vx_mps >= p.vx_min_mps;
         let mut informed = moving && exc >= p.excitation_threshold;
         if self.considers_parameters() {
             // The band is the union of the consider covariance's interval and the
             // saturation bounds: the first is local and fails where a wrong mu makes the
             // model believe it saturates, the second rests on approximations of its own
-            // (`saturation.rs`). mu counts as informed once the data bound it from above.
-            let (lower, upper) = if moving {
-                let evidence = Evidence {
-                    measured: extended::measured_generalized_forces(p, st),
-                    linear: (st.linear_filter[0].y, st.linear_filter[1].y),
-                    fz_n: fz,
-                    fx_n: st.filtered_fx_n(),
-                    yaw_accel_radps2: st.yaw_filter.dy,
-                };
-                saturation_bounds(p, &self.geo, &self.table, &evidence)
-            } else {
-                (0.0, f64::INFINITY)
+            // (`saturation.rs`). mu counts as informed once the data bound it from above
+            // even for a car INFORMED_SIGMAS off in what it declared: a claim a controller may
+            // act on, where the band is the 2-sigma statement.
+            let evidence = extended::saturation_evidence(p, st, &fz);
+            let bounds = |sigmas| {
+                if moving {
+                    saturation_bounds(p, &self.geo, &self.table, &evidence, sigmas)
+                } else {
+                    (0.0, f64::INFINITY)
+                }
             };
-            informed = upper < p.mu_max;
-            let physical = (st.accel_filter.y / p.g_mps2).clamp(p.mu_min, p.mu_max);
+            let (lower, upper) = bounds(BAND_SIGMAS);
+            informed = bounds(INFORMED_SIGMAS).1 < p.mu_max;
+            let physical = (accel_bound / p.g_mps2).clamp(p.mu_min, p.mu_max);
             mu_lower = mu_lower.min(lower.max(physical));
             mu_upper = mu_upper.max(upper.min(p.mu_max));
         }

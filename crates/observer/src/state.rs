@@ -61,6 +61,9 @@ pub struct State {
     /// the linear-tire (M1, M2) at the estimate through the filter of the measured channels
     /// (`saturation.rs`)
     pub(crate) linear_filter: [SecondOrderLowPass; 2],
+    /// |a| through a fast low-pass: after a road change the slow one lags the falling
+    /// acceleration, and the bound mu >= |a|/g then exceeds the new road's mu for 0.2 s
+    pub(crate) accel_fast_filter: FirstOrderLowPass,
 }
 
 const MAGIC: [u8; 4] = *b"VFOS";
@@ -68,14 +71,15 @@ const MAGIC: [u8; 4] = *b"VFOS";
 // Version 3: the filtered Fx of the four wheels, the lagged model (M1, M2) and the
 // cornering-stiffness factor with its 5x5 covariance (22 more f64).
 // Version 4: the cross-covariance with the considered car parameters (5 x 6 f64) and the
-// filtered linear-tire forces (4 f64).
+// filtered linear-tire forces (4 f64), the fast |a| filter (1 f64).
 const VERSION: u16 = 4;
 const HEADER_LEN: usize = 4 + 2 + 4;
 /// f64 fields: vx, vy, mu (3), cov (25), wheels (8), five 2nd-order filters (10), |a| filter
 /// (1), mu-rate filter (1), innovation filters (2), last inputs (15), ay offset (1), Fx
-/// filters (8), lagged model (4), Cy factor (1), cross-covariance (30), linear-tire filters (4).
+/// filters (8), lagged model (4), Cy factor (1), cross-covariance (30), linear-tire filters (4),
+/// fast |a| filter (1).
 const N_CROSS: usize = N_STATES * N_PARAMS;
-const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4;
+const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1;
 const PAYLOAD_LEN: usize = 1 + 8 * N_F64;
 
 /// Why bytes are not a `State`.
@@ -175,6 +179,7 @@ impl State {
             f(&mut filt.y);
             f(&mut filt.dy);
         }
+        f(&mut self.accel_fast_filter.y);
     }
 
     /// The filtered Fx of the four wheels, N.
@@ -286,6 +291,17 @@ impl State {
     /// The estimated factor on the cornering stiffness (1 unless the EKF estimates it).
     pub fn cy_factor(&self) -> f64 {
         self.cy_factor
+    }
+
+    /// |a| behind the physical bound mu >= |a|/g, m/s^2: the slow filter's, or with car
+    /// parameters considered the lower of the slow and the fast one (honest right after a
+    /// road change, where the slow one still holds the old road's acceleration).
+    pub(crate) fn accel_bound_mps2(&self, considered: bool) -> f64 {
+        if considered {
+            self.accel_filter.y.min(self.accel_fast_filter.y)
+        } else {
+            self.accel_filter.y
+        }
     }
 
     /// Whether the first step has seeded the estimates yet.

@@ -91,6 +91,7 @@ pub fn run_scenarios(
                 mu_init,
                 mirrored: mirror,
                 scale: None,
+                car: None,
             };
             let run = run(&ssp, scenario, &variant, &options).map_err(classify)?;
             for path in run.write(&common.out, !common.no_plot).map_err(run_error)? {
@@ -244,6 +245,70 @@ pub fn robustness(common: &Common, jobs: Option<usize>) -> Result<(), Failure> {
     );
     text += &bench::report::runs_table(&runs.iter().collect::<Vec<_>>());
     write_text(&common.out.join("robustness.md"), &text)
+}
+
+pub fn dispersion(common: &Common, jobs: Option<usize>, cars: usize, seed: u64, check: bool) -> Result<(), Failure> {
+    use bench::dispersion::{CarRun, band_width_by_use, car_jobs, draw_cars, misses, runs_csv, summarize};
+    if cars == 0 {
+        return Err(input_error("--cars must be at least 1".into()));
+    }
+    let scenarios = Scenario::load_dir(&common.scenario_dir).map_err(input_error)?;
+    let ssp = open_ssp(common)?;
+    let options = options(common)?;
+    let drawn = draw_cars(&ssp.system, cars, seed).map_err(input_error)?;
+    let mut work = Vec::new();
+    let mut owner = Vec::new();
+    for (k, car) in drawn.iter().enumerate() {
+        for job in car_jobs(&scenarios, car) {
+            work.push(job);
+            owner.push(k);
+        }
+    }
+    let threads = jobs.unwrap_or_else(bench::sweep::default_threads);
+    let bar = indicatif::ProgressBar::new(work.len() as u64).with_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, {eta} left")
+            .map_err(|e| run_error(e.to_string()))?,
+    );
+    eprintln!("{cars} cars x {} runs each on {threads} threads (seed {seed})", work.len() / cars);
+    let runs = bench::sweep::run_jobs(&ssp, &work, &options, threads, &|_| false, &|_, _, _| bar.inc(1))
+        .map_err(classify)?;
+    bar.finish_and_clear();
+    let car_runs: Vec<CarRun> = runs
+        .iter()
+        .zip(&owner)
+        .map(|(run, &k)| CarRun { car: &drawn[k], run })
+        .collect();
+    let summaries = summarize(&car_runs);
+    let by_use = band_width_by_use(&car_runs);
+    let out = common.out.join("dispersion");
+    let text = bench::report::dispersion_markdown(&summaries, &by_use, cars, seed, &command_line());
+    write_text(&out.join("summary.md"), &text)?;
+    write_text(&out.join("runs.csv"), &runs_csv(&car_runs))?;
+    if !common.no_plot {
+        let points: Vec<(f64, f64, bool)> = car_runs
+            .iter()
+            .map(|r| {
+                let m = &r.run.metrics;
+                (m.peak_friction_use, m.band_coverage_settled, r.car.max_sigmas() <= 2.0)
+            })
+            .collect();
+        let path = out.join("coverage-vs-use.png");
+        bench::plot::write_coverage_png(&points, &format!("Band coverage of {cars} dispersed cars"), &path)
+            .map_err(run_error)?;
+        println!("wrote {}", path.display());
+    }
+    println!("\n{text}");
+    let missed: Vec<String> = summaries.iter().flat_map(misses).collect();
+    for miss in &missed {
+        println!("floor missed: {miss}");
+    }
+    if check && !missed.is_empty() {
+        return Err(Failure {
+            code: 3,
+            message: format!("{} dispersion floor(s) missed", missed.len()),
+        });
+    }
+    Ok(())
 }
 
 pub fn benchmark(common: &Common, repeat: usize) -> Result<(), Failure> {

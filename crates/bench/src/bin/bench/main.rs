@@ -32,7 +32,8 @@ pub struct Cli {
     /// Repetitions of the benchmark run (the fastest is reported beside the median)
     #[arg(long, default_value_t = 5, requires = "bench")]
     repeat: usize,
-    /// Exit with code 3 if a floor is missed beyond the known-shortfall list (floors)
+    /// Exit with code 3 if a floor is missed beyond the known-shortfall list (floors), or
+    /// any of the campaign's floors is missed (dispersion)
     #[arg(long, global = true)]
     check: bool,
     /// Worker threads for sweeps
@@ -117,6 +118,17 @@ pub enum Command {
     },
     /// Floor matrix in both modes plus observer Cy, m, Iz, tire C and E off by ±20 %; results/robustness.md
     Robustness,
+    /// Dispersion campaign: N cars drawn around the nominal plant within the observer's
+    /// declared uncertainties (plus the tire properties its model lacks), each over every
+    /// turning scenario; results/dispersion/{summary.md, runs.csv, coverage-vs-use.png}
+    Dispersion {
+        /// Number of cars
+        #[arg(long, default_value_t = 20)]
+        cars: usize,
+        /// Seed of the draw: the same seed gives the same cars and the same table
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
     /// List the scenario files
     List,
 }
@@ -138,6 +150,7 @@ fn main() -> ExitCode {
             write_shortfalls,
         }) => commands::floors(common, cli.jobs, shortfalls, *write_shortfalls, cli.check),
         Some(Command::Robustness) => commands::robustness(common, cli.jobs),
+        Some(Command::Dispersion { cars, seed }) => commands::dispersion(common, cli.jobs, *cars, *seed, cli.check),
         None => commands::run_scenarios(common, &["5.4".into()], &Mode::BOTH, None, false),
         Some(Command::Run {
             names,

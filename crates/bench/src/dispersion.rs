@@ -1,0 +1,411 @@
+//! The dispersion campaign: N cars drawn at random around the nominal one, every uncertain
+//! plant parameter dispersed at once, the observer keeping the nominal values it is told in
+//! the SSD, each car run over the scenario set, and the observer's promises checked on all
+//! of them (issue 12).
+//!
+//! The spread of each parameter is what the observer is told it is: the SSD binds the
+//! observer's declared uncertainties (`uncertaintyCyFront`, ...), and the plant's value is
+//! drawn with exactly that standard deviation. Two properties of real tires that the
+//! observer's model does not have at all are dispersed too, with the campaign's own spread
+//! (`UNMODELLED`): how the cornering stiffness follows the load, and how the friction does.
+//! Draws are normal, truncated at 3 sigma (a stiffness can never turn negative), from one
+//! seeded generator in car order: the same seed gives the same cars whatever the number of
+//! threads.
+
+use crate::metrics::{Metrics, ROLES, USE_BINS};
+use crate::runner::Run;
+use crate::scenario::Scenario;
+use crate::ssp::{System, Value};
+use crate::sweep::{Job, MU_INITS};
+use crate::variant::{Mode, OBSERVER, Variant};
+use rand::SeedableRng;
+use rand_chacha::ChaCha12Rng;
+use rand_distr::{Distribution, StandardNormal};
+
+pub const PLANT: &str = "Plant";
+
+/// How a parameter's standard deviation applies: times the nominal value, or in its unit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Scale {
+    Relative,
+    Absolute,
+}
+
+/// One dispersed plant parameter.
+#[derive(Clone, Copy, Debug)]
+pub struct Spread {
+    pub plant: &'static str,
+    pub scale: Scale,
+    /// The observer's parameter that declares the standard deviation.
+    pub declared_by: &'static str,
+}
+
+/// The plant parameters the observer declares uncertain, each with the declaring parameter.
+/// The curvature E of the lateral Magic Formula is dispersed with the shape factor's
+/// relative spread: the observer considers C only, so E's error is one it was not told of.
+pub const DECLARED: [Spread; 7] = [
+    spread("corneringStiffnessFront", Scale::Relative, "uncertaintyCyFront"),
+    spread("corneringStiffnessRear", Scale::Relative, "uncertaintyCyRear"),
+    spread("mfShapeY", Scale::Relative, "uncertaintyTireShape"),
+    spread("mfCurvatureY", Scale::Relative, "uncertaintyTireShape"),
+    spread("mass", Scale::Relative, "uncertaintyMass"),
+    spread("yawInertia", Scale::Relative, "uncertaintyYawInertia"),
+    // lr follows so that the wheelbase stays
+    spread("lf", Scale::Absolute, "uncertaintyCgPosition"),
+];
+
+const fn spread(plant: &'static str, scale: Scale, declared_by: &'static str) -> Spread {
+    Spread {
+        plant,
+        scale,
+        declared_by,
+    }
+}
+
+/// Properties of real tires the observer's model lacks, with the campaign's spread: the load
+/// at which Cy peaks (Pacejka p_Ky2; nominal 2, so 1.5-2.5 at 2 sigma: how much an axle's
+/// stiffness drops under load transfer) and the load sensitivity of the friction (nominal
+/// -0.1: a lightly loaded tire grips up to ~10 % more).
+pub const UNMODELLED: [(&str, Scale, f64); 2] = [
+    ("corneringStiffnessPeakLoadFactor", Scale::Relative, 0.25),
+    ("frictionLoadSensitivity", Scale::Absolute, 0.05),
+];
+
+/// Draws are cut at this many standard deviations.
+pub const TRUNCATE_SIGMAS: f64 = 3.0;
+/// The shape factor must stay in the plant's valid range [1, 2).
+const SHAPE_RANGE: (f64, f64) = (1.0, 1.95);
+
+/// One drawn car: its parameters and how far each is from nominal, in standard deviations.
+#[derive(Clone, Debug)]
+pub struct Car {
+    pub index: usize,
+    /// (plant parameter, value, z)
+    pub drawn: Vec<(String, f64, f64)>,
+}
+
+impl Car {
+    /// The largest |z| of the draw: the car lies within that many sigma in every parameter.
+    pub fn max_sigmas(&self) -> f64 {
+        self.drawn.iter().map(|(_, _, z)| z.abs()).fold(0.0, f64::max)
+    }
+
+    fn overrides(&self) -> Vec<(String, String, Value)> {
+        self.drawn
+            .iter()
+            .map(|(name, value, _)| (PLANT.to_string(), name.clone(), Value::Real(*value)))
+            .collect()
+    }
+}
+
+fn bound(system: &System, component: &str, name: &str) -> Result<f64, String> {
+    system
+        .component(component)
+        .and_then(|c| c.parameters.iter().rev().find(|(n, _)| n == name))
+        .map(|(_, v)| v.as_f64())
+        .ok_or(format!(
+            "the dispersion needs {component}.{name} bound in the SSD (the nominal value both sides agree on)"
+        ))
+}
+
+/// `n` cars from `seed`, around the nominal plant of `system`, with the observer's declared
+/// uncertainties as spreads.
+pub fn draw_cars(system: &System, n: usize, seed: u64) -> Result<Vec<Car>, String> {
+    // the deprecated Cy would override both axles' stiffness the spreads refer to
+    if bound(system, OBSERVER, "Cy").is_ok_and(|cy| cy > 0.0) {
+        return Err("the SSD binds Observer.Cy, which overrides CyFront and CyRear: bind those instead".into());
+    }
+    let mut spreads: Vec<(&str, Scale, f64)> = Vec::new();
+    for s in &DECLARED {
+        spreads.push((s.plant, s.scale, bound(system, OBSERVER, s.declared_by)?));
+    }
+    spreads.extend(UNMODELLED);
+    let nominal: Vec<f64> = spreads
+        .iter()
+        .map(|(name, _, _)| bound(system, PLANT, name))
+        .collect::<Result<_, _>>()?;
+    let wheelbase_m = bound(system, PLANT, "lf")? + bound(system, PLANT, "lr")?;
+    let mut rng = ChaCha12Rng::seed_from_u64(seed);
+    let mut cars = Vec::with_capacity(n);
+    for index in 0..n {
+        let mut drawn = Vec::new();
+        for (k, &(name, scale, sigma)) in spreads.iter().enumerate() {
+            let z: f64 = StandardNormal.sample(&mut rng);
+            let z = z.clamp(-TRUNCATE_SIGMAS, TRUNCATE_SIGMAS);
+            let mut value = match scale {
+                Scale::Relative => nominal[k] * (1.0 + sigma * z),
+                Scale::Absolute => nominal[k] + sigma * z,
+            };
+            if name == "mfShapeY" {
+                value = value.clamp(SHAPE_RANGE.0, SHAPE_RANGE.1);
+            }
+            drawn.push((name.to_string(), value, if sigma > 0.0 { z } else { 0.0 }));
+            if name == "lf" {
+                drawn.push(("lr".to_string(), wheelbase_m - value, 0.0));
+            }
+        }
+        cars.push(Car { index, drawn });
+    }
+    Ok(cars)
+}
+
+/// The runs of one car: every scenario that steers, extended mode, from the default mu_init;
+/// the at-the-limit scenarios also from both `MU_INITS` in both turn directions.
+pub fn car_jobs(scenarios: &[Scenario], car: &Car) -> Vec<Job> {
+    let mut jobs = Vec::new();
+    for s in scenarios.iter().filter(|s| s.steers(ROLES.steering)) {
+        let variants: Vec<(Option<f64>, bool)> = if s.near_limit {
+            MU_INITS
+                .iter()
+                .flat_map(|&mu| [(Some(mu), false), (Some(mu), true)])
+                .collect()
+        } else {
+            vec![(None, false)]
+        };
+        for (mu_init, mirrored) in variants {
+            let variant = Variant {
+                mode: Mode::Extended,
+                mu_init,
+                mirrored,
+                scale: None,
+                car: Some((car.index, car.overrides())),
+            };
+            jobs.push((s.clone(), variant));
+        }
+    }
+    jobs
+}
+
+/// The campaign's floors (issue 12).
+pub const COVERAGE_SAMPLES: f64 = 0.95;
+pub const COVERAGE_RUNS: f64 = 0.95;
+pub const COVERAGE_WITHIN_2_SIGMA: f64 = 0.8;
+pub const LIMIT_CONVERGENCE_S: f64 = 1.0;
+pub const LIMIT_RUNS: f64 = 0.95;
+pub const LIMIT_BAND_WIDTH: f64 = 0.1;
+pub const RMSE_VY_MPS: f64 = 0.3;
+pub const RMSE_VY_OF_TRIVIAL: f64 = 0.5;
+
+/// A run of the campaign with the car it drove.
+pub struct CarRun<'a> {
+    pub car: &'a Car,
+    pub run: &'a Run,
+}
+
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let pos = p * (sorted.len() - 1) as f64;
+    let (k, w) = (pos.floor() as usize, pos - pos.floor());
+    let next = sorted[(k + 1).min(sorted.len() - 1)];
+    sorted[k] + w * (next - sorted[k])
+}
+
+fn sorted(values: impl Iterator<Item = f64>) -> Vec<f64> {
+    let mut v: Vec<f64> = values.filter(|x| x.is_finite()).collect();
+    v.sort_by(f64::total_cmp);
+    v
+}
+
+/// Per scenario: the figures the docs report and whether its floors hold.
+#[derive(Clone, Debug)]
+pub struct ScenarioSummary {
+    pub scenario: String,
+    pub near_limit: bool,
+    pub runs: usize,
+    pub coverage_min: f64,
+    pub coverage_p5: f64,
+    pub coverage_median: f64,
+    /// share of runs whose coverage is >= `COVERAGE_SAMPLES`
+    pub runs_covered: f64,
+    /// lowest coverage of a run whose car lies within 2 sigma everywhere (None: no such run)
+    pub coverage_within_2_sigma: Option<f64>,
+    pub confidently_wrong_max: f64,
+    /// share of runs within +-0.05 within `LIMIT_CONVERGENCE_S` (at the limit only)
+    pub limit_converged: Option<f64>,
+    pub limit_band_width_max: Option<f64>,
+    pub limit_band_narrow: Option<f64>,
+    pub final_error_median: f64,
+    pub final_error_worst: f64,
+    pub band_width_median: f64,
+    pub rmse_vx_max: f64,
+    pub rmse_vy_max: f64,
+    pub rmse_vy_of_trivial_max: f64,
+    pub peak_use_median: f64,
+}
+
+pub fn summarize(runs: &[CarRun]) -> Vec<ScenarioSummary> {
+    let mut ids: Vec<String> = runs.iter().map(|r| r.run.scenario.id.clone()).collect();
+    ids.dedup();
+    let mut seen = std::collections::BTreeSet::new();
+    ids.retain(|id| seen.insert(id.clone()));
+    ids.iter()
+        .map(|id| {
+            let these: Vec<&CarRun> = runs.iter().filter(|r| &r.run.scenario.id == id).collect();
+            let m = |r: &&CarRun| -> Metrics { r.run.metrics.clone() };
+            let metrics: Vec<Metrics> = these.iter().map(m).collect();
+            let near_limit = these[0].run.scenario.near_limit;
+            let coverage = sorted(metrics.iter().map(|m| m.band_coverage_settled));
+            let n = metrics.len() as f64;
+            let share = |ok: &dyn Fn(&Metrics) -> bool| metrics.iter().filter(|m| ok(m)).count() as f64 / n;
+            let max = |f: &dyn Fn(&Metrics) -> f64| metrics.iter().map(f).fold(f64::NEG_INFINITY, f64::max);
+            let within: Vec<f64> = these
+                .iter()
+                .filter(|r| r.car.max_sigmas() <= 2.0)
+                .map(|r| r.run.metrics.band_coverage_settled)
+                .collect();
+            let widths = sorted(metrics.iter().filter_map(|m| m.near_limit_band_width));
+            let finals = sorted(metrics.iter().map(|m| m.final_mu_error));
+            ScenarioSummary {
+                scenario: id.clone(),
+                near_limit,
+                runs: metrics.len(),
+                coverage_min: coverage.first().copied().unwrap_or(f64::NAN),
+                coverage_p5: percentile(&coverage, 0.05),
+                coverage_median: percentile(&coverage, 0.5),
+                runs_covered: share(&|m| m.band_coverage_settled >= COVERAGE_SAMPLES),
+                coverage_within_2_sigma: within.iter().copied().reduce(f64::min),
+                confidently_wrong_max: max(&|m| m.confidently_wrong_share),
+                limit_converged: near_limit
+                    .then(|| share(&|m| m.mu_convergence_s.is_some_and(|t| t <= LIMIT_CONVERGENCE_S))),
+                limit_band_width_max: (near_limit && !widths.is_empty()).then(|| widths[widths.len() - 1]),
+                limit_band_narrow: near_limit
+                    .then(|| share(&|m| m.near_limit_band_width.is_some_and(|w| w <= LIMIT_BAND_WIDTH))),
+                final_error_median: percentile(&finals, 0.5),
+                final_error_worst: metrics
+                    .iter()
+                    .map(|m| m.final_mu_error)
+                    .fold(0.0, |a: f64, b| if b.abs() > a.abs() { b } else { a }),
+                band_width_median: percentile(&sorted(metrics.iter().map(|m| m.mean_band_width)), 0.5),
+                rmse_vx_max: max(&|m| m.rmse_vx),
+                rmse_vy_max: max(&|m| m.rmse_vy),
+                rmse_vy_of_trivial_max: max(&|m| m.rmse_vy / m.rmse_vy_trivial.max(1e-9)),
+                peak_use_median: percentile(&sorted(metrics.iter().map(|m| m.peak_friction_use)), 0.5),
+            }
+        })
+        .collect()
+}
+
+/// The floors a scenario misses, as sentences (empty: all met).
+pub fn misses(s: &ScenarioSummary) -> Vec<String> {
+    let mut out = Vec::new();
+    let pct = |x: f64| x * 100.0;
+    if s.runs_covered < COVERAGE_RUNS {
+        out.push(format!(
+            "{}: the band holds mu in >= {:.0} % of the samples in {:.1} % of the runs (floor {:.0} %)",
+            s.scenario,
+            pct(COVERAGE_SAMPLES),
+            pct(s.runs_covered),
+            pct(COVERAGE_RUNS)
+        ));
+    }
+    if let Some(c) = s.coverage_within_2_sigma.filter(|&c| c < COVERAGE_WITHIN_2_SIGMA) {
+        out.push(format!(
+            "{}: a car within 2 sigma has coverage {:.1} % (floor {:.0} %)",
+            s.scenario,
+            pct(c),
+            pct(COVERAGE_WITHIN_2_SIGMA)
+        ));
+    }
+    if s.confidently_wrong_max > 0.0 {
+        out.push(format!(
+            "{}: mu_informed with |mu_est - mu| > 0.1 and the truth outside the band in {:.2} % of a run's samples (floor 0)",
+            s.scenario,
+            pct(s.confidently_wrong_max)
+        ));
+    }
+    if let Some(c) = s.limit_converged.filter(|&c| c < LIMIT_RUNS) {
+        out.push(format!(
+            "{}: within 0.05 of mu within {LIMIT_CONVERGENCE_S} s in {:.1} % of the runs (floor {:.0} %)",
+            s.scenario,
+            pct(c),
+            pct(LIMIT_RUNS)
+        ));
+    }
+    if let Some(c) = s.limit_band_narrow.filter(|&c| c < LIMIT_RUNS) {
+        out.push(format!(
+            "{}: band <= {LIMIT_BAND_WIDTH} at the limit in {:.1} % of the runs (floor {:.0} %)",
+            s.scenario,
+            pct(c),
+            pct(LIMIT_RUNS)
+        ));
+    }
+    if s.rmse_vy_max > RMSE_VY_MPS {
+        out.push(format!(
+            "{}: vy RMSE up to {:.3} m/s (floor {RMSE_VY_MPS})",
+            s.scenario, s.rmse_vy_max
+        ));
+    }
+    if s.rmse_vy_of_trivial_max > RMSE_VY_OF_TRIVIAL {
+        out.push(format!(
+            "{}: vy RMSE up to {:.2} of the trivial vy = 0 (floor {RMSE_VY_OF_TRIVIAL})",
+            s.scenario, s.rmse_vy_of_trivial_max
+        ));
+    }
+    out
+}
+
+/// Median over runs of the mean band width in each friction-use bin, with the run count.
+pub fn band_width_by_use(runs: &[CarRun]) -> Vec<(f64, Option<f64>, usize)> {
+    USE_BINS
+        .iter()
+        .enumerate()
+        .map(|(b, &(centre, _, _))| {
+            let widths = sorted(runs.iter().filter_map(|r| r.run.metrics.band_width_by_use[b]));
+            let n = widths.len();
+            (centre, (n > 0).then(|| percentile(&widths, 0.5)), n)
+        })
+        .collect()
+}
+
+/// One CSV row per run: the car, the scenario and variant, every drawn value, the metrics.
+pub fn runs_csv(runs: &[CarRun]) -> String {
+    let Some(first) = runs.first() else {
+        return String::new();
+    };
+    let mut out = String::from("car,scenario,variant,max_sigmas");
+    for (name, _, _) in &first.car.drawn {
+        out += &format!(",{name}");
+    }
+    out += ",coverage,coverage_from_0.5s,confidently_wrong_share,t_mu_0.05_s,final_mu_error,mean_band_width,\
+            near_limit_band_width,rmse_vx_mps,rmse_vy_mps,rmse_vy_trivial_mps,peak_friction_use,lost_control_s\n";
+    let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
+    for r in runs {
+        let m = &r.run.metrics;
+        out += &format!("{},{},{},{}", r.car.index, r.run.scenario.id, r.run.variant.label(), r.car.max_sigmas());
+        for (_, value, _) in &r.car.drawn {
+            out += &format!(",{value}");
+        }
+        out += &format!(
+            ",{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            m.band_coverage,
+            m.band_coverage_settled,
+            m.confidently_wrong_share,
+            opt(m.mu_convergence_s),
+            m.final_mu_error,
+            m.mean_band_width,
+            opt(m.near_limit_band_width),
+            m.rmse_vx,
+            m.rmse_vy,
+            m.rmse_vy_trivial,
+            m.peak_friction_use,
+            opt(m.lost_control_s),
+        );
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn percentiles_interpolate() {
+        let v = [1.0, 2.0, 3.0, 4.0, 5.0];
+        assert_eq!(percentile(&v, 0.0), 1.0);
+        assert_eq!(percentile(&v, 0.5), 3.0);
+        assert_eq!(percentile(&v, 1.0), 5.0);
+        assert!((percentile(&v, 0.05) - 1.2).abs() < 1e-12);
+    }
+}
