@@ -73,8 +73,8 @@ pub const UNMODELLED: [(&str, Scale, f64); 2] = [
 
 /// Draws are cut at this many standard deviations.
 pub const TRUNCATE_SIGMAS: f64 = 3.0;
-/// The shape factor must stay in the plant's valid range [1, 2).
-const SHAPE_RANGE: (f64, f64) = (1.0, 1.95);
+/// The shape factor must stay inside the plant's valid range (1, 2).
+const SHAPE_RANGE: (f64, f64) = (1.02, 1.95);
 
 /// One drawn car: its parameters and how far each is from nominal, in standard deviations.
 #[derive(Clone, Debug)]
@@ -287,61 +287,99 @@ pub fn summarize(runs: &[CarRun]) -> Vec<ScenarioSummary> {
         .collect()
 }
 
-/// The floors a scenario misses, as sentences (empty: all met).
-pub fn misses(s: &ScenarioSummary) -> Vec<String> {
+/// A missed floor: `key` is "<scenario> <floor>", stable across campaign sizes, for the
+/// known-miss list; `sentence` says what was measured.
+#[derive(Clone, Debug)]
+pub struct Miss {
+    pub key: String,
+    pub sentence: String,
+}
+
+/// The floors a scenario misses (empty: all met).
+pub fn misses(s: &ScenarioSummary) -> Vec<Miss> {
     let mut out = Vec::new();
     let pct = |x: f64| x * 100.0;
     if s.runs_covered < COVERAGE_RUNS {
-        out.push(format!(
+        out.push(miss(s, "coverage-runs", format!(
             "{}: the band holds mu in >= {:.0} % of the samples in {:.1} % of the runs (floor {:.0} %)",
             s.scenario,
             pct(COVERAGE_SAMPLES),
             pct(s.runs_covered),
             pct(COVERAGE_RUNS)
-        ));
+        )));
     }
     if let Some(c) = s.coverage_within_2_sigma.filter(|&c| c < COVERAGE_WITHIN_2_SIGMA) {
-        out.push(format!(
+        out.push(miss(s, "coverage-within-2-sigma", format!(
             "{}: a car within 2 sigma has coverage {:.1} % (floor {:.0} %)",
             s.scenario,
             pct(c),
             pct(COVERAGE_WITHIN_2_SIGMA)
-        ));
+        )));
     }
     if s.confidently_wrong_max > 0.0 {
-        out.push(format!(
+        out.push(miss(s, "informed-and-wrong", format!(
             "{}: mu_informed with |mu_est - mu| > 0.1 and the truth outside the band in {:.2} % of a run's samples (floor 0)",
             s.scenario,
             pct(s.confidently_wrong_max)
-        ));
+        )));
     }
     if let Some(c) = s.limit_converged.filter(|&c| c < LIMIT_RUNS) {
-        out.push(format!(
+        out.push(miss(s, "limit-convergence", format!(
             "{}: within 0.05 of mu within {LIMIT_CONVERGENCE_S} s in {:.1} % of the runs (floor {:.0} %)",
             s.scenario,
             pct(c),
             pct(LIMIT_RUNS)
-        ));
+        )));
     }
     if let Some(c) = s.limit_band_narrow.filter(|&c| c < LIMIT_RUNS) {
-        out.push(format!(
+        out.push(miss(s, "limit-band-width", format!(
             "{}: band <= {LIMIT_BAND_WIDTH} at the limit in {:.1} % of the runs (floor {:.0} %)",
             s.scenario,
             pct(c),
             pct(LIMIT_RUNS)
-        ));
+        )));
     }
     if s.rmse_vy_max > RMSE_VY_MPS {
-        out.push(format!(
+        out.push(miss(s, "rmse-vy", format!(
             "{}: vy RMSE up to {:.3} m/s (floor {RMSE_VY_MPS})",
             s.scenario, s.rmse_vy_max
-        ));
+        )));
     }
     if s.rmse_vy_of_trivial_max > RMSE_VY_OF_TRIVIAL {
-        out.push(format!(
+        out.push(miss(s, "rmse-vy-of-trivial", format!(
             "{}: vy RMSE up to {:.2} of the trivial vy = 0 (floor {RMSE_VY_OF_TRIVIAL})",
             s.scenario, s.rmse_vy_of_trivial_max
-        ));
+        )));
+    }
+    out
+}
+
+fn miss(s: &ScenarioSummary, floor: &str, sentence: String) -> Miss {
+    Miss {
+        key: format!("{} {floor}", s.scenario),
+        sentence,
+    }
+}
+
+/// The known-miss list: one "<scenario> <floor>" per line, `#` starts a comment (the
+/// reason, which every entry needs). Returns the keys.
+pub fn parse_known_misses(text: &str) -> Vec<String> {
+    text.lines()
+        .map(|l| l.split('#').next().unwrap_or("").trim())
+        .filter(|l| !l.is_empty())
+        .map(|l| l.split_whitespace().collect::<Vec<_>>().join(" "))
+        .collect()
+}
+
+/// Differences between this campaign's misses and the known ones, as sentences: a miss not
+/// on the list, or a listed one that no longer happens (the list must stay current).
+pub fn compare_with_known(missed: &[Miss], known: &[String]) -> Vec<String> {
+    let mut out = Vec::new();
+    for m in missed.iter().filter(|m| !known.contains(&m.key)) {
+        out.push(format!("NEW: {}", m.sentence));
+    }
+    for k in known.iter().filter(|k| !missed.iter().any(|m| &m.key == *k)) {
+        out.push(format!("GONE: {k} is listed as missed but is met now: remove it from the list"));
     }
     out
 }

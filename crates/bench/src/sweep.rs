@@ -91,6 +91,36 @@ pub fn run_jobs(
     keep: &(dyn Fn(&Run) -> bool + Sync),
     progress: &(dyn Fn(usize, usize, &Run) + Sync),
 ) -> Result<Vec<Run>, Failure> {
+    let slots = run_each(ssp, jobs, options, threads, true, keep, progress)?;
+    let mut runs = Vec::with_capacity(jobs.len());
+    for slot in slots {
+        runs.push(slot?);
+    }
+    Ok(runs)
+}
+
+/// Like `run_jobs`, but every job's own result, in job order: a campaign keeps going past
+/// a run that fails and reports it (`stop_on_error` false).
+pub fn run_jobs_each(
+    ssp: &Ssp,
+    jobs: &[Job],
+    options: &Options,
+    threads: usize,
+    keep: &(dyn Fn(&Run) -> bool + Sync),
+    progress: &(dyn Fn(usize, usize, &Run) + Sync),
+) -> Result<Vec<Result<Run, Failure>>, Failure> {
+    run_each(ssp, jobs, options, threads, false, keep, progress)
+}
+
+fn run_each(
+    ssp: &Ssp,
+    jobs: &[Job],
+    options: &Options,
+    threads: usize,
+    stop_on_error: bool,
+    keep: &(dyn Fn(&Run) -> bool + Sync),
+    progress: &(dyn Fn(usize, usize, &Run) + Sync),
+) -> Result<Vec<Result<Run, Failure>>, Failure> {
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
     let results: Mutex<Vec<Option<Result<Run, Failure>>>> = Mutex::new((0..jobs.len()).map(|_| None).collect());
@@ -111,7 +141,7 @@ pub fn run_jobs(
                     if let Ok(mut slots) = results.lock() {
                         slots[i] = Some(result);
                     }
-                    if failed {
+                    if failed && stop_on_error {
                         // Stop handing out work: the first error is what the user needs.
                         next.store(jobs.len(), Ordering::Relaxed);
                     }
@@ -125,8 +155,8 @@ pub fn run_jobs(
     let mut runs = Vec::with_capacity(jobs.len());
     for slot in slots {
         match slot {
-            Some(Ok(run)) => runs.push(run),
-            Some(Err(e)) => return Err(e),
+            Some(Err(e)) if stop_on_error => return Err(e),
+            Some(result) => runs.push(result),
             None => {}
         }
     }

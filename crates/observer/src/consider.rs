@@ -1,5 +1,5 @@
 //! Car parameters the extended EKF considers but does not estimate: a Schmidt-Kalman
-//! ("consider") filter, docs/design/observer.md, "Uncertain car parameters".
+//! ("consider") filter; docs/design/honest-band.md derives it.
 //!
 //! A friction residual at moderate excitation is small, and a cornering stiffness 10 % off
 //! makes one of the same size. The filter keeps, beside its covariance P of the states x, the

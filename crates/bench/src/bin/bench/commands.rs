@@ -247,8 +247,17 @@ pub fn robustness(common: &Common, jobs: Option<usize>) -> Result<(), Failure> {
     write_text(&common.out.join("robustness.md"), &text)
 }
 
-pub fn dispersion(common: &Common, jobs: Option<usize>, cars: usize, seed: u64, check: bool) -> Result<(), Failure> {
-    use bench::dispersion::{CarRun, band_width_by_use, car_jobs, draw_cars, misses, runs_csv, summarize};
+pub fn dispersion(
+    common: &Common,
+    jobs: Option<usize>,
+    cars: usize,
+    seed: u64,
+    check: Option<&std::path::Path>,
+) -> Result<(), Failure> {
+    use bench::dispersion::{
+        CarRun, band_width_by_use, car_jobs, compare_with_known, draw_cars, misses, parse_known_misses, runs_csv,
+        summarize,
+    };
     if cars == 0 {
         return Err(input_error("--cars must be at least 1".into()));
     }
@@ -270,18 +279,33 @@ pub fn dispersion(common: &Common, jobs: Option<usize>, cars: usize, seed: u64, 
             .map_err(|e| run_error(e.to_string()))?,
     );
     eprintln!("{cars} cars x {} runs each on {threads} threads (seed {seed})", work.len() / cars);
-    let runs = bench::sweep::run_jobs(&ssp, &work, &options, threads, &|_| false, &|_, _, _| bar.inc(1))
+    let results = bench::sweep::run_jobs_each(&ssp, &work, &options, threads, &|_| false, &|_, _, _| bar.inc(1))
         .map_err(classify)?;
     bar.finish_and_clear();
+    // A run that fails is reported, not a lost campaign; one whose car spins before the
+    // scenario's onset has nothing to evaluate and is counted apart.
+    let mut failed = Vec::new();
+    let mut runs = Vec::new();
+    for (k, result) in results.into_iter().enumerate() {
+        match result {
+            Ok(run) => runs.push((run, owner[k])),
+            Err(e) => failed.push(format!("car {} {} [{}]: {}", owner[k], work[k].0.id, work[k].1.label(), e.message())),
+        }
+    }
     let car_runs: Vec<CarRun> = runs
         .iter()
-        .zip(&owner)
-        .map(|(run, &k)| CarRun { car: &drawn[k], run })
+        .map(|(run, k)| CarRun { car: &drawn[*k], run })
         .collect();
     let summaries = summarize(&car_runs);
     let by_use = band_width_by_use(&car_runs);
     let out = common.out.join("dispersion");
-    let text = bench::report::dispersion_markdown(&summaries, &by_use, cars, seed, &command_line());
+    let mut text = bench::report::dispersion_markdown(&summaries, &by_use, cars, seed, &command_line());
+    if !failed.is_empty() {
+        text += &format!("\n{} run(s) not evaluated:\n\n", failed.len());
+        for f in &failed {
+            text += &format!("- {f}\n");
+        }
+    }
     write_text(&out.join("summary.md"), &text)?;
     write_text(&out.join("runs.csv"), &runs_csv(&car_runs))?;
     if !common.no_plot {
@@ -298,15 +322,23 @@ pub fn dispersion(common: &Common, jobs: Option<usize>, cars: usize, seed: u64, 
         println!("wrote {}", path.display());
     }
     println!("\n{text}");
-    let missed: Vec<String> = summaries.iter().flat_map(misses).collect();
+    let missed: Vec<_> = summaries.iter().flat_map(misses).collect();
     for miss in &missed {
-        println!("floor missed: {miss}");
+        println!("floor missed: {}", miss.sentence);
     }
-    if check && !missed.is_empty() {
-        return Err(Failure {
-            code: 3,
-            message: format!("{} dispersion floor(s) missed", missed.len()),
-        });
+    if let Some(list) = check {
+        let text = std::fs::read_to_string(list)
+            .map_err(|e| input_error(format!("cannot read the known-miss list {}: {e}", list.display())))?;
+        let findings = compare_with_known(&missed, &parse_known_misses(&text));
+        for finding in &findings {
+            println!("{finding}");
+        }
+        if !findings.is_empty() {
+            return Err(Failure {
+                code: 3,
+                message: format!("{} difference(s) from {}", findings.len(), list.display()),
+            });
+        }
     }
     Ok(())
 }

@@ -32,8 +32,8 @@ pub struct Cli {
     /// Repetitions of the benchmark run (the fastest is reported beside the median)
     #[arg(long, default_value_t = 5, requires = "bench")]
     repeat: usize,
-    /// Exit with code 3 if a floor is missed beyond the known-shortfall list (floors), or
-    /// any of the campaign's floors is missed (dispersion)
+    /// Exit with code 3 if the missed floors differ from the known list (floors:
+    /// known-shortfalls.toml; dispersion: known-dispersion-misses.txt)
     #[arg(long, global = true)]
     check: bool,
     /// Worker threads for sweeps
@@ -128,6 +128,9 @@ pub enum Command {
         /// Seed of the draw: the same seed gives the same cars and the same table
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// The known-miss list that --check compares with
+        #[arg(long, default_value = "crates/bench/known-dispersion-misses.txt")]
+        known_misses: PathBuf,
     },
     /// List the scenario files
     List,
@@ -150,7 +153,11 @@ fn main() -> ExitCode {
             write_shortfalls,
         }) => commands::floors(common, cli.jobs, shortfalls, *write_shortfalls, cli.check),
         Some(Command::Robustness) => commands::robustness(common, cli.jobs),
-        Some(Command::Dispersion { cars, seed }) => commands::dispersion(common, cli.jobs, *cars, *seed, cli.check),
+        Some(Command::Dispersion {
+            cars,
+            seed,
+            known_misses,
+        }) => commands::dispersion(common, cli.jobs, *cars, *seed, cli.check.then_some(known_misses.as_path())),
         None => commands::run_scenarios(common, &["5.4".into()], &Mode::BOTH, None, false),
         Some(Command::Run {
             names,
