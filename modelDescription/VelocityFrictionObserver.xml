@@ -511,6 +511,10 @@
     <ScalarVariable name="uncertaintyCgPosition" valueReference="271" causality="parameter" variability="fixed" description="How well the longitudinal position of the centre of gravity (lf, lr) is known: 1-sigma error; 0 = exact">
       <Real unit="m" start="0.05" min="0"/>
     </ScalarVariable>
+    <!-- 96 -->
+    <ScalarVariable name="CyPeakLoadFactor" valueReference="272" causality="parameter" variability="fixed" description="Load, as a multiple of the static wheel load, at which a tire's cornering stiffness peaks (Pacejka p_Ky2; CyFront and CyRear hold at the static load, a loaded tire stiffens less than in proportion); 0 = Cy independent of the load">
+      <Real unit="1" start="0" min="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

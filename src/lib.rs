@@ -83,6 +83,7 @@ pub fn params_from(values: &Values) -> Params {
         } else {
             r(real::CYREAR)
         },
+        cy_peak_load_factor: r(real::CYPEAKLOADFACTOR),
         tire_curve: if values.integer[integer::TIRECURVE] == md::tirecurve::MAGICFORMULA {
             TireCurve::MagicFormula {
                 shape_c: r(real::MFSHAPE),

@@ -300,21 +300,29 @@ pub fn misses(s: &ScenarioSummary) -> Vec<Miss> {
     let mut out = Vec::new();
     let pct = |x: f64| x * 100.0;
     if s.runs_covered < COVERAGE_RUNS {
-        out.push(miss(s, "coverage-runs", format!(
-            "{}: the band holds mu in >= {:.0} % of the samples in {:.1} % of the runs (floor {:.0} %)",
-            s.scenario,
-            pct(COVERAGE_SAMPLES),
-            pct(s.runs_covered),
-            pct(COVERAGE_RUNS)
-        )));
+        out.push(miss(
+            s,
+            "coverage-runs",
+            format!(
+                "{}: the band holds mu in >= {:.0} % of the samples in {:.1} % of the runs (floor {:.0} %)",
+                s.scenario,
+                pct(COVERAGE_SAMPLES),
+                pct(s.runs_covered),
+                pct(COVERAGE_RUNS)
+            ),
+        ));
     }
     if let Some(c) = s.coverage_within_2_sigma.filter(|&c| c < COVERAGE_WITHIN_2_SIGMA) {
-        out.push(miss(s, "coverage-within-2-sigma", format!(
-            "{}: a car within 2 sigma has coverage {:.1} % (floor {:.0} %)",
-            s.scenario,
-            pct(c),
-            pct(COVERAGE_WITHIN_2_SIGMA)
-        )));
+        out.push(miss(
+            s,
+            "coverage-within-2-sigma",
+            format!(
+                "{}: a car within 2 sigma has coverage {:.1} % (floor {:.0} %)",
+                s.scenario,
+                pct(c),
+                pct(COVERAGE_WITHIN_2_SIGMA)
+            ),
+        ));
     }
     if s.confidently_wrong_max > 0.0 {
         out.push(miss(s, "informed-and-wrong", format!(
@@ -324,32 +332,48 @@ pub fn misses(s: &ScenarioSummary) -> Vec<Miss> {
         )));
     }
     if let Some(c) = s.limit_converged.filter(|&c| c < LIMIT_RUNS) {
-        out.push(miss(s, "limit-convergence", format!(
-            "{}: within 0.05 of mu within {LIMIT_CONVERGENCE_S} s in {:.1} % of the runs (floor {:.0} %)",
-            s.scenario,
-            pct(c),
-            pct(LIMIT_RUNS)
-        )));
+        out.push(miss(
+            s,
+            "limit-convergence",
+            format!(
+                "{}: within 0.05 of mu within {LIMIT_CONVERGENCE_S} s in {:.1} % of the runs (floor {:.0} %)",
+                s.scenario,
+                pct(c),
+                pct(LIMIT_RUNS)
+            ),
+        ));
     }
     if let Some(c) = s.limit_band_narrow.filter(|&c| c < LIMIT_RUNS) {
-        out.push(miss(s, "limit-band-width", format!(
-            "{}: band <= {LIMIT_BAND_WIDTH} at the limit in {:.1} % of the runs (floor {:.0} %)",
-            s.scenario,
-            pct(c),
-            pct(LIMIT_RUNS)
-        )));
+        out.push(miss(
+            s,
+            "limit-band-width",
+            format!(
+                "{}: band <= {LIMIT_BAND_WIDTH} at the limit in {:.1} % of the runs (floor {:.0} %)",
+                s.scenario,
+                pct(c),
+                pct(LIMIT_RUNS)
+            ),
+        ));
     }
     if s.rmse_vy_max > RMSE_VY_MPS {
-        out.push(miss(s, "rmse-vy", format!(
-            "{}: vy RMSE up to {:.3} m/s (floor {RMSE_VY_MPS})",
-            s.scenario, s.rmse_vy_max
-        )));
+        out.push(miss(
+            s,
+            "rmse-vy",
+            format!(
+                "{}: vy RMSE up to {:.3} m/s (floor {RMSE_VY_MPS})",
+                s.scenario, s.rmse_vy_max
+            ),
+        ));
     }
     if s.rmse_vy_of_trivial_max > RMSE_VY_OF_TRIVIAL {
-        out.push(miss(s, "rmse-vy-of-trivial", format!(
-            "{}: vy RMSE up to {:.2} of the trivial vy = 0 (floor {RMSE_VY_OF_TRIVIAL})",
-            s.scenario, s.rmse_vy_of_trivial_max
-        )));
+        out.push(miss(
+            s,
+            "rmse-vy-of-trivial",
+            format!(
+                "{}: vy RMSE up to {:.2} of the trivial vy = 0 (floor {RMSE_VY_OF_TRIVIAL})",
+                s.scenario, s.rmse_vy_of_trivial_max
+            ),
+        ));
     }
     out
 }
@@ -379,7 +403,9 @@ pub fn compare_with_known(missed: &[Miss], known: &[String]) -> Vec<String> {
         out.push(format!("NEW: {}", m.sentence));
     }
     for k in known.iter().filter(|k| !missed.iter().any(|m| &m.key == *k)) {
-        out.push(format!("GONE: {k} is listed as missed but is met now: remove it from the list"));
+        out.push(format!(
+            "GONE: {k} is listed as missed but is met now: remove it from the list"
+        ));
     }
     out
 }
@@ -411,7 +437,13 @@ pub fn runs_csv(runs: &[CarRun]) -> String {
     let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
     for r in runs {
         let m = &r.run.metrics;
-        out += &format!("{},{},{},{}", r.car.index, r.run.scenario.id, r.run.variant.label(), r.car.max_sigmas());
+        out += &format!(
+            "{},{},{},{}",
+            r.car.index,
+            r.run.scenario.id,
+            r.run.variant.label(),
+            r.car.max_sigmas()
+        );
         for (_, value, _) in &r.car.drawn {
             out += &format!(",{value}");
         }

@@ -187,7 +187,10 @@ pub fn write_coverage_png(points: &[(f64, f64, bool)], title: &str, path: &Path)
         .map_err(|e| err(&e))?;
     let floor = PathElement::new([(0.0, 95.0), (x_max, 95.0)], MARKER.stroke_width(1));
     chart.draw_series([floor]).map_err(|e| err(&e))?;
-    for (within, colour, label) in [(true, BAND, "car within 2 sigma"), (false, ESTIMATE, "car beyond 2 sigma")] {
+    for (within, colour, label) in [
+        (true, BAND, "car within 2 sigma"),
+        (false, ESTIMATE, "car beyond 2 sigma"),
+    ] {
         chart
             .draw_series(
                 points

@@ -249,7 +249,11 @@ pub fn dispersion_markdown(
             s.rmse_vx_max,
             s.rmse_vy_max,
             s.rmse_vy_of_trivial_max,
-            if missed == 0 { "met".to_string() } else { format!("**{missed} missed**") }
+            if missed == 0 {
+                "met".to_string()
+            } else {
+                format!("**{missed} missed**")
+            }
         );
     }
     let _ = writeln!(

@@ -28,20 +28,34 @@ fn draws_are_reproducible_and_spread_as_the_observer_declares() {
             .collect()
     };
     assert_eq!(values(&cars, "mass"), values(&again, "mass"), "same seed, same cars");
-    assert_ne!(values(&cars, "mass"), values(&other, "mass"), "another seed, other cars");
+    assert_ne!(
+        values(&cars, "mass"),
+        values(&other, "mass"),
+        "another seed, other cars"
+    );
     // the SSD declares Cy to 10 % and the mass to 5 %: the plants are drawn with that spread
-    for (name, declared) in [("corneringStiffnessFront", 0.1), ("corneringStiffnessRear", 0.1), ("mass", 0.05)] {
+    for (name, declared) in [
+        ("corneringStiffnessFront", 0.1),
+        ("corneringStiffnessRear", 0.1),
+        ("mass", 0.05),
+    ] {
         let base = nominal(&ssp, name);
         let rel: Vec<f64> = values(&cars, name).iter().map(|v| v / base - 1.0).collect();
         let mean = rel.iter().sum::<f64>() / rel.len() as f64;
         let std = (rel.iter().map(|r| (r - mean) * (r - mean)).sum::<f64>() / rel.len() as f64).sqrt();
-        assert!(mean.abs() < 0.01 && (std / declared - 1.0).abs() < 0.1, "{name}: mean {mean}, std {std}");
+        assert!(
+            mean.abs() < 0.01 && (std / declared - 1.0).abs() < 0.1,
+            "{name}: mean {mean}, std {std}"
+        );
     }
     let wheelbase = nominal(&ssp, "lf") + nominal(&ssp, "lr");
     for (lf, lr) in values(&cars, "lf").iter().zip(values(&cars, "lr")) {
         assert!((lf + lr - wheelbase).abs() < 1e-12, "the CG moves, the axles stay");
     }
-    assert!(cars.iter().all(|c| c.max_sigmas() <= bench::dispersion::TRUNCATE_SIGMAS));
+    assert!(
+        cars.iter()
+            .all(|c| c.max_sigmas() <= bench::dispersion::TRUNCATE_SIGMAS)
+    );
     assert_eq!(DECLARED.len(), 7);
 }
 
@@ -64,10 +78,16 @@ fn a_campaign_gives_the_same_table_on_one_thread_and_on_two() {
         let out = campaign(dir, &["--cars", "2", "--seed", "5", "--jobs", jobs]);
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     }
-    let read = |dir: &std::path::Path, file: &str| std::fs::read_to_string(dir.join("dispersion").join(file)).expect(file);
+    let read =
+        |dir: &std::path::Path, file: &str| std::fs::read_to_string(dir.join("dispersion").join(file)).expect(file);
     assert_eq!(read(&one, "runs.csv"), read(&two, "runs.csv"));
     // the summary differs only in the command line it quotes
-    let strip = |text: String| text.replace("--jobs 1", "").replace("--jobs 2", "").replace(one.to_str().unwrap(), "").replace(two.to_str().unwrap(), "");
+    let strip = |text: String| {
+        text.replace("--jobs 1", "")
+            .replace("--jobs 2", "")
+            .replace(one.to_str().unwrap(), "")
+            .replace(two.to_str().unwrap(), "")
+    };
     assert_eq!(strip(read(&one, "summary.md")), strip(read(&two, "summary.md")));
 }
 

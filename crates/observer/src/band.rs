@@ -125,8 +125,8 @@ pub fn saturation_bounds(p: &Params, geo: &Geometry, table: &SaturationTable, e:
     let yaw_share_n = u.yaw_inertia_rel * (p.iz_kgm2 * e.yaw_accel_radps2).abs() * geo.inv_wheelbase_1pm;
     let vy_tilt_rad = e.vy_std_mps / e.vx_mps.max(p.vx_min_mps);
     let vy_tilt_n = [
-        2.0 * p.cy_front_npr * vy_tilt_rad,
-        2.0 * p.cy_rear_npr * vy_tilt_rad,
+        (geo.stiffness.at(0, e.fz_n[0]).0 + geo.stiffness.at(1, e.fz_n[1]).0) * vy_tilt_rad,
+        (geo.stiffness.at(2, e.fz_n[2]).0 + geo.stiffness.at(3, e.fz_n[3]).0) * vy_tilt_rad,
     ];
     let axle = |a: usize, y_n: f64, lin_n: f64, cy_rel: f64| {
         let fz_n = e.fz_n[2 * a] + e.fz_n[2 * a + 1];

@@ -1,6 +1,7 @@
 //! Wheel positions, slip angles (eq 5-6) and wheel-speed velocities (eq 31, corrected).
 
 use crate::params::Params;
+use crate::stiffness::CorneringStiffness;
 
 /// Wheel positions in the body frame (x forward, y left), fl, fr, rl, rr.
 #[derive(Clone, Copy, Debug)]
@@ -9,8 +10,8 @@ pub struct Geometry {
     pub y_m: [f64; 4],
     pub lf_m: f64,
     pub lr_m: f64,
-    /// cornering stiffness of each tire, N/rad (the axle's)
-    pub cy_npr: [f64; 4],
+    /// cornering stiffness of each tire at its load
+    pub stiffness: CorneringStiffness,
     /// reciprocals the inner loop multiplies by instead of dividing
     pub inv_wheelbase_1pm: f64,
     pub inv_g_s2pm: f64,
@@ -25,7 +26,7 @@ impl Geometry {
             y_m: [p.bf_m / 2.0, -p.bf_m / 2.0, p.br_m / 2.0, -p.br_m / 2.0],
             lf_m: p.lf_m,
             lr_m: p.lr_m,
-            cy_npr: [p.cy_front_npr, p.cy_front_npr, p.cy_rear_npr, p.cy_rear_npr],
+            stiffness: CorneringStiffness::new(p),
             inv_wheelbase_1pm: 1.0 / (p.lf_m + p.lr_m),
             inv_g_s2pm: 1.0 / p.g_mps2,
             inv_velocity_wheels: 1.0 / selected as f64,

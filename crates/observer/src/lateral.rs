@@ -67,7 +67,8 @@ pub fn evaluate_scaled(
     let mu = mu.max(p.mu_min);
     for i in 0..4 {
         let s = slip_angle(geo, i, vx_mps, vy_mps, r_radps, steer, p.vx_min_mps);
-        let cy_npr = cy_factor * geo.cy_npr[i];
+        let (cy_at_load_npr, dcy_dfz_rad) = geo.stiffness.at(i, fz_n[i]);
+        let cy_npr = cy_factor * cy_at_load_npr;
         let f = lateral_force_tan(s.tan_alpha, fz_n[i], mu, cy_npr, &p.tire_curve);
         let (sd, cd) = (steer.sin[i], steer.cos[i]);
         let arm_m = geo.x_m[i] * cd + geo.y_m[i] * sd;
@@ -84,7 +85,7 @@ pub fn evaluate_scaled(
             out.dm1[k] += grad[k] * cd;
             out.dm2[k] += grad[k] * arm_m;
         }
-        let dfy_dfactor = geo.cy_npr[i] * f.dfy_dcy_rad;
+        let dfy_dfactor = cy_at_load_npr * f.dfy_dcy_rad;
         out.dm1_cy += dfy_dfactor * cd;
         out.dm2_cy += dfy_dfactor * arm_m;
         let dfy_dcy_rel = cy_factor * dfy_dfactor;
@@ -98,14 +99,16 @@ pub fn evaluate_scaled(
         let mut dfy_dp = [0.0; N_PARAMS];
         dfy_dp[cy_axle] = dfy_dcy_rel;
         dfy_dp[SHAPE] = f.dfy_dshape_n;
-        dfy_dp[MASS] = fz_n[i] * f.dfy_dfz;
-        dfy_dp[CG] = f.dfy_dfz * dfz_dcg_npm[i] + grad[1] * r_radps;
+        // a load also moves Cy when it follows the load (`stiffness.rs`)
+        let dfy_dfz = f.dfy_dfz + f.dfy_dcy_rad * cy_factor * dcy_dfz_rad;
+        dfy_dp[MASS] = fz_n[i] * dfy_dfz;
+        dfy_dp[CG] = dfy_dfz * dfz_dcg_npm[i] + grad[1] * r_radps;
         for k in 0..N_PARAMS {
             out.dm1_p[k] += dfy_dp[k] * cd;
             out.dm2_p[k] += dfy_dp[k] * arm_m;
         }
         out.dm2_p[CG] += f.fy_n * cd;
-        let linear_n = geo.cy_npr[i] * s.tan_alpha;
+        let linear_n = cy_at_load_npr * s.tan_alpha;
         out.linear_m1_n += linear_n * cd;
         out.linear_m2_nm += linear_n * arm_m;
     }

@@ -32,6 +32,7 @@ pub mod paper;
 pub mod params;
 pub mod saturation;
 pub mod state;
+pub mod stiffness;
 pub mod tire;
 
 pub use inputs::{InputError, Inputs, StepError};

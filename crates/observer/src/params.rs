@@ -53,6 +53,9 @@ pub struct Params {
     pub cy_front_npr: f64,
     /// ... and of the rear axle: real cars differ front to rear by 1.2-2x.
     pub cy_rear_npr: f64,
+    /// Load, as a multiple of the static wheel load, at which a tire's cornering stiffness
+    /// peaks (Pacejka p_Ky2, `stiffness.rs`); 0 keeps Cy independent of the load.
+    pub cy_peak_load_factor: f64,
     /// The normalized lateral force curve: eq 4 (default) or a Magic Formula fitted to the
     /// car's tires, like Cy.
     pub tire_curve: TireCurve,
@@ -216,6 +219,7 @@ impl Default for Params {
             g_mps2: 9.81,
             cy_front_npr: 19350.0,
             cy_rear_npr: 19350.0,
+            cy_peak_load_factor: 0.0,
             tire_curve: TireCurve::Paper,
             k1: 300.0,
             k2: 30.0,
@@ -302,6 +306,12 @@ impl Params {
         positive("g_mps2", self.g_mps2)?;
         positive("cy_front_npr", self.cy_front_npr)?;
         positive("cy_rear_npr", self.cy_rear_npr)?;
+        check(
+            "cy_peak_load_factor",
+            self.cy_peak_load_factor,
+            self.cy_peak_load_factor == 0.0 || self.cy_peak_load_factor >= 0.5,
+            "must be 0 (off) or >= 0.5",
+        )?;
         if let TireCurve::MagicFormula { shape_c, curvature_e } = self.tire_curve {
             check(
                 "tire_shape_c",

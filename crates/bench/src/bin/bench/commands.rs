@@ -278,7 +278,10 @@ pub fn dispersion(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, {eta} left")
             .map_err(|e| run_error(e.to_string()))?,
     );
-    eprintln!("{cars} cars x {} runs each on {threads} threads (seed {seed})", work.len() / cars);
+    eprintln!(
+        "{cars} cars x {} runs each on {threads} threads (seed {seed})",
+        work.len() / cars
+    );
     let results = bench::sweep::run_jobs_each(&ssp, &work, &options, threads, &|_| false, &|_, _, _| bar.inc(1))
         .map_err(classify)?;
     bar.finish_and_clear();
@@ -289,13 +292,16 @@ pub fn dispersion(
     for (k, result) in results.into_iter().enumerate() {
         match result {
             Ok(run) => runs.push((run, owner[k])),
-            Err(e) => failed.push(format!("car {} {} [{}]: {}", owner[k], work[k].0.id, work[k].1.label(), e.message())),
+            Err(e) => failed.push(format!(
+                "car {} {} [{}]: {}",
+                owner[k],
+                work[k].0.id,
+                work[k].1.label(),
+                e.message()
+            )),
         }
     }
-    let car_runs: Vec<CarRun> = runs
-        .iter()
-        .map(|(run, k)| CarRun { car: &drawn[*k], run })
-        .collect();
+    let car_runs: Vec<CarRun> = runs.iter().map(|(run, k)| CarRun { car: &drawn[*k], run }).collect();
     let summaries = summarize(&car_runs);
     let by_use = band_width_by_use(&car_runs);
     let out = common.out.join("dispersion");

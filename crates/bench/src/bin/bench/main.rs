@@ -157,7 +157,13 @@ fn main() -> ExitCode {
             cars,
             seed,
             known_misses,
-        }) => commands::dispersion(common, cli.jobs, *cars, *seed, cli.check.then_some(known_misses.as_path())),
+        }) => commands::dispersion(
+            common,
+            cli.jobs,
+            *cars,
+            *seed,
+            cli.check.then_some(known_misses.as_path()),
+        ),
         None => commands::run_scenarios(common, &["5.4".into()], &Mode::BOTH, None, false),
         Some(Command::Run {
             names,
