@@ -12,7 +12,7 @@ use crate::loads::{load_shift_per_cg_npm, normal_loads_n};
 use crate::paper;
 use crate::params::{ExtendedEstimator, ObserverMode, ParamError, Params};
 use crate::saturation::SaturationTable;
-use crate::state::State;
+use crate::state::{SaturationHeld, State};
 
 /// A `step` may sub-step at most this many times; beyond it dt is refused rather than
 /// stalling the caller for minutes.
@@ -31,6 +31,9 @@ pub const MU_RATE_TAU_S: f64 = 0.2;
 /// Time constant of the fast |a| filter (`State::accel_bound_mps2`): 20 ms follows a road
 /// change within the force filters' own lag and still averages 5.5's sensor noise down by 6.
 pub const ACCEL_FAST_TAU_S: f64 = 0.02;
+
+/// How fast a held saturation bound may narrow (`Observer::hold_saturation_bounds`).
+pub const SATURATION_RELEASE_TAU_S: f64 = 0.3;
 
 /// The estimator outputs (interface.md).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -219,6 +222,7 @@ impl Observer {
             [0.0, 0.0, 0.0, 0.0, p.ekf_cy_factor_init_std.powi(2)],
         ];
         st.cross_cov = Default::default();
+        st.saturation = SaturationHeld::open(p);
         st.ay_bias_mps2 = 0.0;
         st.cy_factor = 1.0;
         let fx = &held.fx;
@@ -293,6 +297,9 @@ impl Observer {
             self.substep(&held, &StepSize::new(&self.params, dt_s));
         }
         self.state.last_inputs = *inputs;
+        if self.considers_parameters() {
+            self.hold_saturation_bounds(&held.fz_n, dt_s);
+        }
         Ok(())
     }
 
@@ -331,6 +338,35 @@ impl Observer {
         }
         st.mu_rate_filter
             .step_gain((st.mu - mu_before) * step.inv_h, step.mu_rate_gain);
+    }
+
+    /// The saturation bounds once per step, through a fast-attack, slow-release hold: a
+    /// bound widens at once and narrows with `SATURATION_RELEASE_TAU_S`. On a rising force
+    /// the measured one lags the linear-tire force by the tire's relaxation (which the
+    /// observer does not know), and for that moment the axle looks saturated: unheld, the
+    /// bound claimed mu within 0.3 during 5.1's step steer on a 0.85 road.
+    fn hold_saturation_bounds(&mut self, fz_n: &[f64; 4], dt_s: f64) {
+        let p = &self.params;
+        let st = &self.state;
+        let moving = st.vx_mps >= p.vx_min_mps;
+        let evidence = extended::saturation_evidence(p, st, fz_n);
+        let bounds = |sigmas| {
+            let (lower, upper) = if moving {
+                saturation_bounds(p, &self.geo, &self.table, &evidence, sigmas)
+            } else {
+                (0.0, f64::INFINITY)
+            };
+            (lower.min(p.mu_max), upper.min(p.mu_max))
+        };
+        let (lower, upper) = bounds(BAND_SIGMAS);
+        let (_, informed_upper) = bounds(INFORMED_SIGMAS);
+        let gain = first_order_gain(SATURATION_RELEASE_TAU_S, dt_s);
+        let widen_up = |held: f64, now: f64| if now >= held { now } else { held + gain * (now - held) };
+        let widen_down = |held: f64, now: f64| if now <= held { now } else { held + gain * (now - held) };
+        let h = &mut self.state.saturation;
+        h.upper = widen_up(h.upper, upper);
+        h.informed_upper = widen_up(h.informed_upper, informed_upper);
+        h.lower = widen_down(h.lower, lower);
     }
 
     /// Whether the declared car-parameter errors are considered: extended mode's EKF with
@@ -399,19 +435,11 @@ impl Observer {
             // (`saturation.rs`). mu counts as informed once the data bound it from above
             // even for a car INFORMED_SIGMAS off in what it declared: a claim a controller may
             // act on, where the band is the 2-sigma statement.
-            let evidence = extended::saturation_evidence(p, st, &fz);
-            let bounds = |sigmas| {
-                if moving {
-                    saturation_bounds(p, &self.geo, &self.table, &evidence, sigmas)
-                } else {
-                    (0.0, f64::INFINITY)
-                }
-            };
-            let (lower, upper) = bounds(BAND_SIGMAS);
-            informed = bounds(INFORMED_SIGMAS).1 < p.mu_max;
+            let held = &st.saturation;
+            informed = moving && held.informed_upper < p.mu_max;
             let physical = (accel_bound / p.g_mps2).clamp(p.mu_min, p.mu_max);
-            mu_lower = mu_lower.min(lower.max(physical));
-            mu_upper = mu_upper.max(upper.min(p.mu_max));
+            mu_lower = mu_lower.min(held.lower.max(physical));
+            mu_upper = mu_upper.max(held.upper);
         }
         Estimate {
             vx_mps: st.vx_mps,

@@ -64,6 +64,28 @@ pub struct State {
     /// |a| through a fast low-pass: after a road change the slow one lags the falling
     /// acceleration, and the bound mu >= |a|/g then exceeds the new road's mu for 0.2 s
     pub(crate) accel_fast_filter: FirstOrderLowPass,
+    /// the saturation bounds as held between steps (`Observer::hold_saturation_bounds`)
+    pub(crate) saturation: SaturationHeld,
+}
+
+/// The saturation bounds on mu after the hold: the band's (2 sigma) and the upper end at
+/// `band::INFORMED_SIGMAS` behind `mu_informed`. mu_max stands for "unbounded".
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct SaturationHeld {
+    pub(crate) lower: f64,
+    pub(crate) upper: f64,
+    pub(crate) informed_upper: f64,
+}
+
+impl SaturationHeld {
+    /// Nothing known yet: [0, mu_max].
+    pub(crate) fn open(p: &crate::params::Params) -> Self {
+        SaturationHeld {
+            lower: 0.0,
+            upper: p.mu_max,
+            informed_upper: p.mu_max,
+        }
+    }
 }
 
 const MAGIC: [u8; 4] = *b"VFOS";
@@ -71,15 +93,16 @@ const MAGIC: [u8; 4] = *b"VFOS";
 // Version 3: the filtered Fx of the four wheels, the lagged model (M1, M2) and the
 // cornering-stiffness factor with its 5x5 covariance (22 more f64).
 // Version 4: the cross-covariance with the considered car parameters (5 x 6 f64) and the
-// filtered linear-tire forces (4 f64), the fast |a| filter (1 f64).
+// filtered linear-tire forces (4 f64), the fast |a| filter (1 f64), the held saturation
+// bounds (3 f64).
 const VERSION: u16 = 4;
 const HEADER_LEN: usize = 4 + 2 + 4;
 /// f64 fields: vx, vy, mu (3), cov (25), wheels (8), five 2nd-order filters (10), |a| filter
 /// (1), mu-rate filter (1), innovation filters (2), last inputs (15), ay offset (1), Fx
 /// filters (8), lagged model (4), Cy factor (1), cross-covariance (30), linear-tire filters (4),
-/// fast |a| filter (1).
+/// fast |a| filter (1), held saturation bounds (3).
 const N_CROSS: usize = N_STATES * N_PARAMS;
-const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1;
+const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1 + 3;
 const PAYLOAD_LEN: usize = 1 + 8 * N_F64;
 
 /// Why bytes are not a `State`.
@@ -180,6 +203,9 @@ impl State {
             f(&mut filt.dy);
         }
         f(&mut self.accel_fast_filter.y);
+        f(&mut self.saturation.lower);
+        f(&mut self.saturation.upper);
+        f(&mut self.saturation.informed_upper);
     }
 
     /// The filtered Fx of the four wheels, N.
