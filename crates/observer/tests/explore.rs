@@ -1,15 +1,19 @@
 //! Prints the convergence matrix (ignored by default: `cargo test -p observer --release
 //! --test explore -- --ignored --nocapture`). Used to produce the figures in
-//! docs/observer-core.md.
+//! docs/observer-core.md. The synthetic truth is the observer's own model, so the car is
+//! known exactly: no parameter error is declared.
 mod support;
-use observer::{ObserverMode, Params};
+use observer::{ObserverMode, Params, Uncertainty};
 use support::*;
 
 #[test]
 #[ignore]
 fn print_matrix() {
     let env = |k: &str, d: f64| std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d);
-    let d = Params::default();
+    let d = Params {
+        uncertainty: Uncertainty::NONE,
+        ..Params::default()
+    };
     let p = Params {
         mu_init_std: env("MU_STD", d.mu_init_std),
         ekf_q_mu_1ps: env("QMU", d.ekf_q_mu_1ps),
@@ -69,7 +73,10 @@ fn print_matrix() {
 #[ignore]
 fn print_trace() {
     let env = |k: &str, d: f64| std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d);
-    let p = Params::default();
+    let p = Params {
+        uncertainty: Uncertainty::NONE,
+        ..Params::default()
+    };
     let mu = env("MU", 0.3);
     let d = steer_for_use(&p, mu, env("USE", 0.5));
     let mode = if env("PAPER", 0.0) > 0.0 {
