@@ -221,6 +221,11 @@ pub struct ScenarioSummary {
     pub runs_covered: f64,
     /// lowest coverage of a run whose car lies within 2 sigma everywhere (None: no such run)
     pub coverage_within_2_sigma: Option<f64>,
+    /// the runs of cars within 2 sigma everywhere: how many, the share of them whose
+    /// coverage is >= `COVERAGE_SAMPLES`, and their largest informed-and-wrong share
+    pub within_2_sigma_runs: usize,
+    pub within_2_sigma_covered: Option<f64>,
+    pub within_2_sigma_confidently_wrong_max: Option<f64>,
     pub confidently_wrong_max: f64,
     /// share of runs within +-0.05 within `LIMIT_CONVERGENCE_S` (at the limit only)
     pub limit_converged: Option<f64>,
@@ -250,11 +255,13 @@ pub fn summarize(runs: &[CarRun]) -> Vec<ScenarioSummary> {
             let n = metrics.len() as f64;
             let share = |ok: &dyn Fn(&Metrics) -> bool| metrics.iter().filter(|m| ok(m)).count() as f64 / n;
             let max = |f: &dyn Fn(&Metrics) -> f64| metrics.iter().map(f).fold(f64::NEG_INFINITY, f64::max);
-            let within: Vec<f64> = these
+            let within_runs: Vec<&Metrics> = these
                 .iter()
                 .filter(|r| r.car.max_sigmas() <= 2.0)
-                .map(|r| r.run.metrics.band_coverage_settled)
+                .map(|r| &r.run.metrics)
                 .collect();
+            let within: Vec<f64> = within_runs.iter().map(|m| m.band_coverage_settled).collect();
+            let within_n = within_runs.len();
             let widths = sorted(metrics.iter().filter_map(|m| m.near_limit_band_width));
             let finals = sorted(metrics.iter().map(|m| m.final_mu_error));
             ScenarioSummary {
@@ -266,6 +273,13 @@ pub fn summarize(runs: &[CarRun]) -> Vec<ScenarioSummary> {
                 coverage_median: percentile(&coverage, 0.5),
                 runs_covered: share(&|m| m.band_coverage_settled >= COVERAGE_SAMPLES),
                 coverage_within_2_sigma: within.iter().copied().reduce(f64::min),
+                within_2_sigma_runs: within_n,
+                within_2_sigma_covered: (within_n > 0)
+                    .then(|| within.iter().filter(|&&c| c >= COVERAGE_SAMPLES).count() as f64 / within_n as f64),
+                within_2_sigma_confidently_wrong_max: within_runs
+                    .iter()
+                    .map(|m| m.confidently_wrong_share)
+                    .reduce(f64::max),
                 confidently_wrong_max: max(&|m| m.confidently_wrong_share),
                 limit_converged: near_limit
                     .then(|| share(&|m| m.mu_convergence_s.is_some_and(|t| t <= LIMIT_CONVERGENCE_S))),

@@ -216,8 +216,9 @@ pub fn dispersion_markdown(
     let _ = writeln!(
         out,
         "| scenario | runs | peak use (median) | coverage lowest / 5th pct / median | runs >= 95 % | lowest within 2 sigma | \
-         informed and wrong | at the limit: t <= 1 s / band <= 0.1 (widest) | final mu err median / worst | band width median | \
-         RMSE vx / vy max | vy RMSE / trivial max | floors |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+         informed and wrong | within 2 sigma: runs / >= 95 % / informed and wrong | at the limit: t <= 1 s / band <= 0.1 (widest) | \
+         final mu err median / worst | band width median | RMSE vx / vy max | vy RMSE / trivial max | floors |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for s in summaries {
         let limit = match (s.limit_converged, s.limit_band_narrow) {
@@ -232,7 +233,7 @@ pub fn dispersion_markdown(
         let missed = d::misses(s).len();
         let _ = writeln!(
             out,
-            "| {} | {} | {:.2} | {} / {} / {} | {} | {} | {} | {} | {:+.3} / {:+.3} | {:.3} | {:.3} / {:.3} m/s | {:.2} | {} |",
+            "| {} | {} | {:.2} | {} / {} / {} | {} | {} | {} | {} / {} / {} | {} | {:+.3} / {:+.3} | {:.3} | {:.3} / {:.3} m/s | {:.2} | {} |",
             s.scenario,
             s.runs,
             s.peak_use_median,
@@ -242,6 +243,9 @@ pub fn dispersion_markdown(
             pct(s.runs_covered),
             opt_pct(s.coverage_within_2_sigma),
             pct(s.confidently_wrong_max),
+            s.within_2_sigma_runs,
+            opt_pct(s.within_2_sigma_covered),
+            opt_pct(s.within_2_sigma_confidently_wrong_max),
             limit,
             s.final_error_median,
             s.final_error_worst,

@@ -73,7 +73,9 @@ fn every_binding_names_a_parameter_of_its_fmu_and_the_vehicle_agrees() {
         ("wheelInertia", "Iw"),
         ("bearingFriction", "B"),
         ("g", "g"),
-        ("corneringStiffnessFront", "Cy"),
+        ("corneringStiffnessFront", "CyFront"),
+        ("corneringStiffnessRear", "CyRear"),
+        ("corneringStiffnessPeakLoadFactor", "CyPeakLoadFactor"),
     ] {
         assert_eq!(
             value("Plant", plant),

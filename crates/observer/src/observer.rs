@@ -32,8 +32,12 @@ pub const MU_RATE_TAU_S: f64 = 0.2;
 /// change within the force filters' own lag and still averages 5.5's sensor noise down by 6.
 pub const ACCEL_FAST_TAU_S: f64 = 0.02;
 
-/// How fast a held saturation bound may narrow (`Observer::hold_saturation_bounds`).
-pub const SATURATION_RELEASE_TAU_S: f64 = 0.3;
+/// How fast a held saturation bound may narrow (`Observer::hold_saturation_bounds`): a few
+/// times the tires' relaxation lag (0.25 m at 20 m/s is 12 ms). Measured against 0.3 s on
+/// 50 dispersed cars: the same share of runs with >= 95 % coverage in every scenario, a
+/// lower 5th-percentile coverage (5.1: 69 % against 82 %), and the mu step's band 2 s
+/// after the change 0.11-0.13 wide against 0.16-0.22 (`bench floors`).
+pub const SATURATION_RELEASE_TAU_S: f64 = 0.1;
 
 /// The estimator outputs (interface.md).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -343,8 +347,7 @@ impl Observer {
     /// The saturation bounds once per step, through a fast-attack, slow-release hold: a
     /// bound widens at once and narrows with `SATURATION_RELEASE_TAU_S`. On a rising force
     /// the measured one lags the linear-tire force by the tire's relaxation (which the
-    /// observer does not know), and for that moment the axle looks saturated: unheld, the
-    /// bound claimed mu within 0.3 during 5.1's step steer on a 0.85 road.
+    /// observer does not know), and for that moment the axle looks saturated.
     fn hold_saturation_bounds(&mut self, fz_n: &[f64; 4], dt_s: f64) {
         let p = &self.params;
         let st = &self.state;

@@ -93,6 +93,33 @@ fn every_non_physical_parameter_is_rejected() {
         (mf(2.0, -1.0), "tire_shape_c"),
         (mf(1.3, 1.0), "tire_curvature_e"),
         (mf(1.3, f64::NAN), "tire_curvature_e"),
+        (
+            Params {
+                cy_peak_load_factor: 0.3,
+                ..d
+            },
+            "cy_peak_load_factor",
+        ),
+        (
+            Params {
+                uncertainty: observer::Uncertainty {
+                    cy_rear_rel: -0.1,
+                    ..d.uncertainty
+                },
+                ..d
+            },
+            "uncertainty.cy_rear_rel",
+        ),
+        (
+            Params {
+                uncertainty: observer::Uncertainty {
+                    cg_position_m: f64::NAN,
+                    ..d.uncertainty
+                },
+                ..d
+            },
+            "uncertainty.cg_position_m",
+        ),
     ];
     for (p, name) in cases {
         let e: ParamError = p.validate().unwrap_err();
