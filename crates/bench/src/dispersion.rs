@@ -17,7 +17,7 @@ use crate::runner::Run;
 use crate::scenario::Scenario;
 use crate::ssp::{System, Value};
 use crate::sweep::{Job, MU_INITS};
-use crate::variant::{Mode, OBSERVER, Variant};
+use crate::variant::{Binding, Mode, OBSERVER, Variant};
 use rand::SeedableRng;
 use rand_chacha::ChaCha12Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -90,7 +90,7 @@ impl Car {
         self.drawn.iter().map(|(_, _, z)| z.abs()).fold(0.0, f64::max)
     }
 
-    fn overrides(&self) -> Vec<(String, String, Value)> {
+    fn overrides(&self) -> Vec<Binding> {
         self.drawn
             .iter()
             .map(|(name, value, _)| (PLANT.to_string(), name.clone(), Value::Real(*value)))
@@ -99,13 +99,9 @@ impl Car {
 }
 
 fn bound(system: &System, component: &str, name: &str) -> Result<f64, String> {
-    system
-        .component(component)
-        .and_then(|c| c.parameters.iter().rev().find(|(n, _)| n == name))
-        .map(|(_, v)| v.as_f64())
-        .ok_or(format!(
-            "the dispersion needs {component}.{name} bound in the SSD (the nominal value both sides agree on)"
-        ))
+    system.bound(component, name).ok_or(format!(
+        "the dispersion needs {component}.{name} bound in the SSD (the nominal value both sides agree on)"
+    ))
 }
 
 /// `n` cars from `seed`, around the nominal plant of `system`, with the observer's declared

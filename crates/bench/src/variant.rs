@@ -43,6 +43,9 @@ impl fmt::Display for Mode {
     }
 }
 
+/// A parameter value for one component: (component, variable, value).
+pub type Binding = (String, String, Value);
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Variant {
     pub mode: Mode,
@@ -54,7 +57,7 @@ pub struct Variant {
     pub scale: Option<(String, f64)>,
     /// A dispersed car: its number in the campaign and the parameters drawn for it
     /// (component, variable, value), applied after the scenario's.
-    pub car: Option<(usize, Vec<(String, String, Value)>)>,
+    pub car: Option<(usize, Vec<Binding>)>,
 }
 
 impl Variant {
@@ -92,7 +95,7 @@ pub struct Options {
     /// Overrides the scenario's duration (CI runs short horizons).
     pub duration_s: Option<f64>,
     /// Extra parameter overrides from the command line, applied last.
-    pub parameters: Vec<(String, String, Value)>,
+    pub parameters: Vec<Binding>,
     pub replace: BTreeMap<String, std::path::PathBuf>,
 }
 
@@ -122,13 +125,9 @@ fn members(name: &str) -> Vec<String> {
 
 /// The value the SSD binds to `component.variable`, which a scaled variant multiplies.
 fn bound_value(system: &System, component: &str, variable: &str) -> Result<f64, String> {
-    system
-        .component(component)
-        .and_then(|c| c.parameters.iter().rev().find(|(n, _)| n == variable))
-        .map(|(_, v)| v.as_f64())
-        .ok_or(format!(
-            "cannot scale {component}.{variable}: the SSD binds no value to it (bind the plant-consistent value there)"
-        ))
+    system.bound(component, variable).ok_or(format!(
+        "cannot scale {component}.{variable}: the SSD binds no value to it (bind the plant-consistent value there)"
+    ))
 }
 
 pub fn experiment(

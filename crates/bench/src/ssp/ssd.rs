@@ -93,6 +93,14 @@ impl System {
     pub fn component(&self, name: &str) -> Option<&Component> {
         self.components.iter().find(|c| c.name == name)
     }
+
+    /// The value the SSD binds to `component.variable` (the last binding wins, as the
+    /// master applies them in order), as a number.
+    pub fn bound(&self, component: &str, variable: &str) -> Option<f64> {
+        self.component(component)
+            .and_then(|c| c.parameters.iter().rev().find(|(n, _)| n == variable))
+            .map(|(_, v)| v.as_f64())
+    }
 }
 
 fn required(attrs: &BTreeMap<String, String>, key: &str, element: &str, line: usize) -> Result<String, String> {
