@@ -240,11 +240,11 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 28 -->
-    <ScalarVariable name="mu_lower" valueReference="112" causality="output" variability="continuous" description="Lower end of the band that contains the true friction coefficient (95 %); never below the filtered sqrt(ax^2+ay^2)/g">
+    <ScalarVariable name="mu_lower" valueReference="112" causality="output" variability="continuous" description="Lower end of the band that contains the true friction coefficient (95 %, allowing for the declared uncertainties of the car); never below the filtered sqrt(ax^2+ay^2)/g">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- 29 -->
-    <ScalarVariable name="mu_upper" valueReference="113" causality="output" variability="continuous" description="Upper end of the band that contains the true friction coefficient (95 %)">
+    <ScalarVariable name="mu_upper" valueReference="113" causality="output" variability="continuous" description="Upper end of the band that contains the true friction coefficient (95 %, allowing for the declared uncertainties of the car)">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- 30 -->
@@ -252,7 +252,7 @@
       <Real unit="1"/>
     </ScalarVariable>
     <!-- 31 -->
-    <ScalarVariable name="mu_informed" valueReference="115" causality="output" variability="discrete" description="True while the excitation suffices to update mu_est; false while mu_est is held">
+    <ScalarVariable name="mu_informed" valueReference="115" causality="output" variability="discrete" description="True while the data bound mu even for a car three declared sigmas off what it was told (extended mode with uncertainties declared), or, with every uncertainty 0, while the excitation suffices to update mu_est">
       <Boolean/>
     </ScalarVariable>
     <!-- 32 -->

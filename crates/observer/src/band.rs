@@ -16,6 +16,10 @@
 //! The half width is two standard deviations (about 95 %), plus a term while mu_hat is
 //! still moving. mu_lower never falls below the
 //! filtered |a|/g, the bound physics always gives.
+//!
+//! With car-parameter errors declared, the observer widens this interval to its union with
+//! the saturation bounds (`saturation_bounds` below, `saturation.rs`), which do not rest on
+//! the linearization (docs/design/honest-band.md).
 
 use crate::kinematics::Geometry;
 use crate::lateral::{LateralModel, to_axles};
