@@ -32,6 +32,10 @@ pub const MU_RATE_TAU_S: f64 = 0.2;
 /// change within the force filters' own lag and still averages 5.5's sensor noise down by 6.
 pub const ACCEL_FAST_TAU_S: f64 = 0.02;
 
+/// The fast |a| below the slow one by this fraction: the acceleration is dropping faster
+/// than the force filters follow, and `mu_informed` is withdrawn (`hold_saturation_bounds`).
+pub const ACCEL_DROP_FRACTION: f64 = 0.1;
+
 /// How fast a held saturation bound may narrow (`Observer::hold_saturation_bounds`): a few
 /// times the tires' relaxation lag (0.25 m at 20 m/s is 12 ms). Measured against 0.3 s on
 /// 50 dispersed cars: the same share of runs with >= 95 % coverage in every scenario, a
@@ -366,9 +370,16 @@ impl Observer {
         let gain = first_order_gain(SATURATION_RELEASE_TAU_S, dt_s);
         let widen_up = |held: f64, now: f64| if now >= held { now } else { held + gain * (now - held) };
         let widen_down = |held: f64, now: f64| if now <= held { now } else { held + gain * (now - held) };
+        // |a| falling faster than the slow filter follows means the forces are changing (a
+        // road change, a slide): until the filtered forces show it, nothing is pinned down
+        let settling = st.accel_fast_filter.y < (1.0 - ACCEL_DROP_FRACTION) * st.accel_filter.y;
         let h = &mut self.state.saturation;
         h.upper = widen_up(h.upper, upper);
-        h.informed_upper = widen_up(h.informed_upper, informed_upper);
+        h.informed_upper = if settling {
+            p.mu_max
+        } else {
+            widen_up(h.informed_upper, informed_upper)
+        };
         h.lower = widen_down(h.lower, lower);
     }
 
