@@ -452,8 +452,9 @@ impl Observer {
             let held = &st.saturation;
             informed = moving && held.informed_upper < p.mu_max;
             let physical = (accel_bound / p.g_mps2).clamp(p.mu_min, p.mu_max);
+            // clamped: a restored FMU state is finite, not necessarily in range
             mu_lower = mu_lower.min(held.lower.max(physical));
-            mu_upper = mu_upper.max(held.upper);
+            mu_upper = mu_upper.max(held.upper.min(p.mu_max));
         }
         Estimate {
             vx_mps: st.vx_mps,
