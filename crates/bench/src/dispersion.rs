@@ -179,6 +179,10 @@ pub const COVERAGE_WITHIN_2_SIGMA: f64 = 0.8;
 pub const LIMIT_CONVERGENCE_S: f64 = 1.0;
 pub const LIMIT_RUNS: f64 = 0.95;
 pub const LIMIT_BAND_WIDTH: f64 = 0.1;
+/// A run is judged at the limit only if its car got there: peak friction use (|a| / (g mu))
+/// at least this. A dispersed car that understeers more than the nominal one may stay
+/// below the new road's limit in the mu step, and there no data can say what mu is.
+pub const LIMIT_REACHED_USE: f64 = 0.9;
 pub const RMSE_VY_MPS: f64 = 0.3;
 pub const RMSE_VY_OF_TRIVIAL: f64 = 0.5;
 
@@ -223,7 +227,9 @@ pub struct ScenarioSummary {
     pub within_2_sigma_covered: Option<f64>,
     pub within_2_sigma_confidently_wrong_max: Option<f64>,
     pub confidently_wrong_max: f64,
-    /// share of runs within +-0.05 within `LIMIT_CONVERGENCE_S` (at the limit only)
+    /// runs of a near-limit scenario whose car reached the limit (`LIMIT_REACHED_USE`)
+    pub limit_runs: usize,
+    /// of those, the share within +-0.05 within `LIMIT_CONVERGENCE_S`
     pub limit_converged: Option<f64>,
     pub limit_band_width_max: Option<f64>,
     pub limit_band_narrow: Option<f64>,
@@ -258,7 +264,14 @@ pub fn summarize(runs: &[CarRun]) -> Vec<ScenarioSummary> {
                 .collect();
             let within: Vec<f64> = within_runs.iter().map(|m| m.band_coverage_settled).collect();
             let within_n = within_runs.len();
-            let widths = sorted(metrics.iter().filter_map(|m| m.near_limit_band_width));
+            let at_limit: Vec<&Metrics> = metrics
+                .iter()
+                .filter(|m| near_limit && m.peak_friction_use >= LIMIT_REACHED_USE)
+                .collect();
+            let limit_share = |ok: &dyn Fn(&Metrics) -> bool| {
+                (!at_limit.is_empty()).then(|| at_limit.iter().filter(|m| ok(m)).count() as f64 / at_limit.len() as f64)
+            };
+            let widths = sorted(at_limit.iter().filter_map(|m| m.near_limit_band_width));
             let finals = sorted(metrics.iter().map(|m| m.final_mu_error));
             ScenarioSummary {
                 scenario: id.clone(),
@@ -277,11 +290,10 @@ pub fn summarize(runs: &[CarRun]) -> Vec<ScenarioSummary> {
                     .map(|m| m.confidently_wrong_share)
                     .reduce(f64::max),
                 confidently_wrong_max: max(&|m| m.confidently_wrong_share),
-                limit_converged: near_limit
-                    .then(|| share(&|m| m.mu_convergence_s.is_some_and(|t| t <= LIMIT_CONVERGENCE_S))),
-                limit_band_width_max: (near_limit && !widths.is_empty()).then(|| widths[widths.len() - 1]),
-                limit_band_narrow: near_limit
-                    .then(|| share(&|m| m.near_limit_band_width.is_some_and(|w| w <= LIMIT_BAND_WIDTH))),
+                limit_runs: at_limit.len(),
+                limit_converged: limit_share(&|m| m.mu_convergence_s.is_some_and(|t| t <= LIMIT_CONVERGENCE_S)),
+                limit_band_width_max: widths.last().copied(),
+                limit_band_narrow: limit_share(&|m| m.near_limit_band_width.is_some_and(|w| w <= LIMIT_BAND_WIDTH)),
                 final_error_median: percentile(&finals, 0.5),
                 final_error_worst: metrics
                     .iter()
@@ -341,12 +353,22 @@ pub fn misses(s: &ScenarioSummary) -> Vec<Miss> {
             pct(s.confidently_wrong_max)
         )));
     }
+    if s.near_limit && s.limit_runs == 0 {
+        out.push(miss(
+            s,
+            "limit-reached",
+            format!(
+                "{}: no run reached the limit (peak friction use >= {LIMIT_REACHED_USE}): the scenario judges nothing at the limit",
+                s.scenario
+            ),
+        ));
+    }
     if let Some(c) = s.limit_converged.filter(|&c| c < LIMIT_RUNS) {
         out.push(miss(
             s,
             "limit-convergence",
             format!(
-                "{}: within 0.05 of mu within {LIMIT_CONVERGENCE_S} s in {:.1} % of the runs (floor {:.0} %)",
+                "{}: within 0.05 of mu within {LIMIT_CONVERGENCE_S} s in {:.1} % of the runs that reach the limit (floor {:.0} %)",
                 s.scenario,
                 pct(c),
                 pct(LIMIT_RUNS)
@@ -358,7 +380,7 @@ pub fn misses(s: &ScenarioSummary) -> Vec<Miss> {
             s,
             "limit-band-width",
             format!(
-                "{}: band <= {LIMIT_BAND_WIDTH} at the limit in {:.1} % of the runs (floor {:.0} %)",
+                "{}: band <= {LIMIT_BAND_WIDTH} at the limit in {:.1} % of the runs that reach it (floor {:.0} %)",
                 s.scenario,
                 pct(c),
                 pct(LIMIT_RUNS)

@@ -202,7 +202,7 @@ pub fn dispersion_markdown(
          and the tire properties the observer lacks dispersed at once, the observer told the nominal car. Coverage: share \
          of the samples from {} s after onset with mu_lower <= mu <= mu_upper. Floors: coverage >= {:.0} % in >= {:.0} % of \
          the runs, >= {:.0} % in every run within 2 sigma, never informed and wrong by > 0.1 outside the band; at the limit \
-         within 0.05 in {} s and a band <= {} in >= {:.0} % of the runs; vy RMSE <= {} m/s and <= {} of vy = 0's.\n",
+         within 0.05 in {} s and a band <= {} in >= {:.0} % of the runs that reach it (peak friction use >= {}); vy RMSE <= {} m/s and <= {} of vy = 0's.\n",
         crate::metrics::COVERAGE_SETTLING_S,
         d::COVERAGE_SAMPLES * 100.0,
         d::COVERAGE_RUNS * 100.0,
@@ -210,20 +210,22 @@ pub fn dispersion_markdown(
         d::LIMIT_CONVERGENCE_S,
         d::LIMIT_BAND_WIDTH,
         d::LIMIT_RUNS * 100.0,
+        d::LIMIT_REACHED_USE,
         d::RMSE_VY_MPS,
         d::RMSE_VY_OF_TRIVIAL,
     );
     let _ = writeln!(
         out,
         "| scenario | runs | peak use (median) | coverage lowest / 5th pct / median | runs >= 95 % | lowest within 2 sigma | \
-         informed and wrong | within 2 sigma: runs / >= 95 % / informed and wrong | at the limit: t <= 1 s / band <= 0.1 (widest) | \
+         informed and wrong | within 2 sigma: runs / >= 95 % / informed and wrong | at the limit: runs / t <= 1 s / band <= 0.1 (widest) | \
          final mu err median / worst | band width median | RMSE vx / vy max | vy RMSE / trivial max | floors |\n\
          |---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for s in summaries {
         let limit = match (s.limit_converged, s.limit_band_narrow) {
             (Some(c), Some(b)) => format!(
-                "{} / {} ({})",
+                "{} / {} / {} ({})",
+                s.limit_runs,
                 pct(c),
                 pct(b),
                 s.limit_band_width_max.map_or("—".into(), |w| num(w, 3))

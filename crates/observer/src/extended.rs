@@ -23,7 +23,7 @@
 //! threshold the mu row of each gain is zeroed (mu held, not informed); the Joseph form
 //! keeps the covariance right for such a deliberately suboptimal gain.
 
-use crate::band::Evidence;
+use crate::band::{BAND_SIGMAS, Evidence};
 use crate::consider::{self, CrossCov, N_PARAMS};
 use crate::filters::{SecondOrderCoeffs, SecondOrderLowPass};
 use crate::inputs::Inputs;
@@ -100,6 +100,7 @@ pub fn shift_lagged_model(st: &mut State, model: &LateralModel, dx: [f64; 4]) {
 /// Restarts the lagged model on the measured channels (zero innovation): at seeding, and
 /// while the low-speed guard keeps the model unevaluated.
 pub fn reset_lagged_model(p: &Params, st: &mut State) {
+    st.model_mu = 0.0;
     let (m1, m2) = measured_generalized_forces(p, st);
     st.model_filter = [SecondOrderLowPass::settled(m1), SecondOrderLowPass::settled(m2)];
 }
@@ -268,6 +269,89 @@ fn update(
     }
 }
 
+/// How far mu's signal in an axle force must exceed what the considered parameter errors
+/// can produce there (`mu_signal_exceeds_parameters`).
+pub const MU_SIGNAL_OVER_PARAMETERS: f64 = 3.0;
+
+/// Whether either axle's force says more about mu than the declared parameter errors can
+/// explain, with the model evaluated at `mu`: mu |dY/dmu| (the force a 100 % change of mu
+/// makes) against the standard deviation of the force the parameter errors make, at
+/// `MU_SIGNAL_OVER_PARAMETERS` of them.
+fn mu_signal_exceeds_parameters(
+    geo: &Geometry,
+    model: &LateralModel,
+    meas: &consider::Measured,
+    var_p: &[f64; N_PARAMS],
+    mu: f64,
+) -> bool {
+    let hp = consider::axle_sensitivities(geo, model, meas);
+    let (front, rear) = to_axles(geo, model.dm1[2], model.dm2[2]);
+    [front, rear].iter().zip(&hp).any(|(h_mu, hp)| {
+        let signal = mu * h_mu;
+        signal * signal
+            >= MU_SIGNAL_OVER_PARAMETERS * MU_SIGNAL_OVER_PARAMETERS * consider::parameter_variance(hp, var_p)
+    })
+}
+
+/// The lagged model follows one evaluation point; when that point moves by more than this
+/// (the switch between the most linear mu and mu_hat), the filter is moved with it.
+const MODEL_MU_SHIFT: f64 = 0.01;
+
+/// Moves the lagged model to the model at `mu_eval` when the evaluation point jumped, by the
+/// exact difference of the two models now, as if it had always been evaluated there: left
+/// to the filter, the switch read as a force deficit and dragged mu_hat 0.3 below the truth
+/// in a fast steering step.
+fn move_lagged_model_to(
+    st: &mut State,
+    model: &LateralModel,
+    mu_eval: f64,
+    evaluate_at: &impl Fn(f64) -> LateralModel,
+) {
+    if st.model_mu == 0.0 {
+        st.model_mu = mu_eval;
+    } else if (mu_eval - st.model_mu).abs() > MODEL_MU_SHIFT {
+        let before = evaluate_at(st.model_mu);
+        st.model_filter[0].y += model.m1_n - before.m1_n;
+        st.model_filter[1].y += model.m2_nm - before.m2_nm;
+        st.model_mu = mu_eval;
+    }
+}
+
+/// The tire model the update linearizes, and whether mu may move (consider mode).
+///
+/// Below the limit the data cannot tell a lower mu from a car whose tires differ from the
+/// declared ones, but a model at a mu_hat below the truth is near saturation there: it
+/// reads a Cy error as saturation, and vy follows into the saturated solution (a dispersed
+/// car in the low-speed turn: vy_est drifted from 0.22 to -0.50 m/s over 8 s, and the band
+/// closed on |a|/g = 0.38 with the truth at 0.85). So without evidence about mu the states
+/// are fitted to the most linear tire the band allows (mu_hat + `BAND_SIGMAS` sigma) and mu is
+/// held. Evidence is any of: the saturation bounds are finite (the tires are past their
+/// linear range whatever the declared errors), the consistency monitor fired on the last
+/// step (the data contradict the model beyond those errors), |a| is falling faster than
+/// the filters follow (a road change or a slide), or the model at that most linear mu
+/// still carries a mu signal above what the parameter errors explain.
+fn model_and_mu_evidence(
+    p: &Params,
+    geo: &Geometry,
+    st: &State,
+    meas: &consider::Measured,
+    var_p: &[f64; N_PARAMS],
+    (mu_hat, mu_std): (f64, f64),
+    evaluate_at: &impl Fn(f64) -> LateralModel,
+) -> (LateralModel, bool, f64) {
+    let mu_linear = (mu_hat + BAND_SIGMAS * mu_std).min(p.mu_max);
+    let model_linear = evaluate_at(mu_linear);
+    let evidence = st.saturation.upper < p.mu_max
+        || st.inconsistency > 1.0
+        || st.accel_falling()
+        || mu_signal_exceeds_parameters(geo, &model_linear, meas, var_p, mu_linear);
+    if evidence {
+        (evaluate_at(mu_hat), true, mu_hat)
+    } else {
+        (model_linear, false, mu_linear)
+    }
+}
+
 /// One predict/update cycle of length `h_s`.
 pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step: &StepSize) {
     let h_s = step.h_s;
@@ -334,18 +418,22 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     // earlier corrections to first order. This also keeps the tire model off the
     // critical path of the vx update.
     let x_lin = x;
-    let model = (!low_speed).then(|| {
-        evaluate_scaled(
-            p,
-            geo,
-            fz_n,
-            &held.dfz_dcg_npm,
-            [x[0], x[1], x[2]],
-            r,
-            &held.steer,
-            x[4],
-        )
-    });
+    let evaluate_at =
+        |mu: f64| evaluate_scaled(p, geo, fz_n, &held.dfz_dcg_npm, [x[0], x[1], mu], r, &held.steer, x[4]);
+    let meas = consider::Measured::new(p, inp.ay_mps2, st.yaw_filter.dy, &st.filtered_fx_n(), &held.steer);
+    let (model, mu_evidence) = if low_speed {
+        (None, false)
+    } else {
+        match considered {
+            Some(var_p) => {
+                let mu = (x[2], cov[2][2].max(0.0).sqrt());
+                let (model, evidence, mu_eval) = model_and_mu_evidence(p, geo, st, &meas, var_p, mu, &evaluate_at);
+                move_lagged_model_to(st, &model, mu_eval, &evaluate_at);
+                (Some(model), evidence)
+            }
+            None => (Some(evaluate_at(x[2])), true),
+        }
+    };
 
     // the offset's row and column of P are zero unless it is being learned, the factor's
     // unless it is on
@@ -373,7 +461,11 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     );
 
     if let Some(model) = model {
-        mask[2] = is_excited(p, &model, x_lin[2]);
+        // The wheels measure vx to a few cm/s; a tire model known to 10 % must not move it:
+        // a vx pulled off the wheels to explain a wrong tire is integrated by r into vy
+        // (the low-speed turn's vy drifted by 0.7 m/s over 8 s on a dispersed car).
+        mask[0] = false;
+        mask[2] = mu_evidence && is_excited(p, &model, x_lin[2]);
         let (m1, m2) = measured_generalized_forces(p, st);
         let (yf_meas, yr_meas) = to_axles(geo, m1, m2);
         let (m1_model, m2_model) = lagged_model(st, &model, &step.filter);
@@ -400,10 +492,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
             axle_noise_density(p, yr_pred, combined[1]),
         ];
         let hp = match considered {
-            Some(_) => {
-                let meas = consider::Measured::new(p, inp.ay_mps2, st.yaw_filter.dy, &st.filtered_fx_n(), &held.steer);
-                consider::axle_sensitivities(geo, &model, &meas)
-            }
+            Some(_) => consider::axle_sensitivities(geo, &model, &meas),
             None => [[0.0; N_PARAMS]; 2],
         };
         // squared normalized mean innovation: the std of white noise of this density
@@ -419,6 +508,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
             worst_sq = worst_sq.max(f.y * f.y * INNOVATION_TAU_S / expected);
         }
         let limit_sq = INCONSISTENCY_SIGMAS * INCONSISTENCY_SIGMAS;
+        st.inconsistency = worst_sq / limit_sq;
         if mask[2] && worst_sq > limit_sq {
             let excess = worst_sq / limit_sq - 1.0;
             cov[2][2] += h_s * p.ekf_q_mu_inconsistent_1ps * excess;
@@ -466,6 +556,10 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
                 st.cy_factor - x_lin[4],
             ];
             shift_lagged_model(st, &model, moved_by);
+            // that shift moved the lagged model's mu with mu_hat
+            if st.model_mu != 0.0 {
+                st.model_mu += moved_by[2];
+            }
         }
         None => {
             reset_lagged_model(p, st);

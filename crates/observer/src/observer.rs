@@ -372,7 +372,7 @@ impl Observer {
         let widen_down = |held: f64, now: f64| if now <= held { now } else { held + gain * (now - held) };
         // |a| falling faster than the slow filter follows means the forces are changing (a
         // road change, a slide): until the filtered forces show it, nothing is pinned down
-        let settling = st.accel_fast_filter.y < (1.0 - ACCEL_DROP_FRACTION) * st.accel_filter.y;
+        let settling = st.accel_falling();
         let h = &mut self.state.saturation;
         h.upper = widen_up(h.upper, upper);
         h.informed_upper = if settling {

@@ -66,6 +66,11 @@ pub struct State {
     pub(crate) accel_fast_filter: FirstOrderLowPass,
     /// the saturation bounds as held between steps (`Observer::hold_saturation_bounds`)
     pub(crate) saturation: SaturationHeld,
+    /// the axle innovations' worst normalized square over what the declared uncertainties
+    /// explain, of the last extended step (> 1: the data contradict the model at mu_hat)
+    pub(crate) inconsistency: f64,
+    /// the mu the lagged model was last evaluated at (0: none yet, `extended::step`)
+    pub(crate) model_mu: f64,
 }
 
 /// The saturation bounds on mu after the hold: the band's (2 sigma) and the upper end at
@@ -95,14 +100,15 @@ const MAGIC: [u8; 4] = *b"VFOS";
 // Version 4: the cross-covariance with the considered car parameters (5 x 6 f64) and the
 // filtered linear-tire forces (4 f64), the fast |a| filter (1 f64), the held saturation
 // bounds (3 f64).
-const VERSION: u16 = 4;
+// Version 5: the consistency monitor's last ratio and the lagged model's mu (2 f64).
+const VERSION: u16 = 5;
 const HEADER_LEN: usize = 4 + 2 + 4;
 /// f64 fields: vx, vy, mu (3), cov (25), wheels (8), five 2nd-order filters (10), |a| filter
 /// (1), mu-rate filter (1), innovation filters (2), last inputs (15), ay offset (1), Fx
 /// filters (8), lagged model (4), Cy factor (1), cross-covariance (30), linear-tire filters (4),
-/// fast |a| filter (1), held saturation bounds (3).
+/// fast |a| filter (1), held saturation bounds (3), consistency ratio and the lagged model's mu (2).
 const N_CROSS: usize = N_STATES * N_PARAMS;
-const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1 + 3;
+const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1 + 3 + 2;
 const PAYLOAD_LEN: usize = 1 + 8 * N_F64;
 
 /// Why bytes are not a `State`.
@@ -206,6 +212,14 @@ impl State {
         f(&mut self.saturation.lower);
         f(&mut self.saturation.upper);
         f(&mut self.saturation.informed_upper);
+        f(&mut self.inconsistency);
+        f(&mut self.model_mu);
+    }
+
+    /// |a| falling faster than its slow filter follows: the forces are changing (a road
+    /// change, a slide) faster than the filtered channels show.
+    pub(crate) fn accel_falling(&self) -> bool {
+        self.accel_fast_filter.y < (1.0 - crate::observer::ACCEL_DROP_FRACTION) * self.accel_filter.y
     }
 
     /// The filtered Fx of the four wheels, N.
