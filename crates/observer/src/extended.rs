@@ -339,13 +339,13 @@ fn model_and_mu_evidence(
     (mu_hat, mu_std): (f64, f64),
     evaluate_at: &impl Fn(f64) -> LateralModel,
 ) -> (LateralModel, bool, f64) {
+    // the state's evidence first: it spares the evaluation at the most linear mu
+    if st.saturation.upper < p.mu_max || st.inconsistency > 1.0 || st.accel_falling() {
+        return (evaluate_at(mu_hat), true, mu_hat);
+    }
     let mu_linear = (mu_hat + BAND_SIGMAS * mu_std).min(p.mu_max);
     let model_linear = evaluate_at(mu_linear);
-    let evidence = st.saturation.upper < p.mu_max
-        || st.inconsistency > 1.0
-        || st.accel_falling()
-        || mu_signal_exceeds_parameters(geo, &model_linear, meas, var_p, mu_linear);
-    if evidence {
+    if mu_signal_exceeds_parameters(geo, &model_linear, meas, var_p, mu_linear) {
         (evaluate_at(mu_hat), true, mu_hat)
     } else {
         (model_linear, false, mu_linear)
@@ -420,18 +420,19 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let x_lin = x;
     let evaluate_at =
         |mu: f64| evaluate_scaled(p, geo, fz_n, &held.dfz_dcg_npm, [x[0], x[1], mu], r, &held.steer, x[4]);
-    let meas = consider::Measured::new(p, inp.ay_mps2, st.yaw_filter.dy, &st.filtered_fx_n(), &held.steer);
+    let meas =
+        considered.map(|_| consider::Measured::new(p, inp.ay_mps2, st.yaw_filter.dy, &st.filtered_fx_n(), &held.steer));
     let (model, mu_evidence) = if low_speed {
         (None, false)
     } else {
-        match considered {
-            Some(var_p) => {
+        match (considered, &meas) {
+            (Some(var_p), Some(meas)) => {
                 let mu = (x[2], cov[2][2].max(0.0).sqrt());
-                let (model, evidence, mu_eval) = model_and_mu_evidence(p, geo, st, &meas, var_p, mu, &evaluate_at);
+                let (model, evidence, mu_eval) = model_and_mu_evidence(p, geo, st, meas, var_p, mu, &evaluate_at);
                 move_lagged_model_to(st, &model, mu_eval, &evaluate_at);
                 (Some(model), evidence)
             }
-            None => (Some(evaluate_at(x[2])), true),
+            _ => (Some(evaluate_at(x[2])), true),
         }
     };
 
@@ -463,8 +464,9 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     if let Some(model) = model {
         // The wheels measure vx to a few cm/s; a tire model known to 10 % must not move it:
         // a vx pulled off the wheels to explain a wrong tire is integrated by r into vy
-        // (the low-speed turn's vy drifted by 0.7 m/s over 8 s on a dispersed car).
-        mask[0] = false;
+        // (0.2 m/s off the wheels in the low-speed turn on a dispersed car). With nothing
+        // considered the filter stays the one the user had.
+        mask[0] = considered.is_none();
         mask[2] = mu_evidence && is_excited(p, &model, x_lin[2]);
         let (m1, m2) = measured_generalized_forces(p, st);
         let (yf_meas, yr_meas) = to_axles(geo, m1, m2);
@@ -491,8 +493,8 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
             axle_noise_density(p, yf_pred, combined[0]),
             axle_noise_density(p, yr_pred, combined[1]),
         ];
-        let hp = match considered {
-            Some(_) => consider::axle_sensitivities(geo, &model, &meas),
+        let hp = match &meas {
+            Some(meas) => consider::axle_sensitivities(geo, &model, meas),
             None => [[0.0; N_PARAMS]; 2],
         };
         // squared normalized mean innovation: the std of white noise of this density
