@@ -1,4 +1,4 @@
-"""The FMI 2.0 CS contract of ../shared/design/fmi2-cs.md, checked through fmpy on every
+"""The FMI 2.0 CS contract listed in README.md ("Behaviour importers rely on"), checked through fmpy on every
 packaged FMU: exports, validation, state machine, argument checks, FMU state."""
 
 import math
