@@ -325,11 +325,18 @@ fn move_lagged_model_to(
 /// car in the low-speed turn: vy_est drifted from 0.22 to -0.50 m/s over 8 s, and the band
 /// closed on |a|/g = 0.38 with the truth at 0.85). So without evidence about mu the states
 /// are fitted to the most linear tire the band allows (mu_hat + `BAND_SIGMAS` sigma) and mu is
-/// held. Evidence is any of: the saturation bounds are finite (the tires are past their
-/// linear range whatever the declared errors), the consistency monitor fired on the last
-/// step (the data contradict the model beyond those errors), |a| is falling faster than
-/// the filters follow (a road change or a slide), or the model at that most linear mu
-/// still carries a mu signal above what the parameter errors explain.
+/// held. Evidence is any of: the saturation bound behind `mu_informed` is finite (the tires
+/// are past their linear range even for a car `band::INFORMED_SIGMAS` off in what it declared:
+/// mu moves on what it would claim, and at the band's 2 sigma 7-8 % of the dispersed cars
+/// learned a wrong mu), the consistency monitor fired on the last step (the data contradict
+/// the model beyond those errors), |a| is falling faster than the filters follow (a road
+/// change or a slide), or the model at that most linear mu still carries a mu signal above
+/// what the parameter errors explain.
+///
+/// Held, mu may still be anywhere down to |a|/g, where the tires would be saturated: half
+/// the axle forces' difference between the two ends is returned as a model error of the
+/// axle residuals, so that vy does not follow the linear tire either (a dispersed car at 0.95
+/// of a 0.3 road, mu_hat held at 1.0: vy RMSE 0.36 m/s without it, 0.25 with).
 fn model_and_mu_evidence(
     p: &Params,
     geo: &Geometry,
@@ -338,18 +345,24 @@ fn model_and_mu_evidence(
     var_p: &[f64; N_PARAMS],
     (mu_hat, mu_std): (f64, f64),
     evaluate_at: &impl Fn(f64) -> LateralModel,
-) -> (LateralModel, bool, f64) {
+) -> (LateralModel, bool, f64, [f64; 2]) {
     // the state's evidence first: it spares the evaluation at the most linear mu
-    if st.saturation.upper < p.mu_max || st.inconsistency > 1.0 || st.accel_falling() {
-        return (evaluate_at(mu_hat), true, mu_hat);
+    if st.saturation.informed_upper < p.mu_max || st.inconsistency > 1.0 || st.accel_falling() {
+        return (evaluate_at(mu_hat), true, mu_hat, [0.0; 2]);
     }
     let mu_linear = (mu_hat + BAND_SIGMAS * mu_std).min(p.mu_max);
     let model_linear = evaluate_at(mu_linear);
     if mu_signal_exceeds_parameters(geo, &model_linear, meas, var_p, mu_linear) {
-        (evaluate_at(mu_hat), true, mu_hat)
-    } else {
-        (model_linear, false, mu_linear)
+        return (evaluate_at(mu_hat), true, mu_hat, [0.0; 2]);
     }
+    // The most saturated tire physics allows (mu = |a|/g) may be the true one: the axle
+    // forces the two models disagree on are not a measurement of vy either.
+    let mu_floor = (st.accel_bound_mps2(true) / p.g_mps2).clamp(p.mu_min, mu_linear);
+    let model_floor = evaluate_at(mu_floor);
+    let linear = to_axles(geo, model_linear.m1_n, model_linear.m2_nm);
+    let floor = to_axles(geo, model_floor.m1_n, model_floor.m2_nm);
+    let ambiguity_n = [0.5 * (linear.0 - floor.0), 0.5 * (linear.1 - floor.1)];
+    (model_linear, false, mu_linear, ambiguity_n)
 }
 
 /// One predict/update cycle of length `h_s`.
@@ -422,17 +435,18 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         |mu: f64| evaluate_scaled(p, geo, fz_n, &held.dfz_dcg_npm, [x[0], x[1], mu], r, &held.steer, x[4]);
     let meas =
         considered.map(|_| consider::Measured::new(p, inp.ay_mps2, st.yaw_filter.dy, &st.filtered_fx_n(), &held.steer));
-    let (model, mu_evidence) = if low_speed {
-        (None, false)
+    let (model, mu_evidence, ambiguity_n) = if low_speed {
+        (None, false, [0.0; 2])
     } else {
         match (considered, &meas) {
             (Some(var_p), Some(meas)) => {
                 let mu = (x[2], cov[2][2].max(0.0).sqrt());
-                let (model, evidence, mu_eval) = model_and_mu_evidence(p, geo, st, meas, var_p, mu, &evaluate_at);
+                let (model, evidence, mu_eval, ambiguity_n) =
+                    model_and_mu_evidence(p, geo, st, meas, var_p, mu, &evaluate_at);
                 move_lagged_model_to(st, &model, mu_eval, &evaluate_at);
-                (Some(model), evidence)
+                (Some(model), evidence, ambiguity_n)
             }
-            _ => (Some(evaluate_at(x[2])), true),
+            _ => (Some(evaluate_at(x[2])), true, [0.0; 2]),
         }
     };
 
@@ -490,8 +504,8 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         let innovations = [yf_meas - yf_pred, yr_meas - yr_pred];
         let combined = combined_slip_error_n(fz_n, x_lin[2].max(p.mu_min), &st.filtered_fx_n());
         let densities = [
-            axle_noise_density(p, yf_pred, combined[0]),
-            axle_noise_density(p, yr_pred, combined[1]),
+            axle_noise_density(p, yf_pred, combined[0]) + ambiguity_n[0] * ambiguity_n[0] * MODEL_ERROR_CORR_S,
+            axle_noise_density(p, yr_pred, combined[1]) + ambiguity_n[1] * ambiguity_n[1] * MODEL_ERROR_CORR_S,
         ];
         let hp = match &meas {
             Some(meas) => consider::axle_sensitivities(geo, &model, meas),

@@ -23,7 +23,9 @@ struct Throttle {
 
 fn throttle_in_turn(weight: f64, turn_sign: f64) -> Throttle {
     let base = Params::default();
-    let steer = turn_sign * steer_for_use(&base, MU, 0.8);
+    // 0.9 of the limit: with the declared car errors mu moves only on evidence that would
+    // make it informed, which an axle at 0.8 of its limit does not give (extended.rs)
+    let steer = turn_sign * steer_for_use(&base, MU, 0.9);
     let mut sc = Scenario::new(ObserverMode::Extended, MU, steer, 0.5);
     sc.friction_ellipse = true;
     sc.speed_step = Some((THROTTLE_S, SPEED_80_KMH_MPS + 2.0));
