@@ -9,6 +9,8 @@
 pub mod dispersion;
 pub mod floors;
 pub mod importer;
+pub mod instructions;
+pub mod latency;
 pub mod master;
 pub mod metrics;
 pub mod plot;

@@ -230,3 +230,69 @@ fn a_run_shorter_than_the_onset_is_refused_before_simulating() {
     let out = bench(&["run", "5.4", "--duration", "0.5", "--no-plot"]);
     assert_input_error(&out, &["ends before the scenario's onset at 1 s"]);
 }
+
+/// "5230 ns", "50.9 us", "2.7 ms" as ns.
+fn parse_duration_ns(cell: &str) -> f64 {
+    let (value, unit) = cell.trim().split_once(' ').expect("value and unit");
+    let scale = match unit {
+        "ns" => 1.0,
+        "us" => 1e3,
+        "ms" => 1e6,
+        other => panic!("unit {other}"),
+    };
+    value.parse::<f64>().expect("a number") * scale
+}
+
+#[test]
+fn latency_reports_ordered_percentiles_and_instruction_counts_per_fmu() {
+    let dir = common::temp_dir("latency");
+    let out = bench(&[
+        "latency",
+        "--steps",
+        "3000",
+        "--scenarios",
+        "5.4",
+        "--duration",
+        "1.5",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let report = std::fs::read_to_string(dir.join("latency.md")).expect("latency.md");
+    for component in ["Plant", "Observer"] {
+        let row = report
+            .lines()
+            .find(|l| l.starts_with(&format!("| 5.4 | {component} |")))
+            .unwrap_or_else(|| panic!("no row for {component}:\n{report}"));
+        let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+        // two whole runs of 1500 steps
+        assert_eq!(cells[3], "3000", "{row}");
+        let ns: Vec<f64> = cells[4..8].iter().map(|c| parse_duration_ns(c)).collect();
+        assert!(
+            ns[0] > 0.0 && ns.windows(2).all(|w| w[0] <= w[1]),
+            "p50 <= p99 <= p99.9 <= max: {row}"
+        );
+    }
+    let has_valgrind = Command::new("valgrind")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    for fmu in ["VehiclePlant", "VelocityFrictionObserver"] {
+        let row = report.lines().find(|l| l.starts_with(&format!("| 5.4 | {fmu} |")));
+        match (has_valgrind, row) {
+            (true, Some(row)) => {
+                let per_step: f64 = row.split('|').nth(4).unwrap().trim().parse().expect("a count");
+                // a step of either model costs thousands of instructions, not tens or millions
+                assert!((1_000.0..1_000_000.0).contains(&per_step), "{row}");
+            }
+            (true, None) => panic!("valgrind is installed but {fmu} was not counted:\n{report}"),
+            (false, _) => assert!(report.contains("not counted"), "{report}"),
+        }
+    }
+}
+
+#[test]
+fn latency_refuses_zero_steps() {
+    let out = bench(&["latency", "--steps", "0", "--no-instructions"]);
+    assert_input_error(&out, &["--steps must be at least 1"]);
+}

@@ -39,8 +39,19 @@ pub struct Experiment {
 #[derive(Clone, Debug, Default)]
 pub struct Timing {
     pub setup: Duration,
-    pub components: Vec<(String, Duration)>,
+    pub components: Vec<ComponentTiming>,
     pub total: Duration,
+}
+
+/// One component's time inside its FMI calls during the communication loop.
+#[derive(Clone, Debug, Default)]
+pub struct ComponentTiming {
+    pub name: String,
+    pub busy: Duration,
+    /// Per communication step, in ns: reading the outputs at t_k, setting the inputs and
+    /// fmi2DoStep to t_k + h, i.e. what a real-time master pays for the component per step
+    /// (saturating at u32::MAX, 4.3 s).
+    pub step_ns: Vec<u32>,
 }
 
 impl Timing {
@@ -48,7 +59,7 @@ impl Timing {
     pub fn master(&self) -> Duration {
         self.total
             .saturating_sub(self.setup)
-            .saturating_sub(self.components.iter().map(|(_, d)| *d).sum())
+            .saturating_sub(self.components.iter().map(|c| c.busy).sum())
     }
 }
 
@@ -93,6 +104,7 @@ struct Member {
     instance: Instance,
     ports: wiring::Ports,
     busy: Duration,
+    step_ns: Vec<u32>,
 }
 
 /// Runs the experiment on the system of `ssp`. Errors say which component and time failed.
@@ -108,7 +120,14 @@ pub fn simulate(ssp: &Ssp, experiment: &Experiment) -> Result<Outcome, Failure> 
     }
     let timing = Timing {
         setup,
-        components: members.iter().map(|m| (m.name.clone(), m.busy)).collect(),
+        components: members
+            .iter_mut()
+            .map(|m| ComponentTiming {
+                name: m.name.clone(),
+                busy: m.busy,
+                step_ns: std::mem::take(&mut m.step_ns),
+            })
+            .collect(),
         total: started.elapsed(),
     };
     Ok(Outcome { recording, timing })
@@ -174,6 +193,7 @@ fn set_up<'a>(ssp: &Ssp, experiment: &'a Experiment) -> Result<Prepared<'a>, Str
             instance,
             ports: wiring.ports[i].clone(),
             busy: Duration::ZERO,
+            step_ns: Vec::new(),
         });
     }
 
@@ -205,23 +225,30 @@ fn step(
     let steps = step_count(experiment)?;
     let mut bus = initial_bus(wiring);
     let mut recording = Recording::new(wiring.slot_names.clone());
+    for member in members.iter_mut() {
+        member.step_ns.reserve_exact(steps);
+    }
+    let mut busy_before = vec![Duration::ZERO; members.len()];
     for k in 0..=steps {
         // t_k from k, not by accumulation: no drift over 20 000 steps.
         let t = k as f64 * experiment.step_s;
         sample_inputs(signals, t, &mut bus);
-        for member in members.iter_mut() {
+        for (member, before) in members.iter_mut().zip(&mut busy_before) {
+            *before = member.busy;
             member.read_outputs(&mut bus, t)?;
         }
         recording.push(t, &bus);
         if k == steps {
             break;
         }
-        for member in members.iter_mut() {
+        for (member, before) in members.iter_mut().zip(&busy_before) {
             member.write_inputs(&bus, t)?;
             let begin = Instant::now();
             let result = member.instance.do_step(t, experiment.step_s);
             member.busy += begin.elapsed();
             result.map_err(|e| format!("component \"{}\" at t = {t} s: {e}", member.name))?;
+            let step_ns = (member.busy - *before).as_nanos();
+            member.step_ns.push(u32::try_from(step_ns).unwrap_or(u32::MAX));
         }
     }
     Ok(recording)

@@ -378,7 +378,8 @@ pub fn benchmark(common: &Common, repeat: usize) -> Result<(), Failure> {
         median.total.as_secs_f64() / steps * 1e6
     );
     let total = median.total.as_secs_f64();
-    for (name, busy) in &median.components {
+    for component in &median.components {
+        let (name, busy) = (&component.name, component.busy);
         println!(
             "  inside {name:<10} {:>7.3} s  {:>5.1} %  (doStep, get/set)",
             busy.as_secs_f64(),
@@ -397,6 +398,122 @@ pub fn benchmark(common: &Common, repeat: usize) -> Result<(), Failure> {
         share(master)
     );
     Ok(())
+}
+
+pub fn latency(common: &Common, scenarios: &[String], steps: usize, instructions: bool) -> Result<(), Failure> {
+    if steps == 0 {
+        return Err(input_error("--steps must be at least 1".into()));
+    }
+    let ssp = open_ssp(common)?;
+    let options = options(common)?;
+    let mut results = Vec::new();
+    let mut counted = String::new();
+    std::fs::create_dir_all(&common.out).map_err(|e| run_error(format!("{}: {e}", common.out.display())))?;
+    for name in scenarios {
+        let scenario = Scenario::find(&common.scenario_dir, name).map_err(input_error)?;
+        eprintln!(
+            "latency: {} ({}), {steps} steps per component",
+            scenario.id, scenario.title
+        );
+        results.extend(bench::latency::measure(&ssp, &scenario, &options, steps).map_err(classify)?);
+        if instructions {
+            counted.push_str(&instruction_rows(common, &scenario, &options));
+        }
+    }
+    let table = bench::latency::table(&results);
+    let instructions_table = if instructions {
+        format!(
+            "\n\nInstructions per step inside each FMU's doStep, get and set calls (callgrind: a run to \
+             the scenario's end less one to 10 steps after its onset, per step between them; the profiles \
+             are in {}):\n\n| scenario | FMU | steps | instructions / step |\n|---|---|---|---|\n{counted}",
+            common.out.join("callgrind").display()
+        )
+    } else {
+        String::new()
+    };
+    let command: Vec<String> = std::env::args().skip(1).collect();
+    let report = format!(
+        "# Step latency\n\nProduced by `bench {}` at a {} ms communication step: per component and \
+         communication step, the wall time of reading its outputs, setting its inputs and fmi2DoStep \
+         through the C ABI, each run from a fresh instance.\n\n{table}{instructions_table}",
+        command.join(" "),
+        options.step_s * 1e3
+    );
+    let path = common.out.join("latency.md");
+    std::fs::write(&path, &report).map_err(|e| run_error(format!("{}: {e}", path.display())))?;
+    println!("{table}{instructions_table}");
+    eprintln!("wrote {}", path.display());
+    Ok(())
+}
+
+/// Table rows of the FMUs' instructions per step in `scenario` under callgrind, or a row
+/// saying why there are none. Two runs, to the scenario's end and to just after its onset:
+/// their difference per step leaves out what every run pays once (unpacking, parsing,
+/// instantiating, initializing and the gets of initialization mode).
+fn instruction_rows(common: &Common, scenario: &Scenario, options: &Options) -> String {
+    let h = options.step_s;
+    let full_s = options.duration_s.unwrap_or(scenario.duration_s);
+    let short_s = ((scenario.onset_s / h).round() + 10.0) * h;
+    let steps = ((full_s - short_s) / h).round();
+    let dir = common.out.join("callgrind");
+    let profile = |duration_s: f64, tag: &str| -> Result<Vec<bench::instructions::FmuInstructions>, String> {
+        let mut args: Vec<String> = vec![
+            "latency".into(),
+            "--steps".into(),
+            "1".into(),
+            "--no-instructions".into(),
+            "--scenarios".into(),
+            scenario.file.display().to_string(),
+            "--out".into(),
+            dir.display().to_string(),
+            "--ssp".into(),
+            common.ssp.display().to_string(),
+            "--step".into(),
+            h.to_string(),
+            "--duration".into(),
+            duration_s.to_string(),
+        ];
+        for set in &common.set {
+            args.extend(["--set".into(), set.clone()]);
+        }
+        for replace in &common.replace {
+            args.extend(["--replace".into(), replace.clone()]);
+        }
+        let file = dir.join(format!("{}-{tag}.out", bench::runner::slug(&scenario.id)));
+        bench::instructions::count(&args, &file)
+    };
+    eprintln!(
+        "latency: {} twice under callgrind for the instruction counts",
+        scenario.id
+    );
+    let counts = if steps >= 1.0 {
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| format!("{}: {e}", dir.display()))
+            .and_then(|()| Ok((profile(full_s, "full")?, profile(short_s, "onset")?)))
+    } else {
+        Err(format!(
+            "the run ends within 10 steps of the onset at {} s",
+            scenario.onset_s
+        ))
+    };
+    match counts {
+        Ok((full, short)) => full
+            .iter()
+            .map(|f| {
+                let base = short
+                    .iter()
+                    .find(|s| s.model_identifier == f.model_identifier)
+                    .map_or(0, |s| s.instructions);
+                format!(
+                    "| {} | {} | {steps} | {:.0} |\n",
+                    scenario.id,
+                    f.model_identifier,
+                    f.instructions.saturating_sub(base) as f64 / steps
+                )
+            })
+            .collect(),
+        Err(why) => format!("| {} | — | — | not counted: {why} |\n", scenario.id),
+    }
 }
 
 pub fn list(common: &Common) -> Result<(), Failure> {

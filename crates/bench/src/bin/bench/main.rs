@@ -132,6 +132,21 @@ pub enum Command {
         #[arg(long, default_value = "crates/bench/known-dispersion-misses.txt")]
         known_misses: PathBuf,
     },
+    /// Step latency for HIL budgets: each component's time per communication step (read
+    /// outputs, set inputs, fmi2DoStep) over STEPS steps of a steady turn (5.1) and of the
+    /// J-turn (5.4), extended mode: p50, p99, p99.9 and max, and each FMU's instructions per
+    /// step under callgrind; results/latency.md
+    Latency {
+        /// Steps per scenario and component (whole runs, back to back)
+        #[arg(long, default_value_t = 1_000_000)]
+        steps: usize,
+        /// Scenarios to measure (ids, file stems or paths)
+        #[arg(long, value_delimiter = ',', default_value = "5.1,5.4")]
+        scenarios: Vec<String>,
+        /// Skip the instruction counts (one run of each scenario under valgrind's callgrind)
+        #[arg(long)]
+        no_instructions: bool,
+    },
     /// List the scenario files
     List,
 }
@@ -171,6 +186,11 @@ fn main() -> ExitCode {
             mu_init,
             mirror,
         }) => commands::run_scenarios(common, names, &mode.modes(), *mu_init, *mirror),
+        Some(Command::Latency {
+            steps,
+            scenarios,
+            no_instructions,
+        }) => commands::latency(common, scenarios, *steps, !*no_instructions),
         Some(Command::List) => commands::list(common),
     };
     match result {
