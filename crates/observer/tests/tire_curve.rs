@@ -24,7 +24,9 @@ const MU: f64 = 0.3;
 
 fn near_limit(curve: TireCurve, mu_init: f64) -> Metrics {
     let base = Params::default();
-    let steer = steer_for_use_on(&base, TRUTH, MU, 0.9);
+    // 0.95 of the limit: with the declared car errors mu moves only on evidence that would
+    // make it informed, which 0.9 of the limit does not give even for this exact car
+    let steer = steer_for_use_on(&base, TRUTH, MU, 0.95);
     let mut sc = Scenario::new(ObserverMode::Extended, MU, steer, mu_init);
     sc.truth_tire = TRUTH;
     let rec = run(
