@@ -508,7 +508,7 @@ impl<'a> Runner<'a> {
             22 => {
                 let c = self.session_mut().c;
                 let kind = Fmi2StatusKind::from(b.u8() % 5);
-                let (mut r, mut i, mut bo, mut st, mut s0) = (0.0, 0, 0, std::ptr::null(), Fmi2Status::Ok);
+                let (mut r, mut i, mut bo, mut st, mut s0) = (0.0, 0, 0, std::ptr::null(), fmi2_import::Status(0));
                 let s = match b.u8() % 6 {
                     0 => unsafe { (self.api.get_real_status)(c, kind, &mut r) }.expect_known(),
                     1 => unsafe { (self.api.get_boolean_status)(c, kind, &mut bo) }.expect_known(),

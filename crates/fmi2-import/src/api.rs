@@ -96,7 +96,8 @@ pub struct Api {
         unsafe extern "C" fn(Fmi2Component, *const Fmi2Byte, usize, *mut Fmi2FmuState) -> Status,
     pub do_step: unsafe extern "C" fn(Fmi2Component, f64, f64, Fmi2Boolean) -> Status,
     pub cancel_step: unsafe extern "C" fn(Fmi2Component) -> Status,
-    pub get_status: unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Status) -> Status,
+    /// the out-parameter is read as the C int it is, like every returned status
+    pub get_status: unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Status) -> Status,
     pub get_real_status: unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut f64) -> Status,
     pub get_integer_status: unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Integer) -> Status,
     pub get_boolean_status: unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Boolean) -> Status,
@@ -156,7 +157,7 @@ macro_rules! linked_api {
             fn fmi2DeSerializeFMUstate(c: Fmi2Component, b: *const Fmi2Byte, n: usize, s: *mut Fmi2FmuState) -> Status;
             fn fmi2DoStep(c: Fmi2Component, t: f64, h: f64, no_prior: Fmi2Boolean) -> Status;
             fn fmi2CancelStep(c: Fmi2Component) -> Status;
-            fn fmi2GetStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2Status) -> Status;
+            fn fmi2GetStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Status) -> Status;
             fn fmi2GetRealStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut f64) -> Status;
             fn fmi2GetIntegerStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2Integer) -> Status;
             fn fmi2GetBooleanStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2Boolean) -> Status;
