@@ -54,6 +54,12 @@ pub fn measure(ssp: &Ssp, scenario: &Scenario, options: &Options, steps: usize) 
     let mut per_component: Vec<(String, Vec<u32>)> = Vec::new();
     while per_component.first().is_none_or(|(_, ns)| ns.len() < steps) {
         let outcome = run(ssp, scenario, &variant, options)?;
+        if outcome.timing.components.is_empty() {
+            return Err(Failure::Setup(format!(
+                "scenario {}: the system has no components",
+                scenario.id
+            )));
+        }
         if per_component.is_empty() {
             per_component = outcome
                 .timing
