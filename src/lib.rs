@@ -226,7 +226,7 @@ impl Model for VelocityFrictionObserver {
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, h_s: f64) -> Result<(), String> {
+    fn do_step(&mut self, values: &mut Values, _t_s: f64, h_s: f64) -> Result<(), String> {
         let run = self.running.as_mut().ok_or("the observer is not initialized")?;
         let raw = inputs_from(values);
         let (inputs, held) = if run.hold {

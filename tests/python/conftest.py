@@ -23,7 +23,7 @@ from fmpy.logging import addLoggerProxy
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 FMU_DIR = ROOT / "fmu"
 # Every FMU `cargo xtask fmu` packages; the contract suite runs over all of them.
-FMUS = ["VelocityFrictionObserver", "VehiclePlant"]
+FMUS = ["VelocityFrictionObserver", "VehiclePlant", "ScenarioDriver"]
 
 
 def fmu_path(name):
@@ -84,7 +84,12 @@ def plant_driver(t):
     return {"steeringWheelAngle": math.radians(80.0) * min(t / 1.0, 1.0), "mu_road": 0.85, "speedSetpoint": 22.22}
 
 
-DRIVERS = {"VelocityFrictionObserver": steady_turn_observer, "VehiclePlant": plant_driver}
+def no_inputs(t):
+    """The ScenarioDriver has no inputs: its parameters choose what it plays."""
+    return {}
+
+
+DRIVERS = {"VelocityFrictionObserver": steady_turn_observer, "VehiclePlant": plant_driver, "ScenarioDriver": no_inputs}
 
 
 class Harness:
@@ -119,6 +124,14 @@ class Harness:
     def variables(self, causality, type_="Real"):
         return [v for v in self.md.modelVariables if v.causality == causality and v.type == type_]
 
+    def inputs_or_skip(self, n):
+        """The first n Real inputs; a model with fewer (the ScenarioDriver has none) skips
+        the input checks, which its C-ABI suite covers for the inputs it does not have."""
+        inputs = self.variables("input")
+        if len(inputs) < n:
+            pytest.skip(f"{self.name} has {len(inputs)} Real inputs, the check needs {n}")
+        return inputs[:n]
+
     def initialized(self, **kw):
         fmu = self.instantiate(**kw)
         fmu.setupExperiment(startTime=0.0)
@@ -129,7 +142,8 @@ class Harness:
 
     def set_inputs(self, fmu, t):
         signals = self.drive(t)
-        fmu.setReal([self.vr(n) for n in signals], list(signals.values()))
+        if signals:
+            fmu.setReal([self.vr(n) for n in signals], list(signals.values()))
 
     def outputs(self, fmu):
         reals = self.variables("output")

@@ -119,7 +119,7 @@ def test_unknown_value_reference(harness):
 @pytest.mark.parametrize("bad", [float("nan"), float("inf"), float("-inf")])
 def test_non_finite_input_is_rejected_and_changes_nothing(harness, bad):
     fmu = harness.initialized()
-    inp = harness.variables("input")[0]
+    inp = harness.inputs_or_skip(1)[0]
     before = fmu.getReal([inp.valueReference])
     fmu.log.clear()
     with pytest.raises(FMICallException):
@@ -132,7 +132,7 @@ def test_non_finite_input_is_rejected_and_changes_nothing(harness, bad):
 
 def test_a_rejected_set_writes_nothing_at_all(harness):
     fmu = harness.initialized()
-    a, b = harness.variables("input")[:2]
+    a, b = harness.inputs_or_skip(2)
     before = fmu.getReal([a.valueReference, b.valueReference])
     with pytest.raises(FMICallException):
         fmu.setReal([a.valueReference, b.valueReference], [before[0] + 1.0, float("nan")])
@@ -208,12 +208,20 @@ def test_null_callbacks_gives_null(harness):
 
 def test_fixed_parameter_after_initialization(harness):
     fmu = harness.initialized()
-    param = [v for v in harness.variables("parameter") if v.variability == "fixed"][0]
-    before = fmu.getReal([param.valueReference])
-    with pytest.raises(FMICallException):
-        fmu.setReal([param.valueReference], [before[0] * 1.1])
+    fixed = [v for v in harness.md.modelVariables if v.causality == "parameter" and v.variability == "fixed"]
+    param = next((v for v in fixed if v.type == "Real"), fixed[0])
+    vr = [param.valueReference]
+    if param.type == "Real":
+        before = fmu.getReal(vr)
+        with pytest.raises(FMICallException):
+            fmu.setReal(vr, [before[0] * 1.1])
+        assert fmu.getReal(vr) == before
+    else:  # the ScenarioDriver's parameters are a String and a Boolean
+        before = fmu.getBoolean(vr) if param.type == "Boolean" else fmu.getString(vr)
+        with pytest.raises(FMICallException):
+            fmu.setBoolean(vr, [not before[0]]) if param.type == "Boolean" else fmu.setString(vr, ["5.1"])
+        assert (fmu.getBoolean(vr) if param.type == "Boolean" else fmu.getString(vr)) == before
     assert any(param.name in m and "fixed parameter" in m for m in fmu.log.errors())
-    assert fmu.getReal([param.valueReference]) == before
     fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.001)
     fmu.freeInstance()
 
@@ -231,7 +239,10 @@ def test_out_of_range_parameter_is_rejected_at_set_or_initialization(harness):
     fmu = harness.instantiate()
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
-    param = [v for v in harness.variables("parameter") if v.variability == "fixed"][0]
+    fixed = [v for v in harness.variables("parameter") if v.variability == "fixed"]
+    if not fixed:
+        pytest.skip(f"{harness.name} has no Real parameter (test_driver.py checks a bad scenario name)")
+    param = fixed[0]
     harness.set_inputs(fmu, 0.0)
     try:
         fmu.setReal([param.valueReference], [-1.0])
@@ -273,7 +284,7 @@ def test_debug_logging_categories(harness):
 def test_unsupported_functions_exist_and_fail_cleanly(harness):
     fmu = harness.initialized()
     with pytest.raises(FMICallException):
-        fmu.getDirectionalDerivative([harness.variables("output")[0].valueReference], [harness.variables("input")[0].valueReference], [1.0])
+        fmu.getDirectionalDerivative([harness.variables("output")[0].valueReference], [(harness.variables("input") or harness.variables("output"))[0].valueReference], [1.0])
     with pytest.raises(FMICallException):
         fmu.cancelStep()
     assert any("not supported" in m for m in fmu.log.errors())
@@ -374,12 +385,14 @@ def test_outputs_in_initialization_mode_are_computed_initial_values(harness):
     during = harness.outputs(fmu)
     fmu.exitInitializationMode()
     assert during == harness.outputs(fmu)
-    speed = "vx" if harness.name == "VehiclePlant" else "vx_est"
+    speed = {"VehiclePlant": "vx", "VelocityFrictionObserver": "vx_est", "ScenarioDriver": "speedSetpoint"}[harness.name]
     assert fmu.getReal([harness.vr(speed)])[0] == pytest.approx(22.2, abs=0.3)
     fmu.freeInstance()
 
 
 def test_a_step_longer_than_the_model_allows_is_a_bad_argument(harness):
+    if harness.name == "ScenarioDriver":
+        pytest.skip("the driver evaluates its signals at any time: no step is too long for it")
     fmu = harness.initialized()
     with pytest.raises(FMICallException):
         fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=1e12)

@@ -21,6 +21,11 @@ pub const FMUS: &[Fmu] = &[
         library: "libplant.so",
         description: "modelDescription/VehiclePlant.xml",
     },
+    Fmu {
+        package: "scenario-driver",
+        library: "libscenario_driver.so",
+        description: "modelDescription/ScenarioDriver.xml",
+    },
 ];
 
 pub struct Fmu {

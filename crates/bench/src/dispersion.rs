@@ -14,13 +14,13 @@
 
 use crate::metrics::{Metrics, ROLES, USE_BINS};
 use crate::runner::Run;
-use crate::scenario::Scenario;
 use crate::ssp::{System, Value};
 use crate::sweep::{Job, MU_INITS};
 use crate::variant::{Binding, Mode, OBSERVER, Variant};
 use rand::SeedableRng;
 use rand_chacha::ChaCha12Rng;
 use rand_distr::{Distribution, StandardNormal};
+use scenario::Scenario;
 
 pub const PLANT: &str = "Plant";
 

@@ -4,9 +4,9 @@
 
 use crate::master::Failure;
 use crate::runner::run;
-use crate::scenario::Scenario;
 use crate::ssp::Ssp;
 use crate::variant::{Options, Variant};
+use scenario::Scenario;
 
 /// Step-time percentiles of one component in one scenario, in ns.
 #[derive(Clone, Debug, PartialEq)]

@@ -2,8 +2,7 @@
 //! C API only, so any plant whose variables match the connections can be swapped in.
 //!
 //! Layers, each with one job: `ssp` reads the system, `importer` drives one FMU, `master`
-//! steps the coupled system and records it, `scenario` and `signal` say what the driver and
-//! road do, `variant` turns a scenario into an experiment, `metrics` scores a recording,
+//! steps the coupled system and records it, `variant` turns a scenario into an experiment, `metrics` scores a recording,
 //! `plot` and `report` show it, `runner` ties one run together.
 
 pub mod dispersion;
@@ -17,9 +16,7 @@ pub mod plot;
 pub mod record;
 pub mod report;
 pub mod runner;
-pub mod scenario;
 pub mod shortfalls;
-pub mod signal;
 pub mod ssp;
 pub mod sweep;
 pub mod variant;

@@ -2,7 +2,7 @@
 //! recording, by signal name, so a swapped-in plant only has to produce the same names.
 
 use crate::record::Recording;
-use crate::scenario::Scenario;
+use scenario::Scenario;
 
 /// The recorded signals the evaluation reads (bus names: `Component.variable`).
 pub struct Roles {

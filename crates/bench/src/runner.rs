@@ -3,9 +3,9 @@
 use crate::master::{Failure, Timing, simulate};
 use crate::metrics::{Metrics, evaluate};
 use crate::record::Recording;
-use crate::scenario::Scenario;
 use crate::ssp::Ssp;
 use crate::variant::{Options, Variant, experiment};
+use scenario::Scenario;
 use std::path::{Path, PathBuf};
 
 pub struct Run {

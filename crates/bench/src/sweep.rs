@@ -5,9 +5,9 @@
 use crate::master::Failure;
 use crate::metrics::ROLES;
 use crate::runner::{Run, run};
-use crate::scenario::Scenario;
 use crate::ssp::Ssp;
 use crate::variant::{Mode, Options, Variant};
+use scenario::Scenario;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 

@@ -4,8 +4,8 @@
 
 use crate::master::Experiment;
 use crate::metrics::ROLES;
-use crate::scenario::Scenario;
 use crate::ssp::{System, Value};
+use scenario::Scenario;
 use std::collections::BTreeMap;
 use std::fmt;
 

@@ -12,7 +12,7 @@ fn nominal(ssp: &bench::ssp::Ssp, name: &str) -> f64 {
         .iter()
         .rev()
         .find(|(n, _)| n == name)
-        .map(|(_, v)| v.as_f64())
+        .and_then(|(_, v)| v.as_f64())
         .expect("bound in the SSD")
 }
 

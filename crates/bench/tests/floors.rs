@@ -85,7 +85,7 @@ fn mirrored_turns_score_like_the_originals() {
         .filter(|s| {
             !s.parameters
                 .iter()
-                .any(|(_, name, v)| name == "noisePeakFraction" && v.as_f64() > 0.0)
+                .any(|(_, name, v)| name == "noisePeakFraction" && v.as_f64().is_some_and(|x| x > 0.0))
         })
         .collect();
     let jobs: Vec<_> = floor_jobs(&noiseless)

@@ -4,8 +4,8 @@
 mod common;
 
 use bench::master::{Experiment, Failure, simulate};
-use bench::signal::Signal;
 use bench::ssp::Value;
+use scenario::Signal;
 use std::collections::BTreeMap;
 
 fn experiment(stop_s: f64) -> Experiment {

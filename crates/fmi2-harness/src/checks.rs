@@ -68,7 +68,7 @@ pub fn no_heap_allocation_on_the_step_path(api: &Api, spec: &Spec) {
 
 /// The outputs (bits) after every step of a run of `steps` steps of `h_s`, instance `k`.
 pub fn trace(api: &Api, spec: &Spec, k: usize, steps: usize, h_s: f64) -> Vec<u64> {
-    let mut s = Session::initialized(api, spec.guid(), &format!("instance{k}"));
+    let mut s = Session::initialized_as(api, spec.guid(), &format!("instance{k}"), |s| (spec.configure)(s, k));
     let mut u = vec![0.0; spec.input_vrs.len()];
     let mut y = vec![0.0; spec.output_vrs.len()];
     let mut bits = Vec::with_capacity(steps * y.len());

@@ -59,9 +59,15 @@ impl<'a> Session<'a> {
 
     /// Instantiated, set up at t = 0 and initialized.
     pub fn initialized(api: &'a Api, guid: &str, name: &str) -> Self {
+        Self::initialized_as(api, guid, name, |_| {})
+    }
+
+    /// Instantiated, set up at t = 0, `configure`d (parameters) and initialized.
+    pub fn initialized_as(api: &'a Api, guid: &str, name: &str, configure: impl FnOnce(&mut Self)) -> Self {
         let mut s = Self::instantiate(api, guid, name, LoggerKind::Recording, false).expect("fmi2Instantiate");
         let st = s.setup_experiment(0.0, None);
         s.expect_ok(st, "fmi2SetupExperiment");
+        configure(&mut s);
         let st = s.enter_initialization_mode();
         s.expect_ok(st, "fmi2EnterInitializationMode");
         let st = s.exit_initialization_mode();
@@ -116,6 +122,12 @@ impl<'a> Session<'a> {
     pub fn get_boolean(&mut self, vrs: &[Vr], values: &mut [i32]) -> Fmi2Status {
         assert_eq!(vrs.len(), values.len());
         unsafe { (self.api.get_boolean)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) }.expect_known()
+    }
+    pub fn set_string(&mut self, vrs: &[Vr], values: &[&str]) -> Fmi2Status {
+        assert_eq!(vrs.len(), values.len());
+        let owned: Vec<CString> = values.iter().map(|v| CString::new(*v).expect("no NUL byte")).collect();
+        let pointers: Vec<*const std::ffi::c_char> = owned.iter().map(|c| c.as_ptr()).collect();
+        unsafe { (self.api.set_string)(self.c, vrs.as_ptr(), vrs.len(), pointers.as_ptr()) }.expect_known()
     }
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Fmi2Status {
         let owned: Vec<CString> = categories
@@ -181,6 +193,9 @@ pub struct Spec {
     /// Input value for (variable name, time, instance number): a signal that keeps the
     /// model busy (a turn for the vehicle models), so that results can differ.
     pub drive: fn(&str, f64, usize) -> f64,
+    /// Sets instance `k`'s parameters before initialization, for a model whose instances
+    /// differ by parameters rather than inputs (a driver with no inputs).
+    pub configure: fn(&mut Session, usize),
 }
 
 impl Spec {
@@ -200,7 +215,13 @@ impl Spec {
             outputs,
             info,
             drive,
+            configure: |_, _| {},
         }
+    }
+
+    /// The same spec, with `configure` setting instance `k`'s parameters.
+    pub fn configured(self, configure: fn(&mut Session, usize)) -> Spec {
+        Spec { configure, ..self }
     }
 
     /// The input vector at time `t_s` for instance `k`, clamped into the XML's bounds.

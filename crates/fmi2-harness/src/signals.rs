@@ -52,6 +52,11 @@ pub fn observer(name: &str, t_s: f64, k: usize) -> f64 {
     }
 }
 
+/// ScenarioDriver inputs: it has none; its parameters choose what it plays.
+pub fn driver(name: &str, _t_s: f64, _k: usize) -> f64 {
+    panic!("unexpected ScenarioDriver input {name}")
+}
+
 /// Trivial inputs: distinct ramps.
 pub fn trivial(name: &str, t_s: f64, k: usize) -> f64 {
     let i: f64 = name.trim_start_matches('u').parse().unwrap_or(0.0);

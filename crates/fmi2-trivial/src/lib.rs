@@ -43,7 +43,7 @@ impl Model for Trivial {
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, _h_s: f64) -> Result<(), String> {
+    fn do_step(&mut self, values: &mut Values, _t_s: f64, _h_s: f64) -> Result<(), String> {
         self.steps += 1;
         self.write_outputs(values);
         Ok(())

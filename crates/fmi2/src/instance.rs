@@ -362,18 +362,21 @@ impl<M: Model> Instance<M> {
             ));
         }
         self.reals_before_step.clone_from(&self.values.real);
-        let outcome = self.model.do_step(&mut self.values, h_s).and_then(|()| {
-            // Never hand back garbage silently: a model that produced a non-finite value
-            // has failed, whatever it said.
-            match first_non_finite_produced::<M>(&self.values) {
-                None => Ok(()),
-                Some(i) => Err(format!(
-                    "the model produced the non-finite value {} for {}; values rolled back to before the step",
-                    self.values.real[i],
-                    real_name::<M>(i)
-                )),
-            }
-        });
+        let outcome = self
+            .model
+            .do_step(&mut self.values, current_time_s, h_s)
+            .and_then(|()| {
+                // Never hand back garbage silently: a model that produced a non-finite value
+                // has failed, whatever it said.
+                match first_non_finite_produced::<M>(&self.values) {
+                    None => Ok(()),
+                    Some(i) => Err(format!(
+                        "the model produced the non-finite value {} for {}; values rolled back to before the step",
+                        self.values.real[i],
+                        real_name::<M>(i)
+                    )),
+                }
+            });
         if let Err(message) = outcome {
             // fmi2GetReal stays allowed in the error state: it must read the last good values.
             self.values.real.clone_from(&self.reals_before_step);

@@ -17,9 +17,11 @@ pub trait Model: Clone + Send + Sized + 'static {
     /// `values`, then write the initial outputs.
     fn exit_initialization(&mut self, values: &mut Values, start_time_s: f64) -> Result<(), String>;
 
-    /// fmi2DoStep: advance by `h_s` (> 0, finite, checked by the layer) with the inputs held
-    /// as they are in `values`, then write the outputs. Must not allocate.
-    fn do_step(&mut self, values: &mut Values, h_s: f64) -> Result<(), String>;
+    /// fmi2DoStep: advance from the communication point `t_s` by `h_s` (> 0, finite,
+    /// checked by the layer) with the inputs held as they are in `values`, then write the
+    /// outputs. `t_s` is the master's, so a model that plays a function of time meets the
+    /// master's clock exactly. Must not allocate.
+    fn do_step(&mut self, values: &mut Values, t_s: f64, h_s: f64) -> Result<(), String>;
 
     /// The longest communication step `do_step` accepts. The layer refuses a longer one
     /// as a bad argument, before the model sees it, so the instance stays usable.

@@ -131,7 +131,7 @@ impl Model for VehiclePlant {
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, h_s: f64) -> Result<(), String> {
+    fn do_step(&mut self, values: &mut Values, _t_s: f64, h_s: f64) -> Result<(), String> {
         let plant = self.plant.as_mut().ok_or("the plant is not initialized")?;
         plant.step(&inputs_from(values), h_s).map_err(|e| e.to_string())?;
         write_outputs(values, &plant.outputs());

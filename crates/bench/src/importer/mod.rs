@@ -250,6 +250,13 @@ impl Instance {
         self.check("fmi2GetBoolean", status)
     }
 
+    pub fn set_string(&mut self, vrs: &[u32], values: &[&std::ffi::CStr]) -> Result<(), CallError> {
+        assert_eq!(vrs.len(), values.len());
+        let pointers: Vec<*const std::ffi::c_char> = values.iter().map(|c| c.as_ptr()).collect();
+        let status = unsafe { (self.api().set_string)(self.component, vrs.as_ptr(), vrs.len(), pointers.as_ptr()) };
+        self.check("fmi2SetString", status)
+    }
+
     /// fmi2GetFMUstate + fmi2SerializeFMUstate + fmi2FreeFMUstate.
     pub fn serialize_state(&mut self) -> Result<Vec<u8>, CallError> {
         let mut state: *mut c_void = std::ptr::null_mut();

@@ -12,8 +12,8 @@ mod wiring;
 
 use crate::importer::{Fmu, Instance};
 use crate::record::Recording;
-use crate::signal::Signal;
 use crate::ssp::{Ssp, Value};
+use scenario::Signal;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -184,7 +184,7 @@ fn set_up<'a>(ssp: &Ssp, experiment: &'a Experiment) -> Result<Prepared<'a>, Str
             .map(|(n, v)| (n, v))
             .chain(overrides.map(|(_, n, v)| (n, v)))
         {
-            set_parameter(&mut instance, fmu, name, *value)
+            set_parameter(&mut instance, fmu, name, value)
                 .map_err(|e| format!("component \"{}\": {e}", component.name))?;
         }
         instance.enter_initialization_mode().map_err(fail)?;
@@ -285,17 +285,23 @@ fn sample_inputs(signals: &[Option<&Signal>], t: f64, bus: &mut [f64]) {
     }
 }
 
-fn set_parameter(instance: &mut Instance, fmu: &Fmu, name: &str, value: Value) -> Result<(), String> {
+fn set_parameter(instance: &mut Instance, fmu: &Fmu, name: &str, value: &Value) -> Result<(), String> {
     let (vr, kind) = fmu
         .variable(name)
         .ok_or(format!("{}.fmu has no parameter \"{name}\"", fmu.model_identifier))?;
     let result = match (kind, value) {
-        ("Real", v) => instance.set_real(&[vr], &[v.as_f64()]),
+        ("Real", Value::Real(x)) => instance.set_real(&[vr], &[*x]),
+        ("Real", Value::Integer(i)) => instance.set_real(&[vr], &[*i as f64]),
         ("Integer" | "Enumeration", Value::Integer(i)) => {
-            let i = i32::try_from(i).map_err(|_| format!("parameter \"{name}\" = {i} does not fit an FMI Integer"))?;
+            let i = i32::try_from(*i).map_err(|_| format!("parameter \"{name}\" = {i} does not fit an FMI Integer"))?;
             instance.set_integer(&[vr], &[i])
         }
-        ("Boolean", Value::Boolean(b)) => instance.set_boolean(&[vr], &[b]),
+        ("Boolean", Value::Boolean(b)) => instance.set_boolean(&[vr], &[*b]),
+        ("String", Value::String(text)) => {
+            let text = std::ffi::CString::new(text.as_str())
+                .map_err(|_| format!("parameter \"{name}\": a string with a NUL byte cannot be passed to an FMU"))?;
+            instance.set_string(&[vr], &[&text])
+        }
         (kind, value) => {
             return Err(format!(
                 "parameter \"{name}\" has FMI type {kind}; {value:?} does not fit it"

@@ -30,22 +30,7 @@ pub struct Connector {
     pub line: usize,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Value {
-    Real(f64),
-    Integer(i64),
-    Boolean(bool),
-}
-
-impl Value {
-    pub fn as_f64(self) -> f64 {
-        match self {
-            Value::Real(x) => x,
-            Value::Integer(i) => i as f64,
-            Value::Boolean(b) => f64::from(u8::from(b)),
-        }
-    }
-}
+pub use scenario::Value;
 
 #[derive(Clone, Debug)]
 pub struct Component {
@@ -99,7 +84,7 @@ impl System {
     pub fn bound(&self, component: &str, variable: &str) -> Option<f64> {
         self.component(component)
             .and_then(|c| c.parameters.iter().rev().find(|(n, _)| n == variable))
-            .map(|(_, v)| v.as_f64())
+            .and_then(|(_, v)| v.as_f64())
     }
 }
 
@@ -151,6 +136,7 @@ fn parameter_value(local: &str, attrs: &BTreeMap<String, String>, name: &str, li
             "false" | "0" => Ok(Value::Boolean(false)),
             _ => Err(bad()),
         },
+        "String" => Ok(Value::String(text.clone())),
         _ => Err(format!(
             "line {line}: parameter \"{name}\" has type {local}, which this master does not support"
         )),

@@ -26,8 +26,8 @@ pub fn scenario_dir() -> PathBuf {
     workspace().join("scenarios")
 }
 
-pub fn scenarios() -> Vec<bench::scenario::Scenario> {
-    bench::scenario::Scenario::load_dir(&scenario_dir()).expect("every scenario file parses")
+pub fn scenarios() -> Vec<scenario::Scenario> {
+    scenario::Scenario::load_dir(&scenario_dir()).expect("every scenario file parses")
 }
 
 pub fn temp_dir(name: &str) -> PathBuf {

@@ -2,9 +2,9 @@
 
 use crate::{Common, Failure};
 use bench::runner::{Run, run};
-use bench::scenario::Scenario;
 use bench::ssp::Ssp;
 use bench::variant::{Mode, Options, Variant};
+use scenario::Scenario;
 use std::path::PathBuf;
 
 fn parse_set(text: &str) -> Result<(String, String, bench::ssp::Value), String> {

@@ -3,8 +3,8 @@
 //! or percent; they are converted to SI here, once. Every error names the file, the line
 //! and the key.
 
+use crate::Value;
 use crate::signal::Signal;
-use crate::ssp::Value;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::ops::Range;
@@ -85,6 +85,7 @@ enum ParameterSpec {
     Boolean(bool),
     Integer(i64),
     Real(f64),
+    String(String),
     WithUnit { value: f64, unit: String },
 }
 
@@ -222,6 +223,7 @@ fn parameter(
         ParameterSpec::Boolean(b) => Value::Boolean(*b),
         ParameterSpec::Integer(i) => Value::Integer(*i),
         ParameterSpec::Real(x) => Value::Real(*x),
+        ParameterSpec::String(text) => Value::String(text.clone()),
         ParameterSpec::WithUnit { value, unit } => {
             let factor = unit_factor(unit).ok_or_else(|| {
                 source.error(
@@ -360,11 +362,9 @@ value = 72
                     .unwrap())
             )
         );
-        assert!(
-            s.parameters
-                .iter()
-                .any(|(c, v, x)| c == "Plant" && v == "initialSpeed" && (x.as_f64() - 20.0).abs() < 1e-12)
-        );
+        assert!(s.parameters.iter().any(|(c, v, x)| c == "Plant"
+            && v == "initialSpeed"
+            && x.as_f64().is_some_and(|x| (x - 20.0).abs() < 1e-12)));
     }
 
     #[test]
