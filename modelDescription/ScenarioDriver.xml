@@ -64,18 +64,22 @@
       <Real unit="N.m" min="0"/>
     </ScalarVariable>
     <!-- 5 -->
-    <ScalarVariable name="scenario" valueReference="200" causality="parameter" variability="fixed" description="The scenario to play: a built-in one by id or file name (5.1, 5.2, 5.3, 5.4, 5.5, brake-turn, low-speed, mu-step, sine, straight; or by file name, e.g. 5.4-j-turn), or the path of a scenario .toml file">
-      <String start="5.4"/>
+    <ScalarVariable name="scenarioNumber" valueReference="200" causality="parameter" variability="fixed" description="The built-in scenario to play: 1 = 5.1, 2 = 5.2, 3 = 5.3, 4 = 5.4, 5 = 5.5, 6 = brake-turn, 7 = low-speed, 8 = mu-step, 9 = sine, 10 = straight">
+      <Integer start="4" min="1" max="10"/>
     </ScalarVariable>
     <!-- 6 -->
-    <ScalarVariable name="mirror" valueReference="201" causality="parameter" variability="fixed" description="Play the scenario mirrored: the steering-wheel angle negated, a right turn for a left one">
-      <Boolean start="false"/>
+    <ScalarVariable name="scenarioFile" valueReference="201" causality="parameter" variability="fixed" description="The path (or file:// URI) of a scenario .toml file to play instead of the built-in one; empty: play scenarioNumber">
+      <String start=""/>
     </ScalarVariable>
     <!-- 7 -->
+    <ScalarVariable name="mirror" valueReference="202" causality="parameter" variability="fixed" description="Play the scenario mirrored: the steering-wheel angle negated, a right turn for a left one">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- 8 -->
     <ScalarVariable name="scenarioDuration" valueReference="300" causality="calculatedParameter" variability="fixed" description="How long the scenario runs: the stop time it is meant for">
       <Real unit="s"/>
     </ScalarVariable>
-    <!-- 8 -->
+    <!-- 9 -->
     <ScalarVariable name="scenarioOnset" valueReference="301" causality="calculatedParameter" variability="fixed" description="When the manoeuvre starts to excite the tires (or the road changes)">
       <Real unit="s"/>
     </ScalarVariable>
@@ -92,8 +96,8 @@
       <Unknown index="2"/>
       <Unknown index="3"/>
       <Unknown index="4"/>
-      <Unknown index="7"/>
       <Unknown index="8"/>
+      <Unknown index="9"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

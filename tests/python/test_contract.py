@@ -219,7 +219,7 @@ def test_fixed_parameter_after_initialization(harness):
     else:  # the ScenarioDriver's parameters are a String and a Boolean
         before = fmu.getBoolean(vr) if param.type == "Boolean" else fmu.getString(vr)
         with pytest.raises(FMICallException):
-            fmu.setBoolean(vr, [not before[0]]) if param.type == "Boolean" else fmu.setString(vr, ["5.1"])
+            fmu.setBoolean(vr, [not before[0]]) if param.type == "Boolean" else fmu.setString(vr, ["x.toml"])
         assert (fmu.getBoolean(vr) if param.type == "Boolean" else fmu.getString(vr)) == before
     assert any(param.name in m and "fixed parameter" in m for m in fmu.log.errors())
     fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.001)

@@ -6,13 +6,14 @@
 mod docs;
 mod package;
 mod run;
+mod system;
 
 use std::process::ExitCode;
 
 const USAGE: &str = "usage: cargo xtask <command>
 
 commands:
-  fmu     build both FMUs in release mode and write fmu/<modelIdentifier>.fmu
+  fmu     build every FMU in release mode: fmu/<modelIdentifier>.fmu and the system fmu/ObserverBench.ssp
   demo    package, then run the default co-simulation (paper's J-turn), print metrics, write the plot
   test    run every check CI runs: fmt, clippy, cargo test, packaging, the fmpy suite in .venv
   docs    regenerate the variable tables in README.md from modelDescription/*.xml";

@@ -49,12 +49,25 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
         let library = root.join("target/release").join(fmu.library);
         let path = out_dir.join(format!("{}.fmu", model.model_identifier()));
         write_archive(&model, &library, &path)?;
-        println!("wrote {} (GUID {})", path.display(), model.guid);
+        let size = std::fs::metadata(&path).map_or(0, |m| m.len());
+        let variables = model.variables.len();
+        println!(
+            "wrote {}: platforms linux64, {} kB, GUID {}, {variables} variables",
+            path.display(),
+            size.div_ceil(1024),
+            model.guid
+        );
         written.push(path);
     }
     let ssp = out_dir.join(SSP_NAME);
-    write_ssp(&root.join(SSD_SOURCE), &out_dir, &ssp)?;
-    println!("wrote {}", ssp.display());
+    let scenarios = scenario::Scenario::load_dir(&root.join("scenarios"))?;
+    write_ssp(&root.join(SSD_SOURCE), &out_dir, &scenarios, &ssp)?;
+    println!(
+        "wrote {}: {} components, {} scenario parameter files",
+        ssp.display(),
+        component_sources(&std::fs::read_to_string(root.join(SSD_SOURCE)).unwrap_or_default()).len(),
+        scenarios.iter().filter(|s| s.number.is_some()).count()
+    );
     written.push(ssp);
     Ok(written)
 }
@@ -64,8 +77,10 @@ const SSD_SOURCE: &str = "ssp/SystemStructure.ssd";
 const SSP_NAME: &str = "ObserverBench.ssp";
 
 /// SSP 1.0 archive: SystemStructure.ssd at the root, every FMU the SSD references under
-/// resources/. The FMUs are stored, not deflated again: they are zip files already.
-fn write_ssp(ssd_path: &Path, fmu_dir: &Path, path: &Path) -> Result<(), String> {
+/// resources/, a parameter file per scenario under resources/scenarios/ and
+/// documentation/index.html. The FMUs are stored, not deflated again: they are zip files
+/// already.
+fn write_ssp(ssd_path: &Path, fmu_dir: &Path, scenarios: &[scenario::Scenario], path: &Path) -> Result<(), String> {
     let ssd = std::fs::read_to_string(ssd_path).map_err(|e| format!("cannot read {}: {e}", ssd_path.display()))?;
     let mut entries = vec![(
         "SystemStructure.ssd".to_string(),
@@ -83,6 +98,20 @@ fn write_ssp(ssd_path: &Path, fmu_dir: &Path, path: &Path) -> Result<(), String>
     if entries.len() == 1 {
         return Err(format!("{} references no FMU", ssd_path.display()));
     }
+    for scenario in scenarios {
+        if let Some(ssv) = crate::system::ssv(scenario) {
+            entries.push((
+                crate::system::ssv_path(scenario),
+                ssv.into_bytes(),
+                CompressionMethod::Deflated,
+            ));
+        }
+    }
+    entries.push((
+        "documentation/index.html".into(),
+        crate::system::index_html(scenarios).into_bytes(),
+        CompressionMethod::Deflated,
+    ));
     let out = std::fs::File::create(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
     let mut zip = ZipWriter::new(out);
     for (name, bytes, method) in entries {

@@ -12,6 +12,10 @@ use std::fmt;
 /// The observer component's name in the SSD and its mode parameter (interface.md).
 pub const OBSERVER: &str = "Observer";
 
+/// The component that plays the scenario, when the system has one (the ScenarioDriver
+/// FMU); a system without it gets the scenario's signals on its inputs from the master.
+pub const DRIVER: &str = "Driver";
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Mode {
     Paper,
@@ -136,15 +140,30 @@ pub fn experiment(
     system: &System,
     options: &Options,
 ) -> Result<Experiment, String> {
-    let mut inputs = scenario.inputs.clone();
-    if variant.mirrored {
-        let steering = inputs.get_mut(ROLES.steering).ok_or(format!(
+    if variant.mirrored && !scenario.inputs.contains_key(ROLES.steering) {
+        return Err(format!(
             "scenario {} has no {} input to mirror",
             scenario.id, ROLES.steering
-        ))?;
-        *steering = steering.scaled(-1.0);
+        ));
     }
-    let mut parameters = scenario.parameters.clone();
+    let mut parameters = Vec::new();
+    let mut inputs = BTreeMap::new();
+    if system.component(DRIVER).is_some() {
+        // The driver reads the same file with the same code (crates/scenario).
+        let file = std::fs::canonicalize(&scenario.file).unwrap_or_else(|_| scenario.file.clone());
+        parameters.push((
+            DRIVER.into(),
+            "scenarioFile".into(),
+            Value::String(file.display().to_string()),
+        ));
+        parameters.push((DRIVER.into(), "mirror".into(), Value::Boolean(variant.mirrored)));
+    } else {
+        inputs = scenario.inputs.clone();
+        if let Some(steering) = inputs.get_mut(ROLES.steering).filter(|_| variant.mirrored) {
+            *steering = steering.scaled(-1.0);
+        }
+    }
+    parameters.extend(scenario.parameters.iter().cloned());
     parameters.push((
         OBSERVER.into(),
         "observerMode".into(),

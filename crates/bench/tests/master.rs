@@ -27,7 +27,7 @@ fn experiment(stop_s: f64) -> Experiment {
 
 #[test]
 fn the_same_experiment_gives_the_same_bits() {
-    let ssp = common::ssp();
+    let ssp = common::open_plant_ssp();
     let a = simulate(&ssp, &experiment(1.0)).unwrap().recording;
     let b = simulate(&ssp, &experiment(1.0)).unwrap().recording;
     assert_eq!(a.names, b.names);
@@ -42,7 +42,7 @@ fn the_same_experiment_gives_the_same_bits() {
 
 #[test]
 fn inputs_are_sampled_at_the_communication_points_and_outputs_recorded_there() {
-    let ssp = common::ssp();
+    let ssp = common::open_plant_ssp();
     let rec = simulate(&ssp, &experiment(0.6)).unwrap().recording;
     let steering = rec.require("steeringWheelAngle").unwrap();
     for (k, &t) in rec.time.iter().enumerate() {
@@ -63,7 +63,7 @@ fn inputs_are_sampled_at_the_communication_points_and_outputs_recorded_there() {
 
 #[test]
 fn an_input_the_experiment_does_not_play_keeps_its_start_value() {
-    let ssp = common::ssp();
+    let ssp = common::open_plant_ssp();
     let mut e = experiment(0.05);
     e.inputs.remove("mu_road");
     let rec = simulate(&ssp, &e).unwrap().recording;
@@ -75,7 +75,7 @@ fn an_input_the_experiment_does_not_play_keeps_its_start_value() {
 
 #[test]
 fn a_swapped_in_fmu_is_used_for_its_component() {
-    let ssp = common::ssp();
+    let ssp = common::open_plant_ssp();
     let packaged = common::workspace().join("fmu/VehiclePlant.fmu");
     let mut e = experiment(0.3);
     let reference = simulate(&ssp, &e).unwrap().recording;
@@ -105,7 +105,7 @@ fn a_swapped_in_fmu_is_used_for_its_component() {
 
 #[test]
 fn bad_experiments_are_refused_before_stepping() {
-    let ssp = common::ssp();
+    let ssp = common::open_plant_ssp();
     let mut e = experiment(0.0105);
     let Err(Failure::Setup(message)) = simulate(&ssp, &e) else {
         panic!("0.0105 s is not a whole number of 1 ms steps")
@@ -134,7 +134,7 @@ fn bad_experiments_are_refused_before_stepping() {
 
 #[test]
 fn a_plant_that_fails_mid_run_is_a_run_failure_naming_component_and_time() {
-    let ssp = common::ssp();
+    let ssp = common::open_plant_ssp();
     let mut e = experiment(0.2);
     // A non-finite road friction from 0.1 s: the plant must refuse it (interface.md: SI,
     // finite inputs), and the master must say who refused and when.
@@ -145,5 +145,64 @@ fn a_plant_that_fails_mid_run_is_a_run_failure_naming_component_and_time() {
     match simulate(&ssp, &e) {
         Err(Failure::Run(message)) => assert!(message.contains("component \"Plant\" at t = 0.1"), "{message}"),
         other => panic!("expected a run failure, got {:?}", other.err()),
+    }
+}
+
+/// The two ways of playing a scenario give the same signals: the ScenarioDriver FMU in the
+/// closed system (the packaged SSP), and the master itself on an open system's inputs.
+/// Not bit for bit: the driver evaluates at t_k + h (its communication point plus the
+/// step), the master at (k + 1) h, which can differ in the last bit of the time; a signal
+/// then differs by about 1e-16 of its size, and the plant behind it by as little.
+#[test]
+fn the_driver_fmu_and_the_master_play_a_scenario_alike() {
+    use bench::variant::{Mode, Options, Variant, experiment};
+    let (closed, open) = (common::ssp(), common::open_plant_ssp());
+    for scenario in common::scenarios() {
+        for mirrored in [false, true]
+            .into_iter()
+            .filter(|&m| !m || scenario.steers("steeringWheelAngle"))
+        {
+            let variant = Variant {
+                mirrored,
+                ..Variant::new(Mode::Extended)
+            };
+            let options = Options {
+                duration_s: Some(scenario.duration_s.min((scenario.onset_s + 2.0).ceil())),
+                ..Options::default()
+            };
+            let by_driver = simulate(
+                &closed,
+                &experiment(&scenario, &variant, &closed.system, &options).unwrap(),
+            )
+            .unwrap()
+            .recording;
+            let by_master = simulate(&open, &experiment(&scenario, &variant, &open.system, &options).unwrap())
+                .unwrap()
+                .recording;
+            let what = format!("{} {}", scenario.id, variant.label());
+            for signal in ["steeringWheelAngle", "mu_road", "speedSetpoint", "brakeTorqueCommand"] {
+                let (a, b) = (
+                    by_driver.require(&format!("Driver.{signal}")).unwrap(),
+                    by_master.require(signal).unwrap(),
+                );
+                let worst = a
+                    .iter()
+                    .zip(b)
+                    .map(|(x, y)| (x - y).abs() / x.abs().max(1.0))
+                    .fold(0.0, f64::max);
+                assert!(worst <= 1e-14, "{what}: {signal} differs by {worst} (relative)");
+            }
+            for output in ["Plant.vx", "Plant.ay", "Plant.mu"] {
+                let (a, b) = (by_driver.require(output).unwrap(), by_master.require(output).unwrap());
+                let worst = a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+                assert!(worst <= 1e-9, "{what}: {output} differs by {worst}");
+            }
+            if variant.mirrored {
+                assert!(
+                    by_driver.require("Plant.ay").unwrap().iter().any(|&ay| ay < -1.0),
+                    "{what} turns right"
+                );
+            }
+        }
     }
 }

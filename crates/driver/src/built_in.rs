@@ -1,4 +1,4 @@
-//! The scenarios compiled into the FMU, and how the `scenario` parameter picks one.
+//! The scenarios compiled into the FMU, and how the parameters pick one.
 
 use scenario::Scenario;
 use std::path::Path;
@@ -8,7 +8,7 @@ mod table {
 }
 
 /// Every built-in scenario, parsed. The build embeds the repository's files, which the
-/// scenario crate's tests parse too, so a failure here is a broken build, not bad input.
+/// tests below parse too, so a failure here is a broken build, not bad input.
 pub fn all() -> Vec<Scenario> {
     table::BUILT_IN
         .iter()
@@ -16,42 +16,31 @@ pub fn all() -> Vec<Scenario> {
         .collect()
 }
 
-/// The scenario a `scenario` parameter names: a built-in one by id ("5.4") or file stem
-/// ("5.4-j-turn"), else a scenario file by path ("my/turn.toml", or a file:// URI).
-pub fn choose(name: &str) -> Result<Scenario, String> {
-    let name = name.trim();
-    if name.is_empty() {
-        return Err(format!("the scenario parameter is empty; built in: {}", ids()));
+/// The scenario the parameters name: the file `scenario_file` (a path, or a file:// URI)
+/// when it is not empty, else the built-in scenario numbered `number`.
+pub fn choose(number: i32, scenario_file: &str) -> Result<Scenario, String> {
+    let file = scenario_file.trim();
+    if !file.is_empty() {
+        return Scenario::load(Path::new(file.strip_prefix("file://").unwrap_or(file)));
     }
-    if let Some((file, text)) = table::BUILT_IN
+    let built_in = all();
+    let listed = || {
+        built_in
+            .iter()
+            .map(|s| format!("{} = {}", s.number.unwrap_or(0), s.id))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    built_in
         .iter()
-        .find(|(file, text)| file.strip_suffix(".toml") == Some(name) || id_of(text) == Some(name))
-    {
-        return Scenario::parse(Path::new(file), text);
-    }
-    let path = name.strip_prefix("file://").unwrap_or(name);
-    if path.ends_with(".toml") {
-        return Scenario::load(Path::new(path));
-    }
-    Err(format!(
-        "no built-in scenario \"{name}\" (built in: {}), and it is not the path of a .toml scenario file",
-        ids()
-    ))
-}
-
-/// The id of a built-in scenario without parsing all of it (the line `id = "..."`).
-fn id_of(text: &str) -> Option<&str> {
-    text.lines()
-        .find_map(|line| line.trim().strip_prefix("id = "))
-        .map(|v| v.trim().trim_matches('"'))
-}
-
-fn ids() -> String {
-    table::BUILT_IN
-        .iter()
-        .filter_map(|(_, text)| id_of(text))
-        .collect::<Vec<_>>()
-        .join(", ")
+        .find(|s| s.number == Some(number))
+        .cloned()
+        .ok_or_else(|| {
+            format!(
+                "no built-in scenario has scenarioNumber {number} (built in: {})",
+                listed()
+            )
+        })
 }
 
 #[cfg(test)]
@@ -59,44 +48,58 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_scenario_file_is_built_in_and_found_by_id_and_name() {
+    fn every_scenario_file_is_built_in_under_its_own_number() {
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
         let on_disk = Scenario::load_dir(&dir).unwrap();
         assert_eq!(all().len(), on_disk.len());
+        let mut numbers: Vec<i32> = on_disk
+            .iter()
+            .map(|s| s.number.unwrap_or_else(|| panic!("{} has no number", s.file.display())))
+            .collect();
         for s in &on_disk {
-            assert_eq!(choose(&s.id).unwrap().inputs, s.inputs, "{}", s.id);
-            let stem = s.file.file_stem().unwrap().to_str().unwrap();
-            assert_eq!(choose(stem).unwrap().id, s.id);
-            assert_eq!(choose(s.file.to_str().unwrap()).unwrap().id, s.id);
+            let chosen = choose(s.number.unwrap(), "").unwrap();
+            assert_eq!((&chosen.id, &chosen.inputs), (&s.id, &s.inputs));
+            assert_eq!(choose(99, s.file.to_str().unwrap()).unwrap().id, s.id);
         }
+        numbers.sort();
+        numbers.dedup();
+        assert_eq!(numbers.len(), on_disk.len(), "two scenario files share a number");
     }
 
     #[test]
-    fn an_unknown_name_says_what_is_built_in() {
-        let e = choose("5.9").unwrap_err();
+    fn a_bad_choice_says_what_is_built_in() {
+        let e = choose(99, "").unwrap_err();
         assert!(
-            e.contains("\"5.9\"") && e.contains("5.4") && e.contains("mu-step"),
+            e.contains("99") && e.contains("4 = 5.4") && e.contains("8 = mu-step"),
             "{e}"
         );
-        let e = choose("/nowhere/turn.toml").unwrap_err();
+        let e = choose(4, "/nowhere/turn.toml").unwrap_err();
         assert!(e.contains("/nowhere/turn.toml"), "{e}");
-        assert!(choose(" ").unwrap_err().contains("empty"));
     }
 
     #[test]
-    fn the_xml_lists_exactly_the_built_in_ids() {
+    fn the_xml_lists_exactly_the_built_in_numbers() {
         let xml = include_str!("../../../modelDescription/ScenarioDriver.xml");
-        let description = xml
-            .split("name=\"scenario\"")
+        let variable = xml.split("name=\"scenarioNumber\"").nth(1).unwrap();
+        let description = variable
+            .split("description=\"")
             .nth(1)
-            .and_then(|rest| rest.split("description=\"").nth(1))
-            .and_then(|rest| rest.split('"').next())
+            .and_then(|r| r.split('"').next())
             .unwrap();
-        let listed = description.split('(').nth(1).and_then(|r| r.split(';').next()).unwrap();
+        let listed = description.split(": ").nth(1).unwrap();
+        let expected: Vec<String> = all()
+            .iter()
+            .map(|s| format!("{} = {}", s.number.unwrap(), s.id))
+            .collect();
         assert_eq!(
             listed,
-            ids(),
-            "update the scenario parameter's description in ScenarioDriver.xml"
+            expected.join(", "),
+            "update scenarioNumber's description in ScenarioDriver.xml"
+        );
+        let max = format!("max=\"{}\"", all().iter().filter_map(|s| s.number).max().unwrap());
+        assert!(
+            variable.split("</ScalarVariable>").next().unwrap().contains(&max),
+            "update scenarioNumber's {max}"
         );
     }
 }

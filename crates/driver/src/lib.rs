@@ -12,7 +12,7 @@ use scenario::{Scenario, Signal};
 pub mod md {
     include!(concat!(env!("OUT_DIR"), "/model_description.rs"));
 }
-use md::{boolean, real, string};
+use md::{boolean, integer, real, string};
 
 pub use built_in::{all as built_in_scenarios, choose as choose_scenario};
 
@@ -59,10 +59,10 @@ impl ScenarioDriver {
     }
 
     fn from_parameters(values: &Values) -> Result<(ScenarioDriver, Scenario), String> {
-        let name = values.string[string::SCENARIO]
+        let file = values.string[string::SCENARIOFILE]
             .to_str()
-            .map_err(|_| "the scenario parameter is not UTF-8".to_string())?;
-        let scenario = built_in::choose(name)?;
+            .map_err(|_| "scenarioFile is not UTF-8".to_string())?;
+        let scenario = built_in::choose(values.integer[integer::SCENARIONUMBER], file)?;
         let driver = ScenarioDriver::new(&scenario, values.boolean[boolean::MIRROR])?;
         Ok((driver, scenario))
     }
@@ -136,7 +136,7 @@ mod tests {
 
     #[test]
     fn mirroring_negates_the_steering_only() {
-        let scenario = choose_scenario("5.4").unwrap();
+        let scenario = choose_scenario(4, "").unwrap();
         let (plain, mirrored) = (
             ScenarioDriver::new(&scenario, false).unwrap(),
             ScenarioDriver::new(&scenario, true).unwrap(),

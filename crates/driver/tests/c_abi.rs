@@ -10,9 +10,10 @@ fmi2_harness::c_abi_suite!(
 
 /// Instance k plays its own scenario (they differ within the first 3 s), odd ones mirrored.
 fn play_scenario_k(s: &mut fmi2_harness::Session, k: usize) {
-    const IDS: [&str; 8] = ["5.1", "5.2", "5.3", "5.4", "brake-turn", "low-speed", "mu-step", "sine"];
-    let st = s.set_string(&[scenario_driver::md::vr::SCENARIO], &[IDS[k % IDS.len()]]);
-    s.expect_ok(st, "fmi2SetString(scenario)");
+    // 1-4: 5.1-5.4, 6-9: brake-turn, low-speed, mu-step, sine
+    let number = [1, 2, 3, 4, 6, 7, 8, 9][k % 8];
+    let st = s.set_integer(&[scenario_driver::md::vr::SCENARIONUMBER], &[number]);
+    s.expect_ok(st, "fmi2SetInteger(scenarioNumber)");
     let st = s.set_boolean(&[scenario_driver::md::vr::MIRROR], &[i32::from(k % 2 == 1)]);
     s.expect_ok(st, "fmi2SetBoolean(mirror)");
 }

@@ -24,6 +24,9 @@ pub struct PaperFigure {
 #[derive(Clone, Debug)]
 pub struct Scenario {
     pub id: String,
+    /// The ScenarioDriver FMU's `scenarioNumber` of a built-in scenario: stable, unique,
+    /// and an Integer, which every SSP tool can bind (not all of them bind a String).
+    pub number: Option<i32>,
     pub title: String,
     pub file: PathBuf,
     pub duration_s: f64,
@@ -44,6 +47,7 @@ pub struct Scenario {
 #[serde(deny_unknown_fields)]
 struct File {
     id: String,
+    number: Option<Spanned<i32>>,
     title: String,
     duration: Spanned<f64>,
     onset: Spanned<f64>,
@@ -267,8 +271,12 @@ impl Scenario {
             .iter()
             .map(|(key, spec)| parameter(&source, key, spec))
             .collect::<Result<Vec<_>, _>>()?;
+        if let Some(number) = raw.number.as_ref().filter(|n| *n.get_ref() < 1) {
+            return Err(source.error(&number.span(), "number", "must be a whole number >= 1"));
+        }
         Ok(Scenario {
             id: raw.id,
+            number: raw.number.map(Spanned::into_inner),
             title: raw.title,
             file: file.to_path_buf(),
             duration_s: raw.duration.into_inner(),

@@ -22,6 +22,58 @@ pub fn ssp() -> Ssp {
     Ssp::open(&ssp_path()).expect("the packaged SSP opens")
 }
 
+/// A system with open inputs, as a user's own SSD may have: the packaged VehiclePlant
+/// alone, its four driver and road inputs fed from the system's connectors, which the
+/// master plays. Written once per test process.
+pub fn open_plant_ssp() -> Ssp {
+    let path = std::env::temp_dir().join(format!("bench-open-plant-{}.ssp", std::process::id()));
+    if !path.exists() {
+        let inputs = ["steeringWheelAngle", "mu_road", "speedSetpoint", "brakeTorqueCommand"];
+        let connector = |name: &str, kind: &str| {
+            format!(r#"<ssd:Connector name="{name}" kind="{kind}"><ssc:Real/></ssd:Connector>"#)
+        };
+        let system: String = inputs.iter().map(|n| connector(n, "input")).collect();
+        let plant: String = inputs
+            .iter()
+            .map(|n| connector(n, "input"))
+            .chain(["mu", "vx", "ay", "delta_fl"].iter().map(|n| connector(n, "output")))
+            .collect();
+        let connections: String = inputs
+            .iter()
+            .map(|n| format!(r#"<ssd:Connection startConnector="{n}" endElement="Plant" endConnector="{n}"/>"#))
+            .collect();
+        let ssd = format!(
+            r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="OpenPlant">
+  <ssd:System name="OpenPlant">
+    <ssd:Connectors>{system}</ssd:Connectors>
+    <ssd:Elements>
+      <ssd:Component name="Plant" source="resources/VehiclePlant.fmu" type="application/x-fmu-sharedlibrary">
+        <ssd:Connectors>{plant}</ssd:Connectors>
+      </ssd:Component>
+    </ssd:Elements>
+    <ssd:Connections>{connections}</ssd:Connections>
+  </ssd:System>
+</ssd:SystemStructureDescription>"#
+        );
+        let fmu = std::fs::read(workspace().join("fmu/VehiclePlant.fmu")).expect("run `cargo xtask fmu` first");
+        let partial = path.with_extension(format!("partial-{:?}", std::thread::current().id()));
+        let mut zip = zip::ZipWriter::new(std::fs::File::create(&partial).expect("temp file"));
+        let options = zip::write::SimpleFileOptions::default();
+        for (name, bytes) in [
+            ("SystemStructure.ssd", ssd.into_bytes()),
+            ("resources/VehiclePlant.fmu", fmu),
+        ] {
+            zip.start_file(name, options).expect("zip entry");
+            std::io::Write::write_all(&mut zip, &bytes).expect("zip write");
+        }
+        zip.finish().expect("zip");
+        // Tests of one process may race here: the rename makes the archive appear whole.
+        std::fs::rename(&partial, &path).expect("rename");
+    }
+    Ssp::open(&path).expect("the open-plant SSP opens")
+}
+
 pub fn scenario_dir() -> PathBuf {
     workspace().join("scenarios")
 }
