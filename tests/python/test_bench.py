@@ -2,17 +2,17 @@
 independent Python master built on fmpy's FMU2Slave reproduces the Rust master's runs.
 
 Why a second master: fmpy 0.3.32's simulate_ssp runs the archive, but with other rules
-than ours (checked below): it ignores the SSD's ParameterBindings, starts every connector
-at 0 (the plant sees mu_road = 0 and the observer all-zero sensors in the first step),
-applies the system inputs one step late, and accumulates time by repeated addition. Those
-are legitimate master choices, not bugs, but they cannot agree with the Rust run to 1e-9.
-The master below follows the Rust master's documented rules (crates/bench/src/master):
-SSD bindings, then scenario parameters, then the variant's; inputs set in initialization
-mode; Jacobi exchange at t_k = k h; every output recorded at t_k before stepping.
+than ours (measured below): it applies only the parameters passed to it, not the SSD's
+bindings, starts every connector at 0 (the plant sees mu_road = 0 and the observer
+all-zero sensors in the first step), and stamps a row t_k with the values after the step
+from t_k. Those are legitimate master choices, not bugs, but they cannot agree with the
+Rust run to 1e-9. The master below follows the Rust master's documented rules
+(crates/bench/src/master): SSD bindings, then scenario parameters, then the variant's;
+connections propagated once in initialization mode; Jacobi exchange at t_k = k h; every
+output recorded at t_k before stepping.
 """
 
 import csv
-import math
 import pathlib
 import shutil
 import subprocess
@@ -23,15 +23,15 @@ import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 from fmpy.ssp.simulation import simulate_ssp
-from fmpy.ssp.ssd import read_ssd
+from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd, read_ssv
+
+from conftest import UNITS
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SSP = ROOT / "fmu" / "ObserverBench.ssp"
 BENCH = ROOT / "target" / "release" / "bench"
 SCENARIOS = ROOT / "scenarios"
 
-# crates/bench/src/scenario.rs UNITS: the same factors, so conversions give the same bits.
-UNITS = {"1": 1.0, "rad": 1.0, "deg": math.pi / 180.0, "m/s": 1.0, "km/h": 1.0 / 3.6, "%": 0.01, "N.m": 1.0, "s": 1.0}
 MODES = {"paper": 1, "extended": 2}
 
 
@@ -47,32 +47,6 @@ def bench_binary():
     if not BENCH.exists():
         pytest.fail(f"{BENCH} is missing: run `cargo build -p bench --release` (cargo xtask test does)")
     return BENCH
-
-
-def signal(spec, sign=1.0):
-    """The scenario input as a function of time (crates/bench/src/signal.rs, same arithmetic)."""
-    factor = UNITS[spec.get("unit", "1")]
-    if "value" in spec:
-        v = spec["value"] * factor * sign
-        return lambda t: v
-    if "points" in spec:
-        pts = [(float(t), float(v) * factor * sign) for t, v in spec["points"]]
-
-        def points(t):
-            if t <= pts[0][0]:
-                return pts[0][1]
-            for (t0, v0), (t1, v1) in zip(pts, pts[1:]):
-                if t <= t1:
-                    return v0 + (v1 - v0) * (t - t0) / (t1 - t0)
-            return pts[-1][1]
-
-        return points
-    s = spec["sine"]
-    offset = s.get("offset", 0.0) * factor * sign
-    amplitude = s["amplitude"] * factor * sign
-    f, start, cycles = s["frequency"], s["start"], s["cycles"]
-    end = start + cycles / f
-    return lambda t: offset if t < start or t > end else offset + amplitude * math.sin(2.0 * math.pi * f * (t - start))
 
 
 def scenario_parameters(scenario):
@@ -113,6 +87,8 @@ class Member:
             self.fmu.setInteger([v.valueReference], [int(value)])
         elif v.type == "Boolean":
             self.fmu.setBoolean([v.valueReference], [bool(value)])
+        elif v.type == "String":
+            self.fmu.setString([v.valueReference], [str(value)])
         else:
             raise ValueError(f"{self.name}.{name}: unsupported type {v.type}")
 
@@ -143,18 +119,13 @@ def python_master(ssp_path, scenario_file, mode, duration, step=1e-3, mu_init=No
     ssd = read_ssd(str(ssp_path))  # validates against the SSP 1.0 schema
     unzipdir = pathlib.Path(extract(str(ssp_path)))
     system = ssd.system
-    signals = {}
-    for name, spec in scenario["inputs"].items():
-        signals[name] = signal(spec, -1.0 if mirror and name == "steeringWheelAngle" else 1.0)
+    assert not system.connectors, "the bench system is closed: the Driver plays the scenario"
     members = [Member(c, unzipdir, duration) for c in system.elements]
     by_name = {m.name: m for m in members}
     for c in system.connections:
-        # A system input the scenario does not play leaves the FMU's start value alone.
-        if c.startElement is None and c.startConnector not in signals:
-            continue
-        key = c.startConnector if c.startElement is None else f"{c.startElement}.{c.startConnector}"
-        by_name[c.endElement].inputs[c.endConnector] = key
-    overrides = scenario_parameters(scenario) + [("Observer", "observerMode", MODES[mode])]
+        by_name[c.endElement].inputs[c.endConnector] = f"{c.startElement}.{c.startConnector}"
+    overrides = [("Driver", "scenarioFile", str(scenario_file.resolve())), ("Driver", "mirror", mirror)]
+    overrides += scenario_parameters(scenario) + [("Observer", "observerMode", MODES[mode])]
     if mu_init is not None:
         overrides.append(("Observer", "mu_init", mu_init))
     for element, member in zip(system.elements, members):
@@ -168,15 +139,7 @@ def python_master(ssp_path, scenario_file, mode, duration, step=1e-3, mu_init=No
                 member.set(name, value)
         member.fmu.enterInitializationMode()
 
-    system_inputs = [c.name for c in system.connectors if c.kind == "input"]
-    # An unplayed system input records the start value of the first FMU input it drives.
-    bus = {name: 0.0 for name in system_inputs}
-    for c in reversed(system.connections):
-        if c.startElement is None and c.startConnector in bus:
-            start = by_name[c.endElement].vars[c.endConnector].start
-            bus[c.startConnector] = float(start) if start is not None else 0.0
-    for name, f in signals.items():
-        bus[name] = f(0.0)
+    bus = {}
     for m in members:
         m.read(bus)
     for m in members:
@@ -185,11 +148,9 @@ def python_master(ssp_path, scenario_file, mode, duration, step=1e-3, mu_init=No
 
     steps = round(duration / step)
     rows = []
-    columns = ["time"] + system_inputs + [f"{m.name}.{o}" for m in members for o in m.outputs]
+    columns = ["time"] + [f"{m.name}.{o}" for m in members for o in m.outputs]
     for k in range(steps + 1):
         t = k * step
-        for name, f in signals.items():
-            bus[name] = f(t)
         for m in members:
             m.read(bus)
         rows.append([t] + [bus[c] for c in columns[1:]])
@@ -205,9 +166,9 @@ def python_master(ssp_path, scenario_file, mode, duration, step=1e-3, mu_init=No
     return {name: data[:, i] for i, name in enumerate(columns)}
 
 
-def rust_run(bench, tmp, scenario_file, mode, duration, mu_init=None, mirror=False):
+def rust_run(bench, tmp, scenario_file, mode, duration, mu_init=None, mirror=False, extra=()):
     args = [str(bench), "run", str(scenario_file), "--mode", mode, "--duration", str(duration), "--no-plot"]
-    args += ["--out", str(tmp), "--ssp", str(SSP)]
+    args += ["--out", str(tmp), "--ssp", str(SSP), *extra]
     if mu_init is not None:
         args += ["--mu-init", str(mu_init)]
     if mirror:
@@ -248,22 +209,91 @@ def test_python_and_rust_masters_agree(ssp, bench_binary, tmp_path, file, mode, 
     assert np.max(np.abs(rust["Observer.vy_est"])) > 0.05
 
 
-def test_fmpy_validates_and_simulates_the_ssp(ssp):
-    """fmpy's own SSP support: the SSD passes the SSP 1.0 schema, and simulate_ssp couples the
-    two FMUs through it; its differing master rules (module docstring) show at the start."""
+def ssd_bindings(ssp):
+    """The SSD's component bindings as one fmpy ParameterSet with prefixed names, plus the
+    parameter files given: fmpy's simulate_ssp applies only its parameter_set argument."""
+    merged = ParameterSet(name="bindings")
+    merged.parameters = []
+    for element in read_ssd(str(ssp)).system.elements:
+        for binding in element.parameterBindings:
+            for values in binding.parameterValues:
+                merged.parameters += [
+                    Parameter(name=f"{element.name}.{p.name}", type=p.type, value=p.value) for p in values.parameters
+                ]
+    return merged
+
+
+def scenario_ssv(ssp, scenario_id):
+    return read_ssv(str(ssp), resource=f"resources/scenarios/{scenario_id}.ssv")
+
+
+def test_fmpy_validates_and_runs_the_closed_ssp(ssp, bench_binary, tmp_path):
+    """fmpy's own SSP support on the archive as shipped: schema-valid, closed (nothing left
+    unconnected), the default scenario (the J-turn) from start to stop. fmpy's master
+    differs from ours in two ways, both measured here: its connectors start at 0 (the plant's
+    first step sees mu_road = 0), and the row it stamps t_k holds the values after the step
+    from t_k, i.e. our row k + 1."""
     ssd = read_ssd(str(ssp), validate=True)
-    assert [e.name for e in ssd.system.elements] == ["Plant", "Observer"]
-    result = simulate_ssp(
-        str(ssp),
-        stop_time=1.0,
-        step_size=1e-3,
-        input={"steeringWheelAngle": lambda t: 0.0, "mu_road": lambda t: 0.85, "speedSetpoint": lambda t: 80 / 3.6},
-    )
-    assert len(result) == 1000
+    assert [e.name for e in ssd.system.elements] == ["Driver", "Plant", "Observer"]
+    assert not ssd.system.connectors
+    result = simulate_ssp(str(ssp), stop_time=10.0, step_size=1e-3, parameter_set=ssd_bindings(ssp))
     for name in result.dtype.names:
         assert np.all(np.isfinite(result[name].astype(float))), name
-    # Zero-initialized connectors: the plant's first step sees mu_road = 0 ...
-    assert result["Plant.mu"][0] == 0.0 and result["Plant.mu"][-1] == 0.85
-    # ... and still the coupled system drives straight and the observer tracks vx.
-    assert abs(result["Plant.vx"][-1] - 80 / 3.6) < 0.05
-    assert abs(result["Observer.vx_est"][-1] - result["Plant.vx"][-1]) < 1.0
+    assert result["Plant.mu"][0] == 0.0 and np.all(result["Plant.mu"][1:] == 0.85)
+    assert abs(result["Plant.vx"][0] - 22.2) < 0.05
+    assert abs(result["Observer.mu_est"][-1] - 0.5) > 0.2  # moved off mu_init towards 0.85
+    rust = rust_run(bench_binary, tmp_path, SCENARIOS / "5.4-j-turn.toml", "extended", 10.0)
+    # Measured: Plant.vx 1.6e-4 m/s, Plant.vy 8e-6 m/s, mu_lower 1.2e-5, mu_est at the end 0.004.
+    for name, tolerance in [("Plant.vx", 1e-3), ("Plant.vy", 1e-4), ("Observer.mu_lower", 1e-4), ("Observer.mu_est", None)]:
+        diff = np.max(np.abs(result[name][:-1] - rust[name][1:]))
+        print(f"fmpy vs bench, J-turn 10 s: max |diff| {name} = {diff:.3g}")  # docs/ssp.md
+        assert tolerance is None or diff < tolerance, f"{name}: fmpy and the bench differ by {diff}"
+    assert abs(result["Observer.mu_est"][-1] - rust["Observer.mu_est"][-1]) < 0.02
+
+
+def test_fmpy_runs_another_scenario_from_its_parameter_file(ssp):
+    """The per-scenario SSV switches the driver (an Integer: fmpy 0.3.32 sets no String
+    parameter) and sets what the scenario changes in the plant."""
+    parameters = ssd_bindings(ssp)
+    parameters.parameters += scenario_ssv(ssp, "5.3").parameters
+    result = simulate_ssp(str(ssp), stop_time=2.0, step_size=1e-3, parameter_set=parameters)
+    assert np.all(result["Driver.mu_road"] == 0.3) and result["Plant.mu"][-1] == 0.3
+    assert abs(result["Plant.vx"][0] - 90 / 3.6) < 0.05  # the scenario's initialSpeed, 90 km/h
+
+
+def test_the_ssd_follows_omsimulator_rules(ssp):
+    """OMSimulator has no offline install here, so its published SSD import rules are checked
+    instead (OMSimulator 3.0, src/OMSimulatorLib: Model.cpp, System.cpp, ComponentFMUCS.cpp,
+    Values.cpp): a master annotation with a description on the System; below the root only
+    System, Units, Enumerations and DefaultExperiment; below a component only Connectors,
+    ElementGeometry and ParameterBindings; names matching [a-zA-Z][a-zA-Z0-9_-]*; no ssv:String
+    in a binding (it is not imported)."""
+    import re
+    import zipfile
+
+    from lxml import etree
+
+    ns = {
+        "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+        "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
+        "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
+        "oms": "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd",
+    }
+    with zipfile.ZipFile(ssp) as archive:
+        root = etree.fromstring(archive.read("SystemStructure.ssd"))
+        names = set(archive.namelist())
+    local = lambda e: etree.QName(e).localname  # noqa: E731
+    elements = [e for e in root if isinstance(e.tag, str)]
+    assert {local(e) for e in elements} <= {"System", "Units", "Enumerations", "DefaultExperiment"}
+    name_rule = re.compile(r"^[a-zA-Z][a-zA-Z0-9_-]*$")
+    system = root.find("ssd:System", ns)
+    assert name_rule.match(root.get("name")) and name_rule.match(system.get("name"))
+    master = system.find("ssd:Annotations/ssc:Annotation[@type='org.openmodelica']/oms:Annotations/oms:SimulationInformation/oms:FixedStepMaster", ns)
+    assert master is not None and master.get("description") and float(master.get("stepSize")) == 1e-3
+    for component in system.findall("ssd:Elements/ssd:Component", ns):
+        assert name_rule.match(component.get("name"))
+        assert {local(e) for e in component if isinstance(e.tag, str)} <= {"Connectors", "ElementGeometry", "ParameterBindings"}
+        assert component.get("source") in names
+        assert not component.findall(".//ssv:String", ns), f"{component.get('name')} binds a String"
+    for connection in system.findall("ssd:Connections/ssd:Connection", ns):
+        assert connection.get("startElement") and connection.get("endElement"), "libcosim needs both ends"

@@ -216,11 +216,12 @@ def test_fixed_parameter_after_initialization(harness):
         with pytest.raises(FMICallException):
             fmu.setReal(vr, [before[0] * 1.1])
         assert fmu.getReal(vr) == before
-    else:  # the ScenarioDriver's parameters are a String and a Boolean
-        before = fmu.getBoolean(vr) if param.type == "Boolean" else fmu.getString(vr)
+    else:  # the ScenarioDriver's parameters are an Integer, a String and a Boolean
+        assert param.type == "Integer", param.type
+        before = fmu.getInteger(vr)
         with pytest.raises(FMICallException):
-            fmu.setBoolean(vr, [not before[0]]) if param.type == "Boolean" else fmu.setString(vr, ["x.toml"])
-        assert (fmu.getBoolean(vr) if param.type == "Boolean" else fmu.getString(vr)) == before
+            fmu.setInteger(vr, [before[0] + 1])
+        assert fmu.getInteger(vr) == before
     assert any(param.name in m and "fixed parameter" in m for m in fmu.log.errors())
     fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.001)
     fmu.freeInstance()

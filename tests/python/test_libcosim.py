@@ -3,6 +3,8 @@ loads each FMU, and couples plant and observer by name the way a co-simulation b
 
 import math
 
+import numpy as np
+
 import pytest
 
 from conftest import FMUS, SENSORS, fmu_path
@@ -54,3 +56,62 @@ def test_plant_and_observer_coupled_in_libcosim():
     assert abs(vx_est - vx) < 0.3
     assert abs(vy_est - vy) < 0.5
     assert lower <= mu <= upper
+
+
+def cosim_ssp_run(ssp, names, seconds, initial=()):
+    """Runs fmu/ObserverBench.ssp in libcosim from its own SSD; `initial` = (component,
+    variable, value) set before the start. Returns {"Component.variable": np.array} per step."""
+    execution = CosimExecution.from_ssp_file(ssp_path=str(ssp), step_size=NS // 1000)
+    refs = {}
+    for name in set(names) | {f"{c}.{v}" for c, v, _ in initial}:
+        component, variable = name.split(".", 1)
+        index = execution.slave_index_from_instance_name(component)
+        by_name = {v.name.decode(): v.reference for v in execution.slave_variables(slave_index=index)}
+        refs[name] = (index, by_name[variable])
+    for component, variable, value in initial:
+        index, ref = refs[f"{component}.{variable}"]
+        if isinstance(value, int):
+            execution.integer_initial_value(slave_index=index, variable_reference=ref, value=value)
+        else:
+            execution.real_initial_value(slave_index=index, variable_reference=ref, value=value)
+    last = CosimObserver.create_last_value()
+    execution.add_observer(observer=last)
+    rows = []
+    for _ in range(round(seconds * 1000)):
+        assert execution.step(step_count=1)
+        rows.append([last.last_real_values(slave_index=refs[n][0], variable_references=[refs[n][1]])[0] for n in names])
+    data = np.array(rows)
+    return {n: data[:, i] for i, n in enumerate(names)}
+
+
+def test_libcosim_runs_the_closed_ssp_as_the_bench_does(tmp_path):
+    """libcosim reads the SSD itself (its bindings, its OSP step annotation) and runs the
+    default scenario. Its master is ours (connections propagated in initialization, Jacobi
+    steps), so the runs agree to rounding once the one binding libcosim cannot apply is
+    matched: it does not load FMI 2.0 Enumeration variables, so the observer's tireCurve
+    stays at its default (1, the paper's curve); measured difference 1e-13."""
+    from test_bench import BENCH, SCENARIOS, SSP, rust_run
+
+    names = ["Plant.vx", "Plant.vy", "Plant.mu", "Observer.mu_est", "Observer.vy_est", "Observer.mu_lower", "Observer.mu_upper"]
+    cosim = cosim_ssp_run(SSP, names, 10.0)
+    assert np.all(cosim["Plant.mu"] == 0.85)
+    assert abs(cosim["Plant.vx"][0] - 22.2) < 0.05
+    assert abs(cosim["Observer.mu_est"][-1] - 0.5) > 0.2
+    rust = rust_run(BENCH, tmp_path, SCENARIOS / "5.4-j-turn.toml", "extended", 10.0, extra=["--set", "Observer.tireCurve=1"])
+    for name in names:
+        diff = np.max(np.abs(cosim[name] - rust[name][1:]))
+        print(f"libcosim vs bench, J-turn 10 s: max |diff| {name} = {diff:.3g}")  # docs/ssp.md
+        assert diff < 1e-9, f"{name}: libcosim and the bench differ by {diff}"
+
+
+def test_libcosim_runs_another_scenario_from_its_parameter_file():
+    """The scenario SSV's values, set as initial values: the driver plays 5.3 (mu 0.3)."""
+    from fmpy.ssp.ssd import read_ssv
+    from test_bench import SSP
+
+    initial = []
+    for p in read_ssv(str(SSP), resource="resources/scenarios/5.3.ssv").parameters:
+        component, variable = p.name.split(".", 1)
+        initial.append((component, variable, int(p.value) if p.type == "Integer" else float(p.value)))
+    run = cosim_ssp_run(SSP, ["Driver.mu_road", "Plant.mu", "Plant.vx"], 1.0, initial)
+    assert np.all(run["Driver.mu_road"] == 0.3) and run["Plant.mu"][-1] == 0.3

@@ -18,7 +18,7 @@ pub struct Roles {
     pub mu_lower: &'static str,
     pub mu_upper: &'static str,
     pub mu_informed: &'static str,
-    /// The system input a mirrored run negates.
+    /// The scenario input a mirrored run negates.
     pub steering: &'static str,
 }
 

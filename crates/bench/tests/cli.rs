@@ -109,7 +109,7 @@ fn a_short_run_writes_csv_and_png_and_prints_metrics() {
     let header = csv.lines().next().unwrap();
     for column in [
         "time",
-        "steeringWheelAngle",
+        "Driver.steeringWheelAngle",
         "Plant.vx",
         "Plant.mu",
         "Observer.mu_est",
