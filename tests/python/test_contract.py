@@ -50,6 +50,23 @@ def test_binary_needs_only_the_c_runtime_and_has_no_rpath(harness):
     assert "RPATH" not in out and "RUNPATH" not in out
 
 
+def win64_dll(h):
+    return os.path.join(h.unzipdir, "binaries", "win64", h.md.coSimulation.modelIdentifier + ".dll")
+
+
+def test_win64_dll_exports_every_function_and_needs_only_what_windows_ships(harness):
+    """The DLL's export table is exactly the FMI 2.0 CS functions, and it imports only
+    system DLLs: no libgcc_s_seh-1.dll or libwinpthread-1.dll has to sit beside it.
+    (Its C-ABI suite runs under Wine in `cargo xtask test`.)"""
+    out = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", win64_dll(harness)], capture_output=True, text=True, check=True).stdout
+    table = out.split("[Ordinal/Name Pointer] Table")[1].split("\n\n")[0]
+    exported = set(re.findall(r"\]\s+(\S+)", table))
+    assert exported == set(FMI2_CS_FUNCTIONS), exported ^ set(FMI2_CS_FUNCTIONS)
+    imported = {name.lower() for name in re.findall(r"DLL Name: (\S+)", out)}
+    windows = {"kernel32.dll", "ntdll.dll", "msvcrt.dll", "userenv.dll", "ws2_32.dll", "bcryptprimitives.dll", "api-ms-win-core-synch-l1-2-0.dll"}
+    assert imported <= windows, imported - windows
+
+
 def test_glibc_floor_is_2_35(harness):
     # The README promises glibc >= 2.35; a newer symbol version would break older hosts.
     out = subprocess.run(["objdump", "-T", binary(harness)], capture_output=True, text=True, check=True).stdout
@@ -62,7 +79,8 @@ def test_archive_layout_and_documentation(harness):
         names = z.namelist()
         html = z.read("documentation/index.html").decode()
     ident = harness.md.coSimulation.modelIdentifier
-    assert names == ["modelDescription.xml", f"binaries/linux64/{ident}.so", "documentation/index.html"]
+    binaries = [f"binaries/linux64/{ident}.so", f"binaries/win64/{ident}.dll"]
+    assert names == ["modelDescription.xml", *binaries, "documentation/index.html"]
     for v in harness.md.modelVariables:
         assert f"<code>{v.name}</code>" in html
 

@@ -11,7 +11,7 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-pub fn index_html(model: &Model) -> String {
+pub fn index_html(model: &Model, platforms: &[&str]) -> String {
     let attr = |k: &str| model.description.attributes.get(k).map_or(String::new(), |s| escape(s));
     let mut html = String::new();
     let w = &mut html;
@@ -25,8 +25,9 @@ pub fn index_html(model: &Model) -> String {
     writeln!(w, "<h1>{}</h1>\n<p>{}</p>", attr("modelName"), attr("description")).unwrap();
     writeln!(
         w,
-        "<p>FMI 2.0 Co-Simulation, model identifier <code>{}</code>, platform linux64, GUID <code>{}</code>, version {}.</p>",
+        "<p>FMI 2.0 Co-Simulation, model identifier <code>{}</code>, platforms {}, GUID <code>{}</code>, version {}.</p>",
         escape(model.model_identifier()),
+        platforms.join(", "),
         escape(&model.guid),
         attr("version")
     )

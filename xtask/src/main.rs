@@ -7,6 +7,7 @@ mod docs;
 mod package;
 mod run;
 mod system;
+mod windows;
 
 use std::process::ExitCode;
 
@@ -15,7 +16,7 @@ const USAGE: &str = "usage: cargo xtask <command>
 commands:
   fmu     build every FMU in release mode: fmu/<modelIdentifier>.fmu and the system fmu/ObserverBench.ssp
   demo    package, then run the default co-simulation (paper's J-turn), print metrics, write the plot
-  test    run every check CI runs: fmt, clippy, cargo test, packaging, the fmpy suite in .venv
+  test    run every check CI runs: fmt, clippy, packaging, cargo test, the C-ABI suites under Wine, the fmpy suite in .venv
   docs    regenerate the variable tables in README.md from modelDescription/*.xml";
 
 fn main() -> ExitCode {

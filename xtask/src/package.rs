@@ -9,21 +9,21 @@ use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
 /// Every FMU of the workspace: the cargo package that builds its cdylib, the library's
-/// file name, and its model description.
+/// crate name (libNAME.so, NAME.dll), and its model description.
 pub const FMUS: &[Fmu] = &[
     Fmu {
         package: "velocity-friction-observer",
-        library: "libvelocity_friction_observer.so",
+        library: "velocity_friction_observer",
         description: "modelDescription/VelocityFrictionObserver.xml",
     },
     Fmu {
         package: "plant",
-        library: "libplant.so",
+        library: "plant",
         description: "modelDescription/VehiclePlant.xml",
     },
     Fmu {
         package: "scenario-driver",
-        library: "libscenario_driver.so",
+        library: "scenario_driver",
         description: "modelDescription/ScenarioDriver.xml",
     },
 ];
@@ -34,28 +34,59 @@ pub struct Fmu {
     pub description: &'static str,
 }
 
+pub fn packages() -> Vec<&'static str> {
+    FMUS.iter().map(|f| f.package).collect()
+}
+
+/// One platform's binary in an archive: binaries/<platform>/<modelIdentifier>.<extension>.
+pub struct Binary {
+    pub platform: &'static str,
+    pub extension: &'static str,
+    pub file: PathBuf,
+}
+
 pub fn package_all() -> Result<Vec<PathBuf>, String> {
     let root = workspace_root();
     let mut args = vec!["build", "--release", "--lib"];
-    for fmu in FMUS {
-        args.extend(["-p", fmu.package]);
-    }
+    args.extend(packages().iter().flat_map(|p| ["-p", p]));
     cargo(&args)?;
+    let windows_dir = match crate::windows::missing_toolchain() {
+        None => Some(crate::windows::build_libraries(&packages())?),
+        Some(missing) => {
+            eprintln!(
+                "xtask: no binaries/win64 in the archives: this machine lacks {missing} (`cargo xtask test` installs it)"
+            );
+            None
+        }
+    };
     let out_dir = root.join("fmu");
     std::fs::create_dir_all(&out_dir).map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
     let mut written = Vec::new();
     for fmu in FMUS {
         let model = Model::load(&root.join(fmu.description))?;
-        let library = root.join("target/release").join(fmu.library);
+        let mut binaries = vec![Binary {
+            platform: "linux64",
+            extension: "so",
+            file: root.join("target/release").join(format!("lib{}.so", fmu.library)),
+        }];
+        if let Some(dir) = &windows_dir {
+            binaries.push(Binary {
+                platform: "win64",
+                extension: "dll",
+                file: dir.join(format!("{}.dll", fmu.library)),
+            });
+        }
         let path = out_dir.join(format!("{}.fmu", model.model_identifier()));
-        write_archive(&model, &library, &path)?;
+        write_archive(&model, &binaries, &path)?;
         let size = std::fs::metadata(&path).map_or(0, |m| m.len());
-        let variables = model.variables.len();
+        let platforms: Vec<&str> = binaries.iter().map(|b| b.platform).collect();
         println!(
-            "wrote {}: platforms linux64, {} kB, GUID {}, {variables} variables",
+            "wrote {}: platforms {}, {} kB, GUID {}, {} variables",
             path.display(),
+            platforms.join(" "),
             size.div_ceil(1024),
-            model.guid
+            model.guid,
+            model.variables.len()
         );
         written.push(path);
     }
@@ -127,21 +158,25 @@ fn write_ssp(ssd_path: &Path, fmu_dir: &Path, scenarios: &[scenario::Scenario], 
     Ok(())
 }
 
-fn write_archive(model: &Model, library: &Path, path: &Path) -> Result<(), String> {
-    let binary = std::fs::read(library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
-    let entries: [(String, Vec<u8>, u32); 3] = [
-        ("modelDescription.xml".into(), model.shipped_xml().into_bytes(), 0o644),
-        (
-            format!("binaries/linux64/{}.so", model.model_identifier()),
-            binary,
-            0o755,
-        ),
-        (
-            "documentation/index.html".into(),
-            crate::docs::index_html(model).into_bytes(),
-            0o644,
-        ),
-    ];
+fn write_archive(model: &Model, binaries: &[Binary], path: &Path) -> Result<(), String> {
+    let mut entries: Vec<(String, Vec<u8>, u32)> =
+        vec![("modelDescription.xml".into(), model.shipped_xml().into_bytes(), 0o644)];
+    for binary in binaries {
+        let bytes = std::fs::read(&binary.file).map_err(|e| format!("cannot read {}: {e}", binary.file.display()))?;
+        let name = format!(
+            "binaries/{}/{}.{}",
+            binary.platform,
+            model.model_identifier(),
+            binary.extension
+        );
+        entries.push((name, bytes, 0o755));
+    }
+    let platforms: Vec<&str> = binaries.iter().map(|b| b.platform).collect();
+    entries.push((
+        "documentation/index.html".into(),
+        crate::docs::index_html(model, &platforms).into_bytes(),
+        0o644,
+    ));
     let file = std::fs::File::create(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
     let mut zip = ZipWriter::new(file);
     for (name, bytes, mode) in entries {
@@ -199,10 +234,15 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let library = dir.join("fake.so");
         std::fs::write(&library, b"\x7fELF not really a library").unwrap();
+        let binaries = [Binary {
+            platform: "linux64",
+            extension: "so",
+            file: library,
+        }];
         let (a, b) = (dir.join("a.fmu"), dir.join("b.fmu"));
-        write_archive(&model, &library, &a).unwrap();
+        write_archive(&model, &binaries, &a).unwrap();
         std::thread::sleep(std::time::Duration::from_millis(1100));
-        write_archive(&model, &library, &b).unwrap();
+        write_archive(&model, &binaries, &b).unwrap();
         let (a, b) = (std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
         std::fs::remove_dir_all(&dir).unwrap();
         assert_eq!(a, b);

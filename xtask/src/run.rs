@@ -10,7 +10,7 @@ pub fn workspace_root() -> PathBuf {
         .to_path_buf()
 }
 
-fn run(command: &mut Command) -> Result<(), String> {
+pub fn run(command: &mut Command) -> Result<(), String> {
     let shown = format!("{command:?}");
     let status = command
         .current_dir(workspace_root())
@@ -23,9 +23,9 @@ fn run(command: &mut Command) -> Result<(), String> {
     }
 }
 
-const PROPTEST_SEED: &str = "20261214";
+pub const PROPTEST_SEED: &str = "20261214";
 
-fn cargo_binary() -> String {
+pub fn cargo_binary() -> String {
     std::env::var("CARGO").unwrap_or_else(|_| "cargo".into())
 }
 
@@ -58,6 +58,8 @@ pub fn test_all() -> Result<(), String> {
     cargo(&["fmt", "--all", "--check"])?;
     crate::package::update_readme(true)?;
     cargo(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
+    // The win64 binaries are part of every archive CI checks: install what builds them.
+    crate::windows::install_toolchain()?;
     crate::package::package_all()?;
     // A fixed seed makes the property tests the same bounded, deterministic check on every
     // run (`cargo test` without it explores new cases each time).
@@ -65,6 +67,7 @@ pub fn test_all() -> Result<(), String> {
         .args(["test", "--workspace", "--release"])
         .env("PROPTEST_RNG_SEED", PROPTEST_SEED))?;
     memcheck()?;
+    crate::windows::test_under_wine(&crate::package::packages())?;
     // The fmpy suite compares the FMU with the core run by this tool.
     cargo(&["build", "--release", "--bin", "observer-replay"])?;
     let python = python_venv()?;
@@ -93,7 +96,7 @@ fn memcheck() -> Result<(), String> {
     run(Command::new(&binary).args(["10000", "--check-growth"]))
 }
 
-/// The main job: package both FMUs and the .ssp, then the bench's default run (the paper's
+/// The main job: package every FMU and the .ssp, then the bench's default run (the paper's
 /// J-turn in both observer modes: metrics on stdout, CSV and PNG under results/). Extra
 /// arguments go to the bench, e.g. `cargo xtask demo run 5.3`.
 pub fn demo(args: &[String]) -> Result<(), String> {

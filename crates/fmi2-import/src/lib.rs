@@ -9,7 +9,7 @@ pub mod unpack;
 
 pub use api::{Api, Loaded, Status, Vr};
 pub use logger::{Callbacks, LoggerKind, Record};
-pub use unpack::Unpacked;
+pub use unpack::{Unpacked, platform_binary};
 
 /// For [`linked_api!`].
 pub use fmi2::types as fmi2_types;

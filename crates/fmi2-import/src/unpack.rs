@@ -29,16 +29,35 @@ impl Unpacked {
         Ok(Unpacked { dir, model_description })
     }
 
-    /// The linux64 binary of the model `model_identifier` (FMI 2.0 section 2.1.5).
+    /// The binary of the model `model_identifier` for the platform this code runs on
+    /// (FMI 2.0 section 2.1.5: binaries/linux64/*.so, binaries/win64/*.dll).
     pub fn binary(&self, model_identifier: &str) -> PathBuf {
-        self.dir.join("binaries/linux64").join(format!("{model_identifier}.so"))
+        self.dir.join(platform_binary(model_identifier))
     }
 
     /// The `resourceLocation` an importer passes to fmi2Instantiate: a file URI of the
     /// archive's resources folder.
     pub fn resource_location(&self) -> String {
-        format!("file://{}/resources", self.dir.display())
+        let path = self.dir.join("resources").display().to_string();
+        if cfg!(windows) {
+            // C:\x\resources -> file:///C:/x/resources (RFC 8089)
+            format!("file:///{}", path.replace('\\', "/"))
+        } else {
+            format!("file://{path}")
+        }
     }
+}
+
+/// Where an archive keeps the binary of `model_identifier` for this platform.
+pub fn platform_binary(model_identifier: &str) -> String {
+    let (platform, extension) = if cfg!(windows) {
+        ("win64", "dll")
+    } else if cfg!(target_os = "macos") {
+        ("darwin64", "dylib")
+    } else {
+        ("linux64", "so")
+    };
+    format!("binaries/{platform}/{model_identifier}.{extension}")
 }
 
 impl Drop for Unpacked {
