@@ -80,7 +80,7 @@ pub fn index_html(model: &Model, platforms: &[&str]) -> String {
     html
 }
 
-/// The variable table of one model as Markdown, for the README.
+/// The variable table of one model as Markdown, for docs/variables.md.
 pub fn markdown_table(model: &Model) -> String {
     let mut md =
         String::from("| name | causality | type | unit | default | description |\n|---|---|---|---|---|---|\n");
@@ -100,18 +100,18 @@ pub fn markdown_table(model: &Model) -> String {
     md
 }
 
-/// README.md with every `<!-- variables:ID -->` ... `<!-- /variables -->` block
+/// The page with every `<!-- variables:ID -->` ... `<!-- /variables -->` block
 /// regenerated from the XML of the FMU whose model identifier is ID.
-pub fn readme_with_tables(readme: &str, models: &[Model]) -> Result<String, String> {
+pub fn with_variable_tables(page: &str, models: &[Model]) -> Result<String, String> {
     let mut out = String::new();
-    let mut rest = readme;
+    let mut rest = page;
     while let Some(start) = rest.find("<!-- variables:") {
         let open_end = rest[start..].find("-->").ok_or("unterminated <!-- variables: marker")? + start + 3;
         let id = rest[start + "<!-- variables:".len()..open_end - 3].trim();
         let model = models
             .iter()
             .find(|m| m.model_identifier() == id)
-            .ok_or(format!("README names an unknown FMU \"{id}\""))?;
+            .ok_or(format!("the page names an unknown FMU \"{id}\""))?;
         let close = rest[open_end..]
             .find("<!-- /variables -->")
             .ok_or("missing <!-- /variables -->")?

@@ -17,7 +17,7 @@ commands:
   fmu     build every FMU in release mode: fmu/<modelIdentifier>.fmu and the system fmu/ObserverBench.ssp
   demo    package, then run the default co-simulation (paper's J-turn), print metrics, write the plot
   test    run every check CI runs: fmt, clippy, packaging, cargo test, the C-ABI suites under Wine, the fmpy suite in .venv
-  docs    regenerate the variable tables in README.md from modelDescription/*.xml";
+  docs    regenerate the variable tables in docs/variables.md from modelDescription/*.xml";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -25,7 +25,7 @@ fn main() -> ExitCode {
         Some("fmu") => package::package_all().map(|_| ()),
         Some("demo") => run::demo(&args[1..]),
         Some("test") => run::test_all(),
-        Some("docs") => package::update_readme(false),
+        Some("docs") => package::update_variable_docs(false),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
             Ok(())

@@ -203,24 +203,29 @@ fn component_sources(ssd: &str) -> Vec<&str> {
         .collect()
 }
 
-/// Regenerates README.md's variable tables; with `check_only`, fails if they are stale.
-pub fn update_readme(check_only: bool) -> Result<(), String> {
+/// Regenerates the variable tables of docs/variables.md; with `check_only`, fails if they
+/// are stale.
+pub fn update_variable_docs(check_only: bool) -> Result<(), String> {
     let root = workspace_root();
     let models = FMUS
         .iter()
         .map(|f| Model::load(&root.join(f.description)))
         .collect::<Result<Vec<_>, _>>()?;
-    let path = root.join("README.md");
-    let readme = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let updated = crate::docs::readme_with_tables(&readme, &models)?;
-    if updated == readme {
+    let path = root.join(VARIABLE_DOCS);
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let updated = crate::docs::with_variable_tables(&text, &models)?;
+    if updated == text {
         return Ok(());
     }
     if check_only {
-        return Err("README.md's variable tables are stale: run `cargo xtask docs`".into());
+        return Err(format!(
+            "{VARIABLE_DOCS}'s variable tables are stale: run `cargo xtask docs`"
+        ));
     }
     std::fs::write(&path, updated).map_err(|e| format!("{}: {e}", path.display()))
 }
+
+const VARIABLE_DOCS: &str = "docs/variables.md";
 
 #[cfg(test)]
 mod tests {

@@ -56,7 +56,7 @@ fn python_venv() -> Result<PathBuf, String> {
 
 pub fn test_all() -> Result<(), String> {
     cargo(&["fmt", "--all", "--check"])?;
-    crate::package::update_readme(true)?;
+    crate::package::update_variable_docs(true)?;
     cargo(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
     // The win64 binaries are part of every archive CI checks: install what builds them.
     crate::windows::install_toolchain()?;

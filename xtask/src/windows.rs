@@ -9,6 +9,9 @@ use std::process::Command;
 pub const TARGET: &str = "x86_64-pc-windows-gnu";
 const LINKER: &str = "x86_64-w64-mingw32-gcc";
 const DEBIAN_PACKAGES: [&str; 2] = ["gcc-mingw-w64-x86-64", "wine64"];
+/// The Windows test binaries are debug builds: a minute quicker to build than release,
+/// and with overflow checks on; the DLLs they load from fmu/*.fmu are the release build.
+const PROFILE_DIR: &str = "debug";
 
 fn succeeds(command: &mut Command) -> bool {
     command
@@ -85,18 +88,18 @@ pub fn build_libraries(packages: &[&str]) -> Result<PathBuf, String> {
     Ok(workspace_root().join("target").join(TARGET).join("release"))
 }
 
-/// The C-ABI suites of every FMU (linked in, and the packaged win64 DLL loaded from
+/// The C-ABI suite of every FMU (linked in, and on the packaged win64 DLL loaded from
 /// fmu/*.fmu), built for Windows and run under Wine, with the ProcessPrng stand-in of
 /// tests/wine beside the test binaries.
 pub fn test_under_wine(packages: &[&str]) -> Result<(), String> {
     let root = workspace_root();
-    let mut args = vec!["test", "--release", "--target", TARGET];
+    let mut args = vec!["test", "--target", TARGET];
     for package in packages {
         args.extend(["-p", package]);
     }
-    args.extend(["--test", "c_abi", "--test", "packaged"]);
+    args.extend(["--test", "c_abi"]);
     crate::run::cargo(&[&args[..], &["--no-run"]].concat())?;
-    let deps = root.join("target").join(TARGET).join("release/deps");
+    let deps = root.join("target").join(TARGET).join(PROFILE_DIR).join("deps");
     run(Command::new(LINKER)
         .args(["-shared", "-O2", "-o"])
         .arg(deps.join("bcryptprimitives.dll"))

@@ -1,11 +1,33 @@
-//! The ScenarioDriver FMU through its C functions, linked into this test binary as rlib:
-//! no heap allocation on the step path, 8 concurrent instances bit-identical to sequential
-//! ones, importer quirks, arbitrary FMU-state bytes and random call sequences.
+//! The ScenarioDriver FMU through its C functions: linked into this test binary as rlib,
+//! and as the binary shipped in fmu/ScenarioDriver.fmu for this platform (under Wine: the
+//! win64 DLL), loaded at run time as an importer loads it. No heap allocation on the step
+//! path, 8 concurrent instances bit-identical to sequential ones, importer quirks,
+//! arbitrary FMU-state bytes and random call sequences.
 
-mod common;
+/// Instance k plays its own scenario (they differ within the first 3 s), odd ones mirrored,
+/// so that the concurrent-instances check compares instances that really differ.
+fn play_scenario_k(s: &mut fmi2_harness::Session, k: usize) {
+    // 1-4: 5.1-5.4, 6-9: brake-turn, low-speed, mu-step, sine
+    let number = [1, 2, 3, 4, 6, 7, 8, 9][k % 8];
+    let st = s.set_integer(&[scenario_driver::md::vr::SCENARIONUMBER], &[number]);
+    s.expect_ok(st, "fmi2SetInteger(scenarioNumber)");
+    let st = s.set_boolean(&[scenario_driver::md::vr::MIRROR], &[i32::from(k % 2 == 1)]);
+    s.expect_ok(st, "fmi2SetBoolean(mirror)");
+}
 
-fmi2_harness::c_abi_suite!(
-    scenario_driver,
-    Spec::new(&scenario_driver::md::INFO, fmi2_harness::signals::driver).configured(common::play_scenario_k),
-    3000
-);
+mod linked {
+    fmi2_harness::c_abi_suite!(
+        scenario_driver,
+        Spec::new(&scenario_driver::md::INFO, fmi2_harness::signals::driver).configured(super::play_scenario_k),
+        3000
+    );
+}
+
+mod packaged {
+    fmi2_harness::c_abi_suite!(
+        packaged scenario_driver,
+        "ScenarioDriver",
+        Spec::new(&scenario_driver::md::INFO, fmi2_harness::signals::driver).configured(super::play_scenario_k),
+        3000
+    );
+}
