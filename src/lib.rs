@@ -20,7 +20,7 @@ use md::{boolean, integer, real};
 const INPUTS: [usize; CHANNELS] = [
     real::AX,
     real::AY,
-    real::YAWRATE,
+    real::YAW_RATE,
     real::DELTA_FL,
     real::DELTA_FR,
     real::DELTA_RL,
@@ -39,10 +39,10 @@ const WHEELS: usize = 4;
 const FX_EST: [usize; WHEELS] = [real::FX_EST_FL, real::FX_EST_FR, real::FX_EST_RL, real::FX_EST_RR];
 const FY_EST: [usize; WHEELS] = [real::FY_EST_FL, real::FY_EST_FR, real::FY_EST_RL, real::FY_EST_RR];
 const USE_WHEEL: [usize; WHEELS] = [
-    boolean::USEWHEELSPEED_FL,
-    boolean::USEWHEELSPEED_FR,
-    boolean::USEWHEELSPEED_RL,
-    boolean::USEWHEELSPEED_RR,
+    boolean::USE_WHEEL_SPEED_FL,
+    boolean::USE_WHEEL_SPEED_FR,
+    boolean::USE_WHEEL_SPEED_RL,
+    boolean::USE_WHEEL_SPEED_RR,
 ];
 
 /// The parameters as the importer set them. Written as one struct literal without `..`,
@@ -50,17 +50,17 @@ const USE_WHEEL: [usize; WHEELS] = [
 pub fn params_from(values: &Values) -> Params {
     let r = |i: usize| values.real[i];
     Params {
-        mode: if values.integer[integer::OBSERVERMODE] == md::observermode::PAPER {
+        mode: if values.integer[integer::OBSERVER_MODE] == md::observermode::PAPER {
             ObserverMode::Paper
         } else {
             ObserverMode::Extended
         },
-        extended_estimator: if values.integer[integer::EXTENDEDESTIMATOR] == md::extendedestimator::GAUSSNEWTON {
+        extended_estimator: if values.integer[integer::EXTENDED_ESTIMATOR] == md::extendedestimator::GAUSS_NEWTON {
             ExtendedEstimator::GaussNewton
         } else {
             ExtendedEstimator::Ekf
         },
-        gn_rate_1ps: r(real::GNRATE),
+        gn_rate_1ps: r(real::GN_RATE),
         m_kg: r(real::M),
         iz_kgm2: r(real::IZ),
         lf_m: r(real::LF),
@@ -76,18 +76,18 @@ pub fn params_from(values: &Values) -> Params {
         cy_front_npr: if r(real::CY) > 0.0 {
             r(real::CY)
         } else {
-            r(real::CYFRONT)
+            r(real::CY_FRONT)
         },
         cy_rear_npr: if r(real::CY) > 0.0 {
             r(real::CY)
         } else {
-            r(real::CYREAR)
+            r(real::CY_REAR)
         },
-        cy_peak_load_factor: r(real::CYPEAKLOADFACTOR),
-        tire_curve: if values.integer[integer::TIRECURVE] == md::tirecurve::MAGICFORMULA {
+        cy_peak_load_factor: r(real::CY_PEAK_LOAD_FACTOR),
+        tire_curve: if values.integer[integer::TIRE_CURVE] == md::tirecurve::MAGIC_FORMULA {
             TireCurve::MagicFormula {
-                shape_c: r(real::MFSHAPE),
-                curvature_e: r(real::MFCURVATURE),
+                shape_c: r(real::MF_SHAPE),
+                curvature_e: r(real::MF_CURVATURE),
             }
         } else {
             TireCurve::Paper
@@ -103,32 +103,32 @@ pub fn params_from(values: &Values) -> Params {
         mu_min: r(real::MU_MIN),
         mu_max: r(real::MU_MAX),
         vx_min_mps: r(real::VX_MIN),
-        internal_step_s: r(real::INTERNALSTEPSIZE),
-        excitation_threshold: r(real::EXCITATIONTHRESHOLD),
-        yaw_accel_cutoff_hz: r(real::YAWACCELCUTOFF),
+        internal_step_s: r(real::INTERNAL_STEP_SIZE),
+        excitation_threshold: r(real::EXCITATION_THRESHOLD),
+        yaw_accel_cutoff_hz: r(real::YAW_ACCEL_CUTOFF),
         velocity_wheels: USE_WHEEL.map(|i| values.boolean[i]),
-        mu_init_std: r(real::MUINITSTD),
-        ekf_q_vx_m2ps3: r(real::EKFPROCESSNOISE_VX),
-        ekf_q_vy_m2ps3: r(real::EKFPROCESSNOISE_VY),
-        ekf_q_mu_1ps: r(real::EKFPROCESSNOISE_MU),
-        ekf_ay_bias_init_std_mps2: r(real::EKFAYBIASINITSTD),
-        ekf_q_ay_bias_m2ps5: r(real::EKFPROCESSNOISE_AYBIAS),
-        ekf_cy_factor_init_std: r(real::EKFCYFACTORINITSTD),
-        ekf_q_cy_factor_1ps: r(real::EKFPROCESSNOISE_CYFACTOR),
-        ekf_q_mu_inconsistent_1ps: r(real::EKFPROCESSNOISE_MUINCONSISTENT),
-        ekf_r_vx_m2s: r(real::EKFMEASNOISE_VX),
-        ekf_r_fy_n2s: r(real::EKFMEASNOISE_FY),
-        model_error_rel: r(real::TIREMODELERRORREL),
-        band_model_error_rel: r(real::BANDTIREMODELERRORREL),
-        combined_slip_error_weight: r(real::COMBINEDSLIPERRORWEIGHT),
-        accel_filter_tau_s: r(real::ACCELFILTERTAU),
+        mu_init_std: r(real::MU_INIT_STD),
+        ekf_q_vx_m2ps3: r(real::EKF_PROCESS_NOISE_VX),
+        ekf_q_vy_m2ps3: r(real::EKF_PROCESS_NOISE_VY),
+        ekf_q_mu_1ps: r(real::EKF_PROCESS_NOISE_MU),
+        ekf_ay_bias_init_std_mps2: r(real::EKF_AY_BIAS_INIT_STD),
+        ekf_q_ay_bias_m2ps5: r(real::EKF_PROCESS_NOISE_AY_BIAS),
+        ekf_cy_factor_init_std: r(real::EKF_CY_FACTOR_INIT_STD),
+        ekf_q_cy_factor_1ps: r(real::EKF_PROCESS_NOISE_CY_FACTOR),
+        ekf_q_mu_inconsistent_1ps: r(real::EKF_PROCESS_NOISE_MU_INCONSISTENT),
+        ekf_r_vx_m2s: r(real::EKF_MEAS_NOISE_VX),
+        ekf_r_fy_n2s: r(real::EKF_MEAS_NOISE_FY),
+        model_error_rel: r(real::TIRE_MODEL_ERROR_REL),
+        band_model_error_rel: r(real::BAND_TIRE_MODEL_ERROR_REL),
+        combined_slip_error_weight: r(real::COMBINED_SLIP_ERROR_WEIGHT),
+        accel_filter_tau_s: r(real::ACCEL_FILTER_TAU),
         uncertainty: Uncertainty {
-            cy_front_rel: r(real::UNCERTAINTYCYFRONT),
-            cy_rear_rel: r(real::UNCERTAINTYCYREAR),
-            tire_shape_rel: r(real::UNCERTAINTYTIRESHAPE),
-            mass_rel: r(real::UNCERTAINTYMASS),
-            yaw_inertia_rel: r(real::UNCERTAINTYYAWINERTIA),
-            cg_position_m: r(real::UNCERTAINTYCGPOSITION),
+            cy_front_rel: r(real::UNCERTAINTY_CY_FRONT),
+            cy_rear_rel: r(real::UNCERTAINTY_CY_REAR),
+            tire_shape_rel: r(real::UNCERTAINTY_TIRE_SHAPE),
+            mass_rel: r(real::UNCERTAINTY_MASS),
+            yaw_inertia_rel: r(real::UNCERTAINTY_YAW_INERTIA),
+            cg_position_m: r(real::UNCERTAINTY_CG_POSITION),
         },
     }
 }
@@ -151,7 +151,7 @@ fn input_ranges() -> [(f64, f64); CHANNELS] {
 }
 
 fn hold_mode(values: &Values) -> bool {
-    values.integer[integer::INPUTFAULTMODE] == md::inputfaultmode::HOLD
+    values.integer[integer::INPUT_FAULT_MODE] == md::inputfaultmode::HOLD
 }
 
 fn write_outputs(values: &mut Values, e: &Estimate) {
@@ -168,7 +168,7 @@ fn write_outputs(values: &mut Values, e: &Estimate) {
     v[real::MU_UPPER] = e.mu_upper;
     v[real::EXCITATION] = e.excitation;
     v[real::AY_BIAS_EST] = e.ay_bias_mps2;
-    v[real::CYFACTOR_EST] = e.cy_factor;
+    v[real::CY_FACTOR_EST] = e.cy_factor;
     values.boolean[boolean::MU_INFORMED] = e.mu_informed;
 }
 
@@ -191,7 +191,7 @@ pub struct VelocityFrictionObserver {
 const STATE_VERSION: u8 = 1;
 
 fn start(values: &Values) -> Result<Running, String> {
-    let max_wheel_accel_radps2 = values.real[real::MAXWHEELACCELERATION];
+    let max_wheel_accel_radps2 = values.real[real::MAX_WHEEL_ACCELERATION];
     // The layer has already refused non-finite parameter values.
     if max_wheel_accel_radps2 <= 0.0 {
         return Err(format!(
@@ -221,7 +221,7 @@ impl Model for VelocityFrictionObserver {
         // the seeding to the first step, as does a car at rest.
         running.observer.seed_from(&inputs_from(values)).ok();
         write_outputs(values, &running.observer.estimate());
-        values.integer[integer::HELDINPUTS] = 0;
+        values.integer[integer::HELD_INPUTS] = 0;
         self.running = Some(running);
         Ok(())
     }
@@ -236,7 +236,7 @@ impl Model for VelocityFrictionObserver {
         };
         run.observer.step(&inputs, h_s).map_err(|e| e.to_string())?;
         write_outputs(values, &run.observer.estimate());
-        values.integer[integer::HELDINPUTS] = held as i32;
+        values.integer[integer::HELD_INPUTS] = held as i32;
         Ok(())
     }
 
@@ -295,13 +295,13 @@ mod tests {
     fn every_real_parameter_of_the_xml_reaches_the_core() {
         // the Magic Formula's C and E count only with that curve selected
         let mut starts = Values::from_starts(&md::INFO);
-        starts.integer[integer::TIRECURVE] = md::tirecurve::MAGICFORMULA;
+        starts.integer[integer::TIRE_CURVE] = md::tirecurve::MAGIC_FORMULA;
         let reference = params_from(&starts);
         for v in md::INFO.variables.iter().filter(|v| {
             v.causality == Causality::Parameter
                 && v.base_type == fmi2::BaseType::Real
                 // the FMU's input guard reads it, not the core
-                && v.index != real::MAXWHEELACCELERATION
+                && v.index != real::MAX_WHEEL_ACCELERATION
         }) {
             let mut values = starts.clone();
             values.real[v.index] = values.real[v.index] * 1.5 + 0.25;

@@ -20,10 +20,10 @@ pub use built_in::{all as built_in_scenarios, choose as choose_scenario};
 /// signal for it, which is the VehiclePlant input's start value (a test holds them equal),
 /// so a scenario means the same whether a master or this FMU plays it.
 pub const OUTPUTS: [(&str, usize, f64); 4] = [
-    ("steeringWheelAngle", real::STEERINGWHEELANGLE, 0.0),
+    ("steeringWheelAngle", real::STEERING_WHEEL_ANGLE, 0.0),
     ("mu_road", real::MU_ROAD, 0.85),
-    ("speedSetpoint", real::SPEEDSETPOINT, 80.0 / 3.6),
-    ("brakeTorqueCommand", real::BRAKETORQUECOMMAND, 0.0),
+    ("speedSetpoint", real::SPEED_SETPOINT, 80.0 / 3.6),
+    ("brakeTorqueCommand", real::BRAKE_TORQUE_COMMAND, 0.0),
 ];
 
 /// The input that a mirrored scenario negates.
@@ -59,10 +59,10 @@ impl ScenarioDriver {
     }
 
     fn from_parameters(values: &Values) -> Result<(ScenarioDriver, Scenario), String> {
-        let file = values.string[string::SCENARIOFILE]
+        let file = values.string[string::SCENARIO_FILE]
             .to_str()
             .map_err(|_| "scenarioFile is not UTF-8".to_string())?;
-        let scenario = built_in::choose(values.integer[integer::SCENARIONUMBER], file)?;
+        let scenario = built_in::choose(values.integer[integer::SCENARIO_NUMBER], file)?;
         let driver = ScenarioDriver::new(&scenario, values.boolean[boolean::MIRROR])?;
         Ok((driver, scenario))
     }
@@ -86,8 +86,8 @@ impl Model for ScenarioDriver {
 
     fn exit_initialization(&mut self, values: &mut Values, start_time_s: f64) -> Result<(), String> {
         let (driver, scenario) = ScenarioDriver::from_parameters(values)?;
-        values.real[real::SCENARIODURATION] = scenario.duration_s;
-        values.real[real::SCENARIOONSET] = scenario.onset_s;
+        values.real[real::SCENARIO_DURATION] = scenario.duration_s;
+        values.real[real::SCENARIO_ONSET] = scenario.onset_s;
         driver.write_outputs(values, start_time_s);
         *self = driver;
         Ok(())
@@ -144,10 +144,10 @@ mod tests {
         let (mut a, mut b) = (Values::from_starts(&md::INFO), Values::from_starts(&md::INFO));
         plain.write_outputs(&mut a, 3.0);
         mirrored.write_outputs(&mut b, 3.0);
-        assert!((a.real[real::STEERINGWHEELANGLE] - 80f64.to_radians()).abs() < 1e-12);
-        assert_eq!(b.real[real::STEERINGWHEELANGLE], -a.real[real::STEERINGWHEELANGLE]);
+        assert!((a.real[real::STEERING_WHEEL_ANGLE] - 80f64.to_radians()).abs() < 1e-12);
+        assert_eq!(b.real[real::STEERING_WHEEL_ANGLE], -a.real[real::STEERING_WHEEL_ANGLE]);
         assert_eq!(a.real[real::MU_ROAD], 0.85);
-        assert_eq!(b.real[real::SPEEDSETPOINT], a.real[real::SPEEDSETPOINT]);
+        assert_eq!(b.real[real::SPEED_SETPOINT], a.real[real::SPEED_SETPOINT]);
     }
 
     #[test]

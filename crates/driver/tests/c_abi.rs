@@ -9,7 +9,7 @@
 fn play_scenario_k(s: &mut fmi2_harness::Session, k: usize) {
     // 1-4: 5.1-5.4, 6-9: brake-turn, low-speed, mu-step, sine
     let number = [1, 2, 3, 4, 6, 7, 8, 9][k % 8];
-    let st = s.set_integer(&[scenario_driver::md::vr::SCENARIONUMBER], &[number]);
+    let st = s.set_integer(&[scenario_driver::md::vr::SCENARIO_NUMBER], &[number]);
     s.expect_ok(st, "fmi2SetInteger(scenarioNumber)");
     let st = s.set_boolean(&[scenario_driver::md::vr::MIRROR], &[i32::from(k % 2 == 1)]);
     s.expect_ok(st, "fmi2SetBoolean(mirror)");

@@ -6,18 +6,32 @@ use crate::parse::ModelDescription;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
-/// `Fx_est_fl` -> `FX_EST_FL`.
+/// The Rust constant for a variable or item name: words split where the name's case
+/// changes, `Fx_est_fl` -> `FX_EST_FL`, `yawRate` -> `YAW_RATE`,
+/// `ekfProcessNoiseMuInconsistent` -> `EKF_PROCESS_NOISE_MU_INCONSISTENT`, `CyFront` ->
+/// `CY_FRONT`.
 pub fn constant_name(variable: &str) -> String {
-    let mut s: String = variable
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() {
-                c.to_ascii_uppercase()
-            } else {
-                '_'
+    let chars: Vec<char> = variable.chars().collect();
+    let mut s = String::with_capacity(variable.len() + 4);
+    for (i, &c) in chars.iter().enumerate() {
+        if !c.is_ascii_alphanumeric() {
+            s.push('_');
+            continue;
+        }
+        if c.is_ascii_uppercase() && i > 0 {
+            let previous = chars[i - 1];
+            let next_is_lower = chars.get(i + 1).is_some_and(char::is_ascii_lowercase);
+            // a new word: after a lower-case letter or digit, or the last capital of an
+            // acronym followed by lower case ("ABSMode" -> ABS_MODE)
+            if previous.is_ascii_lowercase()
+                || previous.is_ascii_digit()
+                || (previous.is_ascii_uppercase() && next_is_lower)
+            {
+                s.push('_');
             }
-        })
-        .collect();
+        }
+        s.push(c.to_ascii_uppercase());
+    }
     if s.starts_with(|c: char| c.is_ascii_digit()) {
         s.insert(0, '_');
     }
@@ -184,4 +198,26 @@ pub fn generate(md: &ModelDescription, vars: &[Checked], guid: &str) -> Result<S
     )
     .unwrap();
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::constant_name;
+
+    #[test]
+    fn names_split_into_words_where_the_case_changes() {
+        for (name, constant) in [
+            ("Fx_est_fl", "FX_EST_FL"),
+            ("yawRate", "YAW_RATE"),
+            ("ekfProcessNoiseMuInconsistent", "EKF_PROCESS_NOISE_MU_INCONSISTENT"),
+            ("CyFront", "CY_FRONT"),
+            ("ABSMode", "ABS_MODE"),
+            ("u0", "U0"),
+            ("mu_road", "MU_ROAD"),
+            ("Iz", "IZ"),
+            ("2nd", "_2ND"),
+        ] {
+            assert_eq!(constant_name(name), constant, "{name}");
+        }
+    }
 }
