@@ -6,9 +6,10 @@
 //!
 //! `cargo xtask fmu && cargo bench -p fmi2-harness` (see docs/performance.md).
 
-use criterion::{BatchSize, Criterion, black_box, criterion_group, criterion_main};
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use fmi2_harness::driver::{Stepper, Target, coupled_run, packaged};
 use fmi2_harness::signals;
+use std::hint::black_box;
 use std::path::Path;
 use std::time::Duration;
 

@@ -1,8 +1,9 @@
 //! Cost of one 1 ms communication step (two RK4 sub-steps at the default 0.5 ms) in a
 //! steady corner. `cargo bench -p plant`.
 
-use criterion::{Criterion, black_box, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group, criterion_main};
 use plant::model::{Plant, PlantInputs, PlantParams};
+use std::hint::black_box;
 
 fn step_1ms(c: &mut Criterion) {
     let mut plant = Plant::new(PlantParams::default()).unwrap();
