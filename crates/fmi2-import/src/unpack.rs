@@ -23,9 +23,33 @@ impl Unpacked {
             .map_err(|e| format!("{}: modelDescription.xml: {e}", fmu.display()))?;
         let stem = fmu.file_stem().and_then(|s| s.to_str()).unwrap_or("fmu");
         let dir = unique_dir(stem);
-        archive
-            .extract(&dir)
-            .map_err(|e| format!("cannot unpack {}: {e}", fmu.display()))?;
+        // Only what an importer on this platform uses: the other platforms' binaries (a
+        // megabyte each) would only cost time on every load.
+        let other_platform = |name: &str| name.starts_with("binaries/") && !name.starts_with(platform_dir());
+        let unpack = |e: zip::result::ZipError| format!("cannot unpack {}: {e}", fmu.display());
+        for i in 0..archive.len() {
+            let mut entry = archive.by_index(i).map_err(unpack)?;
+            let Some(relative) = entry.enclosed_name() else {
+                return Err(format!(
+                    "{}: entry {:?} points outside the archive",
+                    fmu.display(),
+                    entry.name()
+                ));
+            };
+            if other_platform(&relative.to_string_lossy().replace('\\', "/")) {
+                continue;
+            }
+            let path = dir.join(relative);
+            if entry.is_dir() {
+                std::fs::create_dir_all(&path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+                continue;
+            }
+            if let Some(parent) = path.parent() {
+                std::fs::create_dir_all(parent).map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
+            }
+            let mut out = std::fs::File::create(&path).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            std::io::copy(&mut entry, &mut out).map_err(|e| format!("cannot unpack {}: {e}", fmu.display()))?;
+        }
         Ok(Unpacked { dir, model_description })
     }
 
@@ -48,16 +72,22 @@ impl Unpacked {
     }
 }
 
+/// The FMI 2.0 platform folder and library extension of the platform this code runs on.
+const PLATFORM: (&str, &str) = if cfg!(windows) {
+    ("binaries/win64/", "dll")
+} else if cfg!(target_os = "macos") {
+    ("binaries/darwin64/", "dylib")
+} else {
+    ("binaries/linux64/", "so")
+};
+
+fn platform_dir() -> &'static str {
+    PLATFORM.0
+}
+
 /// Where an archive keeps the binary of `model_identifier` for this platform.
 pub fn platform_binary(model_identifier: &str) -> String {
-    let (platform, extension) = if cfg!(windows) {
-        ("win64", "dll")
-    } else if cfg!(target_os = "macos") {
-        ("darwin64", "dylib")
-    } else {
-        ("linux64", "so")
-    };
-    format!("binaries/{platform}/{model_identifier}.{extension}")
+    format!("{}{model_identifier}.{}", PLATFORM.0, PLATFORM.1)
 }
 
 impl Drop for Unpacked {
@@ -71,4 +101,34 @@ fn unique_dir(stem: &str) -> PathBuf {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let n = COUNTER.fetch_add(1, Ordering::Relaxed);
     std::env::temp_dir().join(format!("fmu-{stem}-{}-{n}", std::process::id()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::io::Write;
+
+    #[test]
+    fn only_this_platforms_binary_is_unpacked() {
+        let path = std::env::temp_dir().join(format!("unpack-test-{}.fmu", std::process::id()));
+        let mut zip = zip::ZipWriter::new(std::fs::File::create(&path).unwrap());
+        let options = zip::write::SimpleFileOptions::default();
+        for name in [
+            "modelDescription.xml",
+            "binaries/linux64/M.so",
+            "binaries/win64/M.dll",
+            "binaries/darwin64/M.dylib",
+            "resources/table.csv",
+        ] {
+            zip.start_file(name, options).unwrap();
+            zip.write_all(name.as_bytes()).unwrap();
+        }
+        zip.finish().unwrap();
+        let unpacked = Unpacked::new(&path).unwrap();
+        std::fs::remove_file(&path).unwrap();
+        assert_eq!(unpacked.model_description, "modelDescription.xml");
+        assert!(unpacked.binary("M").exists() && unpacked.dir.join("resources/table.csv").exists());
+        let binaries: Vec<_> = std::fs::read_dir(unpacked.dir.join("binaries")).unwrap().collect();
+        assert_eq!(binaries.len(), 1, "one platform folder");
+    }
 }
