@@ -1,4 +1,5 @@
-//! Generates the observer FMU's variable table and GUID from its model description.
+//! Generates the observer FMU's variable table and GUID from the model description its
+//! Cargo.toml declares ([package.metadata.fmu]).
 fn main() {
-    fmi2_build::generate("modelDescription/VelocityFrictionObserver.xml", "model_description.rs");
+    fmi2_build::generate_declared("model_description.rs");
 }

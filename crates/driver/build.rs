@@ -1,10 +1,11 @@
-//! Generates the driver FMU's variable table from its model description, and the table of
+//! Generates the driver FMU's variable table from the model description its Cargo.toml
+//! declares ([package.metadata.fmu]), and the table of
 //! built-in scenarios from scenarios/*.toml (one entry per file, so a new scenario file is
 //! built in without a code change).
 use std::path::Path;
 
 fn main() {
-    fmi2_build::generate("../../modelDescription/ScenarioDriver.xml", "model_description.rs");
+    fmi2_build::generate_declared("model_description.rs");
 
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
     println!("cargo::rerun-if-changed={}", dir.display());

@@ -4,7 +4,9 @@ operating range."""
 
 import math
 import pathlib
+import re
 import shutil
+import tomllib
 from ctypes import byref
 
 import numpy as np
@@ -24,8 +26,24 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 FMU_DIR = ROOT / "fmu"
 # crates/scenario/src/file.rs UNITS: the same factors, so conversions give the same bits.
 UNITS = {"1": 1.0, "rad": 1.0, "deg": math.pi / 180.0, "m/s": 1.0, "km/h": 1.0 / 3.6, "%": 0.01, "N.m": 1.0, "s": 1.0}
-# Every FMU `cargo xtask fmu` packages; the contract suite runs over all of them.
-FMUS = ["VelocityFrictionObserver", "VehiclePlant", "ScenarioDriver"]
+
+
+def declared_fmus():
+    """Every FMU `cargo xtask fmu` packages, found as it finds them: the workspace members
+    whose Cargo.toml declares [package.metadata.fmu]; named by the XML's modelIdentifier."""
+    members = tomllib.loads((ROOT / "Cargo.toml").read_text())["workspace"]["members"]
+    names = []
+    for member in members:
+        manifest = tomllib.loads((ROOT / member / "Cargo.toml").read_text())
+        fmu = manifest.get("package", {}).get("metadata", {}).get("fmu")
+        if fmu:
+            xml = (ROOT / member / fmu["model-description"]).read_text()
+            names.append(re.search(r'<CoSimulation\s+modelIdentifier="([^"]+)"', xml).group(1))
+    return names
+
+
+# The contract suite runs over all of them.
+FMUS = declared_fmus()
 
 
 def fmu_path(name):
@@ -103,6 +121,8 @@ class Harness:
         self.md = read_model_description(str(self.path))
         self.unzipdir = extract(str(self.path), unzipdir=str(tmp / name))
         self.vars = {v.name: v for v in self.md.modelVariables}
+        if name not in DRIVERS:
+            pytest.fail(f"conftest.DRIVERS has no input signals for {name}: add a function that keeps it in range")
         self.drive = DRIVERS[name]
 
     def slave(self, instance_name="instance", guid=None):

@@ -8,34 +8,61 @@ use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
-/// Every FMU of the workspace: the cargo package that builds its cdylib, the library's
-/// crate name (libNAME.so, NAME.dll), and its model description.
-pub const FMUS: &[Fmu] = &[
-    Fmu {
-        package: "velocity-friction-observer",
-        library: "velocity_friction_observer",
-        description: "modelDescription/VelocityFrictionObserver.xml",
-    },
-    Fmu {
-        package: "plant",
-        library: "plant",
-        description: "modelDescription/VehiclePlant.xml",
-    },
-    Fmu {
-        package: "scenario-driver",
-        library: "scenario_driver",
-        description: "modelDescription/ScenarioDriver.xml",
-    },
-];
-
+/// An FMU of the workspace: the cargo package that builds its cdylib, the library's crate
+/// name (libNAME.so, NAME.dll), and its model description.
 pub struct Fmu {
-    pub package: &'static str,
-    pub library: &'static str,
-    pub description: &'static str,
+    pub package: String,
+    pub library: String,
+    pub description: PathBuf,
 }
 
-pub fn packages() -> Vec<&'static str> {
-    FMUS.iter().map(|f| f.package).collect()
+fn read_toml(path: &Path) -> Result<toml::Table, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    text.parse().map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Every workspace member whose Cargo.toml declares an FMU (`[package.metadata.fmu]`), in
+/// the order of the workspace's members: adding a model needs no list here.
+pub fn fmus() -> Result<Vec<Fmu>, String> {
+    let root = workspace_root();
+    let workspace = read_toml(&root.join("Cargo.toml"))?;
+    let members = workspace
+        .get("workspace")
+        .and_then(|w| w.get("members"))
+        .and_then(|m| m.as_array())
+        .ok_or("Cargo.toml has no [workspace] members")?;
+    let mut found = Vec::new();
+    for member in members.iter().filter_map(|m| m.as_str()) {
+        let dir = root.join(member);
+        let Some(description) = fmi2_build::declared_model_description(&dir)? else {
+            continue;
+        };
+        let manifest = read_toml(&dir.join("Cargo.toml"))?;
+        let package = manifest
+            .get("package")
+            .and_then(|p| p.get("name"))
+            .and_then(|n| n.as_str())
+            .ok_or(format!("{member}/Cargo.toml has no package name"))?
+            .to_string();
+        let library = manifest
+            .get("lib")
+            .and_then(|l| l.get("name"))
+            .and_then(|n| n.as_str())
+            .map_or_else(|| package.replace('-', "_"), str::to_string);
+        found.push(Fmu {
+            package,
+            library,
+            description,
+        });
+    }
+    if found.is_empty() {
+        return Err("no workspace member declares [package.metadata.fmu]".into());
+    }
+    Ok(found)
+}
+
+pub fn packages(fmus: &[Fmu]) -> Vec<&str> {
+    fmus.iter().map(|f| f.package.as_str()).collect()
 }
 
 /// One platform's binary in an archive: binaries/<platform>/<modelIdentifier>.<extension>.
@@ -47,11 +74,13 @@ pub struct Binary {
 
 pub fn package_all() -> Result<Vec<PathBuf>, String> {
     let root = workspace_root();
+    let fmus = fmus()?;
+    let packages = packages(&fmus);
     let mut args = vec!["build", "--release", "--lib"];
-    args.extend(packages().iter().flat_map(|p| ["-p", p]));
+    args.extend(packages.iter().flat_map(|p| ["-p", *p]));
     cargo(&args)?;
     let windows_dir = match crate::windows::missing_toolchain() {
-        None => Some(crate::windows::build_libraries(&packages())?),
+        None => Some(crate::windows::build_libraries(&packages)?),
         Some(missing) => {
             eprintln!(
                 "xtask: no binaries/win64 in the archives: this machine lacks {missing} (`cargo xtask test` installs it)"
@@ -62,8 +91,8 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
     let out_dir = root.join("fmu");
     std::fs::create_dir_all(&out_dir).map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
     let mut written = Vec::new();
-    for fmu in FMUS {
-        let model = Model::load(&root.join(fmu.description))?;
+    for fmu in &fmus {
+        let model = Model::load(&fmu.description)?;
         let mut binaries = vec![Binary {
             platform: "linux64",
             extension: "so",
@@ -207,9 +236,9 @@ fn component_sources(ssd: &str) -> Vec<&str> {
 /// are stale.
 pub fn update_variable_docs(check_only: bool) -> Result<(), String> {
     let root = workspace_root();
-    let models = FMUS
+    let models = fmus()?
         .iter()
-        .map(|f| Model::load(&root.join(f.description)))
+        .map(|f| Model::load(&f.description))
         .collect::<Result<Vec<_>, _>>()?;
     let path = root.join(VARIABLE_DOCS);
     let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
@@ -233,8 +262,7 @@ mod tests {
 
     #[test]
     fn archives_are_byte_identical_for_the_same_inputs() {
-        let root = workspace_root();
-        let model = Model::load(&root.join(FMUS[0].description)).unwrap();
+        let model = Model::load(&fmus().unwrap()[0].description).unwrap();
         let dir = std::env::temp_dir().join(format!("xtask-repro-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let library = dir.join("fake.so");

@@ -67,7 +67,7 @@ pub fn test_all() -> Result<(), String> {
         .args(["test", "--workspace", "--release"])
         .env("PROPTEST_RNG_SEED", PROPTEST_SEED))?;
     memcheck()?;
-    crate::windows::test_under_wine(&crate::package::packages())?;
+    crate::windows::test_under_wine(&crate::package::packages(&crate::package::fmus()?))?;
     // The fmpy suite compares the FMU with the core run by this tool.
     cargo(&["build", "--release", "--bin", "observer-replay"])?;
     let python = python_venv()?;
