@@ -9,7 +9,7 @@ use scenario::Scenario;
 use std::collections::BTreeMap;
 use std::fmt;
 
-/// The observer component's name in the SSD and its mode parameter (interface.md).
+/// The observer component's name in the SSD and its mode parameter (docs/variables.md).
 pub const OBSERVER: &str = "Observer";
 
 /// The component that plays the scenario, when the system has one (the ScenarioDriver

@@ -136,7 +136,7 @@ fn bad_experiments_are_refused_before_stepping() {
 fn a_plant_that_fails_mid_run_is_a_run_failure_naming_component_and_time() {
     let ssp = common::open_plant_ssp();
     let mut e = experiment(0.2);
-    // A non-finite road friction from 0.1 s: the plant must refuse it (interface.md: SI,
+    // A non-finite road friction from 0.1 s: the plant must refuse it (docs/variables.md: SI,
     // finite inputs), and the master must say who refused and when.
     e.inputs.insert(
         "mu_road".into(),

@@ -1,6 +1,6 @@
 //! Linearized error dynamics of either observer mode at an operating point, and the gain
 //! conditions of Theorem 1. This replaces the paper's Theorem 2 check, whose Q matrix is
-//! never positive definite (observer.md, defect 2).
+//! never positive definite (docs/design/observer.md, defect 2).
 //!
 //! Error dynamics: the truth x* = (vx, vy, mu) produces the measurements y(x*); the observer
 //! runs x_hat' = f(x_hat, y). At x_hat = x* the observer reproduces the truth's own

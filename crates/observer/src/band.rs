@@ -10,7 +10,7 @@
 //!   with a weak prior on vy (extended mode). Paper mode has one residual for two unknowns:
 //!   its band is the physical range [|a|/g, mu_max]. In
 //!   the linear tire region dF/dmu -> 0 and the band opens to [|a|/g, mu_max]; near
-//!   saturation it narrows. observer.md explains why this matters: at 0.4-0.8 of the limit a
+//!   saturation it narrows. docs/design/observer.md explains why this matters: at 0.4-0.8 of the limit a
 //!   few percent of model error moves a fit 0.2-0.35 along the weak direction.
 //!
 //! The half width is two standard deviations (about 95 %), plus a term while mu_hat is
@@ -52,7 +52,7 @@ pub fn identifiability_variance(
 ) -> f64 {
     if mode == ObserverMode::Paper {
         // One scalar residual for two unknowns: any mu fits with a compensating vy
-        // (observer.md, defect 2), and paper mode's vy is not otherwise pinned down, so
+        // (docs/design/observer.md, defect 2), and paper mode's vy is not otherwise pinned down, so
         // the data bound mu by physics only.
         return f64::INFINITY;
     }

@@ -1,5 +1,5 @@
 //! Extended mode: an EKF on x = [vx, vy, mu, b] whose measurements are the wheel-speed vx
-//! and the front- and rear-axle lateral forces (observer.md, defect 3). b is a constant
+//! and the front- and rear-axle lateral forces (docs/design/observer.md, defect 3). b is a constant
 //! offset of the lateral accelerometer; it is estimated only when
 //! `ekf_ay_bias_init_std_mps2 > 0` (otherwise its variance is 0 and it stays 0, which is
 //! exactly the three-state filter).

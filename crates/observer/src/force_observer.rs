@@ -1,7 +1,7 @@
 //! Longitudinal tire force: the per-wheel generalized super-twisting filter observer of
 //! eq 11-14 and 28, discretized implicitly so it does not chatter.
 //!
-//! Continuous law (observer.md): with e = omega - omega_hat,
+//! Continuous law (docs/design/observer.md): with e = omega - omega_hat,
 //!   omega_hat' = -(B/Iw) omega_hat + T/Iw + phi1(e) + z - (B/Iw) e,   z' = phi2(e),
 //!   phi1(e) = k1 |e|^1/2 sign(e) + k2 e,   phi2(e) = k3 sign(e) + k4 e,
 //!   Fx_hat = -(Iw/Reff) z   (eq 28; traction force, positive when driving).
@@ -92,7 +92,7 @@ mod tests {
         }
     }
 
-    /// Sign check of observer.md: a constant driving force on a wheel gives Fx_hat > 0.
+    /// Sign check of docs/design/observer.md: a constant driving force on a wheel gives Fx_hat > 0.
     #[test]
     fn traction_force_is_positive_when_driving() {
         let p = Params::default();

@@ -3,7 +3,7 @@
 use std::fmt;
 
 /// Sensor signals, held constant over one `Observer::step`. Wheel order fl, fr, rl, rr
-/// (wheels 1..4 of observer.md).
+/// (wheels 1..4 of docs/design/observer.md).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Inputs {
     pub ax_mps2: f64,

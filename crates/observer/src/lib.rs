@@ -1,6 +1,6 @@
 //! Vehicle velocity and tire-road friction observer: a pure-Rust implementation of the
 //! paper "Observer-based estimation of velocity and tire-road friction coefficient for
-//! vehicle control systems", as restated and corrected in `shared/design/observer.md`
+//! vehicle control systems", as restated and corrected in `docs/design/observer.md`
 //! (equation numbers below refer to it).
 //!
 //! * `force_observer`: per-wheel super-twisting force observer (eq 11-14, 28), implicit.

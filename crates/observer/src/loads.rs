@@ -1,4 +1,4 @@
-//! Normal loads with longitudinal and lateral load transfer, eq 7-10 of observer.md
+//! Normal loads with longitudinal and lateral load transfer, eq 7-10 of docs/design/observer.md
 //! (eq 8 corrected: the rear transfer uses lf g + h ax and br).
 
 use crate::params::Params;

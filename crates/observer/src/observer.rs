@@ -43,7 +43,7 @@ pub const ACCEL_DROP_FRACTION: f64 = 0.1;
 /// after the change 0.11-0.13 wide against 0.16-0.22 (`bench floors`).
 pub const SATURATION_RELEASE_TAU_S: f64 = 0.1;
 
-/// The estimator outputs (interface.md).
+/// The estimator outputs (docs/variables.md).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Estimate {
     pub vx_mps: f64,

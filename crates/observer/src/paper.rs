@@ -1,5 +1,5 @@
 //! Paper mode: the velocity and friction observer of eq 29-31 as published, with the
-//! right-turn fix (observer.md, defect 1) and the product's guards.
+//! right-turn fix (docs/design/observer.md, defect 1) and the product's guards.
 //!
 //!   vx' =  r vy + ax + l1 (mean_sel v_iw - vx)                       (eq 30, eq 31 corrected)
 //!   vy' = -r vx + ay - l2 res                                         (eq 30)

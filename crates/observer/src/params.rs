@@ -1,10 +1,10 @@
-//! Observer parameters: vehicle data (Table 1 of observer.md), gains and tuning, with validation.
+//! Observer parameters: vehicle data (the paper's Table 1, docs/design/observer.md), gains and tuning, with validation.
 
 use std::fmt;
 
 use crate::tire::TireCurve;
 
-/// Which velocity/friction observer runs (observer.md, "Three defects of eq 30").
+/// Which velocity/friction observer runs (docs/design/observer.md, "The three defects of eq 30").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum ObserverMode {
     /// Eq 29-31 as published, with the right-turn sign fix (defect 1) applied.
@@ -28,7 +28,7 @@ pub enum ExtendedEstimator {
     GaussNewton,
 }
 
-/// All parameters of the observer. `Default` is Table 1 of observer.md with the product's
+/// All parameters of the observer. `Default` is the paper's Table 1 (docs/design/observer.md) with the product's
 /// corrections (bf = br = 1.5 m, Iz = 2800 kg m^2, B = 0.05 N m s).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
@@ -139,7 +139,7 @@ pub struct Params {
 }
 
 /// One-sigma uncertainties of the car data that the extended mode's EKF considers without
-/// estimating them (a Schmidt-Kalman filter, observer.md "Uncertain car parameters"):
+/// estimating them (a Schmidt-Kalman filter, docs/design/honest-band.md):
 /// relative (0.1 = 10 %) unless the unit says otherwise. All 0 gives the plain EKF.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Uncertainty {

@@ -1,4 +1,4 @@
-//! Lateral tire model, eq 3-4 of observer.md, with its partial derivatives.
+//! Lateral tire model, eq 3-4 of docs/design/observer.md, with its partial derivatives.
 //!
 //! Eq 3 writes the force as `Fy = mu Fz g(q)` with `q = Cy tan(alpha) / (mu Fz)`: the slope
 //! at zero slip is Cy for every mu, only the saturation scales with mu. Eq 4's cubic is one

@@ -359,7 +359,7 @@ fn scenario_5_2_step_steer_is_plausible() {
         o.yaw_rate_radps
     );
     // Plausible for a B-class car on dry road: near but below mu g, the large body slip
-    // that the soft Cy implies (observer.md), no spin.
+    // that the soft Cy implies (docs/design/observer.md), no spin.
     assert!(ay_peak > 6.0 && ay_peak < 0.85 * 9.81, "{ay_peak}");
     assert!(o.ay_mps2 > 4.0 && o.ay_mps2 < ay_peak);
     let beta = -o.sideslip_rad.to_degrees();

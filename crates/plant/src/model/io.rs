@@ -1,5 +1,5 @@
 //! Inputs, outputs and step errors of the plant (the `VehiclePlant` variables of
-//! `shared/design/interface.md`).
+//! `docs/variables.md`).
 
 use std::error::Error;
 use std::fmt;

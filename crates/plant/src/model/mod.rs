@@ -6,7 +6,7 @@
 //! ([`powertrain`]), a steering ratio with optional Ackermann ([`steering`]), seeded sensor
 //! noise ([`noise`]), and 7 mechanical degrees of freedom (vx, vy, r, four wheel spins)
 //! plus relaxed tire slips integrated by RK4 at a fixed internal step ([`vehicle`]).
-//! Frames and wheel numbering follow `shared/design/observer.md`; see `docs/plant.md`.
+//! Frames and wheel numbering follow `docs/design/observer.md`; see `docs/plant.md`.
 
 pub mod io;
 pub mod loads;

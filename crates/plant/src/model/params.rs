@@ -1,7 +1,7 @@
 //! Plant parameters: the vehicle, its tires, powertrain, driver, sensors and integrator.
 //!
 //! Every physical quantity carries its unit in its name. Defaults are the Table 1 vehicle
-//! of `shared/design/observer.md` (a rear-driven B-class hatchback) with the product's
+//! of `docs/design/observer.md` (a rear-driven B-class hatchback) with the product's
 //! 1.5 m track width; the printed 1 m track is one parameter away.
 
 use std::error::Error;

@@ -1,7 +1,7 @@
 //! The two-track vehicle: body (vx, vy, r), four wheel spins, relaxed tire slips and the
 //! driver integrator, integrated with classical RK4 at a fixed internal step.
 //!
-//! Body on a flat road, in the body frame of `shared/design/observer.md` (x forward, y
+//! Body on a flat road, in the body frame of `docs/design/observer.md` (x forward, y
 //! left, wheels 1 fl, 2 fr, 3 rl, 4 rr, left wheels at y = +b/2):
 //! ```text
 //! m (vx' - r vy) = sum_i (Fx_i cos d_i - Fy_i sin d_i) - F_drag,x
