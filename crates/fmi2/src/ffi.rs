@@ -3,9 +3,10 @@
 //! panics (none may unwind into the importer) and logs why it failed.
 
 use crate::description::BaseType;
-use crate::instance::{CallResult, Instance, Snapshot, allowed};
+use crate::instance::{CallResult, Instance, allowed};
 use crate::logging::Logger;
 use crate::model::Model;
+use crate::snapshot::Snapshot;
 use crate::types::*;
 use std::any::Any;
 use std::ffi::{CStr, CString};

@@ -10,13 +10,15 @@ pub mod ffi;
 pub mod instance;
 mod logging;
 pub mod model;
+mod snapshot;
 pub mod types;
 pub mod values;
 
 pub use description::{BaseType, Causality, ModelInfo, Start, Variability, Variable, VrTable};
-pub use instance::{Instance, MachineState, Snapshot};
+pub use instance::{Instance, MachineState};
 pub use logging::CATEGORIES as LOG_CATEGORIES;
 pub use model::Model;
+pub use snapshot::Snapshot;
 pub use values::Values;
 
 /// Exports every function of fmi2Functions.h for Co-Simulation, unprefixed, for `$model`.
