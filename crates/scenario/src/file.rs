@@ -206,6 +206,10 @@ fn signal(source: &Source, key: &str, span: &Range<usize>, spec: InputSpec) -> R
         }
         _ => return Err(source.error(span, key, "give exactly one of `value`, `points` or `sine`")),
     };
+    if !raw.is_finite() {
+        // TOML can spell nan and inf; a signal made of them would reach an FMU input.
+        return Err(source.error(span, key, "every number must be finite (no nan or inf)"));
+    }
     Ok(raw.scaled(factor))
 }
 
@@ -398,6 +402,10 @@ value = 72
             e.contains("line 9") && e.contains("points") && e.contains("increase"),
             "{e}"
         );
+
+        let not_finite = GOOD.replace("value = 72", "value = nan");
+        let e = parse(&not_finite).unwrap_err();
+        assert!(e.contains("inputs.speedSetpoint") && e.contains("finite"), "{e}");
 
         let no_component = GOOD.replace("\"Observer.mu_init\"", "\"mu_init\"");
         let e = parse(&no_component).unwrap_err();

@@ -77,6 +77,23 @@ impl Signal {
         }
     }
 
+    /// Whether every number defining the signal is finite.
+    pub fn is_finite(&self) -> bool {
+        match self {
+            Signal::Constant(v) => v.is_finite(),
+            Signal::Points(points) => points.iter().all(|(t, v)| t.is_finite() && v.is_finite()),
+            Signal::Sine {
+                offset,
+                amplitude,
+                frequency_hz,
+                start_s,
+                cycles,
+            } => [offset, amplitude, frequency_hz, start_s, cycles]
+                .iter()
+                .all(|x| x.is_finite()),
+        }
+    }
+
     /// Whether the signal is ever non-zero (a scenario steers iff its steering is).
     pub fn is_zero(&self) -> bool {
         match self {
