@@ -1,12 +1,12 @@
 //! A packaged `.fmu` (or a bare `.so` with its XML) driven the way a master drives it:
 //! variables found by name in the shipped modelDescription.xml, all inputs set, one
 //! fmi2DoStep, all outputs read, with no allocation per step. Used by the benchmarks, the
-//! callgrind driver and the memcheck run.
+//! callgrind driver, the memcheck run and the packaged C-ABI suites.
 
 use crate::session::Session;
 use fmi2::types::Fmi2Status;
 use fmi2_import::{Loaded, Unpacked, Vr};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The master-facing variables of one FMU, from its XML.
 pub struct Ports {
@@ -55,18 +55,30 @@ impl Ports {
 pub struct Target {
     pub loaded: Loaded,
     pub ports: Ports,
+    /// The loaded library (inside the unpacked archive for [`Target::fmu`]).
+    pub binary: PathBuf,
     _unpacked: Option<Unpacked>,
 }
 
 impl Target {
-    /// A packaged `.fmu`: unpacked into a temporary directory, its `.so` loaded.
+    /// A packaged `.fmu`: unpacked into a temporary directory, its binary for this
+    /// platform (linux64 .so, or win64 .dll under Wine) loaded.
     pub fn fmu(path: &Path) -> Result<Target, String> {
         let unpacked = Unpacked::new(path)?;
         let ports = Ports::from_xml(&unpacked.model_description)?;
-        let loaded = Loaded::load(&unpacked.binary(&ports.model_identifier))?;
+        let binary = unpacked.binary(&ports.model_identifier);
+        if !binary.exists() {
+            return Err(format!(
+                "{} has no {} (`cargo xtask fmu` writes it when the target's toolchain is installed)",
+                path.display(),
+                fmi2_import::platform_binary(&ports.model_identifier)
+            ));
+        }
+        let loaded = Loaded::load(&binary)?;
         Ok(Target {
             loaded,
             ports,
+            binary,
             _unpacked: Some(unpacked),
         })
     }
@@ -79,6 +91,7 @@ impl Target {
         Ok(Target {
             loaded,
             ports,
+            binary: path.to_path_buf(),
             _unpacked: None,
         })
     }

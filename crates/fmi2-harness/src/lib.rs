@@ -1,13 +1,12 @@
 //! Test, fuzz and benchmark harness for FMI 2.0 Co-Simulation FMUs built on the `fmi2`
 //! layer. Everything goes through the C functions of the standard, taken either from an
 //! FMU crate linked into the binary ([`linked_api!`]) or from a binary loaded at run time
-//! ([`Loaded`], [`Packaged`]); the importer side (function table, unpacking, recording logger) is the
+//! ([`Loaded`], [`driver::Target`]); the importer side (function table, unpacking, recording logger) is the
 //! `fmi2-import` crate, which the bench's master uses too.
 
 pub mod alloc;
 pub mod checks;
 pub mod driver;
-mod packaged;
 pub mod program;
 pub mod regressions;
 pub mod session;
@@ -15,8 +14,7 @@ pub mod signals;
 mod suite;
 
 pub use alloc::{CountingAlloc, count_allocations};
-pub use fmi2_import::{Api, Callbacks, Loaded, LoggerKind, Record, Unpacked, Vr, linked_api};
-pub use packaged::Packaged;
+pub use fmi2_import::{Api, Callbacks, Loaded, LoggerKind, Record, Unpacked, Vr, linked_api, platform_binary};
 /// Re-exported for [`c_abi_suite!`].
 pub use proptest;
 pub use session::{Session, Spec};

@@ -31,17 +31,20 @@ macro_rules! c_abi_suite {
     };
     (packaged $fmu:ident, $model_identifier:expr, $spec:expr, $concurrent_steps:expr) => {
         fn api() -> &'static $crate::Api {
-            static PACKAGED: std::sync::OnceLock<$crate::Packaged> = std::sync::OnceLock::new();
+            static PACKAGED: std::sync::OnceLock<$crate::driver::Target> = std::sync::OnceLock::new();
             &PACKAGED
-                .get_or_init(|| $crate::Packaged::load($model_identifier).unwrap_or_else(|e| panic!("{e}")))
+                .get_or_init(|| {
+                    $crate::driver::Target::fmu(&$crate::driver::packaged($model_identifier))
+                        .unwrap_or_else(|e| panic!("{e}"))
+                })
                 .loaded
                 .api
         }
 
         #[test]
         fn the_packaged_binary_is_the_one_for_this_platform() {
-            let packaged = $crate::Packaged::load($model_identifier).unwrap();
-            assert!(packaged.binary.ends_with($crate::Packaged::platform_binary($model_identifier)));
+            let target = $crate::driver::Target::fmu(&$crate::driver::packaged($model_identifier)).unwrap();
+            assert!(target.binary.ends_with($crate::platform_binary($model_identifier)));
         }
 
         $crate::c_abi_suite!(@checks $spec, $concurrent_steps);
