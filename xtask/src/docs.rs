@@ -4,7 +4,7 @@
 use fmi2_build::Model;
 use std::fmt::Write;
 
-fn escape(s: &str) -> String {
+pub fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")

@@ -34,10 +34,10 @@ pub fn fmus() -> Result<Vec<Fmu>, String> {
     let mut found = Vec::new();
     for member in members.iter().filter_map(|m| m.as_str()) {
         let dir = root.join(member);
-        let Some(description) = fmi2_build::declared_model_description(&dir)? else {
+        let manifest = read_toml(&dir.join("Cargo.toml"))?;
+        let Some(description) = fmi2_build::model_description_in(&manifest, &dir)? else {
             continue;
         };
-        let manifest = read_toml(&dir.join("Cargo.toml"))?;
         let package = manifest
             .get("package")
             .and_then(|p| p.get("name"))
@@ -121,26 +121,26 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
     }
     let ssp = out_dir.join(SSP_NAME);
     let scenarios = scenario::Scenario::load_dir(&root.join("scenarios"))?;
-    write_ssp(&root.join(SSD_SOURCE), &out_dir, &scenarios, &ssp)?;
+    let components = write_ssp(&root.join(SSD_SOURCE), &out_dir, &scenarios, &ssp)?;
     println!(
-        "wrote {}: {} components, {} scenario parameter files",
+        "wrote {}: {components} components, {} scenario parameter files",
         ssp.display(),
-        component_sources(&std::fs::read_to_string(root.join(SSD_SOURCE)).unwrap_or_default()).len(),
         scenarios.iter().filter(|s| s.number.is_some()).count()
     );
     written.push(ssp);
     Ok(written)
 }
 
-/// The bench system (plant + observer) as SSP: the hand-written SSD plus the FMUs it names.
+/// The bench system (driver, plant, observer) as SSP: the hand-written SSD plus the FMUs it
+/// names.
 const SSD_SOURCE: &str = "ssp/SystemStructure.ssd";
 const SSP_NAME: &str = "ObserverBench.ssp";
 
 /// SSP 1.0 archive: SystemStructure.ssd at the root, every FMU the SSD references under
 /// resources/, a parameter file per scenario under resources/scenarios/ and
 /// documentation/index.html. The FMUs are stored, not deflated again: they are zip files
-/// already.
-fn write_ssp(ssd_path: &Path, fmu_dir: &Path, scenarios: &[scenario::Scenario], path: &Path) -> Result<(), String> {
+/// already. Returns the number of components.
+fn write_ssp(ssd_path: &Path, fmu_dir: &Path, scenarios: &[scenario::Scenario], path: &Path) -> Result<usize, String> {
     let ssd = std::fs::read_to_string(ssd_path).map_err(|e| format!("cannot read {}: {e}", ssd_path.display()))?;
     let mut entries = vec![(
         "SystemStructure.ssd".to_string(),
@@ -155,7 +155,8 @@ fn write_ssp(ssd_path: &Path, fmu_dir: &Path, scenarios: &[scenario::Scenario], 
         let bytes = std::fs::read(fmu_dir.join(file)).map_err(|e| format!("{}: {source}: {e}", ssd_path.display()))?;
         entries.push((source.to_string(), bytes, CompressionMethod::Stored));
     }
-    if entries.len() == 1 {
+    let components = entries.len() - 1;
+    if components == 0 {
         return Err(format!("{} references no FMU", ssd_path.display()));
     }
     for scenario in scenarios {
@@ -184,7 +185,7 @@ fn write_ssp(ssd_path: &Path, fmu_dir: &Path, scenarios: &[scenario::Scenario], 
         zip.write_all(&bytes).map_err(|e| format!("{}: {e}", path.display()))?;
     }
     zip.finish().map_err(|e| format!("{}: {e}", path.display()))?;
-    Ok(())
+    Ok(components)
 }
 
 fn write_archive(model: &Model, binaries: &[Binary], path: &Path) -> Result<(), String> {

@@ -2,15 +2,9 @@
 //! (SSV) per scenario, and a short documentation page. Both come from scenarios/*.toml, the
 //! files the bench and the ScenarioDriver FMU read, so they cannot disagree with them.
 
+use crate::docs::escape;
 use scenario::{Scenario, Value};
 use std::fmt::Write;
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
 
 /// The archive path of a scenario's SSV.
 pub fn ssv_path(scenario: &Scenario) -> String {

@@ -10,7 +10,7 @@ mod parse;
 
 pub use check::{Checked, GUID_PLACEHOLDER, check};
 pub use codegen::constant_name;
-pub use declared::{declared_model_description, generate_declared};
+pub use declared::{generate_declared, model_description_in};
 pub use parse::{ModelDescription, ScalarVariable, SimpleType, Unit, parse};
 /// XML helpers shared with other readers in the workspace (the bench's SSD reader).
 pub mod xml {

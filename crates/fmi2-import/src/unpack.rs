@@ -25,7 +25,7 @@ impl Unpacked {
         let dir = unique_dir(stem);
         // Only what an importer on this platform uses: the other platforms' binaries (a
         // megabyte each) would only cost time on every load.
-        let other_platform = |name: &str| name.starts_with("binaries/") && !name.starts_with(platform_dir());
+        let other_platform = |name: &str| name.starts_with("binaries/") && !name.starts_with(PLATFORM.0);
         let unpack = |e: zip::result::ZipError| format!("cannot unpack {}: {e}", fmu.display());
         for i in 0..archive.len() {
             let mut entry = archive.by_index(i).map_err(unpack)?;
@@ -80,10 +80,6 @@ const PLATFORM: (&str, &str) = if cfg!(windows) {
 } else {
     ("binaries/linux64/", "so")
 };
-
-fn platform_dir() -> &'static str {
-    PLATFORM.0
-}
 
 /// Where an archive keeps the binary of `model_identifier` for this platform.
 pub fn platform_binary(model_identifier: &str) -> String {
