@@ -289,9 +289,9 @@ fn set_parameter(instance: &mut Instance, fmu: &Fmu, name: &str, value: &Value) 
     let (vr, kind) = fmu
         .variable(name)
         .ok_or(format!("{}.fmu has no parameter \"{name}\"", fmu.model_identifier))?;
+    let mismatch = || format!("parameter \"{name}\" has FMI type {kind}; {value:?} does not fit it");
     let result = match (kind, value) {
-        ("Real", Value::Real(x)) => instance.set_real(&[vr], &[*x]),
-        ("Real", Value::Integer(i)) => instance.set_real(&[vr], &[*i as f64]),
+        ("Real", _) => instance.set_real(&[vr], &[value.as_f64().ok_or_else(mismatch)?]),
         ("Integer" | "Enumeration", Value::Integer(i)) => {
             let i = i32::try_from(*i).map_err(|_| format!("parameter \"{name}\" = {i} does not fit an FMI Integer"))?;
             instance.set_integer(&[vr], &[i])
@@ -302,11 +302,7 @@ fn set_parameter(instance: &mut Instance, fmu: &Fmu, name: &str, value: &Value) 
                 .map_err(|_| format!("parameter \"{name}\": a string with a NUL byte cannot be passed to an FMU"))?;
             instance.set_string(&[vr], &[&text])
         }
-        (kind, value) => {
-            return Err(format!(
-                "parameter \"{name}\" has FMI type {kind}; {value:?} does not fit it"
-            ));
-        }
+        _ => return Err(mismatch()),
     };
     result.map_err(|e| format!("setting parameter \"{name}\": {e}"))
 }
