@@ -9,12 +9,7 @@ fn main() {
 
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
     println!("cargo::rerun-if-changed={}", dir.display());
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display()))
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    files.sort();
+    let files = scenario::Scenario::files_in(&dir).unwrap_or_else(|e| panic!("{e}"));
     let mut code = String::from(
         "/// (file name, text) of every scenarios/*.toml, sorted by file name.\npub const BUILT_IN: &[(&str, &str)] = &[\n",
     );

@@ -4,7 +4,7 @@
 //! and the key.
 
 use crate::Value;
-use crate::signal::Signal;
+use crate::signal::{Signal, Sine};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::ops::Range;
@@ -196,13 +196,13 @@ fn signal(source: &Source, key: &str, span: &Range<usize>, spec: InputSpec) -> R
             if !(s.frequency > 0.0 && s.cycles > 0.0) {
                 return Err(source.error(span, &format!("{key}.sine"), "frequency and cycles must be positive"));
             }
-            Signal::Sine {
+            Signal::Sine(Sine {
                 offset: s.offset,
                 amplitude: s.amplitude,
                 frequency_hz: s.frequency,
                 start_s: s.start,
                 cycles: s.cycles,
-            }
+            })
         }
         _ => return Err(source.error(span, key, "give exactly one of `value`, `points` or `sine`")),
     };
@@ -301,6 +301,11 @@ impl Scenario {
 
     /// Every scenarios/*.toml in `dir`, sorted by file name.
     pub fn load_dir(dir: &Path) -> Result<Vec<Scenario>, String> {
+        Scenario::files_in(dir)?.iter().map(|f| Scenario::load(f)).collect()
+    }
+
+    /// The paths of every *.toml in `dir`, sorted by file name; an error if there is none.
+    pub fn files_in(dir: &Path) -> Result<Vec<PathBuf>, String> {
         let entries =
             std::fs::read_dir(dir).map_err(|e| format!("cannot read scenario directory {}: {e}", dir.display()))?;
         let mut files: Vec<PathBuf> = entries
@@ -311,7 +316,7 @@ impl Scenario {
         if files.is_empty() {
             return Err(format!("{} holds no *.toml scenario", dir.display()));
         }
-        files.iter().map(|f| Scenario::load(f)).collect()
+        Ok(files)
     }
 
     /// A scenario by id ("5.4"), file stem ("5.4-j-turn") or path.

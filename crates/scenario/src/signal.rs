@@ -9,15 +9,49 @@ pub enum Signal {
     /// (time, value) breakpoints, strictly increasing in time: linear between them, the
     /// first value before the first breakpoint and the last value after the last.
     Points(Vec<(f64, f64)>),
-    /// offset + amplitude * sin(2 pi f (t - start)) for `cycles` periods from `start`,
-    /// `offset` outside that window.
-    Sine {
-        offset: f64,
-        amplitude: f64,
-        frequency_hz: f64,
-        start_s: f64,
-        cycles: f64,
-    },
+    Sine(Sine),
+}
+
+/// offset + amplitude * sin(2 pi f (t - start)) for `cycles` periods from `start`,
+/// `offset` outside that window.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sine {
+    pub offset: f64,
+    pub amplitude: f64,
+    pub frequency_hz: f64,
+    pub start_s: f64,
+    pub cycles: f64,
+}
+
+impl Sine {
+    fn value(&self, t: f64) -> f64 {
+        let end_s = self.start_s + self.cycles / self.frequency_hz;
+        if t < self.start_s || t > end_s {
+            self.offset
+        } else {
+            self.offset + self.amplitude * (2.0 * std::f64::consts::PI * self.frequency_hz * (t - self.start_s)).sin()
+        }
+    }
+
+    fn scaled(&self, factor: f64) -> Sine {
+        Sine {
+            offset: self.offset * factor,
+            amplitude: self.amplitude * factor,
+            ..*self
+        }
+    }
+
+    fn is_finite(&self) -> bool {
+        [
+            self.offset,
+            self.amplitude,
+            self.frequency_hz,
+            self.start_s,
+            self.cycles,
+        ]
+        .iter()
+        .all(|x| x.is_finite())
+    }
 }
 
 impl Signal {
@@ -39,20 +73,7 @@ impl Signal {
                 }
                 points[points.len() - 1].1
             }
-            Signal::Sine {
-                offset,
-                amplitude,
-                frequency_hz,
-                start_s,
-                cycles,
-            } => {
-                let end_s = start_s + cycles / frequency_hz;
-                if t < *start_s || t > end_s {
-                    *offset
-                } else {
-                    offset + amplitude * (2.0 * std::f64::consts::PI * frequency_hz * (t - start_s)).sin()
-                }
-            }
+            Signal::Sine(sine) => sine.value(t),
         }
     }
 
@@ -61,19 +82,7 @@ impl Signal {
         match self {
             Signal::Constant(v) => Signal::Constant(v * factor),
             Signal::Points(points) => Signal::Points(points.iter().map(|&(t, v)| (t, v * factor)).collect()),
-            Signal::Sine {
-                offset,
-                amplitude,
-                frequency_hz,
-                start_s,
-                cycles,
-            } => Signal::Sine {
-                offset: offset * factor,
-                amplitude: amplitude * factor,
-                frequency_hz: *frequency_hz,
-                start_s: *start_s,
-                cycles: *cycles,
-            },
+            Signal::Sine(sine) => Signal::Sine(sine.scaled(factor)),
         }
     }
 
@@ -82,15 +91,7 @@ impl Signal {
         match self {
             Signal::Constant(v) => v.is_finite(),
             Signal::Points(points) => points.iter().all(|(t, v)| t.is_finite() && v.is_finite()),
-            Signal::Sine {
-                offset,
-                amplitude,
-                frequency_hz,
-                start_s,
-                cycles,
-            } => [offset, amplitude, frequency_hz, start_s, cycles]
-                .iter()
-                .all(|x| x.is_finite()),
+            Signal::Sine(sine) => sine.is_finite(),
         }
     }
 
@@ -99,7 +100,7 @@ impl Signal {
         match self {
             Signal::Constant(v) => *v == 0.0,
             Signal::Points(points) => points.iter().all(|&(_, v)| v == 0.0),
-            Signal::Sine { offset, amplitude, .. } => *offset == 0.0 && *amplitude == 0.0,
+            Signal::Sine(sine) => sine.offset == 0.0 && sine.amplitude == 0.0,
         }
     }
 }
@@ -119,13 +120,13 @@ mod tests {
 
     #[test]
     fn sine_runs_for_its_cycles_only() {
-        let s = Signal::Sine {
+        let s = Signal::Sine(Sine {
             offset: 0.0,
             amplitude: 2.0,
             frequency_hz: 0.5,
             start_s: 1.0,
             cycles: 1.0,
-        };
+        });
         assert_eq!(s.value(0.5), 0.0);
         assert!((s.value(1.5) - 2.0).abs() < 1e-12);
         assert!((s.value(2.5) + 2.0).abs() < 1e-12);
