@@ -26,8 +26,9 @@ fmi2GetBooleanStatus fmi2GetStringStatus""".split()
 FMI2_ERROR = 3
 
 
-def binary(h):
-    return os.path.join(h.unzipdir, "binaries", "linux64", h.md.coSimulation.modelIdentifier + ".so")
+def binary(h, platform="linux64"):
+    extension = {"linux64": ".so", "win64": ".dll"}[platform]
+    return os.path.join(h.unzipdir, "binaries", platform, h.md.coSimulation.modelIdentifier + extension)
 
 
 def test_validates(harness):
@@ -50,15 +51,11 @@ def test_binary_needs_only_the_c_runtime_and_has_no_rpath(harness):
     assert "RPATH" not in out and "RUNPATH" not in out
 
 
-def win64_dll(h):
-    return os.path.join(h.unzipdir, "binaries", "win64", h.md.coSimulation.modelIdentifier + ".dll")
-
-
 def test_win64_dll_exports_every_function_and_needs_only_what_windows_ships(harness):
     """The DLL's export table is exactly the FMI 2.0 CS functions, and it imports only
     system DLLs: no libgcc_s_seh-1.dll or libwinpthread-1.dll has to sit beside it.
     (Its C-ABI suite runs under Wine in `cargo xtask test`.)"""
-    out = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", win64_dll(harness)], capture_output=True, text=True, check=True).stdout
+    out = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", binary(harness, "win64")], capture_output=True, text=True, check=True).stdout
     table = out.split("[Ordinal/Name Pointer] Table")[1].split("\n\n")[0]
     exported = set(re.findall(r"\]\s+(\S+)", table))
     assert exported == set(FMI2_CS_FUNCTIONS), exported ^ set(FMI2_CS_FUNCTIONS)
@@ -260,7 +257,7 @@ def test_out_of_range_parameter_is_rejected_at_set_or_initialization(harness):
     fmu.enterInitializationMode()
     fixed = [v for v in harness.variables("parameter") if v.variability == "fixed"]
     if not fixed:
-        pytest.skip(f"{harness.name} has no Real parameter (test_driver.py checks a bad scenario name)")
+        pytest.skip(f"{harness.name} has no Real parameter (test_driver.py checks an out-of-range scenarioNumber)")
     param = fixed[0]
     harness.set_inputs(fmu, 0.0)
     try:
