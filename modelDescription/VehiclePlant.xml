@@ -440,6 +440,14 @@
     <ScalarVariable name="noiseSeed" valueReference="260" causality="parameter" variability="fixed" description="Seed of the sensor-noise generator: the same seed gives the same run bit for bit">
       <Integer start="0" min="0"/>
     </ScalarVariable>
+    <!-- 91 -->
+    <ScalarVariable name="absSlipOverPeak" valueReference="246" causality="parameter" variability="fixed" description="Anti-lock braking: each wheel's braking slip is held at this multiple of its tire's peak slip on the current road (1.1 = just past the peak; an ideal slip controller, no hydraulics); 0 = no ABS">
+      <Real unit="1" start="0" min="0"/>
+    </ScalarVariable>
+    <!-- 92 -->
+    <ScalarVariable name="absMinSpeed" valueReference="247" causality="parameter" variability="fixed" description="Below this wheel speed the anti-lock controller lets the brakes lock, as production systems do near standstill">
+      <Real unit="m/s" start="2" min="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

@@ -64,6 +64,8 @@ pub fn params_from(values: &Values) -> PlantParams {
         differential_lock_ratio: r(real::DIFFERENTIAL_LOCK_RATIO),
         brake_balance_front: r(real::BRAKE_BALANCE_FRONT),
         brake_smoothing_radps: r(real::BRAKE_SMOOTHING),
+        abs_slip_over_peak: r(real::ABS_SLIP_OVER_PEAK),
+        abs_min_speed_mps: r(real::ABS_MIN_SPEED),
         noise_peak_fraction: r(real::NOISE_PEAK_FRACTION),
         noise_accel_peak_mps2: r(real::NOISE_ACCEL_PEAK),
         noise_yaw_rate_peak_radps: r(real::NOISE_YAW_RATE_PEAK),

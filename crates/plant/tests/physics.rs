@@ -278,6 +278,73 @@ fn locked_wheels_slide_to_a_stop_on_ice() {
     assert!((t / expected - 1.0).abs() < 0.1, "{t} vs {expected}");
 }
 
+/// ABS stop from 100 km/h with a brake command that locks every wheel without it
+/// (`locked_wheels_slide_to_a_stop_on_ice`): each wheel's braking slip stays just past its
+/// peak (the target 1.1 kappa_peak plus the controller's band), the car decelerates at
+/// the peak friction (within load transfer and drag), and it comes to rest.
+fn abs_stop(mu: f64) {
+    let mut plant = plant_with(|p| {
+        p.initial_mu_road = mu;
+        p.initial_speed_mps = 100.0 / 3.6;
+        p.abs_slip_over_peak = 1.1;
+    });
+    let p = *plant.params();
+    let tire = TireParams::new(p.static_load_f_n(), p.cornering_stiffness_f_n_per_rad, &p);
+    let peak = tire.peak_slip_ratio(mu);
+    let brake = PlantInputs {
+        mu_road: mu,
+        speed_setpoint_mps: 0.0,
+        brake_torque_command_nm: 3000.0,
+        ..PlantInputs::default()
+    };
+    let (mut v_at_1s, mut v_at_2s) = (None, None);
+    let mut worst_slip = (f64::INFINITY, 0.0f64);
+    run(
+        &mut plant,
+        20.0,
+        0.01,
+        |_| brake,
+        |t, o| {
+            assert!(all_finite(o));
+            if t > 0.5 && o.vx_mps > 5.0 {
+                for &k in &o.kappa {
+                    worst_slip = (worst_slip.0.min(-k), worst_slip.1.max(-k));
+                }
+            }
+            if (t - 1.0).abs() < 1e-9 {
+                v_at_1s = Some(o.vx_mps);
+            }
+            if (t - 2.0).abs() < 1e-9 {
+                v_at_2s = Some(o.vx_mps);
+            }
+        },
+    );
+    let decel = (v_at_1s.unwrap() - v_at_2s.unwrap()) / (mu * p.gravity_mps2);
+    println!(
+        "ABS stop on mu {mu}: peak slip {peak:.3}, held in [{:.3}, {:.3}], deceleration {decel:.3} mu g",
+        worst_slip.0, worst_slip.1
+    );
+    // never below the target; above it by the band, which the stability rule widens at
+    // low speed (to 2.7 kappa_peak at 5 m/s on mu 0.3 with this command)
+    let target = 1.1 * peak;
+    assert!(
+        worst_slip.0 > 0.9 * target && worst_slip.1 < 3.0 * peak,
+        "slip {worst_slip:?}, target {target}"
+    );
+    // the peak at the static load; load transfer and the friction's load sensitivity
+    // take a few percent, drag adds some
+    assert!(decel > 0.9 && decel < 1.1, "{decel}");
+    let o = plant.outputs();
+    assert!(o.vx_mps.abs() < 0.01, "stops: {}", o.vx_mps);
+}
+
+#[test]
+fn abs_holds_every_wheel_just_past_its_peak_and_stops_at_the_friction_limit() {
+    for mu in [0.3, 0.85, 1.0] {
+        abs_stop(mu);
+    }
+}
+
 #[test]
 fn starts_from_standstill_and_stands_still() {
     let mut plant = plant_with(|p| p.initial_speed_mps = 0.0);

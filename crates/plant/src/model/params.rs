@@ -109,6 +109,11 @@ pub struct PlantParams {
     /// brake holds a wheel at standstill instead of chattering (raised automatically so the
     /// fixed-step integration stays stable for large brake torques).
     pub brake_smoothing_radps: f64,
+    /// Anti-lock braking: the braking slip each wheel is held at, as a multiple of its
+    /// tire's peak slip on the current road (1.1: just past the peak). 0 = no ABS.
+    pub abs_slip_over_peak: f64,
+    /// Below this wheel speed the anti-lock controller lets the brake lock.
+    pub abs_min_speed_mps: f64,
 
     // --- sensors ---
     /// Uniform white noise with this peak as a fraction of the value on ax, ay and omega_i
@@ -183,6 +188,8 @@ impl Default for PlantParams {
             differential_lock_ratio: 0.0,
             brake_balance_front: 0.6,
             brake_smoothing_radps: 0.1,
+            abs_slip_over_peak: 0.0,
+            abs_min_speed_mps: 2.0,
             noise_peak_fraction: 0.0,
             noise_accel_peak_mps2: 0.0,
             noise_yaw_rate_peak_radps: 0.0,
@@ -276,6 +283,8 @@ impl PlantParams {
             ("driver_kp_nms_per_m", self.driver_kp_nms_per_m),
             ("driver_ki_nm_per_m", self.driver_ki_nm_per_m),
             ("driver_max_brake_torque_nm", self.driver_max_brake_torque_nm),
+            ("abs_slip_over_peak", self.abs_slip_over_peak),
+            ("abs_min_speed_mps", self.abs_min_speed_mps),
             ("noise_peak_fraction", self.noise_peak_fraction),
             ("noise_accel_peak_mps2", self.noise_accel_peak_mps2),
             ("noise_yaw_rate_peak_radps", self.noise_yaw_rate_peak_radps),

@@ -18,6 +18,18 @@
 //!   standstill like static friction instead of chattering. `omega_eps` is raised to
 //!   `Tb h / Iw` for large torques so the explicit integrator stays stable
 //!   (the brake's own eigenvalue is then at most 1/h).
+//! * Anti-lock braking (`abs_slip_over_peak` > 0): an ideal per-wheel slip controller, no
+//!   hydraulics. A wheel's brake torque passes in full while its braking slip
+//!   `s = (v_xw - omega Reff) / |v_xw|` is below the target `s* = k kappa_peak` (k the
+//!   parameter, kappa_peak the tire's pure-slip peak on the current road) and fades
+//!   linearly to nothing over the band `ABS_BAND_FRACTION s*` above it, so a wheel settles
+//!   just past its friction peak, as the slip-controlled brakes of the literature do
+//!   (e.g. Savaresi and Tanelli, *Active Braking Control Systems Design for Vehicles*,
+//!   Springer 2010). The band is widened so that `dT/domega <= 2 Iw / h` (a
+//!   proportional slip loop around the wheel's inertia, stable in the fixed-step
+//!   integration), which at low speed and a large command holds the slip further past
+//!   the peak; below `abs_min_speed_mps` the controller
+//!   lets the brake lock, as production systems do near standstill.
 
 use super::params::PlantParams;
 
@@ -44,13 +56,50 @@ pub fn driver(p: &PlantParams, error_mps: f64, integral_m: f64) -> DriverCommand
     }
 }
 
+/// Width of the anti-lock controller's fade band, relative to its target slip.
+pub const ABS_BAND_FRACTION: f64 = 0.25;
+
+/// What the anti-lock controller sees of one wheel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WheelSlip {
+    /// Longitudinal speed of the wheel centre in the wheel frame.
+    pub speed_mps: f64,
+    /// The tire's pure-slip peak slip ratio on the current road.
+    pub peak_slip: f64,
+}
+
+/// Share in [0, 1] of the brake torque `brake_nm` the anti-lock controller passes to a
+/// wheel spinning at `omega_radps` (1 with ABS off, at low speed or without brake).
+pub fn anti_lock_share(p: &PlantParams, brake_nm: f64, omega_radps: f64, w: &WheelSlip) -> f64 {
+    let speed = w.speed_mps.abs();
+    if p.abs_slip_over_peak <= 0.0 || brake_nm <= 0.0 || speed < p.abs_min_speed_mps {
+        return 1.0;
+    }
+    let target = p.abs_slip_over_peak * w.peak_slip;
+    // d share / d omega = Reff / (band |v|): the wheel's eigenvalue is brake Reff / (band
+    // |v| Iw), kept at most 2 / h (RK4 is stable to 2.78 / h on the real axis)
+    let stable_band = 0.5 * brake_nm * p.wheel_radius_m * p.internal_step_s / (p.wheel_inertia_kgm2 * speed);
+    let band = (ABS_BAND_FRACTION * target).max(stable_band);
+    let slip = (w.speed_mps - omega_radps * p.wheel_radius_m) * w.speed_mps.signum() / speed;
+    (1.0 - (slip - target) / band).clamp(0.0, 1.0)
+}
+
 /// Applied wheel torques `T_i = T_drive,i + T_brake,i` (N m, positive accelerating the
-/// wheel forward) for wheel speeds `omega_radps`, the driver command and the external
-/// per-wheel brake command.
-pub fn wheel_torques(p: &PlantParams, cmd: &DriverCommand, brake_command_nm: f64, omega_radps: &[f64; 4]) -> [f64; 4] {
+/// wheel forward) for wheel speeds `omega_radps`, the driver command, the external
+/// per-wheel brake command and what the anti-lock controller sees of each wheel.
+pub fn wheel_torques(
+    p: &PlantParams,
+    cmd: &DriverCommand,
+    brake_command_nm: f64,
+    omega_radps: &[f64; 4],
+    slip: &[WheelSlip; 4],
+) -> [f64; 4] {
     let front = 0.5 * p.brake_balance_front * cmd.brake_torque_nm;
     let rear = 0.5 * (1.0 - p.brake_balance_front) * cmd.brake_torque_nm;
-    let brake = [front, front, rear, rear].map(|b| b + brake_command_nm);
+    let mut brake = [front, front, rear, rear].map(|b| b + brake_command_nm);
+    for i in 0..4 {
+        brake[i] *= anti_lock_share(p, brake[i], omega_radps[i], &slip[i]);
+    }
     let clutch_nm = p.differential_lock_ratio * cmd.drive_torque_nm;
     let transfer_nm = clutch_nm * saturated(p, clutch_nm, omega_radps[2] - omega_radps[3]);
     let half = 0.5 * cmd.drive_torque_nm;
@@ -77,6 +126,44 @@ fn saturated(p: &PlantParams, torque_nm: f64, omega_radps: f64) -> f64 {
 mod tests {
     use super::*;
 
+    /// Wheels at 60 rad/s rolling freely (0.353 m radius) on a dry road.
+    const ROLLING: [WheelSlip; 4] = [WheelSlip {
+        speed_mps: 21.18,
+        peak_slip: 0.11,
+    }; 4];
+
+    #[test]
+    fn anti_lock_passes_the_brake_below_the_target_slip_and_releases_it_past_the_band() {
+        let p = PlantParams {
+            abs_slip_over_peak: 1.1,
+            ..PlantParams::default()
+        };
+        let w = WheelSlip {
+            speed_mps: 25.0,
+            peak_slip: 0.1,
+        };
+        // omega for a braking slip s at 25 m/s
+        let omega = |s: f64| 25.0 * (1.0 - s) / p.wheel_radius_m;
+        let brake = 500.0;
+        assert_eq!(anti_lock_share(&p, brake, omega(0.05), &w), 1.0);
+        assert_eq!(anti_lock_share(&p, brake, omega(0.11), &w), 1.0);
+        let mid = anti_lock_share(&p, brake, omega(0.11 + 0.5 * ABS_BAND_FRACTION * 0.11), &w);
+        assert!((mid - 0.5).abs() < 1e-9, "{mid}");
+        assert_eq!(
+            anti_lock_share(&p, brake, omega(0.11 * (1.0 + ABS_BAND_FRACTION) + 1e-9), &w),
+            0.0
+        );
+        // a locked wheel driving backwards in reverse is the same slip with the signs turned
+        let back = WheelSlip { speed_mps: -25.0, ..w };
+        assert_eq!(anti_lock_share(&p, brake, -omega(0.5), &back), 0.0);
+        // off, below its speed, without brake: the brake passes
+        let off = PlantParams::default();
+        assert_eq!(anti_lock_share(&off, brake, omega(0.5), &w), 1.0);
+        let slow = WheelSlip { speed_mps: 1.0, ..w };
+        assert_eq!(anti_lock_share(&p, brake, 0.0, &slow), 1.0);
+        assert_eq!(anti_lock_share(&p, 0.0, omega(0.5), &w), 1.0);
+    }
+
     #[test]
     fn driver_saturates_and_stops_integrating_outward() {
         let p = PlantParams::default();
@@ -100,7 +187,7 @@ mod tests {
         };
         let c = driver(&p, -1.0, 0.0);
         assert_eq!(c.brake_torque_nm, 400.0);
-        let t = wheel_torques(&p, &c, 0.0, &[60.0; 4]);
+        let t = wheel_torques(&p, &c, 0.0, &[60.0; 4], &ROLLING);
         assert!((t[0] + 0.3 * 400.0).abs() < 1e-12 && (t[3] + 0.2 * 400.0).abs() < 1e-12);
     }
 
@@ -116,20 +203,26 @@ mod tests {
             integrate: true,
         };
         // Inner (left) rear wheel spinning: the slower right one gets (1 + r) / 2 of it.
-        let t = wheel_torques(&p, &c, 0.0, &[60.0, 60.0, 70.0, 60.0]);
+        let t = wheel_torques(&p, &c, 0.0, &[60.0, 60.0, 70.0, 60.0], &ROLLING);
         assert_eq!([t[2], t[3]], [100.0, 300.0]);
-        let t = wheel_torques(&p, &c, 0.0, &[60.0, 60.0, 60.0, 70.0]);
+        let t = wheel_torques(&p, &c, 0.0, &[60.0, 60.0, 60.0, 70.0], &ROLLING);
         assert_eq!([t[2], t[3]], [300.0, 100.0]);
         // Equal speeds: an even split, as the open differential; total torque kept always.
-        assert_eq!(wheel_torques(&p, &c, 0.0, &[60.0; 4]), [0.0, 0.0, 200.0, 200.0]);
-        let t = wheel_torques(&p, &c, 0.0, &[60.0, 60.0, 60.01, 60.0]);
+        assert_eq!(
+            wheel_torques(&p, &c, 0.0, &[60.0; 4], &ROLLING),
+            [0.0, 0.0, 200.0, 200.0]
+        );
+        let t = wheel_torques(&p, &c, 0.0, &[60.0, 60.0, 60.01, 60.0], &ROLLING);
         assert!(t[2] < 200.0 && t[3] > 200.0 && (t[2] + t[3] - 400.0).abs() < 1e-12);
         // No drive, no locking torque (a power-type differential).
         let coast = DriverCommand {
             drive_torque_nm: 0.0,
             ..c
         };
-        assert_eq!(wheel_torques(&p, &coast, 0.0, &[60.0, 60.0, 70.0, 60.0]), [0.0; 4]);
+        assert_eq!(
+            wheel_torques(&p, &coast, 0.0, &[60.0, 60.0, 70.0, 60.0], &ROLLING),
+            [0.0; 4]
+        );
     }
 
     #[test]
@@ -145,13 +238,13 @@ mod tests {
             brake_torque_nm: 0.0,
             integrate: true,
         };
-        let t = wheel_torques(&p, &c, 0.0, &[60.0; 4]);
+        let t = wheel_torques(&p, &c, 0.0, &[60.0; 4], &ROLLING);
         assert_eq!(t, [0.0, 0.0, 200.0, 200.0]);
         let none = DriverCommand {
             drive_torque_nm: 0.0,
             ..c
         };
-        let t = wheel_torques(&p, &none, 300.0, &[60.0, -60.0, 0.0, 0.05]);
+        let t = wheel_torques(&p, &none, 300.0, &[60.0, -60.0, 0.0, 0.05], &ROLLING);
         assert_eq!(t[0], -300.0);
         assert_eq!(t[1], 300.0);
         assert_eq!(t[2], 0.0);

@@ -89,6 +89,14 @@ impl TireParams {
         self.slip_stiffness_per_load * fz_n
     }
 
+    /// Slip ratio at which the pure longitudinal force peaks, at the static load on a road
+    /// of `mu_road`: `B kappa` = the peak argument with `B = Kx / (C D)`, so it grows with
+    /// mu (Kx does not depend on mu).
+    pub fn peak_slip_ratio(&self, mu_road: f64) -> f64 {
+        let fz0 = self.nominal_load_n;
+        self.peak_arg_x * self.shape_x * self.peak_mu(fz0, mu_road) * fz0 / self.slip_stiffness(fz0)
+    }
+
     /// Peak friction coefficient of the tire at load `fz_n` on a road of `mu_road`.
     pub fn peak_mu(&self, fz_n: f64, mu_road: f64) -> f64 {
         let dfz = (fz_n - self.nominal_load_n) / self.nominal_load_n;

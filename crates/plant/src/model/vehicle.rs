@@ -46,7 +46,7 @@ use super::io::{MAX_SUBSTEPS, PlantInputs, PlantOutputs, StepError};
 use super::loads::normal_loads;
 use super::noise::Rng;
 use super::params::{ParamError, PlantParams};
-use super::powertrain::{driver, wheel_torques};
+use super::powertrain::{WheelSlip, driver, wheel_torques};
 use super::state::{PlantState, SensorSample};
 use super::steering::wheel_angles;
 use super::tire::TireParams;
@@ -379,8 +379,21 @@ impl Plant {
         let mut omega = [0.0; 4];
         omega.copy_from_slice(&x[OMEGA..OMEGA + 4]);
 
+        let (sin_d, cos_d) = (&steering.sin_d, &steering.cos_d);
+        // contact-point velocity in each wheel's frame
+        let mut v_wheel = [(0.0, 0.0); 4];
+        for i in 0..4 {
+            let vcx = vx - r * self.pos_y_m[i];
+            let vcy = vy + r * self.pos_x_m[i];
+            v_wheel[i] = (vcx * cos_d[i] + vcy * sin_d[i], -vcx * sin_d[i] + vcy * cos_d[i]);
+        }
+        let peak_slip = self.tires.map(|t| t.peak_slip_ratio(u.mu_road));
+        let slip = std::array::from_fn(|i| WheelSlip {
+            speed_mps: v_wheel[i].0,
+            peak_slip: peak_slip[i / 2],
+        });
         let cmd = driver(p, u.speed_setpoint_mps - vx, x[Z]);
-        let torque = wheel_torques(p, &cmd, u.brake_torque_command_nm, &omega);
+        let torque = wheel_torques(p, &cmd, u.brake_torque_command_nm, &omega, &slip);
 
         let mut dx = [0.0; NX];
         let mut aux = Aux {
@@ -388,14 +401,10 @@ impl Plant {
             torque_nm: torque,
             ..Aux::default()
         };
-        let (sin_d, cos_d) = (&steering.sin_d, &steering.cos_d);
 
         // Slip dynamics and the effective slips that make the force.
         for i in 0..4 {
-            let vcx = vx - r * self.pos_y_m[i];
-            let vcy = vy + r * self.pos_x_m[i];
-            let vxw = vcx * cos_d[i] + vcy * sin_d[i];
-            let vyw = -vcx * sin_d[i] + vcy * cos_d[i];
+            let (vxw, vyw) = v_wheel[i];
             let speed = vxw.abs();
             let k = x[KAPPA + i];
             let t = x[TAN_ALPHA + i];
