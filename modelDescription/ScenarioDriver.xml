@@ -64,8 +64,8 @@
       <Real unit="N.m" min="0"/>
     </ScalarVariable>
     <!-- 5 -->
-    <ScalarVariable name="scenarioNumber" valueReference="200" causality="parameter" variability="fixed" description="The built-in scenario to play: 1 = 5.1, 2 = 5.2, 3 = 5.3, 4 = 5.4, 5 = 5.5, 6 = brake-turn, 7 = low-speed, 8 = mu-step, 9 = sine, 10 = straight">
-      <Integer start="4" min="1" max="10"/>
+    <ScalarVariable name="scenarioNumber" valueReference="200" causality="parameter" variability="fixed" description="The built-in scenario to play: 1 = 5.1, 2 = 5.2, 3 = 5.3, 4 = 5.4, 5 = 5.5, 6 = brake-turn, 7 = low-speed, 8 = mu-step, 9 = sine, 10 = straight, 11 = abs-0.3, 12 = abs-0.85, 13 = abs-1.0, 14 = abs-mu-drop, 15 = gentle-brake">
+      <Integer start="4" min="1" max="15"/>
     </ScalarVariable>
     <!-- 6 -->
     <ScalarVariable name="scenarioFile" valueReference="201" causality="parameter" variability="fixed" description="The path (or file:// URI) of a scenario .toml file to play instead of the built-in one; empty: play scenarioNumber">

@@ -54,6 +54,9 @@
     <Unit name="m">
       <BaseUnit m="1"/>
     </Unit>
+    <Unit name="m2">
+      <BaseUnit m="2"/>
+    </Unit>
     <Unit name="N.m.s/rad">
       <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
     </Unit>
@@ -515,6 +518,22 @@
     <ScalarVariable name="CyPeakLoadFactor" valueReference="272" causality="parameter" variability="fixed" description="Load, as a multiple of the static wheel load, at which a tire's cornering stiffness peaks (Pacejka p_Ky2; CyFront and CyRear hold at the static load, a loaded tire stiffens less than in proportion); 0 = Cy independent of the load">
       <Real unit="1" start="0" min="0"/>
     </ScalarVariable>
+    <!-- 97 -->
+    <ScalarVariable name="slipStiffnessPerLoad" valueReference="273" causality="parameter" variability="fixed" description="Longitudinal slip stiffness of each tire per unit load (dFx/dkappa / Fz at zero slip): the wheel speeds are corrected by the linear slip Fx / (slipStiffnessPerLoad Fz) before they measure vx">
+      <Real unit="1" start="18" min="0"/>
+    </ScalarVariable>
+    <!-- 98 -->
+    <ScalarVariable name="dragArea" valueReference="275" causality="parameter" variability="fixed" description="Drag coefficient times frontal area (Cd A): the air drag it gives (at 1.2 kg/m3) is taken off the measured acceleration before that bounds mu from below (mu_lower)">
+      <Real unit="m2" start="0.7" min="0"/>
+    </ScalarVariable>
+    <!-- 99 -->
+    <ScalarVariable name="rollingResistance" valueReference="276" causality="parameter" variability="fixed" description="Rolling resistance coefficient: an allowance, in g, taken off the measured acceleration before that bounds mu from below (rolling resistance decelerates without friction)">
+      <Real unit="1" start="0.015" min="0"/>
+    </ScalarVariable>
+    <!-- 100 -->
+    <ScalarVariable name="vxWheelsUsed" valueReference="274" causality="output" variability="discrete" description="Wheels whose speed currently corrects vx_est, as bits 1 = fl, 2 = fr, 4 = rl, 8 = rr (of those selected by useWheelSpeed_*): a wheel counts while its force per load is below 0.5-0.8 of mu_lower; 0 = vx_est follows the accelerometer alone (braking, wheelspin)">
+      <Integer/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -537,6 +556,7 @@
       <Unknown index="32"/>
       <Unknown index="80"/>
       <Unknown index="87"/>
+      <Unknown index="100"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="16"/>
@@ -558,6 +578,7 @@
       <Unknown index="32"/>
       <Unknown index="80"/>
       <Unknown index="87"/>
+      <Unknown index="100"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -107,6 +107,9 @@ pub fn params_from(values: &Values) -> Params {
         excitation_threshold: r(real::EXCITATION_THRESHOLD),
         yaw_accel_cutoff_hz: r(real::YAW_ACCEL_CUTOFF),
         velocity_wheels: USE_WHEEL.map(|i| values.boolean[i]),
+        slip_stiffness_per_load: r(real::SLIP_STIFFNESS_PER_LOAD),
+        drag_area_m2: r(real::DRAG_AREA),
+        rolling_resistance: r(real::ROLLING_RESISTANCE),
         mu_init_std: r(real::MU_INIT_STD),
         ekf_q_vx_m2ps3: r(real::EKF_PROCESS_NOISE_VX),
         ekf_q_vy_m2ps3: r(real::EKF_PROCESS_NOISE_VY),
@@ -170,6 +173,7 @@ fn write_outputs(values: &mut Values, e: &Estimate) {
     v[real::AY_BIAS_EST] = e.ay_bias_mps2;
     v[real::CY_FACTOR_EST] = e.cy_factor;
     values.boolean[boolean::MU_INFORMED] = e.mu_informed;
+    values.integer[integer::VX_WHEELS_USED] = i32::from(e.vx_wheels_used);
 }
 
 /// The running estimator and its input conditioning.

@@ -44,6 +44,9 @@ pub const MU_TOLERANCE: f64 = 0.05;
 pub const VELOCITY_SETTLING_S: f64 = 1.0;
 /// Body slip beyond which the car has lost control: a spinning car is no longer a test of
 /// the estimator, so the evaluation window ends there (5.3 "until the car loses control").
+/// The evaluation also ends once the car is slower than this (a stop): the observer's
+/// low-speed guards take over there, and a stopping car has nothing left to estimate.
+pub const STOPPED_SPEED_MPS: f64 = 5.0;
 pub const LOSS_OF_CONTROL_SIDESLIP_RAD: f64 = 15.0 * std::f64::consts::PI / 180.0;
 /// Friction use at which the at-the-limit floor applies.
 pub const NEAR_LIMIT_USE: f64 = 0.9;
@@ -145,8 +148,10 @@ pub fn evaluate(recording: &Recording, scenario: &Scenario) -> Result<Metrics, S
         return Err("the run has fewer than two samples".into());
     }
     let onset = scenario.onset_s;
-    let lost = (0..t.len()).find(|&k| slip[k].abs() > LOSS_OF_CONTROL_SIDESLIP_RAD);
-    let end = lost.unwrap_or(t.len());
+    let stopped = (0..t.len()).find(|&k| vx[k] < STOPPED_SPEED_MPS);
+    // (the body slip of a car at rest says nothing)
+    let lost = (0..stopped.unwrap_or(t.len())).find(|&k| slip[k].abs() > LOSS_OF_CONTROL_SIDESLIP_RAD);
+    let end = lost.unwrap_or(t.len()).min(stopped.unwrap_or(t.len()));
     let window: Vec<usize> = (0..end).filter(|&k| t[k] >= onset).collect();
     if window.is_empty() {
         return Err(format!(

@@ -185,12 +185,14 @@ fn the_driver_fmu_and_the_master_play_a_scenario_alike() {
                     by_driver.require(&format!("Driver.{signal}")).unwrap(),
                     by_master.require(signal).unwrap(),
                 );
-                let worst = a
-                    .iter()
-                    .zip(b)
-                    .map(|(x, y)| (x - y).abs() / x.abs().max(1.0))
-                    .fold(0.0, f64::max);
-                assert!(worst <= 1e-14, "{what}: {signal} differs by {worst} (relative)");
+                // the two time bases (t_k + h summed, and (k + 1) h) part by float rounding,
+                // about 1e-13 s after 10^4 steps, times the steepest ramp (3000 N.m in 0.15 s)
+                let scale = a.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+                let worst = a.iter().zip(b).map(|(x, y)| (x - y).abs() / scale).fold(0.0, f64::max);
+                assert!(
+                    worst <= 1e-12,
+                    "{what}: {signal} differs by {worst} (relative to its range)"
+                );
             }
             for output in ["Plant.vx", "Plant.ay", "Plant.mu"] {
                 let (a, b) = (by_driver.require(output).unwrap(), by_master.require(output).unwrap());

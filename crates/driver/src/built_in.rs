@@ -7,13 +7,16 @@ mod table {
     include!(concat!(env!("OUT_DIR"), "/built_in.rs"));
 }
 
-/// Every built-in scenario, parsed. The build embeds the repository's files, which the
-/// tests below parse too, so a failure here is a broken build, not bad input.
+/// Every built-in scenario, parsed, in `scenarioNumber` order. The build embeds the
+/// repository's files, which the tests below parse too, so a failure here is a broken
+/// build, not bad input.
 pub fn all() -> Vec<Scenario> {
-    table::BUILT_IN
+    let mut all: Vec<Scenario> = table::BUILT_IN
         .iter()
         .map(|(name, text)| Scenario::parse(Path::new(name), text).unwrap_or_else(|e| panic!("built-in {e}")))
-        .collect()
+        .collect();
+    all.sort_by_key(|s| s.number);
+    all
 }
 
 /// The scenario the parameters name: the file `scenario_file` (a path, or a file:// URI)

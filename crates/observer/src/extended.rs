@@ -26,13 +26,13 @@
 use crate::band::{BAND_SIGMAS, Evidence};
 use crate::consider::{self, CrossCov, N_PARAMS};
 use crate::filters::{SecondOrderCoeffs, SecondOrderLowPass};
-use crate::inputs::Inputs;
-use crate::kinematics::{Geometry, Steering, wheel_speed_vx_exact_mps};
+use crate::kinematics::Geometry;
 use crate::lateral::{LateralModel, combined_slip_error_n, evaluate_scaled, is_excited, to_axles};
 use crate::observer::{Held, StepSize};
 use crate::paper::project_mu;
 use crate::params::Params;
 use crate::state::State;
+use crate::wheel_speed;
 
 /// The tire-model error is not white: it persists for as long as the manoeuvre does. Its
 /// variance is converted to a noise density with this correlation time so that averaging
@@ -116,17 +116,6 @@ pub fn saturation_evidence(p: &Params, st: &State, fz_n: &[f64; 4]) -> Evidence 
         vx_mps: st.vx_mps,
         vy_std_mps: st.cov[1][1].max(0.0).sqrt(),
     }
-}
-
-/// Mean of the selected wheels' rolling-kinematics vx at lateral velocity `vy_mps`.
-pub fn wheel_speed_vx_mps(p: &Params, geo: &Geometry, inp: &Inputs, steer: &Steering, vy_mps: f64) -> f64 {
-    let mut sum = 0.0;
-    for i in 0..4 {
-        if p.velocity_wheels[i] {
-            sum += wheel_speed_vx_exact_mps(geo, p, i, inp.omega_radps[i], inp.yaw_rate_radps, steer, vy_mps);
-        }
-    }
-    sum * geo.inv_velocity_wheels
 }
 
 /// States: vx, vy, mu, the accelerometer offset b, the cornering-stiffness factor.
@@ -460,20 +449,26 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         3
     };
 
-    // wheel-speed vx (no considered parameter enters it)
-    let vx_innovation = wheel_speed_vx_mps(p, geo, inp, &held.steer, x[1]) - x[0];
-    update(
-        m_states,
-        considered,
-        &mut x,
-        &mut cov,
-        &mut cross,
-        &[1.0, 0.0, 0.0, 0.0, 0.0],
-        &[0.0; N_PARAMS],
-        vx_innovation,
-        p.ekf_r_vx_m2s * step.inv_h,
-        &mask,
-    );
+    // wheel-speed vx from the wheels that roll freely enough to measure it; with none,
+    // vx follows the accelerometer alone (no considered parameter enters it)
+    let wheel_fx_n = st.filtered_fx_n();
+    let mu_floor = wheel_speed::guaranteed_mu(p, st, considered.is_some());
+    let wheels = wheel_speed::measure(p, geo, inp, &held.steer, x[1], &wheel_fx_n, fz_n, mu_floor);
+    if wheels.weight > 0.0 {
+        let vx_innovation = wheels.vx_mps - x[0];
+        update(
+            m_states,
+            considered,
+            &mut x,
+            &mut cov,
+            &mut cross,
+            &[1.0, 0.0, 0.0, 0.0, 0.0],
+            &[0.0; N_PARAMS],
+            vx_innovation,
+            p.ekf_r_vx_m2s * step.inv_h / wheels.weight,
+            &mask,
+        );
+    }
 
     if let Some(model) = model {
         // The wheels measure vx to a few cm/s; a tire model known to 10 % must not move it:

@@ -10,7 +10,6 @@
 
 use crate::extended::{
     axle_noise_density, lagged_model, measured_generalized_forces, reset_lagged_model, shift_lagged_model,
-    wheel_speed_vx_mps,
 };
 use crate::kinematics::Geometry;
 use crate::lateral::{combined_slip_error_n, evaluate, is_excited, to_axles};
@@ -18,6 +17,7 @@ use crate::observer::{Held, StepSize};
 use crate::paper::project_mu;
 use crate::params::Params;
 use crate::state::State;
+use crate::wheel_speed::wheel_speed_vx_mps;
 
 /// Levenberg damping priors: a step of this size costs as much as one unit of weighted
 /// residual, which keeps the law finite where J is singular (straight driving).

@@ -8,6 +8,7 @@
 //! * `extended` (default): EKF on [vx, vy, mu] with front/rear axle residuals.
 //! * `consider`: the car parameters the EKF considers (Schmidt-Kalman) without estimating.
 //! * `band`: the honest uncertainty band around mu_est.
+//! * `wheel_speed`: vx from the wheels that roll freely enough to measure it.
 //! * `analysis`: linearized error dynamics and Theorem 1 checks.
 //!
 //! Usage: `Observer::new(Params::default())?`, then `step(&inputs, dt)` and `estimate()`.
@@ -34,6 +35,7 @@ pub mod saturation;
 pub mod state;
 pub mod stiffness;
 pub mod tire;
+pub mod wheel_speed;
 
 pub use inputs::{InputError, Inputs, StepError};
 pub use observer::{Estimate, MAX_SUBSTEPS, Observer};

@@ -13,6 +13,7 @@ use crate::paper;
 use crate::params::{ExtendedEstimator, ObserverMode, ParamError, Params};
 use crate::saturation::SaturationTable;
 use crate::state::{SaturationHeld, State};
+use crate::wheel_speed;
 
 /// A `step` may sub-step at most this many times; beyond it dt is refused rather than
 /// stalling the caller for minutes.
@@ -60,6 +61,8 @@ pub struct Estimate {
     pub ay_bias_mps2: f64,
     /// Estimated factor on the cornering stiffness (1 unless the EKF estimates it).
     pub cy_factor: f64,
+    /// Wheels whose speed corrects vx (bit i for wheel i, fl fr rl rr; `wheel_speed.rs`).
+    pub vx_wheels_used: u8,
 }
 
 /// Velocity and friction observer (one of the two modes of `Params::mode`).
@@ -111,8 +114,17 @@ fn fx_terms(p: &Params, geo: &Geometry, inp: &Inputs, steer: &Steering) -> FxTer
     t
 }
 
-fn accel_magnitude(inp: &Inputs) -> f64 {
-    inp.ax_mps2.hypot(inp.ay_mps2)
+/// Air density behind the drag the friction bound removes (sea level, 20 deg C).
+const AIR_DENSITY_KGPM3: f64 = 1.2;
+
+/// The part of the measured acceleration that the tires' friction must carry, |a| less what
+/// the air drag (`drag_area_m2` at `vx_mps`) and the rolling resistance (an allowance of
+/// `rolling_resistance` g) give: the bound mu >= |a| / g that physics guarantees. An
+/// accelerometer measures specific force, so a road grade does not enter it.
+fn friction_accel_mps2(p: &Params, inp: &Inputs, vx_mps: f64) -> f64 {
+    let drag_mps2 = 0.5 * AIR_DENSITY_KGPM3 * p.drag_area_m2 * vx_mps * vx_mps.abs() / p.m_kg;
+    let tires = (inp.ax_mps2 + drag_mps2).hypot(inp.ay_mps2);
+    (tires - p.rolling_resistance * p.g_mps2).max(0.0)
 }
 
 /// Everything that depends on the step size only: divisions done once per `step`.
@@ -153,7 +165,6 @@ pub(crate) struct Held {
     /// the loads' shift per metre of CG error (the consider filter's CG sensitivity)
     pub dfz_dcg_npm: [f64; 4],
     fx: FxTerms,
-    accel_mps2: f64,
 }
 
 impl Held {
@@ -165,7 +176,6 @@ impl Held {
             fz_n: normal_loads_n(p, inputs.ax_mps2, inputs.ay_mps2),
             dfz_dcg_npm: load_shift_per_cg_npm(p, inputs.ay_mps2),
             fx: fx_terms(p, geo, inputs, &steer),
-            accel_mps2: accel_magnitude(inputs),
         }
     }
 }
@@ -218,7 +228,7 @@ impl Observer {
         }
         st.vx_mps = match p.mode {
             ObserverMode::Paper => paper::wheel_speed_vx_mps(p, &self.geo, inp, &held.steer),
-            ObserverMode::Extended => extended::wheel_speed_vx_mps(p, &self.geo, inp, &held.steer, 0.0),
+            ObserverMode::Extended => wheel_speed::wheel_speed_vx_mps(p, &self.geo, inp, &held.steer, 0.0),
         };
         st.vy_mps = 0.0;
         st.mu = p.mu_init;
@@ -239,8 +249,9 @@ impl Observer {
         st.lateral_speed_filter = SecondOrderLowPass::settled(fx.lateral_speed_radps);
         st.fx_moment_filter = SecondOrderLowPass::settled(fx.moment_static_nm);
         st.moment_speed_filter = SecondOrderLowPass::settled(fx.moment_speed_mradps);
-        st.accel_filter = FirstOrderLowPass { y: held.accel_mps2 };
-        st.accel_fast_filter = FirstOrderLowPass { y: held.accel_mps2 };
+        let accel_mps2 = friction_accel_mps2(p, inp, st.vx_mps);
+        st.accel_filter = FirstOrderLowPass { y: accel_mps2 };
+        st.accel_fast_filter = FirstOrderLowPass { y: accel_mps2 };
         st.fx_filter = st.wheels.map(|w| SecondOrderLowPass::settled(w.fx_n(p)));
         extended::reset_lagged_model(p, st);
         st.last_inputs = *inp;
@@ -328,8 +339,10 @@ impl Observer {
         st.lateral_speed_filter.step_with(terms.lateral_speed_radps, c);
         st.fx_moment_filter.step_with(terms.moment_static_nm, c);
         st.moment_speed_filter.step_with(terms.moment_speed_mradps, c);
-        st.accel_filter.step_gain(held.accel_mps2, step.accel_gain);
-        st.accel_fast_filter.step_gain(held.accel_mps2, step.accel_fast_gain);
+        // per sub-step, with the vx it starts from: a step is its sub-steps
+        let accel_mps2 = friction_accel_mps2(p, inp, st.vx_mps);
+        st.accel_filter.step_gain(accel_mps2, step.accel_gain);
+        st.accel_fast_filter.step_gain(accel_mps2, step.accel_fast_gain);
         let mu_before = st.mu;
         match p.mode {
             ObserverMode::Paper => paper::step(p, &self.geo, st, held, &fx, h_s),
@@ -383,6 +396,19 @@ impl Observer {
         h.lower = widen_down(h.lower, lower);
     }
 
+    /// The wheels whose speed corrects vx now: the EKF weighs each wheel by how freely it
+    /// rolls (`wheel_speed.rs`); paper mode and the GN law use every selected wheel.
+    fn vx_wheels_used(&self, fz_n: &[f64; 4]) -> u8 {
+        let p = &self.params;
+        if p.mode == ObserverMode::Extended && p.extended_estimator == ExtendedEstimator::Ekf {
+            let fx = self.state.filtered_fx_n();
+            let mu_floor = wheel_speed::guaranteed_mu(p, &self.state, self.considers_parameters());
+            wheel_speed::used_mask(p, &self.state.last_inputs, &fx, fz_n, mu_floor)
+        } else {
+            (0..4).filter(|&i| p.velocity_wheels[i]).map(|i| 1u8 << i).sum()
+        }
+    }
+
     /// Whether the declared car-parameter errors are considered: extended mode's EKF with
     /// any uncertainty above 0 (the EKF alone keeps the consider covariance).
     fn considers_parameters(&self) -> bool {
@@ -409,6 +435,7 @@ impl Observer {
                 excitation: 0.0,
                 ay_bias_mps2: 0.0,
                 cy_factor: 1.0,
+                vx_wheels_used: 0,
             };
         }
         let inp = &st.last_inputs;
@@ -469,6 +496,7 @@ impl Observer {
             excitation: exc,
             ay_bias_mps2: st.ay_bias_mps2,
             cy_factor: st.cy_factor,
+            vx_wheels_used: self.vx_wheels_used(&fz),
         }
     }
 }

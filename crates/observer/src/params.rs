@@ -86,6 +86,15 @@ pub struct Params {
     /// Wheels (fl, fr, rl, rr) that feed the wheel-speed vx. Default: the front axle, which
     /// is not driven on this rear-driven car, so drive slip does not bias vx.
     pub velocity_wheels: [bool; 4],
+    /// Longitudinal slip stiffness per unit load, dFx/dkappa / Fz at zero slip: the wheel
+    /// speeds are corrected by the linear slip Fx / (C_kappa Fz) (`wheel_speed.rs`).
+    pub slip_stiffness_per_load: f64,
+    /// Drag coefficient times frontal area, m^2: the drag it gives is taken off the measured
+    /// acceleration before that bounds mu from below.
+    pub drag_area_m2: f64,
+    /// Rolling resistance coefficient: an allowance, in g, taken off the measured
+    /// acceleration before it bounds mu (rolling resistance decelerates without friction).
+    pub rolling_resistance: f64,
     /// Standard deviation of the initial mu guess (extended mode's initial covariance and
     /// the band before any information arrived).
     pub mu_init_std: f64,
@@ -236,6 +245,9 @@ impl Default for Params {
             excitation_threshold: 0.03,
             yaw_accel_cutoff_hz: 5.0,
             velocity_wheels: [true, true, false, false],
+            slip_stiffness_per_load: 18.0,
+            drag_area_m2: 0.7,
+            rolling_resistance: 0.015,
             mu_init_std: 0.5,
             ekf_q_vx_m2ps3: 0.05,
             ekf_q_vy_m2ps3: 0.001,
@@ -303,6 +315,8 @@ impl Params {
         positive("iw_kgm2", self.iw_kgm2)?;
         non_negative("b_nms", self.b_nms)?;
         non_negative("h_m", self.h_m)?;
+        non_negative("drag_area_m2", self.drag_area_m2)?;
+        non_negative("rolling_resistance", self.rolling_resistance)?;
         positive("g_mps2", self.g_mps2)?;
         positive("cy_front_npr", self.cy_front_npr)?;
         positive("cy_rear_npr", self.cy_rear_npr)?;
@@ -338,6 +352,7 @@ impl Params {
             "must lie in [mu_min, mu_max]",
         )?;
         positive("vx_min_mps", self.vx_min_mps)?;
+        positive("slip_stiffness_per_load", self.slip_stiffness_per_load)?;
         positive("internal_step_s", self.internal_step_s)?;
         // The implicit force observer stays exact for any step, but the vehicle channels are
         // explicit: 10 ms is far beyond any sensible internal step.
