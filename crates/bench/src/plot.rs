@@ -63,17 +63,69 @@ fn draw_legend<'a, DB: DrawingBackend + 'a>(
         .map_err(|e| e.to_string())
 }
 
+/// The plant's wheel slip ratios (fl, fr, rl, rr) and their line colours.
+const SLIPS: [(&str, RGBColor); 4] = [
+    ("Plant.kappa_fl", RGBColor(31, 119, 180)),
+    ("Plant.kappa_fr", RGBColor(255, 127, 14)),
+    ("Plant.kappa_rl", RGBColor(44, 160, 44)),
+    ("Plant.kappa_rr", RGBColor(148, 103, 189)),
+];
+/// Slip ratios above this somewhere in the run earn the plot a wheel-slip panel (braking,
+/// wheelspin); rolling wheels stay far below it.
+const SLIP_PANEL_KAPPA: f64 = 0.02;
+
+/// The recording's wheel slips when some wheel slips noticeably, else None.
+fn wheel_slips(recording: &Recording) -> Option<[&[f64]; 4]> {
+    let columns = SLIPS.map(|(name, _)| recording.column(name));
+    let slips: [&[f64]; 4] = [columns[0]?, columns[1]?, columns[2]?, columns[3]?];
+    slips
+        .iter()
+        .any(|k| k.iter().any(|v| v.abs() > SLIP_PANEL_KAPPA))
+        .then_some(slips)
+}
+
 /// `markers`: vertical lines with a label at the top of each panel (onset, loss of control).
+/// A run whose wheels slip gets a fourth panel with the plant's slip ratios.
 pub fn write_png(recording: &Recording, title: &str, markers: &[(f64, String)], path: &Path) -> Result<(), String> {
     register_font()?;
     let err = |e: &dyn std::fmt::Display| format!("plot {}: {e}", path.display());
     let r = &ROLES;
     let t = recording.time.as_slice();
     let get = |name| recording.require(name);
-    let root = BitMapBackend::new(path, (1200, 1100)).into_drawing_area();
+    let slips = wheel_slips(recording);
+    let height = if slips.is_some() { 1450 } else { 1100 };
+    let root = BitMapBackend::new(path, (1200, height)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let root = root.titled(title, (FONT, 24)).map_err(|e| err(&e))?;
-    let panels = root.split_evenly((3, 1));
+    let mut panels = root.split_evenly((if slips.is_some() { 4 } else { 3 }, 1));
+    let slip_panel = if slips.is_some() { panels.pop() } else { None };
+    if let (Some(slips), Some(panel)) = (slips, slip_panel) {
+        let t_end = t.last().copied().unwrap_or(1.0);
+        let (y0, y1) = range(&slips, 0.1);
+        let mut chart = ChartBuilder::on(&panel)
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(64)
+            .build_cartesian_2d(0.0..t_end, y0..y1)
+            .map_err(|e| err(&e))?;
+        chart
+            .configure_mesh()
+            .x_desc("time [s]")
+            .y_desc("wheel slip ratio [-]")
+            .label_style((FONT, 15))
+            .axis_desc_style((FONT, 16))
+            .light_line_style(WHITE.mix(0.0))
+            .draw()
+            .map_err(|e| err(&e))?;
+        for (kappa, (name, colour)) in slips.iter().zip(SLIPS) {
+            chart
+                .draw_series(LineSeries::new(thin(t, kappa), colour.stroke_width(2)))
+                .map_err(|e| err(&e))?
+                .label(name.trim_start_matches("Plant."))
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2)));
+        }
+        draw_legend(&mut chart, SeriesLabelPosition::LowerRight).map_err(|e| err(&e))?;
+    }
     let t_end = t.last().copied().unwrap_or(1.0);
 
     let signals = [

@@ -45,10 +45,12 @@ pub fn wheel_speed_vx_mps(p: &Params, geo: &Geometry, inp: &Inputs, steer: &Stee
     sum * geo.inv_velocity_wheels
 }
 
-/// The friction the data guarantee, the band's physical floor: the filtered |a| / g and,
-/// where car-parameter errors are `considered`, the held saturation lower bound.
+/// The friction the data guarantee: the filtered |a| / g, the lower of the slow and the fast
+/// filter (right after a road change the slow one still holds the old road, and a wheel
+/// judged against it would look free while it slides) and, where car-parameter errors are
+/// `considered`, the held saturation lower bound.
 pub(crate) fn guaranteed_mu(p: &Params, st: &State, considered: bool) -> f64 {
-    let physical = st.accel_bound_mps2(considered) / p.g_mps2;
+    let physical = st.accel_bound_mps2(true) / p.g_mps2;
     let saturation = if considered { st.saturation.lower } else { 0.0 };
     physical.max(saturation).max(p.mu_min)
 }
