@@ -41,6 +41,10 @@ const Q_MAX: f64 = 1e3;
 #[derive(Clone, Debug)]
 pub struct SaturationTable {
     y: Box<[f64; TABLE_N + 1]>,
+    /// g/q at the curve's peak, and the peak g: past it (smaller g/q) the force falls
+    /// again (the Magic Formula), and a stiffer tire no longer means a smaller mu.
+    peak_ratio: f64,
+    peak_g: f64,
 }
 
 impl SaturationTable {
@@ -73,7 +77,32 @@ impl SaturationTable {
             let q = q0 + w * (q1 - q0);
             y[k] = curve.eval(q).0;
         }
-        SaturationTable { y }
+        // the peak of the forward samples (eq 4 is flat at 1 from q = 3: its first sample there)
+        let (mut peak_q, mut peak_g) = (Q_MIN, 0.0);
+        for j in 0..SAMPLES {
+            let g = curve.eval(q_at(j)).0;
+            if g > peak_g {
+                (peak_q, peak_g) = (q_at(j), g);
+            }
+        }
+        SaturationTable {
+            y,
+            peak_ratio: peak_g / peak_q,
+            peak_g,
+        }
+    }
+
+    /// The range (least, largest) of g over the stiffness factors whose ratio g/q lies in
+    /// [t_low, t_high]: g rises to its peak and (Magic Formula) falls beyond it, so the
+    /// largest is the peak wherever the range spans it, and the least is at an end.
+    fn g_range(&self, t_low: f64, t_high: f64) -> (f64, f64) {
+        let (a, b) = (self.g_at_ratio(t_high), self.g_at_ratio(t_low));
+        let largest = if t_low <= self.peak_ratio && self.peak_ratio <= t_high {
+            self.peak_g
+        } else {
+            a.max(b)
+        };
+        (a.min(b), largest)
     }
 
     /// g(q) where g(q)/q = t; 0 for t >= 1 (a linear tire), the sliding value for t <= 0.
@@ -119,12 +148,16 @@ pub fn axle_bounds(table: &SaturationTable, e: &AxleEvidence, sigmas: f64) -> (f
     let c_stiff = 1.0 + sigmas * e.factor_std;
     let y_abs = e.y_meas_n.abs();
     let y_total = y_abs.hypot(e.fx_abs_n);
+    // mu = Y / (Fz g) for each plausible c; before the peak the softest c gives the least
+    // g (the largest mu) and the stiffest the largest, past it the order turns, and a range
+    // of c spanning the peak reaches g = 1 (the smallest mu)
     let upper = {
-        let g = table.g_at_ratio(y_total / e.linear_n.abs() / c_soft);
+        let t = y_total / e.linear_n.abs();
+        let (g, _) = table.g_range(t / c_stiff, t / c_soft);
         if g > 0.0 { y_total / (e.fz_n * g) } else { f64::INFINITY }
     };
     let lower = {
-        let g = table.g_at_ratio(rho / c_stiff);
+        let (_, g) = table.g_range(rho / c_stiff, rho / c_soft);
         if g > 0.0 { y_abs / (e.fz_n * g) } else { 0.0 }
     };
     (lower, upper)
@@ -181,6 +214,24 @@ mod tests {
                             "{curve:?} mu {mu} alpha {alpha} c {c}: [{lo}, {up}]"
                         );
                     }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn past_the_peak_the_bounds_still_hold_the_truth_for_any_stiffness_within_them() {
+        // the Magic Formula falls beyond its peak: there a stiffer tire is further past it,
+        // and the soft and stiff ends swap roles
+        let table = SaturationTable::new(&MF);
+        for &mu in &[0.3, 0.85] {
+            for &alpha in &[0.2, 0.35, 0.6, 1.0] {
+                for &c in &[0.75, 0.9, 1.0, 1.1, 1.25] {
+                    let (lo, up) = axle_bounds(&table, &evidence(&MF, mu, alpha, c, 0.15), 2.0);
+                    assert!(
+                        lo <= mu * 1.002 && mu <= up * 1.002,
+                        "mu {mu} alpha {alpha} c {c}: [{lo}, {up}]"
+                    );
                 }
             }
         }
