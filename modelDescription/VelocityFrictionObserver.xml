@@ -531,6 +531,18 @@
       <Real unit="1" start="0.015" min="0"/>
     </ScalarVariable>
     <!-- 100 -->
+    <ScalarVariable name="mfShapeX" valueReference="277" causality="parameter" variability="fixed" description="Shape factor C of the tires' longitudinal Magic Formula (Fx over the slip ratio; it peaks, then falls towards sin(C pi/2)), behind the longitudinal saturation bounds on mu; 1 &lt;= C &lt; 2">
+      <Real unit="1" start="1.65" min="1"/>
+    </ScalarVariable>
+    <!-- 101 -->
+    <ScalarVariable name="mfCurvatureX" valueReference="278" causality="parameter" variability="fixed" description="Curvature factor E of the tires' longitudinal Magic Formula; E &lt; 1">
+      <Real unit="1" start="0"/>
+    </ScalarVariable>
+    <!-- 102 -->
+    <ScalarVariable name="uncertaintySlipStiffness" valueReference="279" causality="parameter" variability="fixed" description="How well slipStiffnessPerLoad is known: relative 1-sigma error (it varies with the tire, its pressure and wear, and the road's texture); widens the longitudinal saturation bounds; 0 = exact">
+      <Real unit="1" start="0.2" min="0"/>
+    </ScalarVariable>
+    <!-- 103 -->
     <ScalarVariable name="vxWheelsUsed" valueReference="274" causality="output" variability="discrete" description="Wheels whose speed currently corrects vx_est, as bits 1 = fl, 2 = fr, 4 = rl, 8 = rr (of those selected by useWheelSpeed_*): a wheel counts while its force per load is below 0.5-0.8 of mu_lower; 0 = vx_est follows the accelerometer alone (braking, wheelspin)">
       <Integer/>
     </ScalarVariable>
@@ -556,7 +568,7 @@
       <Unknown index="32"/>
       <Unknown index="80"/>
       <Unknown index="87"/>
-      <Unknown index="100"/>
+      <Unknown index="103"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="16"/>
@@ -578,7 +590,7 @@
       <Unknown index="32"/>
       <Unknown index="80"/>
       <Unknown index="87"/>
-      <Unknown index="100"/>
+      <Unknown index="103"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -92,6 +92,10 @@ pub fn params_from(values: &Values) -> Params {
         } else {
             TireCurve::Paper
         },
+        tire_curve_x: TireCurve::MagicFormula {
+            shape_c: r(real::MF_SHAPE_X),
+            curvature_e: r(real::MF_CURVATURE_X),
+        },
         k1: r(real::K1),
         k2: r(real::K2),
         k3: r(real::K3),
@@ -132,6 +136,7 @@ pub fn params_from(values: &Values) -> Params {
             mass_rel: r(real::UNCERTAINTY_MASS),
             yaw_inertia_rel: r(real::UNCERTAINTY_YAW_INERTIA),
             cg_position_m: r(real::UNCERTAINTY_CG_POSITION),
+            slip_stiffness_rel: r(real::UNCERTAINTY_SLIP_STIFFNESS),
         },
     }
 }

@@ -24,7 +24,7 @@
 use crate::kinematics::Geometry;
 use crate::lateral::{LateralModel, to_axles};
 use crate::params::{ObserverMode, Params};
-use crate::saturation::{AxleEvidence, SaturationTable, axle_bounds};
+use crate::saturation::{AxleEvidence, SaturationTable, axle_bounds, nominal_mu};
 
 /// Prior on vy in the identifiability computation (extended mode): a vy error larger than
 /// this would show in the wheel-speed channel through vx' = r vy; the EKF's vy is within
@@ -42,13 +42,15 @@ pub const INFORMED_SIGMAS: f64 = 3.0;
 /// Variance of mu permitted by the tire model's own error, given the residuals of `mode`;
 /// `combined_slip_error_n` is each axle's combined-slip error
 /// (`lateral::combined_slip_error_n`), weighted as in the EKF so that the band doubts an
-/// axle exactly when the filter does.
+/// axle exactly when the filter does. `wheel_mu_std`: the wheels' own measurement of mu
+/// (`extended::long_mu_std`), where they give one: its information adds to the axles'.
 pub fn identifiability_variance(
     p: &Params,
     geo: &Geometry,
     model: &LateralModel,
     mode: ObserverMode,
     combined_slip_error_n: [f64; 2],
+    wheel_mu_std: Option<f64>,
 ) -> f64 {
     if mode == ObserverMode::Paper {
         // One scalar residual for two unknowns: any mu fits with a compensating vy
@@ -74,6 +76,9 @@ pub fn identifiability_variance(
     let [combined_f, combined_r] = combined_slip_error_n.map(|e| p.combined_slip_error_weight * e);
     add(yf, combined_f, yf_vy, yf_mu);
     add(yr, combined_r, yr_vy, yr_mu);
+    if let Some(std) = wheel_mu_std {
+        i11 += 1.0 / (std * std);
+    }
     let det = i00 * i11 - i01 * i01;
     if det <= f64::MIN_POSITIVE || !det.is_finite() {
         f64::INFINITY
@@ -155,4 +160,156 @@ pub fn saturation_bounds(p: &Params, geo: &Geometry, table: &SaturationTable, e:
     let (lo_f, up_f) = axle(0, y.0, lin.0, u.cy_front_rel);
     let (lo_r, up_r) = axle(1, y.1, lin.1, u.cy_rear_rel);
     (lo_f.max(lo_r), up_f.min(up_r))
+}
+
+/// The smallest slip the wheels resolve (1 sigma): a wheel's effective rolling radius
+/// differs from the others' by a few tenths of a percent (load, pressure, wear), and the
+/// 5.5 noise (3 % on each wheel speed) leaves about as much after the force filter.
+/// Lightly driven or braked wheels slip less than that, and say nothing about mu.
+const SLIP_RESOLUTION: f64 = 0.005;
+
+/// Inputs of the longitudinal saturation bounds: per wheel, the force observer's Fx and the
+/// linear-tire Fx at the estimated slip, C_kappa Fz kappa, both through the filter of the
+/// measured channels.
+#[derive(Clone, Copy, Debug)]
+pub struct LongitudinalEvidence {
+    pub fx_n: [f64; 4],
+    pub linear_n: [f64; 4],
+    pub fz_n: [f64; 4],
+    /// each wheel's share of its axle's measured lateral force (by load), N: for the upper
+    /// bound a tire's side force uses friction too (friction ellipse)
+    pub fy_share_n: [f64; 4],
+    /// the estimated vx and the EKF's standard deviation of it: a vx error moves every slip
+    /// by sigma_vx / vx, which is large against the slip of a lightly braked wheel
+    pub vx_mps: f64,
+    pub vx_std_mps: f64,
+}
+
+/// Wheel i's longitudinal saturation evidence and the relative 1-sigma error of its load,
+/// None for a wheel without load. The stiffness factor's doubt combines the declared
+/// slip-stiffness error, the tire model's own error (`band_model_error_rel`), the slip a vx
+/// error fakes and the force floor; the load does not scale rho here (Fx comes from the
+/// wheel torques, not from m a), it scales mu = Fx / (Fz g) instead, so the mass and CG
+/// errors are the load's error.
+fn wheel_evidence(p: &Params, geo: &Geometry, e: &LongitudinalEvidence, i: usize) -> Option<(AxleEvidence, f64)> {
+    let u = &p.uncertainty;
+    let (fz, lin) = (e.fz_n[i], e.linear_n[i]);
+    if fz <= 0.0 {
+        return None;
+    }
+    let floor_n = FORCE_FLOOR_G * p.m_kg * p.g_mps2;
+    // the slip a vx error fakes, and the slip resolution, against this wheel's slip
+    // lin / (C_kappa Fz)
+    let slip = lin.abs() / (p.slip_stiffness_per_load * fz);
+    let fake_slip = (e.vx_std_mps / e.vx_mps.max(p.vx_min_mps)).hypot(SLIP_RESOLUTION);
+    let rel = |part: f64, of: f64| if of > 0.0 { (part / of).min(1.0) } else { 1.0 };
+    let var = u.slip_stiffness_rel * u.slip_stiffness_rel
+        + p.band_model_error_rel * p.band_model_error_rel
+        + rel(fake_slip, slip).powi(2)
+        + rel(floor_n, lin.abs()).powi(2);
+    let weight_shift_n = u.cg_position_m * p.m_kg * p.g_mps2 * geo.inv_wheelbase_1pm;
+    let load_std = (u.mass_rel * u.mass_rel + (weight_shift_n / fz).powi(2)).sqrt();
+    let evidence = AxleEvidence {
+        y_meas_n: e.fx_n[i],
+        linear_n: lin,
+        fz_n: fz,
+        fx_abs_n: e.fy_share_n[i].abs(),
+        factor_std: var.sqrt(),
+    };
+    Some((evidence, load_std))
+}
+
+/// (lower, upper) on mu from the wheels' longitudinal slip and force (`saturation.rs`, with
+/// the longitudinal curve): for a wheel as for an axle, rho = Fx / (C_kappa Fz kappa) =
+/// g(q) / q with q = C_kappa kappa / mu (`wheel_evidence` for the errors). Every wheel
+/// bounds the one mu: the bounds intersect.
+pub fn longitudinal_bounds(
+    p: &Params,
+    geo: &Geometry,
+    table: &SaturationTable,
+    e: &LongitudinalEvidence,
+    sigmas: f64,
+) -> (f64, f64) {
+    let (mut lower, mut upper) = (0.0f64, f64::INFINITY);
+    for i in 0..4 {
+        if let Some((evidence, load_std)) = wheel_evidence(p, geo, e, i) {
+            let (lo, up) = axle_bounds(table, &evidence, sigmas);
+            lower = lower.max(lo / (1.0 + sigmas * load_std));
+            upper = upper.min(up / (1.0 - sigmas * load_std).max(0.05));
+        }
+    }
+    (lower, upper)
+}
+
+/// mu at the nominal slip stiffness and loads: the load-weighted mean over the wheels whose
+/// slip says something (`saturation::nominal_mu`); None where none does.
+pub fn longitudinal_nominal_mu(
+    p: &Params,
+    geo: &Geometry,
+    table: &SaturationTable,
+    e: &LongitudinalEvidence,
+) -> Option<f64> {
+    let (mut sum, mut weight) = (0.0, 0.0);
+    for i in 0..4 {
+        if let Some(mu) = wheel_evidence(p, geo, e, i).and_then(|(evidence, _)| nominal_mu(table, &evidence)) {
+            sum += mu * e.fz_n[i];
+            weight += e.fz_n[i];
+        }
+    }
+    (weight > 0.0).then(|| sum / weight)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tire::TireCurve;
+
+    /// Four equal wheels of load `fz` braked at slip `kappa` on a road of `mu`, their true
+    /// slip stiffness `c` times the observer's, vx known to `vx_std`.
+    fn braked(p: &Params, mu: f64, kappa: f64, c: f64, vx_std: f64) -> LongitudinalEvidence {
+        let fz = 4000.0;
+        let q = c * p.slip_stiffness_per_load * kappa / mu;
+        let fx = mu * fz * p.tire_curve_x.eval(q).0;
+        LongitudinalEvidence {
+            fx_n: [fx; 4],
+            linear_n: [p.slip_stiffness_per_load * fz * kappa; 4],
+            fz_n: [fz; 4],
+            fy_share_n: [0.0; 4],
+            vx_mps: 20.0,
+            vx_std_mps: vx_std,
+        }
+    }
+
+    #[test]
+    fn the_wheels_bound_mu_from_both_sides_past_the_peak_and_hold_the_truth() {
+        let p = Params {
+            tire_curve_x: TireCurve::MagicFormula {
+                shape_c: 1.65,
+                curvature_e: 0.0,
+            },
+            ..Params::default()
+        };
+        let geo = Geometry::new(&p);
+        let table = SaturationTable::new(&p.tire_curve_x);
+        // an ABS just past the peak (the plant's kappa_peak = 0.128 mu): on every road and
+        // for every slip stiffness within the declared 2 sigma, the band's bounds hold mu;
+        // a stiffer tire than the observer's looks less saturated and may leave it open above
+        for mu in [0.3, 0.85, 1.0] {
+            for c in [0.7, 1.0, 1.3] {
+                let kappa = -1.1 * 0.128 * mu / c;
+                let (lo, up) = longitudinal_bounds(&p, &geo, &table, &braked(&p, mu, kappa, c, 0.05), BAND_SIGMAS);
+                assert!(lo <= mu && mu <= up, "mu {mu} c {c}: [{lo}, {up}]");
+                assert!(c > 1.0 || up < 2.0 * mu, "mu {mu} c {c}: [{lo}, {up}]");
+            }
+            let kappa = -1.1 * 0.128 * mu;
+            let nominal = longitudinal_nominal_mu(&p, &geo, &table, &braked(&p, mu, kappa, 1.0, 0.05)).unwrap();
+            assert!((nominal - mu).abs() < 0.01 * mu, "{nominal} vs {mu}");
+        }
+        // gentle braking (slip 1 %, linear): a lower bound only
+        let (lo, up) = longitudinal_bounds(&p, &geo, &table, &braked(&p, 0.85, -0.01, 1.0, 0.05), BAND_SIGMAS);
+        assert!(up.is_infinite() && lo < 0.85, "[{lo}, {up}]");
+        // the same ABS slip with vx known only to 2 m/s: it could be fake, no upper bound
+        let (_, up) = longitudinal_bounds(&p, &geo, &table, &braked(&p, 0.3, -0.042, 1.0, 2.0), BAND_SIGMAS);
+        assert!(up.is_infinite(), "{up}");
+    }
 }

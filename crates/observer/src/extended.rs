@@ -23,7 +23,7 @@
 //! threshold the mu row of each gain is zeroed (mu held, not informed); the Joseph form
 //! keeps the covariance right for such a deliberately suboptimal gain.
 
-use crate::band::{BAND_SIGMAS, Evidence};
+use crate::band::{BAND_SIGMAS, Evidence, LongitudinalEvidence};
 use crate::consider::{self, CrossCov, N_PARAMS};
 use crate::filters::{SecondOrderCoeffs, SecondOrderLowPass};
 use crate::kinematics::Geometry;
@@ -116,6 +116,44 @@ pub fn saturation_evidence(p: &Params, st: &State, fz_n: &[f64; 4]) -> Evidence 
         vx_mps: st.vx_mps,
         vy_std_mps: st.cov[1][1].max(0.0).sqrt(),
     }
+}
+
+/// What the longitudinal saturation bounds read from the state (`band::longitudinal_bounds`).
+pub fn longitudinal_evidence(p: &Params, geo: &Geometry, st: &State, fz_n: &[f64; 4]) -> LongitudinalEvidence {
+    let (m1, m2) = measured_generalized_forces(p, st);
+    let (yf, yr) = to_axles(geo, m1, m2);
+    let share = |y: f64, a: usize| {
+        let axle = fz_n[2 * a] + fz_n[2 * a + 1];
+        if axle > 0.0 {
+            [y * fz_n[2 * a] / axle, y * fz_n[2 * a + 1] / axle]
+        } else {
+            [0.0; 2]
+        }
+    };
+    let ([f0, f1], [r0, r1]) = (share(yf, 0), share(yr, 1));
+    LongitudinalEvidence {
+        fx_n: st.filtered_fx_n(),
+        linear_n: st.long_linear_filter.map(|f| f.y),
+        fz_n: *fz_n,
+        fy_share_n: [f0, f1, r0, r1],
+        vx_mps: st.vx_mps,
+        vx_std_mps: st.cov[0][0].max(0.0).sqrt(),
+    }
+}
+
+/// How long an error of the longitudinal mu measurement persists: the saturation hold's
+/// release time (a bound narrows no faster).
+const LONG_MU_CORRELATION_S: f64 = 0.1;
+/// Floor of that measurement's standard deviation (bounds that touch are not exact).
+const LONG_MU_MIN_STD: f64 = 0.005;
+
+/// The standard deviation of the wheels' mu measurement (`State::long_mu_nominal`): a
+/// quarter of the held 2-sigma longitudinal bounds' width, while they bound mu from above
+/// and the wheels give a nominal mu; None otherwise.
+pub(crate) fn long_mu_std(p: &Params, st: &State) -> Option<f64> {
+    let long = &st.long_saturation;
+    (st.long_mu_nominal > 0.0 && long.upper < p.mu_max && long.upper > long.lower)
+        .then(|| (0.25 * (long.upper - long.lower)).max(LONG_MU_MIN_STD))
 }
 
 /// States: vx, vy, mu, the accelerometer offset b, the cornering-stiffness factor.
@@ -336,7 +374,8 @@ fn model_and_mu_evidence(
     evaluate_at: &impl Fn(f64) -> LateralModel,
 ) -> (LateralModel, bool, f64, [f64; 2]) {
     // the state's evidence first: it spares the evaluation at the most linear mu
-    if st.saturation.informed_upper < p.mu_max || st.inconsistency > 1.0 || st.accel_falling() {
+    let informed = st.saturation.informed_upper.min(st.long_saturation.informed_upper) < p.mu_max;
+    if informed || st.inconsistency > 1.0 || st.accel_falling() {
         return (evaluate_at(mu_hat), true, mu_hat, [0.0; 2]);
     }
     let mu_linear = (mu_hat + BAND_SIGMAS * mu_std).min(p.mu_max);
@@ -534,6 +573,26 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         let r_rear = densities[1] * step.inv_h;
         update(
             m_states, considered, &mut x, &mut cov, &mut cross, &hr, &hp[1], yr_now, r_rear, &mask,
+        );
+    }
+
+    // The wheels' slip and force (`band::longitudinal_bounds`) measure mu once they bound it
+    // from above: mu at the nominal slip stiffness, with the held 2-sigma bounds' half width
+    // as a 2-sigma error that does not average out within `LONG_MU_CORRELATION_S` (in a
+    // straight stop nothing else measures mu; in a turn it joins the axles' residuals).
+    if let Some(sigma) = long_mu_std(p, st).filter(|_| considered.is_some() && !low_speed) {
+        let innovation = st.long_mu_nominal - x[2];
+        update(
+            m_states,
+            considered,
+            &mut x,
+            &mut cov,
+            &mut cross,
+            &[0.0, 0.0, 1.0, 0.0, 0.0],
+            &[0.0; N_PARAMS],
+            innovation,
+            sigma * sigma * LONG_MU_CORRELATION_S * step.inv_h,
+            &[false, false, true, false, false],
         );
     }
 

@@ -1,6 +1,9 @@
 //! The observer: validated inputs, fixed internal sub-steps, seeding and outputs.
 
-use crate::band::{BAND_SIGMAS, INFORMED_SIGMAS, band, identifiability_variance, saturation_bounds};
+use crate::band::{
+    BAND_SIGMAS, INFORMED_SIGMAS, band, identifiability_variance, longitudinal_bounds, longitudinal_nominal_mu,
+    saturation_bounds,
+};
 use crate::extended;
 use crate::filters::{FirstOrderLowPass, SecondOrderCoeffs, SecondOrderLowPass, first_order_gain};
 use crate::force_observer::WheelObserverState;
@@ -72,6 +75,8 @@ pub struct Observer {
     geo: Geometry,
     /// the tire curve's inverse behind the saturation bounds (`saturation.rs`)
     table: SaturationTable,
+    /// the same for the longitudinal curve (`band::longitudinal_bounds`)
+    long_table: SaturationTable,
     state: State,
 }
 
@@ -156,6 +161,27 @@ impl StepSize {
 
 /// Everything that depends on the inputs only: computed once per `step` and shared by its
 /// sub-steps (the inputs are held), which keeps trigonometry out of the inner loop.
+/// One set of saturation bounds (lower, upper, informed upper) through the fast-attack,
+/// slow-release hold of `Observer::hold_saturation_bounds`; `settling` withdraws the
+/// informed bound.
+fn hold(
+    h: &mut SaturationHeld,
+    (lower, upper, informed_upper): (f64, f64, f64),
+    settling: bool,
+    gain: f64,
+    mu_max: f64,
+) {
+    let widen_up = |held: f64, now: f64| if now >= held { now } else { held + gain * (now - held) };
+    let widen_down = |held: f64, now: f64| if now <= held { now } else { held + gain * (now - held) };
+    h.upper = widen_up(h.upper, upper);
+    h.informed_upper = if settling {
+        mu_max
+    } else {
+        widen_up(h.informed_upper, informed_upper)
+    };
+    h.lower = widen_down(h.lower, lower);
+}
+
 /// Crate-internal: `Observer::step` builds it.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Held {
@@ -187,6 +213,7 @@ impl Observer {
             params,
             geo: Geometry::new(&params),
             table: SaturationTable::new(&params.tire_curve),
+            long_table: SaturationTable::new(&params.tire_curve_x),
             state: Self::initial_state(&params),
         })
     }
@@ -241,6 +268,7 @@ impl Observer {
         ];
         st.cross_cov = Default::default();
         st.saturation = SaturationHeld::open(p);
+        st.long_saturation = SaturationHeld::open(p);
         st.ay_bias_mps2 = 0.0;
         st.cy_factor = 1.0;
         let fx = &held.fx;
@@ -253,6 +281,8 @@ impl Observer {
         st.accel_filter = FirstOrderLowPass { y: accel_mps2 };
         st.accel_fast_filter = FirstOrderLowPass { y: accel_mps2 };
         st.fx_filter = st.wheels.map(|w| SecondOrderLowPass::settled(w.fx_n(p)));
+        let linear_fx = wheel_speed::linear_fx_n(p, &self.geo, inp, &held.steer, (st.vx_mps, 0.0), &held.fz_n);
+        st.long_linear_filter = linear_fx.map(SecondOrderLowPass::settled);
         extended::reset_lagged_model(p, st);
         st.last_inputs = *inp;
         st.seeded = true;
@@ -316,9 +346,6 @@ impl Observer {
             self.substep(&held, &StepSize::new(&self.params, dt_s));
         }
         self.state.last_inputs = *inputs;
-        if self.considers_parameters() {
-            self.hold_saturation_bounds(&held.fz_n, dt_s);
-        }
         Ok(())
     }
 
@@ -351,6 +378,11 @@ impl Observer {
                 for (filt, &fx_n) in st.fx_filter.iter_mut().zip(&fx) {
                     filt.step_with(fx_n, c);
                 }
+                let linear_fx =
+                    wheel_speed::linear_fx_n(p, &self.geo, inp, &held.steer, (st.vx_mps, st.vy_mps), &held.fz_n);
+                for (filt, &fx_n) in st.long_linear_filter.iter_mut().zip(&linear_fx) {
+                    filt.step_with(fx_n, c);
+                }
                 match p.extended_estimator {
                     ExtendedEstimator::Ekf => extended::step(p, &self.geo, st, held, step),
                     ExtendedEstimator::GaussNewton => gauss_newton::step(p, &self.geo, st, held, step),
@@ -359,9 +391,14 @@ impl Observer {
         }
         st.mu_rate_filter
             .step_gain((st.mu - mu_before) * step.inv_h, step.mu_rate_gain);
+        // per sub-step, so that a step is its sub-steps (at the default 1 ms step that is
+        // once per step anyway)
+        if self.considers_parameters() {
+            self.hold_saturation_bounds(&held.fz_n, h_s);
+        }
     }
 
-    /// The saturation bounds once per step, through a fast-attack, slow-release hold: a
+    /// The saturation bounds once per sub-step, through a fast-attack, slow-release hold: a
     /// bound widens at once and narrows with `SATURATION_RELEASE_TAU_S`. On a rising force
     /// the measured one lags the linear-tire force by the tire's relaxation (which the
     /// observer does not know), and for that moment the axle looks saturated.
@@ -380,20 +417,42 @@ impl Observer {
         };
         let (lower, upper) = bounds(BAND_SIGMAS);
         let (_, informed_upper) = bounds(INFORMED_SIGMAS);
+        let long_evidence = extended::longitudinal_evidence(p, &self.geo, st, fz_n);
+        let long_bounds = |sigmas| {
+            let (lower, upper) = if moving {
+                longitudinal_bounds(p, &self.geo, &self.long_table, &long_evidence, sigmas)
+            } else {
+                (0.0, f64::INFINITY)
+            };
+            (lower.min(p.mu_max), upper.min(p.mu_max))
+        };
+        let (long_lower, long_upper) = long_bounds(BAND_SIGMAS);
+        let (_, long_informed_upper) = long_bounds(INFORMED_SIGMAS);
+        let long_nominal = if moving {
+            longitudinal_nominal_mu(p, &self.geo, &self.long_table, &long_evidence)
+        } else {
+            None
+        };
         let gain = first_order_gain(SATURATION_RELEASE_TAU_S, dt_s);
-        let widen_up = |held: f64, now: f64| if now >= held { now } else { held + gain * (now - held) };
-        let widen_down = |held: f64, now: f64| if now <= held { now } else { held + gain * (now - held) };
         // |a| falling faster than the slow filter follows means the forces are changing (a
         // road change, a slide): until the filtered forces show it, nothing is pinned down
         let settling = st.accel_falling();
-        let h = &mut self.state.saturation;
-        h.upper = widen_up(h.upper, upper);
-        h.informed_upper = if settling {
-            p.mu_max
-        } else {
-            widen_up(h.informed_upper, informed_upper)
-        };
-        h.lower = widen_down(h.lower, lower);
+        let mu_max = p.mu_max;
+        self.state.long_mu_nominal = long_nominal.map_or(0.0, |mu| mu.clamp(p.mu_min, mu_max));
+        hold(
+            &mut self.state.saturation,
+            (lower, upper, informed_upper),
+            settling,
+            gain,
+            mu_max,
+        );
+        hold(
+            &mut self.state.long_saturation,
+            (long_lower, long_upper, long_informed_upper),
+            settling,
+            gain,
+            mu_max,
+        );
     }
 
     /// The wheels whose speed corrects vx now: the EKF weighs each wheel by how freely it
@@ -464,7 +523,12 @@ impl Observer {
             ObserverMode::Paper => [0.0; 2],
             ObserverMode::Extended => combined_slip_error_n(&fz, st.mu.max(p.mu_min), &st.filtered_fx_n()),
         };
-        let var = estimator_var + identifiability_variance(p, &self.geo, &model, p.mode, combined);
+        let wheel_mu_std = if self.considers_parameters() {
+            extended::long_mu_std(p, st)
+        } else {
+            None
+        };
+        let var = estimator_var + identifiability_variance(p, &self.geo, &model, p.mode, combined, wheel_mu_std);
         let accel_bound = st.accel_bound_mps2(self.considers_parameters());
         let (mut mu_lower, mut mu_upper) = band(p, st.mu, var, st.mu_rate_filter.y, accel_bound);
         let moving = st.vx_mps >= p.vx_min_mps;
@@ -476,12 +540,15 @@ impl Observer {
             // (`saturation.rs`). mu counts as informed once the data bound it from above
             // even for a car INFORMED_SIGMAS off in what it declared: a claim a controller may
             // act on, where the band is the 2-sigma statement.
-            let held = &st.saturation;
-            informed = moving && held.informed_upper < p.mu_max;
+            // the axles' and the wheels' bounds bound the one mu
+            let (lateral, long) = (&st.saturation, &st.long_saturation);
+            let held_lower = lateral.lower.max(long.lower);
+            let held_upper = lateral.upper.min(long.upper);
+            informed = moving && lateral.informed_upper.min(long.informed_upper) < p.mu_max;
             let physical = (accel_bound / p.g_mps2).clamp(p.mu_min, p.mu_max);
             // clamped: a restored FMU state is finite, not necessarily in range
-            mu_lower = mu_lower.min(held.lower.max(physical));
-            mu_upper = mu_upper.max(held.upper.min(p.mu_max));
+            mu_lower = mu_lower.min(held_lower.max(physical));
+            mu_upper = mu_upper.max(held_upper.min(p.mu_max));
         }
         Estimate {
             vx_mps: st.vx_mps,

@@ -59,6 +59,9 @@ pub struct Params {
     /// The normalized lateral force curve: eq 4 (default) or a Magic Formula fitted to the
     /// car's tires, like Cy.
     pub tire_curve: TireCurve,
+    /// The normalized longitudinal force curve over q = C_kappa kappa / mu: a Magic Formula
+    /// (shape C_x, curvature E_x), for the longitudinal saturation bounds.
+    pub tire_curve_x: TireCurve,
     /// Super-twisting gains of eq 14 (same for all wheels).
     pub k1: f64,
     pub k2: f64,
@@ -166,6 +169,11 @@ pub struct Uncertainty {
     pub yaw_inertia_rel: f64,
     /// Longitudinal position of the centre of gravity, m (loading shifts it by centimetres).
     pub cg_position_m: f64,
+    /// Longitudinal slip stiffness per load (`Params::slip_stiffness_per_load`): it varies
+    /// with the tire, its pressure and wear and the road's texture, more than Cy does. It
+    /// widens the longitudinal saturation bounds (`band::longitudinal_bounds`) and is not
+    /// one of the parameters the EKF considers.
+    pub slip_stiffness_rel: f64,
 }
 
 impl Uncertainty {
@@ -177,6 +185,7 @@ impl Uncertainty {
         mass_rel: 0.0,
         yaw_inertia_rel: 0.0,
         cg_position_m: 0.0,
+        slip_stiffness_rel: 0.0,
     };
 
     /// The standard deviations in the order of `consider::Param`.
@@ -192,7 +201,7 @@ impl Uncertainty {
     }
 
     pub fn is_none(&self) -> bool {
-        self.std_devs().iter().all(|&s| s == 0.0)
+        self.std_devs().iter().all(|&s| s == 0.0) && self.slip_stiffness_rel == 0.0
     }
 }
 
@@ -205,6 +214,7 @@ impl Default for Uncertainty {
             mass_rel: 0.05,
             yaw_inertia_rel: 0.1,
             cg_position_m: 0.05,
+            slip_stiffness_rel: 0.2,
         }
     }
 }
@@ -230,6 +240,10 @@ impl Default for Params {
             cy_rear_npr: 19350.0,
             cy_peak_load_factor: 0.0,
             tire_curve: TireCurve::Paper,
+            tire_curve_x: TireCurve::MagicFormula {
+                shape_c: 1.65,
+                curvature_e: 0.0,
+            },
             k1: 300.0,
             k2: 30.0,
             k3: 22000.0,
@@ -335,6 +349,15 @@ impl Params {
             )?;
             check("tire_curvature_e", curvature_e, curvature_e < 1.0, "must be < 1")?;
         }
+        if let TireCurve::MagicFormula { shape_c, curvature_e } = self.tire_curve_x {
+            check(
+                "tire_shape_x",
+                shape_c,
+                (1.0..2.0).contains(&shape_c),
+                "must lie in [1, 2)",
+            )?;
+            check("tire_curvature_x", curvature_e, curvature_e < 1.0, "must be < 1")?;
+        }
         // Theorem 1 needs every force-observer gain strictly positive.
         positive("k1", self.k1)?;
         positive("k2", self.k2)?;
@@ -400,6 +423,7 @@ impl Params {
         non_negative("uncertainty.mass_rel", u.mass_rel)?;
         non_negative("uncertainty.yaw_inertia_rel", u.yaw_inertia_rel)?;
         non_negative("uncertainty.cg_position_m", u.cg_position_m)?;
+        non_negative("uncertainty.slip_stiffness_rel", u.slip_stiffness_rel)?;
         Ok(())
     }
 

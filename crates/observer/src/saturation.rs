@@ -129,6 +129,9 @@ pub struct AxleEvidence {
     pub factor_std: f64,
 }
 
+/// The softest plausible stiffness factor below which the upper bound is given up.
+const MIN_SOFT_FACTOR: f64 = 0.05;
+
 /// Below this linear force per load the slip angles are too small to say anything.
 const MIN_LINEAR_PER_LOAD: f64 = 0.05;
 
@@ -144,23 +147,38 @@ pub fn axle_bounds(table: &SaturationTable, e: &AxleEvidence, sigmas: f64) -> (f
         // force and slip disagree in sign: a transient the filters have not caught up with
         return none;
     }
-    let c_soft = (1.0 - sigmas * e.factor_std).max(0.05);
+    // a doubt this large admits a tire as soft as nothing: then any force deficit may be
+    // a soft linear tire's, and the data do not bound mu from above
+    let c_soft = 1.0 - sigmas * e.factor_std;
     let c_stiff = 1.0 + sigmas * e.factor_std;
     let y_abs = e.y_meas_n.abs();
     let y_total = y_abs.hypot(e.fx_abs_n);
     // mu = Y / (Fz g) for each plausible c; before the peak the softest c gives the least
     // g (the largest mu) and the stiffest the largest, past it the order turns, and a range
     // of c spanning the peak reaches g = 1 (the smallest mu)
-    let upper = {
+    let upper = if c_soft < MIN_SOFT_FACTOR {
+        f64::INFINITY
+    } else {
         let t = y_total / e.linear_n.abs();
         let (g, _) = table.g_range(t / c_stiff, t / c_soft);
         if g > 0.0 { y_total / (e.fz_n * g) } else { f64::INFINITY }
     };
     let lower = {
-        let (_, g) = table.g_range(rho / c_stiff, rho / c_soft);
+        let (_, g) = table.g_range(rho / c_stiff, rho / c_soft.max(MIN_SOFT_FACTOR));
         if g > 0.0 { y_abs / (e.fz_n * g) } else { 0.0 }
     };
     (lower, upper)
+}
+
+/// mu at the nominal stiffness (c = 1): the point the bounds of `axle_bounds` spread
+/// around; None where the evidence says nothing (a linear tire, too little slip).
+pub fn nominal_mu(table: &SaturationTable, e: &AxleEvidence) -> Option<f64> {
+    if e.fz_n <= 0.0 || e.linear_n.abs() < MIN_LINEAR_PER_LOAD * e.fz_n {
+        return None;
+    }
+    let rho = e.y_meas_n / e.linear_n;
+    let g = if rho > 0.0 { table.g_at_ratio(rho) } else { 0.0 };
+    (g > 0.0).then(|| e.y_meas_n.abs() / (e.fz_n * g))
 }
 
 #[cfg(test)]

@@ -71,6 +71,14 @@ pub struct State {
     pub(crate) inconsistency: f64,
     /// the mu the lagged model was last evaluated at (0: none yet, `extended::step`)
     pub(crate) model_mu: f64,
+    /// each wheel's linear-tire Fx, C_kappa Fz kappa at the estimated slip, through the
+    /// filter of the measured Fx (`band::longitudinal_bounds`)
+    pub(crate) long_linear_filter: [SecondOrderLowPass; 4],
+    /// the longitudinal saturation bounds as held between steps
+    pub(crate) long_saturation: SaturationHeld,
+    /// mu at the nominal slip stiffness from the wheels' slip and force, of the last step
+    /// (0: the wheels say nothing; `band::longitudinal_nominal_mu`)
+    pub(crate) long_mu_nominal: f64,
 }
 
 /// The saturation bounds on mu after the hold: the band's (2 sigma) and the upper end at
@@ -101,14 +109,17 @@ const MAGIC: [u8; 4] = *b"VFOS";
 // filtered linear-tire forces (4 f64), the fast |a| filter (1 f64), the held saturation
 // bounds (3 f64).
 // Version 5: the consistency monitor's last ratio and the lagged model's mu (2 f64).
-const VERSION: u16 = 5;
+// Version 6: the wheels' filtered linear-tire Fx (8 f64), the held longitudinal
+// saturation bounds (3 f64) and the wheels' nominal mu (1 f64).
+const VERSION: u16 = 6;
 const HEADER_LEN: usize = 4 + 2 + 4;
 /// f64 fields: vx, vy, mu (3), cov (25), wheels (8), five 2nd-order filters (10), |a| filter
 /// (1), mu-rate filter (1), innovation filters (2), last inputs (15), ay offset (1), Fx
 /// filters (8), lagged model (4), Cy factor (1), cross-covariance (30), linear-tire filters (4),
-/// fast |a| filter (1), held saturation bounds (3), consistency ratio and the lagged model's mu (2).
+/// fast |a| filter (1), held saturation bounds (3), consistency ratio and the lagged model's mu (2),
+/// longitudinal linear-tire filters (8), held longitudinal bounds (3), nominal mu (1).
 const N_CROSS: usize = N_STATES * N_PARAMS;
-const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1 + 3 + 2;
+const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1 + 3 + 2 + 8 + 3 + 1;
 const PAYLOAD_LEN: usize = 1 + 8 * N_F64;
 
 /// Why bytes are not a `State`.
@@ -214,6 +225,14 @@ impl State {
         f(&mut self.saturation.informed_upper);
         f(&mut self.inconsistency);
         f(&mut self.model_mu);
+        for filt in &mut self.long_linear_filter {
+            f(&mut filt.y);
+            f(&mut filt.dy);
+        }
+        f(&mut self.long_saturation.lower);
+        f(&mut self.long_saturation.upper);
+        f(&mut self.long_saturation.informed_upper);
+        f(&mut self.long_mu_nominal);
     }
 
     /// |a| falling faster than its slow filter follows: the forces are changing (a road

@@ -45,6 +45,37 @@ pub fn wheel_speed_vx_mps(p: &Params, geo: &Geometry, inp: &Inputs, steer: &Stee
     sum * geo.inv_velocity_wheels
 }
 
+/// Slip ratio of wheel i, (omega Reff - v_xw) / |v_xw|, at the estimated body velocity
+/// (v_xw: the contact point's speed along the wheel), with |v_xw| floored at `vx_min_mps`.
+pub fn slip_ratio(
+    p: &Params,
+    geo: &Geometry,
+    i: usize,
+    omega_radps: f64,
+    r_radps: f64,
+    steer: &Steering,
+    v: (f64, f64),
+) -> f64 {
+    let (vx, vy) = v;
+    let v_xw = (vx - geo.y_m[i] * r_radps) * steer.cos[i] + (vy + geo.x_m[i] * r_radps) * steer.sin[i];
+    (omega_radps * p.reff_m - v_xw) / v_xw.abs().max(p.vx_min_mps)
+}
+
+/// Each wheel's linear-tire Fx, C_kappa Fz kappa, at the estimated slip.
+pub fn linear_fx_n(
+    p: &Params,
+    geo: &Geometry,
+    inp: &Inputs,
+    steer: &Steering,
+    v: (f64, f64),
+    fz_n: &[f64; 4],
+) -> [f64; 4] {
+    std::array::from_fn(|i| {
+        let kappa = slip_ratio(p, geo, i, inp.omega_radps[i], inp.yaw_rate_radps, steer, v);
+        p.slip_stiffness_per_load * fz_n[i] * kappa
+    })
+}
+
 /// The friction the data guarantee: the filtered |a| / g, the lower of the slow and the fast
 /// filter (right after a road change the slow one still holds the old road, and a wheel
 /// judged against it would look free while it slides) and, where car-parameter errors are
