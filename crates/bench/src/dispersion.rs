@@ -43,7 +43,7 @@ pub struct Spread {
 /// The plant parameters the observer declares uncertain, each with the declaring parameter.
 /// The curvature E of the lateral Magic Formula is dispersed with the shape factor's
 /// relative spread: the observer considers C only, so E's error is one it was not told of.
-pub const DECLARED: [Spread; 7] = [
+pub const DECLARED: [Spread; 8] = [
     spread("corneringStiffnessFront", Scale::Relative, "uncertaintyCyFront"),
     spread("corneringStiffnessRear", Scale::Relative, "uncertaintyCyRear"),
     spread("mfShapeY", Scale::Relative, "uncertaintyTireShape"),
@@ -52,6 +52,7 @@ pub const DECLARED: [Spread; 7] = [
     spread("yawInertia", Scale::Relative, "uncertaintyYawInertia"),
     // lr follows so that the wheelbase stays
     spread("lf", Scale::Absolute, "uncertaintyCgPosition"),
+    spread("slipStiffnessPerLoad", Scale::Relative, "uncertaintySlipStiffness"),
 ];
 
 const fn spread(plant: &'static str, scale: Scale, declared_by: &'static str) -> Spread {
@@ -146,14 +147,16 @@ pub fn draw_cars(system: &System, n: usize, seed: u64) -> Result<Vec<Car>, Strin
 }
 
 /// The runs of one car: every scenario that steers, extended mode, from the default mu_init;
-/// the at-the-limit scenarios also from both `MU_INITS` in both turn directions.
+/// the at-the-limit scenarios (turns and ABS stops) also from both `MU_INITS`, the turns in
+/// both directions.
 pub fn car_jobs(scenarios: &[Scenario], car: &Car) -> Vec<Job> {
     let mut jobs = Vec::new();
-    for s in scenarios.iter().filter(|s| s.steers(ROLES.steering)) {
+    for s in scenarios.iter().filter(|s| s.steers(ROLES.steering) || s.near_limit) {
+        let directions: &[bool] = if s.steers(ROLES.steering) { &[false, true] } else { &[false] };
         let variants: Vec<(Option<f64>, bool)> = if s.near_limit {
             MU_INITS
                 .iter()
-                .flat_map(|&mu| [(Some(mu), false), (Some(mu), true)])
+                .flat_map(|&mu| directions.iter().map(move |&mirrored| (Some(mu), mirrored)))
                 .collect()
         } else {
             vec![(None, false)]
