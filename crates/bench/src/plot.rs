@@ -63,6 +63,34 @@ fn draw_legend<'a, DB: DrawingBackend + 'a>(
         .map_err(|e| e.to_string())
 }
 
+/// A panel's chart over time [0, t_end] and `y`, its mesh drawn.
+fn time_chart<'a, DB: DrawingBackend + 'a>(
+    panel: &'a DrawingArea<DB, plotters::coord::Shift>,
+    t_end: f64,
+    (y0, y1): (f64, f64),
+    y_desc: &str,
+) -> Result<
+    ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>,
+    String,
+> {
+    let mut chart = ChartBuilder::on(panel)
+        .margin(12)
+        .x_label_area_size(36)
+        .y_label_area_size(64)
+        .build_cartesian_2d(0.0..t_end, y0..y1)
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc("time [s]")
+        .y_desc(y_desc)
+        .label_style((FONT, 15))
+        .axis_desc_style((FONT, 16))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    Ok(chart)
+}
+
 /// The plant's wheel slip ratios (fl, fr, rl, rr) and their line colours.
 const SLIPS: [(&str, RGBColor); 4] = [
     ("Plant.kappa_fl", RGBColor(31, 119, 180)),
@@ -102,21 +130,7 @@ pub fn write_png(recording: &Recording, title: &str, markers: &[(f64, String)], 
     if let (Some(slips), Some(panel)) = (slips, slip_panel) {
         let t_end = t.last().copied().unwrap_or(1.0);
         let (y0, y1) = range(&slips, 0.1);
-        let mut chart = ChartBuilder::on(&panel)
-            .margin(12)
-            .x_label_area_size(36)
-            .y_label_area_size(64)
-            .build_cartesian_2d(0.0..t_end, y0..y1)
-            .map_err(|e| err(&e))?;
-        chart
-            .configure_mesh()
-            .x_desc("time [s]")
-            .y_desc("wheel slip ratio [-]")
-            .label_style((FONT, 15))
-            .axis_desc_style((FONT, 16))
-            .light_line_style(WHITE.mix(0.0))
-            .draw()
-            .map_err(|e| err(&e))?;
+        let mut chart = time_chart(&panel, t_end, (y0, y1), "wheel slip ratio [-]").map_err(|e| err(&e))?;
         for (kappa, (name, colour)) in slips.iter().zip(SLIPS) {
             chart
                 .draw_series(LineSeries::new(thin(t, kappa), colour.stroke_width(2)))
@@ -150,21 +164,7 @@ pub fn write_png(recording: &Recording, title: &str, markers: &[(f64, String)], 
         } else {
             range(&[&truth[skip..], &estimate[skip..]], 0.2)
         };
-        let mut chart = ChartBuilder::on(panel)
-            .margin(12)
-            .x_label_area_size(36)
-            .y_label_area_size(64)
-            .build_cartesian_2d(0.0..t_end, y0..y1)
-            .map_err(|e| err(&e))?;
-        chart
-            .configure_mesh()
-            .x_desc("time [s]")
-            .y_desc(label)
-            .label_style((FONT, 15))
-            .axis_desc_style((FONT, 16))
-            .light_line_style(WHITE.mix(0.0))
-            .draw()
-            .map_err(|e| err(&e))?;
+        let mut chart = time_chart(panel, t_end, (y0, y1), label).map_err(|e| err(&e))?;
         if let (Some(lower), Some(upper)) = (lower, upper) {
             let mut outline: Vec<(f64, f64)> = thin(t, upper).collect();
             outline.extend(thin(t, lower).collect::<Vec<_>>().into_iter().rev());

@@ -406,28 +406,19 @@ impl Observer {
         let p = &self.params;
         let st = &self.state;
         let moving = st.vx_mps >= p.vx_min_mps;
+        // nothing bounds mu at a standstill; mu_max stands for unbounded
+        let bounded = |of: &dyn Fn(f64) -> (f64, f64), sigmas: f64| {
+            let (lower, upper) = if moving { of(sigmas) } else { (0.0, f64::INFINITY) };
+            (lower.min(p.mu_max), upper.min(p.mu_max))
+        };
         let evidence = extended::saturation_evidence(p, st, fz_n);
-        let bounds = |sigmas| {
-            let (lower, upper) = if moving {
-                saturation_bounds(p, &self.geo, &self.table, &evidence, sigmas)
-            } else {
-                (0.0, f64::INFINITY)
-            };
-            (lower.min(p.mu_max), upper.min(p.mu_max))
-        };
-        let (lower, upper) = bounds(BAND_SIGMAS);
-        let (_, informed_upper) = bounds(INFORMED_SIGMAS);
+        let axles = |sigmas| saturation_bounds(p, &self.geo, &self.table, &evidence, sigmas);
+        let (lower, upper) = bounded(&axles, BAND_SIGMAS);
+        let (_, informed_upper) = bounded(&axles, INFORMED_SIGMAS);
         let long_evidence = extended::longitudinal_evidence(p, &self.geo, st, fz_n);
-        let long_bounds = |sigmas| {
-            let (lower, upper) = if moving {
-                longitudinal_bounds(p, &self.geo, &self.long_table, &long_evidence, sigmas)
-            } else {
-                (0.0, f64::INFINITY)
-            };
-            (lower.min(p.mu_max), upper.min(p.mu_max))
-        };
-        let (long_lower, long_upper) = long_bounds(BAND_SIGMAS);
-        let (_, long_informed_upper) = long_bounds(INFORMED_SIGMAS);
+        let wheels = |sigmas| longitudinal_bounds(p, &self.geo, &self.long_table, &long_evidence, sigmas);
+        let (long_lower, long_upper) = bounded(&wheels, BAND_SIGMAS);
+        let (_, long_informed_upper) = bounded(&wheels, INFORMED_SIGMAS);
         let long_nominal = if moving {
             longitudinal_nominal_mu(p, &self.geo, &self.long_table, &long_evidence)
         } else {
