@@ -106,7 +106,12 @@ pub fn test_under_wine(packages: &[&str]) -> Result<(), String> {
         .arg(root.join("tests/wine/bcryptprimitives.c"))
         .arg(root.join("tests/wine/bcryptprimitives.def"))
         .arg("-ladvapi32"))?;
-    run(Command::new(cargo_binary())
+    // One wineserver for every test binary: left alone, each binary's server lingers 3 s
+    // after it and exits, and a binary that connects while it does fails with "wine client
+    // error: recvmsg: Connection reset by peer" (seen in CI). Where the command is missing
+    // the suites run as before.
+    let persistent = Command::new("wineserver").arg("-p").status().is_ok_and(|s| s.success());
+    let result = run(Command::new(cargo_binary())
         .args(&args)
         .env(
             format!("CARGO_TARGET_{}_RUNNER", TARGET.to_uppercase().replace('-', "_")),
@@ -115,5 +120,9 @@ pub fn test_under_wine(packages: &[&str]) -> Result<(), String> {
         .env("WINEDEBUG", "-all")
         // Prefer the stand-in beside the binary over Wine's own, incomplete DLL.
         .env("WINEDLLOVERRIDES", "bcryptprimitives=n,b")
-        .env("PROPTEST_RNG_SEED", crate::run::PROPTEST_SEED))
+        .env("PROPTEST_RNG_SEED", crate::run::PROPTEST_SEED));
+    if persistent {
+        let _ = Command::new("wineserver").arg("-k").status();
+    }
+    result
 }
