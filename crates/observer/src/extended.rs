@@ -118,10 +118,15 @@ pub fn saturation_evidence(p: &Params, st: &State, fz_n: &[f64; 4]) -> Evidence 
     }
 }
 
-/// What the longitudinal saturation bounds read from the state (`band::longitudinal_bounds`).
-pub fn longitudinal_evidence(p: &Params, geo: &Geometry, st: &State, fz_n: &[f64; 4]) -> LongitudinalEvidence {
-    let (m1, m2) = measured_generalized_forces(p, st);
-    let (yf, yr) = to_axles(geo, m1, m2);
+/// What the longitudinal saturation bounds read from the state (`band::longitudinal_bounds`);
+/// `measured`: the measured (M1, M2) the axles' evidence holds (`saturation_evidence`).
+pub fn longitudinal_evidence(
+    geo: &Geometry,
+    st: &State,
+    fz_n: &[f64; 4],
+    measured: (f64, f64),
+) -> LongitudinalEvidence {
+    let (yf, yr) = to_axles(geo, measured.0, measured.1);
     let share = |y: f64, a: usize| {
         let axle = fz_n[2 * a] + fz_n[2 * a + 1];
         if axle > 0.0 {

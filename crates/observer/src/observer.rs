@@ -415,7 +415,7 @@ impl Observer {
         let axles = |sigmas| saturation_bounds(p, &self.geo, &self.table, &evidence, sigmas);
         let (lower, upper) = bounded(&axles, BAND_SIGMAS);
         let (_, informed_upper) = bounded(&axles, INFORMED_SIGMAS);
-        let long_evidence = extended::longitudinal_evidence(p, &self.geo, st, fz_n);
+        let long_evidence = extended::longitudinal_evidence(&self.geo, st, fz_n, evidence.measured);
         let wheels = |sigmas| longitudinal_bounds(p, &self.geo, &self.long_table, &long_evidence, sigmas);
         let (long_lower, long_upper) = bounded(&wheels, BAND_SIGMAS);
         let (_, long_informed_upper) = bounded(&wheels, INFORMED_SIGMAS);

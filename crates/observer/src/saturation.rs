@@ -138,15 +138,9 @@ const MIN_LINEAR_PER_LOAD: f64 = 0.05;
 /// (lower, upper) bound on mu from one axle at `sigmas` standard deviations of the
 /// stiffness factor; (0, infinity) where the axle says nothing.
 pub fn axle_bounds(table: &SaturationTable, e: &AxleEvidence, sigmas: f64) -> (f64, f64) {
-    let none = (0.0, f64::INFINITY);
-    if e.fz_n <= 0.0 || e.linear_n.abs() < MIN_LINEAR_PER_LOAD * e.fz_n {
-        return none;
-    }
-    let rho = e.y_meas_n / e.linear_n;
-    if rho <= 0.0 {
-        // force and slip disagree in sign: a transient the filters have not caught up with
-        return none;
-    }
+    let Some(rho) = force_ratio(e) else {
+        return (0.0, f64::INFINITY);
+    };
     // a doubt this large admits a tire as soft as nothing: then any force deficit may be
     // a soft linear tire's, and the data do not bound mu from above
     let c_soft = 1.0 - sigmas * e.factor_std;
@@ -173,12 +167,19 @@ pub fn axle_bounds(table: &SaturationTable, e: &AxleEvidence, sigmas: f64) -> (f
 /// mu at the nominal stiffness (c = 1): the point the bounds of `axle_bounds` spread
 /// around; None where the evidence says nothing (a linear tire, too little slip).
 pub fn nominal_mu(table: &SaturationTable, e: &AxleEvidence) -> Option<f64> {
+    let g = table.g_at_ratio(force_ratio(e)?);
+    (g > 0.0).then(|| e.y_meas_n.abs() / (e.fz_n * g))
+}
+
+/// rho = Y / L where the evidence can say anything: None for an unloaded axle or wheel, a
+/// linear force too small to tell, or force and slip of opposite signs (a transient the
+/// filters have not caught up with).
+fn force_ratio(e: &AxleEvidence) -> Option<f64> {
     if e.fz_n <= 0.0 || e.linear_n.abs() < MIN_LINEAR_PER_LOAD * e.fz_n {
         return None;
     }
     let rho = e.y_meas_n / e.linear_n;
-    let g = if rho > 0.0 { table.g_at_ratio(rho) } else { 0.0 };
-    (g > 0.0).then(|| e.y_meas_n.abs() / (e.fz_n * g))
+    (rho > 0.0).then_some(rho)
 }
 
 #[cfg(test)]

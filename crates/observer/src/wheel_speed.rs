@@ -86,13 +86,17 @@ pub(crate) fn guaranteed_mu(p: &Params, st: &State, considered: bool) -> f64 {
     physical.max(saturation).max(p.mu_min)
 }
 
-/// The force by which wheel i's trust is judged: the larger of its estimated |Fx| and the
-/// force its applied torque asks for, |T| / Reff. The torque (drive or brake) is known at
-/// once; the force estimate follows it through the force observer and the filter, and for
-/// those milliseconds a wheel that a brake has just pushed past its peak would still look
-/// free.
-fn trust_force_n(p: &Params, inp: &Inputs, fx_n: &[f64; 4], i: usize) -> f64 {
-    fx_n[i].abs().max(inp.torque_nm[i].abs() / p.reff_m)
+/// Wheel i's weight as a vx measurement: 0 unless it is selected, else its `trust`, judged
+/// by the larger of its estimated |Fx| and the force its applied torque asks for,
+/// |T| / Reff. The torque (drive or brake) is known at once; the force estimate follows it
+/// through the force observer and the filter, and for those milliseconds a wheel that a
+/// brake has just pushed past its peak would still look free.
+fn weight(p: &Params, inp: &Inputs, fx_n: &[f64; 4], fz_n: &[f64; 4], mu_lower: f64, i: usize) -> f64 {
+    if !p.velocity_wheels[i] {
+        return 0.0;
+    }
+    let force_n = fx_n[i].abs().max(inp.torque_nm[i].abs() / p.reff_m);
+    trust(force_n, fz_n[i], mu_lower)
 }
 
 /// Weight in [0, 1] of a wheel carrying `fx_n` at load `fz_n` when mu is at least `mu_lower`.
@@ -128,10 +132,7 @@ pub fn measure(
 ) -> Measurement {
     let (mut sum, mut weights) = (0.0, 0.0);
     for i in 0..4 {
-        if !p.velocity_wheels[i] {
-            continue;
-        }
-        let w = trust(trust_force_n(p, inp, fx_n, i), fz_n[i], mu_lower);
+        let w = weight(p, inp, fx_n, fz_n, mu_lower, i);
         if w > 0.0 {
             // |Fx| <= NO_TRUST_USE mu_lower Fz here, so the linear slip stays far from -1
             let slip = fx_n[i] / (p.slip_stiffness_per_load * fz_n[i]);
@@ -151,7 +152,7 @@ pub fn measure(
 pub fn used_mask(p: &Params, inp: &Inputs, fx_n: &[f64; 4], fz_n: &[f64; 4], mu_lower: f64) -> u8 {
     let mut mask = 0;
     for i in 0..4 {
-        if p.velocity_wheels[i] && trust(trust_force_n(p, inp, fx_n, i), fz_n[i], mu_lower) > USED_WEIGHT {
+        if weight(p, inp, fx_n, fz_n, mu_lower, i) > USED_WEIGHT {
             mask |= 1 << i;
         }
     }

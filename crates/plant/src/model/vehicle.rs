@@ -387,7 +387,12 @@ impl Plant {
             let vcy = vy + r * self.pos_x_m[i];
             v_wheel[i] = (vcx * cos_d[i] + vcy * sin_d[i], -vcx * sin_d[i] + vcy * cos_d[i]);
         }
-        let peak_slip = self.tires.map(|t| t.peak_slip_ratio(u.mu_road));
+        // only the anti-lock controller reads it
+        let peak_slip = if p.abs_slip_over_peak > 0.0 {
+            self.tires.map(|t| t.peak_slip_ratio(u.mu_road))
+        } else {
+            [0.0; 2]
+        };
         let slip = std::array::from_fn(|i| WheelSlip {
             speed_mps: v_wheel[i].0,
             peak_slip: peak_slip[i / 2],
