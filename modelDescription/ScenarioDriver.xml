@@ -64,22 +64,30 @@
       <Real unit="N.m" min="0"/>
     </ScalarVariable>
     <!-- 5 -->
-    <ScalarVariable name="scenarioNumber" valueReference="200" causality="parameter" variability="fixed" description="The built-in scenario to play: 1 = 5.1, 2 = 5.2, 3 = 5.3, 4 = 5.4, 5 = 5.5, 6 = brake-turn, 7 = low-speed, 8 = mu-step, 9 = sine, 10 = straight, 11 = abs-0.3, 12 = abs-0.85, 13 = abs-1.0, 14 = abs-mu-drop, 15 = gentle-brake">
-      <Integer start="4" min="1" max="15"/>
+    <ScalarVariable name="mu_road_left" valueReference="104" causality="output" variability="continuous" description="Road friction under the left wheels of a split-mu road (-1 where the scenario gives none, the plant's default: mu_road applies)">
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- 6 -->
+    <ScalarVariable name="mu_road_right" valueReference="105" causality="output" variability="continuous" description="Road friction under the right wheels of a split-mu road (-1 where the scenario gives none, the plant's default: mu_road applies)">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- 7 -->
+    <ScalarVariable name="scenarioNumber" valueReference="200" causality="parameter" variability="fixed" description="The built-in scenario to play: 1 = 5.1, 2 = 5.2, 3 = 5.3, 4 = 5.4, 5 = 5.5, 6 = brake-turn, 7 = low-speed, 8 = mu-step, 9 = sine, 10 = straight, 11 = abs-0.3, 12 = abs-0.85, 13 = abs-1.0, 14 = abs-mu-drop, 15 = gentle-brake, 16 = launch-0.3, 17 = split-mu-abs">
+      <Integer start="4" min="1" max="17"/>
+    </ScalarVariable>
+    <!-- 8 -->
     <ScalarVariable name="scenarioFile" valueReference="201" causality="parameter" variability="fixed" description="The path (or file:// URI) of a scenario .toml file to play instead of the built-in one; empty: play scenarioNumber">
       <String start=""/>
     </ScalarVariable>
-    <!-- 7 -->
-    <ScalarVariable name="mirror" valueReference="202" causality="parameter" variability="fixed" description="Play the scenario mirrored: the steering-wheel angle negated, a right turn for a left one">
+    <!-- 9 -->
+    <ScalarVariable name="mirror" valueReference="202" causality="parameter" variability="fixed" description="Play the scenario mirrored: the steering-wheel angle negated and the left and right road swapped, a right turn for a left one">
       <Boolean start="false"/>
     </ScalarVariable>
-    <!-- 8 -->
+    <!-- 10 -->
     <ScalarVariable name="scenarioDuration" valueReference="300" causality="calculatedParameter" variability="fixed" description="How long the scenario runs: the stop time it is meant for">
       <Real unit="s"/>
     </ScalarVariable>
-    <!-- 9 -->
+    <!-- 11 -->
     <ScalarVariable name="scenarioOnset" valueReference="301" causality="calculatedParameter" variability="fixed" description="When the manoeuvre starts to excite the tires (or the road changes)">
       <Real unit="s"/>
     </ScalarVariable>
@@ -90,14 +98,18 @@
       <Unknown index="2"/>
       <Unknown index="3"/>
       <Unknown index="4"/>
+      <Unknown index="5"/>
+      <Unknown index="6"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="1"/>
       <Unknown index="2"/>
       <Unknown index="3"/>
       <Unknown index="4"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
+      <Unknown index="5"/>
+      <Unknown index="6"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -85,374 +85,392 @@
       <Real unit="rad" start="0"/>
     </ScalarVariable>
     <!-- 2 -->
-    <ScalarVariable name="mu_road" valueReference="2" causality="input" variability="continuous" description="Road friction coefficient under all four wheels (a master may step it)">
+    <ScalarVariable name="mu_road" valueReference="2" causality="input" variability="continuous" description="Road friction coefficient under all four wheels (a master may step it); mu_road_left/mu_road_right override it per side">
       <Real unit="1" start="0.85" min="0"/>
     </ScalarVariable>
     <!-- 3 -->
+    <ScalarVariable name="mu_road_left" valueReference="5" causality="input" variability="continuous" description="Road friction under the left wheels, for a split-mu road; negative (the default) = mu_road">
+      <Real unit="1" start="-1"/>
+    </ScalarVariable>
+    <!-- 4 -->
+    <ScalarVariable name="mu_road_right" valueReference="6" causality="input" variability="continuous" description="Road friction under the right wheels, for a split-mu road; negative (the default) = mu_road">
+      <Real unit="1" start="-1"/>
+    </ScalarVariable>
+    <!-- 5 -->
     <ScalarVariable name="speedSetpoint" valueReference="3" causality="input" variability="continuous" description="Set speed of the speed-holding driver controller">
       <Real unit="m/s" start="22.22222222222222"/>
     </ScalarVariable>
-    <!-- 4 -->
+    <!-- 6 -->
     <ScalarVariable name="brakeTorqueCommand" valueReference="4" causality="input" variability="continuous" description="Extra brake torque on each wheel (0 = none)">
       <Real unit="N.m" start="0" min="0"/>
     </ScalarVariable>
-    <!-- 5 -->
+    <!-- 7 -->
     <ScalarVariable name="ax" valueReference="100" causality="output" variability="continuous" description="Measured body longitudinal acceleration vx' - r vy (noisy if noise is on)">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 6 -->
+    <!-- 8 -->
     <ScalarVariable name="ay" valueReference="101" causality="output" variability="continuous" description="Measured body lateral acceleration vy' + r vx (noisy if noise is on)">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 7 -->
+    <!-- 9 -->
     <ScalarVariable name="yawRate" valueReference="102" causality="output" variability="continuous" description="Measured yaw rate, positive turning left (noisy if noise is on)">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <!-- 8 -->
+    <!-- 10 -->
     <ScalarVariable name="delta_fl" valueReference="103" causality="output" variability="continuous" description="Road-wheel steering angle, front-left">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- 9 -->
+    <!-- 11 -->
     <ScalarVariable name="delta_fr" valueReference="104" causality="output" variability="continuous" description="Road-wheel steering angle, front-right">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- 10 -->
+    <!-- 12 -->
     <ScalarVariable name="delta_rl" valueReference="105" causality="output" variability="continuous" description="Road-wheel steering angle, rear-left">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- 11 -->
+    <!-- 13 -->
     <ScalarVariable name="delta_rr" valueReference="106" causality="output" variability="continuous" description="Road-wheel steering angle, rear-right">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- 12 -->
+    <!-- 14 -->
     <ScalarVariable name="omega_fl" valueReference="107" causality="output" variability="continuous" description="Measured wheel angular speed, front-left (noisy if noise is on)">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <!-- 13 -->
+    <!-- 15 -->
     <ScalarVariable name="omega_fr" valueReference="108" causality="output" variability="continuous" description="Measured wheel angular speed, front-right (noisy if noise is on)">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <!-- 14 -->
+    <!-- 16 -->
     <ScalarVariable name="omega_rl" valueReference="109" causality="output" variability="continuous" description="Measured wheel angular speed, rear-left (noisy if noise is on)">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <!-- 15 -->
+    <!-- 17 -->
     <ScalarVariable name="omega_rr" valueReference="110" causality="output" variability="continuous" description="Measured wheel angular speed, rear-right (noisy if noise is on)">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <!-- 16 -->
+    <!-- 18 -->
     <ScalarVariable name="torque_fl" valueReference="111" causality="output" variability="continuous" description="Applied drive plus brake torque, front-left">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- 17 -->
+    <!-- 19 -->
     <ScalarVariable name="torque_fr" valueReference="112" causality="output" variability="continuous" description="Applied drive plus brake torque, front-right">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- 18 -->
+    <!-- 20 -->
     <ScalarVariable name="torque_rl" valueReference="113" causality="output" variability="continuous" description="Applied drive plus brake torque, rear-left">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- 19 -->
+    <!-- 21 -->
     <ScalarVariable name="torque_rr" valueReference="114" causality="output" variability="continuous" description="Applied drive plus brake torque, rear-right">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- 20 -->
+    <!-- 22 -->
     <ScalarVariable name="vx" valueReference="120" causality="output" variability="continuous" description="True longitudinal velocity of the centre of gravity">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- 21 -->
+    <!-- 23 -->
     <ScalarVariable name="vy" valueReference="121" causality="output" variability="continuous" description="True lateral velocity of the centre of gravity">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- 22 -->
+    <!-- 24 -->
     <ScalarVariable name="sideslip" valueReference="122" causality="output" variability="continuous" description="True body side-slip angle atan2(vy, vx)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- 23 -->
-    <ScalarVariable name="mu" valueReference="123" causality="output" variability="continuous" description="Road friction coefficient actually applied">
+    <!-- 25 -->
+    <ScalarVariable name="mu" valueReference="123" causality="output" variability="continuous" description="Road friction actually applied; on a split-mu road its mean over the four wheels weighted by their loads (the friction the whole car can use)">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- 24 -->
+    <!-- 26 -->
+    <ScalarVariable name="mu_left" valueReference="144" causality="output" variability="continuous" description="Road friction applied under the left wheels">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- 27 -->
+    <ScalarVariable name="mu_right" valueReference="145" causality="output" variability="continuous" description="Road friction applied under the right wheels">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- 28 -->
     <ScalarVariable name="Fx_fl" valueReference="124" causality="output" variability="continuous" description="True longitudinal tire force in the wheel frame, front-left (traction positive)">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 25 -->
+    <!-- 29 -->
     <ScalarVariable name="Fx_fr" valueReference="125" causality="output" variability="continuous" description="True longitudinal tire force in the wheel frame, front-right (traction positive)">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 26 -->
+    <!-- 30 -->
     <ScalarVariable name="Fx_rl" valueReference="126" causality="output" variability="continuous" description="True longitudinal tire force in the wheel frame, rear-left (traction positive)">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 27 -->
+    <!-- 31 -->
     <ScalarVariable name="Fx_rr" valueReference="127" causality="output" variability="continuous" description="True longitudinal tire force in the wheel frame, rear-right (traction positive)">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 28 -->
+    <!-- 32 -->
     <ScalarVariable name="Fy_fl" valueReference="128" causality="output" variability="continuous" description="True lateral tire force in the wheel frame, front-left (positive to the left)">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 29 -->
+    <!-- 33 -->
     <ScalarVariable name="Fy_fr" valueReference="129" causality="output" variability="continuous" description="True lateral tire force in the wheel frame, front-right (positive to the left)">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 30 -->
+    <!-- 34 -->
     <ScalarVariable name="Fy_rl" valueReference="130" causality="output" variability="continuous" description="True lateral tire force in the wheel frame, rear-left (positive to the left)">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 31 -->
+    <!-- 35 -->
     <ScalarVariable name="Fy_rr" valueReference="131" causality="output" variability="continuous" description="True lateral tire force in the wheel frame, rear-right (positive to the left)">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 32 -->
+    <!-- 36 -->
     <ScalarVariable name="Fz_fl" valueReference="132" causality="output" variability="continuous" description="True normal load, front-left">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 33 -->
+    <!-- 37 -->
     <ScalarVariable name="Fz_fr" valueReference="133" causality="output" variability="continuous" description="True normal load, front-right">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 34 -->
+    <!-- 38 -->
     <ScalarVariable name="Fz_rl" valueReference="134" causality="output" variability="continuous" description="True normal load, rear-left">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 35 -->
+    <!-- 39 -->
     <ScalarVariable name="Fz_rr" valueReference="135" causality="output" variability="continuous" description="True normal load, rear-right">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 36 -->
+    <!-- 40 -->
     <ScalarVariable name="alpha_fl" valueReference="136" causality="output" variability="continuous" description="True slip angle, front-left">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- 37 -->
+    <!-- 41 -->
     <ScalarVariable name="alpha_fr" valueReference="137" causality="output" variability="continuous" description="True slip angle, front-right">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- 38 -->
+    <!-- 42 -->
     <ScalarVariable name="alpha_rl" valueReference="138" causality="output" variability="continuous" description="True slip angle, rear-left">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- 39 -->
+    <!-- 43 -->
     <ScalarVariable name="alpha_rr" valueReference="139" causality="output" variability="continuous" description="True slip angle, rear-right">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- 40 -->
+    <!-- 44 -->
     <ScalarVariable name="kappa_fl" valueReference="140" causality="output" variability="continuous" description="True longitudinal slip ratio, front-left">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- 41 -->
+    <!-- 45 -->
     <ScalarVariable name="kappa_fr" valueReference="141" causality="output" variability="continuous" description="True longitudinal slip ratio, front-right">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- 42 -->
+    <!-- 46 -->
     <ScalarVariable name="kappa_rl" valueReference="142" causality="output" variability="continuous" description="True longitudinal slip ratio, rear-left">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- 43 -->
+    <!-- 47 -->
     <ScalarVariable name="kappa_rr" valueReference="143" causality="output" variability="continuous" description="True longitudinal slip ratio, rear-right">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- 44 -->
+    <!-- 48 -->
     <ScalarVariable name="mass" valueReference="200" causality="parameter" variability="fixed" description="Vehicle mass">
       <Real unit="kg" start="1723"/>
     </ScalarVariable>
-    <!-- 45 -->
+    <!-- 49 -->
     <ScalarVariable name="yawInertia" valueReference="201" causality="parameter" variability="fixed" description="Yaw moment of inertia about the vertical axis through the centre of gravity">
       <Real unit="kg.m2" start="2800"/>
     </ScalarVariable>
-    <!-- 46 -->
+    <!-- 50 -->
     <ScalarVariable name="lf" valueReference="202" causality="parameter" variability="fixed" description="Distance from the centre of gravity to the front axle">
       <Real unit="m" start="1.232"/>
     </ScalarVariable>
-    <!-- 47 -->
+    <!-- 51 -->
     <ScalarVariable name="lr" valueReference="203" causality="parameter" variability="fixed" description="Distance from the centre of gravity to the rear axle">
       <Real unit="m" start="1.468"/>
     </ScalarVariable>
-    <!-- 48 -->
+    <!-- 52 -->
     <ScalarVariable name="trackFront" valueReference="204" causality="parameter" variability="fixed" description="Front track width (the paper prints 1 m)">
       <Real unit="m" start="1.5"/>
     </ScalarVariable>
-    <!-- 49 -->
+    <!-- 53 -->
     <ScalarVariable name="trackRear" valueReference="205" causality="parameter" variability="fixed" description="Rear track width">
       <Real unit="m" start="1.5"/>
     </ScalarVariable>
-    <!-- 50 -->
+    <!-- 54 -->
     <ScalarVariable name="cgHeight" valueReference="206" causality="parameter" variability="fixed" description="Height of the centre of gravity above the road">
       <Real unit="m" start="0.46"/>
     </ScalarVariable>
-    <!-- 51 -->
+    <!-- 55 -->
     <ScalarVariable name="g" valueReference="207" causality="parameter" variability="fixed" description="Gravitational acceleration">
       <Real unit="m/s2" start="9.81"/>
     </ScalarVariable>
-    <!-- 52 -->
+    <!-- 56 -->
     <ScalarVariable name="airDensity" valueReference="208" causality="parameter" variability="fixed" description="Air density for the aerodynamic drag">
       <Real unit="kg/m3" start="1.2"/>
     </ScalarVariable>
-    <!-- 53 -->
+    <!-- 57 -->
     <ScalarVariable name="dragArea" valueReference="209" causality="parameter" variability="fixed" description="Drag coefficient times frontal area (0 disables drag)">
       <Real unit="m2" start="0.7"/>
     </ScalarVariable>
-    <!-- 54 -->
+    <!-- 58 -->
     <ScalarVariable name="wheelRadius" valueReference="210" causality="parameter" variability="fixed" description="Effective rolling radius">
       <Real unit="m" start="0.353"/>
     </ScalarVariable>
-    <!-- 55 -->
+    <!-- 59 -->
     <ScalarVariable name="wheelInertia" valueReference="211" causality="parameter" variability="fixed" description="Spin inertia of one wheel">
       <Real unit="kg.m2" start="1.5"/>
     </ScalarVariable>
-    <!-- 56 -->
+    <!-- 60 -->
     <ScalarVariable name="bearingFriction" valueReference="212" causality="parameter" variability="fixed" description="Bearing friction B in Iw omega' = T - Reff Fx - B omega">
       <Real unit="N.m.s/rad" start="0.05"/>
     </ScalarVariable>
-    <!-- 57 -->
+    <!-- 61 -->
     <ScalarVariable name="steeringRatio" valueReference="213" causality="parameter" variability="fixed" description="Steering-wheel angle divided by road-wheel angle">
       <Real unit="1" start="16"/>
     </ScalarVariable>
-    <!-- 58 -->
+    <!-- 62 -->
     <ScalarVariable name="ackermannFraction" valueReference="214" causality="parameter" variability="fixed" description="0 = parallel steering, 1 = full Ackermann geometry">
       <Real unit="1" start="0"/>
     </ScalarVariable>
-    <!-- 59 -->
+    <!-- 63 -->
     <ScalarVariable name="maxRoadWheelAngle" valueReference="215" causality="parameter" variability="fixed" description="Steering rack end stop: the road-wheel angle is limited to +- this">
       <Real unit="rad" start="0.7"/>
     </ScalarVariable>
-    <!-- 60 -->
+    <!-- 64 -->
     <ScalarVariable name="corneringStiffnessFront" valueReference="216" causality="parameter" variability="fixed" description="Front tire cornering stiffness at zero slip and the front static wheel load">
       <Real unit="N/rad" start="19350"/>
     </ScalarVariable>
-    <!-- 61 -->
+    <!-- 65 -->
     <ScalarVariable name="corneringStiffnessRear" valueReference="217" causality="parameter" variability="fixed" description="Rear tire cornering stiffness at zero slip and the rear static wheel load">
       <Real unit="N/rad" start="19350"/>
     </ScalarVariable>
-    <!-- 62 -->
+    <!-- 66 -->
     <ScalarVariable name="corneringStiffnessPeakLoadFactor" valueReference="218" causality="parameter" variability="fixed" description="Load, as a multiple of the static wheel load, at which the cornering stiffness peaks (Pacejka p_Ky2, &gt;= 0.5)">
       <Real unit="1" start="2" min="0.5"/>
     </ScalarVariable>
-    <!-- 63 -->
+    <!-- 67 -->
     <ScalarVariable name="slipStiffnessPerLoad" valueReference="219" causality="parameter" variability="fixed" description="Longitudinal slip stiffness dFx/dkappa at zero slip divided by the wheel load">
       <Real unit="1" start="18"/>
     </ScalarVariable>
-    <!-- 64 -->
+    <!-- 68 -->
     <ScalarVariable name="mfShapeX" valueReference="220" causality="parameter" variability="fixed" description="Magic Formula shape factor C of the longitudinal force">
       <Real unit="1" start="1.65"/>
     </ScalarVariable>
-    <!-- 65 -->
+    <!-- 69 -->
     <ScalarVariable name="mfCurvatureX" valueReference="221" causality="parameter" variability="fixed" description="Magic Formula curvature factor E of the longitudinal force">
       <Real unit="1" start="0"/>
     </ScalarVariable>
-    <!-- 66 -->
+    <!-- 70 -->
     <ScalarVariable name="mfShapeY" valueReference="222" causality="parameter" variability="fixed" description="Magic Formula shape factor C of the lateral force">
       <Real unit="1" start="1.3"/>
     </ScalarVariable>
-    <!-- 67 -->
+    <!-- 71 -->
     <ScalarVariable name="mfCurvatureY" valueReference="223" causality="parameter" variability="fixed" description="Magic Formula curvature factor E of the lateral force">
       <Real unit="1" start="-1"/>
     </ScalarVariable>
-    <!-- 68 -->
+    <!-- 72 -->
     <ScalarVariable name="frictionLoadSensitivity" valueReference="224" causality="parameter" variability="fixed" description="Load sensitivity of the peak friction (Pacejka p_Dx2 = p_Dy2), negative = degressive">
       <Real unit="1" start="-0.1"/>
     </ScalarVariable>
-    <!-- 69 -->
+    <!-- 73 -->
     <ScalarVariable name="relaxationLengthX" valueReference="225" causality="parameter" variability="fixed" description="Longitudinal relaxation length of the slip ratio">
       <Real unit="m" start="0.25"/>
     </ScalarVariable>
-    <!-- 70 -->
+    <!-- 74 -->
     <ScalarVariable name="relaxationLengthY" valueReference="226" causality="parameter" variability="fixed" description="Lateral relaxation length of the slip angle">
       <Real unit="m" start="0.25"/>
     </ScalarVariable>
-    <!-- 71 -->
+    <!-- 75 -->
     <ScalarVariable name="lowSpeedDamping" valueReference="227" causality="parameter" variability="fixed" description="Time constant of the low-speed slip damping (0 disables it)">
       <Real unit="s" start="0.04"/>
     </ScalarVariable>
-    <!-- 72 -->
+    <!-- 76 -->
     <ScalarVariable name="lowSpeedThreshold" valueReference="228" causality="parameter" variability="fixed" description="Speed below which the low-speed slip damping acts">
       <Real unit="m/s" start="3"/>
     </ScalarVariable>
-    <!-- 73 -->
+    <!-- 77 -->
     <ScalarVariable name="maxDriveTorque" valueReference="229" causality="parameter" variability="fixed" description="Largest total drive torque at the rear axle (open differential)">
       <Real unit="N.m" start="600"/>
     </ScalarVariable>
-    <!-- 74 -->
+    <!-- 78 -->
     <ScalarVariable name="driverKp" valueReference="230" causality="parameter" variability="fixed" description="Proportional gain of the speed-holding driver: total torque per speed error">
       <Real unit="N.s" start="400"/>
     </ScalarVariable>
-    <!-- 75 -->
+    <!-- 79 -->
     <ScalarVariable name="driverKi" valueReference="231" causality="parameter" variability="fixed" description="Integral gain of the speed-holding driver: total torque per integrated speed error">
       <Real unit="N" start="100"/>
     </ScalarVariable>
-    <!-- 76 -->
+    <!-- 80 -->
     <ScalarVariable name="driverMaxBrakeTorque" valueReference="232" causality="parameter" variability="fixed" description="Largest total brake torque the driver applies when too fast (0 = throttle only)">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
-    <!-- 77 -->
+    <!-- 81 -->
     <ScalarVariable name="brakeBalanceFront" valueReference="233" causality="parameter" variability="fixed" description="Share of the brake torque on the front axle">
       <Real unit="1" start="0.6"/>
     </ScalarVariable>
-    <!-- 78 -->
+    <!-- 82 -->
     <ScalarVariable name="brakeSmoothing" valueReference="234" causality="parameter" variability="fixed" description="Wheel speed over which a brake torque builds up, so a brake holds a wheel at standstill without chattering">
       <Real unit="rad/s" start="0.1"/>
     </ScalarVariable>
-    <!-- 79 -->
+    <!-- 83 -->
     <ScalarVariable name="noisePeakFraction" valueReference="235" causality="parameter" variability="fixed" description="Uniform white noise peak as a fraction of the value on ax, ay and the wheel speeds (scenario 5.5: 0.03; 0 = off)">
       <Real unit="1" start="0"/>
     </ScalarVariable>
-    <!-- 80 -->
+    <!-- 84 -->
     <ScalarVariable name="noiseAccelPeak" valueReference="236" causality="parameter" variability="fixed" description="Additional absolute uniform noise peak on ax and ay">
       <Real unit="m/s2" start="0"/>
     </ScalarVariable>
-    <!-- 81 -->
+    <!-- 85 -->
     <ScalarVariable name="noiseYawRatePeak" valueReference="237" causality="parameter" variability="fixed" description="Absolute uniform noise peak on the yaw rate">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
-    <!-- 82 -->
+    <!-- 86 -->
     <ScalarVariable name="noiseOmegaPeak" valueReference="238" causality="parameter" variability="fixed" description="Additional absolute uniform noise peak on the wheel speeds">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
-    <!-- 83 -->
+    <!-- 87 -->
     <ScalarVariable name="initialSpeed" valueReference="239" causality="parameter" variability="fixed" description="Initial forward speed; the wheels start rolling freely">
       <Real unit="m/s" start="22.22222222222222"/>
     </ScalarVariable>
-    <!-- 84 -->
+    <!-- 88 -->
     <ScalarVariable name="internalStepSize" valueReference="240" causality="parameter" variability="fixed" description="Fixed internal RK4 step; fmi2DoStep sub-steps to it">
       <Real unit="s" start="0.001"/>
     </ScalarVariable>
-    <!-- 85 -->
+    <!-- 89 -->
     <ScalarVariable name="differentialLockRatio" valueReference="241" causality="parameter" variability="fixed" description="Locking ratio of the rear limited-slip differential: the share of the drive torque its clutch can move from the faster to the slower rear wheel (0 = open differential)">
       <Real unit="1" start="0" min="0" max="0.95"/>
     </ScalarVariable>
-    <!-- 86 -->
+    <!-- 90 -->
     <ScalarVariable name="loadTransferTimeConstant" valueReference="242" causality="parameter" variability="fixed" description="Time constant of the first-order lag through which the wheel loads follow the body accelerations (the default 5 ms only breaks the algebraic loop; larger values mimic a suspension); 0 = exactly quasi-static load transfer, solved as an algebraic loop (about 2x the cost)">
       <Real unit="s" start="0.005" min="0" max="1"/>
     </ScalarVariable>
-    <!-- 87 -->
+    <!-- 91 -->
     <ScalarVariable name="sensorBiasAx" valueReference="243" causality="parameter" variability="fixed" description="Constant offset on the ax signal (uncalibrated sensor, or gravity from pitch or grade); 0 = none">
       <Real unit="m/s2" start="0"/>
     </ScalarVariable>
-    <!-- 88 -->
+    <!-- 92 -->
     <ScalarVariable name="sensorBiasAy" valueReference="244" causality="parameter" variability="fixed" description="Constant offset on the ay signal (uncalibrated sensor, or gravity from body roll or road bank); 0 = none">
       <Real unit="m/s2" start="0"/>
     </ScalarVariable>
-    <!-- 89 -->
+    <!-- 93 -->
     <ScalarVariable name="sensorBiasYawRate" valueReference="245" causality="parameter" variability="fixed" description="Constant offset on the yaw-rate signal; 0 = none">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
-    <!-- 90 -->
+    <!-- 94 -->
     <ScalarVariable name="noiseSeed" valueReference="260" causality="parameter" variability="fixed" description="Seed of the sensor-noise generator: the same seed gives the same run bit for bit">
       <Integer start="0" min="0"/>
     </ScalarVariable>
-    <!-- 91 -->
+    <!-- 95 -->
     <ScalarVariable name="absSlipOverPeak" valueReference="246" causality="parameter" variability="fixed" description="Anti-lock braking: each wheel's braking slip is held at this multiple of its tire's peak slip on the current road (1.1 = just past the peak; an ideal slip controller, no hydraulics); 0 = no ABS">
       <Real unit="1" start="0" min="0"/>
     </ScalarVariable>
-    <!-- 92 -->
+    <!-- 96 -->
     <ScalarVariable name="absMinSpeed" valueReference="247" causality="parameter" variability="fixed" description="Below this wheel speed the anti-lock controller lets the brakes lock, as production systems do near standstill">
       <Real unit="m/s" start="2" min="0"/>
+    </ScalarVariable>
+    <!-- 97 -->
+    <ScalarVariable name="tractionSlipOverPeak" valueReference="248" causality="parameter" variability="fixed" description="Traction control: each driven wheel's drive slip (omega Reff - v) / max(|v|, absMinSpeed) is held at this multiple of its tire's peak slip on its road (1.1 = just past the peak; an ideal slip controller that takes drive torque off the wheel); 0 = none">
+      <Real unit="1" start="0" min="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
       <Unknown index="7"/>
       <Unknown index="8"/>
       <Unknown index="9"/>
@@ -490,10 +508,12 @@
       <Unknown index="41"/>
       <Unknown index="42"/>
       <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
       <Unknown index="7"/>
       <Unknown index="8"/>
       <Unknown index="9"/>
@@ -531,6 +551,10 @@
       <Unknown index="41"/>
       <Unknown index="42"/>
       <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -13,7 +13,16 @@ from conftest import UNITS, Harness
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SCENARIOS = sorted((ROOT / "scenarios").glob("*.toml"))
-OUTPUTS = {"steeringWheelAngle": 0.0, "mu_road": 0.85, "speedSetpoint": 80 / 3.6, "brakeTorqueCommand": 0.0}
+OUTPUTS = {
+    "steeringWheelAngle": 0.0,
+    "mu_road": 0.85,
+    "speedSetpoint": 80 / 3.6,
+    "brakeTorqueCommand": 0.0,
+    "mu_road_left": -1.0,
+    "mu_road_right": -1.0,
+}
+# a mirrored scenario plays each side's road on the other side
+OTHER_SIDE = {"mu_road_left": "mu_road_right", "mu_road_right": "mu_road_left"}
 
 
 def signal(spec, sign=1.0):
@@ -78,7 +87,7 @@ def test_every_scenario_is_played_as_written(driver, file):
         assert (duration, onset) == (scenario["duration"], scenario["onset"])
         expected = {}
         for name, default in OUTPUTS.items():
-            spec = scenario["inputs"].get(name)
+            spec = scenario["inputs"].get(OTHER_SIDE.get(name, name) if mirror else name)
             sign = -1.0 if mirror and name == "steeringWheelAngle" else 1.0
             expected[name] = signal(spec, sign) if spec else (lambda t, d=default: d)
         for t, values in rows:

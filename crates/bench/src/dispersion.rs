@@ -152,7 +152,7 @@ pub fn draw_cars(system: &System, n: usize, seed: u64) -> Result<Vec<Car>, Strin
 pub fn car_jobs(scenarios: &[Scenario], car: &Car) -> Vec<Job> {
     let mut jobs = Vec::new();
     for s in scenarios.iter().filter(|s| s.steers(ROLES.steering) || s.near_limit) {
-        let directions: &[bool] = if s.steers(ROLES.steering) {
+        let directions: &[bool] = if s.mirrorable(ROLES.steering) {
             &[false, true]
         } else {
             &[false]

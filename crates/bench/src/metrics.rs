@@ -44,8 +44,9 @@ pub const MU_TOLERANCE: f64 = 0.05;
 pub const VELOCITY_SETTLING_S: f64 = 1.0;
 /// Body slip beyond which the car has lost control: a spinning car is no longer a test of
 /// the estimator, so the evaluation window ends there (5.3 "until the car loses control").
-/// The evaluation also ends once the car is slower than this (a stop): the observer's
-/// low-speed guards take over there, and a stopping car has nothing left to estimate.
+/// The evaluation also runs only while the car is at least this fast (a launch opens it,
+/// a stop ends it): the observer's low-speed guards take over below, and a car at
+/// walking pace has nothing left to estimate.
 pub const STOPPED_SPEED_MPS: f64 = 5.0;
 pub const LOSS_OF_CONTROL_SIDESLIP_RAD: f64 = 15.0 * std::f64::consts::PI / 180.0;
 /// Friction use at which the at-the-limit floor applies.
@@ -148,11 +149,14 @@ pub fn evaluate(recording: &Recording, scenario: &Scenario) -> Result<Metrics, S
         return Err("the run has fewer than two samples".into());
     }
     let onset = scenario.onset_s;
-    let stopped = (0..t.len()).find(|&k| vx[k] < STOPPED_SPEED_MPS);
+    // A launch starts below the stopped speed: the window opens once the car is moving.
+    let moving = |k: usize| vx[k] >= STOPPED_SPEED_MPS;
+    let start = (0..t.len()).find(|&k| t[k] >= onset && moving(k)).unwrap_or(t.len());
+    let stopped = (start..t.len()).find(|&k| !moving(k));
     // (the body slip of a car at rest says nothing)
-    let lost = (0..stopped.unwrap_or(t.len())).find(|&k| slip[k].abs() > LOSS_OF_CONTROL_SIDESLIP_RAD);
+    let lost = (start..stopped.unwrap_or(t.len())).find(|&k| slip[k].abs() > LOSS_OF_CONTROL_SIDESLIP_RAD);
     let end = lost.unwrap_or(t.len()).min(stopped.unwrap_or(t.len()));
-    let window: Vec<usize> = (0..end).filter(|&k| t[k] >= onset).collect();
+    let window: Vec<usize> = (start..end).collect();
     if window.is_empty() {
         return Err(format!(
             "no samples between the onset ({onset} s) and the end of the evaluation"

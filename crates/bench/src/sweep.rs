@@ -33,7 +33,7 @@ pub fn summary_jobs(scenarios: &[Scenario]) -> Vec<Job> {
 pub fn floor_jobs(scenarios: &[Scenario]) -> Vec<Job> {
     let mut jobs = Vec::new();
     for s in scenarios {
-        let directions: &[bool] = if s.steers(ROLES.steering) {
+        let directions: &[bool] = if s.mirrorable(ROLES.steering) {
             &[false, true]
         } else {
             &[false]

@@ -140,9 +140,9 @@ pub fn experiment(
     system: &System,
     options: &Options,
 ) -> Result<Experiment, String> {
-    if variant.mirrored && !scenario.inputs.contains_key(ROLES.steering) {
+    if variant.mirrored && !scenario.mirrorable(ROLES.steering) {
         return Err(format!(
-            "scenario {} has no {} input to mirror",
+            "scenario {} neither steers ({}) nor has a left/right road to mirror",
             scenario.id, ROLES.steering
         ));
     }
@@ -158,10 +158,11 @@ pub fn experiment(
         ));
         parameters.push((DRIVER.into(), "mirror".into(), Value::Boolean(variant.mirrored)));
     } else {
-        inputs = scenario.inputs.clone();
-        if let Some(steering) = inputs.get_mut(ROLES.steering).filter(|_| variant.mirrored) {
-            *steering = steering.scaled(-1.0);
-        }
+        inputs = if variant.mirrored {
+            scenario.mirrored_inputs(ROLES.steering)
+        } else {
+            scenario.inputs.clone()
+        };
     }
     parameters.extend(scenario.parameters.iter().cloned());
     parameters.push((

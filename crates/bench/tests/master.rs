@@ -160,7 +160,7 @@ fn the_driver_fmu_and_the_master_play_a_scenario_alike() {
     for scenario in common::scenarios() {
         for mirrored in [false, true]
             .into_iter()
-            .filter(|&m| !m || scenario.steers("steeringWheelAngle"))
+            .filter(|&m| !m || scenario.mirrorable("steeringWheelAngle"))
         {
             let variant = Variant {
                 mirrored,
@@ -180,7 +180,14 @@ fn the_driver_fmu_and_the_master_play_a_scenario_alike() {
                 .unwrap()
                 .recording;
             let what = format!("{} {}", scenario.id, variant.label());
-            for signal in ["steeringWheelAngle", "mu_road", "speedSetpoint", "brakeTorqueCommand"] {
+            for signal in [
+                "steeringWheelAngle",
+                "mu_road",
+                "speedSetpoint",
+                "brakeTorqueCommand",
+                "mu_road_left",
+                "mu_road_right",
+            ] {
                 let (a, b) = (
                     by_driver.require(&format!("Driver.{signal}")).unwrap(),
                     by_master.require(signal).unwrap(),

@@ -19,20 +19,22 @@ pub use built_in::{all as built_in_scenarios, choose as choose_scenario};
 /// Each output: the scenario input it plays, and the value where the scenario gives no
 /// signal for it, which is the VehiclePlant input's start value (a test holds them equal),
 /// so a scenario means the same whether a master or this FMU plays it.
-pub const OUTPUTS: [(&str, usize, f64); 4] = [
+pub const OUTPUTS: [(&str, usize, f64); 6] = [
     ("steeringWheelAngle", real::STEERING_WHEEL_ANGLE, 0.0),
     ("mu_road", real::MU_ROAD, 0.85),
     ("speedSetpoint", real::SPEED_SETPOINT, 80.0 / 3.6),
     ("brakeTorqueCommand", real::BRAKE_TORQUE_COMMAND, 0.0),
+    ("mu_road_left", real::MU_ROAD_LEFT, -1.0),
+    ("mu_road_right", real::MU_ROAD_RIGHT, -1.0),
 ];
 
 /// The input that a mirrored scenario negates.
 const STEERING: &str = "steeringWheelAngle";
 
-/// The signals of the chosen scenario, one per output, steering already mirrored if asked.
+/// The signals of the chosen scenario, one per output, already mirrored if asked.
 #[derive(Clone, Debug, Default)]
 pub struct ScenarioDriver {
-    signals: Option<[Signal; 4]>,
+    signals: Option<[Signal; OUTPUTS.len()]>,
 }
 
 impl ScenarioDriver {
@@ -47,14 +49,12 @@ impl ScenarioDriver {
                 known.join(", ")
             ));
         }
-        let signals = OUTPUTS.map(|(name, _, default)| {
-            let signal = scenario.inputs.get(name).cloned().unwrap_or(Signal::Constant(default));
-            if mirror && name == STEERING {
-                signal.scaled(-1.0)
-            } else {
-                signal
-            }
-        });
+        let inputs = if mirror {
+            scenario.mirrored_inputs(STEERING)
+        } else {
+            scenario.inputs.clone()
+        };
+        let signals = OUTPUTS.map(|(name, _, default)| inputs.get(name).cloned().unwrap_or(Signal::Constant(default)));
         Ok(ScenarioDriver { signals: Some(signals) })
     }
 
@@ -148,6 +148,20 @@ mod tests {
         assert_eq!(b.real[real::STEERING_WHEEL_ANGLE], -a.real[real::STEERING_WHEEL_ANGLE]);
         assert_eq!(a.real[real::MU_ROAD], 0.85);
         assert_eq!(b.real[real::SPEED_SETPOINT], a.real[real::SPEED_SETPOINT]);
+    }
+
+    #[test]
+    fn mirroring_a_split_road_swaps_its_sides() {
+        let scenario = choose_scenario(17, "").unwrap();
+        let (plain, mirrored) = (
+            ScenarioDriver::new(&scenario, false).unwrap(),
+            ScenarioDriver::new(&scenario, true).unwrap(),
+        );
+        let (mut a, mut b) = (Values::from_starts(&md::INFO), Values::from_starts(&md::INFO));
+        plain.write_outputs(&mut a, 3.0);
+        mirrored.write_outputs(&mut b, 3.0);
+        assert_eq!((a.real[real::MU_ROAD_LEFT], a.real[real::MU_ROAD_RIGHT]), (0.85, 0.3));
+        assert_eq!((b.real[real::MU_ROAD_LEFT], b.real[real::MU_ROAD_RIGHT]), (0.3, 0.85));
     }
 
     #[test]

@@ -8,6 +8,15 @@ pub fn plant(name: &str, t_s: f64, k: usize) -> f64 {
     match name {
         "steeringWheelAngle" => (0.6 + 0.1 * k) * (std::f64::consts::TAU * 0.5 * t_s).sin(),
         "mu_road" => 0.85 - 0.05 * k,
+        // one instance on a split-mu road, the others on one road
+        "mu_road_left" => {
+            if k == 1.0 {
+                0.4
+            } else {
+                -1.0
+            }
+        }
+        "mu_road_right" => -1.0,
         "speedSetpoint" => 22.0 + 0.5 * k,
         "brakeTorqueCommand" => {
             if t_s > 0.5 {

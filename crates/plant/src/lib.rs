@@ -66,6 +66,7 @@ pub fn params_from(values: &Values) -> PlantParams {
         brake_smoothing_radps: r(real::BRAKE_SMOOTHING),
         abs_slip_over_peak: r(real::ABS_SLIP_OVER_PEAK),
         abs_min_speed_mps: r(real::ABS_MIN_SPEED),
+        traction_slip_over_peak: r(real::TRACTION_SLIP_OVER_PEAK),
         noise_peak_fraction: r(real::NOISE_PEAK_FRACTION),
         noise_accel_peak_mps2: r(real::NOISE_ACCEL_PEAK),
         noise_yaw_rate_peak_radps: r(real::NOISE_YAW_RATE_PEAK),
@@ -77,6 +78,8 @@ pub fn params_from(values: &Values) -> PlantParams {
         noise_seed: u64::try_from(values.integer[integer::NOISE_SEED]).unwrap_or(0),
         initial_speed_mps: r(real::INITIAL_SPEED),
         initial_mu_road: r(real::MU_ROAD),
+        initial_mu_road_left: r(real::MU_ROAD_LEFT),
+        initial_mu_road_right: r(real::MU_ROAD_RIGHT),
         internal_step_s: r(real::INTERNAL_STEP_SIZE),
         load_transfer_time_constant_s: r(real::LOAD_TRANSFER_TIME_CONSTANT),
     }
@@ -86,6 +89,8 @@ pub fn inputs_from(values: &Values) -> PlantInputs {
     PlantInputs {
         steering_wheel_angle_rad: values.real[real::STEERING_WHEEL_ANGLE],
         mu_road: values.real[real::MU_ROAD],
+        mu_road_left: values.real[real::MU_ROAD_LEFT],
+        mu_road_right: values.real[real::MU_ROAD_RIGHT],
         speed_setpoint_mps: values.real[real::SPEED_SETPOINT],
         brake_torque_command_nm: values.real[real::BRAKE_TORQUE_COMMAND],
     }
@@ -100,6 +105,8 @@ fn write_outputs(values: &mut Values, o: &PlantOutputs) {
     v[real::VY] = o.vy_mps;
     v[real::SIDESLIP] = o.sideslip_rad;
     v[real::MU] = o.mu;
+    v[real::MU_LEFT] = o.mu_left;
+    v[real::MU_RIGHT] = o.mu_right;
     for i in 0..4 {
         v[DELTA[i]] = o.delta_rad[i];
         v[OMEGA[i]] = o.omega_radps[i];

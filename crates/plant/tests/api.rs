@@ -91,6 +91,13 @@ fn invalid_inputs_and_step_sizes_leave_the_state_untouched() {
             },
             "brake_torque_command_nm",
         ),
+        (
+            PlantInputs {
+                mu_road_right: f64::NAN,
+                ..good
+            },
+            "mu_road_right",
+        ),
     ];
     for (inp, name) in bad_inputs {
         match plant.step(&inp, 0.01) {

@@ -345,6 +345,111 @@ fn abs_holds_every_wheel_just_past_its_peak_and_stops_at_the_friction_limit() {
     }
 }
 
+/// Full throttle from standstill on snow with three times the torque the road takes: the
+/// traction control holds each rear wheel's drive slip past its peak (never the runaway
+/// spin of an uncontrolled wheel), the free front wheels roll without slip, and the car
+/// accelerates at what the rear tires' peak gives: mu times the rear load over the mass.
+#[test]
+fn traction_control_holds_the_driven_wheels_at_their_peak_in_a_launch() {
+    let mu = 0.3;
+    let mut plant = plant_with(|p| {
+        p.initial_mu_road = mu;
+        p.initial_speed_mps = 0.0;
+        p.max_drive_torque_nm = 2500.0;
+        p.traction_slip_over_peak = 1.1;
+    });
+    let p = *plant.params();
+    let peak = TireParams::new(p.static_load_r_n(), p.cornering_stiffness_r_n_per_rad, &p).peak_slip_ratio(mu);
+    let (mut slip, mut v_at) = ((f64::INFINITY, 0.0f64), [0.0; 2]);
+    run(
+        &mut plant,
+        20.0,
+        0.01,
+        |_| inputs(0.0, mu, 30.0),
+        |t, o| {
+            assert!(all_finite(o));
+            if o.vx_mps > 10.0 {
+                for i in [2, 3] {
+                    slip = (slip.0.min(o.kappa[i]), slip.1.max(o.kappa[i]));
+                }
+                assert!(
+                    o.kappa[0].abs() < 1e-3 && o.kappa[1].abs() < 1e-3,
+                    "front {:?}",
+                    o.kappa
+                );
+            }
+            for (k, at) in [10.0, 15.0].iter().enumerate() {
+                if (t - at).abs() < 1e-9 {
+                    v_at[k] = o.vx_mps;
+                }
+            }
+        },
+    );
+    let accel = (v_at[1] - v_at[0]) / 5.0;
+    // the rear load while accelerating at `accel`, less drag and rolling losses
+    let rear_share = (p.lf_m + p.cg_height_m * accel / p.gravity_mps2) / (p.lf_m + p.lr_m);
+    let expected = mu * rear_share * p.gravity_mps2;
+    println!(
+        "launch on mu {mu}: peak {peak:.3}, rear slip in [{:.3}, {:.3}], {accel:.3} m/s^2 (peak grip {expected:.3})",
+        slip.0, slip.1
+    );
+    assert!(
+        slip.0 > 1.0 * peak && slip.1 < 1.1 * (1.0 + 0.25) * peak + 0.01,
+        "{slip:?} against {peak}"
+    );
+    assert!(
+        accel > 0.85 * expected && accel < 1.02 * expected,
+        "{accel} against {expected}"
+    );
+}
+
+/// ABS stop on split mu (left 0.85, right 0.3): each front wheel brakes at its own peak,
+/// the rear axle select-low at the right (icy) wheel's, so the left side brakes harder
+/// and the car yaws left without spinning; the plant's `mu` is the load-weighted mean and
+/// the per-side outputs are the road's.
+#[test]
+fn split_mu_abs_brakes_each_front_wheel_at_its_own_peak_and_the_rear_select_low() {
+    let mut plant = plant_with(|p| {
+        p.initial_speed_mps = 100.0 / 3.6;
+        p.abs_slip_over_peak = 1.1;
+    });
+    let brake = PlantInputs {
+        mu_road_left: 0.85,
+        mu_road_right: 0.3,
+        speed_setpoint_mps: 0.0,
+        brake_torque_command_nm: 3000.0,
+        ..PlantInputs::default()
+    };
+    let mut checked = 0;
+    run(
+        &mut plant,
+        3.0,
+        0.01,
+        |_| brake,
+        |t, o| {
+            assert!(all_finite(o));
+            assert_eq!((o.mu_left, o.mu_right), (0.85, 0.3));
+            let total: f64 = o.fz_n.iter().sum();
+            let left = o.fz_n[0] + o.fz_n[2];
+            let mean = (0.85 * left + 0.3 * (total - left)) / total;
+            assert!((o.mu - mean).abs() < 1e-12, "{} against {mean}", o.mu);
+            if t > 0.5 {
+                // front: each wheel near its own road's peak force
+                assert!(
+                    -o.fx_n[0] / o.fz_n[0] > 0.7 && -o.fx_n[1] / o.fz_n[1] < 0.35,
+                    "{:?}",
+                    o.fx_n
+                );
+                // rear: one brake torque for both
+                assert!((o.torque_nm[2] - o.torque_nm[3]).abs() < 1e-9 * o.torque_nm[2].abs());
+                assert!(o.yaw_rate_radps > 0.0 && o.sideslip_rad.abs() < 15f64.to_radians());
+                checked += 1;
+            }
+        },
+    );
+    assert!(checked > 200);
+}
+
 #[test]
 fn starts_from_standstill_and_stands_still() {
     let mut plant = plant_with(|p| p.initial_speed_mps = 0.0);
@@ -520,6 +625,7 @@ fn reported_torque_force_and_acceleration_satisfy_the_observer_equations() {
         brake_torque_command_nm: 300.0,
         speed_setpoint_mps: 30.0,
         mu_road: 0.85,
+        ..PlantInputs::default()
     };
     run(&mut plant, 1.0, 0.01, |_| manoeuvre, |_, _| {});
     let p = *plant.params();

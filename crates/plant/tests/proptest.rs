@@ -15,6 +15,7 @@ fn input() -> impl Strategy<Value = PlantInputs> {
         speed_setpoint_mps: v,
         // Braking in a third of the segments, hard or soft.
         brake_torque_command_nm: if brake > 2700.0 { brake - 2700.0 } else { 0.0 },
+        ..PlantInputs::default()
     })
 }
 

@@ -332,9 +332,40 @@ impl Scenario {
             .ok_or_else(|| format!("no scenario \"{name}\" in {} (ids: {})", dir.display(), ids.join(", ")))
     }
 
-    /// Whether the driver steers at all: turns get a mirrored twin in the sweeps.
+    /// Whether the driver steers at all.
     pub fn steers(&self, steering_input: &str) -> bool {
         self.inputs.get(steering_input).is_some_and(|s| !s.is_zero())
+    }
+
+    /// Whether the mirrored scenario is a different run: it steers, or it plays a
+    /// `*_left` / `*_right` input (a split-mu road). These get a mirrored twin in the sweeps.
+    pub fn mirrorable(&self, steering_input: &str) -> bool {
+        self.steers(steering_input) || self.inputs.keys().any(|k| sided(k).is_some())
+    }
+
+    /// The inputs of the same manoeuvre to the other side: `steering_input` negated and
+    /// every `*_left` input swapped with its `*_right` twin (the road turns round with
+    /// the car).
+    pub fn mirrored_inputs(&self, steering_input: &str) -> BTreeMap<String, Signal> {
+        self.inputs
+            .iter()
+            .map(|(name, signal)| {
+                if name == steering_input {
+                    (name.clone(), signal.scaled(-1.0))
+                } else {
+                    (sided(name).unwrap_or_else(|| name.clone()), signal.clone())
+                }
+            })
+            .collect()
+    }
+}
+
+/// The other side's name of a `*_left` or `*_right` input.
+fn sided(name: &str) -> Option<String> {
+    if let Some(stem) = name.strip_suffix("_left") {
+        Some(format!("{stem}_right"))
+    } else {
+        name.strip_suffix("_right").map(|stem| format!("{stem}_left"))
     }
 }
 
@@ -415,5 +446,26 @@ value = 72
         let no_component = GOOD.replace("\"Observer.mu_init\"", "\"mu_init\"");
         let e = parse(&no_component).unwrap_err();
         assert!(e.contains("line 18") && e.contains("mu_init"), "{e}");
+    }
+
+    #[test]
+    fn mirroring_negates_the_steering_and_swaps_the_sides_of_the_road() {
+        let text = GOOD.replace("[parameters]", "[inputs.mu_road_left]\nvalue = 0.85\n\n[parameters]");
+        let s = parse(&text).unwrap();
+        assert!(s.mirrorable("steeringWheelAngle"));
+        let m = s.mirrored_inputs("steeringWheelAngle");
+        assert_eq!(
+            m["steeringWheelAngle"].value(2.0),
+            -s.inputs["steeringWheelAngle"].value(2.0)
+        );
+        assert_eq!(m["mu_road_right"].value(2.0), 0.85);
+        assert!(!m.contains_key("mu_road_left"));
+        assert_eq!(m["speedSetpoint"], s.inputs["speedSetpoint"]);
+        // a straight run on one road is its own mirror image; a split road is not
+        let mut straight = s.clone();
+        straight.inputs.retain(|k, _| k == "speedSetpoint");
+        assert!(!straight.mirrorable("steeringWheelAngle"));
+        straight.inputs.insert("mu_road_left".into(), Signal::Constant(0.3));
+        assert!(straight.mirrorable("steeringWheelAngle"));
     }
 }

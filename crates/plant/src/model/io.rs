@@ -11,6 +11,10 @@ pub struct PlantInputs {
     pub steering_wheel_angle_rad: f64,
     /// Road friction coefficient under all four wheels (>= 0).
     pub mu_road: f64,
+    /// Road friction under the left and the right wheels of a split-mu road; a negative
+    /// value means `mu_road` (a master that plays one road sets only that).
+    pub mu_road_left: f64,
+    pub mu_road_right: f64,
     /// Set speed of the driver's speed controller.
     pub speed_setpoint_mps: f64,
     /// Extra brake torque on each wheel (>= 0, 0 = none).
@@ -23,6 +27,8 @@ impl Default for PlantInputs {
         PlantInputs {
             steering_wheel_angle_rad: 0.0,
             mu_road: 0.85,
+            mu_road_left: -1.0,
+            mu_road_right: -1.0,
             speed_setpoint_mps: 80.0 / 3.6,
             brake_torque_command_nm: 0.0,
         }
@@ -30,11 +36,20 @@ impl Default for PlantInputs {
 }
 
 impl PlantInputs {
+    /// The road friction under each wheel `[fl, fr, rl, rr]`.
+    pub fn wheel_mu(&self) -> [f64; 4] {
+        let side = |mu: f64| if mu < 0.0 { self.mu_road } else { mu };
+        let (left, right) = (side(self.mu_road_left), side(self.mu_road_right));
+        [left, right, left, right]
+    }
+
     /// Rejects non-finite or out-of-range inputs.
     pub fn validate(&self) -> Result<(), InputError> {
         let checks = [
             ("steering_wheel_angle_rad", self.steering_wheel_angle_rad, true),
             ("mu_road", self.mu_road, self.mu_road >= 0.0),
+            ("mu_road_left", self.mu_road_left, true),
+            ("mu_road_right", self.mu_road_right, true),
             ("speed_setpoint_mps", self.speed_setpoint_mps, true),
             (
                 "brake_torque_command_nm",
@@ -68,6 +83,7 @@ impl fmt::Display for InputError {
             self.value,
             match self.name {
                 "mu_road" | "brake_torque_command_nm" => " and >= 0",
+                "mu_road_left" | "mu_road_right" => " (negative: mu_road)",
                 _ => "",
             }
         )
@@ -138,8 +154,12 @@ pub struct PlantOutputs {
     pub vy_mps: f64,
     /// Body side-slip angle atan2(vy, vx).
     pub sideslip_rad: f64,
-    /// The road mu applied.
+    /// The road mu applied: its mean over the wheels weighted by their loads, which is
+    /// what the whole car can use (the plain mu on a uniform road).
     pub mu: f64,
+    /// The road mu under the left and the right wheels.
+    pub mu_left: f64,
+    pub mu_right: f64,
     /// Longitudinal tire forces in the wheel frame (traction positive).
     pub fx_n: [f64; 4],
     /// Lateral tire forces in the wheel frame (positive to the left).

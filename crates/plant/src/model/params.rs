@@ -112,8 +112,12 @@ pub struct PlantParams {
     /// Anti-lock braking: the braking slip each wheel is held at, as a multiple of its
     /// tire's peak slip on the current road (1.1: just past the peak). 0 = no ABS.
     pub abs_slip_over_peak: f64,
-    /// Below this wheel speed the anti-lock controller lets the brake lock.
+    /// Below this wheel speed the anti-lock controller lets the brake lock; the traction
+    /// control divides its slip by at least this speed.
     pub abs_min_speed_mps: f64,
+    /// Traction control: the drive slip each driven wheel is held at, as a multiple of
+    /// its tire's peak slip on its road (1.1: just past the peak). 0 = none.
+    pub traction_slip_over_peak: f64,
 
     // --- sensors ---
     /// Uniform white noise with this peak as a fraction of the value on ax, ay and omega_i
@@ -137,8 +141,11 @@ pub struct PlantParams {
     // --- initial condition and integration ---
     /// Initial forward speed; the wheels start rolling freely at this speed.
     pub initial_speed_mps: f64,
-    /// Road mu assumed before the first `step()` (for the t = 0 outputs).
+    /// Road mu assumed before the first `step()` (for the t = 0 outputs), and the
+    /// per-side values (negative: `initial_mu_road`).
     pub initial_mu_road: f64,
+    pub initial_mu_road_left: f64,
+    pub initial_mu_road_right: f64,
     /// Fixed internal RK4 step; `step(dt)` sub-steps to it.
     pub internal_step_s: f64,
     /// Time constant of the load transfer: the loads follow the body accelerations
@@ -190,6 +197,7 @@ impl Default for PlantParams {
             brake_smoothing_radps: 0.1,
             abs_slip_over_peak: 0.0,
             abs_min_speed_mps: 2.0,
+            traction_slip_over_peak: 0.0,
             noise_peak_fraction: 0.0,
             noise_accel_peak_mps2: 0.0,
             noise_yaw_rate_peak_radps: 0.0,
@@ -200,6 +208,8 @@ impl Default for PlantParams {
             noise_seed: 0,
             initial_speed_mps: 80.0 / 3.6,
             initial_mu_road: 0.85,
+            initial_mu_road_left: -1.0,
+            initial_mu_road_right: -1.0,
             internal_step_s: 1.0e-3,
             load_transfer_time_constant_s: 0.005,
         }
@@ -285,6 +295,7 @@ impl PlantParams {
             ("driver_max_brake_torque_nm", self.driver_max_brake_torque_nm),
             ("abs_slip_over_peak", self.abs_slip_over_peak),
             ("abs_min_speed_mps", self.abs_min_speed_mps),
+            ("traction_slip_over_peak", self.traction_slip_over_peak),
             ("noise_peak_fraction", self.noise_peak_fraction),
             ("noise_accel_peak_mps2", self.noise_accel_peak_mps2),
             ("noise_yaw_rate_peak_radps", self.noise_yaw_rate_peak_radps),
@@ -295,6 +306,19 @@ impl PlantParams {
         for (name, v) in nonneg {
             check(name, v, v >= 0.0, NONNEG)?;
         }
+        // negative means "the common road value", so any finite value is one
+        check(
+            "initial_mu_road_left",
+            self.initial_mu_road_left,
+            true,
+            "must be finite",
+        )?;
+        check(
+            "initial_mu_road_right",
+            self.initial_mu_road_right,
+            true,
+            "must be finite",
+        )?;
         let unit = [
             ("ackermann_fraction", self.ackermann_fraction),
             ("brake_balance_front", self.brake_balance_front),

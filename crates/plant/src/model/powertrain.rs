@@ -29,7 +29,15 @@
 //!   proportional slip loop around the wheel's inertia, stable in the fixed-step
 //!   integration), which at low speed and a large command holds the slip further past
 //!   the peak; below `abs_min_speed_mps` the controller
-//!   lets the brake lock, as production systems do near standstill.
+//!   lets the brake lock, as production systems do near standstill. The rear axle is
+//!   controlled select-low (the wheel with less grip sets both rear brakes), the front
+//!   wheels individually: the standard layout (Bosch, *Automotive Handbook*, "Antilock
+//!   braking system"), which keeps the rear side forces, and the car stable, on split mu.
+//! * Traction control (`traction_slip_over_peak` > 0): the same ideal controller on the
+//!   drive torque of each driven wheel, on the drive slip `(omega Reff - v_xw) / v_ref`
+//!   with `v_ref = max(|v_xw|, abs_min_speed_mps, 0.5 m/s)`, so that it also holds a
+//!   launch from standstill (production systems likewise switch to a slip speed
+//!   threshold near standstill).
 
 use super::params::PlantParams;
 
@@ -68,6 +76,9 @@ pub struct WheelSlip {
     pub peak_slip: f64,
 }
 
+/// The traction control's least reference speed for the drive slip.
+const TRACTION_MIN_REFERENCE_MPS: f64 = 0.5;
+
 /// Share in [0, 1] of the brake torque `brake_nm` the anti-lock controller passes to a
 /// wheel spinning at `omega_radps` (1 with ABS off, at low speed or without brake).
 pub fn anti_lock_share(p: &PlantParams, brake_nm: f64, omega_radps: f64, w: &WheelSlip) -> f64 {
@@ -75,12 +86,32 @@ pub fn anti_lock_share(p: &PlantParams, brake_nm: f64, omega_radps: f64, w: &Whe
     if p.abs_slip_over_peak <= 0.0 || brake_nm <= 0.0 || speed < p.abs_min_speed_mps {
         return 1.0;
     }
-    let target = p.abs_slip_over_peak * w.peak_slip;
-    // d share / d omega = Reff / (band |v|): the wheel's eigenvalue is brake Reff / (band
-    // |v| Iw), kept at most 2 / h (RK4 is stable to 2.78 / h on the real axis)
-    let stable_band = 0.5 * brake_nm * p.wheel_radius_m * p.internal_step_s / (p.wheel_inertia_kgm2 * speed);
-    let band = (ABS_BAND_FRACTION * target).max(stable_band);
     let slip = (w.speed_mps - omega_radps * p.wheel_radius_m) * w.speed_mps.signum() / speed;
+    slip_limit_share(p, p.abs_slip_over_peak * w.peak_slip, brake_nm, slip, speed)
+}
+
+/// Share in [0, 1] of the drive torque `drive_nm` the traction control passes to a
+/// wheel spinning at `omega_radps` (1 with it off or without drive).
+pub fn traction_share(p: &PlantParams, drive_nm: f64, omega_radps: f64, w: &WheelSlip) -> f64 {
+    if p.traction_slip_over_peak <= 0.0 || drive_nm <= 0.0 {
+        return 1.0;
+    }
+    let reference = w
+        .speed_mps
+        .abs()
+        .max(p.abs_min_speed_mps)
+        .max(TRACTION_MIN_REFERENCE_MPS);
+    let slip = (omega_radps * p.wheel_radius_m - w.speed_mps) / reference;
+    slip_limit_share(p, p.traction_slip_over_peak * w.peak_slip, drive_nm, slip, reference)
+}
+
+/// The ideal slip controller: full torque up to the `target` slip, none from the end of
+/// the fade band above it. `slip = s / reference_mps` of the wheel's slip speed.
+fn slip_limit_share(p: &PlantParams, target: f64, torque_nm: f64, slip: f64, reference_mps: f64) -> f64 {
+    // d share / d omega = Reff / (band v_ref): the wheel's eigenvalue is T Reff / (band
+    // v_ref Iw), kept at most 2 / h (RK4 is stable to 2.78 / h on the real axis)
+    let stable_band = 0.5 * torque_nm * p.wheel_radius_m * p.internal_step_s / (p.wheel_inertia_kgm2 * reference_mps);
+    let band = (ABS_BAND_FRACTION * target).max(stable_band);
     (1.0 - (slip - target) / band).clamp(0.0, 1.0)
 }
 
@@ -97,13 +128,23 @@ pub fn wheel_torques(
     let front = 0.5 * p.brake_balance_front * cmd.brake_torque_nm;
     let rear = 0.5 * (1.0 - p.brake_balance_front) * cmd.brake_torque_nm;
     let mut brake = [front, front, rear, rear].map(|b| b + brake_command_nm);
+    let mut share: [f64; 4] = std::array::from_fn(|i| anti_lock_share(p, brake[i], omega_radps[i], &slip[i]));
+    // select-low on the rear axle, as production systems do: the wheel with less grip sets
+    // both rear brakes, so on a split-mu road the rear brakes add no yaw moment and keep
+    // their side force (the car stays stable)
+    let rear_share = share[2].min(share[3]);
+    share[2] = rear_share;
+    share[3] = rear_share;
     for i in 0..4 {
-        brake[i] *= anti_lock_share(p, brake[i], omega_radps[i], &slip[i]);
+        brake[i] *= share[i];
     }
     let clutch_nm = p.differential_lock_ratio * cmd.drive_torque_nm;
     let transfer_nm = clutch_nm * saturated(p, clutch_nm, omega_radps[2] - omega_radps[3]);
     let half = 0.5 * cmd.drive_torque_nm;
-    let drive = [0.0, 0.0, half - 0.5 * transfer_nm, half + 0.5 * transfer_nm];
+    let mut drive = [0.0, 0.0, half - 0.5 * transfer_nm, half + 0.5 * transfer_nm];
+    for i in 2..4 {
+        drive[i] *= traction_share(p, drive[i], omega_radps[i], &slip[i]);
+    }
     let mut t = [0.0; 4];
     for i in 0..4 {
         t[i] = drive[i] - brake[i] * saturated(p, brake[i], omega_radps[i]);

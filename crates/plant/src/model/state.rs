@@ -82,10 +82,10 @@ impl fmt::Display for DecodeError {
 impl Error for DecodeError {}
 
 const MAGIC: [u8; 4] = *b"VPLT";
-// Version 2 added the lagged load-transfer accelerations.
-const VERSION: u32 = 2;
+// Version 2 added the lagged load-transfer accelerations, 3 the per-side road friction.
+const VERSION: u32 = 3;
 const HEADER: usize = 12;
-const N_F64: usize = 1 + 3 + 4 + 4 + 4 + 1 + 2 + 4 + 3 + 4;
+const N_F64: usize = 1 + 3 + 4 + 4 + 4 + 1 + 2 + 6 + 3 + 4;
 const PAYLOAD: usize = N_F64 * 8 + 4 * 8;
 
 impl PlantState {
@@ -110,6 +110,8 @@ impl PlantState {
         self.load_transfer_accel_mps2.iter().for_each(|&x| push(x));
         push(self.inputs.steering_wheel_angle_rad);
         push(self.inputs.mu_road);
+        push(self.inputs.mu_road_left);
+        push(self.inputs.mu_road_right);
         push(self.inputs.speed_setpoint_mps);
         push(self.inputs.brake_torque_command_nm);
         push(self.sensor.ax_mps2);
@@ -181,14 +183,16 @@ impl PlantState {
             inputs: PlantInputs {
                 steering_wheel_angle_rad: f(19),
                 mu_road: f(20),
-                speed_setpoint_mps: f(21),
-                brake_torque_command_nm: f(22),
+                mu_road_left: f(21),
+                mu_road_right: f(22),
+                speed_setpoint_mps: f(23),
+                brake_torque_command_nm: f(24),
             },
             sensor: SensorSample {
-                ax_mps2: f(23),
-                ay_mps2: f(24),
-                yaw_rate_radps: f(25),
-                omega_radps: four(26),
+                ax_mps2: f(25),
+                ay_mps2: f(26),
+                yaw_rate_radps: f(27),
+                omega_radps: four(28),
             },
             rng: [u64_at(N_F64), u64_at(N_F64 + 1), u64_at(N_F64 + 2), u64_at(N_F64 + 3)],
         })
@@ -219,6 +223,8 @@ mod tests {
             inputs: PlantInputs {
                 steering_wheel_angle_rad: next(),
                 mu_road: next(),
+                mu_road_left: next(),
+                mu_road_right: -next(),
                 speed_setpoint_mps: next(),
                 brake_torque_command_nm: next(),
             },

@@ -214,8 +214,10 @@ impl Plant {
         s.inputs = PlantInputs {
             steering_wheel_angle_rad: 0.0,
             mu_road: p.initial_mu_road,
+            mu_road_left: p.initial_mu_road_left,
+            mu_road_right: p.initial_mu_road_right,
             speed_setpoint_mps: v0,
-            brake_torque_command_nm: 0.0,
+            ..PlantInputs::default()
         };
         s.rng = Rng::from_seed(p.noise_seed).s;
         self.state = s;
@@ -271,7 +273,9 @@ impl Plant {
             vx_mps: s.vx_mps,
             vy_mps: s.vy_mps,
             sideslip_rad: s.vy_mps.atan2(s.vx_mps),
-            mu: s.inputs.mu_road,
+            mu: load_weighted(&s.inputs.wheel_mu(), &a.fz_n),
+            mu_left: s.inputs.wheel_mu()[0],
+            mu_right: s.inputs.wheel_mu()[1],
             fx_n: a.fx_n,
             fy_n: a.fy_n,
             fz_n: a.fz_n,
@@ -387,15 +391,16 @@ impl Plant {
             let vcy = vy + r * self.pos_x_m[i];
             v_wheel[i] = (vcx * cos_d[i] + vcy * sin_d[i], -vcx * sin_d[i] + vcy * cos_d[i]);
         }
-        // only the anti-lock controller reads it
-        let peak_slip = if p.abs_slip_over_peak > 0.0 {
-            self.tires.map(|t| t.peak_slip_ratio(u.mu_road))
-        } else {
-            [0.0; 2]
-        };
+        // only the slip controllers read the peak
+        let slip_control = p.abs_slip_over_peak > 0.0 || p.traction_slip_over_peak > 0.0;
+        let mu = u.wheel_mu();
         let slip = std::array::from_fn(|i| WheelSlip {
             speed_mps: v_wheel[i].0,
-            peak_slip: peak_slip[i / 2],
+            peak_slip: if slip_control {
+                self.tires[i / 2].peak_slip_ratio(mu[i])
+            } else {
+                0.0
+            },
         });
         let cmd = driver(p, u.speed_setpoint_mps - vx, x[Z]);
         let torque = wheel_torques(p, &cmd, u.brake_torque_command_nm, &omega, &slip);
@@ -468,6 +473,19 @@ impl Plant {
     }
 }
 
+/// The mean of the wheels' `mu` weighted by their loads `fz_n` (exactly the common value
+/// on a uniform road; the plain mean when the car is airborne).
+fn load_weighted(mu: &[f64; 4], fz_n: &[f64; 4]) -> f64 {
+    let total: f64 = fz_n.iter().sum();
+    if mu.iter().all(|&m| m == mu[0]) {
+        mu[0]
+    } else if total > 0.0 {
+        mu.iter().zip(fz_n).map(|(m, f)| m * f).sum::<f64>() / total
+    } else {
+        mu.iter().sum::<f64>() / 4.0
+    }
+}
+
 impl Plant {
     /// One pass of the four tires with the loads of body accelerations `accel_lt`: fills
     /// the loads and tire forces of `aux` and the body-frame forces `fb`, and returns the
@@ -485,9 +503,10 @@ impl Plant {
         let (sin_d, cos_d) = (&steering.sin_d, &steering.cos_d);
         aux.fz_n = normal_loads(p, accel_lt.0, accel_lt.1);
         let (mut sx, mut sy) = (0.0, 0.0);
+        let mu = u.wheel_mu();
         for i in 0..4 {
             let tire = &self.tires[i / 2];
-            let f = tire.forces(aux.kappa[i], aux.alpha_rad[i], aux.fz_n[i], u.mu_road);
+            let f = tire.forces(aux.kappa[i], aux.alpha_rad[i], aux.fz_n[i], mu[i]);
             aux.fx_n[i] = f.fx_n;
             aux.fy_n[i] = f.fy_n;
             fb[i] = (

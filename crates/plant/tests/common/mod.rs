@@ -10,6 +10,7 @@ pub fn inputs(swa_rad: f64, mu: f64, speed_mps: f64) -> PlantInputs {
         mu_road: mu,
         speed_setpoint_mps: speed_mps,
         brake_torque_command_nm: 0.0,
+        ..PlantInputs::default()
     }
 }
 
