@@ -543,7 +543,7 @@
       <Real unit="1" start="0.2" min="0"/>
     </ScalarVariable>
     <!-- 103 -->
-    <ScalarVariable name="vxWheelsUsed" valueReference="274" causality="output" variability="discrete" description="Wheels whose speed currently corrects vx_est, as bits 1 = fl, 2 = fr, 4 = rl, 8 = rr (of those selected by useWheelSpeed_*): a wheel counts while its force per load is below 0.5-0.8 of mu_lower; 0 = vx_est follows the accelerometer alone (braking, wheelspin)">
+    <ScalarVariable name="vxWheelsUsed" valueReference="274" causality="output" variability="discrete" description="Wheels whose speed currently corrects vx_est, as bits 1 = fl, 2 = fr, 4 = rl, 8 = rr (of those selected by useWheelSpeed_*): a wheel counts while its force per load is below 0.5-0.8 of mu_lower and its slip agrees with its force as the other wheels do; 0 = vx_est follows the accelerometer alone (braking, wheelspin)">
       <Integer/>
     </ScalarVariable>
   </ModelVariables>

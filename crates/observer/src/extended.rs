@@ -495,9 +495,9 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
 
     // wheel-speed vx from the wheels that roll freely enough to measure it; with none,
     // vx follows the accelerometer alone (no considered parameter enters it)
-    let wheel_fx_n = st.filtered_fx_n();
     let mu_floor = wheel_speed::guaranteed_mu(p, st, considered.is_some());
-    let wheels = wheel_speed::measure(p, geo, inp, &held.steer, x[1], &wheel_fx_n, fz_n, mu_floor);
+    let forces = wheel_speed::WheelForces::of(p, st, fz_n, mu_floor);
+    let wheels = wheel_speed::measure(p, geo, inp, &held.steer, x[1], &forces);
     if wheels.weight > 0.0 {
         let vx_innovation = wheels.vx_mps - x[0];
         update(

@@ -451,9 +451,9 @@ impl Observer {
     fn vx_wheels_used(&self, fz_n: &[f64; 4]) -> u8 {
         let p = &self.params;
         if p.mode == ObserverMode::Extended && p.extended_estimator == ExtendedEstimator::Ekf {
-            let fx = self.state.filtered_fx_n();
             let mu_floor = wheel_speed::guaranteed_mu(p, &self.state, self.considers_parameters());
-            wheel_speed::used_mask(p, &self.state.last_inputs, &fx, fz_n, mu_floor)
+            let forces = wheel_speed::WheelForces::of(p, &self.state, fz_n, mu_floor);
+            wheel_speed::used_mask(p, &self.state.last_inputs, &forces)
         } else {
             (0..4).filter(|&i| p.velocity_wheels[i]).map(|i| 1u8 << i).sum()
         }
