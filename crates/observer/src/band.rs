@@ -179,8 +179,9 @@ pub struct LongitudinalEvidence {
     /// each wheel's share of its axle's measured lateral force (by load), N: for the upper
     /// bound a tire's side force uses friction too (friction ellipse)
     pub fy_share_n: [f64; 4],
-    /// the estimated vx and the EKF's standard deviation of it: a vx error moves every slip
-    /// by sigma_vx / vx, which is large against the slip of a lightly braked wheel
+    /// the estimated vx and how far it may be off for a wheel's slip
+    /// (`extended::vx_doubt_mps`): a vx error moves every slip by sigma_vx / vx, which is
+    /// large against the slip of a lightly braked wheel
     pub vx_mps: f64,
     pub vx_std_mps: f64,
 }

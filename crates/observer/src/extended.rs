@@ -142,8 +142,20 @@ pub fn longitudinal_evidence(
         fz_n: *fz_n,
         fy_share_n: [f0, f1, r0, r1],
         vx_mps: st.vx_mps,
-        vx_std_mps: st.cov[0][0].max(0.0).sqrt(),
+        vx_std_mps: vx_doubt_mps(st),
     }
+}
+
+/// How far vx_est may be off for the slip of a wheel, m/s. Where free-rolling wheels
+/// measure vx, a wheel's slip is known against theirs: to the low-passed gap between their
+/// speed and vx_est (the rolling radii's spread is `band::SLIP_RESOLUTION`'s). Where none
+/// does, the EKF's standard deviation of vx, which grows while it integrates the
+/// accelerometer and, in steady state under its wheel-speed noise, is 0.15 m/s: far more
+/// than the free wheels' gap (about 0.001 m/s on the bench). In between, weighted by the
+/// share of the wheels that measure.
+fn vx_doubt_mps(st: &State) -> f64 {
+    let anchored = st.vx_wheel_weight.clamp(0.0, 1.0);
+    anchored * st.vx_wheel_gap_filter.y.abs() + (1.0 - anchored) * st.cov[0][0].max(0.0).sqrt()
 }
 
 /// How long an error of the longitudinal mu measurement persists: the saturation hold's
@@ -498,8 +510,10 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let mu_floor = wheel_speed::guaranteed_mu(p, st, considered.is_some());
     let forces = wheel_speed::WheelForces::of(p, st, fz_n, mu_floor);
     let wheels = wheel_speed::measure(p, geo, inp, &held.steer, x[1], &forces);
+    st.vx_wheel_weight = wheels.weight;
     if wheels.weight > 0.0 {
         let vx_innovation = wheels.vx_mps - x[0];
+        st.vx_wheel_gap_filter.step_gain(vx_innovation, step.innovation_gain);
         update(
             m_states,
             considered,

@@ -283,6 +283,12 @@ impl Observer {
         st.fx_filter = st.wheels.map(|w| SecondOrderLowPass::settled(w.fx_n(p)));
         let linear_fx = wheel_speed::linear_fx_n(p, &self.geo, inp, &held.steer, (st.vx_mps, 0.0), &held.fz_n);
         st.long_linear_filter = linear_fx.map(SecondOrderLowPass::settled);
+        // the slips just seeded come from one noisy sample each: until the gap filter has
+        // seen the wheels, vx is as uncertain for them as the EKF's start says
+        st.vx_wheel_weight = 0.0;
+        st.vx_wheel_gap_filter = FirstOrderLowPass {
+            y: extended::VX_INIT_STD_MPS,
+        };
         extended::reset_lagged_model(p, st);
         st.last_inputs = *inp;
         st.seeded = true;

@@ -79,6 +79,11 @@ pub struct State {
     /// mu at the nominal slip stiffness from the wheels' slip and force, of the last step
     /// (0: the wheels say nothing; `band::longitudinal_nominal_mu`)
     pub(crate) long_mu_nominal: f64,
+    /// the weight of the wheels' vx measurement in the last EKF update (0: none measured,
+    /// 1: every selected wheel fully) and the gap between it and vx_est, low-passed: what
+    /// the slip of a wheel is known to against the free-rolling ones (`extended::vx_doubt`)
+    pub(crate) vx_wheel_weight: f64,
+    pub(crate) vx_wheel_gap_filter: FirstOrderLowPass,
 }
 
 /// The saturation bounds on mu after the hold: the band's (2 sigma) and the upper end at
@@ -111,15 +116,19 @@ const MAGIC: [u8; 4] = *b"VFOS";
 // Version 5: the consistency monitor's last ratio and the lagged model's mu (2 f64).
 // Version 6: the wheels' filtered linear-tire Fx (8 f64), the held longitudinal
 // saturation bounds (3 f64) and the wheels' nominal mu (1 f64).
-const VERSION: u16 = 6;
+// Version 7: the wheels' vx weight and their filtered gap to vx_est (2 f64).
+const VERSION: u16 = 7;
 const HEADER_LEN: usize = 4 + 2 + 4;
 /// f64 fields: vx, vy, mu (3), cov (25), wheels (8), five 2nd-order filters (10), |a| filter
 /// (1), mu-rate filter (1), innovation filters (2), last inputs (15), ay offset (1), Fx
 /// filters (8), lagged model (4), Cy factor (1), cross-covariance (30), linear-tire filters (4),
 /// fast |a| filter (1), held saturation bounds (3), consistency ratio and the lagged model's mu (2),
-/// longitudinal linear-tire filters (8), held longitudinal bounds (3), nominal mu (1).
+/// longitudinal linear-tire filters (8), held longitudinal bounds (3), nominal mu (1), the
+/// wheels' vx weight and gap (2).
 const N_CROSS: usize = N_STATES * N_PARAMS;
-const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1 + 3 + 2 + 8 + 3 + 1;
+const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1 + 3 + 2 + 8 + 3 + 1 + 2;
+/// 1-based position of the Cy factor in `for_each_f64` (for the decode error).
+const CY_FACTOR_INDEX: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1;
 const PAYLOAD_LEN: usize = 1 + 8 * N_F64;
 
 /// Why bytes are not a `State`.
@@ -233,6 +242,8 @@ impl State {
         f(&mut self.long_saturation.upper);
         f(&mut self.long_saturation.informed_upper);
         f(&mut self.long_mu_nominal);
+        f(&mut self.vx_wheel_weight);
+        f(&mut self.vx_wheel_gap_filter.y);
     }
 
     /// |a| falling faster than its slow filter follows: the forces are changing (a road
@@ -325,9 +336,7 @@ impl State {
             }
         }
         if st.cy_factor <= 0.0 {
-            return Err(DecodeError::InvalidValue {
-                index: N_F64 - N_CROSS - 4,
-            });
+            return Err(DecodeError::InvalidValue { index: CY_FACTOR_INDEX });
         }
         Ok(st)
     }
@@ -392,5 +401,7 @@ mod tests {
             *v = k * 1.000_000_1;
         });
         assert_eq!(State::from_bytes(&st.to_bytes()), Ok(st));
+        // the decode error names the Cy factor by its place in that order
+        assert_eq!(st.cy_factor, CY_FACTOR_INDEX as f64 * 1.000_000_1);
     }
 }
