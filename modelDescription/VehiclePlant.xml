@@ -468,6 +468,10 @@
     <ScalarVariable name="tractionSlipOverPeak" valueReference="248" causality="parameter" variability="fixed" description="Traction control: each driven wheel's drive slip (omega Reff - v) / max(|v|, absMinSpeed) is held at this multiple of its tire's peak slip on its road (1.1 = just past the peak; an ideal slip controller that takes drive torque off the wheel); 0 = none">
       <Real unit="1" start="0" min="0"/>
     </ScalarVariable>
+    <!-- 98 -->
+    <ScalarVariable name="absCycleTime" valueReference="249" causality="parameter" variability="fixed" description="0: the anti-lock controller holds each wheel's slip (ideal); > 0: it cycles as a production ABS does, each wheel's brake pressure rising over this time while the slip is below the target less a quarter, falling five times faster once it is past the target plus a quarter, and holding between">
+      <Real unit="s" start="0" min="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

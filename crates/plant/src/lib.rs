@@ -67,6 +67,7 @@ pub fn params_from(values: &Values) -> PlantParams {
         abs_slip_over_peak: r(real::ABS_SLIP_OVER_PEAK),
         abs_min_speed_mps: r(real::ABS_MIN_SPEED),
         traction_slip_over_peak: r(real::TRACTION_SLIP_OVER_PEAK),
+        abs_cycle_time_s: r(real::ABS_CYCLE_TIME),
         noise_peak_fraction: r(real::NOISE_PEAK_FRACTION),
         noise_accel_peak_mps2: r(real::NOISE_ACCEL_PEAK),
         noise_yaw_rate_peak_radps: r(real::NOISE_YAW_RATE_PEAK),

@@ -345,6 +345,65 @@ fn abs_holds_every_wheel_just_past_its_peak_and_stops_at_the_friction_limit() {
     }
 }
 
+/// ABS stop from 100 km/h on mu 0.85 with the cycling controller: the wheels cycle through
+/// their peak (the slip swings across the target band several times a second, the pressure
+/// is released and rebuilt), no wheel locks above the controller's low-speed limit, and the
+/// car still decelerates near the peak friction.
+#[test]
+fn cycling_abs_swings_each_wheel_through_its_peak_and_still_brakes_near_the_limit() {
+    let mu = 0.85;
+    let mut plant = plant_with(|p| {
+        p.initial_mu_road = mu;
+        p.initial_speed_mps = 100.0 / 3.6;
+        p.abs_slip_over_peak = 1.1;
+        p.abs_cycle_time_s = 0.3;
+    });
+    let p = *plant.params();
+    let peak = TireParams::new(p.static_load_f_n(), p.cornering_stiffness_f_n_per_rad, &p).peak_slip_ratio(mu);
+    let brake = PlantInputs {
+        mu_road: mu,
+        speed_setpoint_mps: 0.0,
+        brake_torque_command_nm: 3000.0,
+        ..PlantInputs::default()
+    };
+    let (mut crossings, mut above, mut slip) = (0, false, (f64::INFINITY, 0.0f64));
+    let mut v_at = [0.0; 2];
+    run(
+        &mut plant,
+        3.0,
+        0.001,
+        |_| brake,
+        |t, o| {
+            assert!(all_finite(o));
+            if t > 0.5 && o.vx_mps > 5.0 {
+                let s = -o.kappa[0];
+                slip = (slip.0.min(s), slip.1.max(s));
+                if (s > 1.1 * peak) != above {
+                    above = !above;
+                    crossings += 1;
+                }
+            }
+            for (k, at) in [0.5, 1.5].iter().enumerate() {
+                if (t - at).abs() < 1e-9 {
+                    v_at[k] = o.vx_mps;
+                }
+            }
+        },
+    );
+    let decel = (v_at[0] - v_at[1]) / (mu * p.gravity_mps2);
+    let per_s = crossings as f64 / 2.0 / 2.5;
+    println!(
+        "cycling ABS on mu {mu}: peak slip {peak:.3}, front-left slip in [{:.3}, {:.3}], {per_s:.1} cycles/s, deceleration {decel:.3} mu g",
+        slip.0, slip.1
+    );
+    assert!(
+        slip.0 < 1.1 * peak && slip.1 > 1.1 * peak && slip.1 < 2.0 * peak,
+        "{slip:?} against {peak}"
+    );
+    assert!((3.0..=20.0).contains(&per_s), "{per_s} cycles/s");
+    assert!(decel > 0.85 && decel < 1.05, "{decel}");
+}
+
 /// Full throttle from standstill on snow with three times the torque the road takes: the
 /// traction control holds each rear wheel's drive slip past its peak (never the runaway
 /// spin of an uncontrolled wheel), the free front wheels roll without slip, and the car

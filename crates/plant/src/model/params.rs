@@ -115,6 +115,10 @@ pub struct PlantParams {
     /// Below this wheel speed the anti-lock controller lets the brake lock; the traction
     /// control divides its slip by at least this speed.
     pub abs_min_speed_mps: f64,
+    /// 0: the anti-lock controller holds the slip (ideal); > 0: it cycles as a production
+    /// system does, the brake pressure rising over this time below the target slip and
+    /// falling `ABS_RELEASE_SPEEDUP` times faster past it.
+    pub abs_cycle_time_s: f64,
     /// Traction control: the drive slip each driven wheel is held at, as a multiple of
     /// its tire's peak slip on its road (1.1: just past the peak). 0 = none.
     pub traction_slip_over_peak: f64,
@@ -197,6 +201,7 @@ impl Default for PlantParams {
             brake_smoothing_radps: 0.1,
             abs_slip_over_peak: 0.0,
             abs_min_speed_mps: 2.0,
+            abs_cycle_time_s: 0.0,
             traction_slip_over_peak: 0.0,
             noise_peak_fraction: 0.0,
             noise_accel_peak_mps2: 0.0,
@@ -296,6 +301,7 @@ impl PlantParams {
             ("abs_slip_over_peak", self.abs_slip_over_peak),
             ("abs_min_speed_mps", self.abs_min_speed_mps),
             ("traction_slip_over_peak", self.traction_slip_over_peak),
+            ("abs_cycle_time_s", self.abs_cycle_time_s),
             ("noise_peak_fraction", self.noise_peak_fraction),
             ("noise_accel_peak_mps2", self.noise_accel_peak_mps2),
             ("noise_yaw_rate_peak_radps", self.noise_yaw_rate_peak_radps),

@@ -33,6 +33,9 @@
 //!   controlled select-low (the wheel with less grip sets both rear brakes), the front
 //!   wheels individually: the standard layout (Bosch, *Automotive Handbook*, "Antilock
 //!   braking system"), which keeps the rear side forces, and the car stable, on split mu.
+//!   With `abs_cycle_time_s` > 0 the controller cycles as a production one does instead
+//!   of holding the slip (`cycled_pressure`): each wheel's brake pressure is a state that
+//!   falls fast past the target, rises slowly below it and holds between.
 //! * Traction control (`traction_slip_over_peak` > 0): the same ideal controller on the
 //!   drive torque of each driven wheel, on the drive slip `(omega Reff - v_xw) / v_ref`
 //!   with `v_ref = max(|v_xw|, abs_min_speed_mps, 0.5 m/s)`, so that it also holds a
@@ -67,6 +70,9 @@ pub fn driver(p: &PlantParams, error_mps: f64, integral_m: f64) -> DriverCommand
 /// Width of the anti-lock controller's fade band, relative to its target slip.
 pub const ABS_BAND_FRACTION: f64 = 0.25;
 
+/// How much faster the cycling anti-lock controller releases the pressure than it builds it.
+pub const ABS_RELEASE_SPEEDUP: f64 = 5.0;
+
 /// What the anti-lock controller sees of one wheel.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WheelSlip {
@@ -74,6 +80,9 @@ pub struct WheelSlip {
     pub speed_mps: f64,
     /// The tire's pure-slip peak slip ratio on the current road.
     pub peak_slip: f64,
+    /// The cycling controller's brake pressure, as a fraction of the command (1 with the
+    /// ideal controller).
+    pub abs_pressure: f64,
 }
 
 /// The traction control's least reference speed for the drive slip.
@@ -86,8 +95,52 @@ pub fn anti_lock_share(p: &PlantParams, brake_nm: f64, omega_radps: f64, w: &Whe
     if p.abs_slip_over_peak <= 0.0 || brake_nm <= 0.0 || speed < p.abs_min_speed_mps {
         return 1.0;
     }
-    let slip = (w.speed_mps - omega_radps * p.wheel_radius_m) * w.speed_mps.signum() / speed;
-    slip_limit_share(p, p.abs_slip_over_peak * w.peak_slip, brake_nm, slip, speed)
+    if p.abs_cycle_time_s > 0.0 {
+        return w.abs_pressure;
+    }
+    slip_limit_share(
+        p,
+        p.abs_slip_over_peak * w.peak_slip,
+        brake_nm,
+        braking_slip(p, omega_radps, w),
+        speed,
+    )
+}
+
+/// The braking slip `(v_xw - omega Reff) / |v_xw|` of a wheel that is not at rest.
+fn braking_slip(p: &PlantParams, omega_radps: f64, w: &WheelSlip) -> f64 {
+    (w.speed_mps - omega_radps * p.wheel_radius_m) * w.speed_mps.signum() / w.speed_mps.abs()
+}
+
+/// The cycling anti-lock controller's pressure fraction of one wheel after `h_s`: it
+/// falls over `abs_cycle_time_s / ABS_RELEASE_SPEEDUP` once the braking slip is past the
+/// target by the band, rises over `abs_cycle_time_s` once it is below the target by the
+/// band, and holds between (the three phases of a production ABS cycle, Bosch,
+/// *Automotive Handbook*, "Antilock braking system"). Without a brake, at low speed or
+/// with the ideal controller it is 1.
+pub fn cycled_pressure(p: &PlantParams, brake_nm: f64, omega_radps: f64, w: &WheelSlip, h_s: f64) -> f64 {
+    let speed = w.speed_mps.abs();
+    if p.abs_slip_over_peak <= 0.0 || p.abs_cycle_time_s <= 0.0 || brake_nm <= 0.0 || speed < p.abs_min_speed_mps {
+        return 1.0;
+    }
+    let target = p.abs_slip_over_peak * w.peak_slip;
+    let slip = braking_slip(p, omega_radps, w);
+    let rise = h_s / p.abs_cycle_time_s;
+    if slip > (1.0 + ABS_BAND_FRACTION) * target {
+        (w.abs_pressure - ABS_RELEASE_SPEEDUP * rise).max(0.0)
+    } else if slip < (1.0 - ABS_BAND_FRACTION) * target {
+        (w.abs_pressure + rise).min(1.0)
+    } else {
+        w.abs_pressure
+    }
+}
+
+/// Each wheel's brake torque before the anti-lock controller: the external command plus
+/// the driver's share.
+pub fn brake_commands(p: &PlantParams, cmd: &DriverCommand, brake_command_nm: f64) -> [f64; 4] {
+    let front = 0.5 * p.brake_balance_front * cmd.brake_torque_nm;
+    let rear = 0.5 * (1.0 - p.brake_balance_front) * cmd.brake_torque_nm;
+    [front, front, rear, rear].map(|b| b + brake_command_nm)
 }
 
 /// Share in [0, 1] of the drive torque `drive_nm` the traction control passes to a
@@ -125,9 +178,7 @@ pub fn wheel_torques(
     omega_radps: &[f64; 4],
     slip: &[WheelSlip; 4],
 ) -> [f64; 4] {
-    let front = 0.5 * p.brake_balance_front * cmd.brake_torque_nm;
-    let rear = 0.5 * (1.0 - p.brake_balance_front) * cmd.brake_torque_nm;
-    let mut brake = [front, front, rear, rear].map(|b| b + brake_command_nm);
+    let mut brake = brake_commands(p, cmd, brake_command_nm);
     let mut share: [f64; 4] = std::array::from_fn(|i| anti_lock_share(p, brake[i], omega_radps[i], &slip[i]));
     // select-low on the rear axle, as production systems do: the wheel with less grip sets
     // both rear brakes, so on a split-mu road the rear brakes add no yaw moment and keep
@@ -171,6 +222,7 @@ mod tests {
     const ROLLING: [WheelSlip; 4] = [WheelSlip {
         speed_mps: 21.18,
         peak_slip: 0.11,
+        abs_pressure: 1.0,
     }; 4];
 
     #[test]
@@ -182,6 +234,7 @@ mod tests {
         let w = WheelSlip {
             speed_mps: 25.0,
             peak_slip: 0.1,
+            abs_pressure: 1.0,
         };
         // omega for a braking slip s at 25 m/s
         let omega = |s: f64| 25.0 * (1.0 - s) / p.wheel_radius_m;

@@ -38,6 +38,9 @@ pub struct PlantState {
     pub tan_alpha: [f64; 4],
     /// Integral of the driver's speed error.
     pub driver_integral_m: f64,
+    /// The cycling anti-lock controller's brake pressure per wheel, as a fraction of the
+    /// command (1: none released; `powertrain::cycled_pressure`).
+    pub abs_pressure: [f64; 4],
     /// Body accelerations (ax, ay) that set the load transfer when it lags
     /// (`load_transfer_time_constant_s > 0`); unused, and kept at 0, when it is quasi-static.
     pub load_transfer_accel_mps2: [f64; 2],
@@ -82,10 +85,11 @@ impl fmt::Display for DecodeError {
 impl Error for DecodeError {}
 
 const MAGIC: [u8; 4] = *b"VPLT";
-// Version 2 added the lagged load-transfer accelerations, 3 the per-side road friction.
-const VERSION: u32 = 3;
+// Version 2 added the lagged load-transfer accelerations, 3 the per-side road friction,
+// 4 the cycling anti-lock controller's pressures.
+const VERSION: u32 = 4;
 const HEADER: usize = 12;
-const N_F64: usize = 1 + 3 + 4 + 4 + 4 + 1 + 2 + 6 + 3 + 4;
+const N_F64: usize = 1 + 3 + 4 + 4 + 4 + 1 + 4 + 2 + 6 + 3 + 4;
 const PAYLOAD: usize = N_F64 * 8 + 4 * 8;
 
 impl PlantState {
@@ -107,6 +111,7 @@ impl PlantState {
         self.kappa.iter().for_each(|&x| push(x));
         self.tan_alpha.iter().for_each(|&x| push(x));
         push(self.driver_integral_m);
+        self.abs_pressure.iter().for_each(|&x| push(x));
         self.load_transfer_accel_mps2.iter().for_each(|&x| push(x));
         push(self.inputs.steering_wheel_angle_rad);
         push(self.inputs.mu_road);
@@ -179,20 +184,21 @@ impl PlantState {
             kappa: four(8),
             tan_alpha: four(12),
             driver_integral_m: f(16),
-            load_transfer_accel_mps2: [f(17), f(18)],
+            abs_pressure: four(17),
+            load_transfer_accel_mps2: [f(21), f(22)],
             inputs: PlantInputs {
-                steering_wheel_angle_rad: f(19),
-                mu_road: f(20),
-                mu_road_left: f(21),
-                mu_road_right: f(22),
-                speed_setpoint_mps: f(23),
-                brake_torque_command_nm: f(24),
+                steering_wheel_angle_rad: f(23),
+                mu_road: f(24),
+                mu_road_left: f(25),
+                mu_road_right: f(26),
+                speed_setpoint_mps: f(27),
+                brake_torque_command_nm: f(28),
             },
             sensor: SensorSample {
-                ax_mps2: f(25),
-                ay_mps2: f(26),
-                yaw_rate_radps: f(27),
-                omega_radps: four(28),
+                ax_mps2: f(29),
+                ay_mps2: f(30),
+                yaw_rate_radps: f(31),
+                omega_radps: four(32),
             },
             rng: [u64_at(N_F64), u64_at(N_F64 + 1), u64_at(N_F64 + 2), u64_at(N_F64 + 3)],
         })
@@ -219,6 +225,7 @@ mod tests {
             kappa: [next(), -0.0, next(), next()],
             tan_alpha: [next(), next(), f64::MIN_POSITIVE, next()],
             driver_integral_m: next(),
+            abs_pressure: [next(), next(), next(), next()],
             load_transfer_accel_mps2: [-next(), next()],
             inputs: PlantInputs {
                 steering_wheel_angle_rad: next(),

@@ -46,7 +46,7 @@ use super::io::{MAX_SUBSTEPS, PlantInputs, PlantOutputs, StepError};
 use super::loads::normal_loads;
 use super::noise::Rng;
 use super::params::{ParamError, PlantParams};
-use super::powertrain::{WheelSlip, driver, wheel_torques};
+use super::powertrain::{WheelSlip, brake_commands, cycled_pressure, driver, wheel_torques};
 use super::state::{PlantState, SensorSample};
 use super::steering::wheel_angles;
 use super::tire::TireParams;
@@ -166,6 +166,7 @@ impl Plant {
             kappa: [0.0; 4],
             tan_alpha: [0.0; 4],
             driver_integral_m: 0.0,
+            abs_pressure: [1.0; 4],
             load_transfer_accel_mps2: [0.0; 2],
             inputs: PlantInputs::default(),
             rng: [0; 4],
@@ -246,6 +247,9 @@ impl Plant {
         };
         for _ in 0..n {
             self.rk4(&mut x, inputs, &steering, h, &mut guess);
+            if self.params.abs_cycle_time_s > 0.0 {
+                self.cycle_anti_lock(&x, inputs, &steering, h);
+            }
         }
         if x.iter().any(|v| !v.is_finite()) {
             self.state = saved;
@@ -374,6 +378,45 @@ impl Plant {
         }
     }
 
+    /// Each contact point's velocity in its wheel's frame (longitudinal, lateral).
+    fn contact_velocities(&self, x: &[f64; NX], steering: &Steering) -> [(f64, f64); 4] {
+        let (vx, vy, r) = (x[VX], x[VY], x[R]);
+        let (sin_d, cos_d) = (&steering.sin_d, &steering.cos_d);
+        std::array::from_fn(|i| {
+            let vcx = vx - r * self.pos_y_m[i];
+            let vcy = vy + r * self.pos_x_m[i];
+            (vcx * cos_d[i] + vcy * sin_d[i], -vcx * sin_d[i] + vcy * cos_d[i])
+        })
+    }
+
+    /// What the slip controllers see of each wheel.
+    fn wheel_slips(&self, v_wheel: &[(f64, f64); 4], u: &PlantInputs) -> [WheelSlip; 4] {
+        let p = &self.params;
+        // only the slip controllers read the peak
+        let slip_control = p.abs_slip_over_peak > 0.0 || p.traction_slip_over_peak > 0.0;
+        let mu = u.wheel_mu();
+        std::array::from_fn(|i| WheelSlip {
+            speed_mps: v_wheel[i].0,
+            peak_slip: if slip_control {
+                self.tires[i / 2].peak_slip_ratio(mu[i])
+            } else {
+                0.0
+            },
+            abs_pressure: self.state.abs_pressure[i],
+        })
+    }
+
+    /// The cycling anti-lock controller after a sub-step of `h_s` that ended at `x`: a
+    /// discrete controller, as an ECU is, whose pressures stay put within a sub-step.
+    fn cycle_anti_lock(&mut self, x: &[f64; NX], u: &PlantInputs, steering: &Steering, h_s: f64) {
+        let p = &self.params;
+        let slip = self.wheel_slips(&self.contact_velocities(x, steering), u);
+        let cmd = driver(p, u.speed_setpoint_mps - x[VX], x[Z]);
+        let brake = brake_commands(p, &cmd, u.brake_torque_command_nm);
+        let pressure = std::array::from_fn(|i| cycled_pressure(p, brake[i], x[OMEGA + i], &slip[i], h_s));
+        self.state.abs_pressure = pressure;
+    }
+
     /// The right-hand side: state derivative and the quantities the outputs need.
     /// `accel0` is where the load fixed point starts.
     fn rhs(&self, x: &[f64; NX], u: &PlantInputs, steering: &Steering, accel0: (f64, f64)) -> ([f64; NX], Aux) {
@@ -383,25 +426,8 @@ impl Plant {
         let mut omega = [0.0; 4];
         omega.copy_from_slice(&x[OMEGA..OMEGA + 4]);
 
-        let (sin_d, cos_d) = (&steering.sin_d, &steering.cos_d);
-        // contact-point velocity in each wheel's frame
-        let mut v_wheel = [(0.0, 0.0); 4];
-        for i in 0..4 {
-            let vcx = vx - r * self.pos_y_m[i];
-            let vcy = vy + r * self.pos_x_m[i];
-            v_wheel[i] = (vcx * cos_d[i] + vcy * sin_d[i], -vcx * sin_d[i] + vcy * cos_d[i]);
-        }
-        // only the slip controllers read the peak
-        let slip_control = p.abs_slip_over_peak > 0.0 || p.traction_slip_over_peak > 0.0;
-        let mu = u.wheel_mu();
-        let slip = std::array::from_fn(|i| WheelSlip {
-            speed_mps: v_wheel[i].0,
-            peak_slip: if slip_control {
-                self.tires[i / 2].peak_slip_ratio(mu[i])
-            } else {
-                0.0
-            },
-        });
+        let v_wheel = self.contact_velocities(x, steering);
+        let slip = self.wheel_slips(&v_wheel, u);
         let cmd = driver(p, u.speed_setpoint_mps - vx, x[Z]);
         let torque = wheel_torques(p, &cmd, u.brake_torque_command_nm, &omega, &slip);
 
