@@ -81,7 +81,7 @@ pub struct State {
     pub(crate) long_mu_nominal: f64,
     /// the weight of the wheels' vx measurement in the last EKF update (0: none measured,
     /// 1: every selected wheel fully) and the gap between it and vx_est, low-passed: what
-    /// the slip of a wheel is known to against the free-rolling ones (`extended::vx_doubt`)
+    /// the slip of a wheel is known to against the free-rolling ones (`extended::vx_doubt_mps`)
     pub(crate) vx_wheel_weight: f64,
     pub(crate) vx_wheel_gap_filter: FirstOrderLowPass,
 }

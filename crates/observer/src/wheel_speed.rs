@@ -13,14 +13,6 @@
 //!
 //! mu_lower (never above the true mu) makes `use` an upper bound of the wheel's true
 //! friction use, so a wheel is never trusted nearer its peak than these constants say.
-//! That bound is one for the whole car; a wheel on ice beside wheels on asphalt (split mu)
-//! sits at its peak at a use that looks moderate. Such a wheel slips more than its force
-//! says: a tire's slip is never less than the linear slip of its force (the curve is
-//! concave). So each wheel's measured slip less the linear slip of its force is compared
-//! with the other wheels' (`agreement`): a braked wheel's with the largest among the
-//! wheels not driven, a driven wheel's with the least among those not braked. A common vx
-//! error moves them all alike and cancels; a wheel `AGREEMENT_SLIP` beyond the reference
-//! loses its weight gradually, and at twice that is set aside.
 //! On the Magic Formula with C = 1.65 (the longitudinal shape of the bench's plant) the slip
 //! at half the peak force is 1.09 times the linear slip, at 0.8 of it 1.3 times: the
 //! correction leaves 0.2 % and 1.3 % of vx at those points. In any braking or traction
@@ -28,6 +20,15 @@
 //! aside and the accelerometer carries vx. (The linear slip-force relation at small slip
 //! is the one slip-slope friction estimation rests on: F. Gustafsson, *Slip-based
 //! tire-road friction estimation*, Automatica 33(6), 1997.)
+//!
+//! The friction the data guarantee is one for the whole car; a wheel on ice beside wheels
+//! on asphalt (split mu) sits at its peak at a use that looks moderate. Such a wheel slips
+//! more than its force says: a tire's slip is never less than the linear slip of its
+//! force (the curve is concave). So each wheel's measured slip less the linear slip of its
+//! force is compared with the other wheels' (`agreement`): a braked wheel's with the
+//! largest among the wheels not driven, a driven wheel's with the least among those not
+//! braked. A common vx error moves them all alike and cancels; a wheel `AGREEMENT_SLIP`
+//! beyond the reference loses its weight gradually, and at twice that is set aside.
 
 use crate::inputs::Inputs;
 use crate::kinematics::{Geometry, Steering, wheel_speed_vx_exact_mps};
@@ -40,9 +41,10 @@ pub const FULL_TRUST_USE: f64 = 0.5;
 pub const NO_TRUST_USE: f64 = 0.8;
 /// A wheel counts as used (the `vxWheelsUsed` output) above this weight.
 const USED_WEIGHT: f64 = 0.5;
-/// Slip beyond the linear tire, more than the least-slipping wheel's, from which a wheel's
-/// weight fades (none at twice it): above the rolling radii's spread between wheels
-/// (load, pressure and wear: a few tenths of a percent) and the filtered 5.5 noise.
+/// Slip beyond the linear slip of a wheel's force, more than the reference wheel's
+/// (`agreement`), from which its weight fades (none at twice it): above the rolling
+/// radii's spread between wheels (load, pressure and wear: a few tenths of a percent) and
+/// the filtered 5.5 noise.
 pub const AGREEMENT_SLIP: f64 = 0.015;
 /// Force per load below which a wheel counts as rolling freely: its slip says nothing
 /// about a direction.
@@ -203,8 +205,9 @@ pub struct Measurement {
     pub weight: f64,
 }
 
-/// What the wheels say about vx (see the module notes); `fx_n` from the force observer,
-/// filtered (the raw estimate differentiates the wheel speed and carries its noise).
+/// What the wheels say about vx (see the module notes), judged by `wheels`
+/// (`WheelForces::of`: the force observer's Fx filtered, since the raw estimate
+/// differentiates the wheel speed and carries its noise).
 pub fn measure(
     p: &Params,
     geo: &Geometry,
