@@ -451,98 +451,106 @@
       <Real unit="m2/s5" start="0.0001" min="0"/>
     </ScalarVariable>
     <!-- 80 -->
+    <ScalarVariable name="axOffsetLearnTime" valueReference="280" causality="parameter" variability="fixed" description="Time over which the longitudinal accelerometer's constant offset (sensor bias, or a road grade) is learned while the free-rolling wheels measure vx, and then taken off ax where no wheel measures (braking, wheelspin); 0 = not learned">
+      <Real unit="s" start="10" min="0"/>
+    </ScalarVariable>
+    <!-- 81 -->
     <ScalarVariable name="ay_bias_est" valueReference="117" causality="output" variability="continuous" description="Estimated constant offset of the lateral accelerometer (0 unless ekfAyBiasInitStd is greater than 0)">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 81 -->
+    <!-- 82 -->
+    <ScalarVariable name="ax_bias_est" valueReference="118" causality="output" variability="continuous" description="Learned constant offset of the longitudinal accelerometer, taken off ax (0 unless axOffsetLearnTime is greater than 0 and the free wheels have measured vx)">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 83 -->
     <ScalarVariable name="tireCurve" valueReference="257" causality="parameter" variability="fixed" description="Normalized lateral force curve of the observer's tire model: the paper's eq 4 (default) or a Magic Formula fitted to the car's tires">
       <Enumeration declaredType="TireCurve" start="1"/>
     </ScalarVariable>
-    <!-- 82 -->
+    <!-- 84 -->
     <ScalarVariable name="mfShape" valueReference="258" causality="parameter" variability="fixed" description="Magic Formula shape factor C of the lateral force (tireCurve = magicFormula; 1 &lt;= C &lt; 2)">
       <Real unit="1" start="1.3" min="1"/>
     </ScalarVariable>
-    <!-- 83 -->
+    <!-- 85 -->
     <ScalarVariable name="mfCurvature" valueReference="259" causality="parameter" variability="fixed" description="Magic Formula curvature factor E of the lateral force (tireCurve = magicFormula; E &lt; 1)">
       <Real unit="1" start="-1"/>
     </ScalarVariable>
-    <!-- 84 -->
+    <!-- 86 -->
     <ScalarVariable name="combinedSlipErrorWeight" valueReference="260" causality="parameter" variability="fixed" description="Weight of an axle's combined-slip error (friction-ellipse gap mu Fz - sqrt((mu Fz)^2 - Fx^2) of its tires, Fx from the force observer) in the extended-mode measurement noise and in the band; 0 ignores combined slip">
       <Real unit="1" start="1" min="0"/>
     </ScalarVariable>
-    <!-- 85 -->
+    <!-- 87 -->
     <ScalarVariable name="ekfCyFactorInitStd" valueReference="261" causality="parameter" variability="fixed" description="Initial standard deviation of a factor on the cornering stiffness Cy that the extended-mode EKF estimates (the factor starts at 1); 0 keeps Cy as given">
       <Real unit="1" start="0" min="0"/>
     </ScalarVariable>
-    <!-- 86 -->
+    <!-- 88 -->
     <ScalarVariable name="ekfProcessNoise_cyFactor" valueReference="262" causality="parameter" variability="fixed" description="Process noise density of the cornering-stiffness factor (how fast it may drift), used when ekfCyFactorInitStd is greater than 0">
       <Real unit="1/s" start="0.0001" min="0"/>
     </ScalarVariable>
-    <!-- 87 -->
+    <!-- 89 -->
     <ScalarVariable name="cyFactor_est" valueReference="263" causality="output" variability="continuous" description="Estimated factor on the cornering stiffness Cy (1 unless ekfCyFactorInitStd is greater than 0)">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- 88 -->
+    <!-- 90 -->
     <ScalarVariable name="CyFront" valueReference="264" causality="parameter" variability="fixed" description="Cornering stiffness of each front tire at zero slip (Fy = Cy alpha for small slip angles)">
       <Real unit="N/rad" start="19350" min="0"/>
     </ScalarVariable>
-    <!-- 89 -->
+    <!-- 91 -->
     <ScalarVariable name="CyRear" valueReference="265" causality="parameter" variability="fixed" description="Cornering stiffness of each rear tire at zero slip; real cars differ front to rear by 1.2-2x">
       <Real unit="N/rad" start="19350" min="0"/>
     </ScalarVariable>
-    <!-- 90 -->
+    <!-- 92 -->
     <ScalarVariable name="uncertaintyCyFront" valueReference="266" causality="parameter" variability="fixed" description="How well CyFront is known: relative 1-sigma error that the extended-mode EKF considers without estimating it (a tire datasheet Cy holds to 10-20 % on the car); 0 = exact">
       <Real unit="1" start="0.1" min="0"/>
     </ScalarVariable>
-    <!-- 91 -->
+    <!-- 93 -->
     <ScalarVariable name="uncertaintyCyRear" valueReference="267" causality="parameter" variability="fixed" description="How well CyRear is known: relative 1-sigma error, independent of the front's; 0 = exact">
       <Real unit="1" start="0.1" min="0"/>
     </ScalarVariable>
-    <!-- 92 -->
+    <!-- 94 -->
     <ScalarVariable name="uncertaintyTireShape" valueReference="268" causality="parameter" variability="fixed" description="How well the Magic Formula's shape factor mfShape is known: relative 1-sigma error (no effect with the eq 4 curve, whose shape is fixed); 0 = exact">
       <Real unit="1" start="0.1" min="0"/>
     </ScalarVariable>
-    <!-- 93 -->
+    <!-- 95 -->
     <ScalarVariable name="uncertaintyMass" valueReference="269" causality="parameter" variability="fixed" description="How well m is known: relative 1-sigma error (driver only to fully loaded is about 5 %); 0 = exact">
       <Real unit="1" start="0.05" min="0"/>
     </ScalarVariable>
-    <!-- 94 -->
+    <!-- 96 -->
     <ScalarVariable name="uncertaintyYawInertia" valueReference="270" causality="parameter" variability="fixed" description="How well Iz is known: relative 1-sigma error (usually estimated, not measured); 0 = exact">
       <Real unit="1" start="0.1" min="0"/>
     </ScalarVariable>
-    <!-- 95 -->
+    <!-- 97 -->
     <ScalarVariable name="uncertaintyCgPosition" valueReference="271" causality="parameter" variability="fixed" description="How well the longitudinal position of the centre of gravity (lf, lr) is known: 1-sigma error; 0 = exact">
       <Real unit="m" start="0.05" min="0"/>
     </ScalarVariable>
-    <!-- 96 -->
+    <!-- 98 -->
     <ScalarVariable name="CyPeakLoadFactor" valueReference="272" causality="parameter" variability="fixed" description="Load, as a multiple of the static wheel load, at which a tire's cornering stiffness peaks (Pacejka p_Ky2; CyFront and CyRear hold at the static load, a loaded tire stiffens less than in proportion); 0 = Cy independent of the load">
       <Real unit="1" start="0" min="0"/>
     </ScalarVariable>
-    <!-- 97 -->
+    <!-- 99 -->
     <ScalarVariable name="slipStiffnessPerLoad" valueReference="273" causality="parameter" variability="fixed" description="Longitudinal slip stiffness of each tire per unit load (dFx/dkappa / Fz at zero slip): the wheel speeds are corrected by the linear slip Fx / (slipStiffnessPerLoad Fz) before they measure vx">
       <Real unit="1" start="18" min="0"/>
     </ScalarVariable>
-    <!-- 98 -->
+    <!-- 100 -->
     <ScalarVariable name="dragArea" valueReference="275" causality="parameter" variability="fixed" description="Drag coefficient times frontal area (Cd A): the air drag it gives (at 1.2 kg/m3) is taken off the measured acceleration before that bounds mu from below (mu_lower)">
       <Real unit="m2" start="0.7" min="0"/>
     </ScalarVariable>
-    <!-- 99 -->
+    <!-- 101 -->
     <ScalarVariable name="rollingResistance" valueReference="276" causality="parameter" variability="fixed" description="Rolling resistance coefficient: an allowance, in g, taken off the measured acceleration before that bounds mu from below (rolling resistance decelerates without friction)">
       <Real unit="1" start="0.015" min="0"/>
     </ScalarVariable>
-    <!-- 100 -->
+    <!-- 102 -->
     <ScalarVariable name="mfShapeX" valueReference="277" causality="parameter" variability="fixed" description="Shape factor C of the tires' longitudinal Magic Formula (Fx over the slip ratio; it peaks, then falls towards sin(C pi/2)), behind the longitudinal saturation bounds on mu; 1 &lt;= C &lt; 2">
       <Real unit="1" start="1.65" min="1"/>
     </ScalarVariable>
-    <!-- 101 -->
+    <!-- 103 -->
     <ScalarVariable name="mfCurvatureX" valueReference="278" causality="parameter" variability="fixed" description="Curvature factor E of the tires' longitudinal Magic Formula; E &lt; 1">
       <Real unit="1" start="0"/>
     </ScalarVariable>
-    <!-- 102 -->
+    <!-- 104 -->
     <ScalarVariable name="uncertaintySlipStiffness" valueReference="279" causality="parameter" variability="fixed" description="How well slipStiffnessPerLoad is known: relative 1-sigma error (it varies with the tire, its pressure and wear, and the road's texture); widens the longitudinal saturation bounds; 0 = exact">
       <Real unit="1" start="0.2" min="0"/>
     </ScalarVariable>
-    <!-- 103 -->
+    <!-- 105 -->
     <ScalarVariable name="vxWheelsUsed" valueReference="274" causality="output" variability="discrete" description="Wheels whose speed currently corrects vx_est, as bits 1 = fl, 2 = fr, 4 = rl, 8 = rr (of those selected by useWheelSpeed_*): a wheel counts while its force per load is below 0.5-0.8 of mu_lower and its slip agrees with its force as the other wheels do; 0 = vx_est follows the accelerometer alone (braking, wheelspin)">
       <Integer/>
     </ScalarVariable>
@@ -566,9 +574,10 @@
       <Unknown index="30"/>
       <Unknown index="31"/>
       <Unknown index="32"/>
-      <Unknown index="80"/>
-      <Unknown index="87"/>
-      <Unknown index="103"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="89"/>
+      <Unknown index="105"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="16"/>
@@ -588,9 +597,10 @@
       <Unknown index="30"/>
       <Unknown index="31"/>
       <Unknown index="32"/>
-      <Unknown index="80"/>
-      <Unknown index="87"/>
-      <Unknown index="103"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="89"/>
+      <Unknown index="105"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

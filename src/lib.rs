@@ -120,6 +120,7 @@ pub fn params_from(values: &Values) -> Params {
         ekf_q_mu_1ps: r(real::EKF_PROCESS_NOISE_MU),
         ekf_ay_bias_init_std_mps2: r(real::EKF_AY_BIAS_INIT_STD),
         ekf_q_ay_bias_m2ps5: r(real::EKF_PROCESS_NOISE_AY_BIAS),
+        ax_offset_learn_time_s: r(real::AX_OFFSET_LEARN_TIME),
         ekf_cy_factor_init_std: r(real::EKF_CY_FACTOR_INIT_STD),
         ekf_q_cy_factor_1ps: r(real::EKF_PROCESS_NOISE_CY_FACTOR),
         ekf_q_mu_inconsistent_1ps: r(real::EKF_PROCESS_NOISE_MU_INCONSISTENT),
@@ -176,6 +177,7 @@ fn write_outputs(values: &mut Values, e: &Estimate) {
     v[real::MU_UPPER] = e.mu_upper;
     v[real::EXCITATION] = e.excitation;
     v[real::AY_BIAS_EST] = e.ay_bias_mps2;
+    v[real::AX_BIAS_EST] = e.ax_bias_mps2;
     v[real::CY_FACTOR_EST] = e.cy_factor;
     values.boolean[boolean::MU_INFORMED] = e.mu_informed;
     values.integer[integer::VX_WHEELS_USED] = i32::from(e.vx_wheels_used);

@@ -158,6 +158,33 @@ fn vx_doubt_mps(st: &State) -> f64 {
     anchored * st.vx_wheel_gap_filter.y.abs() + (1.0 - anchored) * st.cov[0][0].max(0.0).sqrt()
 }
 
+/// Share of the selected wheels that must measure vx (free rolling) for the ax offset to be
+/// learned from them.
+const AX_OFFSET_LEARN_WEIGHT: f64 = 0.9;
+/// Largest wheel-speed innovation the ax offset learns from, m/s: an offset of 1 m/s^2
+/// holds the prediction 0.45 m/s ahead; a larger innovation is a transient (a master's
+/// first step with every input 0, a wheel's spike) that must not teach an offset.
+const AX_OFFSET_MAX_INNOVATION_MPS: f64 = 0.5;
+
+/// The longitudinal accelerometer's offset as the integral of the wheel-speed innovation.
+/// With an offset b the prediction vx' = r vy + ax runs ahead of the free wheels until the
+/// EKF's correction, K = h / tau per step with tau = sqrt(r_vx / q_vx) its steady vx loop's
+/// time constant, holds it b tau ahead; so b_hat' = -innovation / (tau T) turns that loop
+/// into a proportional-integral one whose offset error decays with T =
+/// `ax_offset_learn_time_s` (overdamped for T >> tau: 10 s against 0.45 s). Learned only
+/// while the wheels roll freely and measure vx (weight >= `AX_OFFSET_LEARN_WEIGHT`) and
+/// held otherwise: in a stop, where the accelerometer alone carries vx, it is taken off ax
+/// as known. The offset it learns is the sensor's and a constant road grade's; the pitch
+/// of a braking car adds one it cannot see beforehand.
+fn learn_ax_offset(p: &Params, st: &mut State, innovation_mps: f64, weight: f64, h_s: f64) {
+    if p.ax_offset_learn_time_s <= 0.0 || weight < AX_OFFSET_LEARN_WEIGHT || st.vx_mps < p.vx_min_mps {
+        return;
+    }
+    let tau_s = (p.ekf_r_vx_m2s / p.ekf_q_vx_m2ps3.max(f64::MIN_POSITIVE)).sqrt();
+    let innovation_mps = innovation_mps.clamp(-AX_OFFSET_MAX_INNOVATION_MPS, AX_OFFSET_MAX_INNOVATION_MPS);
+    st.ax_bias_mps2 -= h_s * innovation_mps / (tau_s * p.ax_offset_learn_time_s);
+}
+
 /// How long an error of the longitudinal mu measurement persists: the saturation hold's
 /// release time (a bound narrows no faster).
 const LONG_MU_CORRELATION_S: f64 = 0.1;
@@ -402,7 +429,8 @@ fn model_and_mu_evidence(
     }
     // The most saturated tire physics allows (mu = |a|/g) may be the true one: the axle
     // forces the two models disagree on are not a measurement of vy either.
-    let mu_floor = (st.accel_bound_mps2(true) / p.g_mps2).clamp(p.mu_min, mu_linear);
+    // (a restored FMU state may hold a mu below mu_min: the bounds must not cross)
+    let mu_floor = (st.accel_bound_mps2(true) / p.g_mps2).clamp(p.mu_min, mu_linear.max(p.mu_min));
     let model_floor = evaluate_at(mu_floor);
     let linear = to_axles(geo, model_linear.m1_n, model_linear.m2_nm);
     let floor = to_axles(geo, model_floor.m1_n, model_floor.m2_nm);
@@ -451,7 +479,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     } else {
         -r * x[0] + (inp.ay_mps2 - x[3])
     };
-    x[0] += h_s * (r * x[1] + inp.ax_mps2);
+    x[0] += h_s * (r * x[1] + inp.ax_mps2 - st.ax_bias_mps2);
     x[1] += h_s * vy_rate;
     let vy_coupling = if low_speed { 0.0 } else { -h_s * r };
     let bias_coupling = if learn_bias { -h_s } else { 0.0 };
@@ -514,6 +542,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     if wheels.weight > 0.0 {
         let vx_innovation = wheels.vx_mps - x[0];
         st.vx_wheel_gap_filter.step_gain(vx_innovation, step.innovation_gain);
+        learn_ax_offset(p, st, vx_innovation, wheels.weight, h_s);
         update(
             m_states,
             considered,

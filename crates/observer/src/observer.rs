@@ -62,6 +62,8 @@ pub struct Estimate {
     pub excitation: f64,
     /// Estimated lateral-accelerometer offset (0 unless the EKF estimates it).
     pub ay_bias_mps2: f64,
+    /// Learned longitudinal-accelerometer offset (extended mode with the EKF).
+    pub ax_bias_mps2: f64,
     /// Estimated factor on the cornering stiffness (1 unless the EKF estimates it).
     pub cy_factor: f64,
     /// Wheels whose speed corrects vx (bit i for wheel i, fl fr rl rr; `wheel_speed.rs`).
@@ -270,6 +272,7 @@ impl Observer {
         st.saturation = SaturationHeld::open(p);
         st.long_saturation = SaturationHeld::open(p);
         st.ay_bias_mps2 = 0.0;
+        st.ax_bias_mps2 = 0.0;
         st.cy_factor = 1.0;
         let fx = &held.fx;
         st.yaw_filter = SecondOrderLowPass::settled(inp.yaw_rate_radps);
@@ -490,6 +493,7 @@ impl Observer {
                 mu_informed: false,
                 excitation: 0.0,
                 ay_bias_mps2: 0.0,
+                ax_bias_mps2: 0.0,
                 cy_factor: 1.0,
                 vx_wheels_used: 0,
             };
@@ -559,6 +563,7 @@ impl Observer {
             mu_informed: informed,
             excitation: exc,
             ay_bias_mps2: st.ay_bias_mps2,
+            ax_bias_mps2: st.ax_bias_mps2,
             cy_factor: st.cy_factor,
             vx_wheels_used: self.vx_wheels_used(&fz),
         }

@@ -84,6 +84,9 @@ pub struct State {
     /// the slip of a wheel is known to against the free-rolling ones (`extended::vx_doubt_mps`)
     pub(crate) vx_wheel_weight: f64,
     pub(crate) vx_wheel_gap_filter: FirstOrderLowPass,
+    /// learned constant offset of the longitudinal accelerometer, m/s^2
+    /// (`extended::learn_ax_offset`)
+    pub(crate) ax_bias_mps2: f64,
 }
 
 /// The saturation bounds on mu after the hold: the band's (2 sigma) and the upper end at
@@ -117,16 +120,17 @@ const MAGIC: [u8; 4] = *b"VFOS";
 // Version 6: the wheels' filtered linear-tire Fx (8 f64), the held longitudinal
 // saturation bounds (3 f64) and the wheels' nominal mu (1 f64).
 // Version 7: the wheels' vx weight and their filtered gap to vx_est (2 f64).
-const VERSION: u16 = 7;
+// Version 8: the learned ax offset (1 f64).
+const VERSION: u16 = 8;
 const HEADER_LEN: usize = 4 + 2 + 4;
 /// f64 fields: vx, vy, mu (3), cov (25), wheels (8), five 2nd-order filters (10), |a| filter
 /// (1), mu-rate filter (1), innovation filters (2), last inputs (15), ay offset (1), Fx
 /// filters (8), lagged model (4), Cy factor (1), cross-covariance (30), linear-tire filters (4),
 /// fast |a| filter (1), held saturation bounds (3), consistency ratio and the lagged model's mu (2),
 /// longitudinal linear-tire filters (8), held longitudinal bounds (3), nominal mu (1), the
-/// wheels' vx weight and gap (2).
+/// wheels' vx weight and gap (2), ax offset (1).
 const N_CROSS: usize = N_STATES * N_PARAMS;
-const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1 + 3 + 2 + 8 + 3 + 1 + 2;
+const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1 + 3 + 2 + 8 + 3 + 1 + 2 + 1;
 /// 1-based position of the Cy factor in `for_each_f64` (for the decode error).
 const CY_FACTOR_INDEX: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1;
 const PAYLOAD_LEN: usize = 1 + 8 * N_F64;
@@ -244,6 +248,7 @@ impl State {
         f(&mut self.long_mu_nominal);
         f(&mut self.vx_wheel_weight);
         f(&mut self.vx_wheel_gap_filter.y);
+        f(&mut self.ax_bias_mps2);
     }
 
     /// |a| falling faster than its slow filter follows: the forces are changing (a road

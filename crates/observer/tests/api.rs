@@ -338,3 +338,22 @@ fn finite_but_impossible_states_are_refused() {
         Err(DecodeError::InvalidValue { index: 4 })
     ));
 }
+
+/// A restored state may hold any positive mu, also one below `mu_min` and certain of it (a
+/// fuzzed FMU state did): the estimator steps on from it without a panic and brings mu back into range.
+#[test]
+fn a_restored_mu_below_the_floor_steps_on() {
+    let mut obs = Observer::new(Params::default()).unwrap();
+    obs.step(&cruising(0.1, 0.02), 0.01).unwrap();
+    let mut bytes = obs.state().to_bytes();
+    let field = |k: usize| 11 + 8 * k;
+    bytes[field(2)..field(3)].copy_from_slice(&0.006f64.to_le_bytes());
+    // and sure of it: var(mu) = cov[2][2], the 16th field
+    bytes[field(15)..field(16)].copy_from_slice(&1e-8f64.to_le_bytes());
+    obs.set_state(State::from_bytes(&bytes).unwrap());
+    for _ in 0..100 {
+        obs.step(&cruising(0.1, 0.02), 0.001).unwrap();
+    }
+    let e = obs.estimate();
+    assert!(e.mu >= Params::default().mu_min && e.mu_lower <= e.mu_upper, "{e:?}");
+}

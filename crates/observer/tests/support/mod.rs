@@ -366,6 +366,8 @@ pub struct Scenario {
     pub duration_s: f64,
     /// constant offset added to the ay signal the observer sees (a biased sensor)
     pub ay_offset_mps2: f64,
+    /// the same on the ax signal
+    pub ax_offset_mps2: f64,
     pub truth_tire: TruthTire,
     /// see `Truth::friction_ellipse`
     pub friction_ellipse: bool,
@@ -390,6 +392,7 @@ impl Scenario {
             onset_s: 0.5,
             duration_s: 8.5,
             ay_offset_mps2: 0.0,
+            ax_offset_mps2: 0.0,
             truth_tire: TruthTire::Eq4,
             friction_ellipse: false,
             speed_step: None,
@@ -439,6 +442,7 @@ pub fn run(sc: &Scenario, params: Params) -> Vec<Record> {
             s.inputs
         };
         inp.ay_mps2 += sc.ay_offset_mps2;
+        inp.ax_mps2 += sc.ax_offset_mps2;
         obs.step(&inp, SAMPLE_S).expect("finite inputs");
         out.push(Record {
             t: s.t,
