@@ -180,14 +180,7 @@ fn the_driver_fmu_and_the_master_play_a_scenario_alike() {
                 .unwrap()
                 .recording;
             let what = format!("{} {}", scenario.id, variant.label());
-            for signal in [
-                "steeringWheelAngle",
-                "mu_road",
-                "speedSetpoint",
-                "brakeTorqueCommand",
-                "mu_road_left",
-                "mu_road_right",
-            ] {
+            for signal in common::PLANT_INPUTS {
                 let (a, b) = (
                     by_driver.require(&format!("Driver.{signal}")).unwrap(),
                     by_master.require(signal).unwrap(),

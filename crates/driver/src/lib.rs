@@ -134,16 +134,22 @@ mod tests {
         }
     }
 
+    /// The outputs of built-in scenario `number` at 3 s, played plain and mirrored.
+    fn plain_and_mirrored(number: i32) -> (Values, Values) {
+        let scenario = choose_scenario(number, "").unwrap();
+        let played = |mirror: bool| {
+            let mut v = Values::from_starts(&md::INFO);
+            ScenarioDriver::new(&scenario, mirror)
+                .unwrap()
+                .write_outputs(&mut v, 3.0);
+            v
+        };
+        (played(false), played(true))
+    }
+
     #[test]
     fn mirroring_negates_the_steering_only() {
-        let scenario = choose_scenario(4, "").unwrap();
-        let (plain, mirrored) = (
-            ScenarioDriver::new(&scenario, false).unwrap(),
-            ScenarioDriver::new(&scenario, true).unwrap(),
-        );
-        let (mut a, mut b) = (Values::from_starts(&md::INFO), Values::from_starts(&md::INFO));
-        plain.write_outputs(&mut a, 3.0);
-        mirrored.write_outputs(&mut b, 3.0);
+        let (a, b) = plain_and_mirrored(4);
         assert!((a.real[real::STEERING_WHEEL_ANGLE] - 80f64.to_radians()).abs() < 1e-12);
         assert_eq!(b.real[real::STEERING_WHEEL_ANGLE], -a.real[real::STEERING_WHEEL_ANGLE]);
         assert_eq!(a.real[real::MU_ROAD], 0.85);
@@ -152,14 +158,7 @@ mod tests {
 
     #[test]
     fn mirroring_a_split_road_swaps_its_sides() {
-        let scenario = choose_scenario(17, "").unwrap();
-        let (plain, mirrored) = (
-            ScenarioDriver::new(&scenario, false).unwrap(),
-            ScenarioDriver::new(&scenario, true).unwrap(),
-        );
-        let (mut a, mut b) = (Values::from_starts(&md::INFO), Values::from_starts(&md::INFO));
-        plain.write_outputs(&mut a, 3.0);
-        mirrored.write_outputs(&mut b, 3.0);
+        let (a, b) = plain_and_mirrored(17);
         assert_eq!((a.real[real::MU_ROAD_LEFT], a.real[real::MU_ROAD_RIGHT]), (0.85, 0.3));
         assert_eq!((b.real[real::MU_ROAD_LEFT], b.real[real::MU_ROAD_RIGHT]), (0.3, 0.85));
     }

@@ -22,20 +22,23 @@ pub fn ssp() -> Ssp {
     Ssp::open(&ssp_path()).expect("the packaged SSP opens")
 }
 
+/// The VehiclePlant inputs a scenario plays (the ScenarioDriver's outputs).
+pub const PLANT_INPUTS: [&str; 6] = [
+    "steeringWheelAngle",
+    "mu_road",
+    "speedSetpoint",
+    "brakeTorqueCommand",
+    "mu_road_left",
+    "mu_road_right",
+];
+
 /// A system with open inputs, as a user's own SSD may have: the packaged VehiclePlant
 /// alone, its driver and road inputs fed from the system's connectors, which the
 /// master plays. Written once per test process.
 pub fn open_plant_ssp() -> Ssp {
     let path = std::env::temp_dir().join(format!("bench-open-plant-{}.ssp", std::process::id()));
     if !path.exists() {
-        let inputs = [
-            "steeringWheelAngle",
-            "mu_road",
-            "speedSetpoint",
-            "brakeTorqueCommand",
-            "mu_road_left",
-            "mu_road_right",
-        ];
+        let inputs = PLANT_INPUTS;
         let connector = |name: &str, kind: &str| {
             format!(r#"<ssd:Connector name="{name}" kind="{kind}"><ssc:Real/></ssd:Connector>"#)
         };
