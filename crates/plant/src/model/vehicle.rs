@@ -267,6 +267,7 @@ impl Plant {
     pub fn outputs(&self) -> PlantOutputs {
         let a = &self.current;
         let s = &self.state;
+        let mu = s.inputs.wheel_mu();
         PlantOutputs {
             ax_mps2: s.sensor.ax_mps2,
             ay_mps2: s.sensor.ay_mps2,
@@ -277,9 +278,9 @@ impl Plant {
             vx_mps: s.vx_mps,
             vy_mps: s.vy_mps,
             sideslip_rad: s.vy_mps.atan2(s.vx_mps),
-            mu: load_weighted(&s.inputs.wheel_mu(), &a.fz_n),
-            mu_left: s.inputs.wheel_mu()[0],
-            mu_right: s.inputs.wheel_mu()[1],
+            mu: load_weighted(&mu, &a.fz_n),
+            mu_left: mu[0],
+            mu_right: mu[1],
             fx_n: a.fx_n,
             fy_n: a.fy_n,
             fz_n: a.fz_n,
