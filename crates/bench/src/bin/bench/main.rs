@@ -100,7 +100,7 @@ pub enum Command {
         /// Initial friction estimate of the observer
         #[arg(long)]
         mu_init: Option<f64>,
-        /// Right-hand version of the turn (steering negated)
+        /// Mirrored run: the steering negated and the left and right road swapped
         #[arg(long)]
         mirror: bool,
     },
