@@ -192,12 +192,17 @@ const LONG_MU_CORRELATION_S: f64 = 0.1;
 const LONG_MU_MIN_STD: f64 = 0.005;
 
 /// The standard deviation of the wheels' mu measurement (`State::long_mu_nominal`): a
-/// quarter of the held 2-sigma longitudinal bounds' width, while they bound mu from above
-/// and the wheels give a nominal mu; None otherwise.
+/// quarter of the 2-sigma longitudinal bounds' width, while the held bounds bound mu from
+/// above and the wheels give a nominal mu; None otherwise. The width is the narrower of the
+/// held and the present bounds': the hold keeps the band honest through a moment of false
+/// evidence, while the measurement's guard against one is its correlation time; a cycling
+/// ABS wheel's bounds are narrow past the peak and wide near it, and with the held width
+/// only its worst moments counted (mu within 0.05 0.60 s into the stop, now 0.50 s).
 pub(crate) fn long_mu_std(p: &Params, st: &State) -> Option<f64> {
     let long = &st.long_saturation;
+    let width = (long.upper - long.lower).min(st.long_width_now);
     (st.long_mu_nominal > 0.0 && long.upper < p.mu_max && long.upper > long.lower)
-        .then(|| (0.25 * (long.upper - long.lower)).max(LONG_MU_MIN_STD))
+        .then(|| (0.25 * width).max(LONG_MU_MIN_STD))
 }
 
 /// States: vx, vy, mu, the accelerometer offset b, the cornering-stiffness factor.
@@ -689,4 +694,35 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     }
     st.cov = cov;
     st.cross_cov = cross;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::state::SaturationHeld;
+
+    /// The wheels' mu measurement is as precise as the narrower of the held and the present
+    /// bounds, and absent while the held bounds say nothing from above.
+    #[test]
+    fn the_wheels_measure_mu_as_precisely_as_their_narrower_bounds() {
+        let p = Params::default();
+        let mut st = State {
+            long_mu_nominal: 0.85,
+            long_saturation: SaturationHeld {
+                lower: 0.7,
+                upper: 1.3,
+                informed_upper: p.mu_max,
+            },
+            long_width_now: 0.2,
+            ..State::default()
+        };
+        assert!(
+            (long_mu_std(&p, &st).unwrap() - 0.05).abs() < 1e-12,
+            "the present bounds"
+        );
+        st.long_width_now = p.mu_max;
+        assert!((long_mu_std(&p, &st).unwrap() - 0.15).abs() < 1e-12, "the held bounds");
+        st.long_saturation.upper = p.mu_max;
+        assert_eq!(long_mu_std(&p, &st), None, "nothing bounds mu from above");
+    }
 }

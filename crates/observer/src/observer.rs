@@ -271,6 +271,7 @@ impl Observer {
         st.cross_cov = Default::default();
         st.saturation = SaturationHeld::open(p);
         st.long_saturation = SaturationHeld::open(p);
+        st.long_width_now = p.mu_max;
         st.ay_bias_mps2 = 0.0;
         st.ax_bias_mps2 = 0.0;
         st.cy_factor = 1.0;
@@ -439,6 +440,11 @@ impl Observer {
         let settling = st.accel_falling();
         let mu_max = p.mu_max;
         self.state.long_mu_nominal = long_nominal.map_or(0.0, |mu| mu.clamp(p.mu_min, mu_max));
+        self.state.long_width_now = if long_upper < mu_max {
+            long_upper - long_lower
+        } else {
+            mu_max
+        };
         hold(
             &mut self.state.saturation,
             (lower, upper, informed_upper),

@@ -79,6 +79,9 @@ pub struct State {
     /// mu at the nominal slip stiffness from the wheels' slip and force, of the last step
     /// (0: the wheels say nothing; `band::longitudinal_nominal_mu`)
     pub(crate) long_mu_nominal: f64,
+    /// the width of the wheels' 2-sigma bounds on mu of the last step, before the hold
+    /// (mu_max: they do not bound it from above)
+    pub(crate) long_width_now: f64,
     /// the weight of the wheels' vx measurement in the last EKF update (0: none measured,
     /// 1: every selected wheel fully) and the gap between it and vx_est, low-passed: what
     /// the slip of a wheel is known to against the free-rolling ones (`extended::vx_doubt_mps`)
@@ -121,7 +124,7 @@ const MAGIC: [u8; 4] = *b"VFOS";
 // saturation bounds (3 f64) and the wheels' nominal mu (1 f64).
 // Version 7: the wheels' vx weight and their filtered gap to vx_est (2 f64).
 // Version 8: the learned ax offset (1 f64).
-const VERSION: u16 = 8;
+const VERSION: u16 = 9;
 const HEADER_LEN: usize = 4 + 2 + 4;
 /// f64 fields: vx, vy, mu (3), cov (25), wheels (8), five 2nd-order filters (10), |a| filter
 /// (1), mu-rate filter (1), innovation filters (2), last inputs (15), ay offset (1), Fx
@@ -130,7 +133,7 @@ const HEADER_LEN: usize = 4 + 2 + 4;
 /// longitudinal linear-tire filters (8), held longitudinal bounds (3), nominal mu (1), the
 /// wheels' vx weight and gap (2), ax offset (1).
 const N_CROSS: usize = N_STATES * N_PARAMS;
-const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1 + 3 + 2 + 8 + 3 + 1 + 2 + 1;
+const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1 + 3 + 2 + 8 + 3 + 1 + 2 + 2;
 /// 1-based position of the Cy factor in `for_each_f64` (for the decode error).
 const CY_FACTOR_INDEX: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1;
 const PAYLOAD_LEN: usize = 1 + 8 * N_F64;
@@ -246,6 +249,7 @@ impl State {
         f(&mut self.long_saturation.upper);
         f(&mut self.long_saturation.informed_upper);
         f(&mut self.long_mu_nominal);
+        f(&mut self.long_width_now);
         f(&mut self.vx_wheel_weight);
         f(&mut self.vx_wheel_gap_filter.y);
         f(&mut self.ax_bias_mps2);
