@@ -1,9 +1,11 @@
-//! Issue 5's floors, judged on one run. They apply to the extended observer; the paper's
-//! observer is measured and reported beside it but has no floor to meet.
+//! The floors of issue 5 and of the braking issue (13), judged on one run. They apply to the
+//! extended observer; the paper's observer is measured and reported beside it but has no
+//! floor to meet.
 
 use crate::metrics::{MU_TOLERANCE, NEAR_LIMIT_USE};
 use crate::runner::Run;
 use crate::variant::Mode;
+use scenario::Braking;
 
 /// A floor's stable name, as the known-shortfall list spells it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -24,6 +26,15 @@ pub enum Floor {
     BandWideWhenUnobservable,
     /// Straight driving: the observer says mu is not informed ("must say so and hold").
     UninformedWhenUnobservable,
+    /// ABS stop: |mu_hat - mu| <= 0.05 within 0.5 s of the brake onset and of every road
+    /// change, and stays until the next.
+    StopConvergence,
+    /// Braking and traction: max |vx error| <= 1 m/s.
+    BrakingVxMax,
+    /// Straight stop: max |vy error| <= 0.3 m/s.
+    StopVyMax,
+    /// Every run: mu_lower never above the true mu by more than 0.01.
+    LowerNotAboveMu,
 }
 
 pub const CONVERGENCE_LIMIT_S: f64 = 2.0;
@@ -37,9 +48,13 @@ pub const HELD_DRIFT: f64 = 0.02;
 pub const WIDE_BAND: f64 = 0.5;
 /// Share of samples mu_informed may be true in straight driving (noise-free: none).
 pub const INFORMED_WHEN_UNOBSERVABLE: f64 = 0.01;
+pub const STOP_CONVERGENCE_S: f64 = 0.5;
+pub const BRAKING_VX_MAX_MPS: f64 = 1.0;
+pub const STOP_VY_MAX_MPS: f64 = 0.3;
+pub const LOWER_ABOVE_MU: f64 = 0.01;
 
 impl Floor {
-    pub const ALL: [Floor; 9] = [
+    pub const ALL: [Floor; 13] = [
         Floor::NearLimitConvergence,
         Floor::NearLimitBandWidth,
         Floor::BandCoverage,
@@ -49,6 +64,10 @@ impl Floor {
         Floor::HeldWhenUnobservable,
         Floor::BandWideWhenUnobservable,
         Floor::UninformedWhenUnobservable,
+        Floor::StopConvergence,
+        Floor::BrakingVxMax,
+        Floor::StopVyMax,
+        Floor::LowerNotAboveMu,
     ];
 
     pub fn name(self) -> &'static str {
@@ -62,6 +81,10 @@ impl Floor {
             Floor::HeldWhenUnobservable => "held-when-unobservable",
             Floor::BandWideWhenUnobservable => "band-wide-when-unobservable",
             Floor::UninformedWhenUnobservable => "uninformed-when-unobservable",
+            Floor::StopConvergence => "stop-convergence",
+            Floor::BrakingVxMax => "braking-vx-max",
+            Floor::StopVyMax => "stop-vy-max",
+            Floor::LowerNotAboveMu => "lower-not-above-mu",
         }
     }
 
@@ -98,6 +121,12 @@ impl Floor {
                 "mu_informed true in at most {:.0} % of samples (straight driving)",
                 INFORMED_WHEN_UNOBSERVABLE * 100.0
             ),
+            Floor::StopConvergence => format!(
+                "|mu_hat - mu| <= {MU_TOLERANCE} within {STOP_CONVERGENCE_S} s of the brake onset and of a road change (ABS stop)"
+            ),
+            Floor::BrakingVxMax => format!("max vx error <= {BRAKING_VX_MAX_MPS} m/s (braking, traction)"),
+            Floor::StopVyMax => format!("max vy error <= {STOP_VY_MAX_MPS} m/s (straight stop)"),
+            Floor::LowerNotAboveMu => format!("mu_lower never above mu by more than {LOWER_ABOVE_MU}"),
         }
     }
 }
@@ -154,8 +183,22 @@ pub fn check(run: &Run) -> Vec<Check> {
             push(Floor::NearLimitBandWidth, width, NEAR_LIMIT_BAND_WIDTH);
         }
     }
+    if let Some(kind) = run.scenario.braking {
+        if kind == Braking::AbsStop {
+            push(
+                Floor::StopConvergence,
+                m.mu_convergence_per_road_s.unwrap_or(f64::INFINITY),
+                STOP_CONVERGENCE_S,
+            );
+        }
+        push(Floor::BrakingVxMax, m.max_error_vx, BRAKING_VX_MAX_MPS);
+        if kind != Braking::Launch {
+            push(Floor::StopVyMax, m.max_error_vy, STOP_VY_MAX_MPS);
+        }
+    }
     push(Floor::BandCoverage, m.band_coverage, COVERAGE);
     push(Floor::EstimateInBand, m.estimate_in_band, 1.0);
+    push(Floor::LowerNotAboveMu, m.lower_above_mu_max, LOWER_ABOVE_MU);
     push(Floor::RmseVx, m.rmse_vx, RMSE_VX);
     push(Floor::RmseVy, m.rmse_vy, RMSE_VY);
     checks

@@ -64,6 +64,12 @@ pub struct Metrics {
     pub lost_control_s: Option<f64>,
     /// Seconds from onset until |mu_hat - mu| <= 0.05 for good (None: never).
     pub mu_convergence_s: Option<f64>,
+    /// The same for every stretch of road: from the onset and from the start of each change
+    /// of the true mu after it until |mu_hat - mu| <= 0.05 up to the next change (or the
+    /// window's end), the slowest of them (None: some stretch never).
+    pub mu_convergence_per_road_s: Option<f64>,
+    /// Largest mu_lower - mu over the window: how far the band's floor stood above the truth.
+    pub lower_above_mu_max: f64,
     /// mu_hat - mu at the end of the window.
     pub final_mu_error: f64,
     pub max_mu_error_after_onset: f64,
@@ -125,6 +131,34 @@ fn rmse(errors: impl Iterator<Item = f64>) -> (f64, f64) {
     }
 }
 
+/// The slowest convergence over the stretches of road in `window` (`Metrics::
+/// mu_convergence_per_road_s`). A stretch starts at the window's first sample and at the
+/// first sample of each change of the true mu (a change is any sample-to-sample step).
+fn convergence_per_road(t: &[f64], mu: &[f64], mu_est: &[f64], window: &[usize]) -> Option<f64> {
+    let mut starts = vec![window[0]];
+    for pair in window.windows(2) {
+        let (k0, k) = (pair[0], pair[1]);
+        let changing = mu[k] != mu[k0];
+        let was_changing = k0 > 0 && mu[k0] != mu[k0 - 1];
+        if changing && !was_changing {
+            starts.push(k);
+        }
+    }
+    let end = *window.last()? + 1;
+    let mut slowest = 0.0f64;
+    for (i, &start) in starts.iter().enumerate() {
+        let stop = starts.get(i + 1).copied().unwrap_or(end);
+        // converged from the first sample after which every error of the stretch stays
+        // within the tolerance
+        let converged = (start..stop)
+            .rev()
+            .take_while(|&k| (mu_est[k] - mu[k]).abs() <= MU_TOLERANCE)
+            .last()?;
+        slowest = slowest.max(t[converged] - t[start]);
+    }
+    Some(slowest)
+}
+
 pub fn evaluate(recording: &Recording, scenario: &Scenario) -> Result<Metrics, String> {
     let r = &ROLES;
     let get = |name| recording.require(name);
@@ -173,6 +207,8 @@ pub fn evaluate(recording: &Recording, scenario: &Scenario) -> Result<Metrics, S
         }
         converged_from = Some(k);
     }
+
+    let mu_convergence_per_road_s = convergence_per_road(t, mu, mu_est, &window);
 
     let settled = (0..end).filter(|&k| t[k] >= VELOCITY_SETTLING_S);
     let (rmse_vx, max_error_vx) = rmse(settled.clone().map(|k| vx_est[k] - vx[k]));
@@ -227,6 +263,11 @@ pub fn evaluate(recording: &Recording, scenario: &Scenario) -> Result<Metrics, S
         valid_until_s: t[last],
         lost_control_s: lost.map(|k| t[k]),
         mu_convergence_s: converged_from.map(|k| t[k] - onset),
+        mu_convergence_per_road_s,
+        lower_above_mu_max: window
+            .iter()
+            .map(|&k| lower[k] - mu[k])
+            .fold(f64::NEG_INFINITY, f64::max),
         final_mu_error: mu_error(last),
         max_mu_error_after_onset: window.iter().map(|&k| mu_error(k).abs()).fold(0.0, f64::max),
         rmse_vx,
@@ -245,4 +286,31 @@ pub fn evaluate(recording: &Recording, scenario: &Scenario) -> Result<Metrics, S
             .map(|&k| (mu_est[k] - mu_est[window[0]]).abs())
             .fold(0.0, f64::max),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// mu 0.85 until 2 s, 0.3 from then on; the estimate is right 0.2 s after the onset at
+    /// 1 s and 0.4 s after the road change.
+    #[test]
+    fn each_stretch_of_road_counts_from_its_own_start() {
+        let t: Vec<f64> = (0..400).map(|k| k as f64 * 0.01).collect();
+        let mu: Vec<f64> = t.iter().map(|&t| if t < 2.0 { 0.85 } else { 0.3 }).collect();
+        let est: Vec<f64> = t
+            .iter()
+            .map(|&t| match t {
+                t if t < 1.2 => 0.5,
+                t if t < 2.4 => 0.85,
+                _ => 0.3,
+            })
+            .collect();
+        let window: Vec<usize> = (100..400).collect();
+        let slowest = convergence_per_road(&t, &mu, &est, &window).unwrap();
+        assert!((slowest - 0.4).abs() < 1e-9, "{slowest}");
+        // an estimate that never follows the change never converges
+        let stuck: Vec<f64> = t.iter().map(|&t| if t < 1.2 { 0.5 } else { 0.85 }).collect();
+        assert_eq!(convergence_per_road(&t, &mu, &stuck, &window), None);
+    }
 }

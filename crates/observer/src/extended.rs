@@ -186,7 +186,10 @@ fn learn_ax_offset(p: &Params, st: &mut State, innovation_mps: f64, weight: f64,
 }
 
 /// How long an error of the longitudinal mu measurement persists: the saturation hold's
-/// release time (a bound narrows no faster).
+/// release time. Its error is mostly the slip stiffness's, which lasts far longer: at 0.05 s
+/// mu settled within 0.05 in the cycling ABS stop after 0.46 s instead of 0.50 s, but in 4
+/// of 40 dispersed runs of 5.3 the wheels' biased nominal mu kept it from 0.05 of the truth
+/// for more than 1 s (`bench dispersion --cars 10 --seed 1`).
 const LONG_MU_CORRELATION_S: f64 = 0.1;
 /// Floor of that measurement's standard deviation (bounds that touch are not exact).
 const LONG_MU_MIN_STD: f64 = 0.005;
@@ -197,7 +200,8 @@ const LONG_MU_MIN_STD: f64 = 0.005;
 /// held and the present bounds': the hold keeps the band honest through a moment of false
 /// evidence, while the measurement's guard against one is its correlation time; a cycling
 /// ABS wheel's bounds are narrow past the peak and wide near it, and with the held width
-/// only its worst moments counted (mu within 0.05 0.60 s into the stop, now 0.50 s).
+/// only its worst moments counted (mu within 0.05 0.60 s into the stop, 0.50 s with the
+/// present width).
 pub(crate) fn long_mu_std(p: &Params, st: &State) -> Option<f64> {
     let long = &st.long_saturation;
     let width = (long.upper - long.lower).min(st.long_width_now);
@@ -630,8 +634,8 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     }
 
     // The wheels' slip and force (`band::longitudinal_bounds`) measure mu once they bound it
-    // from above: mu at the nominal slip stiffness, with the held 2-sigma bounds' half width
-    // as a 2-sigma error that does not average out within `LONG_MU_CORRELATION_S` (in a
+    // from above: mu at the nominal slip stiffness, with the 2-sigma bounds' half width
+    // (`long_mu_std`) as a 2-sigma error that does not average out within `LONG_MU_CORRELATION_S` (in a
     // straight stop nothing else measures mu; in a turn it joins the axles' residuals).
     if let Some(sigma) = long_mu_std(p, st).filter(|_| considered.is_some() && !low_speed) {
         let innovation = st.long_mu_nominal - x[2];

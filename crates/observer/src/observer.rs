@@ -39,6 +39,11 @@ pub const ACCEL_FAST_TAU_S: f64 = 0.02;
 /// The fast |a| below the slow one by this fraction: the acceleration is dropping faster
 /// than the force filters follow, and `mu_informed` is withdrawn (`hold_saturation_bounds`).
 pub const ACCEL_DROP_FRACTION: f64 = 0.1;
+/// The present |a| below the slow one by this fraction: the same, seen a few milliseconds
+/// earlier (the bench's road change takes 50 ms, and 0.1 of |a| is 10 ms of it). Above the
+/// 3 % peak noise of the paper's 5.5; a noise spike that crosses it only lowers the band's
+/// lower end for that sample.
+pub const ACCEL_PRESENT_DROP_FRACTION: f64 = 0.05;
 
 /// How fast a held saturation bound may narrow (`Observer::hold_saturation_bounds`): a few
 /// times the tires' relaxation lag (0.25 m at 20 m/s is 12 ms). Measured against 0.3 s on
@@ -165,7 +170,10 @@ impl StepSize {
 /// sub-steps (the inputs are held), which keeps trigonometry out of the inner loop.
 /// One set of saturation bounds (lower, upper, informed upper) through the fast-attack,
 /// slow-release hold of `Observer::hold_saturation_bounds`; `settling` withdraws the
-/// informed bound.
+/// informed bound and the lower one: both rest on the filtered forces, which after a road
+/// change still hold the old road's for a moment (the lower bound stood up to 0.38 above
+/// the new mu for 0.1 s after the drop of `abs-mu-drop`), while the physical bound on |a|
+/// follows it through the fast filter.
 fn hold(
     h: &mut SaturationHeld,
     (lower, upper, informed_upper): (f64, f64, f64),
@@ -181,7 +189,7 @@ fn hold(
     } else {
         widen_up(h.informed_upper, informed_upper)
     };
-    h.lower = widen_down(h.lower, lower);
+    h.lower = if settling { 0.0 } else { widen_down(h.lower, lower) };
 }
 
 /// Crate-internal: `Observer::step` builds it.
@@ -549,10 +557,21 @@ impl Observer {
             // act on, where the band is the 2-sigma statement.
             // the axles' and the wheels' bounds bound the one mu
             let (lateral, long) = (&st.saturation, &st.long_saturation);
-            let held_lower = lateral.lower.max(long.lower);
+            // |a| falling below its slow filter (a road change, a slide): the filtered
+            // forces behind the held lower bounds and the filtered |a| still hold the old
+            // road's, and until they show the new one only the present |a| bounds mu from
+            // below (the filters' lag put the lower end up to 0.38 above the new mu of
+            // `abs-mu-drop` for 0.1 s)
+            let accel_now = friction_accel_mps2(p, inp, st.vx_mps);
+            let falling = st.accel_falling() || accel_now < (1.0 - ACCEL_PRESENT_DROP_FRACTION) * st.accel_filter.y;
+            let (held_lower, floor_mps2) = if falling {
+                (0.0, accel_bound.min(accel_now))
+            } else {
+                (lateral.lower.max(long.lower), accel_bound)
+            };
             let held_upper = lateral.upper.min(long.upper);
             informed = moving && lateral.informed_upper.min(long.informed_upper) < p.mu_max;
-            let physical = (accel_bound / p.g_mps2).clamp(p.mu_min, p.mu_max);
+            let physical = (floor_mps2 / p.g_mps2).clamp(p.mu_min, p.mu_max);
             // clamped: a restored FMU state is finite, not necessarily in range
             mu_lower = mu_lower.min(held_lower.max(physical));
             mu_upper = mu_upper.max(held_upper.min(p.mu_max));

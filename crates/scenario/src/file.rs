@@ -21,6 +21,20 @@ pub struct PaperFigure {
     pub result: String,
 }
 
+/// What a braking or traction scenario is, for the floors of the braking issue (13):
+/// where no wheel rolls freely, vx must hold; in a straight stop, vy too; under ABS on a
+/// uniform road, mu must be found quickly after the brake onset and after a road change.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum Braking {
+    /// A straight stop under ABS on a road that is the same on both sides.
+    AbsStop,
+    /// A straight ABS stop with a different friction left and right.
+    SplitMuStop,
+    /// Driven wheels spinning under traction control.
+    Launch,
+}
+
 #[derive(Clone, Debug)]
 pub struct Scenario {
     pub id: String,
@@ -37,6 +51,8 @@ pub struct Scenario {
     pub near_limit: bool,
     /// mu is not observable here (straight driving): the observer must hold it.
     pub unobservable: bool,
+    /// A braking or traction scenario (`braking = "abs-stop"`, `"split-mu-stop"`, `"launch"`).
+    pub braking: Option<Braking>,
     pub paper: Option<PaperFigure>,
     pub inputs: BTreeMap<String, Signal>,
     /// (component, variable, value) in SI units.
@@ -55,6 +71,7 @@ struct File {
     near_limit: bool,
     #[serde(default)]
     unobservable: bool,
+    braking: Option<Braking>,
     paper: Option<PaperFigure>,
     inputs: BTreeMap<Spanned<String>, InputSpec>,
     #[serde(default)]
@@ -287,6 +304,7 @@ impl Scenario {
             onset_s: raw.onset.into_inner(),
             near_limit: raw.near_limit,
             unobservable: raw.unobservable,
+            braking: raw.braking,
             paper: raw.paper,
             inputs,
             parameters,
@@ -446,6 +464,17 @@ value = 72
         let no_component = GOOD.replace("\"Observer.mu_init\"", "\"mu_init\"");
         let e = parse(&no_component).unwrap_err();
         assert!(e.contains("line 18") && e.contains("mu_init"), "{e}");
+
+        let unknown_kind = GOOD.replace("onset = 1.0", "onset = 1.0\nbraking = \"emergency\"");
+        let e = parse(&unknown_kind).unwrap_err();
+        assert!(e.contains("braking") && e.contains("abs-stop"), "{e}");
+    }
+
+    #[test]
+    fn a_braking_scenario_says_what_kind_it_is() {
+        assert_eq!(parse(GOOD).unwrap().braking, None);
+        let stop = GOOD.replace("onset = 1.0", "onset = 1.0\nbraking = \"split-mu-stop\"");
+        assert_eq!(parse(&stop).unwrap().braking, Some(Braking::SplitMuStop));
     }
 
     #[test]
