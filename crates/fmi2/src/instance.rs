@@ -367,6 +367,9 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// The variable of `vr`. Every get and set of a step passes here, so the error text is
+    /// built apart (`no_variable`), only when there is one.
+    #[inline]
     fn lookup(&self, base_type: BaseType, vr: u32) -> CallResult<&'static Variable> {
         let index = &self.vr_index[base_slot(base_type)];
         let found = if index.is_empty() {
@@ -377,54 +380,66 @@ impl<M: Model> Instance<M> {
                 .get(vr as usize)
                 .and_then(|&position| variables.get(position as usize))
         };
-        found.ok_or_else(|| format!("no {} variable has value reference {vr}", base_type.name()))
+        match found {
+            Some(v) => Ok(v),
+            None => Err(no_variable(base_type, vr)),
+        }
     }
 
     /// Index into the value store of `vr`, for reading.
+    #[inline]
     pub fn get_index(&self, base_type: BaseType, vr: u32) -> CallResult<usize> {
         self.lookup(base_type, vr).map(|v| v.index)
     }
 
-    /// Index into the value store of `vr`, if the standard lets it be set now.
-    fn settable(&self, base_type: BaseType, vr: u32) -> CallResult<&'static Variable> {
-        let v = self.lookup(base_type, vr)?;
-        let ok = match (v.causality, v.variability) {
+    /// Whether the standard lets `v` be set now.
+    #[inline]
+    fn may_set(&self, v: &Variable) -> bool {
+        match (v.causality, v.variability) {
             (Causality::Input, _) => true,
             (Causality::Parameter, Variability::Tunable) => true,
             (Causality::Parameter, Variability::Fixed) => {
                 matches!(self.machine, S::Instantiated | S::InitializationMode)
             }
             _ => false,
-        };
-        if ok {
-            Ok(v)
-        } else if v.causality == Causality::Parameter {
-            Err(format!(
-                "{} is a fixed parameter and cannot be set after initialization (state {})",
-                v.name,
-                self.machine.name()
-            ))
-        } else {
-            Err(format!(
-                "{} has causality {} and cannot be set",
-                v.name,
-                v.causality.name()
-            ))
         }
     }
 
-    /// Checks every pair before it writes any, so a rejected call changes nothing.
+    #[cold]
+    #[inline(never)]
+    fn not_settable(&self, v: &Variable) -> String {
+        if v.causality == Causality::Parameter {
+            format!(
+                "{} is a fixed parameter and cannot be set after initialization (state {})",
+                v.name,
+                self.machine.name()
+            )
+        } else {
+            format!("{} has causality {} and cannot be set", v.name, v.causality.name())
+        }
+    }
+
+    /// Checks every pair before it writes any, so a rejected call changes nothing. `valid`
+    /// says whether a value may be stored, `invalid` why not (built only for a rejected one).
+    #[inline]
     fn set<T>(
         &mut self,
         base_type: BaseType,
         vrs: &[u32],
         values: &[T],
-        check: impl Fn(&Variable, &T) -> CallResult,
+        valid: impl Fn(&Variable, &T) -> bool,
+        invalid: impl Fn(&Variable, &T) -> String,
         store: impl Fn(&mut Values, usize, &T),
     ) -> CallResult {
         self.require(allowed::SET)?;
         for (&vr, x) in vrs.iter().zip(values) {
-            check(self.settable(base_type, vr)?, x)?;
+            let v = self.lookup(base_type, vr)?;
+            if !self.may_set(v) {
+                return Err(self.not_settable(v));
+            }
+            if !valid(v, x) {
+                return Err(invalid(v, x));
+            }
         }
         for (&vr, x) in vrs.iter().zip(values) {
             let index = self.get_index(base_type, vr)?;
@@ -435,21 +450,24 @@ impl<M: Model> Instance<M> {
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
         let lenient = M::accepts_invalid_inputs(&self.values);
-        let check = |v: &Variable, &x: &f64| {
-            if lenient && v.causality == Causality::Input {
-                Ok(())
-            } else if !x.is_finite() {
-                Err(format!("{} = {x}: the value is not finite", v.name))
+        let valid =
+            |v: &Variable, &x: &f64| (lenient && v.causality == Causality::Input) || (x.is_finite() && in_range(v, x));
+        let invalid = |v: &Variable, &x: &f64| {
+            if x.is_finite() {
+                out_of_range(v, x)
             } else {
-                check_range(v, x)
+                format!("{} = {x}: the value is not finite", v.name)
             }
         };
-        self.set(BaseType::Real, vrs, values, check, |s, i, &x| s.real[i] = x)
+        self.set(BaseType::Real, vrs, values, valid, invalid, |s, i, &x| s.real[i] = x)
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
-        let check = |v: &Variable, &x: &i32| check_range(v, f64::from(x));
-        self.set(BaseType::Integer, vrs, values, check, |s, i, &x| s.integer[i] = x)
+        let valid = |v: &Variable, &x: &i32| in_range(v, f64::from(x));
+        let invalid = |v: &Variable, &x: &i32| out_of_range(v, f64::from(x));
+        self.set(BaseType::Integer, vrs, values, valid, invalid, |s, i, &x| {
+            s.integer[i] = x
+        })
     }
 
     /// Takes C `fmi2Boolean`s (any non-zero int is true) to need no conversion buffer.
@@ -458,7 +476,8 @@ impl<M: Model> Instance<M> {
             BaseType::Boolean,
             vrs,
             values,
-            |_, _| Ok(()),
+            |_, _| true,
+            |_, _| String::new(),
             |s, i, &x| s.boolean[i] = x != 0,
         )
     }
@@ -468,7 +487,8 @@ impl<M: Model> Instance<M> {
             BaseType::String,
             vrs,
             values,
-            |_, _| Ok(()),
+            |_, _| true,
+            |_, _| String::new(),
             |s, i, x| s.string[i] = x.clone(),
         )
     }
@@ -534,9 +554,18 @@ impl<M: Model> Instance<M> {
 /// allow to be non-finite) that is not finite.
 fn first_non_finite_produced<M: Model>(values: &Values) -> Option<usize> {
     // Fast path for every step: one branch-free pass over all Reals (x * 0 is 0 for a
-    // finite x, NaN otherwise; the sum vectorizes). Only if something is not finite are
-    // the variables walked to find a computed one.
-    let probe: f64 = values.real.iter().map(|&x| x * 0.0).sum();
+    // finite x, NaN otherwise), in four lanes so that it vectorizes (a single f64 sum may
+    // not be reordered). Only if something is not finite are the variables walked to find
+    // a computed one.
+    let mut lanes = [0.0f64; 4];
+    let chunks = values.real.chunks_exact(4);
+    let rest: f64 = chunks.remainder().iter().map(|&x| x * 0.0).sum();
+    for chunk in chunks {
+        for (lane, &x) in lanes.iter_mut().zip(chunk) {
+            *lane += x * 0.0;
+        }
+    }
+    let probe = lanes.iter().sum::<f64>() + rest;
     if probe == 0.0 {
         return None;
     }
@@ -558,13 +587,31 @@ fn real_name<M: Model>(index: usize) -> &'static str {
 }
 
 pub(crate) fn check_range(v: &Variable, x: f64) -> CallResult {
-    if v.min.is_some_and(|min| x < min) || v.max.is_some_and(|max| x > max) {
-        return Err(format!(
-            "{} = {x} is outside its range [{}, {}] in modelDescription.xml",
-            v.name,
-            v.min.map_or("-inf".into(), |m| m.to_string()),
-            v.max.map_or("inf".into(), |m| m.to_string())
-        ));
+    if in_range(v, x) {
+        Ok(())
+    } else {
+        Err(out_of_range(v, x))
     }
-    Ok(())
+}
+
+#[inline]
+fn in_range(v: &Variable, x: f64) -> bool {
+    !(v.min.is_some_and(|min| x < min) || v.max.is_some_and(|max| x > max))
+}
+
+#[cold]
+#[inline(never)]
+fn out_of_range(v: &Variable, x: f64) -> String {
+    format!(
+        "{} = {x} is outside its range [{}, {}] in modelDescription.xml",
+        v.name,
+        v.min.map_or("-inf".into(), |m| m.to_string()),
+        v.max.map_or("inf".into(), |m| m.to_string())
+    )
+}
+
+#[cold]
+#[inline(never)]
+fn no_variable(base_type: BaseType, vr: u32) -> String {
+    format!("no {} variable has value reference {vr}", base_type.name())
 }

@@ -21,7 +21,7 @@
 //! the saturation bounds (`saturation_bounds` below, `saturation.rs`), which do not rest on
 //! the linearization (docs/design/honest-band.md).
 
-use crate::kinematics::Geometry;
+use crate::kinematics::{Geometry, magnitude};
 use crate::lateral::{LateralModel, to_axles};
 use crate::params::{ObserverMode, Params};
 use crate::saturation::{AxleEvidence, SaturationTable, axle_bounds, nominal_mu};
@@ -124,8 +124,15 @@ pub struct Evidence {
 /// mass error (the measured force scales with m), the tire model's own error
 /// (`band_model_error_rel`), the load a CG error moves onto or off the axle, the share
 /// of the axle force an Iz error moves between the axles (Iz r' / L), the linear force a
-/// vy error moves (each tire's Cy vy/vx), and the force floor.
-pub fn saturation_bounds(p: &Params, geo: &Geometry, table: &SaturationTable, e: &Evidence, sigmas: f64) -> (f64, f64) {
+/// vy error moves (each tire's Cy vy/vx), and the force floor. One pair of bounds per entry
+/// of `sigmas` (the band's and the informed gate's), from one evaluation of the evidence.
+pub fn saturation_bounds<const K: usize>(
+    p: &Params,
+    geo: &Geometry,
+    table: &SaturationTable,
+    e: &Evidence,
+    sigmas: [f64; K],
+) -> [(f64, f64); K] {
     let u = &p.uncertainty;
     let y = to_axles(geo, e.measured.0, e.measured.1);
     let lin = to_axles(geo, e.linear.0, e.linear.1);
@@ -148,18 +155,21 @@ pub fn saturation_bounds(p: &Params, geo: &Geometry, table: &SaturationTable, e:
             + rel(yaw_share_n, y_n.abs()).min(1.0).powi(2)
             + rel(floor_n, lin_n.abs()).min(1.0).powi(2)
             + rel(vy_tilt_n[a], lin_n.abs()).min(1.0).powi(2);
-        let evidence = AxleEvidence {
+        AxleEvidence {
             y_meas_n: y_n,
             linear_n: lin_n,
             fz_n,
             fx_abs_n,
             factor_std: var.sqrt(),
-        };
-        axle_bounds(table, &evidence, sigmas)
+        }
     };
-    let (lo_f, up_f) = axle(0, y.0, lin.0, u.cy_front_rel);
-    let (lo_r, up_r) = axle(1, y.1, lin.1, u.cy_rear_rel);
-    (lo_f.max(lo_r), up_f.min(up_r))
+    let front = axle(0, y.0, lin.0, u.cy_front_rel);
+    let rear = axle(1, y.1, lin.1, u.cy_rear_rel);
+    sigmas.map(|k| {
+        let (lo_f, up_f) = axle_bounds(table, &front, k);
+        let (lo_r, up_r) = axle_bounds(table, &rear, k);
+        (lo_f.max(lo_r), up_f.min(up_r))
+    })
 }
 
 /// The smallest slip the wheels resolve (1 sigma): a wheel's effective rolling radius
@@ -202,7 +212,7 @@ fn wheel_evidence(p: &Params, geo: &Geometry, e: &LongitudinalEvidence, i: usize
     // the slip a vx error fakes, and the slip resolution, against this wheel's slip
     // lin / (C_kappa Fz)
     let slip = lin.abs() / (p.slip_stiffness_per_load * fz);
-    let fake_slip = (e.vx_std_mps / e.vx_mps.max(p.vx_min_mps)).hypot(SLIP_RESOLUTION);
+    let fake_slip = magnitude(e.vx_std_mps / e.vx_mps.max(p.vx_min_mps), SLIP_RESOLUTION);
     let rel = |part: f64, of: f64| if of > 0.0 { (part / of).min(1.0) } else { 1.0 };
     let var = u.slip_stiffness_rel * u.slip_stiffness_rel
         + p.band_model_error_rel * p.band_model_error_rel
@@ -220,44 +230,47 @@ fn wheel_evidence(p: &Params, geo: &Geometry, e: &LongitudinalEvidence, i: usize
     Some((evidence, load_std))
 }
 
-/// (lower, upper) on mu from the wheels' longitudinal slip and force (`saturation.rs`, with
-/// the longitudinal curve): for a wheel as for an axle, rho = Fx / (C_kappa Fz kappa) =
-/// g(q) / q with q = C_kappa kappa / mu (`wheel_evidence` for the errors). Every wheel
-/// bounds the one mu: the bounds intersect.
-pub fn longitudinal_bounds(
-    p: &Params,
-    geo: &Geometry,
-    table: &SaturationTable,
-    e: &LongitudinalEvidence,
-    sigmas: f64,
-) -> (f64, f64) {
-    let (mut lower, mut upper) = (0.0f64, f64::INFINITY);
-    for i in 0..4 {
-        if let Some((evidence, load_std)) = wheel_evidence(p, geo, e, i) {
-            let (lo, up) = axle_bounds(table, &evidence, sigmas);
-            lower = lower.max(lo / (1.0 + sigmas * load_std));
-            upper = upper.min(up / (1.0 - sigmas * load_std).max(0.05));
-        }
-    }
-    (lower, upper)
+/// What the wheels' longitudinal slip and force say about mu (`longitudinal_bounds`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WheelBounds<const K: usize> {
+    /// (lower, upper) per entry of the `sigmas` asked for
+    pub bounds: [(f64, f64); K],
+    /// mu at the nominal slip stiffness and loads: the load-weighted mean over the wheels
+    /// whose slip says something (`saturation::nominal_mu`); None where none does
+    pub nominal_mu: Option<f64>,
 }
 
-/// mu at the nominal slip stiffness and loads: the load-weighted mean over the wheels whose
-/// slip says something (`saturation::nominal_mu`); None where none does.
-pub fn longitudinal_nominal_mu(
+/// (lower, upper) on mu from the wheels' longitudinal slip and force (`saturation.rs`, with
+/// the longitudinal curve), one pair per entry of `sigmas`: for a wheel as for an axle,
+/// rho = Fx / (C_kappa Fz kappa) = g(q) / q with q = C_kappa kappa / mu (`wheel_evidence`
+/// for the errors). Every wheel bounds the one mu: the bounds intersect.
+pub fn longitudinal_bounds<const K: usize>(
     p: &Params,
     geo: &Geometry,
     table: &SaturationTable,
     e: &LongitudinalEvidence,
-) -> Option<f64> {
+    sigmas: [f64; K],
+) -> WheelBounds<K> {
+    let mut bounds = [(0.0f64, f64::INFINITY); K];
     let (mut sum, mut weight) = (0.0, 0.0);
     for i in 0..4 {
-        if let Some(mu) = wheel_evidence(p, geo, e, i).and_then(|(evidence, _)| nominal_mu(table, &evidence)) {
+        let Some((evidence, load_std)) = wheel_evidence(p, geo, e, i) else {
+            continue;
+        };
+        for (k, (lower, upper)) in sigmas.iter().zip(&mut bounds) {
+            let (lo, up) = axle_bounds(table, &evidence, *k);
+            *lower = lower.max(lo / (1.0 + k * load_std));
+            *upper = upper.min(up / (1.0 - k * load_std).max(0.05));
+        }
+        if let Some(mu) = nominal_mu(table, &evidence) {
             sum += mu * e.fz_n[i];
             weight += e.fz_n[i];
         }
     }
-    (weight > 0.0).then(|| sum / weight)
+    WheelBounds {
+        bounds,
+        nominal_mu: (weight > 0.0).then(|| sum / weight),
+    }
 }
 
 #[cfg(test)]
@@ -298,19 +311,23 @@ mod tests {
         for mu in [0.3, 0.85, 1.0] {
             for c in [0.7, 1.0, 1.3] {
                 let kappa = -1.1 * 0.128 * mu / c;
-                let (lo, up) = longitudinal_bounds(&p, &geo, &table, &braked(&p, mu, kappa, c, 0.05), BAND_SIGMAS);
+                let [(lo, up)] =
+                    longitudinal_bounds(&p, &geo, &table, &braked(&p, mu, kappa, c, 0.05), [BAND_SIGMAS]).bounds;
                 assert!(lo <= mu && mu <= up, "mu {mu} c {c}: [{lo}, {up}]");
                 assert!(c > 1.0 || up < 2.0 * mu, "mu {mu} c {c}: [{lo}, {up}]");
             }
             let kappa = -1.1 * 0.128 * mu;
-            let nominal = longitudinal_nominal_mu(&p, &geo, &table, &braked(&p, mu, kappa, 1.0, 0.05)).unwrap();
+            let nominal = longitudinal_bounds(&p, &geo, &table, &braked(&p, mu, kappa, 1.0, 0.05), [BAND_SIGMAS])
+                .nominal_mu
+                .unwrap();
             assert!((nominal - mu).abs() < 0.01 * mu, "{nominal} vs {mu}");
         }
         // gentle braking (slip 1 %, linear): a lower bound only
-        let (lo, up) = longitudinal_bounds(&p, &geo, &table, &braked(&p, 0.85, -0.01, 1.0, 0.05), BAND_SIGMAS);
+        let [(lo, up)] =
+            longitudinal_bounds(&p, &geo, &table, &braked(&p, 0.85, -0.01, 1.0, 0.05), [BAND_SIGMAS]).bounds;
         assert!(up.is_infinite() && lo < 0.85, "[{lo}, {up}]");
         // the same ABS slip with vx known only to 2 m/s: it could be fake, no upper bound
-        let (_, up) = longitudinal_bounds(&p, &geo, &table, &braked(&p, 0.3, -0.042, 1.0, 2.0), BAND_SIGMAS);
+        let [(_, up)] = longitudinal_bounds(&p, &geo, &table, &braked(&p, 0.3, -0.042, 1.0, 2.0), [BAND_SIGMAS]).bounds;
         assert!(up.is_infinite(), "{up}");
     }
 }

@@ -3,6 +3,15 @@
 use crate::params::Params;
 use crate::stiffness::CorneringStiffness;
 
+/// The length of the vector (a, b). `f64::hypot` guards against overflow and underflow of
+/// the squares with a scaled algorithm that costs about 75 instructions a call in glibc, and
+/// the observer calls it about 26 times a step (forces of 10^4 N, accelerations of 10 m/s^2
+/// and slips below 1, whose squares are far from both ends of f64): the plain form costs 5.
+#[inline]
+pub fn magnitude(a: f64, b: f64) -> f64 {
+    (a * a + b * b).sqrt()
+}
+
 /// Wheel positions in the body frame (x forward, y left), fl, fr, rl, rr.
 #[derive(Clone, Copy, Debug)]
 pub struct Geometry {

@@ -1,15 +1,14 @@
 //! The observer: validated inputs, fixed internal sub-steps, seeding and outputs.
 
 use crate::band::{
-    BAND_SIGMAS, INFORMED_SIGMAS, band, identifiability_variance, longitudinal_bounds, longitudinal_nominal_mu,
-    saturation_bounds,
+    BAND_SIGMAS, INFORMED_SIGMAS, WheelBounds, band, identifiability_variance, longitudinal_bounds, saturation_bounds,
 };
 use crate::extended;
 use crate::filters::{FirstOrderLowPass, SecondOrderCoeffs, SecondOrderLowPass, first_order_gain};
 use crate::force_observer::WheelObserverState;
 use crate::gauss_newton;
 use crate::inputs::{InputError, Inputs, StepError};
-use crate::kinematics::{Geometry, Steering};
+use crate::kinematics::{Geometry, Steering, magnitude};
 use crate::lateral::{combined_slip_error_n, evaluate_scaled, excitation};
 use crate::loads::{load_shift_per_cg_npm, normal_loads_n};
 use crate::paper;
@@ -135,7 +134,7 @@ const AIR_DENSITY_KGPM3: f64 = 1.2;
 /// accelerometer measures specific force, so a road grade does not enter it.
 fn friction_accel_mps2(p: &Params, inp: &Inputs, vx_mps: f64) -> f64 {
     let drag_mps2 = 0.5 * AIR_DENSITY_KGPM3 * p.drag_area_m2 * vx_mps * vx_mps.abs() / p.m_kg;
-    let tires = (inp.ax_mps2 + drag_mps2).hypot(inp.ay_mps2);
+    let tires = magnitude(inp.ax_mps2 + drag_mps2, inp.ay_mps2);
     (tires - p.rolling_resistance * p.g_mps2).max(0.0)
 }
 
@@ -423,25 +422,27 @@ impl Observer {
     fn hold_saturation_bounds(&mut self, fz_n: &[f64; 4], dt_s: f64) {
         let p = &self.params;
         let st = &self.state;
-        let moving = st.vx_mps >= p.vx_min_mps;
+        let sigmas = [BAND_SIGMAS, INFORMED_SIGMAS];
         // nothing bounds mu at a standstill; mu_max stands for unbounded
-        let bounded = |of: &dyn Fn(f64) -> (f64, f64), sigmas: f64| {
-            let (lower, upper) = if moving { of(sigmas) } else { (0.0, f64::INFINITY) };
-            (lower.min(p.mu_max), upper.min(p.mu_max))
-        };
-        let evidence = extended::saturation_evidence(p, st, fz_n);
-        let axles = |sigmas| saturation_bounds(p, &self.geo, &self.table, &evidence, sigmas);
-        let (lower, upper) = bounded(&axles, BAND_SIGMAS);
-        let (_, informed_upper) = bounded(&axles, INFORMED_SIGMAS);
-        let long_evidence = extended::longitudinal_evidence(&self.geo, st, fz_n, evidence.measured);
-        let wheels = |sigmas| longitudinal_bounds(p, &self.geo, &self.long_table, &long_evidence, sigmas);
-        let (long_lower, long_upper) = bounded(&wheels, BAND_SIGMAS);
-        let (_, long_informed_upper) = bounded(&wheels, INFORMED_SIGMAS);
-        let long_nominal = if moving {
-            longitudinal_nominal_mu(p, &self.geo, &self.long_table, &long_evidence)
+        let (axles, wheels) = if st.vx_mps >= p.vx_min_mps {
+            let evidence = extended::saturation_evidence(p, st, fz_n);
+            let long_evidence = extended::longitudinal_evidence(&self.geo, st, fz_n, evidence.measured);
+            (
+                saturation_bounds(p, &self.geo, &self.table, &evidence, sigmas),
+                longitudinal_bounds(p, &self.geo, &self.long_table, &long_evidence, sigmas),
+            )
         } else {
-            None
+            let open = [(0.0, f64::INFINITY); 2];
+            let none = WheelBounds {
+                bounds: open,
+                nominal_mu: None,
+            };
+            (open, none)
         };
+        let clamp = |(lower, upper): (f64, f64)| (lower.min(p.mu_max), upper.min(p.mu_max));
+        let [(lower, upper), (_, informed_upper)] = axles.map(clamp);
+        let [(long_lower, long_upper), (_, long_informed_upper)] = wheels.bounds.map(clamp);
+        let long_nominal = wheels.nominal_mu;
         let gain = first_order_gain(SATURATION_RELEASE_TAU_S, dt_s);
         // |a| falling faster than the slow filter follows means the forces are changing (a
         // road change, a slide): until the filtered forces show it, nothing is pinned down

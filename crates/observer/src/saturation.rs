@@ -25,6 +25,7 @@
 //! which would read as saturation); the filtered measurement is compared with an equally
 //! filtered L (equal lags, as in `extended.rs`).
 
+use crate::kinematics::magnitude;
 use crate::tire::TireCurve;
 
 /// Entries of the inverse table, uniform in s = sqrt(1 - t) for t = g(q)/q in [0, 1]: near
@@ -146,7 +147,7 @@ pub fn axle_bounds(table: &SaturationTable, e: &AxleEvidence, sigmas: f64) -> (f
     let c_soft = 1.0 - sigmas * e.factor_std;
     let c_stiff = 1.0 + sigmas * e.factor_std;
     let y_abs = e.y_meas_n.abs();
-    let y_total = y_abs.hypot(e.fx_abs_n);
+    let y_total = magnitude(y_abs, e.fx_abs_n);
     // mu = Y / (Fz g) for each plausible c; before the peak the softest c gives the least
     // g (the largest mu) and the stiffest the largest, past it the order turns, and a range
     // of c spanning the peak reaches g = 1 (the smallest mu)
