@@ -62,7 +62,7 @@ impl Steering {
         let mut s = Steering::default();
         for i in 0..4 {
             let d = delta_rad[i].clamp(-STEER_LIMIT_RAD, STEER_LIMIT_RAD);
-            let (sn, cs) = d.sin_cos();
+            let (sn, cs) = elementary::sin_cos(d);
             s.sin[i] = sn;
             s.cos[i] = cs;
             s.tan[i] = sn / cs;

@@ -38,10 +38,10 @@ impl TireCurve {
             TireCurve::MagicFormula { shape_c, curvature_e } => {
                 let x = q / shape_c;
                 let inv_1px2 = 1.0 / (1.0 + x * x);
-                let u = x - curvature_e * (x - x.atan());
+                let u = x - curvature_e * (x - elementary::atan(x));
                 let du_dq = (1.0 - curvature_e + curvature_e * inv_1px2) / shape_c;
-                let phi = shape_c * u.atan();
-                let (sin_phi, cos_phi) = phi.sin_cos();
+                let phi = shape_c * elementary::atan(u);
+                let (sin_phi, cos_phi) = elementary::sin_cos(phi);
                 let dg = cos_phi * shape_c / (1.0 + u * u) * du_dq;
                 (sin_phi, dg, cos_phi * phi - q * dg)
             }

@@ -132,8 +132,8 @@ impl TireParams {
 pub fn magic_formula(c: f64, e: f64, x: f64) -> f64 {
     // E = 0 (the default longitudinal curve) needs no inner atan: the same value, one
     // libm call fewer per tire and right-hand side.
-    let y = if e == 0.0 { x } else { x - e * (x - x.atan()) };
-    (c * y.atan()).sin()
+    let y = if e == 0.0 { x } else { x - e * (x - elementary::atan(x)) };
+    elementary::sin(c * elementary::atan(y))
 }
 
 /// `magic_formula(x) / x` for `x >= 0`, continued by its limit C at 0, so that the

@@ -463,7 +463,7 @@ impl Plant {
             };
             let tau = p.low_speed_damping_s * fade;
             aux.kappa[i] = (k + tau * dk).clamp(-KAPPA_LIMIT, KAPPA_LIMIT);
-            aux.alpha_rad[i] = (t + tau * dt).clamp(-TAN_ALPHA_LIMIT, TAN_ALPHA_LIMIT).atan();
+            aux.alpha_rad[i] = elementary::atan((t + tau * dt).clamp(-TAN_ALPHA_LIMIT, TAN_ALPHA_LIMIT));
         }
 
         // Aerodynamic drag against the body velocity, at the CG.
