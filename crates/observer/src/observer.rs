@@ -165,8 +165,6 @@ impl StepSize {
     }
 }
 
-/// Everything that depends on the inputs only: computed once per `step` and shared by its
-/// sub-steps (the inputs are held), which keeps trigonometry out of the inner loop.
 /// One set of saturation bounds (lower, upper, informed upper) through the fast-attack,
 /// slow-release hold of `Observer::hold_saturation_bounds`; `settling` withdraws the
 /// informed bound and the lower one: both rest on the filtered forces, which after a road
@@ -191,6 +189,8 @@ fn hold(
     h.lower = if settling { 0.0 } else { widen_down(h.lower, lower) };
 }
 
+/// Everything that depends on the inputs only: computed once per `step` and shared by its
+/// sub-steps (the inputs are held), which keeps trigonometry out of the inner loop.
 /// Crate-internal: `Observer::step` builds it.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Held {
