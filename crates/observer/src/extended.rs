@@ -635,8 +635,9 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
 
     // The wheels' slip and force (`band::longitudinal_bounds`) measure mu once they bound it
     // from above: mu at the nominal slip stiffness, with the 2-sigma bounds' half width
-    // (`long_mu_std`) as a 2-sigma error that does not average out within `LONG_MU_CORRELATION_S` (in a
-    // straight stop nothing else measures mu; in a turn it joins the axles' residuals).
+    // (`long_mu_std`) as a 2-sigma error that does not average out within
+    // `LONG_MU_CORRELATION_S` (in a straight stop nothing else measures mu; in a turn it
+    // joins the axles' residuals).
     if let Some(sigma) = long_mu_std(p, st).filter(|_| considered.is_some() && !low_speed) {
         let innovation = st.long_mu_nominal - x[2];
         update(
