@@ -3,8 +3,9 @@
 //! The Magic Formula costs two arctangents and a sine per tire and force, and the plant
 //! evaluates it 32 times per 1 ms step (four tires, two directions, four Runge-Kutta
 //! stages): glibc's `atan` and `sin` took 7.3k of the plant's 19k instructions per step
-//! (callgrind), much of it for saving and restoring the rounding mode. These are the
-//! Cephes library's double-precision forms (S. L. Moshier, *Methods and Programs for
+//! (callgrind), 1.2k of it for saving and restoring the rounding mode; the Magic Formula
+//! with these costs 5.4k (`docs/performance.md`). These are the Cephes library's
+//! double-precision forms (S. L. Moshier, *Methods and Programs for
 //! Mathematical Functions*, 1989; `atan.c`, `sin.c`): the same range reductions and
 //! rational and polynomial approximations, without that bookkeeping. The tests hold them
 //! within 2 ulp of the standard library's over the whole range the models use and beyond.
