@@ -564,8 +564,7 @@ impl Observer {
             // below (the filters' lag put the lower end up to 0.38 above the new mu of
             // `abs-mu-drop` for 0.1 s)
             let accel_now = friction_accel_mps2(p, inp, st.vx_mps);
-            let falling = st.accel_falling() || accel_now < (1.0 - ACCEL_PRESENT_DROP_FRACTION) * st.accel_filter.y;
-            let (held_lower, floor_mps2) = if falling {
+            let (held_lower, floor_mps2) = if st.accel_falling_at(accel_now) {
                 (0.0, accel_bound.min(accel_now))
             } else {
                 (lateral.lower.max(long.lower), accel_bound)

@@ -77,7 +77,7 @@ pub struct State {
     /// the longitudinal saturation bounds as held between steps
     pub(crate) long_saturation: SaturationHeld,
     /// mu at the nominal slip stiffness from the wheels' slip and force, of the last step
-    /// (0: the wheels say nothing; `band::longitudinal_nominal_mu`)
+    /// (0: the wheels say nothing; `band::WheelBounds::nominal_mu`)
     pub(crate) long_mu_nominal: f64,
     /// the width of the wheels' 2-sigma bounds on mu of the last step, before the hold
     /// (mu_max: they do not bound it from above)
@@ -124,14 +124,15 @@ const MAGIC: [u8; 4] = *b"VFOS";
 // saturation bounds (3 f64) and the wheels' nominal mu (1 f64).
 // Version 7: the wheels' vx weight and their filtered gap to vx_est (2 f64).
 // Version 8: the learned ax offset (1 f64).
+// Version 9: the width of the wheels' present bounds (1 f64).
 const VERSION: u16 = 9;
 const HEADER_LEN: usize = 4 + 2 + 4;
 /// f64 fields: vx, vy, mu (3), cov (25), wheels (8), five 2nd-order filters (10), |a| filter
 /// (1), mu-rate filter (1), innovation filters (2), last inputs (15), ay offset (1), Fx
 /// filters (8), lagged model (4), Cy factor (1), cross-covariance (30), linear-tire filters (4),
 /// fast |a| filter (1), held saturation bounds (3), consistency ratio and the lagged model's mu (2),
-/// longitudinal linear-tire filters (8), held longitudinal bounds (3), nominal mu (1), the
-/// wheels' vx weight and gap (2), ax offset (1).
+/// longitudinal linear-tire filters (8), held longitudinal bounds (3), nominal mu and the
+/// present bounds' width (2), the wheels' vx weight and gap (2), ax offset (1).
 const N_CROSS: usize = N_STATES * N_PARAMS;
 const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1 + 3 + 2 + 8 + 3 + 1 + 2 + 2;
 /// 1-based position of the Cy factor in `for_each_f64` (for the decode error).
@@ -259,6 +260,13 @@ impl State {
     /// change, a slide) faster than the filtered channels show.
     pub(crate) fn accel_falling(&self) -> bool {
         self.accel_fast_filter.y < (1.0 - crate::observer::ACCEL_DROP_FRACTION) * self.accel_filter.y
+    }
+
+    /// The same, or the present |a| (`accel_now_mps2`, unfiltered) already below the slow
+    /// filter by `ACCEL_PRESENT_DROP_FRACTION`: seen a few milliseconds earlier.
+    pub(crate) fn accel_falling_at(&self, accel_now_mps2: f64) -> bool {
+        self.accel_falling()
+            || accel_now_mps2 < (1.0 - crate::observer::ACCEL_PRESENT_DROP_FRACTION) * self.accel_filter.y
     }
 
     /// The filtered Fx of the four wheels, N.
