@@ -554,6 +554,18 @@
     <ScalarVariable name="vxWheelsUsed" valueReference="274" causality="output" variability="discrete" description="Wheels whose speed currently corrects vx_est, as bits 1 = fl, 2 = fr, 4 = rl, 8 = rr (of those selected by useWheelSpeed_*): a wheel counts while its force per load is below 0.5-0.8 of mu_lower and its slip agrees with its force as the other wheels do; 0 = vx_est follows the accelerometer alone (braking, wheelspin)">
       <Integer/>
     </ScalarVariable>
+    <!-- 106 -->
+    <ScalarVariable name="frictionLoadSensitivity" valueReference="281" causality="parameter" variability="fixed" description="Load sensitivity of each tire's peak friction (Pacejka p_Dy2 = p_Dx2): a tire at load Fz grips mu (1 + frictionLoadSensitivity (Fz - Fz0) / Fz0), Fz0 its static load, so mu_est is the road's friction at the static load; negative = degressive (passenger-car tires about -0.05 to -0.2); 0 = friction proportional to load">
+      <Real unit="1" start="0" min="-0.9" max="0.9"/>
+    </ScalarVariable>
+    <!-- 107 -->
+    <ScalarVariable name="uncertaintyFrictionLoadSensitivity" valueReference="282" causality="parameter" variability="fixed" description="How well frictionLoadSensitivity is known: absolute 1-sigma error (0.1 covers the passenger-car range around 0 at 2 sigma); 0 = exact">
+      <Real unit="1" start="0.1" min="0"/>
+    </ScalarVariable>
+    <!-- 108 -->
+    <ScalarVariable name="uncertaintyCyPeakLoadFactor" valueReference="283" causality="parameter" variability="fixed" description="How well CyPeakLoadFactor is known: relative 1-sigma error (how much an axle's stiffness drops under load transfer is rarely measured); widens the saturation bounds; 0 = exact">
+      <Real unit="1" start="0.25" min="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

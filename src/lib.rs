@@ -84,6 +84,7 @@ pub fn params_from(values: &Values) -> Params {
             r(real::CY_REAR)
         },
         cy_peak_load_factor: r(real::CY_PEAK_LOAD_FACTOR),
+        friction_load_sensitivity: r(real::FRICTION_LOAD_SENSITIVITY),
         tire_curve: if values.integer[integer::TIRE_CURVE] == md::tirecurve::MAGIC_FORMULA {
             TireCurve::MagicFormula {
                 shape_c: r(real::MF_SHAPE),
@@ -138,6 +139,8 @@ pub fn params_from(values: &Values) -> Params {
             yaw_inertia_rel: r(real::UNCERTAINTY_YAW_INERTIA),
             cg_position_m: r(real::UNCERTAINTY_CG_POSITION),
             slip_stiffness_rel: r(real::UNCERTAINTY_SLIP_STIFFNESS),
+            friction_load_sensitivity: r(real::UNCERTAINTY_FRICTION_LOAD_SENSITIVITY),
+            cy_peak_load_rel: r(real::UNCERTAINTY_CY_PEAK_LOAD_FACTOR),
         },
     }
 }

@@ -5,9 +5,9 @@
 //!
 //! The spread of each parameter is what the observer is told it is: the SSD binds the
 //! observer's declared uncertainties (`uncertaintyCyFront`, ...), and the plant's value is
-//! drawn with exactly that standard deviation. Two properties of real tires that the
-//! observer's model does not have at all are dispersed too, with the campaign's own spread
-//! (`UNMODELLED`): how the cornering stiffness follows the load, and how the friction does.
+//! drawn with exactly that standard deviation. The plant also differs from the observer's
+//! model where no parameter says so (the lateral Magic Formula's curvature E is dispersed
+//! with the shape's spread; the plant's combined slip and slip relaxation, docs/plant.md).
 //! Draws are normal, truncated at 3 sigma (a stiffness can never turn negative), from one
 //! seeded generator in car order: the same seed gives the same cars whatever the number of
 //! threads.
@@ -43,7 +43,7 @@ pub struct Spread {
 /// The plant parameters the observer declares uncertain, each with the declaring parameter.
 /// The curvature E of the lateral Magic Formula is dispersed with the shape factor's
 /// relative spread: the observer considers C only, so E's error is one it was not told of.
-pub const DECLARED: [Spread; 8] = [
+pub const DECLARED: [Spread; 10] = [
     spread("corneringStiffnessFront", Scale::Relative, "uncertaintyCyFront"),
     spread("corneringStiffnessRear", Scale::Relative, "uncertaintyCyRear"),
     spread("mfShapeY", Scale::Relative, "uncertaintyTireShape"),
@@ -53,6 +53,16 @@ pub const DECLARED: [Spread; 8] = [
     // lr follows so that the wheelbase stays
     spread("lf", Scale::Absolute, "uncertaintyCgPosition"),
     spread("slipStiffnessPerLoad", Scale::Relative, "uncertaintySlipStiffness"),
+    spread(
+        "frictionLoadSensitivity",
+        Scale::Absolute,
+        "uncertaintyFrictionLoadSensitivity",
+    ),
+    spread(
+        "corneringStiffnessPeakLoadFactor",
+        Scale::Relative,
+        "uncertaintyCyPeakLoadFactor",
+    ),
 ];
 
 const fn spread(plant: &'static str, scale: Scale, declared_by: &'static str) -> Spread {
@@ -62,15 +72,6 @@ const fn spread(plant: &'static str, scale: Scale, declared_by: &'static str) ->
         declared_by,
     }
 }
-
-/// Properties of real tires the observer's model lacks, with the campaign's spread: the load
-/// at which Cy peaks (Pacejka p_Ky2; nominal 2, so 1.5-2.5 at 2 sigma: how much an axle's
-/// stiffness drops under load transfer) and the load sensitivity of the friction (nominal
-/// -0.1: a lightly loaded tire grips up to ~10 % more).
-pub const UNMODELLED: [(&str, Scale, f64); 2] = [
-    ("corneringStiffnessPeakLoadFactor", Scale::Relative, 0.25),
-    ("frictionLoadSensitivity", Scale::Absolute, 0.05),
-];
 
 /// Draws are cut at this many standard deviations.
 pub const TRUNCATE_SIGMAS: f64 = 3.0;
@@ -116,7 +117,6 @@ pub fn draw_cars(system: &System, n: usize, seed: u64) -> Result<Vec<Car>, Strin
     for s in &DECLARED {
         spreads.push((s.plant, s.scale, bound(system, OBSERVER, s.declared_by)?));
     }
-    spreads.extend(UNMODELLED);
     let nominal: Vec<f64> = spreads
         .iter()
         .map(|(name, _, _)| bound(system, PLANT, name))

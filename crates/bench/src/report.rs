@@ -199,7 +199,8 @@ pub fn dispersion_markdown(
     let _ = writeln!(
         out,
         "# Dispersion campaign\n\nProduced by `{command}`: {cars} cars (seed {seed}), every declared uncertain plant parameter \
-         and the tire properties the observer lacks dispersed at once, the observer told the nominal car. Coverage: share \
+         (and the tire curve's curvature, which the observer does not declare) dispersed at once, the observer told \
+         the nominal car. Coverage: share \
          of the samples from {} s after onset with mu_lower <= mu <= mu_upper. Floors: coverage >= {:.0} % in >= {:.0} % of \
          the runs, >= {:.0} % in every run within 2 sigma, never informed and wrong by > 0.1 outside the band; at the limit \
          within 0.05 in {} s and a band <= {} in >= {:.0} % of the runs that reach it (peak friction use >= {}); vy RMSE <= {} m/s and <= {} of vy = 0's.\n",

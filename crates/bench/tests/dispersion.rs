@@ -56,7 +56,7 @@ fn draws_are_reproducible_and_spread_as_the_observer_declares() {
         cars.iter()
             .all(|c| c.max_sigmas() <= bench::dispersion::TRUNCATE_SIGMAS)
     );
-    assert_eq!(DECLARED.len(), 8);
+    assert_eq!(DECLARED.len(), 10);
 }
 
 fn campaign(out: &std::path::Path, extra: &[&str]) -> std::process::Output {

@@ -128,6 +128,7 @@ fn every_binding_names_a_parameter_of_its_fmu_and_the_vehicle_agrees() {
         ("corneringStiffnessFront", "CyFront"),
         ("corneringStiffnessRear", "CyRear"),
         ("corneringStiffnessPeakLoadFactor", "CyPeakLoadFactor"),
+        ("frictionLoadSensitivity", "frictionLoadSensitivity"),
     ] {
         assert_eq!(
             value("Plant", plant),

@@ -24,7 +24,7 @@
 use crate::kinematics::{Geometry, magnitude};
 use crate::lateral::{LateralModel, to_axles};
 use crate::params::{ObserverMode, Params};
-use crate::saturation::{AxleEvidence, SaturationTable, axle_bounds, nominal_mu};
+use crate::saturation::{AxleEvidence, SaturationTable, ShapeFamily, axle_bounds, nominal_mu};
 
 /// Prior on vy in the identifiability computation (extended mode): a vy error larger than
 /// this would show in the wheel-speed channel through vx' = r vy; the EKF's vy is within
@@ -120,16 +120,20 @@ pub struct Evidence {
 
 /// (lower, upper) on mu from both axles' saturation evidence (`saturation.rs`) under the
 /// declared car-parameter errors: each axle bounds the one mu, so the bounds intersect.
-/// The stiffness factor's doubt per axle combines, in variance, that axle's Cy error, the
+/// The stiffness factor's doubt per axle combines, in variance, that axle's Cy error and
+/// the share of its Cy that an error of the Cy load law moves at the present loads, the
 /// mass error (the measured force scales with m), the tire model's own error
 /// (`band_model_error_rel`), the load a CG error moves onto or off the axle, the share
 /// of the axle force an Iz error moves between the axles (Iz r' / L), the linear force a
-/// vy error moves (each tire's Cy vy/vx), and the force floor. One pair of bounds per entry
-/// of `sigmas` (the band's and the informed gate's), from one evaluation of the evidence.
+/// vy error moves (each tire's Cy vy/vx), and the force floor. The axle grips mu times its
+/// grip load sum k_i Fz_i (`grip.rs`), which an error of the friction's load sensitivity
+/// scales: that widens the bounds directly (`load_scaled_bounds`); the declared error of the
+/// curve's shape widens them in quadrature (`ShapeFamily::widened`). One pair of bounds per
+/// entry of `sigmas` (the band's and the informed gate's), from one evaluation of the evidence.
 pub fn saturation_bounds<const K: usize>(
     p: &Params,
     geo: &Geometry,
-    table: &SaturationTable,
+    tables: &ShapeFamily<K>,
     e: &Evidence,
     sigmas: [f64; K],
 ) -> [(f64, f64); K] {
@@ -146,30 +150,55 @@ pub fn saturation_bounds<const K: usize>(
     ];
     let axle = |a: usize, y_n: f64, lin_n: f64, cy_rel: f64| {
         let fz_n = e.fz_n[2 * a] + e.fz_n[2 * a + 1];
+        // mu = Y / (grip load g): the grip load's doubt scales mu itself, at any g
+        let (grip_n, grip_std) = geo
+            .grip
+            .grip_load_with_std(&e.fz_n, 2 * a..2 * a + 2, u.friction_load_sensitivity);
         let fx_abs_n = e.fx_n[2 * a].abs() + e.fx_n[2 * a + 1].abs();
+        // the axle's stiffness moved by an error of the Cy load law, at these loads
+        let (mut cy_n, mut dcy_n) = (0.0, 0.0);
+        for i in 2 * a..2 * a + 2 {
+            let cy = geo.stiffness.at(i, e.fz_n[i]).0;
+            cy_n += cy;
+            dcy_n += cy * geo.stiffness.log_slope_per_peak_factor(i, e.fz_n[i]);
+        }
         let rel = |force_n: f64, of_n: f64| if of_n > 0.0 { force_n / of_n } else { 1.0 };
+        let cy_load_rel = u.cy_peak_load_rel * rel(dcy_n.abs(), cy_n);
         let var = cy_rel * cy_rel
+            + cy_load_rel * cy_load_rel
             + u.mass_rel * u.mass_rel
             + p.band_model_error_rel * p.band_model_error_rel
             + rel(weight_shift_n, fz_n).powi(2)
             + rel(yaw_share_n, y_n.abs()).min(1.0).powi(2)
             + rel(floor_n, lin_n.abs()).min(1.0).powi(2)
             + rel(vy_tilt_n[a], lin_n.abs()).min(1.0).powi(2);
-        AxleEvidence {
+        let evidence = AxleEvidence {
             y_meas_n: y_n,
             linear_n: lin_n,
-            fz_n,
+            fz_n: grip_n,
             fx_abs_n,
             factor_std: var.sqrt(),
-        }
+        };
+        (evidence, grip_std)
     };
     let front = axle(0, y.0, lin.0, u.cy_front_rel);
     let rear = axle(1, y.1, lin.1, u.cy_rear_rel);
-    sigmas.map(|k| {
-        let (lo_f, up_f) = axle_bounds(table, &front, k);
-        let (lo_r, up_r) = axle_bounds(table, &rear, k);
+    std::array::from_fn(|j| {
+        let k = sigmas[j];
+        let (lo_f, up_f) = tables.widened(j, k, |table, k| load_scaled_bounds(table, &front, k));
+        let (lo_r, up_r) = tables.widened(j, k, |table, k| load_scaled_bounds(table, &rear, k));
         (lo_f.max(lo_r), up_f.min(up_r))
     })
+}
+
+/// `axle_bounds` of an evidence whose load is known to a relative 1-sigma `load_std`: mu is
+/// the force over the load, so the bounds widen by the load's k sigma.
+fn load_scaled_bounds(table: &SaturationTable, (evidence, load_std): &(AxleEvidence, f64), sigmas: f64) -> (f64, f64) {
+    let (lower, upper) = axle_bounds(table, evidence, sigmas);
+    (
+        lower / (1.0 + sigmas * load_std),
+        upper / (1.0 - sigmas * load_std).max(0.05),
+    )
 }
 
 /// The smallest slip the wheels resolve (1 sigma): a wheel's effective rolling radius
@@ -200,8 +229,8 @@ pub struct LongitudinalEvidence {
 /// None for a wheel without load. The stiffness factor's doubt combines the declared
 /// slip-stiffness error, the tire model's own error (`band_model_error_rel`), the slip a vx
 /// error fakes and the force floor; the load does not scale rho here (Fx comes from the
-/// wheel torques, not from m a), it scales mu = Fx / (Fz g) instead, so the mass and CG
-/// errors are the load's error.
+/// wheel torques, not from m a), it scales mu = Fx / (k Fz g) instead, so the mass and CG
+/// errors and that of the friction's load sensitivity (k, `grip.rs`) are the load's error.
 fn wheel_evidence(p: &Params, geo: &Geometry, e: &LongitudinalEvidence, i: usize) -> Option<(AxleEvidence, f64)> {
     let u = &p.uncertainty;
     let (fz, lin) = (e.fz_n[i], e.linear_n[i]);
@@ -219,11 +248,14 @@ fn wheel_evidence(p: &Params, geo: &Geometry, e: &LongitudinalEvidence, i: usize
         + rel(fake_slip, slip).powi(2)
         + rel(floor_n, lin.abs()).powi(2);
     let weight_shift_n = u.cg_position_m * p.m_kg * p.g_mps2 * geo.inv_wheelbase_1pm;
-    let load_std = (u.mass_rel * u.mass_rel + (weight_shift_n / fz).powi(2)).sqrt();
+    let (grip_n, grip_std) = geo
+        .grip
+        .grip_load_with_std(&e.fz_n, i..i + 1, u.friction_load_sensitivity);
+    let load_std = (u.mass_rel * u.mass_rel + (weight_shift_n / fz).powi(2) + grip_std * grip_std).sqrt();
     let evidence = AxleEvidence {
         y_meas_n: e.fx_n[i],
         linear_n: lin,
-        fz_n: fz,
+        fz_n: grip_n,
         fx_abs_n: e.fy_share_n[i].abs(),
         factor_std: var.sqrt(),
     };
@@ -254,15 +286,15 @@ pub fn longitudinal_bounds<const K: usize>(
     let mut bounds = [(0.0f64, f64::INFINITY); K];
     let (mut sum, mut weight) = (0.0, 0.0);
     for i in 0..4 {
-        let Some((evidence, load_std)) = wheel_evidence(p, geo, e, i) else {
+        let Some(evidence) = wheel_evidence(p, geo, e, i) else {
             continue;
         };
         for (k, (lower, upper)) in sigmas.iter().zip(&mut bounds) {
-            let (lo, up) = axle_bounds(table, &evidence, *k);
-            *lower = lower.max(lo / (1.0 + k * load_std));
-            *upper = upper.min(up / (1.0 - k * load_std).max(0.05));
+            let (lo, up) = load_scaled_bounds(table, &evidence, *k);
+            *lower = lower.max(lo);
+            *upper = upper.min(up);
         }
-        if let Some(mu) = nominal_mu(table, &evidence) {
+        if let Some(mu) = nominal_mu(table, &evidence.0) {
             sum += mu * e.fz_n[i];
             weight += e.fz_n[i];
         }

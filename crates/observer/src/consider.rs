@@ -17,15 +17,17 @@ use crate::lateral::{LateralModel, to_axles};
 use crate::params::Params;
 
 /// The considered parameters: relative errors of the front and rear cornering stiffness,
-/// of the Magic Formula's shape factor C, of the mass and of the yaw inertia, and the CG's
-/// position error in metres (positive: further back, lf + delta).
+/// of the Magic Formula's shape factor C, of the mass and of the yaw inertia, the CG's
+/// position error in metres (positive: further back, lf + delta) and the absolute error of
+/// the friction's load sensitivity p_D (`grip.rs`).
 pub const CY_FRONT: usize = 0;
 pub const CY_REAR: usize = 1;
 pub const SHAPE: usize = 2;
 pub const MASS: usize = 3;
 pub const YAW_INERTIA: usize = 4;
 pub const CG: usize = 5;
-pub const N_PARAMS: usize = 6;
+pub const FRICTION_LOAD: usize = 6;
+pub const N_PARAMS: usize = 7;
 
 /// The EKF's states (vx, vy, mu, ay offset, Cy factor).
 pub const N_STATES: usize = 5;
@@ -291,7 +293,7 @@ mod tests {
     fn the_consider_update_is_the_joint_update_with_the_parameters_held() {
         let (cov0, cross0, var_p) = example();
         let h = [0.4, -1.2, 2.0, 0.0, 0.7];
-        let hp = [0.5, -0.3, 0.2, 1.1, -0.8, 0.05];
+        let hp = [0.5, -0.3, 0.2, 1.1, -0.8, 0.05, 0.6];
         for mask in [[true; N_STATES], [true, true, false, true, true]] {
             let (cov_ref, cross_ref, k_ref) = joint_reference(&cov0, &cross0, &var_p, &h, &hp, 0.3, &mask);
             let (mut cov, mut cross, mut x) = (cov0, cross0, [0.0; N_STATES]);
@@ -314,10 +316,12 @@ mod tests {
         let mut cov = [[0.0; N_STATES]; N_STATES];
         cov[2][2] = 0.25;
         let h = [0.0, 0.0, 1000.0, 0.0, 0.0];
-        let hp = [1000.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let mut hp = [0.0; N_PARAMS];
+        hp[CY_FRONT] = 1000.0;
         let gain = |sigma_cy: f64| {
             let (mut c, mut cross, mut x) = (cov, [[0.0; N_PARAMS]; N_STATES], [0.0; N_STATES]);
-            let var_p = [sigma_cy * sigma_cy, 0.0, 0.0, 0.0, 0.0, 0.0];
+            let mut var_p = [0.0; N_PARAMS];
+            var_p[CY_FRONT] = sigma_cy * sigma_cy;
             scalar_update::<3>(
                 &mut x,
                 &mut c,

@@ -1,5 +1,6 @@
 //! Wheel positions, slip angles (eq 5-6) and wheel-speed velocities (eq 31, corrected).
 
+use crate::grip::FrictionLoad;
 use crate::params::Params;
 use crate::stiffness::CorneringStiffness;
 
@@ -21,6 +22,8 @@ pub struct Geometry {
     pub lr_m: f64,
     /// cornering stiffness of each tire at its load
     pub stiffness: CorneringStiffness,
+    /// peak friction of each tire at its load
+    pub grip: FrictionLoad,
     /// reciprocals the inner loop multiplies by instead of dividing
     pub inv_wheelbase_1pm: f64,
     pub inv_g_s2pm: f64,
@@ -36,6 +39,7 @@ impl Geometry {
             lf_m: p.lf_m,
             lr_m: p.lr_m,
             stiffness: CorneringStiffness::new(p),
+            grip: FrictionLoad::new(p),
             inv_wheelbase_1pm: 1.0 / (p.lf_m + p.lr_m),
             inv_g_s2pm: 1.0 / p.g_mps2,
             inv_velocity_wheels: 1.0 / selected as f64,

@@ -7,7 +7,7 @@
 //!   M2 = sum (x_i cos d_i + y_i sin d_i) Fy_i  (= Iz r' - sum (x_i sin d_i - y_i cos d_i) Fx_i)
 //! and the front/rear axle forces follow from them exactly by a 2x2 change of basis.
 
-use crate::consider::{CG, CY_FRONT, CY_REAR, MASS, N_PARAMS, SHAPE};
+use crate::consider::{CG, CY_FRONT, CY_REAR, FRICTION_LOAD, MASS, N_PARAMS, SHAPE};
 use crate::kinematics::{Geometry, Steering, slip_angle};
 use crate::params::Params;
 use crate::tire::lateral_force_tan;
@@ -69,13 +69,15 @@ pub fn evaluate_scaled(
         let s = slip_angle(geo, i, vx_mps, vy_mps, r_radps, steer, p.vx_min_mps);
         let (cy_at_load_npr, dcy_dfz_rad) = geo.stiffness.at(i, fz_n[i]);
         let cy_npr = cy_factor * cy_at_load_npr;
-        let f = lateral_force_tan(s.tan_alpha, fz_n[i], mu, cy_npr, &p.tire_curve);
+        // the tire grips mu k at its load (`grip.rs`): f's mu derivative is by mu k
+        let grip = geo.grip.at(i, fz_n[i]);
+        let f = lateral_force_tan(s.tan_alpha, fz_n[i], mu * grip.factor, cy_npr, &p.tire_curve);
         let (sd, cd) = (steer.sin[i], steer.cos[i]);
         let arm_m = geo.x_m[i] * cd + geo.y_m[i] * sd;
         let grad = [
             f.dfy_dalpha_npr * s.dalpha_dvx,
             f.dfy_dalpha_npr * s.dalpha_dvy,
-            f.dfy_dmu_n,
+            f.dfy_dmu_n * grip.factor,
         ];
         out.fy_n[i] = f.fy_n;
         out.m1_n += f.fy_n * cd;
@@ -99,10 +101,12 @@ pub fn evaluate_scaled(
         let mut dfy_dp = [0.0; N_PARAMS];
         dfy_dp[cy_axle] = dfy_dcy_rel;
         dfy_dp[SHAPE] = f.dfy_dshape_n;
-        // a load also moves Cy when it follows the load (`stiffness.rs`)
-        let dfy_dfz = f.dfy_dfz + f.dfy_dcy_rad * cy_factor * dcy_dfz_rad;
+        // a load also moves Cy when it follows the load (`stiffness.rs`), and the grip
+        // (`grip.rs`)
+        let dfy_dfz = f.dfy_dfz + f.dfy_dcy_rad * cy_factor * dcy_dfz_rad + f.dfy_dmu_n * mu * grip.dfactor_dfz;
         dfy_dp[MASS] = fz_n[i] * dfy_dfz;
         dfy_dp[CG] = dfy_dfz * dfz_dcg_npm[i] + grad[1] * r_radps;
+        dfy_dp[FRICTION_LOAD] = f.dfy_dmu_n * mu * grip.dfactor_dsensitivity;
         for k in 0..N_PARAMS {
             out.dm1_p[k] += dfy_dp[k] * cd;
             out.dm2_p[k] += dfy_dp[k] * arm_m;
@@ -128,10 +132,12 @@ pub fn to_axles(geo: &Geometry, m1: f64, m2: f64) -> (f64, f64) {
 /// sqrt(D^2 - Fx^2) sideways where the pure-slip curve allows D. That gap, summed over the
 /// axle's wheels (their errors share a sign), is taken as the size of the model's error,
 /// not as a correction of the model: measured as a correction it overshot under braking
-/// (docs/bench-results.md). `fx_n` is the force observer's, filtered; `mu` the estimate.
-pub fn combined_slip_error_n(fz_n: &[f64; 4], mu: f64, fx_n: &[f64; 4]) -> [f64; 2] {
+/// (docs/bench-results.md). `grip_loads_n` are the loads friction acts on
+/// (`grip::FrictionLoad::grip_loads_n`), `fx_n` the force observer's, filtered; `mu` the
+/// estimate.
+pub fn combined_slip_error_n(grip_loads_n: &[f64; 4], mu: f64, fx_n: &[f64; 4]) -> [f64; 2] {
     let gap = |i: usize| {
-        let peak_n = mu * fz_n[i].max(0.0);
+        let peak_n = mu * grip_loads_n[i].max(0.0);
         if peak_n <= 0.0 {
             return 0.0;
         }
@@ -188,6 +194,52 @@ mod tests {
         let fx = [-2.0 * peak_f, 0.0, 0.0, 0.0];
         let [front, rear] = combined_slip_error_n(&FZ_N, 0.85, &fx);
         assert!((front - peak_f).abs() < 1e-9 && rear == 0.0, "{front} {rear}");
+    }
+
+    /// The model's derivatives by mu, by the loads (the mass sensitivity) and by the
+    /// friction's load sensitivity, with the grip law on, against central differences.
+    #[test]
+    fn the_derivatives_by_mu_load_and_load_sensitivity_are_the_model_s() {
+        use super::evaluate_scaled;
+        use crate::consider::{FRICTION_LOAD, MASS};
+        use crate::kinematics::{Geometry, Steering};
+        use crate::params::Params;
+        use crate::tire::TireCurve;
+        let p = Params {
+            friction_load_sensitivity: -0.15,
+            cy_peak_load_factor: 2.0,
+            tire_curve: TireCurve::MagicFormula {
+                shape_c: 1.3,
+                curvature_e: -1.0,
+            },
+            ..Params::default()
+        };
+        // a turn at 0.8 g: loads moved outwards, tires near their peak
+        let fz = [2600.0, 6500.0, 2300.0, 5500.0];
+        let steer = Steering::new(&[0.06, 0.055, 0.0, 0.0]);
+        let at = |p: &Params, fz: &[f64; 4], mu: f64| {
+            let geo = Geometry::new(p);
+            evaluate_scaled(p, &geo, fz, &[0.0; 4], [20.0, -0.4, mu], 0.35, &steer, 1.0)
+        };
+        let model = at(&p, &fz, 0.85);
+        let h = 1e-5;
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-5 * a.abs().max(b.abs()).max(1.0);
+        let d_mu = (at(&p, &fz, 0.85 + h).m1_n - at(&p, &fz, 0.85 - h).m1_n) / (2.0 * h);
+        assert!(close(model.dm1[2], d_mu), "{} vs {d_mu}", model.dm1[2]);
+        let scaled = |k: f64| fz.map(|f| f * k);
+        let d_mass = (at(&p, &scaled(1.0 + h), 0.85).m2_nm - at(&p, &scaled(1.0 - h), 0.85).m2_nm) / (2.0 * h);
+        assert!(close(model.dm2_p[MASS], d_mass), "{} vs {d_mass}", model.dm2_p[MASS]);
+        let with = |sensitivity: f64| Params {
+            friction_load_sensitivity: sensitivity,
+            ..p
+        };
+        let d_load = (at(&with(-0.15 + h), &fz, 0.85).m1_n - at(&with(-0.15 - h), &fz, 0.85).m1_n) / (2.0 * h);
+        assert!(d_load.abs() > 1.0, "the grip law must matter here: {d_load}");
+        assert!(
+            close(model.dm1_p[FRICTION_LOAD], d_load),
+            "{} vs {d_load}",
+            model.dm1_p[FRICTION_LOAD]
+        );
     }
 
     #[test]

@@ -8,6 +8,7 @@
 //! * `extended` (default): EKF on [vx, vy, mu] with front/rear axle residuals.
 //! * `consider`: the car parameters the EKF considers (Schmidt-Kalman) without estimating.
 //! * `band`: the honest uncertainty band around mu_est.
+//! * `grip`, `stiffness`: each tire's peak friction and cornering stiffness at its load.
 //! * `wheel_speed`: vx from the wheels that roll freely enough to measure it.
 //! * `analysis`: linearized error dynamics and Theorem 1 checks.
 //!
@@ -24,6 +25,7 @@ pub mod extended;
 pub mod filters;
 pub mod force_observer;
 pub mod gauss_newton;
+pub mod grip;
 pub mod inputs;
 pub mod kinematics;
 pub mod lateral;

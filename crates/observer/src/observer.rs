@@ -13,7 +13,7 @@ use crate::lateral::{combined_slip_error_n, evaluate_scaled, excitation};
 use crate::loads::{load_shift_per_cg_npm, normal_loads_n};
 use crate::paper;
 use crate::params::{ExtendedEstimator, ObserverMode, ParamError, Params};
-use crate::saturation::SaturationTable;
+use crate::saturation::{SaturationTable, ShapeFamily};
 use crate::state::{SaturationHeld, State};
 use crate::wheel_speed;
 
@@ -79,8 +79,9 @@ pub struct Estimate {
 pub struct Observer {
     params: Params,
     geo: Geometry,
-    /// the tire curve's inverse behind the saturation bounds (`saturation.rs`)
-    table: SaturationTable,
+    /// the tire curve's inverses behind the saturation bounds, over its declared shape
+    /// error (`saturation.rs`), for the band's and the informed gate's sigmas
+    tables: ShapeFamily<2>,
     /// the same for the longitudinal curve (`band::longitudinal_bounds`)
     long_table: SaturationTable,
     state: State,
@@ -197,6 +198,8 @@ pub(crate) struct Held {
     pub inputs: Inputs,
     pub steer: Steering,
     pub fz_n: [f64; 4],
+    /// the loads friction acts on (`grip.rs`)
+    pub grip_loads_n: [f64; 4],
     /// the loads' shift per metre of CG error (the consider filter's CG sensitivity)
     pub dfz_dcg_npm: [f64; 4],
     fx: FxTerms,
@@ -205,10 +208,12 @@ pub(crate) struct Held {
 impl Held {
     fn new(p: &Params, geo: &Geometry, inputs: &Inputs) -> Self {
         let steer = Steering::new(&inputs.delta_rad);
+        let fz_n = normal_loads_n(p, inputs.ax_mps2, inputs.ay_mps2);
         Held {
             inputs: *inputs,
             steer,
-            fz_n: normal_loads_n(p, inputs.ax_mps2, inputs.ay_mps2),
+            fz_n,
+            grip_loads_n: geo.grip.grip_loads_n(&fz_n),
             dfz_dcg_npm: load_shift_per_cg_npm(p, inputs.ay_mps2),
             fx: fx_terms(p, geo, inputs, &steer),
         }
@@ -221,7 +226,11 @@ impl Observer {
         Ok(Observer {
             params,
             geo: Geometry::new(&params),
-            table: SaturationTable::new(&params.tire_curve),
+            tables: ShapeFamily::new(
+                &params.tire_curve,
+                params.uncertainty.tire_shape_rel,
+                [BAND_SIGMAS, INFORMED_SIGMAS],
+            ),
             long_table: SaturationTable::new(&params.tire_curve_x),
             state: Self::initial_state(&params),
         })
@@ -428,7 +437,7 @@ impl Observer {
             let evidence = extended::saturation_evidence(p, st, fz_n);
             let long_evidence = extended::longitudinal_evidence(&self.geo, st, fz_n, evidence.measured);
             (
-                saturation_bounds(p, &self.geo, &self.table, &evidence, sigmas),
+                saturation_bounds(p, &self.geo, &self.tables, &evidence, sigmas),
                 longitudinal_bounds(p, &self.geo, &self.long_table, &long_evidence, sigmas),
             )
         } else {
@@ -537,7 +546,11 @@ impl Observer {
         let combined = match p.mode {
             // paper mode's band is the physical range and never weighs an axle
             ObserverMode::Paper => [0.0; 2],
-            ObserverMode::Extended => combined_slip_error_n(&fz, st.mu.max(p.mu_min), &st.filtered_fx_n()),
+            ObserverMode::Extended => combined_slip_error_n(
+                &self.geo.grip.grip_loads_n(&fz),
+                st.mu.max(p.mu_min),
+                &st.filtered_fx_n(),
+            ),
         };
         let wheel_mu_std = if self.considers_parameters() {
             extended::long_mu_std(p, st)

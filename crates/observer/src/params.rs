@@ -56,6 +56,9 @@ pub struct Params {
     /// Load, as a multiple of the static wheel load, at which a tire's cornering stiffness
     /// peaks (Pacejka p_Ky2, `stiffness.rs`); 0 keeps Cy independent of the load.
     pub cy_peak_load_factor: f64,
+    /// Load sensitivity of each tire's peak friction (Pacejka p_Dy2, `grip.rs`): a tire at
+    /// load Fz grips mu (1 + p_D (Fz - Fz0) / Fz0); 0 keeps friction proportional to load.
+    pub friction_load_sensitivity: f64,
     /// The normalized lateral force curve: eq 4 (default) or a Magic Formula fitted to the
     /// car's tires, like Cy.
     pub tire_curve: TireCurve,
@@ -178,6 +181,14 @@ pub struct Uncertainty {
     /// widens the longitudinal saturation bounds (`band::longitudinal_bounds`) and is not
     /// one of the parameters the EKF considers.
     pub slip_stiffness_rel: f64,
+    /// `Params::friction_load_sensitivity`, absolute: datasheets rarely give p_Dy2, and
+    /// passenger-car tires lie between about -0.05 and -0.2.
+    pub friction_load_sensitivity: f64,
+    /// `Params::cy_peak_load_factor`, relative: how much an axle's stiffness drops under
+    /// load transfer is rarely measured (p_Ky2 of passenger-car tires lies around 1.5-2.5).
+    /// It widens the saturation bounds (`band::saturation_bounds`) and is not one of the
+    /// parameters the EKF considers.
+    pub cy_peak_load_rel: f64,
 }
 
 impl Uncertainty {
@@ -190,10 +201,12 @@ impl Uncertainty {
         yaw_inertia_rel: 0.0,
         cg_position_m: 0.0,
         slip_stiffness_rel: 0.0,
+        friction_load_sensitivity: 0.0,
+        cy_peak_load_rel: 0.0,
     };
 
     /// The standard deviations in the order of `consider::Param`.
-    pub fn std_devs(&self) -> [f64; 6] {
+    pub fn std_devs(&self) -> [f64; 7] {
         [
             self.cy_front_rel,
             self.cy_rear_rel,
@@ -201,11 +214,12 @@ impl Uncertainty {
             self.mass_rel,
             self.yaw_inertia_rel,
             self.cg_position_m,
+            self.friction_load_sensitivity,
         ]
     }
 
     pub fn is_none(&self) -> bool {
-        self.std_devs().iter().all(|&s| s == 0.0) && self.slip_stiffness_rel == 0.0
+        self.std_devs().iter().all(|&s| s == 0.0) && self.slip_stiffness_rel == 0.0 && self.cy_peak_load_rel == 0.0
     }
 }
 
@@ -219,6 +233,8 @@ impl Default for Uncertainty {
             yaw_inertia_rel: 0.1,
             cg_position_m: 0.05,
             slip_stiffness_rel: 0.2,
+            friction_load_sensitivity: 0.1,
+            cy_peak_load_rel: 0.25,
         }
     }
 }
@@ -243,6 +259,7 @@ impl Default for Params {
             cy_front_npr: 19350.0,
             cy_rear_npr: 19350.0,
             cy_peak_load_factor: 0.0,
+            friction_load_sensitivity: 0.0,
             tire_curve: TireCurve::Paper,
             tire_curve_x: TireCurve::MagicFormula {
                 shape_c: 1.65,
@@ -345,6 +362,12 @@ impl Params {
             self.cy_peak_load_factor == 0.0 || self.cy_peak_load_factor >= 0.5,
             "must be 0 (off) or >= 0.5",
         )?;
+        check(
+            "friction_load_sensitivity",
+            self.friction_load_sensitivity,
+            self.friction_load_sensitivity.abs() < 1.0,
+            "must lie in (-1, 1)",
+        )?;
         if let TireCurve::MagicFormula { shape_c, curvature_e } = self.tire_curve {
             check(
                 "tire_shape_c",
@@ -430,6 +453,8 @@ impl Params {
         non_negative("uncertainty.yaw_inertia_rel", u.yaw_inertia_rel)?;
         non_negative("uncertainty.cg_position_m", u.cg_position_m)?;
         non_negative("uncertainty.slip_stiffness_rel", u.slip_stiffness_rel)?;
+        non_negative("uncertainty.friction_load_sensitivity", u.friction_load_sensitivity)?;
+        non_negative("uncertainty.cy_peak_load_rel", u.cy_peak_load_rel)?;
         Ok(())
     }
 

@@ -118,6 +118,78 @@ impl SaturationTable {
     }
 }
 
+/// The range of the Magic Formula's shape factor the tables are built for: the curve needs
+/// 1 <= C < 2 (`SaturationTable::new`).
+const SHAPE_RANGE: (f64, f64) = (1.0, 1.99);
+
+/// The saturation tables of the declared curve and, per entry of the band's `sigmas` k, of
+/// the curve with its shape factor at C (1 - k s) and C (1 + k s), s the declared shape
+/// error: the shape moves g(q)/q, so a tire whose curve falls off less (smaller C) reads as
+/// further from its peak. `widened` adds that to the bounds' other errors.
+/// A curve without a shape to doubt (eq 4) has the nominal table only.
+#[derive(Clone, Debug)]
+pub struct ShapeFamily<const K: usize> {
+    nominal: SaturationTable,
+    /// (softer C, stiffer C) per entry of `sigmas`
+    shifted: Option<Box<[[SaturationTable; 2]; K]>>,
+}
+
+impl<const K: usize> ShapeFamily<K> {
+    pub fn new(curve: &TireCurve, shape_rel: f64, sigmas: [f64; K]) -> Self {
+        let nominal = SaturationTable::new(curve);
+        let shifted = match *curve {
+            TireCurve::MagicFormula { shape_c, curvature_e } if shape_rel > 0.0 => {
+                let at = |factor: f64| {
+                    SaturationTable::new(&TireCurve::MagicFormula {
+                        shape_c: (shape_c * factor).clamp(SHAPE_RANGE.0, SHAPE_RANGE.1),
+                        curvature_e,
+                    })
+                };
+                Some(Box::new(
+                    sigmas.map(|k| [at(1.0 - k * shape_rel), at(1.0 + k * shape_rel)]),
+                ))
+            }
+            _ => None,
+        };
+        ShapeFamily { nominal, shifted }
+    }
+
+    /// The declared curve's table.
+    pub fn nominal(&self) -> &SaturationTable {
+        &self.nominal
+    }
+
+    /// `bounds(table, k)` (k: the sigmas of the other errors) widened by the shape error at
+    /// entry `j` of the sigmas, `k`: the shape's and the other errors' deviations from the
+    /// point they spread around (both at 0 sigma) add in quadrature, as independent errors
+    /// do to first order. Stacking both at k sigma instead would cover a joint error of
+    /// k sqrt 2 sigma (the mu step's band 0.16 -> 0.20 wide on the bench).
+    pub fn widened(&self, j: usize, k: f64, bounds: impl Fn(&SaturationTable, f64) -> (f64, f64)) -> (f64, f64) {
+        let (lower, upper) = bounds(&self.nominal, k);
+        let Some(shifted) = &self.shifted else {
+            return (lower, upper);
+        };
+        let (lower_0, upper_0) = bounds(&self.nominal, 0.0);
+        let (mut lower_s, mut upper_s) = (lower_0, upper_0);
+        for table in &shifted[j] {
+            let (lo, up) = bounds(table, 0.0);
+            lower_s = lower_s.min(lo);
+            upper_s = upper_s.max(up);
+        }
+        let lower = if lower_0 > 0.0 {
+            lower_0 - magnitude((lower_0 - lower).max(0.0), lower_0 - lower_s)
+        } else {
+            lower
+        };
+        let upper = if upper_0.is_finite() && upper.is_finite() && upper_s.is_finite() {
+            upper_0 + magnitude((upper - upper_0).max(0.0), upper_s - upper_0)
+        } else {
+            f64::INFINITY
+        };
+        (lower.max(0.0), upper)
+    }
+}
+
 /// One axle's evidence: filtered measured lateral force, the equally filtered linear-tire
 /// force at the nominal Cy, the axle's load and the sum of its tires' |Fx|.
 #[derive(Clone, Copy, Debug)]

@@ -125,11 +125,12 @@ const MAGIC: [u8; 4] = *b"VFOS";
 // Version 7: the wheels' vx weight and their filtered gap to vx_est (2 f64).
 // Version 8: the learned ax offset (1 f64).
 // Version 9: the width of the wheels' present bounds (1 f64).
-const VERSION: u16 = 9;
+// Version 10: the friction load sensitivity considered (cross-covariance 5 x 7).
+const VERSION: u16 = 10;
 const HEADER_LEN: usize = 4 + 2 + 4;
 /// f64 fields: vx, vy, mu (3), cov (25), wheels (8), five 2nd-order filters (10), |a| filter
 /// (1), mu-rate filter (1), innovation filters (2), last inputs (15), ay offset (1), Fx
-/// filters (8), lagged model (4), Cy factor (1), cross-covariance (30), linear-tire filters (4),
+/// filters (8), lagged model (4), Cy factor (1), cross-covariance (35), linear-tire filters (4),
 /// fast |a| filter (1), held saturation bounds (3), consistency ratio and the lagged model's mu (2),
 /// longitudinal linear-tire filters (8), held longitudinal bounds (3), nominal mu and the
 /// present bounds' width (2), the wheels' vx weight and gap (2), ax offset (1).

@@ -16,10 +16,17 @@ pub struct CorneringStiffness {
     inv_peak_load: [f64; 4],
     /// Cy0 / shape(1 / p_Ky2): turns shape(u) into N/rad
     scale_npr: [f64; 4],
+    /// (1 - u0^2) / (1 + u0^2) at the static load, u0 = 1 / p_Ky2 (`log_slope_per_peak_factor`)
+    static_term: f64,
 }
 
 fn shape(u: f64) -> f64 {
     2.0 * u / (1.0 + u * u)
+}
+
+/// d ln shape(u) / d ln u
+fn log_shape_slope(u: f64) -> f64 {
+    (1.0 - u * u) / (1.0 + u * u)
 }
 
 impl CorneringStiffness {
@@ -35,13 +42,27 @@ impl CorneringStiffness {
                 nominal_npr,
                 inv_peak_load: [0.0; 4],
                 scale_npr: [0.0; 4],
+                static_term: 0.0,
             };
         }
         CorneringStiffness {
             nominal_npr,
             inv_peak_load: static_n.map(|fz0| 1.0 / (c * fz0)),
             scale_npr: std::array::from_fn(|i| nominal_npr[i] / shape(1.0 / c)),
+            static_term: log_shape_slope(1.0 / c),
         }
+    }
+
+    /// d ln Cy / d ln p_Ky2 of tire `i` at load `fz_n`: how much of its stiffness a
+    /// relative error of the peak load factor moves (0 at the static load, where Cy is the
+    /// given one, and 0 with the law off). With u = Fz / (p_Ky2 Fz0), d ln shape(u) / d ln u
+    /// = (1 - u^2) / (1 + u^2), and u and the normalization u0 both scale with 1 / p_Ky2.
+    pub fn log_slope_per_peak_factor(&self, i: usize, fz_n: f64) -> f64 {
+        let k = self.inv_peak_load[i];
+        if k == 0.0 {
+            return 0.0;
+        }
+        self.static_term - log_shape_slope(fz_n * k)
     }
 
     /// (Cy, dCy/dFz) of tire `i` at load `fz_n`.
@@ -62,6 +83,26 @@ impl CorneringStiffness {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_peak_factor_slope_is_the_derivative_of_ln_cy() {
+        let with = |c: f64| {
+            CorneringStiffness::new(&Params {
+                cy_peak_load_factor: c,
+                ..Params::default()
+            })
+        };
+        let (c, h) = (2.0, 1e-6);
+        let (cs, lo, hi) = (with(c), with(c * (1.0 - h)), with(c * (1.0 + h)));
+        for fz in [1500.0, 4600.0, 7000.0] {
+            let fd = (hi.at(0, fz).0.ln() - lo.at(0, fz).0.ln()) / (2.0 * h);
+            let slope = cs.log_slope_per_peak_factor(0, fz);
+            assert!((slope - fd).abs() < 1e-6, "{fz}: {slope} vs {fd}");
+        }
+        // a loaded tire loses stiffness when its peak load factor is smaller
+        assert!(cs.log_slope_per_peak_factor(0, 7000.0) > 0.01);
+        assert_eq!(with(0.0).log_slope_per_peak_factor(0, 7000.0), 0.0);
+    }
 
     #[test]
     fn the_given_cy_holds_at_the_static_load_and_the_slope_is_the_derivative() {

@@ -120,6 +120,23 @@ fn every_non_physical_parameter_is_rejected() {
             },
             "uncertainty.cg_position_m",
         ),
+        (
+            Params {
+                friction_load_sensitivity: -1.2,
+                ..d
+            },
+            "friction_load_sensitivity",
+        ),
+        (
+            Params {
+                uncertainty: observer::Uncertainty {
+                    friction_load_sensitivity: -0.05,
+                    ..d.uncertainty
+                },
+                ..d
+            },
+            "uncertainty.friction_load_sensitivity",
+        ),
     ];
     for (p, name) in cases {
         let e: ParamError = p.validate().unwrap_err();

@@ -119,8 +119,9 @@ pub enum Command {
     /// Floor matrix in both modes plus observer Cy, m, Iz, tire C and E off by ±20 %; results/robustness.md
     Robustness,
     /// Dispersion campaign: N cars drawn around the nominal plant within the observer's
-    /// declared uncertainties (plus the tire properties its model lacks), each over every
-    /// turning scenario; results/dispersion/{summary.md, runs.csv, coverage-vs-use.png}
+    /// declared uncertainties (and the Magic Formula's curvature, which it does not
+    /// declare), each over every turning and braking scenario;
+    /// results/dispersion/{summary.md, runs.csv, coverage-vs-use.png}
     Dispersion {
         /// Number of cars
         #[arg(long, default_value_t = 20)]
