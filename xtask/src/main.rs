@@ -2,6 +2,7 @@
 //!   cargo xtask fmu    build and package every FMU into fmu/
 //!   cargo xtask demo   the main job: package, run the default co-simulation, print the figures, plot
 //!   cargo xtask test   everything CI checks: format, lints, Rust tests, packaging, fmpy suite
+//!   cargo xtask campaign   a validation campaign on Dask (campaign/)
 
 mod docs;
 mod package;
@@ -17,7 +18,10 @@ commands:
   fmu     build every FMU in release mode: fmu/<modelIdentifier>.fmu and the system fmu/ObserverBench.ssp
   demo    package, then run the default co-simulation (paper's J-turn), print metrics, write the plot
   test    run every check CI runs: fmt, clippy, packaging, cargo test, the C-ABI suites under Wine, the fmpy suite in .venv
-  docs    regenerate the variable tables in docs/variables.md from modelDescription/*.xml";
+  docs    regenerate the variable tables in docs/variables.md from modelDescription/*.xml
+  campaign [FILE] [--runs N] [--workers N] [--scheduler tcp://HOST:8786] [--out DIR] [--seed S]
+          a validation campaign (default campaigns/dispersion.toml) through the bench on Dask:
+          DIR/runs.parquet, DIR/summary.md, plots (docs/campaigns.md)";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -26,6 +30,7 @@ fn main() -> ExitCode {
         Some("demo") => run::demo(&args[1..]),
         Some("test") => run::test_all(),
         Some("docs") => package::update_variable_docs(false),
+        Some("campaign") => run::campaign(&args[1..]),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
             Ok(())

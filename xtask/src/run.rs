@@ -33,25 +33,54 @@ pub fn cargo(args: &[&str]) -> Result<(), String> {
     run(Command::new(cargo_binary()).args(args))
 }
 
-/// The Python environment of the fmpy suite: .venv with the pinned packages of
-/// tests/python/requirements.txt, created when missing. Only python3 (3.11) is assumed.
+/// The Python environment of the fmpy suite and the campaign runner: .venv with the pinned
+/// packages of tests/python/requirements.txt and campaign/requirements.txt, and the
+/// campaign package itself (editable), created when missing or when a pin changed. Only
+/// python3 (3.11) is assumed.
 fn python_venv() -> Result<PathBuf, String> {
     let root = workspace_root();
     let python = root.join(".venv/bin/python");
-    let requirements = root.join("tests/python/requirements.txt");
+    let requirements = ["tests/python/requirements.txt", "campaign/requirements.txt"];
     let stamp = root.join(".venv/requirements.installed");
-    let wanted = std::fs::read_to_string(&requirements).map_err(|e| format!("{}: {e}", requirements.display()))?;
+    let mut wanted = String::new();
+    for file in requirements.iter().chain(&["campaign/pyproject.toml"]) {
+        let path = root.join(file);
+        wanted += &std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
     if std::fs::read_to_string(&stamp).ok().as_deref() == Some(wanted.as_str()) && python.exists() {
         return Ok(python);
     }
     if !python.exists() {
         run(Command::new("python3").args(["-m", "venv", ".venv"]))?;
     }
-    run(Command::new(&python)
-        .args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-r"])
-        .arg(&requirements))?;
+    let mut install = Command::new(&python);
+    install.args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check"]);
+    for file in requirements {
+        install.args(["-r", file]);
+    }
+    run(&mut install)?;
+    run(Command::new(&python).args([
+        "-m",
+        "pip",
+        "install",
+        "--quiet",
+        "--disable-pip-version-check",
+        "--no-deps",
+        "-e",
+        "campaign",
+    ]))?;
     std::fs::write(&stamp, wanted).map_err(|e| format!("{}: {e}", stamp.display()))?;
     Ok(python)
+}
+
+/// `cargo xtask campaign [FILE] [--runs N] [--workers N] [--scheduler ADDR] [--out DIR]
+/// [--seed S]`: packages the FMUs, builds the bench and runs the campaign on Dask
+/// (campaign/, docs/campaigns.md).
+pub fn campaign(args: &[String]) -> Result<(), String> {
+    crate::package::package_all()?;
+    cargo(&["build", "--release", "-p", "bench", "--bin", "bench"])?;
+    let python = python_venv()?;
+    run(Command::new(python).args(["-m", "vfo_campaign"]).args(args))
 }
 
 pub fn test_all() -> Result<(), String> {

@@ -56,7 +56,7 @@ pub const NEAR_LIMIT_USE: f64 = 0.9;
 const ACCEL_FILTER_S: f64 = 0.05;
 const G: f64 = 9.81;
 
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct Metrics {
     pub onset_s: f64,
     /// End of the evaluation window: the run's end, or where control was lost.

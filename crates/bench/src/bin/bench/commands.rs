@@ -3,11 +3,11 @@
 use crate::{Common, Failure};
 use bench::runner::{Run, run};
 use bench::ssp::Ssp;
-use bench::variant::{Mode, Options, Variant};
+use bench::variant::{Binding, Mode, Options, Variant};
 use scenario::Scenario;
 use std::path::PathBuf;
 
-fn parse_set(text: &str) -> Result<(String, String, bench::ssp::Value), String> {
+fn parse_set(text: &str) -> Result<Binding, String> {
     let (key, value) = text
         .split_once('=')
         .ok_or(format!("--set {text}: expected COMPONENT.VAR=VALUE"))?;
@@ -75,6 +75,7 @@ pub fn run_scenarios(
     modes: &[Mode],
     mu_init: Option<f64>,
     mirror: bool,
+    metrics_file: Option<&std::path::Path>,
 ) -> Result<(), Failure> {
     let scenarios = names
         .iter()
@@ -99,6 +100,21 @@ pub fn run_scenarios(
             }
             runs.push(run);
         }
+    }
+    if let Some(path) = metrics_file {
+        let entries: Vec<_> = runs
+            .iter()
+            .map(|run| {
+                serde_json::json!({
+                    "scenario": run.scenario.id,
+                    "variant": run.variant.label(),
+                    "metrics": run.metrics,
+                })
+            })
+            .collect();
+        let text = serde_json::to_string_pretty(&entries).map_err(|e| run_error(format!("metrics as JSON: {e}")))?;
+        write_text(path, &text)?;
+        println!("wrote {}", path.display());
     }
     println!();
     println!("{}", bench::report::runs_table(&runs.iter().collect::<Vec<_>>()));
@@ -524,6 +540,131 @@ pub fn list(common: &Common) -> Result<(), Failure> {
             s.file.file_name().and_then(|f| f.to_str()).unwrap_or(""),
             s.title
         );
+    }
+    Ok(())
+}
+
+/// One run of a batch (`bench batch`): the campaign runner's request.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BatchRun {
+    id: u64,
+    scenario: String,
+    #[serde(default = "default_mode")]
+    mode: String,
+    #[serde(default)]
+    mu_init: Option<f64>,
+    #[serde(default)]
+    mirror: bool,
+    /// "Component.variable" -> value, applied after the scenario's and the command line's
+    #[serde(default)]
+    set: std::collections::BTreeMap<String, serde_json::Value>,
+}
+
+fn default_mode() -> String {
+    "extended".into()
+}
+
+impl BatchRun {
+    fn variant(&self) -> Result<Variant, String> {
+        let mode = match self.mode.as_str() {
+            "extended" => Mode::Extended,
+            "paper" => Mode::Paper,
+            other => return Err(format!("mode \"{other}\": expected \"extended\" or \"paper\"")),
+        };
+        Ok(Variant {
+            mode,
+            mu_init: self.mu_init,
+            mirrored: self.mirror,
+            scale: None,
+            car: None,
+        })
+    }
+
+    fn bindings(&self) -> Result<Vec<Binding>, String> {
+        self.set
+            .iter()
+            .map(|(key, value)| {
+                let (component, variable) = key
+                    .split_once('.')
+                    .ok_or(format!("set \"{key}\": expected \"Component.variable\""))?;
+                let value = match value {
+                    serde_json::Value::Bool(b) => bench::ssp::Value::Boolean(*b),
+                    serde_json::Value::Number(n) if n.is_i64() => bench::ssp::Value::Integer(n.as_i64().unwrap_or(0)),
+                    serde_json::Value::Number(n) => bench::ssp::Value::Real(n.as_f64().unwrap_or(f64::NAN)),
+                    serde_json::Value::String(text) => bench::ssp::Value::String(text.clone()),
+                    other => return Err(format!("set \"{key}\": {other} is not a number, boolean or string")),
+                };
+                Ok((component.to_string(), variable.to_string(), value))
+            })
+            .collect()
+    }
+}
+
+/// Runs one request; the error is the sentence the row carries.
+fn batch_run(common: &Common, ssp: &Ssp, base: &Options, line: &str) -> (Option<u64>, Result<Run, String>) {
+    let request: BatchRun = match serde_json::from_str(line) {
+        Ok(request) => request,
+        Err(e) => return (None, Err(format!("not a run request ({e}): {line}"))),
+    };
+    let result = (|| {
+        let scenario = Scenario::find(&common.scenario_dir, &request.scenario)?;
+        let variant = request.variant()?;
+        let mut options = Options {
+            step_s: base.step_s,
+            duration_s: base.duration_s,
+            parameters: base.parameters.clone(),
+            replace: base.replace.clone(),
+        };
+        options.parameters.extend(request.bindings()?);
+        let run = run(ssp, &scenario, &variant, &options).map_err(|e| match e {
+            bench::master::Failure::Setup(m) | bench::master::Failure::Run(m) => m,
+        })?;
+        Ok(run)
+    })();
+    (Some(request.id), result)
+}
+
+/// A run whose estimates went non-finite has NaN errors: the row must say so.
+fn metrics_finite(m: &bench::metrics::Metrics) -> bool {
+    [
+        m.rmse_vx,
+        m.rmse_vy,
+        m.final_mu_error,
+        m.band_coverage,
+        m.mean_band_width,
+    ]
+    .iter()
+    .all(|x| x.is_finite())
+}
+
+/// `bench batch`: one JSON line per request, written and flushed as each run ends, so that
+/// a runner that has to stop a batch keeps what finished. A run that fails is a line with
+/// its error, not the end of the batch; an unreadable line is an error line without id.
+pub fn batch(common: &Common) -> Result<(), Failure> {
+    use std::io::{BufRead, Write};
+    let ssp = open_ssp(common)?;
+    let base = options(common)?;
+    let stdout = std::io::stdout();
+    for line in std::io::stdin().lock().lines() {
+        let line = line.map_err(|e| input_error(format!("cannot read the requests: {e}")))?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let started = std::time::Instant::now();
+        let (id, result) = batch_run(common, &ssp, &base, &line);
+        let wall_s = started.elapsed().as_secs_f64();
+        let reply = match result {
+            Ok(run) if metrics_finite(&run.metrics) => {
+                serde_json::json!({"id": id, "scenario": run.scenario.id, "metrics": run.metrics, "wall_s": wall_s})
+            }
+            Ok(_) => serde_json::json!({"id": id, "error": "the run's metrics are not finite", "wall_s": wall_s}),
+            Err(error) => serde_json::json!({"id": id, "error": error, "wall_s": wall_s}),
+        };
+        let mut out = stdout.lock();
+        writeln!(out, "{reply}")
+            .and_then(|()| out.flush())
+            .map_err(|e| run_error(format!("cannot write the results: {e}")))?;
     }
     Ok(())
 }

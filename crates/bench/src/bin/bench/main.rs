@@ -103,7 +103,15 @@ pub enum Command {
         /// Mirrored run: the steering negated and the left and right road swapped
         #[arg(long)]
         mirror: bool,
+        /// Also write every run's metrics to this JSON file (a list of {scenario, variant,
+        /// metrics}), full precision
+        #[arg(long, value_name = "FILE")]
+        metrics: Option<PathBuf>,
     },
+    /// The campaign runner's worker: runs described by JSON lines on stdin ({"id",
+    /// "scenario", "mode", "mu_init", "mirror", "set": {"Plant.mass": 1800}}), one JSON line
+    /// per run on stdout as soon as it ends ({"id", "scenario", "metrics"} or {"id", "error"})
+    Batch,
     /// Every scenario in both modes: CSV and PNG per run, results/summary.md
     All,
     /// The floor matrix (extended mode, mu_init 0.5 and 1.0, both directions) against the
@@ -180,13 +188,15 @@ fn main() -> ExitCode {
             *seed,
             cli.check.then_some(known_misses.as_path()),
         ),
-        None => commands::run_scenarios(common, &["5.4".into()], &Mode::BOTH, None, false),
+        None => commands::run_scenarios(common, &["5.4".into()], &Mode::BOTH, None, false, None),
         Some(Command::Run {
             names,
             mode,
             mu_init,
             mirror,
-        }) => commands::run_scenarios(common, names, &mode.modes(), *mu_init, *mirror),
+            metrics,
+        }) => commands::run_scenarios(common, names, &mode.modes(), *mu_init, *mirror, metrics.as_deref()),
+        Some(Command::Batch) => commands::batch(common),
         Some(Command::Latency {
             steps,
             scenarios,

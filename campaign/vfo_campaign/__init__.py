@@ -1,0 +1,1 @@
+"""Validation campaigns of the VelocityFrictionObserver on Dask (docs/campaigns.md)."""
