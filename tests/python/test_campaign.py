@@ -6,6 +6,7 @@ that fails is a row with its error; Ctrl-C keeps what finished."""
 import json
 import pathlib
 import signal
+import socket
 import subprocess
 import sys
 import time
@@ -92,7 +93,9 @@ def test_the_same_campaign_runs_on_a_running_dask_cluster(two_workers, tmp_path)
     # a scheduler and two worker processes started as a user starts them, from another
     # directory: the workers get the bench, the system and the scenarios from the client
     bin_dir = pathlib.Path(sys.executable).parent
-    port = 28786
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
     scheduler = subprocess.Popen([str(bin_dir / "dask"), "scheduler", "--port", str(port), "--dashboard-address", ":0"],
                                  cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     worker = subprocess.Popen([str(bin_dir / "dask"), "worker", f"tcp://127.0.0.1:{port}", "--nworkers", "2",
