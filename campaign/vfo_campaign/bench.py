@@ -68,6 +68,7 @@ def run_batch(bundle: Bundle, requests: list[dict], timeout_per_run_s: float,
               step_s: float | None = None) -> list[dict]:
     """One reply per request: {"id", "metrics", "wall_s"} or {"id", "error"}. A run that
     fails, a batch that times out or a bench that dies leave rows with their error."""
+    _die_once_for_the_test()
     root = bundle.unpacked()
     text = "".join(json.dumps(r) + "\n" for r in requests)
     with tempfile.TemporaryDirectory(prefix="vfo-batch-") as out:
@@ -90,6 +91,20 @@ def run_batch(bundle: Bundle, requests: list[dict], timeout_per_run_s: float,
             replies[reply["id"]] = reply
     return [replies.get(r["id"]) or {"id": r["id"], "error": failure or "the bench gave no reply"}
             for r in requests]
+
+
+def _die_once_for_the_test() -> None:
+    """`tests/python/test_campaign.py` checks that Dask runs a batch again when its worker
+    dies: with VFO_CAMPAIGN_TEST_DIE_ONCE naming a file that does not exist yet, the first
+    batch creates it and kills its worker process."""
+    marker = os.environ.get("VFO_CAMPAIGN_TEST_DIE_ONCE")
+    if marker:
+        try:
+            with open(marker, "x"):
+                pass
+        except FileExistsError:
+            return
+        os._exit(1)
 
 
 def run_kept(bundle: Bundle, args: list[str], step_s: float | None = None) -> bytes:

@@ -4,6 +4,7 @@ same runs through `bench run`; the same seed gives the same rows on 1 and 2 work
 that fails is a row with its error; Ctrl-C keeps what finished."""
 
 import json
+import os
 import pathlib
 import signal
 import socket
@@ -109,6 +110,17 @@ def test_the_same_campaign_runs_on_a_running_dask_cluster(two_workers, tmp_path)
         scheduler.terminate()
         worker.wait(timeout=30)
         scheduler.wait(timeout=30)
+
+
+def test_a_worker_that_dies_has_its_batch_run_again(two_workers, tmp_path):
+    marker = tmp_path / "died"
+    command = [sys.executable, "-m", "vfo_campaign", str(CAMPAIGN), "--runs", str(RUNS), "--workers", "2",
+               "--out", str(tmp_path / "out"), "--quiet", "--no-plot"]
+    done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=600,
+                          env={**os.environ, "VFO_CAMPAIGN_TEST_DIE_ONCE": str(marker)})
+    assert done.returncode == 0, done.stderr
+    assert marker.exists(), "no worker died: the test did not test anything"
+    assert table(tmp_path / "out").equals(table(two_workers))
 
 
 def test_a_failing_run_is_a_row_with_its_error_and_the_campaign_goes_on(tmp_path):

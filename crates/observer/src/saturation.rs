@@ -169,6 +169,10 @@ impl<const K: usize> ShapeFamily<K> {
         let Some(shifted) = &self.shifted else {
             return (lower, upper);
         };
+        if lower <= 0.0 && upper.is_infinite() {
+            // no evidence (a linear tire, too little slip): no shape changes that
+            return (lower, upper);
+        }
         let (lower_0, upper_0) = bounds(&self.nominal, 0.0);
         let (mut lower_s, mut upper_s) = (lower_0, upper_0);
         for table in &shifted[j] {
