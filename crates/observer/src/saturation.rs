@@ -154,11 +154,6 @@ impl<const K: usize> ShapeFamily<K> {
         ShapeFamily { nominal, shifted }
     }
 
-    /// The declared curve's table.
-    pub fn nominal(&self) -> &SaturationTable {
-        &self.nominal
-    }
-
     /// `bounds(table, k)` (k: the sigmas of the other errors) widened by the shape error at
     /// entry `j` of the sigmas, `k`: the shape's and the other errors' deviations from the
     /// point they spread around (both at 0 sigma) add in quadrature, as independent errors
@@ -331,6 +326,39 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_shape_error_widens_the_bounds_to_hold_a_tire_whose_curve_falls_off_less() {
+        // the true curve's C 15 % below the declared 1.3 (1.5 sigma of a 10 % shape error);
+        // (stiffness factor, slip angle): near the peak the upper end, far past it the
+        // lower end misses the truth without the shape's error (axle_bounds' tests: 0.2 %
+        // for the table's interpolation)
+        let true_curve = TireCurve::MagicFormula {
+            shape_c: 1.3 * 0.85,
+            curvature_e: -1.0,
+        };
+        let mu = 0.85;
+        let holds = |(lo, up): (f64, f64)| lo <= mu * 1.002 && mu <= up * 1.002;
+        let plain = ShapeFamily::new(&MF, 0.0, [2.0]);
+        let with_shape = ShapeFamily::new(&MF, 0.1, [2.0]);
+        for (c, alpha) in [(0.9, 0.6), (1.0, 1.0)] {
+            let e = evidence(&true_curve, mu, alpha, c, 0.1);
+            let without = plain.widened(0, 2.0, |table, k| axle_bounds(table, &e, k));
+            let with = with_shape.widened(0, 2.0, |table, k| axle_bounds(table, &e, k));
+            assert!(!holds(without), "c {c} alpha {alpha}: {without:?} needs no shape error");
+            assert!(holds(with), "c {c} alpha {alpha}: {with:?}");
+            // the shape only widens
+            assert!(with.0 <= without.0 && with.1 >= without.1, "{with:?} vs {without:?}");
+        }
+        // eq 4 has no shape to doubt: the plain bounds, bit for bit
+        let paper = ShapeFamily::new(&TireCurve::Paper, 0.1, [2.0]);
+        let e = evidence(&TireCurve::Paper, mu, 0.5, 1.0, 0.1);
+        let table = SaturationTable::new(&TireCurve::Paper);
+        assert_eq!(
+            paper.widened(0, 2.0, |t, k| axle_bounds(t, &e, k)),
+            axle_bounds(&table, &e, 2.0)
+        );
     }
 
     #[test]
