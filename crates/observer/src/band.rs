@@ -308,6 +308,7 @@ pub fn longitudinal_bounds<const K: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::params::Uncertainty;
     use crate::tire::TireCurve;
 
     /// Four equal wheels of load `fz` braked at slip `kappa` on a road of `mu`, their true
@@ -361,5 +362,60 @@ mod tests {
         // the same ABS slip with vx known only to 2 m/s: it could be fake, no upper bound
         let [(_, up)] = longitudinal_bounds(&p, &geo, &table, &braked(&p, 0.3, -0.042, 1.0, 2.0), [BAND_SIGMAS]).bounds;
         assert!(up.is_infinite(), "{up}");
+    }
+
+    /// Braking at 0.85 g moves load forwards; tires whose peak friction falls with the load
+    /// (the truth's p_D -0.2, two declared sigmas from the observer's -0.1 +- 0.05) grip
+    /// less per newton on the loaded front wheels: the bounds hold the road's mu there only
+    /// when the observer knows the law.
+    #[test]
+    fn the_wheels_bounds_hold_mu_under_load_transfer_with_the_grip_law_declared() {
+        let observer_with = |sensitivity: f64, std: f64| Params {
+            friction_load_sensitivity: sensitivity,
+            // the other errors at 0: the grip law alone
+            uncertainty: Uncertainty {
+                friction_load_sensitivity: std,
+                ..Uncertainty::NONE
+            },
+            ..Params::default()
+        };
+        let (mu, true_sensitivity) = (0.85, -0.2);
+        let l = Params::default().lf_m + Params::default().lr_m;
+        let p0 = Params::default();
+        let static_n = [p0.lr_m, p0.lr_m, p0.lf_m, p0.lf_m].map(|arm| 0.5 * p0.m_kg * p0.g_mps2 * arm / l);
+        // 0.85 g with h = 0.46 m moves 2 x 1,230 N onto the front wheels
+        let shift_n = 0.5 * p0.m_kg * 0.85 * p0.g_mps2 * p0.h_m / l;
+        let fz: [f64; 4] = std::array::from_fn(|i| static_n[i] + if i < 2 { shift_n } else { -shift_n });
+        let evidence = |p: &Params| {
+            // each wheel just past its peak
+            let (mut fx, mut linear) = ([0.0; 4], [0.0; 4]);
+            for i in 0..4 {
+                let mu_tire = mu * (1.0 + true_sensitivity * (fz[i] / static_n[i] - 1.0));
+                let kappa = -1.1 * 0.128 * mu_tire;
+                fx[i] = mu_tire * fz[i] * p.tire_curve_x.eval(p.slip_stiffness_per_load * kappa / mu_tire).0;
+                linear[i] = p.slip_stiffness_per_load * fz[i] * kappa;
+            }
+            LongitudinalEvidence {
+                fx_n: fx,
+                linear_n: linear,
+                fz_n: fz,
+                fy_share_n: [0.0; 4],
+                vx_mps: 20.0,
+                vx_std_mps: 0.05,
+            }
+        };
+        let bounds = |p: &Params| {
+            let table = SaturationTable::new(&p.tire_curve_x);
+            let [(lo, up)] = longitudinal_bounds(p, &Geometry::new(p), &table, &evidence(p), [BAND_SIGMAS]).bounds;
+            (lo, up)
+        };
+        let (lo, up) = bounds(&observer_with(-0.1, 0.05));
+        assert!(lo <= mu && mu <= up, "[{lo}, {up}]");
+        assert!(up - lo < 0.5, "past the peak the wheels bound mu: [{lo}, {up}]");
+        // friction in proportion to the load, and sure of it: the loaded front wheels read
+        // a lower road mu than the rear ones, and the bounds miss the truth (they cross:
+        // 0.90 from below, 0.81 from above)
+        let (lo, up) = bounds(&observer_with(0.0, 0.0));
+        assert!(!(lo <= mu && mu <= up), "[{lo}, {up}]");
     }
 }

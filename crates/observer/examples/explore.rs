@@ -1,13 +1,28 @@
-//! Prints the convergence matrix (ignored by default: `cargo test -p observer --release
-//! --test explore -- --ignored --nocapture`). Used to produce the figures in
-//! docs/observer-core.md. The synthetic truth is the observer's own model, so the car is
-//! known exactly: no parameter error is declared.
+//! Experiments on the core that assert nothing, for tuning and the figures of
+//! docs/observer-core.md:
+//!   cargo run -p observer --release --example explore -- matrix   # the convergence matrix
+//!   cargo run -p observer --release --example explore -- trace    # one run, every 0.25 s
+//!   cargo run -p observer --release --example explore -- time     # ns per sub-step
+//! Parameters by environment variable (MU, USE, MU0, NOISE, QMU, RFY, ...: see each
+//! function). The synthetic truth is the observer's own model, so the car is known
+//! exactly: no parameter error is declared.
+#[path = "../tests/support/mod.rs"]
 mod support;
 use observer::{ObserverMode, Params, Uncertainty};
 use support::*;
 
-#[test]
-#[ignore]
+fn main() {
+    match std::env::args().nth(1).as_deref() {
+        Some("matrix") => print_matrix(),
+        Some("trace") => print_trace(),
+        Some("time") => time_steps(),
+        _ => {
+            eprintln!("usage: explore matrix | trace | time");
+            std::process::exit(2);
+        }
+    }
+}
+
 fn print_matrix() {
     let env = |k: &str, d: f64| std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d);
     let d = Params {
@@ -69,8 +84,6 @@ fn print_matrix() {
     }
 }
 
-#[test]
-#[ignore]
 fn print_trace() {
     let env = |k: &str, d: f64| std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d);
     let p = Params {
@@ -118,8 +131,6 @@ fn print_trace() {
     }
 }
 
-#[test]
-#[ignore]
 fn time_steps() {
     use observer::{Inputs, Observer};
     let inp = Inputs {
