@@ -85,6 +85,9 @@ pub struct Observer {
     /// the same for the longitudinal curve (`band::longitudinal_bounds`)
     long_table: SaturationTable,
     state: State,
+    /// What the inputs of `state.last_inputs` give (steering, loads), kept beside the state
+    /// so that `estimate` does not compute it again; rebuilt wherever the state is replaced
+    held: Held,
 }
 
 /// The Fx terms of the lateral-force and yaw-moment balances, with Fx eliminated through
@@ -223,16 +226,19 @@ impl Held {
 impl Observer {
     pub fn new(params: Params) -> Result<Observer, ParamError> {
         params.validate()?;
+        let geo = Geometry::new(&params);
+        let state = Self::initial_state(&params);
         Ok(Observer {
             params,
-            geo: Geometry::new(&params),
+            held: Held::new(&params, &geo, &state.last_inputs),
+            geo,
             tables: ShapeFamily::new(
                 &params.tire_curve,
                 params.uncertainty.tire_shape_rel,
                 [BAND_SIGMAS, INFORMED_SIGMAS],
             ),
             long_table: SaturationTable::new(&params.tire_curve_x),
-            state: Self::initial_state(&params),
+            state,
         })
     }
 
@@ -254,11 +260,12 @@ impl Observer {
 
     pub fn set_state(&mut self, state: State) {
         self.state = state;
+        self.held = Held::new(&self.params, &self.geo, &state.last_inputs);
     }
 
     /// Back to the state right after `new()`: unseeded.
     pub fn reset(&mut self) {
-        self.state = Self::initial_state(&self.params);
+        self.set_state(Self::initial_state(&self.params));
     }
 
     /// First-step seeding: vx from the selected wheels' speeds (vy taken as 0), vy = 0,
@@ -312,6 +319,7 @@ impl Observer {
         extended::reset_lagged_model(p, st);
         st.last_inputs = *inp;
         st.seeded = true;
+        self.held = *held;
     }
 
     /// Seeds the estimator from inputs sampled before the first step (an FMU's inputs at the
@@ -327,7 +335,7 @@ impl Observer {
         let before = self.state;
         self.seed(&Held::new(&self.params, &self.geo, inputs));
         if self.state.vx_mps < self.params.vx_min_mps {
-            self.state = before;
+            self.set_state(before);
             return Ok(false);
         }
         Ok(true)
@@ -372,6 +380,7 @@ impl Observer {
             self.substep(&held, &StepSize::new(&self.params, dt_s));
         }
         self.state.last_inputs = *inputs;
+        self.held = held;
         Ok(())
     }
 
@@ -523,17 +532,16 @@ impl Observer {
             };
         }
         let inp = &st.last_inputs;
-        let fz = normal_loads_n(p, inp.ax_mps2, inp.ay_mps2);
+        let held = &self.held;
         let x = [st.vx_mps, st.vy_mps, st.mu];
-        let steer = Steering::new(&inp.delta_rad);
         let model = evaluate_scaled(
             p,
             &self.geo,
-            &fz,
+            &held.fz_n,
             &[0.0; 4],
             x,
             inp.yaw_rate_radps,
-            &steer,
+            &held.steer,
             st.cy_factor,
         );
         let exc = excitation(p, &model, st.mu);
@@ -546,11 +554,9 @@ impl Observer {
         let combined = match p.mode {
             // paper mode's band is the physical range and never weighs an axle
             ObserverMode::Paper => [0.0; 2],
-            ObserverMode::Extended => combined_slip_error_n(
-                &self.geo.grip.grip_loads_n(&fz),
-                st.mu.max(p.mu_min),
-                &st.filtered_fx_n(),
-            ),
+            ObserverMode::Extended => {
+                combined_slip_error_n(&held.grip_loads_n, st.mu.max(p.mu_min), &st.filtered_fx_n())
+            }
         };
         let wheel_mu_std = if self.considers_parameters() {
             extended::long_mu_std(p, st)
@@ -603,7 +609,7 @@ impl Observer {
             ay_bias_mps2: st.ay_bias_mps2,
             ax_bias_mps2: st.ax_bias_mps2,
             cy_factor: st.cy_factor,
-            vx_wheels_used: self.vx_wheels_used(&fz),
+            vx_wheels_used: self.vx_wheels_used(&held.fz_n),
         }
     }
 }
