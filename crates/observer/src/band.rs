@@ -24,7 +24,7 @@
 use crate::kinematics::{Geometry, magnitude};
 use crate::lateral::{LateralModel, to_axles};
 use crate::params::{ObserverMode, Params};
-use crate::saturation::{AxleEvidence, SaturationTable, ShapeFamily, axle_bounds, nominal_mu};
+use crate::saturation::{AxleEvidence, SaturationTable, ShapeFamily, axle_bounds, nominal_mu, point_bounds};
 
 /// Prior on vy in the identifiability computation (extended mode): a vy error larger than
 /// this would show in the wheel-speed channel through vx' = r vy; the EKF's vy is within
@@ -185,8 +185,18 @@ pub fn saturation_bounds<const K: usize>(
     let rear = axle(1, y.1, lin.1, u.cy_rear_rel);
     std::array::from_fn(|j| {
         let k = sigmas[j];
-        let (lo_f, up_f) = tables.widened(j, k, |table, k| load_scaled_bounds(table, &front, k));
-        let (lo_r, up_r) = tables.widened(j, k, |table, k| load_scaled_bounds(table, &rear, k));
+        let (lo_f, up_f) = tables.widened(
+            j,
+            k,
+            |table, k| load_scaled_bounds(table, &front, k),
+            |table| point_bounds(table, &front.0),
+        );
+        let (lo_r, up_r) = tables.widened(
+            j,
+            k,
+            |table, k| load_scaled_bounds(table, &rear, k),
+            |table| point_bounds(table, &rear.0),
+        );
         (lo_f.max(lo_r), up_f.min(up_r))
     })
 }

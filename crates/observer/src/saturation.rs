@@ -159,7 +159,14 @@ impl<const K: usize> ShapeFamily<K> {
     /// point they spread around (both at 0 sigma) add in quadrature, as independent errors
     /// do to first order. Stacking both at k sigma instead would cover a joint error of
     /// k sqrt 2 sigma (the mu step's band 0.16 -> 0.20 wide on the bench).
-    pub fn widened(&self, j: usize, k: f64, bounds: impl Fn(&SaturationTable, f64) -> (f64, f64)) -> (f64, f64) {
+    /// `point(table)` is `bounds(table, 0.0)`, the bounds at no spread (`point_bounds`).
+    pub fn widened(
+        &self,
+        j: usize,
+        k: f64,
+        bounds: impl Fn(&SaturationTable, f64) -> (f64, f64),
+        point: impl Fn(&SaturationTable) -> (f64, f64),
+    ) -> (f64, f64) {
         let (lower, upper) = bounds(&self.nominal, k);
         let Some(shifted) = &self.shifted else {
             return (lower, upper);
@@ -168,10 +175,10 @@ impl<const K: usize> ShapeFamily<K> {
             // no evidence (a linear tire, too little slip): no shape changes that
             return (lower, upper);
         }
-        let (lower_0, upper_0) = bounds(&self.nominal, 0.0);
+        let (lower_0, upper_0) = point(&self.nominal);
         let (mut lower_s, mut upper_s) = (lower_0, upper_0);
         for table in &shifted[j] {
-            let (lo, up) = bounds(table, 0.0);
+            let (lo, up) = point(table);
             lower_s = lower_s.min(lo);
             upper_s = upper_s.max(up);
         }
@@ -234,6 +241,26 @@ pub fn axle_bounds(table: &SaturationTable, e: &AxleEvidence, sigmas: f64) -> (f
         if g > 0.0 { y_abs / (e.fz_n * g) } else { 0.0 }
     };
     (lower, upper)
+}
+
+/// `axle_bounds` at no spread of the stiffness factor (c = 1 exactly), with one table
+/// lookup per end instead of a range: the point `ShapeFamily::widened` spreads around.
+pub fn point_bounds(table: &SaturationTable, e: &AxleEvidence) -> (f64, f64) {
+    let Some(rho) = force_ratio(e) else {
+        return (0.0, f64::INFINITY);
+    };
+    let y_abs = e.y_meas_n.abs();
+    let y_total = magnitude(y_abs, e.fx_abs_n);
+    let g_upper = table.g_at_ratio(y_total / e.linear_n.abs());
+    let g_lower = table.g_at_ratio(rho);
+    (
+        if g_lower > 0.0 { y_abs / (e.fz_n * g_lower) } else { 0.0 },
+        if g_upper > 0.0 {
+            y_total / (e.fz_n * g_upper)
+        } else {
+            f64::INFINITY
+        },
+    )
 }
 
 /// mu at the nominal stiffness (c = 1): the point the bounds of `axle_bounds` spread
@@ -344,8 +371,18 @@ mod tests {
         let with_shape = ShapeFamily::new(&MF, 0.1, [2.0]);
         for (c, alpha) in [(0.9, 0.6), (1.0, 1.0)] {
             let e = evidence(&true_curve, mu, alpha, c, 0.1);
-            let without = plain.widened(0, 2.0, |table, k| axle_bounds(table, &e, k));
-            let with = with_shape.widened(0, 2.0, |table, k| axle_bounds(table, &e, k));
+            let without = plain.widened(
+                0,
+                2.0,
+                |table, k| axle_bounds(table, &e, k),
+                |table| point_bounds(table, &e),
+            );
+            let with = with_shape.widened(
+                0,
+                2.0,
+                |table, k| axle_bounds(table, &e, k),
+                |table| point_bounds(table, &e),
+            );
             assert!(!holds(without), "c {c} alpha {alpha}: {without:?} needs no shape error");
             assert!(holds(with), "c {c} alpha {alpha}: {with:?}");
             // the shape only widens
@@ -356,9 +393,26 @@ mod tests {
         let e = evidence(&TireCurve::Paper, mu, 0.5, 1.0, 0.1);
         let table = SaturationTable::new(&TireCurve::Paper);
         assert_eq!(
-            paper.widened(0, 2.0, |t, k| axle_bounds(t, &e, k)),
+            paper.widened(0, 2.0, |t, k| axle_bounds(t, &e, k), |t| point_bounds(t, &e)),
             axle_bounds(&table, &e, 2.0)
         );
+    }
+
+    #[test]
+    fn the_point_bounds_are_the_bounds_at_no_spread() {
+        for curve in [TireCurve::Paper, MF] {
+            let table = SaturationTable::new(&curve);
+            for &alpha in &[0.01, 0.05, 0.2, 0.6, 1.0] {
+                for &c in &[0.8, 1.0, 1.2] {
+                    let e = evidence(&curve, 0.6, alpha, c, 0.15);
+                    assert_eq!(
+                        point_bounds(&table, &e),
+                        axle_bounds(&table, &e, 0.0),
+                        "{curve:?} {alpha} {c}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]
