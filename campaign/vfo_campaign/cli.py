@@ -63,7 +63,11 @@ def main(argv: list[str] | None = None) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     bundle = Bundle.pack(args.bench, args.ssp, args.scenario_dir)
     started = time.monotonic()
-    client, cluster = connect(args.workers, args.scheduler)
+    try:
+        client, cluster = connect(args.workers, args.scheduler)
+    except (OSError, TimeoutError) as e:
+        print(f"campaign: error: cannot reach the Dask scheduler at {args.scheduler}: {e}", file=sys.stderr)
+        return 2
     try:
         print(f"campaign {campaign.name}: {n} runs, seed {campaign.seed}, dashboard {client.dashboard_link}",
               file=sys.stderr)

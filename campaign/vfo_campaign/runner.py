@@ -40,7 +40,7 @@ def batches(runs: list[RunSpec], workers: int) -> list[list[RunSpec]]:
 
 def connect(workers: int, scheduler: str | None) -> tuple[Client, LocalCluster | None]:
     if scheduler:
-        client = Client(scheduler)
+        client = Client(scheduler, timeout="10s")
         return client, None
     # one single-threaded process per worker: the bench is one process per batch anyway,
     # and processes keep a crashing task from taking the others with it

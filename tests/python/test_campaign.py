@@ -144,6 +144,11 @@ def test_a_campaign_file_with_an_error_is_refused_with_a_sentence(tmp_path):
     assert "Plant.mass" in done.stderr and "standard deviation" in done.stderr
     done = campaign(tmp_path / "out", bad, "--runs", 0, check=False)
     assert done.returncode == 2 and "--runs" in done.stderr
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    done = campaign(tmp_path / "out", CAMPAIGN, "--runs", 2, "--scheduler", f"tcp://127.0.0.1:{port}", check=False)
+    assert done.returncode == 2 and "cannot reach the Dask scheduler" in done.stderr, done.stderr
 
 
 def test_ctrl_c_writes_what_has_finished(tmp_path):
