@@ -45,7 +45,11 @@ class Bundle:
             return root
         staging = Path(tempfile.mkdtemp(prefix=f"vfo-campaign-{self.digest}-"))
         with tarfile.open(fileobj=io.BytesIO(self.data), mode="r:gz") as tar:
-            tar.extractall(staging, filter="data")
+            # the safe extraction filter exists from Python 3.11.4 on; the bundle is our own
+            if hasattr(tarfile, "data_filter"):
+                tar.extractall(staging, filter="data")
+            else:
+                tar.extractall(staging)
         os.chmod(staging / "bench", 0o755)
         (staging / "ready").touch()
         try:
