@@ -24,7 +24,7 @@
 use crate::kinematics::{Geometry, magnitude};
 use crate::lateral::{LateralModel, to_axles};
 use crate::params::{ObserverMode, Params};
-use crate::saturation::{AxleEvidence, SaturationTable, ShapeFamily, axle_bounds, nominal_mu, point_bounds};
+use crate::saturation::{AxleEvidence, AxleTires, SaturationTable, ShapeFamily, axle_bounds, nominal_mu, point_bounds};
 
 /// Prior on vy in the identifiability computation (extended mode): a vy error larger than
 /// this would show in the wheel-speed channel through vx' = r vy; the EKF's vy is within
@@ -157,10 +157,20 @@ pub fn saturation_bounds<const K: usize>(
         let fx_abs_n = e.fx_n[2 * a].abs() + e.fx_n[2 * a + 1].abs();
         // the axle's stiffness moved by an error of the Cy load law, at these loads
         let (mut cy_n, mut dcy_n) = (0.0, 0.0);
-        for i in 2 * a..2 * a + 2 {
+        let mut tires = AxleTires {
+            grip_n: [0.0; 2],
+            cy_npr: [0.0; 2],
+            peak_load_u: [0.0; 2],
+            peak_load_rel: u.cy_peak_load_rel,
+        };
+        for (j, i) in (2 * a..2 * a + 2).enumerate() {
+            let fz = e.fz_n[i].max(0.0);
             let cy = geo.stiffness.at(i, e.fz_n[i]).0;
             cy_n += cy;
             dcy_n += cy * geo.stiffness.log_slope_per_peak_factor(i, e.fz_n[i]);
+            tires.grip_n[j] = geo.grip.at(i, fz).factor * fz;
+            tires.cy_npr[j] = cy;
+            tires.peak_load_u[j] = geo.stiffness.peak_load_u(i, fz);
         }
         let rel = |force_n: f64, of_n: f64| if of_n > 0.0 { force_n / of_n } else { 1.0 };
         let cy_load_rel = u.cy_peak_load_rel * rel(dcy_n.abs(), cy_n);
@@ -178,25 +188,22 @@ pub fn saturation_bounds<const K: usize>(
             fz_n: grip_n,
             fx_abs_n,
             factor_std: var.sqrt(),
+            tires: Some(tires),
         };
         (evidence, grip_std)
     };
     let front = axle(0, y.0, lin.0, u.cy_front_rel);
     let rear = axle(1, y.1, lin.1, u.cy_rear_rel);
+    let axles = [front, rear];
+    let table = tables.nominal();
+    // the point the errors spread around, once for every entry of the sigmas
+    let center = axles.map(|axle| load_scaled_bounds(table, &axle, 0.0));
     std::array::from_fn(|j| {
-        let k = sigmas[j];
-        let (lo_f, up_f) = tables.widened(
-            j,
-            k,
-            |table, k| load_scaled_bounds(table, &front, k),
-            |table| point_bounds(table, &front.0),
-        );
-        let (lo_r, up_r) = tables.widened(
-            j,
-            k,
-            |table, k| load_scaled_bounds(table, &rear, k),
-            |table| point_bounds(table, &rear.0),
-        );
+        let [(lo_f, up_f), (lo_r, up_r)]: [(f64, f64); 2] = std::array::from_fn(|a| {
+            tables.widened(j, load_scaled_bounds(table, &axles[a], sigmas[j]), center[a], |table| {
+                point_bounds(table, &axles[a].0)
+            })
+        });
         (lo_f.max(lo_r), up_f.min(up_r))
     })
 }
@@ -268,6 +275,7 @@ fn wheel_evidence(p: &Params, geo: &Geometry, e: &LongitudinalEvidence, i: usize
         fz_n: grip_n,
         fx_abs_n: e.fy_share_n[i].abs(),
         factor_std: var.sqrt(),
+        tires: None,
     };
     Some((evidence, load_std))
 }

@@ -19,9 +19,17 @@
 //! the forces fall short of what any plausible linear tire gives: that, and not a
 //! derivative at the estimate, is when the data inform mu.
 //!
-//! Approximations, each on the safe side or second order: an axle's two tires are taken as
-//! one (load transfer within an axle is second order in its imbalance); for the upper end
-//! the axle's longitudinal force is added to Y (a tire carrying Fx has less side force left,
+//! An axle's two tires do not sit at one q: in a turn the outer tire carries more load, and
+//! a real tire's Cy grows less than its load (`stiffness.rs`), so the inner tire is further
+//! along its curve. With g concave the axle then gives less force than one tire at the mean
+//! q would (Jensen's inequality): 6 % less at 0.8 of the limit on a dispersed car whose Cy
+//! drops fast with load, enough to put the upper end below the true mu. The upper end is
+//! therefore solved per tire (`TireSplit`), with the split the softest plausible Cy load law
+//! gives; the lower end keeps the one-tire q, which errs on its safe side (the one-tire
+//! model's larger force gives the smaller mu).
+//!
+//! Other approximations, each on the safe side or second order: for the upper end the
+//! axle's longitudinal force is added to Y (a tire carrying Fx has less side force left,
 //! which would read as saturation); the filtered measurement is compared with an equally
 //! filtered L (equal lags, as in `extended.rs`).
 
@@ -36,11 +44,20 @@ const TABLE_N: usize = 1024;
 const SAMPLES: usize = 8192;
 const Q_MIN: f64 = 1e-3;
 const Q_MAX: f64 = 1e3;
+/// The forward table g(q) of the per-tire solve (`TireSplit`), uniform in q up to
+/// `FORWARD_Q_MAX`, linearly interpolated (an error below 1e-5 in g); beyond it the curve
+/// is evaluated. A lookup costs a tenth of an evaluation of the Magic Formula.
+const FORWARD_N: usize = 1024;
+const FORWARD_Q_MAX: f64 = 8.0;
 
 /// y(t) = g(q) at the q where g(q)/q = t, tabulated once per tire curve (over s, see
 /// `TABLE_N`), so that the band needs no root search at run time.
 #[derive(Clone, Debug)]
 pub struct SaturationTable {
+    /// the curve itself and g(q) on a uniform grid, for the per-tire solve of the upper
+    /// end (`TireSplit`)
+    curve: TireCurve,
+    forward: Box<[f64; FORWARD_N + 1]>,
     y: Box<[f64; TABLE_N + 1]>,
     /// g/q at the curve's peak, and the peak g: past it (smaller g/q) the force falls
     /// again (the Magic Formula), and a stiffer tire no longer means a smaller mu.
@@ -86,7 +103,12 @@ impl SaturationTable {
                 (peak_q, peak_g) = (q_at(j), g);
             }
         }
+        let forward = Box::new(std::array::from_fn(|j| {
+            curve.eval(j as f64 * (FORWARD_Q_MAX / FORWARD_N as f64)).0
+        }));
         SaturationTable {
+            curve: *curve,
+            forward,
             y,
             peak_ratio: peak_g / peak_q,
             peak_g,
@@ -104,6 +126,19 @@ impl SaturationTable {
             a.max(b)
         };
         (a.min(b), largest)
+    }
+
+    /// (g(q), dg/dq) of the forward table's interpolant: concave where g is, so that
+    /// Newton's method on it converges as on g.
+    fn g_and_slope(&self, q: f64) -> (f64, f64) {
+        if q >= FORWARD_Q_MAX {
+            return self.curve.eval(q);
+        }
+        let inv_dq = FORWARD_N as f64 / FORWARD_Q_MAX;
+        let pos = q.max(0.0) * inv_dq;
+        let k = (pos as usize).min(FORWARD_N - 1);
+        let (g0, g1) = (self.forward[k], self.forward[k + 1]);
+        (g0 + (pos - k as f64) * (g1 - g0), (g1 - g0) * inv_dq)
     }
 
     /// g(q) where g(q)/q = t; 0 for t >= 1 (a linear tire), the sliding value for t <= 0.
@@ -154,20 +189,27 @@ impl<const K: usize> ShapeFamily<K> {
         ShapeFamily { nominal, shifted }
     }
 
-    /// `bounds(table, k)` (k: the sigmas of the other errors) widened by the shape error at
-    /// entry `j` of the sigmas, `k`: the shape's and the other errors' deviations from the
-    /// point they spread around (both at 0 sigma) add in quadrature, as independent errors
-    /// do to first order. Stacking both at k sigma instead would cover a joint error of
-    /// k sqrt 2 sigma (the mu step's band 0.16 -> 0.20 wide on the bench).
-    /// `point(table)` is `bounds(table, 0.0)`, the bounds at no spread (`point_bounds`).
+    /// The declared curve's table.
+    pub fn nominal(&self) -> &SaturationTable {
+        &self.nominal
+    }
+
+    /// `bounds`, the bounds on the nominal table at k sigmas of the other errors, widened
+    /// by the shape error at entry `j` of the sigmas: the shape's and the other errors'
+    /// deviations from the point they spread around (`center`, the bounds at 0 sigma) add
+    /// in quadrature, as independent errors do to first order. Stacking both at k sigma
+    /// instead would cover a joint error of k sqrt 2 sigma (the mu step's band 0.16 -> 0.20
+    /// wide on the bench). The shape's deviation is read from `point(table)`, the one-tire
+    /// bounds at no spread (`point_bounds`, a table lookup per end): the lower end as the
+    /// difference, the upper end as the ratio (mu = Y / (G g), the shape scales g), to the
+    /// nominal curve's.
     pub fn widened(
         &self,
         j: usize,
-        k: f64,
-        bounds: impl Fn(&SaturationTable, f64) -> (f64, f64),
+        (lower, upper): (f64, f64),
+        (lower_0, upper_0): (f64, f64),
         point: impl Fn(&SaturationTable) -> (f64, f64),
     ) -> (f64, f64) {
-        let (lower, upper) = bounds(&self.nominal, k);
         let Some(shifted) = &self.shifted else {
             return (lower, upper);
         };
@@ -175,12 +217,12 @@ impl<const K: usize> ShapeFamily<K> {
             // no evidence (a linear tire, too little slip): no shape changes that
             return (lower, upper);
         }
-        let (lower_0, upper_0) = point(&self.nominal);
+        let (lower_1, upper_1) = point(&self.nominal);
         let (mut lower_s, mut upper_s) = (lower_0, upper_0);
         for table in &shifted[j] {
             let (lo, up) = point(table);
-            lower_s = lower_s.min(lo);
-            upper_s = upper_s.max(up);
+            lower_s = lower_s.min(lower_0 + (lo - lower_1));
+            upper_s = upper_s.max(upper_0 * (up / upper_1));
         }
         let lower = if lower_0 > 0.0 {
             lower_0 - magnitude((lower_0 - lower).max(0.0), lower_0 - lower_s)
@@ -206,6 +248,119 @@ pub struct AxleEvidence {
     pub fx_abs_n: f64,
     /// combined relative 1-sigma of the stiffness factor c (Cy, mass, model error, ...)
     pub factor_std: f64,
+    /// the axle's two tires, for the upper end; None: one tire (a wheel's own bounds)
+    pub tires: Option<AxleTires>,
+}
+
+/// An axle's two tires as the upper end needs them: each tire's grip load G_i (N) and
+/// cornering stiffness Cy_i (N/rad) at its load, and where the Cy load law is on, its
+/// argument u_i = Fz_i / (p_Ky2 Fz0) and the law's relative 1-sigma error.
+#[derive(Clone, Copy, Debug)]
+pub struct AxleTires {
+    pub grip_n: [f64; 2],
+    pub cy_npr: [f64; 2],
+    /// 0 with the law off
+    pub peak_load_u: [f64; 2],
+    pub peak_load_rel: f64,
+}
+
+/// The least p_Ky2, relative to its declared value, that the split is evaluated at: the
+/// law's shape needs p_Ky2 > 0, and a declared error of 1/k of the value or more would
+/// admit a tire whose Cy does not grow with load at all.
+const MIN_PEAK_LOAD_SCALE: f64 = 0.25;
+
+impl AxleTires {
+    /// The split at the softest Cy load law `sigmas` standard deviations allow: a smaller
+    /// p_Ky2 takes stiffness from the loaded tire, spreads the tires' q further, and so
+    /// lowers the axle's force at a given mean q (g concave), which raises the upper end.
+    fn split(&self, sigmas: f64) -> Option<TireSplit> {
+        let scale = (1.0 - sigmas * self.peak_load_rel).max(MIN_PEAK_LOAD_SCALE);
+        let shape = |u: f64| 2.0 * u / (1.0 + u * u);
+        let cy: [f64; 2] = std::array::from_fn(|i| {
+            let u = self.peak_load_u[i];
+            if u > 0.0 && scale != 1.0 {
+                self.cy_npr[i] * shape(u / scale) / shape(u)
+            } else {
+                self.cy_npr[i]
+            }
+        });
+        TireSplit::new(self.grip_n, cy)
+    }
+}
+
+/// How an axle's grip load and linear force divide between its two tires: tire i carries
+/// the share w_i = G_i / G of the grip load and sits at q_i = s_i Q when the axle as one
+/// tire sits at Q = sum Cy tan(alpha) / (mu G), s_i = (Cy_i / G_i) / (sum Cy / G) (the
+/// tires of an axle share their slip angle to within the Ackermann difference), so that
+/// sum w_i s_i = 1 and the axle's force per mu G is h(Q) = sum w_i g(s_i Q).
+#[derive(Clone, Copy, Debug)]
+pub struct TireSplit {
+    weight: [f64; 2],
+    spread: [f64; 2],
+}
+
+/// Newton steps of the per-tire solve: from the one-tire q it converges monotonically and
+/// quadratically, and two steps bring it within 1e-4 of the root on the bench's loads.
+const SPLIT_NEWTON_STEPS: usize = 3;
+const SPLIT_TOLERANCE: f64 = 1e-5;
+
+impl TireSplit {
+    fn new(grip_n: [f64; 2], cy_npr: [f64; 2]) -> Option<Self> {
+        let (grip, cy) = (grip_n[0] + grip_n[1], cy_npr[0] + cy_npr[1]);
+        if grip_n.iter().any(|&g| g <= 0.0) || cy <= 0.0 {
+            return None;
+        }
+        Some(TireSplit {
+            weight: grip_n.map(|g| g / grip),
+            spread: std::array::from_fn(|i| cy_npr[i] * grip / (grip_n[i] * cy)),
+        })
+    }
+
+    /// h(Q) and dh/dQ.
+    fn axle_curve(&self, table: &SaturationTable, q: f64) -> (f64, f64) {
+        let (mut h, mut dh) = (0.0, 0.0);
+        for i in 0..2 {
+            let (g, dg) = table.g_and_slope(self.spread[i] * q);
+            h += self.weight[i] * g;
+            dh += self.weight[i] * self.spread[i] * dg;
+        }
+        (h, dh)
+    }
+
+    /// h(Q) at the Q where h(Q)/Q = `ratio`, from the one-tire g at that ratio (`g_one`,
+    /// at q0 = g_one / ratio). While g is concave over the tires' q, h <= g (Jensen), so
+    /// the root lies at or below q0, and Newton's method on the concave h(Q) - ratio Q
+    /// falls to it from above without overshooting: the result is never below `g_one`'s
+    /// mu. Far past the peak, where g turns convex, the step is refused and `g_one` kept.
+    fn axle_g(&self, table: &SaturationTable, ratio: f64, g_one: f64) -> f64 {
+        if ratio <= 0.0 || g_one <= 0.0 {
+            return g_one;
+        }
+        let mut q = g_one / ratio;
+        for _ in 0..SPLIT_NEWTON_STEPS {
+            let (h, dh) = self.axle_curve(table, q);
+            let (excess, slope) = (h - ratio * q, dh - ratio);
+            if excess >= 0.0 || slope >= 0.0 {
+                break;
+            }
+            let step = excess / slope;
+            q -= step;
+            if step <= SPLIT_TOLERANCE * q {
+                break;
+            }
+        }
+        ratio * q
+    }
+}
+
+/// The axle's g at `ratio` for the upper end: per tire where the evidence has two, at the
+/// split of the Cy load law `sigmas` deviations soft.
+fn upper_g(table: &SaturationTable, e: &AxleEvidence, sigmas: f64, ratio: f64) -> f64 {
+    let g_one = table.g_at_ratio(ratio);
+    match e.tires.and_then(|t| t.split(sigmas)) {
+        Some(split) => split.axle_g(table, ratio, g_one),
+        None => g_one,
+    }
 }
 
 /// The softest plausible stiffness factor below which the upper bound is given up.
@@ -233,7 +388,14 @@ pub fn axle_bounds(table: &SaturationTable, e: &AxleEvidence, sigmas: f64) -> (f
         f64::INFINITY
     } else {
         let t = y_total / e.linear_n.abs();
-        let (g, _) = table.g_range(t / c_stiff, t / c_soft);
+        // the least g over the plausible c is at an end (`g_range`): solved per tire there
+        let (soft, stiff) = (t / c_soft, t / c_stiff);
+        let ratio = if table.g_at_ratio(stiff) < table.g_at_ratio(soft) {
+            stiff
+        } else {
+            soft
+        };
+        let g = upper_g(table, e, sigmas, ratio);
         if g > 0.0 { y_total / (e.fz_n * g) } else { f64::INFINITY }
     };
     let lower = {
@@ -243,8 +405,9 @@ pub fn axle_bounds(table: &SaturationTable, e: &AxleEvidence, sigmas: f64) -> (f
     (lower, upper)
 }
 
-/// `axle_bounds` at no spread of the stiffness factor (c = 1 exactly), with one table
-/// lookup per end instead of a range: the point `ShapeFamily::widened` spreads around.
+/// `axle_bounds` at no spread of the stiffness factor (c = 1 exactly) and with the axle as
+/// one tire, with one table lookup per end: `ShapeFamily::widened` reads the shape's
+/// deviation from it.
 pub fn point_bounds(table: &SaturationTable, e: &AxleEvidence) -> (f64, f64) {
     let Some(rho) = force_ratio(e) else {
         return (0.0, f64::INFINITY);
@@ -316,6 +479,7 @@ mod tests {
             fz_n: fz,
             fx_abs_n: 0.0,
             factor_std,
+            tires: None,
         }
     }
 
@@ -371,18 +535,13 @@ mod tests {
         let with_shape = ShapeFamily::new(&MF, 0.1, [2.0]);
         for (c, alpha) in [(0.9, 0.6), (1.0, 1.0)] {
             let e = evidence(&true_curve, mu, alpha, c, 0.1);
-            let without = plain.widened(
-                0,
-                2.0,
-                |table, k| axle_bounds(table, &e, k),
-                |table| point_bounds(table, &e),
-            );
-            let with = with_shape.widened(
-                0,
-                2.0,
-                |table, k| axle_bounds(table, &e, k),
-                |table| point_bounds(table, &e),
-            );
+            let widened = |family: &ShapeFamily<1>| {
+                let table = family.nominal();
+                family.widened(0, axle_bounds(table, &e, 2.0), axle_bounds(table, &e, 0.0), |table| {
+                    point_bounds(table, &e)
+                })
+            };
+            let (without, with) = (widened(&plain), widened(&with_shape));
             assert!(!holds(without), "c {c} alpha {alpha}: {without:?} needs no shape error");
             assert!(holds(with), "c {c} alpha {alpha}: {with:?}");
             // the shape only widens
@@ -393,9 +552,65 @@ mod tests {
         let e = evidence(&TireCurve::Paper, mu, 0.5, 1.0, 0.1);
         let table = SaturationTable::new(&TireCurve::Paper);
         assert_eq!(
-            paper.widened(0, 2.0, |t, k| axle_bounds(t, &e, k), |t| point_bounds(t, &e)),
+            paper.widened(0, axle_bounds(&table, &e, 2.0), axle_bounds(&table, &e, 0.0), |t| {
+                point_bounds(t, &e)
+            }),
             axle_bounds(&table, &e, 2.0)
         );
+    }
+
+    /// An axle in a turn at 0.7 g: the outer tire carries 2.4 times the inner's load, and the
+    /// true tires' Cy grows less with load than declared (p_Ky2 1.2 against 2, -1.6 sigma
+    /// of a 25 % error), so the inner tire is much further along its curve than the outer;
+    /// and they are 17 % softer than declared (-1.7 sigma of a 10 % error): car 317 of the
+    /// 1000-car campaign (docs/design/honest-band.md).
+    #[test]
+    fn the_upper_end_holds_an_axle_whose_tires_sit_at_different_q() {
+        let shape = |u: f64| 2.0 * u / (1.0 + u * u);
+        let (cy0, fz0, mu) = (19350.0, 4800.0, 0.85);
+        let fz = [2850.0, 6745.0];
+        let cy_at = |peak: f64| fz.map(|f| cy0 * shape(f / (peak * fz0)) / shape(1.0 / peak));
+        let (declared, truth) = (cy_at(2.0), cy_at(1.2).map(|cy| 0.83 * cy));
+        let tires = AxleTires {
+            grip_n: fz,
+            cy_npr: declared,
+            peak_load_u: fz.map(|f| f / (2.0 * fz0)),
+            peak_load_rel: 0.25,
+        };
+        let table = SaturationTable::new(&MF);
+        let mut one_tire_missed = false;
+        for &alpha in &[0.04, 0.08, 0.12, 0.16, 0.2, 0.25] {
+            let t = f64::tan(alpha);
+            let y: f64 = (0..2)
+                .map(|i| mu * fz[i] * MF.eval(truth[i] * t / (mu * fz[i])).0)
+                .sum();
+            let e = AxleEvidence {
+                y_meas_n: y,
+                linear_n: (declared[0] + declared[1]) * t,
+                fz_n: fz[0] + fz[1],
+                fx_abs_n: 0.0,
+                factor_std: 0.1,
+                tires: Some(tires),
+            };
+            let (lo, up) = axle_bounds(&table, &e, 2.0);
+            let (_, up_one) = axle_bounds(&table, &AxleEvidence { tires: None, ..e }, 2.0);
+            assert!(lo <= mu && mu <= up, "alpha {alpha}: [{lo}, {up}]");
+            one_tire_missed |= up_one < mu;
+            // per tire the upper end only widens
+            assert!(up >= up_one, "alpha {alpha}: {up} < {up_one}");
+        }
+        assert!(one_tire_missed, "the case needs the per-tire solve");
+    }
+
+    #[test]
+    fn an_even_split_is_one_tire() {
+        let table = SaturationTable::new(&MF);
+        let split = TireSplit::new([4000.0; 2], [19350.0; 2]).unwrap();
+        for &ratio in &[0.9, 0.7, 0.5, 0.3] {
+            let g = table.g_at_ratio(ratio);
+            // the table's interpolation (`the_table_inverts_g_over_q`) is all that differs
+            assert!((split.axle_g(&table, ratio, g) - g).abs() < 2e-3, "ratio {ratio}");
+        }
     }
 
     #[test]

@@ -65,6 +65,11 @@ impl CorneringStiffness {
         self.static_term - log_shape_slope(fz_n * k)
     }
 
+    /// The law's argument u = Fz / (p_Ky2 Fz0) of tire `i` at load `fz_n`; 0 with the law off.
+    pub fn peak_load_u(&self, i: usize, fz_n: f64) -> f64 {
+        fz_n * self.inv_peak_load[i]
+    }
+
     /// (Cy, dCy/dFz) of tire `i` at load `fz_n`.
     pub fn at(&self, i: usize, fz_n: f64) -> (f64, f64) {
         let k = self.inv_peak_load[i];

@@ -263,13 +263,23 @@ pub fn robustness(common: &Common, jobs: Option<usize>) -> Result<(), Failure> {
     write_text(&common.out.join("robustness.md"), &text)
 }
 
+/// Which cars and scenarios a dispersion campaign runs.
+pub struct DispersionSelection<'a> {
+    pub cars: usize,
+    pub seed: u64,
+    /// Empty: every car of the draw.
+    pub only_cars: &'a [usize],
+    /// Empty: every scenario of the directory.
+    pub scenarios: &'a [String],
+}
+
 pub fn dispersion(
     common: &Common,
     jobs: Option<usize>,
-    cars: usize,
-    seed: u64,
+    selection: &DispersionSelection,
     check: Option<&std::path::Path>,
 ) -> Result<(), Failure> {
+    let DispersionSelection { cars, seed, .. } = *selection;
     use bench::dispersion::{
         CarRun, band_width_by_use, car_jobs, compare_with_known, draw_cars, misses, parse_known_misses, runs_csv,
         summarize,
@@ -277,10 +287,28 @@ pub fn dispersion(
     if cars == 0 {
         return Err(input_error("--cars must be at least 1".into()));
     }
-    let scenarios = Scenario::load_dir(&common.scenario_dir).map_err(input_error)?;
+    if let Some(&index) = selection.only_cars.iter().find(|&&i| i >= cars) {
+        return Err(input_error(format!(
+            "--car {index} is not among the {cars} cars drawn (indices 0 to {}): raise --cars",
+            cars - 1
+        )));
+    }
+    let mut scenarios = Scenario::load_dir(&common.scenario_dir).map_err(input_error)?;
+    if !selection.scenarios.is_empty() {
+        scenarios = selection
+            .scenarios
+            .iter()
+            .map(|name| Scenario::find(&common.scenario_dir, name))
+            .collect::<Result<_, _>>()
+            .map_err(input_error)?;
+    }
     let ssp = open_ssp(common)?;
     let options = options(common)?;
-    let drawn = draw_cars(&ssp.system, cars, seed).map_err(input_error)?;
+    let mut drawn = draw_cars(&ssp.system, cars, seed).map_err(input_error)?;
+    if !selection.only_cars.is_empty() {
+        drawn.retain(|car| selection.only_cars.contains(&car.index));
+    }
+    let cars = drawn.len();
     let mut work = Vec::new();
     let mut owner = Vec::new();
     for (k, car) in drawn.iter().enumerate() {
@@ -310,7 +338,7 @@ pub fn dispersion(
             Ok(run) => runs.push((run, owner[k])),
             Err(e) => failed.push(format!(
                 "car {} {} [{}]: {}",
-                owner[k],
+                drawn[owner[k]].index,
                 work[k].0.id,
                 work[k].1.label(),
                 e.message()

@@ -140,6 +140,13 @@ pub enum Command {
         /// The known-miss list that --check compares with
         #[arg(long, default_value = "crates/bench/known-dispersion-misses.txt")]
         known_misses: PathBuf,
+        /// Run only these cars of the draw (indices as in runs.csv, comma-separated): the
+        /// same cars as in the full campaign with this seed, to look at one again
+        #[arg(long = "car", value_delimiter = ',', value_name = "INDEX")]
+        only_cars: Vec<usize>,
+        /// Run only these scenarios (ids or file stems, comma-separated)
+        #[arg(long, value_delimiter = ',', value_name = "ID")]
+        scenarios: Vec<String>,
     },
     /// Step latency for HIL budgets: each component's time per communication step (read
     /// outputs, set inputs, fmi2DoStep) over STEPS steps of a steady turn (5.1) and of the
@@ -181,11 +188,17 @@ fn main() -> ExitCode {
             cars,
             seed,
             known_misses,
+            only_cars,
+            scenarios,
         }) => commands::dispersion(
             common,
             cli.jobs,
-            *cars,
-            *seed,
+            &commands::DispersionSelection {
+                cars: *cars,
+                seed: *seed,
+                only_cars,
+                scenarios,
+            },
             cli.check.then_some(known_misses.as_path()),
         ),
         None => commands::run_scenarios(common, &["5.4".into()], &Mode::BOTH, None, false, None),
