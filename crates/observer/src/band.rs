@@ -35,9 +35,11 @@ const FORCE_FLOOR_G: f64 = 0.002;
 /// Two standard deviations: about 95 % coverage.
 pub const BAND_SIGMAS: f64 = 2.0;
 /// How far off in its declared parameters the car may be for `mu_informed` still to hold:
-/// a claim a controller acts on must survive more than the band's 2 sigma. Measured on the
-/// dispersion campaign (docs/bench-results.md, "Dispersion").
-pub const INFORMED_SIGMAS: f64 = 3.0;
+/// a claim a controller acts on must survive more than the band's 2 sigma. At 3 sigma one
+/// car of the 200-car campaign (rear Cy -2.1 sigma and the shape C -2.3 sigma, a joint
+/// 3.1 sigma) was informed and wrong in 11 % of paper 5.1's samples; at 3.5 none is, for
+/// 0.1 s later convergence in 5.3 (docs/bench-results.md, "Dispersion").
+pub const INFORMED_SIGMAS: f64 = 3.5;
 
 /// Variance of mu permitted by the tire model's own error, given the residuals of `mode`;
 /// `combined_slip_error_n` is each axle's combined-slip error

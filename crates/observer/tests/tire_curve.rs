@@ -59,7 +59,9 @@ fn near_the_limit_a_fitted_magic_formula_curve_reads_a_magic_formula_tire_where_
             eq4.band_coverage,
         );
         assert!(fitted.steady_use >= 0.88, "the run must be near the limit: {fitted:?}");
-        assert!(fitted.settle_005_s <= 2.0, "{fitted:?}");
+        // mu moves once the forces bound it for a car `INFORMED_SIGMAS` (3.5) declared
+        // sigmas off: at 0.95 of the limit that takes 2.2 s (under 2 s at 3)
+        assert!(fitted.settle_005_s <= 2.5, "{fitted:?}");
         assert!(fitted.err_end <= 0.02, "{fitted:?}");
         assert!(fitted.band_coverage >= 0.95, "{fitted:?}");
         assert!(
