@@ -5,9 +5,12 @@
 pub mod input_guard;
 
 use fmi2::codec::{Reader, Writer};
+use fmi2::rejection::{self, Rejected};
 use fmi2::{Causality, Model, ModelInfo, Values};
 use input_guard::{CHANNELS, InputGuard};
-use observer::{Estimate, ExtendedEstimator, Inputs, Observer, ObserverMode, Params, State, TireCurve, Uncertainty};
+use observer::{
+    Estimate, ExtendedEstimator, Inputs, Observer, ObserverMode, ParamError, Params, State, TireCurve, Uncertainty,
+};
 
 /// Generated from the XML by build.rs: store positions (`real::AX`, ...), value
 /// references (`vr::AX`, ...), `GUID` and `INFO`.
@@ -213,11 +216,23 @@ fn start(values: &Values) -> Result<Running, String> {
         ));
     }
     Ok(Running {
-        observer: Observer::new(params_from(values)).map_err(|e| e.to_string())?,
+        observer: Observer::new(params_from(values)).map_err(|e| rejection(values, &e))?,
         guard: InputGuard::new(&inputs_from(&Values::from_starts(&md::INFO))),
         hold: hold_mode(values),
         max_wheel_accel_radps2,
         ranges: input_ranges(),
+    })
+}
+
+/// A rejected parameter in the XML's names (`fmi2::rejection`).
+fn rejection(values: &Values, e: &ParamError) -> String {
+    let rejected = Rejected {
+        name: e.name,
+        value: e.value,
+        rule: e.rule,
+    };
+    rejection::explain(&md::INFO, values, rejected, |trial| {
+        Observer::new(params_from(trial)).is_err_and(|again| again.name == e.name)
     })
 }
 
@@ -321,6 +336,25 @@ mod tests {
             values.real[v.index] = values.real[v.index] * 1.5 + 0.25;
             assert_ne!(params_from(&values), reference, "{} is not mapped", v.name);
         }
+    }
+
+    /// Every value the core rejects is reported under the XML name the user set.
+    #[test]
+    fn a_rejected_parameter_is_named_as_in_the_xml() {
+        let mut base = Values::from_starts(&md::INFO);
+        base.integer[integer::TIRE_CURVE] = md::tirecurve::MAGIC_FORMULA;
+        let reject = |values: &Values| Observer::new(params_from(values)).err().map(|e| rejection(values, &e));
+        // the input guard reads maxWheelAcceleration, not the core
+        let rejected = rejection::check_named_as_in_xml(&md::INFO, &base, &[real::MAX_WHEEL_ACCELERATION], reject);
+        assert!(rejected.as_ref().is_ok_and(|&n| n > 50), "{rejected:?}");
+        // a quantity two parameters feed
+        let mut values = Values::from_starts(&md::INFO);
+        values.real[real::LF] = 0.0;
+        values.real[real::LR] = 0.0;
+        assert_eq!(
+            reject(&values).as_deref(),
+            Some("parameter lf = 0 is invalid: it makes lf_m + lr_m = 0, which must be > 0")
+        );
     }
 
     #[test]

@@ -10,6 +10,7 @@ pub mod ffi;
 pub mod instance;
 mod logging;
 pub mod model;
+pub mod rejection;
 mod snapshot;
 pub mod types;
 pub mod values;

@@ -4,8 +4,9 @@
 
 pub mod model;
 
+use fmi2::rejection::{self, Rejected};
 use fmi2::{Model, ModelInfo, Values};
-use model::{Plant, PlantInputs, PlantOutputs, PlantParams, PlantState};
+use model::{ParamError, Plant, PlantInputs, PlantOutputs, PlantParams, PlantState};
 
 /// Generated from the XML by build.rs.
 pub mod md {
@@ -126,6 +127,18 @@ pub struct VehiclePlant {
     plant: Option<Plant>,
 }
 
+/// A rejected parameter in the XML's names (`fmi2::rejection`).
+fn rejection(values: &Values, e: &ParamError) -> String {
+    let rejected = Rejected {
+        name: e.name,
+        value: e.value,
+        rule: e.rule,
+    };
+    rejection::explain(&md::INFO, values, rejected, |trial| {
+        Plant::new(params_from(trial)).is_err_and(|again| again.name == e.name)
+    })
+}
+
 impl Model for VehiclePlant {
     const INFO: &'static ModelInfo = &md::INFO;
 
@@ -135,7 +148,7 @@ impl Model for VehiclePlant {
 
     fn exit_initialization(&mut self, values: &mut Values, _start_time_s: f64) -> Result<(), String> {
         inputs_from(values).validate().map_err(|e| e.to_string())?;
-        let plant = Plant::new(params_from(values)).map_err(|e| e.to_string())?;
+        let plant = Plant::new(params_from(values)).map_err(|e| rejection(values, &e))?;
         write_outputs(values, &plant.outputs());
         self.plant = Some(plant);
         Ok(())
@@ -164,7 +177,7 @@ impl Model for VehiclePlant {
         if bytes.is_empty() {
             return Ok(Self::default());
         }
-        let mut plant = Plant::new(params_from(values)).map_err(|e| e.to_string())?;
+        let mut plant = Plant::new(params_from(values)).map_err(|e| rejection(values, &e))?;
         plant.set_state(PlantState::from_bytes(bytes).map_err(|e| e.to_string())?);
         Ok(Self { plant: Some(plant) })
     }
@@ -180,5 +193,14 @@ mod tests {
     fn xml_start_values_are_the_model_defaults() {
         assert_eq!(params_from(&Values::from_starts(&md::INFO)), PlantParams::default());
         assert_eq!(inputs_from(&Values::from_starts(&md::INFO)), PlantInputs::default());
+    }
+
+    /// Every value the model rejects is reported under the XML name the user set.
+    #[test]
+    fn a_rejected_parameter_is_named_as_in_the_xml() {
+        let base = Values::from_starts(&md::INFO);
+        let reject = |values: &Values| Plant::new(params_from(values)).err().map(|e| rejection(values, &e));
+        let rejected = rejection::check_named_as_in_xml(&md::INFO, &base, &[], reject);
+        assert!(rejected.as_ref().is_ok_and(|&n| n > 50), "{rejected:?}");
     }
 }

@@ -1,0 +1,91 @@
+//! A model's core rejects a value under its own name for it (`cy_peak_load_factor`); the
+//! user set a variable of the XML (`CyPeakLoadFactor`). [`explain`] finds the parameter
+//! behind the rejection and names it, for any model whose XML start values its core accepts.
+
+use crate::description::{BaseType, Causality, ModelInfo};
+use crate::values::Values;
+
+/// What the core rejected: its name for the quantity (a field, or an expression of several
+/// such as `lf_m + lr_m`), the value, and the rule it breaks ("must be > 0").
+#[derive(Clone, Copy, Debug)]
+pub struct Rejected<'a> {
+    pub name: &'a str,
+    pub value: f64,
+    pub rule: &'a str,
+}
+
+/// The rejection in the XML's names: the parameter set away from its start value whose start
+/// value, put back, makes `still_rejected` false. First a Real one that holds the rejected
+/// value itself (not a switch that only turns the check off, such as a curve selector),
+/// unless the core names an expression; then any that feeds it. Clones the values once per
+/// candidate: for the error path only.
+pub fn explain(info: &ModelInfo, values: &Values, e: Rejected, still_rejected: impl Fn(&Values) -> bool) -> String {
+    let starts = Values::from_starts(info);
+    let parameters = || info.variables.iter().filter(|v| v.causality == Causality::Parameter);
+    let plain_field = !e.name.contains(' ');
+    for v in parameters().filter(|v| plain_field && v.base_type == BaseType::Real) {
+        let i = v.index;
+        if values.real[i] == e.value && values.real[i] != starts.real[i] {
+            let mut trial = values.clone();
+            trial.real[i] = starts.real[i];
+            if !still_rejected(&trial) {
+                return format!("parameter {} = {} is invalid: {}", v.name, e.value, e.rule);
+            }
+        }
+    }
+    for v in parameters() {
+        let (i, mut trial) = (v.index, values.clone());
+        let shown = match v.base_type {
+            BaseType::Real if values.real[i] != starts.real[i] => {
+                trial.real[i] = starts.real[i];
+                values.real[i].to_string()
+            }
+            BaseType::Integer if values.integer[i] != starts.integer[i] => {
+                trial.integer[i] = starts.integer[i];
+                values.integer[i].to_string()
+            }
+            BaseType::Boolean if values.boolean[i] != starts.boolean[i] => {
+                trial.boolean[i] = starts.boolean[i];
+                values.boolean[i].to_string()
+            }
+            _ => continue,
+        };
+        if !still_rejected(&trial) {
+            return format!(
+                "parameter {} = {shown} is invalid: it makes {} = {}, which {}",
+                v.name, e.name, e.value, e.rule
+            );
+        }
+    }
+    format!("parameter {} = {} is invalid: {}", e.name, e.value, e.rule)
+}
+
+/// For a model's tests: sets each Real parameter of `info` (but those in `skip`) in turn to
+/// values an XML range may admit and a core's rules not, on top of `base`, and checks that
+/// every rejection `reject` reports (its message, None if accepted) names that parameter as
+/// the XML does. Returns how many values were rejected, so a test can tell it tried.
+pub fn check_named_as_in_xml(
+    info: &ModelInfo,
+    base: &Values,
+    skip: &[usize],
+    reject: impl Fn(&Values) -> Option<String>,
+) -> Result<usize, String> {
+    let mut rejected = 0;
+    let reals = info
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter && v.base_type == BaseType::Real && !skip.contains(&v.index));
+    for v in reals {
+        for bad in [-1.0, 0.0, 0.3, 1.7, 1e9] {
+            let mut values = base.clone();
+            values.real[v.index] = bad;
+            if let Some(message) = reject(&values) {
+                if !message.starts_with(&format!("parameter {} = ", v.name)) {
+                    return Err(format!("{} = {bad}: {message}", v.name));
+                }
+                rejected += 1;
+            }
+        }
+    }
+    Ok(rejected)
+}
