@@ -347,13 +347,19 @@ mod tests {
         // the input guard reads maxWheelAcceleration, not the core
         let rejected = rejection::check_named_as_in_xml(&md::INFO, &base, &[real::MAX_WHEEL_ACCELERATION], reject);
         assert!(rejected.as_ref().is_ok_and(|&n| n > 50), "{rejected:?}");
+        let mut values = Values::from_starts(&md::INFO);
+        values.real[real::CY_FRONT] = 0.0;
+        assert_eq!(
+            reject(&values).as_deref(),
+            Some("parameter CyFront = 0 N/rad is invalid: must be > 0")
+        );
         // a quantity two parameters feed
         let mut values = Values::from_starts(&md::INFO);
         values.real[real::LF] = 0.0;
         values.real[real::LR] = 0.0;
         assert_eq!(
             reject(&values).as_deref(),
-            Some("parameter lf = 0 is invalid: it makes lf_m + lr_m = 0, which must be > 0")
+            Some("parameter lf = 0 m is invalid: it makes lf_m + lr_m = 0, which must be > 0")
         );
     }
 

@@ -74,8 +74,20 @@ pub struct Variable {
     /// Inclusive bounds from the XML (`min`/`max`), for Real and Integer variables.
     pub min: Option<f64>,
     pub max: Option<f64>,
+    /// The unit of a Real variable, from the XML (its own or its declared type's); "1" for a
+    /// dimensionless one.
+    pub unit: Option<&'static str>,
     /// Position in the value store of its base type.
     pub index: usize,
+}
+
+impl Variable {
+    /// " N/rad", to follow a value in a message; nothing for a dimensionless variable.
+    pub fn unit_suffix(&self) -> String {
+        self.unit
+            .filter(|&u| u != "1")
+            .map_or(String::new(), |u| format!(" {u}"))
+    }
 }
 
 /// Per base type, the value references in ascending order and, beside each, the position of

@@ -602,8 +602,9 @@ fn in_range(v: &Variable, x: f64) -> bool {
 #[cold]
 #[inline(never)]
 fn out_of_range(v: &Variable, x: f64) -> String {
+    let unit = v.unit_suffix();
     format!(
-        "{} = {x} is outside its range [{}, {}] in modelDescription.xml",
+        "{} = {x}{unit} is outside its range [{}, {}]{unit} in modelDescription.xml",
         v.name,
         v.min.map_or("-inf".into(), |m| m.to_string()),
         v.max.map_or("inf".into(), |m| m.to_string())

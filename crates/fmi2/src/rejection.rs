@@ -29,7 +29,13 @@ pub fn explain(info: &ModelInfo, values: &Values, e: Rejected, still_rejected: i
             let mut trial = values.clone();
             trial.real[i] = starts.real[i];
             if !still_rejected(&trial) {
-                return format!("parameter {} = {} is invalid: {}", v.name, e.value, e.rule);
+                return format!(
+                    "parameter {} = {}{} is invalid: {}",
+                    v.name,
+                    e.value,
+                    v.unit_suffix(),
+                    e.rule
+                );
             }
         }
     }
@@ -38,7 +44,7 @@ pub fn explain(info: &ModelInfo, values: &Values, e: Rejected, still_rejected: i
         let shown = match v.base_type {
             BaseType::Real if values.real[i] != starts.real[i] => {
                 trial.real[i] = starts.real[i];
-                values.real[i].to_string()
+                format!("{}{}", values.real[i], v.unit_suffix())
             }
             BaseType::Integer if values.integer[i] != starts.integer[i] => {
                 trial.integer[i] = starts.integer[i];
