@@ -224,16 +224,18 @@ fn start(values: &Values) -> Result<Running, String> {
     })
 }
 
-/// A rejected parameter in the XML's names (`fmi2::rejection`).
-fn rejection(values: &Values, e: &ParamError) -> String {
-    let rejected = Rejected {
+/// The core's verdict on the parameters, for `fmi2::rejection` to name in the XML's terms.
+fn core_rejection(values: &Values) -> Option<Rejected> {
+    let e = Observer::new(params_from(values)).err()?;
+    Some(Rejected {
         name: e.name,
         value: e.value,
         rule: e.rule,
-    };
-    rejection::explain(&md::INFO, values, rejected, |trial| {
-        Observer::new(params_from(trial)).is_err_and(|again| again.name == e.name)
     })
+}
+
+fn rejection(values: &Values, e: &ParamError) -> String {
+    rejection::explain(&md::INFO, values, core_rejection).unwrap_or_else(|| e.to_string())
 }
 
 impl Model for VelocityFrictionObserver {
@@ -343,9 +345,10 @@ mod tests {
     fn a_rejected_parameter_is_named_as_in_the_xml() {
         let mut base = Values::from_starts(&md::INFO);
         base.integer[integer::TIRE_CURVE] = md::tirecurve::MAGIC_FORMULA;
-        let reject = |values: &Values| Observer::new(params_from(values)).err().map(|e| rejection(values, &e));
+        let reject = |values: &Values| rejection::explain(&md::INFO, values, core_rejection);
         // the input guard reads maxWheelAcceleration, not the core
-        let rejected = rejection::check_named_as_in_xml(&md::INFO, &base, &[real::MAX_WHEEL_ACCELERATION], reject);
+        let rejected =
+            rejection::check_named_as_in_xml(&md::INFO, &base, &[real::MAX_WHEEL_ACCELERATION], core_rejection);
         assert!(rejected.as_ref().is_ok_and(|&n| n > 50), "{rejected:?}");
         let mut values = Values::from_starts(&md::INFO);
         values.real[real::CY_FRONT] = 0.0;

@@ -7,19 +7,23 @@ use crate::values::Values;
 
 /// What the core rejected: its name for the quantity (a field, or an expression of several
 /// such as `lf_m + lr_m`), the value, and the rule it breaks ("must be > 0").
-#[derive(Clone, Copy, Debug)]
-pub struct Rejected<'a> {
-    pub name: &'a str,
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rejected {
+    pub name: &'static str,
     pub value: f64,
-    pub rule: &'a str,
+    pub rule: &'static str,
 }
 
-/// The rejection in the XML's names: the parameter set away from its start value whose start
-/// value, put back, makes `still_rejected` false. First a Real one that holds the rejected
+/// What `check` (the core's verdict on a set of values) rejects in `values`, in the XML's
+/// names; None if it accepts them. The culprit is the parameter set away from its start
+/// value whose start value, put back, makes the core accept the rest or reject something
+/// else. First a Real one that holds the rejected
 /// value itself (not a switch that only turns the check off, such as a curve selector),
 /// unless the core names an expression; then any that feeds it. Clones the values once per
 /// candidate: for the error path only.
-pub fn explain(info: &ModelInfo, values: &Values, e: Rejected, still_rejected: impl Fn(&Values) -> bool) -> String {
+pub fn explain(info: &ModelInfo, values: &Values, check: impl Fn(&Values) -> Option<Rejected>) -> Option<String> {
+    let e = check(values)?;
+    let still_rejected = |trial: &Values| check(trial).is_some_and(|again| again.name == e.name);
     let starts = Values::from_starts(info);
     let parameters = || info.variables.iter().filter(|v| v.causality == Causality::Parameter);
     let plain_field = !e.name.contains(' ');
@@ -29,13 +33,13 @@ pub fn explain(info: &ModelInfo, values: &Values, e: Rejected, still_rejected: i
             let mut trial = values.clone();
             trial.real[i] = starts.real[i];
             if !still_rejected(&trial) {
-                return format!(
+                return Some(format!(
                     "parameter {} = {}{} is invalid: {}",
                     v.name,
                     e.value,
                     v.unit_suffix(),
                     e.rule
-                );
+                ));
             }
         }
     }
@@ -57,24 +61,24 @@ pub fn explain(info: &ModelInfo, values: &Values, e: Rejected, still_rejected: i
             _ => continue,
         };
         if !still_rejected(&trial) {
-            return format!(
+            return Some(format!(
                 "parameter {} = {shown} is invalid: it makes {} = {}, which {}",
                 v.name, e.name, e.value, e.rule
-            );
+            ));
         }
     }
-    format!("parameter {} = {} is invalid: {}", e.name, e.value, e.rule)
+    Some(format!("parameter {} = {} is invalid: {}", e.name, e.value, e.rule))
 }
 
 /// For a model's tests: sets each Real parameter of `info` (but those in `skip`) in turn to
 /// values an XML range may admit and a core's rules not, on top of `base`, and checks that
-/// every rejection `reject` reports (its message, None if accepted) names that parameter as
-/// the XML does. Returns how many values were rejected, so a test can tell it tried.
+/// every rejection of `check` is explained under that parameter's XML name. Returns how
+/// many values were rejected, so a test can tell it tried.
 pub fn check_named_as_in_xml(
     info: &ModelInfo,
     base: &Values,
     skip: &[usize],
-    reject: impl Fn(&Values) -> Option<String>,
+    check: impl Fn(&Values) -> Option<Rejected>,
 ) -> Result<usize, String> {
     let mut rejected = 0;
     let reals = info
@@ -85,7 +89,7 @@ pub fn check_named_as_in_xml(
         for bad in [-1.0, 0.0, 0.3, 1.7, 1e9] {
             let mut values = base.clone();
             values.real[v.index] = bad;
-            if let Some(message) = reject(&values) {
+            if let Some(message) = explain(info, &values, &check) {
                 if !message.starts_with(&format!("parameter {} = ", v.name)) {
                     return Err(format!("{} = {bad}: {message}", v.name));
                 }

@@ -127,16 +127,18 @@ pub struct VehiclePlant {
     plant: Option<Plant>,
 }
 
-/// A rejected parameter in the XML's names (`fmi2::rejection`).
-fn rejection(values: &Values, e: &ParamError) -> String {
-    let rejected = Rejected {
+/// The model's verdict on the parameters, for `fmi2::rejection` to name in the XML's terms.
+fn model_rejection(values: &Values) -> Option<Rejected> {
+    let e = Plant::new(params_from(values)).err()?;
+    Some(Rejected {
         name: e.name,
         value: e.value,
         rule: e.rule,
-    };
-    rejection::explain(&md::INFO, values, rejected, |trial| {
-        Plant::new(params_from(trial)).is_err_and(|again| again.name == e.name)
     })
+}
+
+fn rejection(values: &Values, e: &ParamError) -> String {
+    rejection::explain(&md::INFO, values, model_rejection).unwrap_or_else(|| e.to_string())
 }
 
 impl Model for VehiclePlant {
@@ -199,8 +201,7 @@ mod tests {
     #[test]
     fn a_rejected_parameter_is_named_as_in_the_xml() {
         let base = Values::from_starts(&md::INFO);
-        let reject = |values: &Values| Plant::new(params_from(values)).err().map(|e| rejection(values, &e));
-        let rejected = rejection::check_named_as_in_xml(&md::INFO, &base, &[], reject);
+        let rejected = rejection::check_named_as_in_xml(&md::INFO, &base, &[], model_rejection);
         assert!(rejected.as_ref().is_ok_and(|&n| n > 50), "{rejected:?}");
     }
 }
