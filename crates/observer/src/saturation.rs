@@ -357,6 +357,10 @@ impl TireSplit {
 /// split of the Cy load law `sigmas` deviations soft.
 fn upper_g(table: &SaturationTable, e: &AxleEvidence, sigmas: f64, ratio: f64) -> f64 {
     let g_one = table.g_at_ratio(ratio);
+    // a linear tire (g 0) or a sliding one: no split changes that
+    if g_one <= 0.0 || ratio <= 0.0 {
+        return g_one;
+    }
     match e.tires.and_then(|t| t.split(sigmas)) {
         Some(split) => split.axle_g(table, ratio, g_one),
         None => g_one,
