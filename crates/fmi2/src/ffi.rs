@@ -25,6 +25,8 @@ fn panic_text(payload: &(dyn Any + Send)) -> &str {
 ///
 /// # Safety
 /// `c` is NULL or a pointer returned by [`instantiate`] for the same `M` and not yet freed.
+/// No other call uses that instance until this one returns: FMI 2.0 allows no concurrent
+/// calls on one instance, and the importer's logger callback must not call back into it.
 unsafe fn with_instance<M: Model>(
     c: Fmi2Component,
     function: &str,
@@ -34,12 +36,15 @@ unsafe fn with_instance<M: Model>(
         return Fmi2Status::Error;
     }
     let instance = c.cast::<Instance<M>>();
-    // SAFETY: by the contract above; FMI forbids concurrent calls on one instance.
     let outcome = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: `c` is not NULL (checked above), so by the contract it points to a live
+        // `Instance<M>` that nothing else uses during this call: this is the only reference.
         let instance = unsafe { &mut *instance };
         instance.log_call(function);
         f(instance)
     }));
+    // SAFETY: as above. The closure's reference ended with it, also on a panic, and
+    // unwinding leaves every field a valid value (the instance is poisoned below).
     let instance = unsafe { &mut *instance };
     match outcome {
         Ok(Ok(status)) => status,
@@ -59,35 +64,43 @@ unsafe fn with_instance<M: Model>(
 }
 
 /// # Safety
-/// `p` is NULL or points to `n` readable elements that live for `'a`.
+/// `p` is NULL or points to `n` initialized, aligned elements that stay valid and are not
+/// written for `'a`. The callers keep `'a` within the FMI call that passed `p`.
 unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> CallResult<&'a [T]> {
     if n == 0 {
         Ok(&[])
     } else if p.is_null() {
         Err(format!("{what} is NULL but its length is {n}"))
     } else {
+        // SAFETY: `p` is not NULL (checked above) and points to `n` valid elements for `'a`
+        // (the contract). An array that exists spans at most isize::MAX bytes.
         Ok(unsafe { std::slice::from_raw_parts(p, n) })
     }
 }
 
 /// # Safety
-/// As [`slice`], writable.
+/// As [`slice`], writable, and nothing else reads or writes the elements for `'a`.
 unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> CallResult<&'a mut [T]> {
     if n == 0 {
         Ok(&mut [])
     } else if p.is_null() {
         Err(format!("{what} is NULL but its length is {n}"))
     } else {
+        // SAFETY: `p` is not NULL (checked above) and points to `n` valid, writable elements
+        // that only this slice accesses for `'a` (the contract).
         Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
     }
 }
 
 /// # Safety
-/// `s` is NULL or a NUL-terminated string.
+/// `s` is NULL or a NUL-terminated string that stays valid and is not written for `'a`.
+/// The callers keep `'a` within the FMI call that passed `s`.
 unsafe fn string<'a>(s: Fmi2String, what: &str) -> CallResult<&'a str> {
     if s.is_null() {
         return Err(format!("{what} is NULL"));
     }
+    // SAFETY: `s` is not NULL (checked above) and NUL-terminated, valid for `'a` (the
+    // contract).
     unsafe { CStr::from_ptr(s) }
         .to_str()
         .map_err(|_| format!("{what} is not valid UTF-8"))
@@ -106,7 +119,9 @@ pub fn get_version() -> Fmi2String {
 }
 
 /// # Safety
-/// The pointer arguments follow fmi2Instantiate's contract (each may be NULL).
+/// The pointer arguments follow fmi2Instantiate's contract: `instance_name` and `guid` are
+/// NULL or NUL-terminated strings, `functions` is NULL or points to an
+/// fmi2CallbackFunctions, all valid until this call returns.
 pub unsafe fn instantiate<M: Model>(
     instance_name: Fmi2String,
     fmu_type: Fmi2Type,
@@ -122,7 +137,13 @@ pub unsafe fn instantiate<M: Model>(
         return std::ptr::null_mut();
     }
     let outcome = catch_unwind(|| {
+        // SAFETY: `functions` is not NULL (checked above) and points to the importer's
+        // fmi2CallbackFunctions (the contract), whose layout `types.rs` matches. Any
+        // pointer-sized value is valid for its `Option<fn>` and pointer members. The copy
+        // is taken now, so the struct need not outlive this call.
         let callbacks = unsafe { *functions };
+        // SAFETY: `instance_name` is NULL or NUL-terminated (the contract); `string` checks
+        // NULL. The name is copied into a CString before this call returns.
         let name = match unsafe { string(instance_name, "instanceName") } {
             Ok(name) => CString::new(name).unwrap_or_default(),
             Err(message) => {
@@ -130,6 +151,8 @@ pub unsafe fn instantiate<M: Model>(
                 return std::ptr::null_mut();
             }
         };
+        // SAFETY: `guid` is NULL or NUL-terminated (the contract); `string` checks NULL.
+        // `Instance::new` only compares and prints it, so it is not kept past this call.
         let guid = match unsafe { string(guid, "fmuGUID") } {
             Ok(guid) => guid,
             Err(message) => {
@@ -155,31 +178,40 @@ pub unsafe fn instantiate<M: Model>(
 }
 
 /// # Safety
-/// `c` is NULL or a live instance of `M`; it is dangling afterwards.
+/// `c` is NULL or a pointer returned by [`instantiate`] for the same `M` and not yet freed,
+/// and no other call uses it now or later; it is dangling afterwards.
 pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
     if !c.is_null() {
+        // SAFETY: `c` is not NULL (checked above), so it is the `Box<Instance<M>>` that
+        // `instantiate` leaked and not yet freed (the contract). No call uses it after
+        // fmi2FreeInstance, so the box may take it back.
         let _ = catch_unwind(|| drop(unsafe { Box::from_raw(c.cast::<Instance<M>>()) }));
     }
 }
 
 /// # Safety
-/// `c` as in [`with_instance`]; `categories` holds `n` strings.
+/// `c` as in [`with_instance`]; `categories` is NULL or holds `n` pointers, each NULL or a
+/// NUL-terminated string, valid until this call returns.
 pub unsafe fn set_debug_logging<M: Model>(
     c: Fmi2Component,
     logging_on: Fmi2Boolean,
     n: usize,
     categories: *const Fmi2String,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance::<M>(c, "fmi2SetDebugLogging", |inst| {
-            let raw = slice(categories, n, "categories")?;
-            let names = raw
-                .iter()
-                .map(|&s| string(s, "a category name"))
-                .collect::<CallResult<Vec<_>>>()?;
-            ok(inst.set_debug_logging(logging_on != FMI2_FALSE, &names))
-        })
-    }
+    let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
+        // SAFETY: `categories` is NULL or holds `n` pointers for this call (the contract);
+        // `slice` checks NULL and the slice is dropped before the call returns.
+        let raw = unsafe { slice(categories, n, "categories") }?;
+        let names = raw
+            .iter()
+            // SAFETY: each entry is NULL or NUL-terminated (the contract); `string` checks
+            // NULL. The names are only read before the call returns.
+            .map(|&s| unsafe { string(s, "a category name") })
+            .collect::<CallResult<Vec<_>>>()?;
+        ok(inst.set_debug_logging(logging_on != FMI2_FALSE, &names))
+    };
+    // SAFETY: `c` meets `with_instance`'s contract, which is ours.
+    unsafe { with_instance::<M>(c, "fmi2SetDebugLogging", call) }
 }
 
 /// # Safety
@@ -193,20 +225,22 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_time: f64,
 ) -> Fmi2Status {
     // The models integrate with their own fixed step, so a tolerance has nothing to act on.
-    unsafe {
-        with_instance::<M>(c, "fmi2SetupExperiment", |inst| {
-            ok(inst.setup_experiment(start_time, (stop_time_defined != FMI2_FALSE).then_some(stop_time)))
-        })
-    }
+    let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
+        ok(inst.setup_experiment(start_time, (stop_time_defined != FMI2_FALSE).then_some(stop_time)))
+    };
+    // SAFETY: `c` meets `with_instance`'s contract, which is ours.
+    unsafe { with_instance::<M>(c, "fmi2SetupExperiment", call) }
 }
 
 macro_rules! simple_call {
     ($(#[$doc:meta])* $name:ident, $c_name:literal, $method:ident) => {
         $(#[$doc])*
         /// # Safety
-        /// `c` is NULL or a live instance of `M`.
+        /// `c` as in [`with_instance`].
         pub unsafe fn $name<M: Model>(c: Fmi2Component) -> Fmi2Status {
-            unsafe { with_instance::<M>(c, $c_name, |inst| ok(inst.$method())) }
+            let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> { ok(inst.$method()) };
+            // SAFETY: `c` meets `with_instance`'s contract, which is ours.
+            unsafe { with_instance::<M>(c, $c_name, call) }
         }
     };
 }
@@ -232,36 +266,41 @@ pub unsafe fn do_step<M: Model>(
     communication_step_size: f64,
     _no_set_fmu_state_prior: Fmi2Boolean,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance::<M>(c, "fmi2DoStep", |inst| {
-            ok(inst.do_step(current_communication_point, communication_step_size))
-        })
-    }
+    let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
+        ok(inst.do_step(current_communication_point, communication_step_size))
+    };
+    // SAFETY: `c` meets `with_instance`'s contract, which is ours.
+    unsafe { with_instance::<M>(c, "fmi2DoStep", call) }
 }
 
 macro_rules! getter {
     ($name:ident, $c_name:literal, $fmi_type:ty, $base:expr, |$values:ident, $index:ident| $read:expr) => {
         /// # Safety
-        /// `c` as in [`with_instance`]; `vr` and `value` hold `nvr` elements.
+        /// `c` as in [`with_instance`]; `vr` and `value` are NULL or hold `nvr` elements,
+        /// valid until this call returns, and do not overlap; `value` is writable.
         pub unsafe fn $name<M: Model>(
             c: Fmi2Component,
             vr: *const Fmi2ValueReference,
             nvr: usize,
             value: *mut $fmi_type,
         ) -> Fmi2Status {
-            unsafe {
-                with_instance::<M>(c, $c_name, |inst| {
-                    inst.require_get()?;
-                    let vrs = slice(vr, nvr, "vr")?;
-                    let out = slice_mut(value, nvr, "value")?;
-                    for (&r, slot) in vrs.iter().zip(out.iter_mut()) {
-                        let $index = inst.get_index($base, r)?;
-                        let $values = inst.values();
-                        *slot = $read;
-                    }
-                    Ok(Fmi2Status::Ok)
-                })
-            }
+            let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
+                inst.require_get()?;
+                // SAFETY: `vr` is NULL or holds `nvr` value references for this call (the
+                // contract); `slice` checks NULL.
+                let vrs = unsafe { slice(vr, nvr, "vr") }?;
+                // SAFETY: `value` is NULL or holds `nvr` writable elements apart from `vr`
+                // (the contract), so this is their only reference; `slice_mut` checks NULL.
+                let out = unsafe { slice_mut(value, nvr, "value") }?;
+                for (&r, slot) in vrs.iter().zip(out.iter_mut()) {
+                    let $index = inst.get_index($base, r)?;
+                    let $values = inst.values();
+                    *slot = $read;
+                }
+                Ok(Fmi2Status::Ok)
+            };
+            // SAFETY: `c` meets `with_instance`'s contract, which is ours.
+            unsafe { with_instance::<M>(c, $c_name, call) }
         }
     };
 }
@@ -278,186 +317,257 @@ getter!(get_string, "fmi2GetString", Fmi2String, BaseType::String, |v, i| v
     .as_ptr());
 
 /// # Safety
-/// `c` as in [`with_instance`]; `vr` and `value` hold `nvr` elements.
+/// `c` as in [`with_instance`]; `vr` and `value` are NULL or hold `nvr` elements, valid
+/// until this call returns.
 pub unsafe fn set_real<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
     nvr: usize,
     value: *const Fmi2Real,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance::<M>(c, "fmi2SetReal", |inst| {
-            ok(inst.set_real(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?))
-        })
-    }
+    let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
+        // SAFETY: `vr` is NULL or holds `nvr` elements for this call (the contract); `slice`
+        // checks NULL.
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: as for `vr`.
+        let values = unsafe { slice(value, nvr, "value") }?;
+        ok(inst.set_real(vrs, values))
+    };
+    // SAFETY: `c` meets `with_instance`'s contract, which is ours.
+    unsafe { with_instance::<M>(c, "fmi2SetReal", call) }
 }
 
 /// # Safety
-/// `c` as in [`with_instance`]; `vr` and `value` hold `nvr` elements.
+/// `c` as in [`with_instance`]; `vr` and `value` are NULL or hold `nvr` elements, valid
+/// until this call returns.
 pub unsafe fn set_integer<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
     nvr: usize,
     value: *const Fmi2Integer,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance::<M>(c, "fmi2SetInteger", |inst| {
-            ok(inst.set_integer(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?))
-        })
-    }
+    let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
+        // SAFETY: `vr` is NULL or holds `nvr` elements for this call (the contract); `slice`
+        // checks NULL.
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: as for `vr`.
+        let values = unsafe { slice(value, nvr, "value") }?;
+        ok(inst.set_integer(vrs, values))
+    };
+    // SAFETY: `c` meets `with_instance`'s contract, which is ours.
+    unsafe { with_instance::<M>(c, "fmi2SetInteger", call) }
 }
 
 /// # Safety
-/// `c` as in [`with_instance`]; `vr` and `value` hold `nvr` elements.
+/// `c` as in [`with_instance`]; `vr` and `value` are NULL or hold `nvr` elements, valid
+/// until this call returns.
 pub unsafe fn set_boolean<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
     nvr: usize,
     value: *const Fmi2Boolean,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance::<M>(c, "fmi2SetBoolean", |inst| {
-            ok(inst.set_boolean(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?))
-        })
-    }
+    let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
+        // SAFETY: `vr` is NULL or holds `nvr` elements for this call (the contract); `slice`
+        // checks NULL.
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: as for `vr`.
+        let values = unsafe { slice(value, nvr, "value") }?;
+        ok(inst.set_boolean(vrs, values))
+    };
+    // SAFETY: `c` meets `with_instance`'s contract, which is ours.
+    unsafe { with_instance::<M>(c, "fmi2SetBoolean", call) }
 }
 
 /// # Safety
-/// `c` as in [`with_instance`]; `vr` and `value` hold `nvr` elements, strings NUL-terminated.
+/// `c` as in [`with_instance`]; `vr` and `value` are NULL or hold `nvr` elements, valid
+/// until this call returns; each `value` entry is NULL or a NUL-terminated string.
 pub unsafe fn set_string<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
     nvr: usize,
     value: *const Fmi2String,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance::<M>(c, "fmi2SetString", |inst| {
-            let strings = slice(value, nvr, "value")?
-                .iter()
-                .map(|&s| string(s, "a String value").map(|s| CString::new(s).unwrap_or_default()))
-                .collect::<CallResult<Vec<_>>>()?;
-            ok(inst.set_string(slice(vr, nvr, "vr")?, &strings))
-        })
-    }
+    let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
+        // SAFETY: `value` is NULL or holds `nvr` pointers for this call (the contract);
+        // `slice` checks NULL.
+        let strings = unsafe { slice(value, nvr, "value") }?
+            .iter()
+            // SAFETY: each entry is NULL or NUL-terminated (the contract); `string` checks
+            // NULL. The text is copied into a CString at once.
+            .map(|&s| unsafe { string(s, "a String value") }.map(|s| CString::new(s).unwrap_or_default()))
+            .collect::<CallResult<Vec<_>>>()?;
+        // SAFETY: `vr` is NULL or holds `nvr` elements for this call (the contract); `slice`
+        // checks NULL.
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        ok(inst.set_string(vrs, &strings))
+    };
+    // SAFETY: `c` meets `with_instance`'s contract, which is ours.
+    unsafe { with_instance::<M>(c, "fmi2SetString", call) }
 }
 
 /// # Safety
-/// `c` as in [`with_instance`]; `state` points to NULL or to a state of this FMU.
+/// `c` as in [`with_instance`]; `state` is NULL or points to the importer's writable
+/// fmi2FMUstate, which holds NULL or a live state. A live state is a pointer that this
+/// function or [`de_serialize_fmu_state`] stored for the same `M`, that [`free_fmu_state`]
+/// has not freed, and that no other call uses meanwhile (FMI 2.0: a non-NULL `*FMUstate`
+/// is a state this FMU returned before).
 pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    unsafe {
-        with_instance::<M>(c, "fmi2GetFMUstate", |inst| {
-            if state.is_null() {
-                return Err("FMUstate is NULL".into());
-            }
-            if (*state).is_null() {
-                *state = Box::into_raw(Box::new(inst.snapshot()?)).cast();
-            } else {
-                inst.snapshot_into(&mut *(*state).cast::<Snapshot<M>>())?;
-            }
-            inst.event_log(&format!("FMU state saved (t = {})", inst.time_s()));
-            Ok(Fmi2Status::Ok)
-        })
-    }
+    let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
+        if state.is_null() {
+            return Err("FMUstate is NULL".into());
+        }
+        // SAFETY: `state` is not NULL (checked above) and points to a readable fmi2FMUstate
+        // (the contract).
+        let current = unsafe { *state };
+        if current.is_null() {
+            let fresh: Fmi2FmuState = Box::into_raw(Box::new(inst.snapshot()?)).cast();
+            // SAFETY: `state` is not NULL (checked above) and writable (the contract).
+            unsafe { *state = fresh };
+        } else {
+            // SAFETY: a non-NULL `*state` is a live state (the contract): a boxed
+            // `Snapshot<M>` that nothing else references during this call.
+            let target = unsafe { &mut *current.cast::<Snapshot<M>>() };
+            inst.snapshot_into(target)?;
+        }
+        inst.event_log(&format!("FMU state saved (t = {})", inst.time_s()));
+        Ok(Fmi2Status::Ok)
+    };
+    // SAFETY: `c` meets `with_instance`'s contract, which is ours.
+    unsafe { with_instance::<M>(c, "fmi2GetFMUstate", call) }
 }
 
 /// # Safety
-/// `c` as in [`with_instance`]; `state` is NULL or a state of this FMU.
+/// `c` as in [`with_instance`]; `state` is NULL or a live state (see [`get_fmu_state`]).
 pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
-    unsafe {
-        with_instance::<M>(c, "fmi2SetFMUstate", |inst| {
-            if state.is_null() {
-                return Err("FMUstate is NULL".into());
-            }
-            ok(inst.restore(&*state.cast::<Snapshot<M>>()))
-        })
-    }
+    let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
+        if state.is_null() {
+            return Err("FMUstate is NULL".into());
+        }
+        // SAFETY: `state` is not NULL (checked above), so it is a live state (the contract):
+        // a boxed `Snapshot<M>` that nothing writes during this call.
+        let snapshot = unsafe { &*state.cast::<Snapshot<M>>() };
+        ok(inst.restore(snapshot))
+    };
+    // SAFETY: `c` meets `with_instance`'s contract, which is ours.
+    unsafe { with_instance::<M>(c, "fmi2SetFMUstate", call) }
 }
 
 /// # Safety
-/// `c` as in [`with_instance`]; `state` is NULL or points to NULL or a state of this FMU.
+/// `c` as in [`with_instance`]; `state` is NULL or points to the importer's writable
+/// fmi2FMUstate, which holds NULL or a live state (see [`get_fmu_state`]). That state is
+/// dangling afterwards.
 pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    unsafe {
-        with_instance::<M>(c, "fmi2FreeFMUstate", |_| {
-            if !state.is_null() && !(*state).is_null() {
-                drop(Box::from_raw((*state).cast::<Snapshot<M>>()));
-                *state = std::ptr::null_mut();
-            }
-            Ok(Fmi2Status::Ok)
-        })
-    }
+    let call = |_: &mut Instance<M>| -> CallResult<Fmi2Status> {
+        // SAFETY: `*state` is read only if `state` is not NULL (checked first); then it
+        // points to a readable fmi2FMUstate (the contract).
+        if !state.is_null() && !unsafe { (*state).is_null() } {
+            // SAFETY: a non-NULL `*state` is a live state (the contract): the leaked
+            // `Box<Snapshot<M>>`, which the importer gives up with this call.
+            drop(unsafe { Box::from_raw((*state).cast::<Snapshot<M>>()) });
+            // SAFETY: `state` is not NULL (checked above) and writable (the contract).
+            unsafe { *state = std::ptr::null_mut() };
+        }
+        Ok(Fmi2Status::Ok)
+    };
+    // SAFETY: `c` meets `with_instance`'s contract, which is ours.
+    unsafe { with_instance::<M>(c, "fmi2FreeFMUstate", call) }
 }
 
 /// # Safety
-/// `c` as in [`with_instance`]; `state` a state of this FMU; `size` writable.
+/// `c` as in [`with_instance`]; `state` is NULL or a live state (see [`get_fmu_state`]);
+/// `size` is NULL or points to a writable size_t.
 pub unsafe fn serialized_fmu_state_size<M: Model>(
     c: Fmi2Component,
     state: Fmi2FmuState,
     size: *mut usize,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance::<M>(c, "fmi2SerializedFMUstateSize", |inst| {
-            inst.require(allowed::ANY_BUT_FATAL)?;
-            if state.is_null() || size.is_null() {
-                return Err("FMUstate or size is NULL".into());
-            }
-            *size = (*state.cast::<Snapshot<M>>()).to_bytes().len();
-            Ok(Fmi2Status::Ok)
-        })
-    }
+    let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
+        inst.require(allowed::ANY_BUT_FATAL)?;
+        if state.is_null() || size.is_null() {
+            return Err("FMUstate or size is NULL".into());
+        }
+        // SAFETY: `state` is not NULL (checked above), so it is a live state (the contract):
+        // a boxed `Snapshot<M>` that nothing writes during this call.
+        let snapshot = unsafe { &*state.cast::<Snapshot<M>>() };
+        let n = snapshot.to_bytes().len();
+        // SAFETY: `size` is not NULL (checked above) and writable (the contract).
+        unsafe { *size = n };
+        Ok(Fmi2Status::Ok)
+    };
+    // SAFETY: `c` meets `with_instance`'s contract, which is ours.
+    unsafe { with_instance::<M>(c, "fmi2SerializedFMUstateSize", call) }
 }
 
 /// # Safety
-/// `c` as in [`with_instance`]; `state` a state of this FMU; `bytes` holds `size` bytes.
+/// `c` as in [`with_instance`]; `state` is NULL or a live state (see [`get_fmu_state`]);
+/// `bytes` is NULL or holds `size` writable bytes that nothing else uses during this call.
 pub unsafe fn serialize_fmu_state<M: Model>(
     c: Fmi2Component,
     state: Fmi2FmuState,
     bytes: *mut Fmi2Byte,
     size: usize,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance::<M>(c, "fmi2SerializeFMUstate", |inst| {
-            inst.require(allowed::ANY_BUT_FATAL)?;
-            if state.is_null() {
-                return Err("FMUstate is NULL".into());
-            }
-            let encoded = (*state.cast::<Snapshot<M>>()).to_bytes();
-            if size < encoded.len() {
-                return Err(format!(
-                    "size = {size} is smaller than the {} bytes fmi2SerializedFMUstateSize reported",
-                    encoded.len()
-                ));
-            }
-            let out = slice_mut(bytes.cast::<u8>(), encoded.len(), "serializedState")?;
-            out.copy_from_slice(&encoded);
-            Ok(Fmi2Status::Ok)
-        })
-    }
+    let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
+        inst.require(allowed::ANY_BUT_FATAL)?;
+        if state.is_null() {
+            return Err("FMUstate is NULL".into());
+        }
+        // SAFETY: `state` is not NULL (checked above), so it is a live state (the contract):
+        // a boxed `Snapshot<M>` that nothing writes during this call.
+        let snapshot = unsafe { &*state.cast::<Snapshot<M>>() };
+        let encoded = snapshot.to_bytes();
+        if size < encoded.len() {
+            return Err(format!(
+                "size = {size} is smaller than the {} bytes fmi2SerializedFMUstateSize reported",
+                encoded.len()
+            ));
+        }
+        // SAFETY: `bytes` is NULL or holds `size` writable bytes used by nothing else (the
+        // contract), and `encoded.len() <= size` (checked above); `slice_mut` checks NULL.
+        let out = unsafe { slice_mut(bytes.cast::<u8>(), encoded.len(), "serializedState") }?;
+        out.copy_from_slice(&encoded);
+        Ok(Fmi2Status::Ok)
+    };
+    // SAFETY: `c` meets `with_instance`'s contract, which is ours.
+    unsafe { with_instance::<M>(c, "fmi2SerializeFMUstate", call) }
 }
 
 /// # Safety
-/// `c` as in [`with_instance`]; `bytes` holds `size` bytes; `state` points to NULL or a
-/// state of this FMU.
+/// `c` as in [`with_instance`]; `bytes` is NULL or holds `size` bytes, valid until this call
+/// returns; `state` is NULL or points to the importer's writable fmi2FMUstate, which holds
+/// NULL or a live state (see [`get_fmu_state`]).
 pub unsafe fn de_serialize_fmu_state<M: Model>(
     c: Fmi2Component,
     bytes: *const Fmi2Byte,
     size: usize,
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance::<M>(c, "fmi2DeSerializeFMUstate", |inst| {
-            inst.require(allowed::ANY_BUT_FATAL)?;
-            if state.is_null() {
-                return Err("FMUstate is NULL".into());
-            }
-            let snapshot = Snapshot::<M>::from_bytes(slice(bytes.cast::<u8>(), size, "serializedState")?)?;
-            if (*state).is_null() {
-                *state = Box::into_raw(Box::new(snapshot)).cast();
-            } else {
-                *(*state).cast::<Snapshot<M>>() = snapshot;
-            }
-            Ok(Fmi2Status::Ok)
-        })
-    }
+    let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
+        inst.require(allowed::ANY_BUT_FATAL)?;
+        if state.is_null() {
+            return Err("FMUstate is NULL".into());
+        }
+        // SAFETY: `bytes` is NULL or holds `size` bytes for this call (the contract); `slice`
+        // checks NULL. `from_bytes` copies what it keeps.
+        let serialized = unsafe { slice(bytes.cast::<u8>(), size, "serializedState") }?;
+        let snapshot = Snapshot::<M>::from_bytes(serialized)?;
+        // SAFETY: `state` is not NULL (checked above) and points to a readable fmi2FMUstate
+        // (the contract).
+        let current = unsafe { *state };
+        if current.is_null() {
+            let fresh: Fmi2FmuState = Box::into_raw(Box::new(snapshot)).cast();
+            // SAFETY: `state` is not NULL (checked above) and writable (the contract).
+            unsafe { *state = fresh };
+        } else {
+            // SAFETY: a non-NULL `*state` is a live state (the contract): a boxed
+            // `Snapshot<M>` that nothing else references, so it may be replaced in place.
+            unsafe { *current.cast::<Snapshot<M>>() = snapshot };
+        }
+        Ok(Fmi2Status::Ok)
+    };
+    // SAFETY: `c` meets `with_instance`'s contract, which is ours.
+    unsafe { with_instance::<M>(c, "fmi2DeSerializeFMUstate", call) }
 }
 
 /// The functions this FMU declares it does not provide (capability flags false) still
@@ -466,44 +576,52 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
 /// # Safety
 /// `c` as in [`with_instance`].
 pub unsafe fn unsupported<M: Model>(c: Fmi2Component, function: &str, why: &str) -> Fmi2Status {
-    unsafe { with_instance::<M>(c, function, |_| Err(format!("not supported: {why}"))) }
+    let call = |_: &mut Instance<M>| -> CallResult<Fmi2Status> { Err(format!("not supported: {why}")) };
+    // SAFETY: `c` meets `with_instance`'s contract, which is ours.
+    unsafe { with_instance::<M>(c, function, call) }
 }
 
 /// # Safety
-/// `c` as in [`with_instance`]; `value` writable.
+/// `c` as in [`with_instance`]; `value` is NULL or points to a writable fmi2Real.
 pub unsafe fn get_real_status<M: Model>(c: Fmi2Component, kind: Fmi2StatusKind, value: *mut f64) -> Fmi2Status {
-    unsafe {
-        with_instance::<M>(c, "fmi2GetRealStatus", |inst| {
-            inst.require(allowed::STATUS)?;
-            if kind != FMI2_LAST_SUCCESSFUL_TIME {
-                return Err(format!(
-                    "status kind {kind} has no Real value (only fmi2LastSuccessfulTime)"
-                ));
-            }
-            *slice_mut(value, 1, "value")?.first_mut().ok_or("value is NULL")? = inst.time_s();
-            Ok(Fmi2Status::Ok)
-        })
-    }
+    let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
+        inst.require(allowed::STATUS)?;
+        if kind != FMI2_LAST_SUCCESSFUL_TIME {
+            return Err(format!(
+                "status kind {kind} has no Real value (only fmi2LastSuccessfulTime)"
+            ));
+        }
+        // SAFETY: `value` is NULL or points to one writable fmi2Real (the contract);
+        // `slice_mut` checks NULL.
+        let out = unsafe { slice_mut(value, 1, "value") }?;
+        *out.first_mut().ok_or("value is NULL")? = inst.time_s();
+        Ok(Fmi2Status::Ok)
+    };
+    // SAFETY: `c` meets `with_instance`'s contract, which is ours.
+    unsafe { with_instance::<M>(c, "fmi2GetRealStatus", call) }
 }
 
 /// # Safety
-/// `c` as in [`with_instance`]; `value` writable.
+/// `c` as in [`with_instance`]; `value` is NULL or points to a writable fmi2Boolean.
 pub unsafe fn get_boolean_status<M: Model>(
     c: Fmi2Component,
     kind: Fmi2StatusKind,
     value: *mut Fmi2Boolean,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance::<M>(c, "fmi2GetBooleanStatus", |inst| {
-            inst.require(allowed::STATUS)?;
-            if kind != FMI2_TERMINATED {
-                return Err(format!("status kind {kind} has no Boolean value (only fmi2Terminated)"));
-            }
-            // The models never ask the master to end the simulation.
-            *slice_mut(value, 1, "value")?.first_mut().ok_or("value is NULL")? = FMI2_FALSE;
-            Ok(Fmi2Status::Ok)
-        })
-    }
+    let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
+        inst.require(allowed::STATUS)?;
+        if kind != FMI2_TERMINATED {
+            return Err(format!("status kind {kind} has no Boolean value (only fmi2Terminated)"));
+        }
+        // SAFETY: `value` is NULL or points to one writable fmi2Boolean (the contract);
+        // `slice_mut` checks NULL.
+        let out = unsafe { slice_mut(value, 1, "value") }?;
+        // The models never ask the master to end the simulation.
+        *out.first_mut().ok_or("value is NULL")? = FMI2_FALSE;
+        Ok(Fmi2Status::Ok)
+    };
+    // SAFETY: `c` meets `with_instance`'s contract, which is ours.
+    unsafe { with_instance::<M>(c, "fmi2GetBooleanStatus", call) }
 }
 
 pub const NOT_ASYNC: &str = "this FMU completes every fmi2DoStep before returning (canRunAsynchronuously = false)";

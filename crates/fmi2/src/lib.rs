@@ -24,6 +24,17 @@ pub use values::Values;
 
 /// Exports every function of fmi2Functions.h for Co-Simulation, unprefixed, for `$model`.
 /// Use it once per cdylib.
+///
+/// The exported functions rely on what FMI 2.0 makes the importer guarantee. In their
+/// `# Safety` sections a *live component* is a pointer that this FMU's fmi2Instantiate
+/// returned, that fmi2FreeInstance has not freed, and that no other call uses meanwhile:
+/// FMI 2.0 allows no concurrent calls on one instance, and the importer's logger callback
+/// must not call back into it. A *live state* is one that this FMU's fmi2GetFMUstate or
+/// fmi2DeSerializeFMUstate returned, that fmi2FreeFMUstate has not freed, and that no
+/// other call uses meanwhile. An array holds as many elements as its length argument
+/// says; a string is NUL-terminated; both stay valid and unchanged until the call returns.
+/// Wherever a component, a state, an array or a string is expected, NULL is accepted too:
+/// the functions check for it.
 #[macro_export]
 macro_rules! export_fmi2 {
     ($model:ty) => {
@@ -32,6 +43,8 @@ macro_rules! export_fmi2 {
             use $crate::types::*;
             type M = $model;
 
+            // The `no_mangle` names below are the standard's. The macro runs once per cdylib,
+            // so no other symbol of the library has them.
             #[unsafe(no_mangle)]
             pub extern "C" fn fmi2GetTypesPlatform() -> Fmi2String {
                 ffi::get_types_platform()
@@ -40,6 +53,8 @@ macro_rules! export_fmi2 {
             pub extern "C" fn fmi2GetVersion() -> Fmi2String {
                 ffi::get_version()
             }
+            /// # Safety
+            /// `c` is a live component; `categories` holds `n` strings.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetDebugLogging(
                 c: Fmi2Component,
@@ -47,8 +62,12 @@ macro_rules! export_fmi2 {
                 n: usize,
                 categories: *const Fmi2String,
             ) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::set_debug_logging` requires.
                 unsafe { ffi::set_debug_logging::<M>(c, on, n, categories) }
             }
+            /// # Safety
+            /// `name` and `guid` are strings; `functions` points to an fmi2CallbackFunctions.
+            /// `resource_location` is not read.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2Instantiate(
                 name: Fmi2String,
@@ -59,6 +78,7 @@ macro_rules! export_fmi2 {
                 visible: Fmi2Boolean,
                 logging_on: Fmi2Boolean,
             ) -> Fmi2Component {
+                // SAFETY: the guarantees above are the ones `ffi::instantiate` requires.
                 unsafe {
                     ffi::instantiate::<M>(
                         name,
@@ -71,10 +91,15 @@ macro_rules! export_fmi2 {
                     )
                 }
             }
+            /// # Safety
+            /// `c` is a live component; no call uses it afterwards.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
+                // SAFETY: the guarantees above are the ones `ffi::free_instance` requires.
                 unsafe { ffi::free_instance::<M>(c) }
             }
+            /// # Safety
+            /// `c` is a live component.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetupExperiment(
                 c: Fmi2Component,
@@ -84,6 +109,7 @@ macro_rules! export_fmi2 {
                 stop_time_defined: Fmi2Boolean,
                 stop_time: Fmi2Real,
             ) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::setup_experiment` requires.
                 unsafe {
                     ffi::setup_experiment::<M>(
                         c,
@@ -95,22 +121,37 @@ macro_rules! export_fmi2 {
                     )
                 }
             }
+            /// # Safety
+            /// `c` is a live component.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::enter_initialization_mode` requires.
                 unsafe { ffi::enter_initialization_mode::<M>(c) }
             }
+            /// # Safety
+            /// `c` is a live component.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::exit_initialization_mode` requires.
                 unsafe { ffi::exit_initialization_mode::<M>(c) }
             }
+            /// # Safety
+            /// `c` is a live component.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::terminate` requires.
                 unsafe { ffi::terminate::<M>(c) }
             }
+            /// # Safety
+            /// `c` is a live component.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::reset` requires.
                 unsafe { ffi::reset::<M>(c) }
             }
+            /// # Safety
+            /// `c` is a live component; `vr` and `value` hold `nvr` elements and do not
+            /// overlap; `value` is writable.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetReal(
                 c: Fmi2Component,
@@ -118,8 +159,12 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *mut Fmi2Real,
             ) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::get_real` requires.
                 unsafe { ffi::get_real::<M>(c, vr, nvr, value) }
             }
+            /// # Safety
+            /// `c` is a live component; `vr` and `value` hold `nvr` elements and do not
+            /// overlap; `value` is writable.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetInteger(
                 c: Fmi2Component,
@@ -127,8 +172,12 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *mut Fmi2Integer,
             ) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::get_integer` requires.
                 unsafe { ffi::get_integer::<M>(c, vr, nvr, value) }
             }
+            /// # Safety
+            /// `c` is a live component; `vr` and `value` hold `nvr` elements and do not
+            /// overlap; `value` is writable.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetBoolean(
                 c: Fmi2Component,
@@ -136,8 +185,12 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *mut Fmi2Boolean,
             ) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::get_boolean` requires.
                 unsafe { ffi::get_boolean::<M>(c, vr, nvr, value) }
             }
+            /// # Safety
+            /// `c` is a live component; `vr` and `value` hold `nvr` elements and do not
+            /// overlap; `value` is writable.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetString(
                 c: Fmi2Component,
@@ -145,8 +198,11 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *mut Fmi2String,
             ) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::get_string` requires.
                 unsafe { ffi::get_string::<M>(c, vr, nvr, value) }
             }
+            /// # Safety
+            /// `c` is a live component; `vr` and `value` hold `nvr` elements.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetReal(
                 c: Fmi2Component,
@@ -154,8 +210,11 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *const Fmi2Real,
             ) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::set_real` requires.
                 unsafe { ffi::set_real::<M>(c, vr, nvr, value) }
             }
+            /// # Safety
+            /// `c` is a live component; `vr` and `value` hold `nvr` elements.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetInteger(
                 c: Fmi2Component,
@@ -163,8 +222,11 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *const Fmi2Integer,
             ) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::set_integer` requires.
                 unsafe { ffi::set_integer::<M>(c, vr, nvr, value) }
             }
+            /// # Safety
+            /// `c` is a live component; `vr` and `value` hold `nvr` elements.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetBoolean(
                 c: Fmi2Component,
@@ -172,8 +234,12 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *const Fmi2Boolean,
             ) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::set_boolean` requires.
                 unsafe { ffi::set_boolean::<M>(c, vr, nvr, value) }
             }
+            /// # Safety
+            /// `c` is a live component; `vr` and `value` hold `nvr` elements; each
+            /// `value` entry is a string.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetString(
                 c: Fmi2Component,
@@ -181,28 +247,46 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *const Fmi2String,
             ) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::set_string` requires.
                 unsafe { ffi::set_string::<M>(c, vr, nvr, value) }
             }
+            /// # Safety
+            /// `c` is a live component; `state` points to a writable fmi2FMUstate that
+            /// holds NULL or a live state.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::get_fmu_state` requires.
                 unsafe { ffi::get_fmu_state::<M>(c, state) }
             }
+            /// # Safety
+            /// `c` is a live component; `state` is a live state.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::set_fmu_state` requires.
                 unsafe { ffi::set_fmu_state::<M>(c, state) }
             }
+            /// # Safety
+            /// `c` is a live component; `state` points to a writable fmi2FMUstate that
+            /// holds NULL or a live state, which is dangling afterwards.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::free_fmu_state` requires.
                 unsafe { ffi::free_fmu_state::<M>(c, state) }
             }
+            /// # Safety
+            /// `c` is a live component; `state` is a live state; `size` is writable.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
                 c: Fmi2Component,
                 state: Fmi2FmuState,
                 size: *mut usize,
             ) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::serialized_fmu_state_size` requires.
                 unsafe { ffi::serialized_fmu_state_size::<M>(c, state, size) }
             }
+            /// # Safety
+            /// `c` is a live component; `state` is a live state; `bytes` holds
+            /// `size` writable bytes.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
                 c: Fmi2Component,
@@ -210,8 +294,12 @@ macro_rules! export_fmi2 {
                 bytes: *mut Fmi2Byte,
                 size: usize,
             ) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::serialize_fmu_state` requires.
                 unsafe { ffi::serialize_fmu_state::<M>(c, state, bytes, size) }
             }
+            /// # Safety
+            /// `c` is a live component; `bytes` holds `size` bytes; `state` points to a
+            /// writable fmi2FMUstate that holds NULL or a live state.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
                 c: Fmi2Component,
@@ -219,8 +307,11 @@ macro_rules! export_fmi2 {
                 size: usize,
                 state: *mut Fmi2FmuState,
             ) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::de_serialize_fmu_state` requires.
                 unsafe { ffi::de_serialize_fmu_state::<M>(c, bytes, size, state) }
             }
+            /// # Safety
+            /// `c` is a live component. The other arguments are not read.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
                 c: Fmi2Component,
@@ -231,8 +322,11 @@ macro_rules! export_fmi2 {
                 _dv_known: *const Fmi2Real,
                 _dv_unknown: *mut Fmi2Real,
             ) -> Fmi2Status {
+                // SAFETY: `c` is a live component (above), which is all `ffi::unsupported` needs.
                 unsafe { ffi::unsupported::<M>(c, "fmi2GetDirectionalDerivative", ffi::NO_DERIVATIVES) }
             }
+            /// # Safety
+            /// `c` is a live component. The other arguments are not read.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
                 c: Fmi2Component,
@@ -241,8 +335,11 @@ macro_rules! export_fmi2 {
                 _order: *const Fmi2Integer,
                 _value: *const Fmi2Real,
             ) -> Fmi2Status {
+                // SAFETY: `c` is a live component (above), which is all `ffi::unsupported` needs.
                 unsafe { ffi::unsupported::<M>(c, "fmi2SetRealInputDerivatives", ffi::NO_INPUT_DERIVATIVES) }
             }
+            /// # Safety
+            /// `c` is a live component. The other arguments are not read.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
                 c: Fmi2Component,
@@ -251,8 +348,11 @@ macro_rules! export_fmi2 {
                 _order: *const Fmi2Integer,
                 _value: *mut Fmi2Real,
             ) -> Fmi2Status {
+                // SAFETY: `c` is a live component (above), which is all `ffi::unsupported` needs.
                 unsafe { ffi::unsupported::<M>(c, "fmi2GetRealOutputDerivatives", ffi::NO_OUTPUT_DERIVATIVES) }
             }
+            /// # Safety
+            /// `c` is a live component.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2DoStep(
                 c: Fmi2Component,
@@ -260,50 +360,69 @@ macro_rules! export_fmi2 {
                 h: Fmi2Real,
                 no_prior: Fmi2Boolean,
             ) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::do_step` requires.
                 unsafe { ffi::do_step::<M>(c, t, h, no_prior) }
             }
+            /// # Safety
+            /// `c` is a live component.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
+                // SAFETY: `c` is a live component (above), which is all `ffi::unsupported` needs.
                 unsafe { ffi::unsupported::<M>(c, "fmi2CancelStep", ffi::NOT_ASYNC) }
             }
+            /// # Safety
+            /// `c` is a live component. `value` is not read.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetStatus(
                 c: Fmi2Component,
                 _kind: Fmi2StatusKind,
                 _value: *mut Fmi2Status,
             ) -> Fmi2Status {
+                // SAFETY: `c` is a live component (above), which is all `ffi::unsupported` needs.
                 unsafe { ffi::unsupported::<M>(c, "fmi2GetStatus", ffi::NOT_ASYNC) }
             }
+            /// # Safety
+            /// `c` is a live component; `value` points to a writable fmi2Real.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetRealStatus(
                 c: Fmi2Component,
                 kind: Fmi2StatusKind,
                 value: *mut Fmi2Real,
             ) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::get_real_status` requires.
                 unsafe { ffi::get_real_status::<M>(c, kind, value) }
             }
+            /// # Safety
+            /// `c` is a live component. `value` is not read.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetIntegerStatus(
                 c: Fmi2Component,
                 _kind: Fmi2StatusKind,
                 _value: *mut Fmi2Integer,
             ) -> Fmi2Status {
+                // SAFETY: `c` is a live component (above), which is all `ffi::unsupported` needs.
                 unsafe { ffi::unsupported::<M>(c, "fmi2GetIntegerStatus", ffi::NOT_ASYNC) }
             }
+            /// # Safety
+            /// `c` is a live component; `value` points to a writable fmi2Boolean.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetBooleanStatus(
                 c: Fmi2Component,
                 kind: Fmi2StatusKind,
                 value: *mut Fmi2Boolean,
             ) -> Fmi2Status {
+                // SAFETY: the guarantees above are the ones `ffi::get_boolean_status` requires.
                 unsafe { ffi::get_boolean_status::<M>(c, kind, value) }
             }
+            /// # Safety
+            /// `c` is a live component. `value` is not read.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetStringStatus(
                 c: Fmi2Component,
                 _kind: Fmi2StatusKind,
                 _value: *mut Fmi2String,
             ) -> Fmi2Status {
+                // SAFETY: `c` is a live component (above), which is all `ffi::unsupported` needs.
                 unsafe { ffi::unsupported::<M>(c, "fmi2GetStringStatus", ffi::NOT_ASYNC) }
             }
         };
