@@ -265,8 +265,8 @@ pub struct AxleTires {
 }
 
 /// The least p_Ky2, relative to its declared value, that the split is evaluated at: the
-/// law's shape needs p_Ky2 > 0, and a declared error of 1/k of the value or more would
-/// admit a tire whose Cy does not grow with load at all.
+/// law's shape needs p_Ky2 > 0, which a declared error of 1/k of the value or more would
+/// cross at k sigma.
 const MIN_PEAK_LOAD_SCALE: f64 = 0.25;
 
 impl AxleTires {
@@ -300,7 +300,7 @@ pub struct TireSplit {
 }
 
 /// Newton steps of the per-tire solve: from the one-tire q it converges monotonically and
-/// quadratically, and two steps bring it within 1e-4 of the root on the bench's loads.
+/// quadratically (`three_newton_steps_reach_the_root`).
 const SPLIT_NEWTON_STEPS: usize = 3;
 const SPLIT_TOLERANCE: f64 = 1e-5;
 
@@ -604,6 +604,32 @@ mod tests {
             assert!(up >= up_one, "alpha {alpha}: {up} < {up_one}");
         }
         assert!(one_tire_missed, "the case needs the per-tire solve");
+    }
+
+    /// An imbalance beyond any the bench's cars reach (one tire at 1.6 and one at 0.7 of
+    /// the axle's mean q): the steps taken are as good as iterating to the end.
+    #[test]
+    fn three_newton_steps_reach_the_root() {
+        let table = SaturationTable::new(&MF);
+        let split = TireSplit::new([2500.0, 6500.0], [15000.0, 20000.0]).unwrap();
+        for &ratio in &[0.95, 0.8, 0.6, 0.45, 0.35] {
+            let g = table.g_at_ratio(ratio);
+            let taken = split.axle_g(&table, ratio, g);
+            let mut q = g / ratio;
+            for _ in 0..50 {
+                let (h, dh) = split.axle_curve(&table, q);
+                if dh - ratio >= 0.0 {
+                    break;
+                }
+                q -= (h - ratio * q) / (dh - ratio);
+            }
+            let exact = ratio * q;
+            assert!(taken <= g, "ratio {ratio}: per tire {taken} above one tire {g}");
+            assert!(
+                (taken - exact).abs() <= 1e-6 * exact,
+                "ratio {ratio}: {taken} vs {exact}"
+            );
+        }
     }
 
     #[test]
