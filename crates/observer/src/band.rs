@@ -130,7 +130,8 @@ pub struct Evidence {
 /// vy error moves (each tire's Cy vy/vx), and the force floor. The axle grips mu times its
 /// grip load sum k_i Fz_i (`grip.rs`), which an error of the friction's load sensitivity
 /// scales: that widens the bounds directly (`load_scaled_bounds`); the declared error of the
-/// curve's shape widens them in quadrature (`ShapeFamily::widened`). One pair of bounds per
+/// curve's shape widens them in quadrature (`ShapeFamily::widened`). The upper end is solved
+/// per tire, the axle's two at their own loads (`saturation::TireSplit`). One pair of bounds per
 /// entry of `sigmas` (the band's and the informed gate's), from one evaluation of the evidence.
 pub fn saturation_bounds<const K: usize>(
     p: &Params,
