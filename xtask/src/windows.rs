@@ -110,6 +110,15 @@ pub fn test_under_wine(packages: &[&str]) -> Result<(), String> {
     // after it and exits, and a binary that connects while it does fails with "wine client
     // error: recvmsg: Connection reset by peer" (seen in CI). Where the command is missing
     // the suites run as before.
+    // A prefix that Wine updates on its first use restarts the server meanwhile (the CI log
+    // shows "wine: failed to open ... rundll32.exe" just before a reset): update it first,
+    // alone, and wait for that server to exit.
+    let _ = Command::new("wineboot")
+        .arg("-u")
+        .env("WINEDEBUG", "-all")
+        .stderr(std::process::Stdio::null())
+        .status();
+    let _ = Command::new("wineserver").arg("-w").status();
     let persistent = Command::new("wineserver").arg("-p").status().is_ok_and(|s| s.success());
     let result = run(Command::new(cargo_binary())
         .args(&args)
