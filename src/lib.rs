@@ -224,18 +224,22 @@ fn start(values: &Values) -> Result<Running, String> {
     })
 }
 
-/// The core's verdict on the parameters, for `fmi2::rejection` to name in the XML's terms.
-fn core_rejection(values: &Values) -> Option<Rejected> {
-    let e = Observer::new(params_from(values)).err()?;
-    Some(Rejected {
+fn rejected(e: &ParamError) -> Rejected {
+    Rejected {
         name: e.name,
         value: e.value,
         rule: e.rule,
-    })
+    }
+}
+
+/// The core's verdict on the parameters (`Observer::new` checks them first, and only that
+/// can fail), for `fmi2::rejection` to name in the XML's terms.
+fn core_rejection(values: &Values) -> Option<Rejected> {
+    params_from(values).validate().err().as_ref().map(rejected)
 }
 
 fn rejection(values: &Values, e: &ParamError) -> String {
-    rejection::explain(&md::INFO, values, core_rejection).unwrap_or_else(|| e.to_string())
+    rejection::explain(&md::INFO, values, rejected(e), core_rejection)
 }
 
 impl Model for VelocityFrictionObserver {
@@ -345,7 +349,8 @@ mod tests {
     fn a_rejected_parameter_is_named_as_in_the_xml() {
         let mut base = Values::from_starts(&md::INFO);
         base.integer[integer::TIRE_CURVE] = md::tirecurve::MAGIC_FORMULA;
-        let reject = |values: &Values| rejection::explain(&md::INFO, values, core_rejection);
+        let reject =
+            |values: &Values| core_rejection(values).map(|e| rejection::explain(&md::INFO, values, e, core_rejection));
         // the input guard reads maxWheelAcceleration, not the core
         let rejected =
             rejection::check_named_as_in_xml(&md::INFO, &base, &[real::MAX_WHEEL_ACCELERATION], core_rejection);

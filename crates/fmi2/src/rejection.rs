@@ -14,15 +14,13 @@ pub struct Rejected {
     pub rule: &'static str,
 }
 
-/// What `check` (the core's verdict on a set of values) rejects in `values`, in the XML's
-/// names; None if it accepts them. The culprit is the parameter set away from its start
-/// value whose start value, put back, makes the core accept the rest or reject something
-/// else. First a Real one that holds the rejected
+/// `e`, what `check` (the core's verdict on a set of values) rejected in `values`, in the
+/// XML's names. The culprit is the parameter set away from its start value whose start
+/// value, put back, makes the core accept the rest or reject something else. First a Real one that holds the rejected
 /// value itself (not a switch that only turns the check off, such as a curve selector),
 /// unless the core names an expression; then any that feeds it. Clones the values once per
 /// candidate: for the error path only.
-pub fn explain(info: &ModelInfo, values: &Values, check: impl Fn(&Values) -> Option<Rejected>) -> Option<String> {
-    let e = check(values)?;
+pub fn explain(info: &ModelInfo, values: &Values, e: Rejected, check: impl Fn(&Values) -> Option<Rejected>) -> String {
     let still_rejected = |trial: &Values| check(trial).is_some_and(|again| again.name == e.name);
     let starts = Values::from_starts(info);
     let parameters = || info.variables.iter().filter(|v| v.causality == Causality::Parameter);
@@ -33,13 +31,13 @@ pub fn explain(info: &ModelInfo, values: &Values, check: impl Fn(&Values) -> Opt
             let mut trial = values.clone();
             trial.real[i] = starts.real[i];
             if !still_rejected(&trial) {
-                return Some(format!(
+                return format!(
                     "parameter {} = {}{} is invalid: {}",
                     v.name,
                     e.value,
                     v.unit_suffix(),
                     e.rule
-                ));
+                );
             }
         }
     }
@@ -61,13 +59,13 @@ pub fn explain(info: &ModelInfo, values: &Values, check: impl Fn(&Values) -> Opt
             _ => continue,
         };
         if !still_rejected(&trial) {
-            return Some(format!(
+            return format!(
                 "parameter {} = {shown} is invalid: it makes {} = {}, which {}",
                 v.name, e.name, e.value, e.rule
-            ));
+            );
         }
     }
-    Some(format!("parameter {} = {} is invalid: {}", e.name, e.value, e.rule))
+    format!("parameter {} = {} is invalid: {}", e.name, e.value, e.rule)
 }
 
 /// For a model's tests: sets each Real parameter of `info` (but those in `skip`) in turn to
@@ -89,7 +87,8 @@ pub fn check_named_as_in_xml(
         for bad in [-1.0, 0.0, 0.3, 1.7, 1e9] {
             let mut values = base.clone();
             values.real[v.index] = bad;
-            if let Some(message) = explain(info, &values, &check) {
+            if let Some(e) = check(&values) {
+                let message = explain(info, &values, e, &check);
                 if !message.starts_with(&format!("parameter {} = ", v.name)) {
                     return Err(format!("{} = {bad}: {message}", v.name));
                 }

@@ -127,18 +127,22 @@ pub struct VehiclePlant {
     plant: Option<Plant>,
 }
 
-/// The model's verdict on the parameters, for `fmi2::rejection` to name in the XML's terms.
-fn model_rejection(values: &Values) -> Option<Rejected> {
-    let e = Plant::new(params_from(values)).err()?;
-    Some(Rejected {
+fn rejected(e: &ParamError) -> Rejected {
+    Rejected {
         name: e.name,
         value: e.value,
         rule: e.rule,
-    })
+    }
+}
+
+/// The model's verdict on the parameters (`Plant::new` checks them first, and only that can
+/// fail), for `fmi2::rejection` to name in the XML's terms.
+fn model_rejection(values: &Values) -> Option<Rejected> {
+    params_from(values).validate().err().as_ref().map(rejected)
 }
 
 fn rejection(values: &Values, e: &ParamError) -> String {
-    rejection::explain(&md::INFO, values, model_rejection).unwrap_or_else(|| e.to_string())
+    rejection::explain(&md::INFO, values, rejected(e), model_rejection)
 }
 
 impl Model for VehiclePlant {
