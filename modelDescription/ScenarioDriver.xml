@@ -41,7 +41,7 @@
     </Unit>
   </UnitDefinitions>
   <LogCategories>
-    <Category name="logStatusError" description="Errors: invalid calls, arguments or values"/>
+    <Category name="logStatusError" description="Errors and discarded steps: invalid calls, arguments or values, and steps the model could not complete"/>
     <Category name="logEvents" description="State-machine transitions and FMU state operations"/>
     <Category name="logCalls" description="Every call of the FMI API (verbose)"/>
   </LogCategories>

@@ -128,9 +128,10 @@
     </SimpleType>
   </TypeDefinitions>
   <LogCategories>
-    <Category name="logStatusError" description="Errors: invalid calls, arguments or values"/>
+    <Category name="logStatusError" description="Errors and discarded steps: invalid calls, arguments or values, and steps the model could not complete"/>
     <Category name="logEvents" description="State-machine transitions and FMU state operations"/>
     <Category name="logCalls" description="Every call of the FMI API (verbose)"/>
+    <Category name="logHeldInputs" description="Sensor inputs held at their last valid value (inputFaultMode = hold): which, and how often, at most once per second of simulation time; each step that holds one returns fmi2Warning"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
   <ModelVariables>

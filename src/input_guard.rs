@@ -53,17 +53,18 @@ impl InputGuard {
         }
     }
 
-    /// The inputs to use for a step of `h_s`, and how many channels were held.
+    /// The inputs to use for a step of `h_s`, and which channels were held (bit k: channel
+    /// k of [`flatten`]).
     pub fn condition(
         &mut self,
         raw: &Inputs,
         ranges: &[(f64, f64); CHANNELS],
         max_wheel_accel_radps2: f64,
         h_s: f64,
-    ) -> (Inputs, u32) {
+    ) -> (Inputs, u16) {
         let raw = flatten(raw);
         let mut used = self.last_valid;
-        let mut held = 0;
+        let mut held = 0u16;
         for k in 0..CHANNELS {
             let x = raw[k];
             let (lo, hi) = ranges[k];
@@ -79,7 +80,7 @@ impl InputGuard {
                     self.wheel_age_s[k - OMEGA.start] = 0.0;
                 }
             } else {
-                held += 1;
+                held |= 1 << k;
                 if OMEGA.contains(&k) {
                     self.wheel_age_s[k - OMEGA.start] += h_s;
                 }
@@ -144,9 +145,9 @@ mod tests {
     fn valid_inputs_pass_unchanged() {
         let mut g = InputGuard::new(&Inputs::default());
         let (used, held) = g.condition(&rolling(60.0), &WIDE, 5000.0, 1e-3);
-        assert_eq!((used, held), (rolling(60.0), 0));
+        assert_eq!((used, held.count_ones()), (rolling(60.0), 0));
         let (used, held) = g.condition(&rolling(60.004), &WIDE, 5000.0, 1e-3);
-        assert_eq!((used, held), (rolling(60.004), 0));
+        assert_eq!((used, held.count_ones()), (rolling(60.004), 0));
     }
 
     #[test]
@@ -157,7 +158,7 @@ mod tests {
         bad.ax_mps2 = f64::NAN;
         bad.ay_mps2 = 5e3;
         let (used, held) = g.condition(&bad, &WIDE, 5000.0, 1e-3);
-        assert_eq!(held, 2);
+        assert_eq!(held, 0b11, "ax and ay");
         assert_eq!((used.ax_mps2, used.ay_mps2), (0.0, 0.0));
     }
 
@@ -168,7 +169,7 @@ mod tests {
         let mut spike = rolling(60.0);
         spike.omega_radps[2] = 600.0;
         let (used, held) = g.condition(&spike, &WIDE, 5000.0, 1e-3);
-        assert_eq!((used.omega_radps[2], held), (60.0, 1));
+        assert_eq!((used.omega_radps[2], held), (60.0, 1 << 9));
         // A locking wheel (-4 rad/s per ms, within 5000 rad/s^2) is not a fault.
         let mut braking = rolling(60.0);
         braking.omega_radps[0] = 56.0;

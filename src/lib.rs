@@ -6,7 +6,7 @@ pub mod input_guard;
 
 use fmi2::codec::{Reader, Writer};
 use fmi2::rejection::{self, Rejected};
-use fmi2::{Causality, Model, ModelInfo, Values};
+use fmi2::{Causality, Model, ModelInfo, StepContext, StepFailure, Values};
 use input_guard::{CHANNELS, InputGuard};
 use observer::{
     Estimate, ExtendedEstimator, Inputs, Observer, ObserverMode, ParamError, Params, State, TireCurve, Uncertainty,
@@ -17,7 +17,7 @@ use observer::{
 pub mod md {
     include!(concat!(env!("OUT_DIR"), "/model_description.rs"));
 }
-use md::{boolean, integer, real};
+use md::{boolean, integer, log_category, real};
 
 /// The inputs' store positions in the order of [`input_guard::flatten`].
 const INPUTS: [usize; CHANNELS] = [
@@ -197,6 +197,73 @@ struct Running {
     hold: bool,
     max_wheel_accel_radps2: f64,
     ranges: [(f64, f64); CHANNELS],
+    held_report: HeldReport,
+}
+
+/// Simulated seconds between two messages about held inputs while the same channels stay
+/// held: a sensor that drops out for minutes must not flood the importer's log.
+const HELD_REPORT_INTERVAL_S: f64 = 1.0;
+
+/// What the last message about held inputs said, for the rate limit; part of the log, not
+/// of the estimate, so an FMU state does not carry it.
+#[derive(Clone, Copy, Debug)]
+struct HeldReport {
+    channels: u16,
+    at_s: f64,
+    /// steps with held inputs since that message
+    steps_since: u32,
+}
+
+impl Default for HeldReport {
+    fn default() -> Self {
+        HeldReport {
+            channels: 0,
+            at_s: f64::NEG_INFINITY,
+            steps_since: 0,
+        }
+    }
+}
+
+impl HeldReport {
+    /// A step that held `channels` (not 0): fmi2Warning, and a message when other
+    /// channels are held than in the last one, or the interval has passed.
+    fn held(&mut self, ctx: &mut StepContext, channels: u16, t_s: f64) {
+        let due = channels != self.channels || t_s - self.at_s >= HELD_REPORT_INTERVAL_S;
+        if !due {
+            self.steps_since += 1;
+            ctx.warn_quietly();
+            return;
+        }
+        let steps = std::mem::take(&mut self.steps_since);
+        let since = if self.at_s.is_finite() {
+            format!(
+                "; {steps} step(s) held inputs since the last message at t = {:.4} s",
+                self.at_s
+            )
+        } else {
+            String::new()
+        };
+        (self.channels, self.at_s) = (channels, t_s);
+        ctx.warn(log_category::LOG_HELD_INPUTS, || {
+            format!(
+                "t = {t_s:.4} s: holding {} at the last valid value (not finite, out of range, or a wheel speed faster than maxWheelAcceleration allows){since}",
+                held_names(channels)
+            )
+        });
+    }
+}
+
+/// The XML names of the channels whose bits are set (bit k: `INPUTS[k]`).
+fn held_names(channels: u16) -> String {
+    let name = |k: usize| {
+        md::INFO
+            .variables
+            .iter()
+            .find(|v| v.base_type == fmi2::BaseType::Real && v.index == INPUTS[k])
+            .map_or("?", |v| v.name)
+    };
+    let names: Vec<&str> = (0..CHANNELS).filter(|&k| channels & (1 << k) != 0).map(name).collect();
+    names.join(", ")
 }
 
 /// The FMU's model: no observer until initialization has read the parameters.
@@ -221,6 +288,7 @@ fn start(values: &Values) -> Result<Running, String> {
         hold: hold_mode(values),
         max_wheel_accel_radps2,
         ranges: input_ranges(),
+        held_report: HeldReport::default(),
     })
 }
 
@@ -261,7 +329,7 @@ impl Model for VelocityFrictionObserver {
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, _t_s: f64, h_s: f64) -> Result<(), String> {
+    fn do_step(&mut self, ctx: &mut StepContext, values: &mut Values, t_s: f64, h_s: f64) -> Result<(), StepFailure> {
         let run = self.running.as_mut().ok_or("the observer is not initialized")?;
         let raw = inputs_from(values);
         let (inputs, held) = if run.hold {
@@ -271,7 +339,10 @@ impl Model for VelocityFrictionObserver {
         };
         run.observer.step(&inputs, h_s).map_err(|e| e.to_string())?;
         write_outputs(values, &run.observer.estimate());
-        values.integer[integer::HELD_INPUTS] = held as i32;
+        values.integer[integer::HELD_INPUTS] = held.count_ones() as i32;
+        if held != 0 {
+            run.held_report.held(ctx, held, t_s);
+        }
         Ok(())
     }
 

@@ -32,9 +32,10 @@
     </Unit>
   </UnitDefinitions>
   <LogCategories>
-    <Category name="logStatusError" description="Errors: invalid calls, arguments or values"/>
+    <Category name="logStatusError" description="Errors and discarded steps: invalid calls, arguments or values, and steps the model could not complete"/>
     <Category name="logEvents" description="State-machine transitions and FMU state operations"/>
     <Category name="logCalls" description="Every call of the FMI API (verbose)"/>
+    <Category name="logSteps" description="Each step's counter (the model's own category)"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="1" stepSize="0.001"/>
   <ModelVariables>
@@ -76,6 +77,9 @@
     </ScalarVariable>
     <ScalarVariable name="label" valueReference="600" causality="parameter" variability="tunable" description="Free text, for the String paths">
       <String start="trivial"/>
+    </ScalarVariable>
+    <ScalarVariable name="stepLimit" valueReference="700" causality="parameter" variability="tunable" description="When above 0, the step after this many is discarded and the model asks to end the simulation (fmi2Terminated): a master's fmi2Discard path">
+      <Integer start="0" min="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

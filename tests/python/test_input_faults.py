@@ -98,3 +98,37 @@ def test_state_with_a_held_nan_input_serializes_and_restores(observer):
     fmu.freeFMUstate(state)
     fmu.freeFMUstate(restored)
     fmu.freeInstance()
+
+
+def test_a_held_input_warns_under_its_own_category_at_most_once_a_second(observer, scenario_5_2):
+    """Each step that holds an input returns fmi2Warning; the log says which input, under
+    logHeldInputs, when the held set changes and then once per simulated second."""
+    fmu = observer.instantiate(logging_on=True)
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.setInteger([observer.vr("inputFaultMode")], [HOLD])
+    fmu.exitInitializationMode()
+    vrs = [observer.vr(s) for s in SENSORS]
+    first, last = int(1.0 / H), int(3.5 / H)
+    statuses = []
+    for k, row in enumerate(scenario_5_2[: int(4.0 / H)]):
+        values = [float(row[s]) for s in SENSORS]
+        if first <= k < last:
+            values[SENSORS.index("ay")] = math.nan
+        if k == last - 1:
+            values[SENSORS.index("omega_rr")] = math.inf
+        fmu.setReal(vrs, values)
+        # fmpy's doStep() drops the status; its wrapped C function returns it
+        statuses.append(fmu.fmi2DoStep(fmu.component, k * H, H, 1))
+    fmu.freeInstance()
+    warning, ok = 1, 0
+    assert statuses[:first] == [ok] * first
+    assert statuses[first:last] == [warning] * (last - first)
+    assert statuses[last:] == [ok] * (len(statuses) - last)
+    held = [(s, m) for s, c, m in fmu.log.records if c == "logHeldInputs"]
+    # t = 1, 2, 3 s for ay alone, then ay and omega_rr together
+    assert len(held) == 4, held
+    assert all(s == warning for s, _ in held)
+    assert all("holding ay" in m for _, m in held)
+    assert "ay, omega_rr" in held[-1][1]
+    assert "999 step(s) held inputs since the last message" in held[1][1]

@@ -5,7 +5,7 @@
 
 mod built_in;
 
-use fmi2::{Model, ModelInfo, Values};
+use fmi2::{Model, ModelInfo, StepContext, StepFailure, Values};
 use scenario::{Scenario, Signal};
 
 /// Generated from the XML by build.rs.
@@ -93,7 +93,7 @@ impl Model for ScenarioDriver {
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, t_s: f64, h_s: f64) -> Result<(), String> {
+    fn do_step(&mut self, _ctx: &mut StepContext, values: &mut Values, t_s: f64, h_s: f64) -> Result<(), StepFailure> {
         self.write_outputs(values, t_s + h_s);
         Ok(())
     }

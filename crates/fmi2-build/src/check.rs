@@ -89,10 +89,18 @@ pub fn check(md: &ModelDescription) -> Result<Vec<Checked>, String> {
 
     let layer: Vec<&str> = fmi2::LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
     let declared: Vec<&str> = md.log_categories.iter().map(|(n, _)| n.as_str()).collect();
-    if layer != declared {
+    if !declared.starts_with(&layer) {
         return Err(format!(
-            "<LogCategories> must declare exactly the layer's categories {layer:?}, in that order; found {declared:?}"
+            "<LogCategories> must begin with the layer's categories {layer:?}, in that order; found {declared:?}"
         ));
+    }
+    let mut seen = BTreeSet::new();
+    for name in &declared {
+        if name.is_empty() || !seen.insert(*name) {
+            return Err(format!(
+                "<LogCategories>: category \"{name}\" is unnamed or declared twice"
+            ));
+        }
     }
 
     let mut units = BTreeSet::new();

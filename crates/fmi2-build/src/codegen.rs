@@ -145,6 +145,21 @@ pub fn generate(md: &ModelDescription, vars: &[Checked], guid: &str) -> Result<S
         writeln!(w, "}}").unwrap();
     }
 
+    writeln!(
+        w,
+        "/// The model's own log categories (after the layer's), for `fmi2::StepContext`.\n#[allow(dead_code)]\npub mod log_category {{"
+    )
+    .unwrap();
+    for (position, (name, description)) in md.log_categories.iter().enumerate().skip(fmi2::LOG_CATEGORIES.len()) {
+        writeln!(
+            w,
+            "    /// {description}\n    pub const {}: fmi2::LogCategory = fmi2::LogCategory({position});",
+            constant_name(name)
+        )
+        .unwrap();
+    }
+    writeln!(w, "}}").unwrap();
+
     writeln!(w, "const VARIABLES: [fmi2::Variable; {}] = [", vars.len()).unwrap();
     for v in vars {
         writeln!(

@@ -135,9 +135,14 @@ fn duplicate_names_bad_causality_and_missing_descriptions() {
 }
 
 #[test]
-fn log_categories_must_be_the_layers() {
+fn log_categories_begin_with_the_layers_and_name_each_once() {
     let e = error_of(&VALID.replace("<Category name=\"logCalls\"/>", ""));
     assert!(e.contains("LogCategories"), "{e}");
+    let own = "<Category name=\"logCalls\"/><Category name=\"logModel\"/>";
+    assert!(Model::from_xml(&VALID.replace("<Category name=\"logCalls\"/>", own)).is_ok());
+    let twice = "<Category name=\"logCalls\"/><Category name=\"logEvents\"/>";
+    let e = error_of(&VALID.replace("<Category name=\"logCalls\"/>", twice));
+    assert!(e.contains("logEvents") && e.contains("twice"), "{e}");
 }
 
 #[test]

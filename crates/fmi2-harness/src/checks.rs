@@ -360,8 +360,15 @@ pub fn deserialize_arbitrary(api: &Api, spec: &Spec, data: &[u8]) {
         let mut t = 0.0;
         let _ = unsafe { (api.get_real_status)(s.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) }.expect_known();
         let step = s.do_step(t, 1e-3);
-        assert!(matches!(step, Fmi2Status::Ok | Fmi2Status::Error), "{step:?}");
-        if step == Fmi2Status::Ok {
+        // a state whose values the model cannot step from may also be discarded
+        assert!(
+            matches!(
+                step,
+                Fmi2Status::Ok | Fmi2Status::Warning | Fmi2Status::Discard | Fmi2Status::Error
+            ),
+            "{step:?}"
+        );
+        if matches!(step, Fmi2Status::Ok | Fmi2Status::Warning) {
             let st = s.get_real(all, &mut reals);
             assert!(st != Fmi2Status::Ok || computed_finite(&reals));
         }

@@ -289,7 +289,7 @@ impl<'a> Runner<'a> {
                     _ => self.time_s,
                 };
                 let s = self.session_mut().do_step(t, h);
-                if s == Fmi2Status::Ok {
+                if matches!(s, Fmi2Status::Ok | Fmi2Status::Warning) {
                     self.time_s = t + h;
                     self.stats.steps_ok += 1;
                 }
@@ -535,14 +535,17 @@ impl<'a> Runner<'a> {
         if status == Fmi2Status::Fatal {
             self.fail(&format!("{name} returned fmi2Fatal (a panic inside the FMU)"));
         }
-        if status == Fmi2Status::Error && self.logger == LoggerKind::Recording && self.errors_reported {
+        if matches!(status, Fmi2Status::Error | Fmi2Status::Discard)
+            && self.logger == LoggerKind::Recording
+            && self.errors_reported
+        {
             let s = self.session.as_ref().expect("a live session");
             let records = s.callbacks.records();
             let said = records[log_before.min(records.len())..]
                 .iter()
-                .any(|r| r.status == Fmi2Status::Error as i32 && r.category == "logStatusError");
+                .any(|r| r.status == status as i32 && r.category == "logStatusError");
             if !said {
-                self.fail(&format!("{name} returned fmi2Error without logging why"));
+                self.fail(&format!("{name} returned {status:?} without logging why"));
             }
         }
         if let Some(s) = &self.session

@@ -3,13 +3,13 @@
 //! the C boundary, the state machine, value-reference lookup, range checks and the value
 //! store. It is not one of the product FMUs and is never packaged.
 
-use fmi2::{Model, ModelInfo, Values};
+use fmi2::{Model, ModelInfo, StepContext, StepFailure, Values};
 
 /// Generated from `Trivial.xml` by build.rs.
 pub mod md {
     include!(concat!(env!("OUT_DIR"), "/model_description.rs"));
 }
-use md::{boolean, integer, real};
+use md::{boolean, integer, log_category, real};
 
 const U: [usize; 4] = [real::U0, real::U1, real::U2, real::U3];
 const Y: [usize; 4] = [real::Y0, real::Y1, real::Y2, real::Y3];
@@ -43,9 +43,18 @@ impl Model for Trivial {
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, _t_s: f64, _h_s: f64) -> Result<(), String> {
+    fn do_step(&mut self, ctx: &mut StepContext, values: &mut Values, t_s: f64, _h_s: f64) -> Result<(), StepFailure> {
+        let limit = u64::try_from(values.integer[integer::STEP_LIMIT]).unwrap_or(0);
+        if limit > 0 && self.steps >= limit {
+            return Err(StepFailure::Discard {
+                reached_s: t_s,
+                terminate: true,
+                why: format!("stepLimit = {limit} steps reached"),
+            });
+        }
         self.steps += 1;
         self.write_outputs(values);
+        ctx.info(log_category::LOG_STEPS, || format!("step {} done", self.steps));
         Ok(())
     }
 

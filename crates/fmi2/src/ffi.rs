@@ -147,7 +147,8 @@ pub unsafe fn instantiate<M: Model>(
         let name = match unsafe { string(instance_name, "instanceName") } {
             Ok(name) => CString::new(name).unwrap_or_default(),
             Err(message) => {
-                Logger::new(&callbacks, CString::default(), true).error(&format!("fmi2Instantiate: {message}"));
+                Logger::new(&callbacks, CString::default(), true, M::INFO.log_categories)
+                    .error(&format!("fmi2Instantiate: {message}"));
                 return std::ptr::null_mut();
             }
         };
@@ -156,7 +157,8 @@ pub unsafe fn instantiate<M: Model>(
         let guid = match unsafe { string(guid, "fmuGUID") } {
             Ok(guid) => guid,
             Err(message) => {
-                Logger::new(&callbacks, name, true).error(&format!("fmi2Instantiate: {message}"));
+                Logger::new(&callbacks, name, true, M::INFO.log_categories)
+                    .error(&format!("fmi2Instantiate: {message}"));
                 return std::ptr::null_mut();
             }
         };
@@ -267,7 +269,7 @@ pub unsafe fn do_step<M: Model>(
     _no_set_fmu_state_prior: Fmi2Boolean,
 ) -> Fmi2Status {
     let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
-        ok(inst.do_step(current_communication_point, communication_step_size))
+        inst.do_step(current_communication_point, communication_step_size)
     };
     // SAFETY: `c` meets `with_instance`'s contract, which is ours.
     unsafe { with_instance::<M>(c, "fmi2DoStep", call) }
@@ -594,7 +596,7 @@ pub unsafe fn get_real_status<M: Model>(c: Fmi2Component, kind: Fmi2StatusKind, 
         // SAFETY: `value` is NULL or points to one writable fmi2Real (the contract);
         // `slice_mut` checks NULL.
         let out = unsafe { slice_mut(value, 1, "value") }?;
-        *out.first_mut().ok_or("value is NULL")? = inst.time_s();
+        *out.first_mut().ok_or("value is NULL")? = inst.last_successful_time_s();
         Ok(Fmi2Status::Ok)
     };
     // SAFETY: `c` meets `with_instance`'s contract, which is ours.
@@ -616,8 +618,7 @@ pub unsafe fn get_boolean_status<M: Model>(
         // SAFETY: `value` is NULL or points to one writable fmi2Boolean (the contract);
         // `slice_mut` checks NULL.
         let out = unsafe { slice_mut(value, 1, "value") }?;
-        // The models never ask the master to end the simulation.
-        *out.first_mut().ok_or("value is NULL")? = FMI2_FALSE;
+        *out.first_mut().ok_or("value is NULL")? = if inst.terminated() { FMI2_TRUE } else { FMI2_FALSE };
         Ok(Fmi2Status::Ok)
     };
     // SAFETY: `c` meets `with_instance`'s contract, which is ours.

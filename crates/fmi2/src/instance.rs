@@ -3,7 +3,7 @@
 
 use crate::description::{BaseType, Causality, Variability, Variable};
 use crate::logging::{CALLS, EVENTS, Logger};
-use crate::model::Model;
+use crate::model::{Model, StepContext, StepFailure};
 use crate::snapshot::{Snapshot, guid_tag};
 use crate::types::{Fmi2CallbackFunctions, Fmi2Status};
 use crate::values::Values;
@@ -106,6 +106,15 @@ pub struct Instance<M: Model> {
     /// importer has set so far, so that fmi2Get* returns real initial outputs (FMI 2.0:
     /// the initial unknowns) and a master can propagate them before exiting.
     init_preview: Option<Values>,
+    /// After a discarded step (state stepFailed): where the model stopped, and whether it
+    /// asks the master to end the simulation.
+    discarded: Option<Discarded>,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Discarded {
+    reached_s: f64,
+    terminate: bool,
 }
 
 /// The largest value reference for which [`dense_index`] builds a direct table.
@@ -153,7 +162,7 @@ impl<M: Model> Instance<M> {
         callbacks: &Fmi2CallbackFunctions,
         logging_on: bool,
     ) -> Result<Self, (Logger, String)> {
-        let logger = Logger::new(callbacks, name, logging_on);
+        let logger = Logger::new(callbacks, name, logging_on, M::INFO.log_categories);
         if !fmu_type_is_cs {
             return Err((
                 logger,
@@ -185,6 +194,7 @@ impl<M: Model> Instance<M> {
             vr_index: [BaseType::Real, BaseType::Integer, BaseType::Boolean, BaseType::String]
                 .map(|t| dense_index(M::INFO, t)),
             init_preview: None,
+            discarded: None,
         };
         instance.event("instantiated");
         Ok(instance)
@@ -308,7 +318,13 @@ impl<M: Model> Instance<M> {
     pub fn reset(&mut self) -> CallResult {
         self.require(allowed::ANY_BUT_FATAL)?;
         let name = self.logger.instance_name().clone();
-        self.logger = Logger::new(&self.callbacks, name, self.logging_on_at_instantiate);
+        self.logger = Logger::new(
+            &self.callbacks,
+            name,
+            self.logging_on_at_instantiate,
+            M::INFO.log_categories,
+        );
+        self.discarded = None;
         self.machine = S::Instantiated;
         self.time_s = 0.0;
         self.stop_time_s = None;
@@ -318,7 +334,8 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    pub fn do_step(&mut self, current_time_s: f64, h_s: f64) -> CallResult {
+    /// fmi2OK, fmi2Warning (the model warned) or fmi2Discard ([`StepFailure::Discard`]).
+    pub fn do_step(&mut self, current_time_s: f64, h_s: f64) -> CallResult<Fmi2Status> {
         self.require(allowed::DO_STEP)?;
         if !(h_s > 0.0 && h_s.is_finite()) {
             return Err(format!("communicationStepSize = {h_s} must be positive and finite"));
@@ -342,29 +359,69 @@ impl<M: Model> Instance<M> {
             ));
         }
         self.reals_before_step.clone_from(&self.values.real);
-        let outcome = self
-            .model
-            .do_step(&mut self.values, current_time_s, h_s)
-            .and_then(|()| {
-                // Never hand back garbage silently: a model that produced a non-finite value
-                // has failed, whatever it said.
-                match first_non_finite_produced::<M>(&self.values) {
-                    None => Ok(()),
-                    Some(i) => Err(format!(
-                        "the model produced the non-finite value {} for {}; values rolled back to before the step",
-                        self.values.real[i],
-                        real_name::<M>(i)
-                    )),
-                }
-            });
-        if let Err(message) = outcome {
-            // fmi2GetReal stays allowed in the error state: it must read the last good values.
-            self.values.real.clone_from(&self.reals_before_step);
-            self.machine = S::Error;
-            return Err(message);
+        let mut ctx = StepContext::new(&self.logger);
+        let outcome = self.model.do_step(&mut ctx, &mut self.values, current_time_s, h_s);
+        let status = ctx.status();
+        // Never hand back garbage silently: a model that produced a non-finite value has
+        // failed, whatever it said.
+        let outcome = outcome.and_then(|()| match first_non_finite_produced::<M>(&self.values) {
+            None => Ok(()),
+            Some(i) => Err(StepFailure::Error(format!(
+                "the model produced the non-finite value {} for {}; values rolled back to before the step",
+                self.values.real[i],
+                real_name::<M>(i)
+            ))),
+        });
+        match outcome {
+            Ok(()) => {
+                self.time_s = end_s;
+                Ok(status)
+            }
+            Err(StepFailure::Discard {
+                reached_s,
+                terminate,
+                why,
+            }) if first_non_finite_produced::<M>(&self.values).is_none() => {
+                let reached_s = if reached_s.is_finite() {
+                    reached_s.clamp(current_time_s, end_s)
+                } else {
+                    current_time_s
+                };
+                self.machine = S::StepFailed;
+                self.discarded = Some(Discarded { reached_s, terminate });
+                self.logger.discard(&format!(
+                    "fmi2DoStep: the step from {current_time_s} to {end_s} s stopped at {reached_s} s{}: {why}",
+                    if terminate {
+                        "; the model cannot go on (fmi2Terminated)"
+                    } else {
+                        ""
+                    }
+                ));
+                Ok(Fmi2Status::Discard)
+            }
+            Err(failure) => {
+                // fmi2GetReal stays allowed in the error state: it must read the last good values.
+                self.values.real.clone_from(&self.reals_before_step);
+                self.machine = S::Error;
+                Err(match failure {
+                    StepFailure::Error(message) => message,
+                    StepFailure::Discard { why, .. } => {
+                        format!("{why}; the model discarded the step but left a non-finite value, rolled back")
+                    }
+                })
+            }
         }
-        self.time_s = current_time_s + h_s;
-        Ok(())
+    }
+
+    /// fmi2GetRealStatus(fmi2LastSuccessfulTime): where a discarded step stopped, else the
+    /// FMU's time.
+    pub fn last_successful_time_s(&self) -> f64 {
+        self.discarded.map_or(self.time_s, |d| d.reached_s)
+    }
+
+    /// fmi2GetBooleanStatus(fmi2Terminated): whether the model asked to end the simulation.
+    pub fn terminated(&self) -> bool {
+        self.discarded.is_some_and(|d| d.terminate)
     }
 
     /// The variable of `vr`. Every get and set of a step passes here, so the error text is
@@ -540,6 +597,8 @@ impl<M: Model> Instance<M> {
         self.stop_time_s = snapshot.stop_time_s;
         self.values.clone_from(&snapshot.values);
         self.model.clone_from(&snapshot.model);
+        // a discarded step's report belongs to the run that had it
+        self.discarded = None;
         self.event(&format!("FMU state restored (t = {})", self.time_s));
         Ok(())
     }

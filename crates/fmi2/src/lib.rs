@@ -17,8 +17,8 @@ pub mod values;
 
 pub use description::{BaseType, Causality, ModelInfo, Start, Variability, Variable, VrTable};
 pub use instance::{Instance, MachineState};
-pub use logging::CATEGORIES as LOG_CATEGORIES;
-pub use model::Model;
+pub use logging::{CATEGORIES as LOG_CATEGORIES, LogCategory};
+pub use model::{Model, StepContext, StepFailure};
 pub use snapshot::Snapshot;
 pub use values::Values;
 

@@ -4,10 +4,14 @@
 use crate::types::{Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2ComponentEnvironment, Fmi2Status};
 use std::ffi::CString;
 
-/// The categories this layer logs under. Every model's XML must declare exactly these
-/// (the build step checks it), so a tool can list them from the XML.
+/// The categories this layer logs under. Every model's XML declares these first, in this
+/// order (the build step checks it); the categories it declares after them are the
+/// model's own ([`LogCategory`]), and a tool lists them all from the XML.
 pub const CATEGORIES: [(&str, &str); 3] = [
-    ("logStatusError", "Errors: invalid calls, arguments or values"),
+    (
+        "logStatusError",
+        "Errors and discarded steps: invalid calls, arguments or values, and steps the model could not complete",
+    ),
     ("logEvents", "State-machine transitions and FMU state operations"),
     ("logCalls", "Every call of the FMI API (verbose)"),
 ];
@@ -15,12 +19,19 @@ const ERROR: usize = 0;
 pub(crate) const EVENTS: usize = 1;
 pub(crate) const CALLS: usize = 2;
 
+/// One of a model's own log categories: its position in the XML's `<LogCategories>`
+/// (after the layer's), as the generated `md::log_category` constants give it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LogCategory(pub usize);
+
 #[derive(Clone, Debug)]
 pub(crate) struct Logger {
     callback: Option<Fmi2CallbackLogger>,
     environment: Fmi2ComponentEnvironment,
     instance_name: CString,
-    enabled: [bool; CATEGORIES.len()],
+    /// every category of the model's XML, the layer's first
+    names: &'static [&'static str],
+    enabled: Vec<bool>,
 }
 
 // SAFETY: the environment pointer is only handed back to the importer's own callback; FMI
@@ -30,13 +41,19 @@ unsafe impl Send for Logger {}
 impl Logger {
     /// With debug logging off, errors are still reported (as the Reference FMUs do): an
     /// importer that passes loggingOn = false still wants to know why a call failed.
-    pub(crate) fn new(callbacks: &Fmi2CallbackFunctions, instance_name: CString, logging_on: bool) -> Self {
-        let mut enabled = [logging_on; CATEGORIES.len()];
+    pub(crate) fn new(
+        callbacks: &Fmi2CallbackFunctions,
+        instance_name: CString,
+        logging_on: bool,
+        names: &'static [&'static str],
+    ) -> Self {
+        let mut enabled = vec![logging_on; names.len().max(CATEGORIES.len())];
         enabled[ERROR] = true;
         Logger {
             callback: callbacks.logger,
             environment: callbacks.component_environment,
             instance_name,
+            names,
             enabled,
         }
     }
@@ -46,21 +63,28 @@ impl Logger {
     }
 
     pub(crate) fn is_enabled(&self, category: usize) -> bool {
-        self.callback.is_some() && self.enabled[category]
+        self.callback.is_some() && self.enabled.get(category).copied().unwrap_or(false)
+    }
+
+    fn name(&self, category: usize) -> &'static str {
+        match self.names.get(category) {
+            Some(name) => name,
+            None => CATEGORIES.get(category).map_or("", |(name, _)| name),
+        }
     }
 
     /// fmi2SetDebugLogging. All names are checked before any switch changes.
     pub(crate) fn set(&mut self, on: bool, names: &[&str]) -> Result<(), String> {
         if names.is_empty() {
-            self.enabled = [on; CATEGORIES.len()];
+            self.enabled.fill(on);
             return Ok(());
         }
-        let mut positions = [false; CATEGORIES.len()];
+        let mut positions = vec![false; self.enabled.len()];
         for name in names {
-            match CATEGORIES.iter().position(|(c, _)| c == name) {
+            match (0..self.enabled.len()).position(|i| self.name(i) == *name) {
                 Some(i) => positions[i] = true,
                 None => {
-                    let known: Vec<&str> = CATEGORIES.iter().map(|(c, _)| *c).collect();
+                    let known: Vec<&str> = (0..self.enabled.len()).map(|i| self.name(i)).collect();
                     return Err(format!(
                         "unknown log category \"{name}\"; this FMU knows {}",
                         known.join(", ")
@@ -80,11 +104,17 @@ impl Logger {
         self.log(ERROR, Fmi2Status::Error, message);
     }
 
+    /// A step the model could not complete: under the error category, always on, with
+    /// the status fmi2Discard.
+    pub(crate) fn discard(&self, message: &str) {
+        self.log(ERROR, Fmi2Status::Discard, message);
+    }
+
     pub(crate) fn log(&self, category: usize, status: Fmi2Status, message: &str) {
-        let Some(callback) = self.callback.filter(|_| self.enabled[category]) else {
+        let Some(callback) = self.callback.filter(|_| self.is_enabled(category)) else {
             return;
         };
-        let category = CString::new(CATEGORIES[category].0).unwrap_or_default();
+        let category = CString::new(self.name(category)).unwrap_or_default();
         let message = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
         // SAFETY: the importer gave us this callback for exactly this use; all strings are
         // NUL-terminated and outlive the call.

@@ -1,9 +1,92 @@
-//! What a model provides to the layer. A model sees its variables only through [`Values`]
-//! and reports failures as sentences; it never sees a C pointer, a status code or a rule of
-//! the FMI state machine.
+//! What a model provides to the layer. A model sees its variables only through [`Values`],
+//! logs through a [`StepContext`] and reports failures as sentences; it never sees a C
+//! pointer, a status code or a rule of the FMI state machine.
 
 use crate::description::ModelInfo;
+use crate::logging::{LogCategory, Logger};
+use crate::types::Fmi2Status;
 use crate::values::Values;
+
+/// What a step may tell the importer besides its outputs: messages under the model's own
+/// log categories, and warnings. The step's status is the worst that its context saw
+/// (fmi2OK, or fmi2Warning once the model warned), as the Reference FMUs' `CALL` macro
+/// escalates it; a failure ([`StepFailure`]) overrides it.
+pub struct StepContext<'a> {
+    logger: &'a Logger,
+    status: Fmi2Status,
+}
+
+impl<'a> StepContext<'a> {
+    pub(crate) fn new(logger: &'a Logger) -> Self {
+        StepContext {
+            logger,
+            status: Fmi2Status::Ok,
+        }
+    }
+
+    pub(crate) fn status(&self) -> Fmi2Status {
+        self.status
+    }
+
+    /// Whether messages under `category` reach the importer now (a logger, and the
+    /// category switched on by fmi2SetDebugLogging or at instantiation).
+    pub fn logs(&self, category: LogCategory) -> bool {
+        self.logger.is_enabled(category.0)
+    }
+
+    /// The step returns fmi2Warning, and the message, built only if `category` is on,
+    /// goes to the importer with that status.
+    pub fn warn(&mut self, category: LogCategory, message: impl FnOnce() -> String) {
+        self.status = Fmi2Status::Warning;
+        if self.logs(category) {
+            self.logger.log(category.0, Fmi2Status::Warning, &message());
+        }
+    }
+
+    /// The step returns fmi2Warning without a message: the repeat of a warning whose
+    /// message a rate limit holds back.
+    pub fn warn_quietly(&mut self) {
+        self.status = Fmi2Status::Warning;
+    }
+
+    /// An informative message under `category` (status fmi2OK), built only if it is on.
+    pub fn info(&self, category: LogCategory, message: impl FnOnce() -> String) {
+        if self.logs(category) {
+            self.logger.log(category.0, Fmi2Status::Ok, &message());
+        }
+    }
+}
+
+/// Why `Model::do_step` did not complete its step.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StepFailure {
+    /// The call or the model is broken: fmi2Error, and the instance is unusable until
+    /// fmi2Reset (or a restored FMU state).
+    Error(String),
+    /// The step could not be completed, but the model is intact: fmi2Discard. The model
+    /// has left its state and its outputs as they were at `reached_s` (between the step's
+    /// start and end), which fmi2GetRealStatus(fmi2LastSuccessfulTime) reports; with
+    /// `terminate` the model cannot go on at all and fmi2GetBooleanStatus(fmi2Terminated)
+    /// asks the master to end the simulation. The master may restore an earlier FMU state
+    /// and try again (e.g. with a shorter step).
+    Discard {
+        reached_s: f64,
+        terminate: bool,
+        why: String,
+    },
+}
+
+impl From<String> for StepFailure {
+    fn from(message: String) -> Self {
+        StepFailure::Error(message)
+    }
+}
+
+impl From<&str> for StepFailure {
+    fn from(message: &str) -> Self {
+        StepFailure::Error(message.into())
+    }
+}
 
 pub trait Model: Clone + Send + Sized + 'static {
     /// Generated from modelDescription.xml by the `fmi2-build` crate.
@@ -20,8 +103,8 @@ pub trait Model: Clone + Send + Sized + 'static {
     /// fmi2DoStep: advance from the communication point `t_s` by `h_s` (> 0, finite,
     /// checked by the layer) with the inputs held as they are in `values`, then write the
     /// outputs. `t_s` is the master's, so a model that plays a function of time meets the
-    /// master's clock exactly. Must not allocate.
-    fn do_step(&mut self, values: &mut Values, t_s: f64, h_s: f64) -> Result<(), String>;
+    /// master's clock exactly. Must not allocate, except to log or to fail.
+    fn do_step(&mut self, ctx: &mut StepContext, values: &mut Values, t_s: f64, h_s: f64) -> Result<(), StepFailure>;
 
     /// The longest communication step `do_step` accepts. The layer refuses a longer one
     /// as a bad argument, before the model sees it, so the instance stays usable.

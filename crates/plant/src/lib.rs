@@ -5,8 +5,8 @@
 pub mod model;
 
 use fmi2::rejection::{self, Rejected};
-use fmi2::{Model, ModelInfo, Values};
-use model::{ParamError, Plant, PlantInputs, PlantOutputs, PlantParams, PlantState};
+use fmi2::{Model, ModelInfo, StepContext, StepFailure, Values};
+use model::{ParamError, Plant, PlantInputs, PlantOutputs, PlantParams, PlantState, StepError};
 
 /// Generated from the XML by build.rs.
 pub mod md {
@@ -160,9 +160,20 @@ impl Model for VehiclePlant {
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, _t_s: f64, h_s: f64) -> Result<(), String> {
+    fn do_step(&mut self, _ctx: &mut StepContext, values: &mut Values, t_s: f64, h_s: f64) -> Result<(), StepFailure> {
         let plant = self.plant.as_mut().ok_or("the plant is not initialized")?;
-        plant.step(&inputs_from(values), h_s).map_err(|e| e.to_string())?;
+        match plant.step(&inputs_from(values), h_s) {
+            Ok(()) => {}
+            // the plant rolled its state back: intact at t_s, and a shorter step may pass
+            Err(e @ StepError::NonFinite) => {
+                return Err(StepFailure::Discard {
+                    reached_s: t_s,
+                    terminate: false,
+                    why: e.to_string(),
+                });
+            }
+            Err(e) => return Err(StepFailure::Error(e.to_string())),
+        }
         write_outputs(values, &plant.outputs());
         Ok(())
     }
