@@ -14,13 +14,15 @@ use bench::variant::Options;
 fn floors_match_the_known_shortfall_list() {
     let ssp = common::ssp();
     let jobs = floor_jobs(&common::scenarios());
+    // the recordings are dropped after each run: their digests are taken on the way
+    let digests = std::sync::Mutex::new(Vec::new());
     let runs = run_jobs(
         &ssp,
         &jobs,
         &Options::default(),
         default_threads(),
         &|_| false,
-        &|_, _, _| {},
+        &|_, _, run| digests.lock().unwrap().push(digest(run)),
     )
     .unwrap();
     let checks: Vec<_> = runs.iter().map(check).collect();
@@ -72,6 +74,47 @@ fn floors_match_the_known_shortfall_list() {
         "the floors moved against {}:\n{}\n(re-measure with `bench floors --write-shortfalls` and give every entry a reason)",
         list_path.display(),
         report.join("\n")
+    );
+    outputs_match_the_recorded_digests(digests.into_inner().unwrap());
+}
+
+/// Where: one line per run of the floor matrix, `scenario variant digest`.
+const DIGESTS: &str = "crates/bench/known-output-digests.txt";
+
+/// A refactoring that means to change nothing must change no bit of any recorded signal
+/// (driver, plant and observer, every sample) of the floor matrix: each run's recording is
+/// hashed (FNV-1a over the names and the f64 bits, `digest`) and compared with the list in `DIGESTS`. A change
+/// that means to move the outputs records the new digests with `BENCH_WRITE_DIGESTS=1`.
+/// The digests hold for the toolchain and the libm that wrote them.
+fn digest(run: &bench::runner::Run) -> String {
+    let r = &run.recording;
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let bits = r.time.iter().chain(r.columns.iter().flatten()).map(|x| x.to_bits());
+    for word in r.names.iter().flat_map(|n| n.bytes().map(u64::from)).chain(bits) {
+        for byte in word.to_le_bytes() {
+            h = (h ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    format!("{} {} {h:016x}", run.scenario.id, run.variant.label())
+}
+
+fn outputs_match_the_recorded_digests(mut measured: Vec<String>) {
+    measured.sort();
+    let path = common::workspace().join(DIGESTS);
+    if std::env::var_os("BENCH_WRITE_DIGESTS").is_some() {
+        std::fs::write(&path, measured.join("\n") + "\n").unwrap();
+        return;
+    }
+    let recorded = std::fs::read_to_string(&path).unwrap_or_default();
+    let recorded: Vec<&str> = recorded.lines().collect();
+    let changed: Vec<&String> = measured.iter().filter(|m| !recorded.contains(&m.as_str())).collect();
+    assert!(
+        changed.is_empty() && recorded.len() == measured.len(),
+        "{} of {} runs' outputs differ from {DIGESTS} (first: {:?}); if the change means to move them, \
+         record them with `BENCH_WRITE_DIGESTS=1 cargo test --release -p bench --test floors`",
+        changed.len().max(recorded.len().abs_diff(measured.len())),
+        measured.len(),
+        changed.first()
     );
 }
 
