@@ -8,9 +8,7 @@ use fmi2::codec::{Reader, Writer};
 use fmi2::rejection::{self, Rejected};
 use fmi2::{Causality, Model, ModelInfo, StepContext, StepFailure, Values};
 use input_guard::{CHANNELS, InputGuard};
-use observer::{
-    Estimate, ExtendedEstimator, Inputs, Observer, ObserverMode, ParamError, Params, State, TireCurve, Uncertainty,
-};
+use observer::{Estimate, Estimator, Inputs, Observer, ParamError, Params, State, TireCurve, Uncertainty};
 
 /// Generated from the XML by build.rs: store positions (`real::AX`, ...), value
 /// references (`vr::AX`, ...), `GUID` and `INFO`.
@@ -53,15 +51,13 @@ const USE_WHEEL: [usize; WHEELS] = [
 pub fn params_from(values: &Values) -> Params {
     let r = |i: usize| values.real[i];
     Params {
-        mode: if values.integer[integer::OBSERVER_MODE] == md::observermode::PAPER {
-            ObserverMode::Paper
+        // the XML's two choices (the mode, and extended mode's estimator) are one in the core
+        estimator: if values.integer[integer::OBSERVER_MODE] == md::observermode::PAPER {
+            Estimator::Paper
+        } else if values.integer[integer::EXTENDED_ESTIMATOR] == md::extendedestimator::GAUSS_NEWTON {
+            Estimator::GaussNewton
         } else {
-            ObserverMode::Extended
-        },
-        extended_estimator: if values.integer[integer::EXTENDED_ESTIMATOR] == md::extendedestimator::GAUSS_NEWTON {
-            ExtendedEstimator::GaussNewton
-        } else {
-            ExtendedEstimator::Ekf
+            Estimator::Ekf
         },
         gn_rate_1ps: r(real::GN_RATE),
         m_kg: r(real::M),

@@ -11,7 +11,7 @@
 //! first, with every number printed so that it parses back to the same bits.
 
 use fmi2::Values;
-use observer::{Estimate, Observer, ObserverMode, Params};
+use observer::{Estimate, Estimator, Observer, Params};
 use std::io::{BufRead, BufReader, Write};
 use std::process::ExitCode;
 use velocity_friction_observer::{inputs_from, md};
@@ -53,9 +53,9 @@ fn run(args: &[String]) -> Result<(), String> {
                 return Ok(());
             }
             "--mode" => {
-                params.mode = match it.next().map(String::as_str) {
-                    Some("paper") => ObserverMode::Paper,
-                    Some("extended") => ObserverMode::Extended,
+                params.estimator = match it.next().map(String::as_str) {
+                    Some("paper") => Estimator::Paper,
+                    Some("extended") => Estimator::Ekf,
                     other => return Err(format!("--mode takes paper or extended, not {other:?}")),
                 }
             }

@@ -4,7 +4,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use observer::{Inputs, Observer, ObserverMode, Params};
+use observer::{Estimator, Inputs, Observer, Params};
 
 fn turning() -> Inputs {
     Inputs {
@@ -18,9 +18,9 @@ fn turning() -> Inputs {
 }
 
 fn bench(c: &mut Criterion) {
-    for (name, mode) in [("extended", ObserverMode::Extended), ("paper", ObserverMode::Paper)] {
+    for (name, mode) in [("extended", Estimator::Ekf), ("paper", Estimator::Paper)] {
         let p = Params {
-            mode,
+            estimator: mode,
             ..Params::default()
         };
         let mut obs = Observer::new(p).unwrap();

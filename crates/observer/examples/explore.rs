@@ -8,7 +8,7 @@
 //! exactly: no parameter error is declared.
 #[path = "../tests/support/mod.rs"]
 mod support;
-use observer::{ObserverMode, Params, Uncertainty};
+use observer::{Estimator, Params, Uncertainty};
 use support::*;
 
 fn main() {
@@ -37,10 +37,10 @@ fn print_matrix() {
         model_error_rel: env("MERR", d.model_error_rel),
         combined_slip_error_weight: env("CSW", d.combined_slip_error_weight),
         excitation_threshold: env("THR", d.excitation_threshold),
-        extended_estimator: if env("GN", 0.0) > 0.0 {
-            observer::ExtendedEstimator::GaussNewton
+        estimator: if env("GN", 0.0) > 0.0 {
+            observer::Estimator::GaussNewton
         } else {
-            observer::ExtendedEstimator::Ekf
+            observer::Estimator::Ekf
         },
         gn_rate_1ps: env("GNRATE", d.gn_rate_1ps),
         ..d
@@ -59,7 +59,7 @@ fn print_matrix() {
                         if only_noise.is_some_and(|n| n != noise) {
                             continue;
                         }
-                        let mut sc = Scenario::new(ObserverMode::Extended, mu, dir * d, mu0);
+                        let mut sc = Scenario::new(Estimator::Ekf, mu, dir * d, mu0);
                         sc.noise_peak = noise;
                         let rec = run(&sc, p);
                         let m = metrics(&rec, sc.onset_s);
@@ -93,9 +93,9 @@ fn print_trace() {
     let mu = env("MU", 0.3);
     let d = steer_for_use(&p, mu, env("USE", 0.5));
     let mode = if env("PAPER", 0.0) > 0.0 {
-        ObserverMode::Paper
+        Estimator::Paper
     } else {
-        ObserverMode::Extended
+        Estimator::Ekf
     };
     let mut sc = Scenario::new(mode, mu, env("DIR", 1.0) * d, env("MU0", 1.0));
     sc.noise_peak = env("NOISE", 0.0);
@@ -141,9 +141,9 @@ fn time_steps() {
         omega_radps: [62.0, 64.0, 62.5, 63.5],
         torque_nm: [0.0, 0.0, 180.0, 180.0],
     };
-    for mode in [ObserverMode::Extended, ObserverMode::Paper] {
+    for mode in [Estimator::Ekf, Estimator::Paper] {
         let mut obs = Observer::new(Params {
-            mode,
+            estimator: mode,
             ..Params::default()
         })
         .unwrap();

@@ -23,7 +23,7 @@ use crate::kinematics::{Geometry, Steering};
 use crate::lateral::{evaluate, excitation, to_axles};
 use crate::loads::normal_loads_n;
 use crate::paper;
-use crate::params::{ObserverMode, Params};
+use crate::params::{Estimator, Params};
 
 /// A steady operating point: speed, yaw rate, front steering and road mu, with the lateral
 /// velocity and sensor signals that the tire model makes consistent with them.
@@ -127,7 +127,7 @@ impl OperatingPoint {
 /// The linearized error dynamics of one mode at one operating point.
 #[derive(Clone, Copy, Debug)]
 pub struct Linearization {
-    pub mode: ObserverMode,
+    pub estimator: Estimator,
     /// continuous-time eigenvalues (re, im), 1/s, slowest first
     pub eigenvalues: [(f64, f64); 3],
     pub slowest: (f64, f64),
@@ -252,7 +252,7 @@ fn slowest_eigenvector(a: &Matrix3<f64>, lambda: Complex<f64>) -> [f64; 3] {
     [re[0] / norm, re[1] / norm, re[2] / norm]
 }
 
-/// Linearize the mode `p.mode` at `op`.
+/// Linearize the estimator `p.estimator` at `op`.
 pub fn linearize(p: &Params, op: &OperatingPoint) -> Linearization {
     let geo = Geometry::new(p);
     let fz = normal_loads_n(p, op.inputs.ax_mps2, op.inputs.ay_mps2);
@@ -266,12 +266,12 @@ pub fn linearize(p: &Params, op: &OperatingPoint) -> Linearization {
     );
     let exc = excitation(p, &model, op.mu);
     let informed = exc >= p.excitation_threshold;
-    let (matrix, eig_c): (Matrix3<f64>, Vec<Complex<f64>>) = match p.mode {
-        ObserverMode::Paper => {
+    let (matrix, eig_c): (Matrix3<f64>, Vec<Complex<f64>>) = match p.estimator {
+        Estimator::Paper => {
             let a = paper_jacobian(p, &geo, op, &fz);
             (a, a.complex_eigenvalues().iter().copied().collect())
         }
-        ObserverMode::Extended => {
+        Estimator::Ekf | Estimator::GaussNewton => {
             let m = extended_transition(p, &geo, op, &fz, informed);
             let h = p.internal_step_s;
             let eig = m
@@ -286,9 +286,9 @@ pub fn linearize(p: &Params, op: &OperatingPoint) -> Linearization {
         .iter()
         .map(|&l| {
             // the discrete eigenvalue belonging to a continuous rate, for the eigenvector
-            let native = match p.mode {
-                ObserverMode::Paper => l,
-                ObserverMode::Extended => (l * p.internal_step_s).exp(),
+            let native = match p.estimator {
+                Estimator::Paper => l,
+                Estimator::Ekf | Estimator::GaussNewton => (l * p.internal_step_s).exp(),
             };
             (l, native)
         })
@@ -296,7 +296,7 @@ pub fn linearize(p: &Params, op: &OperatingPoint) -> Linearization {
     eig.sort_by(|a, b| b.0.re.total_cmp(&a.0.re));
     let slowest = eig[0];
     Linearization {
-        mode: p.mode,
+        estimator: p.estimator,
         eigenvalues: [
             (eig[0].0.re, eig[0].0.im),
             (eig[1].0.re, eig[1].0.im),

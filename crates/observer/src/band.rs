@@ -23,7 +23,7 @@
 
 use crate::kinematics::{Geometry, magnitude};
 use crate::lateral::{LateralModel, to_axles};
-use crate::params::{ObserverMode, Params};
+use crate::params::Params;
 use crate::saturation::{AxleEvidence, AxleTires, SaturationTable, ShapeFamily, axle_bounds, nominal_mu, point_bounds};
 
 /// Prior on vy in the identifiability computation (extended mode): a vy error larger than
@@ -41,7 +41,8 @@ pub const BAND_SIGMAS: f64 = 2.0;
 /// 0.1 s later convergence in 5.3 (docs/bench-results.md, "Dispersion").
 pub const INFORMED_SIGMAS: f64 = 3.5;
 
-/// Variance of mu permitted by the tire model's own error, given the residuals of `mode`;
+/// Variance of mu permitted by the tire model's own error, given the residuals of
+/// `p.estimator`;
 /// `combined_slip_error_n` is each axle's combined-slip error
 /// (`lateral::combined_slip_error_n`), weighted as in the EKF so that the band doubts an
 /// axle exactly when the filter does. `wheel_mu_std`: the wheels' own measurement of mu
@@ -50,11 +51,10 @@ pub fn identifiability_variance(
     p: &Params,
     geo: &Geometry,
     model: &LateralModel,
-    mode: ObserverMode,
     combined_slip_error_n: [f64; 2],
     wheel_mu_std: Option<f64>,
 ) -> f64 {
-    if mode == ObserverMode::Paper {
+    if !p.estimator.is_extended() {
         // One scalar residual for two unknowns: any mu fits with a compensating vy
         // (docs/design/observer.md, defect 2), and paper mode's vy is not otherwise pinned down, so
         // the data bound mu by physics only.

@@ -1,4 +1,4 @@
-//! Alternative extended-mode update (`ExtendedEstimator::GaussNewton`): a damped
+//! Alternative extended-mode update (`Estimator::GaussNewton`): a damped
 //! Gauss-Newton law on (vy, mu) over the same two axle residuals the EKF uses.
 //!
 //!   vx' =  r vy + ax + l1 (v_w - vx)                         (eq 30, exact rolling v_w)

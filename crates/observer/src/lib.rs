@@ -41,6 +41,6 @@ pub mod wheel_speed;
 
 pub use inputs::{InputError, Inputs, StepError};
 pub use observer::{Estimate, MAX_SUBSTEPS, Observer};
-pub use params::{ExtendedEstimator, ObserverMode, ParamError, Params, Uncertainty};
+pub use params::{Estimator, ParamError, Params, Uncertainty};
 pub use state::{DecodeError, State};
 pub use tire::TireCurve;

@@ -12,7 +12,7 @@ use crate::kinematics::{Geometry, Steering, magnitude};
 use crate::lateral::{combined_slip_error_n, evaluate_scaled, excitation};
 use crate::loads::{load_shift_per_cg_npm, normal_loads_n};
 use crate::paper;
-use crate::params::{ExtendedEstimator, ObserverMode, ParamError, Params};
+use crate::params::{Estimator, ParamError, Params};
 use crate::saturation::{SaturationTable, ShapeFamily};
 use crate::state::{SaturationHeld, State};
 use crate::wheel_speed;
@@ -278,9 +278,11 @@ impl Observer {
         for i in 0..4 {
             st.wheels[i] = WheelObserverState::seeded(p, inp.omega_radps[i], inp.torque_nm[i]);
         }
-        st.vx_mps = match p.mode {
-            ObserverMode::Paper => paper::wheel_speed_vx_mps(p, &self.geo, inp, &held.steer),
-            ObserverMode::Extended => wheel_speed::wheel_speed_vx_mps(p, &self.geo, inp, &held.steer, 0.0),
+        st.vx_mps = match p.estimator {
+            Estimator::Paper => paper::wheel_speed_vx_mps(p, &self.geo, inp, &held.steer),
+            Estimator::Ekf | Estimator::GaussNewton => {
+                wheel_speed::wheel_speed_vx_mps(p, &self.geo, inp, &held.steer, 0.0)
+            }
         };
         st.vy_mps = 0.0;
         st.mu = p.mu_init;
@@ -406,9 +408,9 @@ impl Observer {
         st.accel_filter.step_gain(accel_mps2, step.accel_gain);
         st.accel_fast_filter.step_gain(accel_mps2, step.accel_fast_gain);
         let mu_before = st.mu;
-        match p.mode {
-            ObserverMode::Paper => paper::step(p, &self.geo, st, held, &fx, h_s),
-            ObserverMode::Extended => {
+        match p.estimator {
+            Estimator::Paper => paper::step(p, &self.geo, st, held, &fx, h_s),
+            extended_estimator => {
                 // only the extended residuals weigh combined slip
                 for (filt, &fx_n) in st.fx_filter.iter_mut().zip(&fx) {
                     filt.step_with(fx_n, c);
@@ -418,9 +420,10 @@ impl Observer {
                 for (filt, &fx_n) in st.long_linear_filter.iter_mut().zip(&linear_fx) {
                     filt.step_with(fx_n, c);
                 }
-                match p.extended_estimator {
-                    ExtendedEstimator::Ekf => extended::step(p, &self.geo, st, held, step),
-                    ExtendedEstimator::GaussNewton => gauss_newton::step(p, &self.geo, st, held, step),
+                if extended_estimator == Estimator::GaussNewton {
+                    gauss_newton::step(p, &self.geo, st, held, step);
+                } else {
+                    extended::step(p, &self.geo, st, held, step);
                 }
             }
         }
@@ -492,7 +495,7 @@ impl Observer {
     /// rolls (`wheel_speed.rs`); paper mode and the GN law use every selected wheel.
     fn vx_wheels_used(&self, fz_n: &[f64; 4]) -> u8 {
         let p = &self.params;
-        if p.mode == ObserverMode::Extended && p.extended_estimator == ExtendedEstimator::Ekf {
+        if p.estimator == Estimator::Ekf {
             let mu_floor = wheel_speed::guaranteed_mu(p, &self.state, self.considers_parameters());
             let forces = wheel_speed::WheelForces::of(p, &self.state, fz_n, mu_floor);
             wheel_speed::used_mask(p, &self.state.last_inputs, &forces)
@@ -505,7 +508,7 @@ impl Observer {
     /// any uncertainty above 0 (the EKF alone keeps the consider covariance).
     fn considers_parameters(&self) -> bool {
         let p = &self.params;
-        p.mode == ObserverMode::Extended && p.extended_estimator == ExtendedEstimator::Ekf && !p.uncertainty.is_none()
+        p.estimator == Estimator::Ekf && !p.uncertainty.is_none()
     }
 
     /// Outputs at the current state and the last inputs. Before the first step: vx = 0,
@@ -545,25 +548,24 @@ impl Observer {
             st.cy_factor,
         );
         let exc = excitation(p, &model, st.mu);
-        let estimator_var = match p.mode {
-            ObserverMode::Paper => 0.0,
-            ObserverMode::Extended if p.extended_estimator == ExtendedEstimator::Ekf => st.cov[2][2],
+        let estimator_var = match p.estimator {
+            Estimator::Paper => 0.0,
+            Estimator::Ekf => st.cov[2][2],
             // the GN law keeps no covariance: identifiability and the rate term only
-            ObserverMode::Extended => 0.0,
+            Estimator::GaussNewton => 0.0,
         };
-        let combined = match p.mode {
+        let combined = if p.estimator.is_extended() {
+            combined_slip_error_n(&held.grip_loads_n, st.mu.max(p.mu_min), &st.filtered_fx_n())
+        } else {
             // paper mode's band is the physical range and never weighs an axle
-            ObserverMode::Paper => [0.0; 2],
-            ObserverMode::Extended => {
-                combined_slip_error_n(&held.grip_loads_n, st.mu.max(p.mu_min), &st.filtered_fx_n())
-            }
+            [0.0; 2]
         };
         let wheel_mu_std = if self.considers_parameters() {
             extended::long_mu_std(p, st)
         } else {
             None
         };
-        let var = estimator_var + identifiability_variance(p, &self.geo, &model, p.mode, combined, wheel_mu_std);
+        let var = estimator_var + identifiability_variance(p, &self.geo, &model, combined, wheel_mu_std);
         let accel_bound = st.accel_bound_mps2(self.considers_parameters());
         let (mut mu_lower, mut mu_upper) = band(p, st.mu, var, st.mu_rate_filter.y, accel_bound);
         let moving = st.vx_mps >= p.vx_min_mps;

@@ -4,37 +4,38 @@ use std::fmt;
 
 use crate::tire::TireCurve;
 
-/// Which velocity/friction observer runs (docs/design/observer.md, "The three defects of eq 30").
+/// Which velocity/friction estimator runs on top of the force observer
+/// (docs/design/observer.md, "The three defects of eq 30"). The two extended ones share the
+/// extended mode's model (the yaw-moment equation, the axle residuals) and its band; both
+/// were built and measured on the same truth (docs/observer-core.md), and the EKF is the
+/// default because it measured better.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum ObserverMode {
-    /// Eq 29-31 as published, with the right-turn sign fix (defect 1) applied.
+pub enum Estimator {
+    /// Paper mode: eq 29-31 as published, with the right-turn sign fix (defect 1) applied.
     Paper,
-    /// EKF on [vx, vy, mu] with front- and rear-axle residuals from the lateral-force and
-    /// yaw-moment balances; fixes the (vy, mu) ambiguity (defect 2).
-    #[default]
-    Extended,
-}
-
-/// How extended mode updates (vy, mu) from the two axle residuals. Both were built and
-/// measured on the same truth (docs/observer-core.md); the EKF is the default because it
-/// measured better.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum ExtendedEstimator {
-    /// EKF on [vx, vy, mu] (`extended.rs`).
+    /// Extended mode's EKF on [vx, vy, mu] with front- and rear-axle residuals from the
+    /// lateral-force and yaw-moment balances; fixes the (vy, mu) ambiguity (defect 2)
+    /// (`extended.rs`).
     #[default]
     Ekf,
-    /// Damped Gauss-Newton law on (vy, mu) at rate `gn_rate_1ps`, eq 30's kinematic
-    /// prediction and l1 wheel-speed correction for vx (`gauss_newton.rs`).
+    /// Extended mode's damped Gauss-Newton law on (vy, mu) at rate `gn_rate_1ps`, eq 30's
+    /// kinematic prediction and l1 wheel-speed correction for vx (`gauss_newton.rs`).
     GaussNewton,
+}
+
+impl Estimator {
+    /// The extended mode's estimators: the EKF and the Gauss-Newton law.
+    pub fn is_extended(self) -> bool {
+        self != Estimator::Paper
+    }
 }
 
 /// All parameters of the observer. `Default` is the paper's Table 1 (docs/design/observer.md) with the product's
 /// corrections (bf = br = 1.5 m, Iz = 2800 kg m^2, B = 0.05 N m s).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
-    pub mode: ObserverMode,
-    /// The (vy, mu) update of extended mode.
-    pub extended_estimator: ExtendedEstimator,
+    /// Paper mode or one of extended mode's two (vy, mu) updates.
+    pub estimator: Estimator,
     /// Rate of the Gauss-Newton law (fraction of the GN step taken per second), 1/s.
     pub gn_rate_1ps: f64,
     pub m_kg: f64,
@@ -242,8 +243,7 @@ impl Default for Uncertainty {
 impl Default for Params {
     fn default() -> Self {
         Params {
-            mode: ObserverMode::Extended,
-            extended_estimator: ExtendedEstimator::Ekf,
+            estimator: Estimator::Ekf,
             gn_rate_1ps: 3.0,
             m_kg: 1723.0,
             iz_kgm2: 2800.0,

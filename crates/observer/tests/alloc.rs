@@ -4,7 +4,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use observer::{Inputs, Observer, ObserverMode, Params};
+use observer::{Estimator, Inputs, Observer, Params};
 
 struct Counting;
 
@@ -46,9 +46,9 @@ static GLOBAL: Counting = Counting;
 #[test]
 fn step_and_estimate_do_not_allocate() {
     COUNTING.with(|c| c.set(true));
-    for mode in [ObserverMode::Paper, ObserverMode::Extended] {
+    for mode in [Estimator::Paper, Estimator::Ekf] {
         let mut obs = Observer::new(Params {
-            mode,
+            estimator: mode,
             ..Params::default()
         })
         .unwrap();

@@ -3,11 +3,11 @@
 use std::process::Command;
 
 use observer::analysis::{OperatingPoint, linearize, theorem1};
-use observer::{ObserverMode, Params};
+use observer::{Estimator, Params};
 
 fn extended() -> Params {
     Params {
-        mode: ObserverMode::Extended,
+        estimator: Estimator::Ekf,
         ..Params::default()
     }
 }

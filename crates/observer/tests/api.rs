@@ -1,7 +1,7 @@
 //! The public API contract: validation, sub-stepping, seeding, reset and state handling.
 
 use observer::{
-    DecodeError, Estimate, InputError, Inputs, Observer, ObserverMode, ParamError, Params, State, StepError, TireCurve,
+    DecodeError, Estimate, Estimator, InputError, Inputs, Observer, ParamError, Params, State, StepError, TireCurve,
 };
 
 fn cruising(r: f64, delta: f64) -> Inputs {
@@ -149,8 +149,8 @@ fn every_non_physical_parameter_is_rejected() {
 #[test]
 fn defaults_are_table_1_with_the_product_corrections() {
     let d = Params::default();
-    assert_eq!(d.mode, ObserverMode::Extended);
-    assert_eq!(ObserverMode::default(), ObserverMode::Extended);
+    assert_eq!(d.estimator, Estimator::Ekf);
+    assert_eq!(Estimator::default(), Estimator::Ekf);
     assert_eq!(
         (d.m_kg, d.cy_front_npr, d.cy_rear_npr, d.lf_m, d.lr_m),
         (1723.0, 19350.0, 19350.0, 1.232, 1.468)
@@ -242,9 +242,9 @@ fn reset_returns_to_the_state_after_new() {
 
 #[test]
 fn state_round_trips_bit_exactly_and_resumes_identically() {
-    for mode in [ObserverMode::Paper, ObserverMode::Extended] {
+    for mode in [Estimator::Paper, Estimator::Ekf] {
         let p = Params {
-            mode,
+            estimator: mode,
             ..Params::default()
         };
         let mut a = Observer::new(p).unwrap();
@@ -310,9 +310,9 @@ fn observer_is_send_and_clone() {
 
 #[test]
 fn low_speed_freezes_vy_and_mu() {
-    for mode in [ObserverMode::Paper, ObserverMode::Extended] {
+    for mode in [Estimator::Paper, Estimator::Ekf] {
         let p = Params {
-            mode,
+            estimator: mode,
             ..Params::default()
         };
         let mut obs = Observer::new(p).unwrap();

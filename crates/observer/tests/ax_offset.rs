@@ -3,11 +3,11 @@
 //! offset on the ax signal, driving straight at constant speed.
 mod support;
 
-use observer::{ObserverMode, Params};
+use observer::{Estimator, Params};
 use support::*;
 
 fn learned_after(duration_s: f64, offset_mps2: f64, learn_time_s: f64) -> f64 {
-    let mut sc = Scenario::new(ObserverMode::Extended, 0.85, 0.0, 0.5);
+    let mut sc = Scenario::new(Estimator::Ekf, 0.85, 0.0, 0.5);
     sc.duration_s = duration_s;
     sc.ax_offset_mps2 = offset_mps2;
     let rec = run(

@@ -3,7 +3,7 @@
 //! driving first (where the offset is all there is), then a steady left turn.
 mod support;
 
-use observer::{Observer, ObserverMode, Params};
+use observer::{Estimator, Observer, Params};
 use support::*;
 
 const ONSET_S: f64 = 3.0;
@@ -17,12 +17,7 @@ struct Outcome {
 
 fn run_with_offset(offset_mps2: f64, bias_prior_std: f64) -> Outcome {
     let base = Params::default();
-    let mut sc = Scenario::new(
-        ObserverMode::Extended,
-        0.85,
-        steer_for_use(&base, 0.85, 0.7),
-        base.mu_init,
-    );
+    let mut sc = Scenario::new(Estimator::Ekf, 0.85, steer_for_use(&base, 0.85, 0.7), base.mu_init);
     sc.onset_s = ONSET_S;
     sc.duration_s = DURATION_S;
     sc.ay_offset_mps2 = offset_mps2;
@@ -70,7 +65,7 @@ fn without_an_offset_the_state_stays_near_zero() {
 #[test]
 fn a_learned_offset_survives_a_state_round_trip_bit_for_bit() {
     let p = Params {
-        mode: ObserverMode::Extended,
+        estimator: Estimator::Ekf,
         ekf_ay_bias_init_std_mps2: 0.5,
         ..Params::default()
     };

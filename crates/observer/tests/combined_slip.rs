@@ -6,7 +6,7 @@
 //! axle's residual loses weight and the free-rolling front axle keeps the estimate.
 mod support;
 
-use observer::{ObserverMode, Params};
+use observer::{Estimator, Params};
 use support::*;
 
 const MU: f64 = 0.3;
@@ -26,7 +26,7 @@ fn throttle_in_turn(weight: f64, turn_sign: f64) -> Throttle {
     // 0.9 of the limit: with the declared car errors mu moves only on evidence that would
     // make it informed, which an axle at 0.8 of its limit does not give (extended.rs)
     let steer = turn_sign * steer_for_use(&base, MU, 0.9);
-    let mut sc = Scenario::new(ObserverMode::Extended, MU, steer, 0.5);
+    let mut sc = Scenario::new(Estimator::Ekf, MU, steer, 0.5);
     sc.friction_ellipse = true;
     sc.speed_step = Some((THROTTLE_S, SPEED_80_KMH_MPS + 2.0));
     sc.duration_s = 5.0;

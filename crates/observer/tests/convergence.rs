@@ -3,7 +3,7 @@
 //! clean and with 3 % peak white noise. Asserts the floors of issue 2.
 mod support;
 
-use observer::{ObserverMode, Params, Uncertainty};
+use observer::{Estimator, Params, Uncertainty};
 use support::*;
 
 /// The synthetic truth is the observer's own model: here the car is known exactly, so no
@@ -33,7 +33,7 @@ fn run_matrix_with(p: Params, mu: f64, uses: &[f64], noise_peak: f64) -> Vec<Cas
         let steer = steer_for_use(&p, mu, u);
         for dir in [1.0, -1.0] {
             for mu0 in [0.5, 1.0] {
-                let mut sc = Scenario::new(ObserverMode::Extended, mu, dir * steer, mu0);
+                let mut sc = Scenario::new(Estimator::Ekf, mu, dir * steer, mu0);
                 sc.noise_peak = noise_peak;
                 sc.seed = 7 + (u * 100.0) as u64 + (mu0 * 10.0) as u64 + (dir > 0.0) as u64;
                 let rec = run(&sc, p);
@@ -111,7 +111,7 @@ fn low_friction_noisy() {
 #[test]
 fn gauss_newton_alternative_meets_the_floors() {
     let p = Params {
-        extended_estimator: observer::ExtendedEstimator::GaussNewton,
+        estimator: observer::Estimator::GaussNewton,
         ..exact_car()
     };
     assert_floors(&run_matrix_with(p, 0.3, &[0.5, 0.85], 0.03));
@@ -122,7 +122,7 @@ fn gauss_newton_alternative_meets_the_floors() {
 #[test]
 fn straight_driving_with_noise_holds_mu() {
     let p = Params::default();
-    let mut sc = Scenario::new(ObserverMode::Extended, 0.85, 0.0, 0.5);
+    let mut sc = Scenario::new(Estimator::Ekf, 0.85, 0.0, 0.5);
     sc.noise_peak = 0.03;
     sc.duration_s = 20.0;
     let rec = run(&sc, p);
@@ -138,7 +138,7 @@ fn straight_driving_with_noise_holds_mu() {
 #[test]
 fn straight_driving_with_noise_holds_mu_paper() {
     let p = Params::default();
-    let mut sc = Scenario::new(ObserverMode::Paper, 0.85, 0.0, 0.5);
+    let mut sc = Scenario::new(Estimator::Paper, 0.85, 0.0, 0.5);
     sc.noise_peak = 0.03;
     sc.duration_s = 20.0;
     let rec = run(&sc, p);
@@ -154,7 +154,7 @@ fn mu_is_bounded_without_wind_up() {
         ..Params::default()
     };
     let steer = steer_for_use(&p, 0.85, 0.7);
-    let rec = run(&Scenario::new(ObserverMode::Extended, 0.85, steer, 0.5), p);
+    let rec = run(&Scenario::new(Estimator::Ekf, 0.85, steer, 0.5), p);
     assert!(rec.iter().all(|r| r.est.mu <= 0.7 && r.est.mu_upper <= 0.7));
     let last = rec.last().unwrap();
     assert_eq!(last.est.mu, 0.7, "pinned at the bound");

@@ -5,7 +5,7 @@
 //! free the end value is still low (mu is not identified there), but the band now says so.
 mod support;
 
-use observer::{ObserverMode, Params, Uncertainty};
+use observer::{Estimator, Params, Uncertainty};
 use support::*;
 
 const MU: f64 = 0.85;
@@ -21,7 +21,7 @@ fn moderate_turn(cy_factor_std: f64, mu_init: f64) -> Metrics {
         ..Params::default()
     };
     let steer = steer_for_use(&base, MU, 0.5);
-    let mut sc = Scenario::new(ObserverMode::Extended, MU, steer, mu_init);
+    let mut sc = Scenario::new(Estimator::Ekf, MU, steer, mu_init);
     sc.observer_cy_scale = STIFFER;
     let rec = run(
         &sc,
@@ -64,7 +64,7 @@ fn with_the_right_cy_the_free_factor_costs_little_near_the_limit() {
     };
     for mu_init in [0.5, 1.0] {
         let steer = steer_for_use(&base, 0.3, 0.85);
-        let sc = Scenario::new(ObserverMode::Extended, 0.3, steer, mu_init);
+        let sc = Scenario::new(Estimator::Ekf, 0.3, steer, mu_init);
         let m = metrics(
             &run(
                 &sc,

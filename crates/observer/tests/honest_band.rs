@@ -6,7 +6,7 @@
 //! failure this guards against.
 mod support;
 
-use observer::{ObserverMode, Params, Uncertainty};
+use observer::{Estimator, Params, Uncertainty};
 use support::*;
 
 fn coverage(uncertainty: Uncertainty, mu: f64, friction_use: f64, cy_scale: f64) -> f64 {
@@ -18,7 +18,7 @@ fn coverage(uncertainty: Uncertainty, mu: f64, friction_use: f64, cy_scale: f64)
     let mut worst = f64::INFINITY;
     for dir in [1.0, -1.0] {
         for mu_init in [0.5, 1.0] {
-            let mut sc = Scenario::new(ObserverMode::Extended, mu, dir * steer, mu_init);
+            let mut sc = Scenario::new(Estimator::Ekf, mu, dir * steer, mu_init);
             sc.observer_cy_scale = cy_scale;
             let m = metrics(&run(&sc, p), sc.onset_s);
             println!(

@@ -4,7 +4,7 @@
 //! dips below the truth at the start of every steering step and vy_hat trails the slide.
 mod support;
 
-use observer::{ObserverMode, Params};
+use observer::{Estimator, Params};
 use support::*;
 
 struct Transient {
@@ -17,7 +17,7 @@ struct Transient {
 fn step_steer(mu: f64, turn_sign: f64) -> Transient {
     let p = Params::default();
     let steer = turn_sign * steer_for_use(&p, mu, 0.8);
-    let mut sc = Scenario::new(ObserverMode::Extended, mu, steer, mu);
+    let mut sc = Scenario::new(Estimator::Ekf, mu, steer, mu);
     sc.steer_ramp_s = 0.1;
     sc.duration_s = 2.0;
     let rec = run(&sc, p);

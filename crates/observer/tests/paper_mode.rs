@@ -3,15 +3,15 @@
 mod support;
 
 use observer::analysis::{OperatingPoint, linearize};
-use observer::{ObserverMode, Params};
+use observer::{Estimator, Params};
 use support::*;
 
 #[test]
 fn right_turn_mirrors_left_turn() {
     let p = Params::default();
     let steer = steer_for_use(&p, 0.85, 0.7);
-    let left = run(&Scenario::new(ObserverMode::Paper, 0.85, steer, 0.5), p);
-    let right = run(&Scenario::new(ObserverMode::Paper, 0.85, -steer, 0.5), p);
+    let left = run(&Scenario::new(Estimator::Paper, 0.85, steer, 0.5), p);
+    let right = run(&Scenario::new(Estimator::Paper, 0.85, -steer, 0.5), p);
     for (l, r) in left.iter().zip(&right) {
         assert!(
             (l.est.mu - r.est.mu).abs() < 1e-6,
@@ -36,7 +36,7 @@ fn paper_mode_cannot_separate_vy_from_mu() {
     let steer = steer_for_use(&p, 0.85, 0.7);
     let mut ends = Vec::new();
     for mu0 in [0.5, 1.0] {
-        let rec = run(&Scenario::new(ObserverMode::Paper, 0.85, steer, mu0), p);
+        let rec = run(&Scenario::new(Estimator::Paper, 0.85, steer, mu0), p);
         let last = rec.last().unwrap();
         ends.push((last.est.mu, last.est.vy_mps, last.vy));
         // the lateral residual is small at the end of both runs
@@ -57,14 +57,14 @@ fn paper_mode_cannot_separate_vy_from_mu() {
     let op = OperatingPoint::steady(&p, 22.22, 0.7 * 0.85 * p.g_mps2 / 22.22, steer, 0.85);
     let paper = linearize(
         &Params {
-            mode: ObserverMode::Paper,
+            estimator: Estimator::Paper,
             ..p
         },
         &op,
     );
     let ext = linearize(
         &Params {
-            mode: ObserverMode::Extended,
+            estimator: Estimator::Ekf,
             ..p
         },
         &op,

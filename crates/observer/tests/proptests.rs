@@ -1,7 +1,7 @@
 //! Property tests: random finite inputs in a physical envelope never make the state
 //! non-finite; decoding arbitrary or corrupted bytes never panics.
 
-use observer::{Inputs, Observer, ObserverMode, Params, State};
+use observer::{Estimator, Inputs, Observer, Params, State};
 use proptest::prelude::*;
 
 fn inputs() -> impl Strategy<Value = Inputs> {
@@ -49,8 +49,8 @@ proptest! {
         seq in prop::collection::vec((inputs(), 1e-4..0.03f64), 1..25),
         paper in any::<bool>(),
     ) {
-        let mode = if paper { ObserverMode::Paper } else { ObserverMode::Extended };
-        let mut obs = Observer::new(Params { mode, ..Params::default() }).unwrap();
+        let mode = if paper { Estimator::Paper } else { Estimator::Ekf };
+        let mut obs = Observer::new(Params { estimator: mode, ..Params::default() }).unwrap();
         for (inp, dt) in &seq {
             obs.step(inp, *dt).unwrap();
             prop_assert!(all_finite(&obs), "non-finite after {:?}", inp);

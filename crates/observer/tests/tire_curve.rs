@@ -9,7 +9,7 @@
 //! a spin at 80 km/h.
 mod support;
 
-use observer::{ObserverMode, Params, TireCurve};
+use observer::{Estimator, Params, TireCurve};
 use support::*;
 
 const C: f64 = 1.3;
@@ -27,7 +27,7 @@ fn near_limit(curve: TireCurve, mu_init: f64) -> Metrics {
     // 0.95 of the limit: with the declared car errors mu moves only on evidence that would
     // make it informed, which 0.9 of the limit does not give even for this exact car
     let steer = steer_for_use_on(&base, TRUTH, MU, 0.95);
-    let mut sc = Scenario::new(ObserverMode::Extended, MU, steer, mu_init);
+    let mut sc = Scenario::new(Estimator::Ekf, MU, steer, mu_init);
     sc.truth_tire = TRUTH;
     let rec = run(
         &sc,

@@ -5,7 +5,7 @@
 use std::process::ExitCode;
 
 use observer::analysis::{Linearization, OperatingPoint, linearize, theorem1};
-use observer::{ObserverMode, Params};
+use observer::{Estimator, Params};
 
 const HELP: &str = "\
 observer-analysis: eigenvalues of the observer's linearized error dynamics
@@ -30,7 +30,7 @@ struct Args {
     yaw_rate_radps: f64,
     steer_deg: f64,
     mu: f64,
-    modes: Vec<ObserverMode>,
+    modes: Vec<Estimator>,
     force_rate_nps: f64,
 }
 
@@ -40,7 +40,7 @@ fn parse(args: &[String]) -> Result<Option<Args>, String> {
         yaw_rate_radps: 0.2,
         steer_deg: 2.5,
         mu: 0.85,
-        modes: vec![ObserverMode::Paper, ObserverMode::Extended],
+        modes: vec![Estimator::Paper, Estimator::Ekf],
         force_rate_nps: 20000.0,
     };
     let mut it = args.iter();
@@ -64,9 +64,9 @@ fn parse(args: &[String]) -> Result<Option<Args>, String> {
             "--force-rate" => a.force_rate_nps = number()?,
             "--mode" => {
                 a.modes = match value.as_str() {
-                    "paper" => vec![ObserverMode::Paper],
-                    "extended" => vec![ObserverMode::Extended],
-                    "both" => vec![ObserverMode::Paper, ObserverMode::Extended],
+                    "paper" => vec![Estimator::Paper],
+                    "extended" => vec![Estimator::Ekf],
+                    "both" => vec![Estimator::Paper, Estimator::Ekf],
                     other => return Err(format!("--mode: '{other}' is not paper, extended or both")),
                 }
             }
@@ -78,8 +78,8 @@ fn parse(args: &[String]) -> Result<Option<Args>, String> {
 
 fn print_linearization(l: &Linearization) {
     println!(
-        "mode {:?}: excitation {:.3}, mu update {}",
-        l.mode,
+        "mode {}: excitation {:.3}, mu update {}",
+        if l.estimator.is_extended() { "Extended" } else { "Paper" },
         l.excitation,
         if l.mu_informed { "active" } else { "gated (held)" }
     );
@@ -132,7 +132,7 @@ fn main() -> ExitCode {
         a / (args.mu * p.g_mps2)
     );
     for mode in &args.modes {
-        print_linearization(&linearize(&Params { mode: *mode, ..p }, &op));
+        print_linearization(&linearize(&Params { estimator: *mode, ..p }, &op));
     }
     let t1 = theorem1(&p, args.force_rate_nps, 1.0);
     println!(

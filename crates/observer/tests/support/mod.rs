@@ -3,7 +3,7 @@
 //! bug in a shared model function cannot hide itself.
 #![allow(dead_code)]
 
-use observer::{Estimate, Inputs, Observer, ObserverMode, Params};
+use observer::{Estimate, Estimator, Inputs, Observer, Params};
 
 pub const SPEED_80_KMH_MPS: f64 = 80.0 / 3.6;
 pub const SAMPLE_S: f64 = 1e-3;
@@ -355,7 +355,7 @@ pub struct Record {
 }
 
 pub struct Scenario {
-    pub mode: ObserverMode,
+    pub mode: Estimator,
     pub mu: f64,
     pub steer_rad: f64,
     pub mu_init: f64,
@@ -380,7 +380,7 @@ pub struct Scenario {
 }
 
 impl Scenario {
-    pub fn new(mode: ObserverMode, mu: f64, steer_rad: f64, mu_init: f64) -> Self {
+    pub fn new(mode: Estimator, mu: f64, steer_rad: f64, mu_init: f64) -> Self {
         Scenario {
             mode,
             mu,
@@ -404,7 +404,12 @@ impl Scenario {
 
 pub fn run(sc: &Scenario, params: Params) -> Vec<Record> {
     let p = Params {
-        mode: sc.mode,
+        // the scenario picks paper or extended mode, `params` which extended estimator
+        estimator: if sc.mode.is_extended() && params.estimator.is_extended() {
+            params.estimator
+        } else {
+            sc.mode
+        },
         mu_init: sc.mu_init,
         ..params
     };
