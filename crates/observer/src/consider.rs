@@ -16,18 +16,7 @@ use crate::kinematics::{Geometry, Steering};
 use crate::lateral::{LateralModel, to_axles};
 use crate::params::Params;
 
-/// The considered parameters: relative errors of the front and rear cornering stiffness,
-/// of the Magic Formula's shape factor C, of the mass and of the yaw inertia, the CG's
-/// position error in metres (positive: further back, lf + delta) and the absolute error of
-/// the friction's load sensitivity p_D (`grip.rs`).
-pub const CY_FRONT: usize = 0;
-pub const CY_REAR: usize = 1;
-pub const SHAPE: usize = 2;
-pub const MASS: usize = 3;
-pub const YAW_INERTIA: usize = 4;
-pub const CG: usize = 5;
-pub const FRICTION_LOAD: usize = 6;
-pub const N_PARAMS: usize = 7;
+pub use crate::considered::{CG, CY_FRONT, CY_REAR, FRICTION_LOAD, MASS, N_PARAMS, SHAPE, YAW_INERTIA};
 
 /// The EKF's states (vx, vy, mu, ay offset, Cy factor).
 pub const N_STATES: usize = 5;

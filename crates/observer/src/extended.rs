@@ -28,10 +28,9 @@ use crate::consider::{self, CrossCov, N_PARAMS};
 use crate::filters::{SecondOrderCoeffs, SecondOrderLowPass};
 use crate::kinematics::Geometry;
 use crate::lateral::{LateralModel, combined_slip_error_n, evaluate_scaled, is_excited, to_axles};
-use crate::observer::{Held, StepSize};
-use crate::paper::project_mu;
 use crate::params::Params;
 use crate::state::State;
+use crate::step::{Held, INNOVATION_TAU_S, StepSize, project_mu};
 use crate::wheel_speed;
 
 /// The tire-model error is not white: it persists for as long as the manoeuvre does. Its
@@ -48,9 +47,8 @@ const STRAIGHT_STEER_RAD: f64 = 0.005;
 pub const VX_INIT_STD_MPS: f64 = 0.5;
 pub const VY_INIT_STD_MPS: f64 = 0.5;
 
-/// Consistency monitor: the axle innovations are low-passed with this time constant ...
-pub const INNOVATION_TAU_S: f64 = 0.2;
-/// ... and when one exceeds this many of its expected standard deviations, the data
+/// When an axle innovation, low-passed with `step::INNOVATION_TAU_S`, exceeds this many
+/// of its expected standard deviations, the data
 /// contradict the model at the current mu: typically mu_hat is far off in a region where
 /// the linearization is flat (e.g. mu_hat = 1 on a 0.3 road: the model thinks the tires are
 /// linear and dF/dmu is tiny), and the EKF would otherwise become confident at the wrong

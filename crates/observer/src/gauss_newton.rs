@@ -13,10 +13,9 @@ use crate::extended::{
 };
 use crate::kinematics::Geometry;
 use crate::lateral::{combined_slip_error_n, evaluate, is_excited, to_axles};
-use crate::observer::{Held, StepSize};
-use crate::paper::project_mu;
 use crate::params::Params;
 use crate::state::State;
+use crate::step::{Held, StepSize, project_mu};
 use crate::wheel_speed::wheel_speed_vx_mps;
 
 /// Levenberg damping priors: a step of this size costs as much as one unit of weighted

@@ -3,6 +3,7 @@
 use crate::grip::FrictionLoad;
 use crate::params::Params;
 use crate::stiffness::CorneringStiffness;
+use crate::tire::TAN_ALPHA_LIMIT;
 
 /// The length of the vector (a, b). `f64::hypot` guards against overflow and underflow of
 /// the squares with a scaled algorithm that costs about 75 instructions a call in glibc, and
@@ -84,9 +85,6 @@ pub struct SlipAngle {
     pub dalpha_dvx: f64,
     pub dalpha_dvy: f64,
 }
-
-/// |tan alpha| limit (alpha = 1.4 rad): keeps the tire model finite for nonsense estimates.
-pub const TAN_ALPHA_LIMIT: f64 = 5.8;
 
 /// Eq 6: alpha_i = delta_i - atan((vy + x_i r) / (vx - y_i r)), returned as
 /// tan alpha = (tan d - t) / (1 + t tan d) with t = (vy + x_i r)/(vx - y_i r). The wheel's

@@ -7,7 +7,7 @@
 //!   M2 = sum (x_i cos d_i + y_i sin d_i) Fy_i  (= Iz r' - sum (x_i sin d_i - y_i cos d_i) Fx_i)
 //! and the front/rear axle forces follow from them exactly by a 2x2 change of basis.
 
-use crate::consider::{CG, CY_FRONT, CY_REAR, FRICTION_LOAD, MASS, N_PARAMS, SHAPE};
+use crate::considered::{CG, CY_FRONT, CY_REAR, FRICTION_LOAD, MASS, N_PARAMS, SHAPE};
 use crate::kinematics::{Geometry, Steering, slip_angle};
 use crate::params::Params;
 use crate::tire::lateral_force_tan;
@@ -201,7 +201,7 @@ mod tests {
     #[test]
     fn the_derivatives_by_mu_load_and_load_sensitivity_are_the_model_s() {
         use super::evaluate_scaled;
-        use crate::consider::{FRICTION_LOAD, MASS};
+        use crate::considered::{FRICTION_LOAD, MASS};
         use crate::kinematics::{Geometry, Steering};
         use crate::params::Params;
         use crate::tire::TireCurve;

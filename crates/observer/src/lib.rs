@@ -21,6 +21,7 @@
 pub mod analysis;
 pub mod band;
 pub mod consider;
+mod considered;
 pub mod extended;
 pub mod filters;
 pub mod force_observer;
@@ -35,6 +36,7 @@ pub mod paper;
 pub mod params;
 pub mod saturation;
 pub mod state;
+mod step;
 pub mod stiffness;
 pub mod tire;
 pub mod wheel_speed;

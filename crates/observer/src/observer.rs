@@ -4,17 +4,17 @@ use crate::band::{
     BAND_SIGMAS, INFORMED_SIGMAS, WheelBounds, band, identifiability_variance, longitudinal_bounds, saturation_bounds,
 };
 use crate::extended;
-use crate::filters::{FirstOrderLowPass, SecondOrderCoeffs, SecondOrderLowPass, first_order_gain};
+use crate::filters::{FirstOrderLowPass, SecondOrderLowPass, first_order_gain};
 use crate::force_observer::WheelObserverState;
 use crate::gauss_newton;
 use crate::inputs::{InputError, Inputs, StepError};
-use crate::kinematics::{Geometry, Steering, magnitude};
+use crate::kinematics::{Geometry, magnitude};
 use crate::lateral::{combined_slip_error_n, evaluate_scaled, excitation};
-use crate::loads::{load_shift_per_cg_npm, normal_loads_n};
 use crate::paper;
 use crate::params::{Estimator, ParamError, Params};
 use crate::saturation::{SaturationTable, ShapeFamily};
 use crate::state::{SaturationHeld, State};
+use crate::step::{Held, StepSize};
 use crate::wheel_speed;
 
 /// A `step` may sub-step at most this many times; beyond it dt is refused rather than
@@ -23,26 +23,6 @@ use crate::wheel_speed;
 const MIN_SUBSTEP_FRACTION: f64 = 1e-9;
 
 pub const MAX_SUBSTEPS: f64 = 1.0e7;
-
-/// Time constant of the low-pass on mu_hat's rate that widens the band while mu_hat moves.
-/// Its memory of a fast drop outlasts the drop: from mu_hat(0) = 1.0 in 5.3, 1.2 s after the
-/// estimate had settled, 0.3 s (the value until session 4, never measured) still added 0.018
-/// to the band. Swept 0.1 / 0.2 / 0.3 / 0.5 s on the bench (docs/bench-results.md): 0.1 and
-/// 0.2 meet every floor and differ by < 0.02 elsewhere; 0.2 keeps twice the smoothing.
-pub const MU_RATE_TAU_S: f64 = 0.2;
-
-/// Time constant of the fast |a| filter (`State::accel_bound_mps2`): 20 ms follows a road
-/// change within the force filters' own lag and still averages 5.5's sensor noise down by 6.
-pub const ACCEL_FAST_TAU_S: f64 = 0.02;
-
-/// The fast |a| below the slow one by this fraction: the acceleration is dropping faster
-/// than the force filters follow, and `mu_informed` is withdrawn (`hold_saturation_bounds`).
-pub const ACCEL_DROP_FRACTION: f64 = 0.1;
-/// The present |a| below the slow one by this fraction: the same, seen a few milliseconds
-/// earlier (the bench's road change takes 50 ms, and 0.1 of |a| is 10 ms of it). Above the
-/// 3 % peak noise of the paper's 5.5; a noise spike that crosses it only lowers the band's
-/// lower end for that sample.
-pub const ACCEL_PRESENT_DROP_FRACTION: f64 = 0.05;
 
 /// How fast a held saturation bound may narrow (`Observer::hold_saturation_bounds`): a few
 /// times the tires' relaxation lag (0.25 m at 20 m/s is 12 ms). Measured against 0.3 s on
@@ -90,45 +70,6 @@ pub struct Observer {
     held: Held,
 }
 
-/// The Fx terms of the lateral-force and yaw-moment balances, with Fx eliminated through
-/// the wheel dynamics (eq 11), Fx_i = (T_i - B omega_i)/Reff - (Iw/Reff) omega_i':
-/// weights s_i = sin d_i (lateral) and c_i = x_i sin d_i - y_i cos d_i (moment); returned are
-/// the static parts sum w_i (T_i - B omega_i)/Reff and the speed sums sum w_i omega_i whose
-/// filtered derivatives give the inertial parts.
-///
-/// Why not the super-twisting Fx_hat here: with 3 % wheel-speed noise its estimate carries
-/// about 190 N rms per wheel, concentrated at low frequency (the sign term makes z a
-/// random walk), and b/2 (Fx_r - Fx_l) in the yaw moment then drives mu along its weak
-/// direction. The linear form has a known noise transfer and shares the yaw-acceleration
-/// filter, hence its lag. The paper mode keeps eq 28's Fx_hat as published.
-#[derive(Clone, Copy, Debug)]
-struct FxTerms {
-    lateral_static_n: f64,
-    lateral_speed_radps: f64,
-    moment_static_nm: f64,
-    moment_speed_mradps: f64,
-}
-
-fn fx_terms(p: &Params, geo: &Geometry, inp: &Inputs, steer: &Steering) -> FxTerms {
-    let mut t = FxTerms {
-        lateral_static_n: 0.0,
-        lateral_speed_radps: 0.0,
-        moment_static_nm: 0.0,
-        moment_speed_mradps: 0.0,
-    };
-    for i in 0..4 {
-        let (s, c) = (steer.sin[i], steer.cos[i]);
-        let arm_m = geo.x_m[i] * s - geo.y_m[i] * c;
-        let omega = inp.omega_radps[i];
-        let static_n = (inp.torque_nm[i] - p.b_nms * omega) / p.reff_m;
-        t.lateral_static_n += s * static_n;
-        t.lateral_speed_radps += s * omega;
-        t.moment_static_nm += arm_m * static_n;
-        t.moment_speed_mradps += arm_m * omega;
-    }
-    t
-}
-
 /// Air density behind the drag the friction bound removes (sea level, 20 deg C).
 const AIR_DENSITY_KGPM3: f64 = 1.2;
 
@@ -140,33 +81,6 @@ fn friction_accel_mps2(p: &Params, inp: &Inputs, vx_mps: f64) -> f64 {
     let drag_mps2 = 0.5 * AIR_DENSITY_KGPM3 * p.drag_area_m2 * vx_mps * vx_mps.abs() / p.m_kg;
     let tires = magnitude(inp.ax_mps2 + drag_mps2, inp.ay_mps2);
     (tires - p.rolling_resistance * p.g_mps2).max(0.0)
-}
-
-/// Everything that depends on the step size only: divisions done once per `step`.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct StepSize {
-    pub h_s: f64,
-    pub inv_h: f64,
-    pub filter: SecondOrderCoeffs,
-    accel_gain: f64,
-    accel_fast_gain: f64,
-    mu_rate_gain: f64,
-    pub innovation_gain: f64,
-}
-
-impl StepSize {
-    fn new(p: &Params, h_s: f64) -> Self {
-        let wc = 2.0 * std::f64::consts::PI * p.yaw_accel_cutoff_hz;
-        StepSize {
-            h_s,
-            inv_h: 1.0 / h_s,
-            filter: SecondOrderCoeffs::new(wc, h_s),
-            accel_gain: first_order_gain(p.accel_filter_tau_s, h_s),
-            accel_fast_gain: first_order_gain(ACCEL_FAST_TAU_S, h_s),
-            mu_rate_gain: first_order_gain(MU_RATE_TAU_S, h_s),
-            innovation_gain: first_order_gain(extended::INNOVATION_TAU_S, h_s),
-        }
-    }
 }
 
 /// One set of saturation bounds (lower, upper, informed upper) through the fast-attack,
@@ -191,36 +105,6 @@ fn hold(
         widen_up(h.informed_upper, informed_upper)
     };
     h.lower = if settling { 0.0 } else { widen_down(h.lower, lower) };
-}
-
-/// Everything that depends on the inputs only: computed once per `step` and shared by its
-/// sub-steps (the inputs are held), which keeps trigonometry out of the inner loop.
-/// Crate-internal: `Observer::step` builds it.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Held {
-    pub inputs: Inputs,
-    pub steer: Steering,
-    pub fz_n: [f64; 4],
-    /// the loads friction acts on (`grip.rs`)
-    pub grip_loads_n: [f64; 4],
-    /// the loads' shift per metre of CG error (the consider filter's CG sensitivity)
-    pub dfz_dcg_npm: [f64; 4],
-    fx: FxTerms,
-}
-
-impl Held {
-    fn new(p: &Params, geo: &Geometry, inputs: &Inputs) -> Self {
-        let steer = Steering::new(&inputs.delta_rad);
-        let fz_n = normal_loads_n(p, inputs.ax_mps2, inputs.ay_mps2);
-        Held {
-            inputs: *inputs,
-            steer,
-            fz_n,
-            grip_loads_n: geo.grip.grip_loads_n(&fz_n),
-            dfz_dcg_npm: load_shift_per_cg_npm(p, inputs.ay_mps2),
-            fx: fx_terms(p, geo, inputs, &steer),
-        }
-    }
 }
 
 impl Observer {

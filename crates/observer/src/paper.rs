@@ -15,9 +15,9 @@
 use crate::inputs::Inputs;
 use crate::kinematics::{Geometry, Steering, wheel_speed_vx_paper_mps};
 use crate::lateral::{evaluate, is_excited};
-use crate::observer::Held;
 use crate::params::Params;
 use crate::state::State;
+use crate::step::{Held, project_mu};
 
 /// Mean of the selected wheels' eq 31 velocities.
 pub fn wheel_speed_vx_mps(p: &Params, geo: &Geometry, inp: &Inputs, steer: &Steering) -> f64 {
@@ -71,10 +71,4 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, fx_n
     st.vx_mps += h_s * d[0];
     st.vy_mps += h_s * d[1];
     st.mu = project_mu(p, geo, st.mu + h_s * d[2], st.accel_filter.y);
-}
-
-/// Physical range of mu: [mu_min, mu_max] and never below the filtered |a|/g.
-pub fn project_mu(p: &Params, geo: &Geometry, mu: f64, accel_mag_mps2: f64) -> f64 {
-    let lower = (accel_mag_mps2 * geo.inv_g_s2pm).clamp(p.mu_min, p.mu_max);
-    mu.clamp(lower, p.mu_max)
 }

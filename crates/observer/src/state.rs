@@ -11,6 +11,15 @@ use crate::filters::{FirstOrderLowPass, SecondOrderLowPass};
 use crate::force_observer::WheelObserverState;
 use crate::inputs::Inputs;
 
+/// The fast |a| below the slow one by this fraction: the acceleration is dropping faster
+/// than the force filters follow, and `mu_informed` is withdrawn (`hold_saturation_bounds`).
+pub const ACCEL_DROP_FRACTION: f64 = 0.1;
+/// The present |a| below the slow one by this fraction: the same, seen a few milliseconds
+/// earlier (the bench's road change takes 50 ms, and 0.1 of |a| is 10 ms of it). Above the
+/// 3 % peak noise of the paper's 5.5; a noise spike that crosses it only lowers the band's
+/// lower end for that sample.
+pub const ACCEL_PRESENT_DROP_FRACTION: f64 = 0.05;
+
 /// The complete observer state. Fields are crate-private so a `State` can only come from an
 /// observer or from `from_bytes`, which both keep it finite.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -260,14 +269,13 @@ impl State {
     /// |a| falling faster than its slow filter follows: the forces are changing (a road
     /// change, a slide) faster than the filtered channels show.
     pub(crate) fn accel_falling(&self) -> bool {
-        self.accel_fast_filter.y < (1.0 - crate::observer::ACCEL_DROP_FRACTION) * self.accel_filter.y
+        self.accel_fast_filter.y < (1.0 - ACCEL_DROP_FRACTION) * self.accel_filter.y
     }
 
     /// The same, or the present |a| (`accel_now_mps2`, unfiltered) already below the slow
     /// filter by `ACCEL_PRESENT_DROP_FRACTION`: seen a few milliseconds earlier.
     pub(crate) fn accel_falling_at(&self, accel_now_mps2: f64) -> bool {
-        self.accel_falling()
-            || accel_now_mps2 < (1.0 - crate::observer::ACCEL_PRESENT_DROP_FRACTION) * self.accel_filter.y
+        self.accel_falling() || accel_now_mps2 < (1.0 - ACCEL_PRESENT_DROP_FRACTION) * self.accel_filter.y
     }
 
     /// The filtered Fx of the four wheels, N.

@@ -5,9 +5,10 @@
 //! choice of the normalized curve g; [`TireCurve::MagicFormula`] puts Pacejka's curve in the
 //! same place, for a tire whose force peaks earlier and falls off beyond the peak.
 
-use crate::kinematics::TAN_ALPHA_LIMIT;
-
 const THIRD: f64 = 1.0 / 3.0;
+
+/// |tan alpha| limit (alpha = 1.4 rad): keeps the tire model finite for nonsense estimates.
+pub const TAN_ALPHA_LIMIT: f64 = 5.8;
 
 /// The normalized lateral force curve g(q): odd, g'(0) = 1, peak value 1.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
