@@ -268,8 +268,6 @@ pub struct VelocityFrictionObserver {
     running: Option<Running>,
 }
 
-const STATE_VERSION: u8 = 1;
-
 fn start(values: &Values) -> Result<Running, String> {
     let max_wheel_accel_radps2 = values.real[real::MAX_WHEEL_ACCELERATION];
     // The layer has already refused non-finite parameter values.
@@ -307,6 +305,8 @@ fn rejection(values: &Values, e: &ParamError) -> String {
 }
 
 impl Model for VelocityFrictionObserver {
+    /// the core's state bytes (with the core's own codec header), then the input guard's
+    const STATE_LAYOUT: u32 = 2;
     const INFO: &'static ModelInfo = &md::INFO;
 
     fn instantiate() -> Self {
@@ -355,7 +355,6 @@ impl Model for VelocityFrictionObserver {
     fn serialize(&self, out: &mut Vec<u8>) {
         if let Some(run) = &self.running {
             let mut w = Writer(out);
-            w.u8(STATE_VERSION);
             w.bytes(&run.observer.state().to_bytes());
             run.guard.write(&mut w);
         }
@@ -366,12 +365,6 @@ impl Model for VelocityFrictionObserver {
             return Ok(Self::default());
         }
         let mut r = Reader::new(bytes);
-        let version = r.u8()?;
-        if version != STATE_VERSION {
-            return Err(format!(
-                "observer state version {version} is not supported (expected {STATE_VERSION})"
-            ));
-        }
         let mut running = start(values)?;
         running
             .observer

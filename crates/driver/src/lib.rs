@@ -79,6 +79,7 @@ impl ScenarioDriver {
 
 impl Model for ScenarioDriver {
     const INFO: &'static ModelInfo = &md::INFO;
+    const STATE_LAYOUT: u32 = 1;
 
     fn instantiate() -> Self {
         Self::default()

@@ -33,6 +33,7 @@ impl Trivial {
 
 impl Model for Trivial {
     const INFO: &'static ModelInfo = &md::INFO;
+    const STATE_LAYOUT: u32 = 1;
 
     fn instantiate() -> Self {
         Self::default()

@@ -83,4 +83,34 @@ mod linked {
         assert_eq!(s.do_step(0.1, 0.1), Fmi2Status::Ok);
         assert!(s.callbacks.records().iter().all(|r| r.category != "logSteps"));
     }
+
+    /// A state whose model bytes were written in another layout (`Model::STATE_LAYOUT`) is
+    /// refused with a sentence that says so, and the instance goes on as it was.
+    #[test]
+    fn a_state_of_another_model_layout_is_refused() {
+        let api = api();
+        let mut s = Session::initialized(&api, fmi2_trivial::md::GUID, "layout");
+        assert_eq!(s.do_step(0.0, 0.1), Fmi2Status::Ok);
+        let bytes = s.serialize_state().expect("serialize");
+        // envelope: magic 8, format 4, GUID tag 8, payload length 8, payload, checksum 8;
+        // the payload ends with the layout (4), the model bytes' length (8) and the steps (8)
+        let payload = &bytes[28..bytes.len() - 8];
+        let mut other = payload.to_vec();
+        let at = other.len() - 20;
+        other[at..at + 4].copy_from_slice(&7u32.to_le_bytes());
+        let forged = fmi2_harness::checks::forge_state(fmi2_trivial::md::GUID, &other);
+        s.callbacks.clear();
+        assert_eq!(s.restore_state(&forged), Fmi2Status::Error);
+        let said = s.callbacks.records();
+        assert!(
+            said.iter()
+                .any(|r| r.message.contains("model state layout 7") && r.message.contains("layout 1")),
+            "{said:?}"
+        );
+        assert_eq!(
+            s.restore_state(&fmi2_harness::checks::forge_state(fmi2_trivial::md::GUID, payload)),
+            Fmi2Status::Ok
+        );
+        assert_eq!(s.do_step(0.1, 0.1), Fmi2Status::Ok);
+    }
 }

@@ -119,6 +119,12 @@ pub trait Model: Clone + Send + Sized + 'static {
         false
     }
 
+    /// The version of the layout of the bytes [`Model::serialize`] writes: raise it whenever
+    /// that layout changes. The layer stores it in the FMU state and refuses a state of
+    /// another layout with a sentence, so the model's bytes need no version header of their
+    /// own (the GUID, which the layer also checks, follows the XML, not this layout).
+    const STATE_LAYOUT: u32;
+
     /// Appends the model's evolving state (not the values, which the layer saves itself).
     fn serialize(&self, out: &mut Vec<u8>);
 

@@ -59,7 +59,8 @@ fn check_decoded_values<M: Model>(values: &Values) -> CallResult {
 
 impl<M: Model> Snapshot<M> {
     /// The versioned byte form of fmi2SerializeFMUstate:
-    /// magic, format version, GUID fingerprint, payload length, payload, payload checksum.
+    /// magic, format version, GUID fingerprint, payload length, payload, payload checksum;
+    /// the payload ends with the model's layout version (`Model::STATE_LAYOUT`) and bytes.
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut payload = Vec::new();
         let mut w = Writer(&mut payload);
@@ -77,6 +78,7 @@ impl<M: Model> Snapshot<M> {
         self.values.string.iter().for_each(|s| w.bytes(s.as_bytes()));
         let mut model = Vec::new();
         self.model.serialize(&mut model);
+        w.u32(M::STATE_LAYOUT);
         w.bytes(&model);
 
         let mut out = Vec::with_capacity(payload.len() + 36);
@@ -152,6 +154,14 @@ impl<M: Model> Snapshot<M> {
             string,
         };
         check_decoded_values::<M>(&values)?;
+        let layout = r.u32()?;
+        if layout != M::STATE_LAYOUT {
+            return Err(format!(
+                "the serialized FMU state holds model state layout {layout}; this build of {} reads layout {}",
+                M::INFO.model_identifier,
+                M::STATE_LAYOUT
+            ));
+        }
         let model = M::deserialize(&values, r.bytes()?)?;
         r.finish()?;
         Ok(Snapshot {

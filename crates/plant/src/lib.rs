@@ -147,6 +147,7 @@ fn rejection(values: &Values, e: &ParamError) -> String {
 
 impl Model for VehiclePlant {
     const INFO: &'static ModelInfo = &md::INFO;
+    const STATE_LAYOUT: u32 = 1;
 
     fn instantiate() -> Self {
         Self::default()
