@@ -1,4 +1,4 @@
-//! Every scenario against the floors of issues 5 and 13, in extended mode from mu_hat(0) = 0.5 and 1.0
+//! Every scenario against its floors (the turns', and the braking and traction ones'), in extended mode from mu_hat(0) = 0.5 and 1.0
 //! and in both turn directions. A missed floor is not hidden: it must be listed, with the
 //! value measured and the reason, in crates/bench/known-shortfalls.toml, and this test
 //! fails if a miss appears, grows beyond its recorded value, or disappears.

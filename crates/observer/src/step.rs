@@ -10,7 +10,7 @@ use crate::params::Params;
 
 /// Time constant of the low-pass on mu_hat's rate that widens the band while mu_hat moves.
 /// Its memory of a fast drop outlasts the drop: from mu_hat(0) = 1.0 in 5.3, 1.2 s after the
-/// estimate had settled, 0.3 s (the value until session 4, never measured) still added 0.018
+/// estimate had settled, 0.3 s (an earlier, unmeasured choice) still added 0.018
 /// to the band. Swept 0.1 / 0.2 / 0.3 / 0.5 s on the bench (docs/bench-results.md): 0.1 and
 /// 0.2 meet every floor and differ by < 0.02 elsewhere; 0.2 keeps twice the smoothing.
 pub const MU_RATE_TAU_S: f64 = 0.2;
