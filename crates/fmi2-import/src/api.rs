@@ -5,7 +5,7 @@
 //! exercises the in-process symbols and the shipped binary; the bench's master drives the
 //! FMUs of a system through it.
 
-use fmi2::types::*;
+use fmi2_sys::*;
 use libloading::Library;
 use std::ffi::c_int;
 use std::path::Path;

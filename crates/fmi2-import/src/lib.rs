@@ -12,4 +12,4 @@ pub use logger::{Callbacks, LoggerKind, Record};
 pub use unpack::{Unpacked, platform_binary};
 
 /// For [`linked_api!`].
-pub use fmi2::types as fmi2_types;
+pub use fmi2_sys as fmi2_types;

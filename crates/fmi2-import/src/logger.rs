@@ -2,7 +2,7 @@
 //! (`logger.c`): the FMI 2.0 logger is a C variadic function, which stable Rust cannot
 //! define.
 
-use fmi2::types::*;
+use fmi2_sys::*;
 use std::ffi::{CStr, c_char, c_int, c_void};
 use std::sync::Mutex;
 

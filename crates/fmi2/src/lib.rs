@@ -12,7 +12,8 @@ mod logging;
 pub mod model;
 pub mod rejection;
 mod snapshot;
-pub mod types;
+/// The C types, from their own crate (the importer uses them too).
+pub use fmi2_sys as types;
 pub mod values;
 
 pub use description::{BaseType, Causality, ModelInfo, Start, Variability, Variable, VrTable};

@@ -1,6 +1,8 @@
 //! The C types of the FMI 2.0 standard (fmi2TypesPlatform.h, fmi2FunctionTypes.h), written
-//! out by hand so that the shipped crates need no bindgen/libclang at build time.
-//! `tests/c_abi.rs` compiles the standard's own headers with gcc and checks these layouts.
+//! out by hand so that the shipped crates need no bindgen/libclang at build time. The
+//! exporter layer (`fmi2`) and the importer (`fmi2-import`) both use them, and neither
+//! depends on the other. The layouts are checked below; `tests/python/c_importer.c`
+//! checks the same numbers against the standard's own headers.
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
 
