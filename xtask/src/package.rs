@@ -35,7 +35,7 @@ pub fn fmus() -> Result<Vec<Fmu>, String> {
     for member in members.iter().filter_map(|m| m.as_str()) {
         let dir = root.join(member);
         let manifest = read_toml(&dir.join("Cargo.toml"))?;
-        let Some(description) = fmi2_build::model_description_in(&manifest, &dir)? else {
+        let Some(description) = fmi2_schema::manifest::model_description_in(&manifest, &dir)? else {
             continue;
         };
         let package = manifest

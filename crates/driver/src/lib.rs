@@ -123,9 +123,10 @@ mod tests {
     #[test]
     fn defaults_are_the_plant_inputs_start_values() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../modelDescription");
-        let plant = fmi2_build::Model::load(&dir.join("VehiclePlant.xml")).unwrap();
+        let xml = std::fs::read_to_string(dir.join("VehiclePlant.xml")).unwrap();
+        let plant = fmi2_schema::parse(&xml).unwrap();
         for (name, _, default) in OUTPUTS {
-            let v = plant.description.variables.iter().find(|v| v.name == name).unwrap();
+            let v = plant.variable(name).unwrap();
             assert_eq!(v.causality, "input", "{name}");
             let start: f64 = v.type_attributes["start"].parse().unwrap();
             assert!(

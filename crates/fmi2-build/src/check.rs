@@ -1,7 +1,7 @@
 //! The consistency rules a model description must pass before code is generated from it.
 //! Each failure names the variable (or element) and its line.
 
-use crate::parse::{ModelDescription, ScalarVariable};
+use fmi2_schema::{GUID_PLACEHOLDER, ModelDescription, ScalarVariable};
 use std::collections::{BTreeMap, BTreeSet};
 
 /// A variable after checking: what the generated code and the documentation need.
@@ -23,10 +23,6 @@ pub struct Checked {
     /// Position in the value store of its base type.
     pub index: usize,
 }
-
-/// The placeholder the source XML carries instead of a GUID: the packager writes the GUID
-/// that build.rs derived from the same text, so the two can never disagree.
-pub const GUID_PLACEHOLDER: &str = "@GUID@";
 
 const CAUSALITIES: [&str; 6] = [
     "parameter",
@@ -270,7 +266,7 @@ fn check_start(v: &ScalarVariable, base_type: &str, s: &str, min: Option<f64>, m
 /// the order of ModelVariables; InitialUnknowns lists every output that is not
 /// initial="exact" and every calculatedParameter, in ascending order.
 fn check_structure(md: &ModelDescription, vars: &[Checked]) -> Result<(), String> {
-    let list = |unknowns: &[crate::parse::Unknown], what: &str| -> Result<Vec<usize>, String> {
+    let list = |unknowns: &[fmi2_schema::Unknown], what: &str| -> Result<Vec<usize>, String> {
         unknowns
             .iter()
             .map(|u| {

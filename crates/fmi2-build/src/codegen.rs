@@ -2,7 +2,7 @@
 //! `fmi2::ModelInfo` the layer reads.
 
 use crate::check::Checked;
-use crate::parse::ModelDescription;
+use fmi2_schema::ModelDescription;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 

@@ -1,24 +1,16 @@
-//! Reads an FMI 2.0 modelDescription.xml at build time, checks it, and generates the Rust
-//! side of the model (value store positions, value references, `fmi2::ModelInfo`) and the
-//! GUID. The packager (xtask) uses the same functions, so the XML in the archive and the
-//! binary always agree.
+//! The build step of an FMU crate on the `fmi2` layer: checks its modelDescription.xml
+//! (read by `fmi2-schema`) against the rules the layer can implement, and generates the
+//! Rust side of the model (value store positions, value references, `fmi2::ModelInfo`)
+//! and the GUID. The packager (xtask) uses the same functions, so the XML in the archive
+//! and the binary always agree.
 
 mod check;
 mod codegen;
-mod declared;
-mod parse;
 
-pub use check::{Checked, GUID_PLACEHOLDER, check};
+pub use check::{Checked, check};
 pub use codegen::constant_name;
-pub use declared::{generate_declared, model_description_in};
-pub use parse::{ModelDescription, ScalarVariable, SimpleType, Unit, parse};
-/// XML helpers shared with other readers in the workspace (the bench's SSD reader).
-pub mod xml {
-    pub use crate::parse::{attributes, line_of};
-}
-
-use sha2::{Digest, Sha256};
-use std::path::Path;
+use fmi2_schema::{GUID_PLACEHOLDER, ModelDescription, guid, parse};
+use std::path::{Path, PathBuf};
 
 /// A description that passed every check.
 #[derive(Clone, Debug)]
@@ -68,21 +60,6 @@ impl Model {
     }
 }
 
-/// The GUID of a description: the first 128 bits of the SHA-256 of its source text, in
-/// the usual 8-4-4-4-12 form. Any edit of the XML gives a new GUID.
-pub fn guid(source: &str) -> String {
-    let h = Sha256::digest(source.as_bytes());
-    let hex: String = h.iter().take(16).map(|b| format!("{b:02x}")).collect();
-    format!(
-        "{{{}-{}-{}-{}-{}}}",
-        &hex[0..8],
-        &hex[8..12],
-        &hex[12..16],
-        &hex[16..20],
-        &hex[20..32]
-    )
-}
-
 /// For build.rs: check `xml_path` and write the generated Rust to `$OUT_DIR/<file_name>`.
 /// Any problem fails the build with a message that names the variable and its line.
 pub fn generate(xml_path: &str, file_name: &str) {
@@ -95,6 +72,23 @@ pub fn generate(xml_path: &str, file_name: &str) {
             if let Err(e) = std::fs::write(&path, code) {
                 panic!("cannot write {}: {e}", path.display());
             }
+        }
+        Err(message) => {
+            println!("cargo::error={message}");
+            std::process::exit(1);
+        }
+    }
+}
+
+/// For build.rs: [`crate::generate`] on the model description the crate declares.
+pub fn generate_declared(file_name: &str) {
+    let manifest_dir = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR"));
+    println!("cargo::rerun-if-changed=Cargo.toml");
+    match fmi2_schema::manifest::declared_model_description(&manifest_dir) {
+        Ok(Some(path)) => generate(&path.display().to_string(), file_name),
+        Ok(None) => {
+            println!("cargo::error=Cargo.toml declares no [package.metadata.fmu] model-description");
+            std::process::exit(1);
         }
         Err(message) => {
             println!("cargo::error={message}");

@@ -27,7 +27,7 @@ fn trivial() -> Target {
     .into_iter()
     .find(|p| p.exists())
     .expect("libfmi2_trivial.so: build it with `cargo build --release -p fmi2-trivial`");
-    Target::so(&so, &xml, &fmi2_build::guid(&xml)).expect("load the Trivial FMU")
+    Target::so(&so, &xml, &fmi2_schema::guid(&xml)).expect("load the Trivial FMU")
 }
 
 fn steps(c: &mut Criterion) {

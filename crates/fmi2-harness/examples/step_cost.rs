@@ -45,7 +45,7 @@ fn main() {
             .into_iter()
             .find(|p| p.exists())
             .expect("build it with `cargo build --release -p fmi2-trivial`");
-            Target::so(&so, &xml, &fmi2_build::guid(&xml))
+            Target::so(&so, &xml, &fmi2_schema::guid(&xml))
         }
         _ => panic!("{usage}"),
     }

@@ -21,7 +21,7 @@ pub struct Ports {
 
 impl Ports {
     pub fn from_xml(xml: &str) -> Result<Ports, String> {
-        let d = fmi2_build::parse(xml)?;
+        let d = fmi2_schema::parse(xml)?;
         let guid = d.attributes.get("guid").cloned().ok_or("no guid")?;
         let model_identifier = d
             .co_simulation
@@ -87,7 +87,7 @@ impl Target {
     /// from `guid`).
     pub fn so(path: &Path, xml: &str, guid: &str) -> Result<Target, String> {
         let loaded = Loaded::load(path)?;
-        let ports = Ports::from_xml(&xml.replace(fmi2_build::GUID_PLACEHOLDER, guid))?;
+        let ports = Ports::from_xml(&xml.replace(fmi2_schema::GUID_PLACEHOLDER, guid))?;
         Ok(Target {
             loaded,
             ports,

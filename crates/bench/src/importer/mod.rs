@@ -2,10 +2,10 @@
 //! drives it through the standard's C functions only. It knows no model: variables are
 //! found by name in the archive's modelDescription.xml.
 
-use fmi2_build::ModelDescription;
 pub use fmi2_import::fmi2_types::{FMI2_CO_SIMULATION as CO_SIMULATION, FMI2_MODEL_EXCHANGE as MODEL_EXCHANGE};
 use fmi2_import::fmi2_types::{Fmi2Component, Fmi2Status, Fmi2Type};
 use fmi2_import::{Api, Callbacks, Loaded, LoggerKind, Record, Status, Unpacked};
+use fmi2_schema::ModelDescription;
 use std::ffi::{CString, c_int, c_void};
 use std::path::Path;
 use std::sync::Arc;
@@ -43,7 +43,7 @@ impl std::error::Error for CallError {}
 impl Fmu {
     pub fn load(path: &Path) -> Result<Fmu, String> {
         let unpacked = Unpacked::new(path)?;
-        let description = fmi2_build::parse(&unpacked.model_description)
+        let description = fmi2_schema::parse(&unpacked.model_description)
             .map_err(|e| format!("{}: modelDescription.xml: {e}", path.display()))?;
         let model_identifier = description
             .co_simulation

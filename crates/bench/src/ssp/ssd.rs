@@ -2,7 +2,7 @@
 //! needs: system inputs, components with their connectors and parameter bindings, and the
 //! connections. Elements are matched by local name, so any namespace prefix works.
 
-use fmi2_build::xml::{attributes, line_of};
+use fmi2_schema::xml::{attributes, line_of};
 use quick_xml::Reader;
 use quick_xml::events::Event;
 use std::collections::BTreeMap;

@@ -5,7 +5,7 @@
 //! model-description = "../../modelDescription/VehiclePlant.xml"  # relative to the crate
 //! ```
 //!
-//! The crate's build script generates its variable table from it ([`generate_declared`]),
+//! The crate's build script generates its variable table from it (`fmi2_build::generate_declared`),
 //! `cargo xtask fmu` packages every workspace member that declares one, and the fmpy suite
 //! finds the FMUs the same way.
 
@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 
 /// The model description a crate's Cargo.toml declares, as a path; None if it declares no
 /// FMU. Errors name the file.
-fn declared_model_description(manifest_dir: &Path) -> Result<Option<PathBuf>, String> {
+pub fn declared_model_description(manifest_dir: &Path) -> Result<Option<PathBuf>, String> {
     let manifest = manifest_dir.join("Cargo.toml");
     let text = std::fs::read_to_string(&manifest).map_err(|e| format!("cannot read {}: {e}", manifest.display()))?;
     let value: toml::Table = text.parse().map_err(|e| format!("{}: {e}", manifest.display()))?;
@@ -33,21 +33,4 @@ pub fn model_description_in(manifest: &toml::Table, manifest_dir: &Path) -> Resu
         manifest_dir.join("Cargo.toml").display()
     ))?;
     Ok(Some(manifest_dir.join(description)))
-}
-
-/// For build.rs: [`crate::generate`] on the model description the crate declares.
-pub fn generate_declared(file_name: &str) {
-    let manifest_dir = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR"));
-    println!("cargo::rerun-if-changed=Cargo.toml");
-    match declared_model_description(&manifest_dir) {
-        Ok(Some(path)) => crate::generate(&path.display().to_string(), file_name),
-        Ok(None) => {
-            println!("cargo::error=Cargo.toml declares no [package.metadata.fmu] model-description");
-            std::process::exit(1);
-        }
-        Err(message) => {
-            println!("cargo::error={message}");
-            std::process::exit(1);
-        }
-    }
 }

@@ -22,6 +22,26 @@ pub struct ModelDescription {
     pub initial_unknowns: Vec<Unknown>,
 }
 
+impl ModelDescription {
+    /// The Co-Simulation interface's `modelIdentifier` (the binary's name), if declared.
+    pub fn model_identifier(&self) -> Option<&str> {
+        self.co_simulation
+            .as_ref()
+            .and_then(|cs| cs.get("modelIdentifier"))
+            .map(String::as_str)
+    }
+
+    /// The root element's `guid` attribute, if present.
+    pub fn guid(&self) -> Option<&str> {
+        self.attributes.get("guid").map(String::as_str)
+    }
+
+    /// The variable named `name`.
+    pub fn variable(&self, name: &str) -> Option<&ScalarVariable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+}
+
 #[derive(Clone, Debug, Default)]
 pub struct Unit {
     pub name: String,
@@ -59,6 +79,11 @@ pub struct ScalarVariable {
 impl ScalarVariable {
     pub fn attr(&self, key: &str) -> Option<&str> {
         self.type_attributes.get(key).map(String::as_str)
+    }
+
+    /// The value reference as a number, if it is one.
+    pub fn vr(&self) -> Option<u32> {
+        self.value_reference.parse().ok()
     }
 }
 
