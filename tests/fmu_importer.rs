@@ -2,7 +2,8 @@
 //! libloading and the standard's call sequence), against the observer core called
 //! directly, across threads and across a serialized FMU state.
 
-use bench::importer::{CO_SIMULATION, Fmu, Instance, MODEL_EXCHANGE};
+use fmi2_import::fmi2_types::{FMI2_CO_SIMULATION, FMI2_MODEL_EXCHANGE, Fmi2Status};
+use fmi2_import::{Fmu, Instance, Instantiation};
 use observer::{Inputs, Observer, Params};
 // INPUTS below is in the order of this flattening (the XML's input order).
 use std::path::Path;
@@ -51,7 +52,7 @@ fn fmu() -> Fmu {
         "{} is missing: run `cargo xtask fmu` first",
         path.display()
     );
-    Fmu::load(&path).expect("the packaged FMU loads")
+    Fmu::open(&path).expect("the packaged FMU loads")
 }
 
 /// Sensor signals of a steady left turn at 80 km/h with ay = 5 m/s^2 from rigid-body
@@ -81,7 +82,7 @@ fn turn(t_s: f64) -> Inputs {
 }
 
 struct Run {
-    instance: Instance,
+    instance: Instance<'static>,
     inputs: Vec<u32>,
     outputs: Vec<u32>,
 }
@@ -89,9 +90,13 @@ struct Run {
 impl Run {
     fn start(fmu: &Fmu, name: &str) -> Run {
         let mut instance = fmu.instantiate(name, false).unwrap();
-        instance.setup_experiment(0.0, None).unwrap();
-        instance.enter_initialization_mode().unwrap();
-        instance.exit_initialization_mode().unwrap();
+        for status in [
+            instance.setup_experiment(0.0, None),
+            instance.enter_initialization_mode(),
+            instance.exit_initialization_mode(),
+        ] {
+            instance.expect_ok(status, "initialization");
+        }
         let vrs = |names: &[&str]| names.iter().map(|n| fmu.real_vr(n).unwrap()).collect::<Vec<_>>();
         Run {
             instance,
@@ -105,10 +110,15 @@ impl Run {
         (k0..k1)
             .map(|k| {
                 let t = k as f64 * H_S;
-                self.instance.set_real(&self.inputs, &flatten(&turn(t))).unwrap();
-                self.instance.do_step(t, H_S).unwrap();
+                let i = &mut self.instance;
                 let mut out = [0.0; 15];
-                self.instance.get_real(&self.outputs, &mut out).unwrap();
+                for status in [
+                    i.set_real(&self.inputs, &flatten(&turn(t))),
+                    i.do_step(t, H_S),
+                    i.get_real(&self.outputs, &mut out),
+                ] {
+                    i.expect_ok(status, "a master step");
+                }
                 out
             })
             .collect()
@@ -170,7 +180,7 @@ fn serialized_state_continues_bit_for_bit_in_a_new_instance() {
     let saved = first.instance.serialize_state().unwrap();
     let reference = first.steps(2000, 3000);
     let mut second = Run::start(&fmu, "second");
-    second.instance.restore_state(&saved).unwrap();
+    assert_eq!(second.instance.restore_state(&saved), Fmi2Status::Ok);
     let continued = second.steps(2000, 3000);
     assert_eq!(
         reference.iter().flat_map(|r| r.map(f64::to_bits)).collect::<Vec<_>>(),
@@ -181,15 +191,15 @@ fn serialized_state_continues_bit_for_bit_in_a_new_instance() {
 #[test]
 fn wrong_guid_and_model_exchange_are_refused_with_a_message() {
     let fmu = fmu();
-    let log = fmu
-        .instantiate_raw("x", "{not-the-guid}", CO_SIMULATION)
-        .err()
-        .expect("refused");
+    let args = Instantiation::co_simulation("x", "{not-the-guid}", None);
+    assert_eq!(args.fmu_type, FMI2_CO_SIMULATION);
+    let log = fmu.instantiate_as(&args).err().expect("refused");
     assert!(log.iter().any(|m| m.contains("GUID")), "{log:?}");
-    let log = fmu
-        .instantiate_raw("x", &fmu.guid, MODEL_EXCHANGE)
-        .err()
-        .expect("refused");
+    let args = Instantiation {
+        fmu_type: FMI2_MODEL_EXCHANGE,
+        ..Instantiation::co_simulation("x", &fmu.guid, None)
+    };
+    let log = fmu.instantiate_as(&args).err().expect("refused");
     assert!(log.iter().any(|m| m.contains("ModelExchange")), "{log:?}");
 }
 
@@ -197,15 +207,22 @@ fn wrong_guid_and_model_exchange_are_refused_with_a_message() {
 fn errors_are_logged_through_the_callback_and_the_instance_stays_usable() {
     let fmu = fmu();
     let mut run = Run::start(&fmu, "errors");
-    let err = run.instance.do_step(0.0, -1.0).unwrap_err();
-    assert_eq!(err.status, 3);
+    let err = run
+        .instance
+        .checked("fmi2DoStep", |i| i.do_step(0.0, -1.0))
+        .unwrap_err();
+    assert_eq!(err.status, Fmi2Status::Error);
     assert!(
         err.log
             .iter()
             .any(|m| m.contains("fmi2DoStep") && m.contains("communicationStepSize")),
         "{err}"
     );
-    let err = run.instance.set_real(&[run.inputs[0]], &[f64::NAN]).unwrap_err();
+    let nan = [run.inputs[0]];
+    let err = run
+        .instance
+        .checked("fmi2SetReal", |i| i.set_real(&nan, &[f64::NAN]))
+        .unwrap_err();
     assert!(err.to_string().contains("not finite"), "{err}");
     run.steps(0, 10);
     assert!(run.instance.log().iter().all(|r| r.category == "logStatusError"));

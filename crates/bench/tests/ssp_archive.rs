@@ -4,7 +4,7 @@
 
 mod common;
 
-use bench::importer::Fmu;
+use fmi2_import::Fmu;
 use std::io::Read;
 
 #[test]
@@ -61,7 +61,7 @@ fn every_scenario_file_names_parameters_of_the_fmus() {
         .components
         .iter()
         .enumerate()
-        .map(|(i, c)| (c.name.clone(), Fmu::load(&ssp.fmu_path(i)).unwrap()))
+        .map(|(i, c)| (c.name.clone(), Fmu::open(&ssp.fmu_path(i)).unwrap()))
         .collect();
     for scenario in common::scenarios() {
         let mut xml = String::new();
@@ -94,7 +94,7 @@ fn every_scenario_file_names_parameters_of_the_fmus() {
 fn every_binding_names_a_parameter_of_its_fmu_and_the_vehicle_agrees() {
     let ssp = common::ssp();
     for (i, component) in ssp.system.components.iter().enumerate() {
-        let fmu = Fmu::load(&ssp.fmu_path(i)).unwrap();
+        let fmu = Fmu::open(&ssp.fmu_path(i)).unwrap();
         for (name, _) in &component.parameters {
             let variable = fmu.description.variables.iter().find(|v| &v.name == name);
             assert!(

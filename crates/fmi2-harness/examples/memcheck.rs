@@ -13,7 +13,7 @@
 
 use fmi2::types::Fmi2Status;
 use fmi2_harness::driver::{Stepper, Target, packaged};
-use fmi2_harness::{LoggerKind, Session, signals};
+use fmi2_harness::{LoggerKind, session, signals};
 
 fn resident_kib() -> u64 {
     let statm = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
@@ -26,10 +26,10 @@ fn resident_kib() -> u64 {
 }
 
 fn exercise(target: &Target, drive: fn(&str, f64, usize) -> f64) {
-    let api = &target.loaded.api;
+    let api = &target.api();
     let p = &target.ports;
     // Life cycle with error paths.
-    let mut s = Session::instantiate(api, &p.guid, "memcheck", LoggerKind::Recording, true).expect("instantiate");
+    let mut s = session::instantiate(api, &p.guid, "memcheck", LoggerKind::Recording, true).expect("instantiate");
     assert_eq!(s.do_step(0.0, 1e-3), Fmi2Status::Error);
     assert_eq!(s.set_real(&[0x7fff_ffff], &[1.0]), Fmi2Status::Error);
     assert_eq!(s.set_real(&p.input_vrs[..1], &[f64::NAN]), Fmi2Status::Error);
@@ -54,10 +54,10 @@ fn exercise(target: &Target, drive: fn(&str, f64, usize) -> f64) {
     assert_eq!(s.do_step(0.3, 1e-3), Fmi2Status::Error);
     assert_eq!(s.reset(), Fmi2Status::Ok);
     assert_eq!(s.reset(), Fmi2Status::Ok);
-    let mut none = Session::instantiate_with(api, &p.guid, "noresources", LoggerKind::Null, false, None);
+    let mut none = session::instantiate_with(api, &p.guid, "noresources", LoggerKind::Null, false, None);
     assert!(none.is_some());
     none.take();
-    assert!(Session::instantiate(api, "{wrong}", "wrong", LoggerKind::Recording, true).is_none());
+    assert!(session::instantiate(api, "{wrong}", "wrong", LoggerKind::Recording, true).is_none());
     unsafe { (api.free_instance)(std::ptr::null_mut()) };
 }
 

@@ -2,7 +2,7 @@
 //! each FMU crate's tests call them with its own linked symbols.
 
 use crate::alloc::count_allocations;
-use crate::session::{Session, Spec};
+use crate::session::{self, Session, Spec};
 use fmi2::codec::{Writer, fnv1a};
 use fmi2::types::*;
 use fmi2_import::LoggerKind;
@@ -16,19 +16,14 @@ pub fn master_step(s: &mut Session, spec: &Spec, t_s: f64, h_s: f64, k: usize, u
         s.set_real(&spec.input_vrs, u),
         Fmi2Status::Ok,
         "fmi2SetReal: {:?}",
-        s.callbacks.records()
+        s.log()
     );
-    assert_eq!(
-        s.do_step(t_s, h_s),
-        Fmi2Status::Ok,
-        "fmi2DoStep: {:?}",
-        s.callbacks.records()
-    );
+    assert_eq!(s.do_step(t_s, h_s), Fmi2Status::Ok, "fmi2DoStep: {:?}", s.log());
     assert_eq!(
         s.get_real(&spec.output_vrs, y),
         Fmi2Status::Ok,
         "fmi2GetReal: {:?}",
-        s.callbacks.records()
+        s.log()
     );
 }
 
@@ -44,7 +39,7 @@ pub fn no_heap_allocation_on_the_step_path(api: &Api, spec: &Spec) {
     );
 
     for h in [1e-3, 1e-2] {
-        let mut s = Session::initialized(api, spec.guid(), "noalloc");
+        let mut s = session::initialized(api, spec.guid(), "noalloc");
         assert_eq!(
             s.set_debug_logging(true, &["logStatusError", "logEvents"]),
             Fmi2Status::Ok
@@ -68,7 +63,7 @@ pub fn no_heap_allocation_on_the_step_path(api: &Api, spec: &Spec) {
 
 /// The outputs (bits) after every step of a run of `steps` steps of `h_s`, instance `k`.
 pub fn trace(api: &Api, spec: &Spec, k: usize, steps: usize, h_s: f64) -> Vec<u64> {
-    let mut s = Session::initialized_as(api, spec.guid(), &format!("instance{k}"), |s| (spec.configure)(s, k));
+    let mut s = session::initialized_as(api, spec.guid(), &format!("instance{k}"), |s| (spec.configure)(s, k));
     let mut u = vec![0.0; spec.input_vrs.len()];
     let mut y = vec![0.0; spec.output_vrs.len()];
     let mut bits = Vec::with_capacity(steps * y.len());
@@ -117,8 +112,7 @@ pub fn concurrent_equals_sequential(api: &Api, spec: &Spec, steps: usize) {
 }
 
 fn has_error_log(s: &Session, needle: &str) -> bool {
-    s.callbacks
-        .records()
+    s.log()
         .iter()
         .any(|r| r.status == Fmi2Status::Error as i32 && r.category == "logStatusError" && r.message.contains(needle))
 }
@@ -145,7 +139,7 @@ pub fn importer_quirks(api: &Api, spec: &Spec) {
     assert!(has_log(&cb, "instanceName is NULL"));
 
     // NULL logger inside the callbacks struct: everything works, errors stay errors.
-    let mut s = Session::instantiate(api, guid, "nulllogger", LoggerKind::Null, true).expect("instantiate");
+    let mut s = session::instantiate(api, guid, "nulllogger", LoggerKind::Null, true).expect("instantiate");
     assert_eq!(s.set_real(&bad_vr, &[1.0]), Fmi2Status::Error);
     assert_eq!(s.do_step(0.0, 1e-3), Fmi2Status::Error);
     run_briefly(&mut s, spec, 0.0);
@@ -157,26 +151,26 @@ pub fn importer_quirks(api: &Api, spec: &Spec) {
         Some(""),
         Some("file:///no/such/dir"),
     ] {
-        let mut s = Session::instantiate_with(api, guid, "loc", LoggerKind::Recording, false, location)
+        let mut s = session::instantiate_with(api, guid, "loc", LoggerKind::Recording, false, location)
             .unwrap_or_else(|| panic!("fmi2Instantiate with resourceLocation {location:?} returned NULL"));
         run_briefly(&mut s, spec, 0.0);
     }
 
     // fmi2SetDebugLogging: zero categories switch all; unknown ones are an error that
     // changes nothing; n > 0 with a NULL array is an error.
-    let mut s = Session::instantiate(api, guid, "logging", LoggerKind::Recording, false).expect("instantiate");
+    let mut s = session::instantiate(api, guid, "logging", LoggerKind::Recording, false).expect("instantiate");
     assert_eq!(s.set_debug_logging(true, &[]), Fmi2Status::Ok);
-    s.callbacks.clear();
+    s.callbacks().clear();
     assert_eq!(s.setup_experiment(0.0, None), Fmi2Status::Ok);
     assert!(
-        s.callbacks.records().iter().any(|r| r.category == "logCalls"),
+        s.log().iter().any(|r| r.category == "logCalls"),
         "zero categories with loggingOn = true must enable logCalls"
     );
     assert_eq!(s.set_debug_logging(false, &[]), Fmi2Status::Ok);
-    s.callbacks.clear();
+    s.callbacks().clear();
     assert_eq!(s.set_real(&bad_vr, &[1.0]), Fmi2Status::Error);
     assert!(
-        s.callbacks.is_empty(),
+        s.callbacks().is_empty(),
         "fmi2SetDebugLogging(false, 0, NULL) must silence everything"
     );
     assert_eq!(s.set_debug_logging(true, &["logStatusError"]), Fmi2Status::Ok);
@@ -185,27 +179,27 @@ pub fn importer_quirks(api: &Api, spec: &Spec) {
         Fmi2Status::Error
     );
     assert!(has_error_log(&s, "noSuchCategory"));
-    s.callbacks.clear();
+    s.callbacks().clear();
     assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);
     assert!(
-        !s.callbacks.records().iter().any(|r| r.category == "logEvents"),
+        !s.log().iter().any(|r| r.category == "logEvents"),
         "a rejected fmi2SetDebugLogging must not switch any category"
     );
-    let status = unsafe { (api.set_debug_logging)(s.c, FMI2_TRUE, 2, std::ptr::null()) }.expect_known();
+    let status = unsafe { (api.set_debug_logging)(s.component(), FMI2_TRUE, 2, std::ptr::null()) }.expect_known();
     assert_eq!(status, Fmi2Status::Error);
     assert_eq!(s.exit_initialization_mode(), Fmi2Status::Ok);
 
     // Calls after fmi2Terminate: reads work, stepping and setting are refused and logged,
     // and fmi2Reset brings the instance back.
-    let mut s = Session::initialized(api, guid, "terminated");
+    let mut s = session::initialized(api, guid, "terminated");
     let t = run_briefly_initialized(&mut s, spec, 0.0);
     assert_eq!(s.terminate(), Fmi2Status::Ok);
     let mut y = vec![0.0; spec.output_vrs.len()];
     assert_eq!(s.get_real(&spec.output_vrs, &mut y), Fmi2Status::Ok);
     assert!(y.iter().all(|x| x.is_finite()));
-    s.callbacks.clear();
+    s.callbacks().clear();
     assert_eq!(s.do_step(t, 1e-3), Fmi2Status::Error);
-    assert!(has_error_log(&s, "terminated"), "{:?}", s.callbacks.records());
+    assert!(has_error_log(&s, "terminated"), "{:?}", s.log());
     let mut u = vec![0.0; spec.input_vrs.len()];
     spec.input_values(t, 0, &mut u);
     assert_eq!(s.set_real(&spec.input_vrs, &u), Fmi2Status::Error);
@@ -277,7 +271,7 @@ pub fn instantiate_free_cycles(api: &Api, spec: &Spec, cycles: usize) {
     let mut u = vec![0.0; spec.input_vrs.len()];
     let mut y = vec![0.0; spec.output_vrs.len()];
     for i in 0..cycles {
-        let mut s = Session::initialized(api, spec.guid(), "cycle");
+        let mut s = session::initialized(api, spec.guid(), "cycle");
         for k in 0..3 {
             master_step(&mut s, spec, k as f64 * 1e-3, 1e-3, i % 8, &mut u, &mut y);
         }
@@ -305,7 +299,7 @@ pub fn forge_state(guid: &str, payload: &[u8]) -> Vec<u8> {
 /// and a state that is accepted leaves an instance whose Reals are finite and that can
 /// still step or refuse to.
 pub fn deserialize_arbitrary(api: &Api, spec: &Spec, data: &[u8]) {
-    let mut s = Session::initialized(api, spec.guid(), "deser");
+    let mut s = session::initialized(api, spec.guid(), "deser");
     let mut u = vec![0.0; spec.input_vrs.len()];
     let mut y = vec![0.0; spec.output_vrs.len()];
     for k in 0..3 {
@@ -333,11 +327,11 @@ pub fn deserialize_arbitrary(api: &Api, spec: &Spec, data: &[u8]) {
     ];
     let all = spec.info.reals.value_references;
     for bytes in candidates {
-        s.callbacks.clear();
-        let status = s.restore_state(&bytes);
+        s.callbacks().clear();
+        let status = s.restore_state(&bytes).expect_known();
         assert!(matches!(status, Fmi2Status::Ok | Fmi2Status::Error), "{status:?}");
         if status == Fmi2Status::Error {
-            assert!(!s.callbacks.is_empty(), "a rejected state must be logged");
+            assert!(!s.callbacks().is_empty(), "a rejected state must be logged");
             continue;
         }
         let mut reals = vec![0.0; all.len()];
@@ -358,8 +352,8 @@ pub fn deserialize_arbitrary(api: &Api, spec: &Spec, data: &[u8]) {
             );
         }
         let mut t = 0.0;
-        let _ = unsafe { (api.get_real_status)(s.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) }.expect_known();
-        let step = s.do_step(t, 1e-3);
+        let _ = unsafe { (api.get_real_status)(s.component(), FMI2_LAST_SUCCESSFUL_TIME, &mut t) }.expect_known();
+        let step = s.do_step(t, 1e-3).expect_known();
         // a state whose values the model cannot step from may also be discarded
         assert!(
             matches!(
@@ -382,7 +376,7 @@ pub fn deserialize_arbitrary(api: &Api, spec: &Spec, data: &[u8]) {
 /// value-reference index agrees with the XML's table.
 pub fn value_references_resolve_exactly(api: &Api, spec: &Spec) {
     use fmi2::BaseType;
-    let mut s = Session::initialized(api, spec.guid(), "vrs");
+    let mut s = session::initialized(api, spec.guid(), "vrs");
     for base in [BaseType::Real, BaseType::Integer, BaseType::Boolean, BaseType::String] {
         let known = spec.info.table(base).value_references;
         let max = known.last().copied().unwrap_or(0);
@@ -402,7 +396,7 @@ pub fn value_references_resolve_exactly(api: &Api, spec: &Spec) {
                 BaseType::Boolean => s.get_boolean(&[vr], &mut [0]),
                 BaseType::String => {
                     let mut p = [std::ptr::null()];
-                    unsafe { (api.get_string)(s.c, [vr].as_ptr(), 1, p.as_mut_ptr()) }.expect_known()
+                    unsafe { (api.get_string)(s.component(), [vr].as_ptr(), 1, p.as_mut_ptr()) }
                 }
             };
             let expected = if known.contains(&vr) {

@@ -3,10 +3,10 @@
 //! fmi2DoStep, all outputs read, with no allocation per step. Used by the benchmarks, the
 //! callgrind driver, the memcheck run and the packaged C-ABI suites.
 
-use crate::session::Session;
+use crate::session::{self, Session};
 use fmi2::types::Fmi2Status;
-use fmi2_import::{Loaded, Unpacked, Vr};
-use std::path::{Path, PathBuf};
+use fmi2_import::{Api, Fmu, Vr};
+use std::path::Path;
 
 /// The master-facing variables of one FMU, from its XML.
 pub struct Ports {
@@ -20,85 +20,66 @@ pub struct Ports {
 }
 
 impl Ports {
-    pub fn from_xml(xml: &str) -> Result<Ports, String> {
-        let d = fmi2_schema::parse(xml)?;
-        let guid = d.attributes.get("guid").cloned().ok_or("no guid")?;
-        let model_identifier = d
-            .co_simulation
-            .as_ref()
-            .and_then(|cs| cs.get("modelIdentifier"))
-            .cloned()
-            .ok_or("no Co-Simulation modelIdentifier")?;
+    pub fn of(fmu: &Fmu) -> Ports {
         let pick = |causality: &str, kind: &str| -> Vec<(String, Vr)> {
-            d.variables
+            fmu.description
+                .variables
                 .iter()
                 .filter(|v| v.causality == causality && v.kind == kind)
-                .filter_map(|v| Some((v.name.clone(), v.value_reference.parse().ok()?)))
+                .filter_map(|v| Some((v.name.clone(), v.vr()?)))
                 .collect()
         };
         let (input_names, input_vrs) = pick("input", "Real").into_iter().unzip();
         let (output_names, output_vrs) = pick("output", "Real").into_iter().unzip();
         let boolean_output_vrs = pick("output", "Boolean").into_iter().map(|(_, vr)| vr).collect();
-        Ok(Ports {
-            guid,
-            model_identifier,
+        Ports {
+            guid: fmu.guid.clone(),
+            model_identifier: fmu.model_identifier.clone(),
             input_names,
             input_vrs,
             output_names,
             output_vrs,
             boolean_output_vrs,
-        })
+        }
     }
 }
 
 /// A loaded FMU binary with its ports.
 pub struct Target {
-    pub loaded: Loaded,
+    pub fmu: Fmu,
     pub ports: Ports,
-    /// The loaded library (inside the unpacked archive for [`Target::fmu`]).
-    pub binary: PathBuf,
-    _unpacked: Option<Unpacked>,
 }
 
 impl Target {
     /// A packaged `.fmu`: unpacked into a temporary directory, its binary for this
     /// platform (linux64 .so, or win64 .dll under Wine) loaded.
     pub fn fmu(path: &Path) -> Result<Target, String> {
-        let unpacked = Unpacked::new(path)?;
-        let ports = Ports::from_xml(&unpacked.model_description)?;
-        let binary = unpacked.binary(&ports.model_identifier);
-        if !binary.exists() {
-            return Err(format!(
-                "{} has no {} (`cargo xtask fmu` writes it when the target's toolchain is installed)",
-                path.display(),
-                fmi2_import::platform_binary(&ports.model_identifier)
-            ));
-        }
-        let loaded = Loaded::load(&binary)?;
-        Ok(Target {
-            loaded,
-            ports,
-            binary,
-            _unpacked: Some(unpacked),
-        })
+        Ok(Target::of(Fmu::open(path)?))
     }
 
     /// A bare shared library and the XML it was built from (GUID placeholder filled in
     /// from `guid`).
     pub fn so(path: &Path, xml: &str, guid: &str) -> Result<Target, String> {
-        let loaded = Loaded::load(path)?;
-        let ports = Ports::from_xml(&xml.replace(fmi2_schema::GUID_PLACEHOLDER, guid))?;
-        Ok(Target {
-            loaded,
-            ports,
-            binary: path.to_path_buf(),
-            _unpacked: None,
-        })
+        Ok(Target::of(Fmu::library(
+            path,
+            &xml.replace(fmi2_schema::GUID_PLACEHOLDER, guid),
+        )?))
+    }
+
+    fn of(fmu: Fmu) -> Target {
+        Target {
+            ports: Ports::of(&fmu),
+            fmu,
+        }
+    }
+
+    pub fn api(&self) -> &Api {
+        self.fmu.api()
     }
 
     /// An initialized instance.
     pub fn session(&self, name: &str) -> Session<'_> {
-        Session::initialized(&self.loaded.api, &self.ports.guid, name)
+        session::initialized(self.api(), &self.ports.guid, name)
     }
 }
 
@@ -145,7 +126,7 @@ impl<'a> Stepper<'a> {
             && s.do_step(self.t_s, self.h_s) == Fmi2Status::Ok
             && s.get_real(&p.output_vrs, &mut self.outputs) == Fmi2Status::Ok
             && s.get_boolean(&p.boolean_output_vrs, &mut self.booleans) == Fmi2Status::Ok;
-        assert!(ok, "a master step failed: {:?}", s.callbacks.records());
+        assert!(ok, "a master step failed: {:?}", s.log());
         self.t_s += self.h_s;
         self.k += 1;
     }
@@ -194,12 +175,7 @@ pub fn coupled_run(plant: &Target, observer: &Target, duration_s: f64, h_s: f64)
             && ps.do_step(t, h_s) == Fmi2Status::Ok
             && os.do_step(t, h_s) == Fmi2Status::Ok
             && os.get_real(&op.output_vrs, &mut obs_out) == Fmi2Status::Ok;
-        assert!(
-            ok,
-            "coupled step at t = {t} failed: {:?} {:?}",
-            ps.callbacks.records(),
-            os.callbacks.records()
-        );
+        assert!(ok, "coupled step at t = {t} failed: {:?} {:?}", ps.log(), os.log());
     }
     obs_out
 }

@@ -3,7 +3,7 @@
 //! call. A violated invariant panics with the call trace; the FMU itself must never crash,
 //! hang, return fmi2Fatal, fail without saying why, or hand back a non-finite Real.
 
-use crate::session::{Session, Spec};
+use crate::session::{self, Session, Spec};
 use fmi2::types::*;
 use fmi2::{BaseType, LOG_CATEGORIES};
 use fmi2_import::LoggerKind;
@@ -141,7 +141,7 @@ impl<'a> Runner<'a> {
     }
 
     fn fail(&self, what: &str) -> ! {
-        let log = self.session.as_ref().map(|s| s.callbacks.records()).unwrap_or_default();
+        let log = self.session.as_ref().map(|s| s.log()).unwrap_or_default();
         panic!(
             "invariant violated: {what}\ncalls:\n  {}\nlast log: {:?}",
             self.trace.join("\n  "),
@@ -167,7 +167,7 @@ impl<'a> Runner<'a> {
             "instantiate({:?}, loggingOn={logging_on}, {location:?})",
             self.logger
         ));
-        self.session = Session::instantiate_with(self.api, self.spec.guid(), "fuzz", self.logger, logging_on, location);
+        self.session = session::instantiate_with(self.api, self.spec.guid(), "fuzz", self.logger, logging_on, location);
         if self.session.is_none() {
             self.fail("fmi2Instantiate with the right GUID returned NULL");
         }
@@ -193,7 +193,7 @@ impl<'a> Runner<'a> {
             if let Some(mut slot) = self.slots[i].take()
                 && let Some(s) = &self.session
             {
-                unsafe { (self.api.free_fmu_state)(s.c, &mut slot.state) }.expect_known();
+                unsafe { (self.api.free_fmu_state)(s.component(), &mut slot.state) }.expect_known();
             }
         }
     }
@@ -241,13 +241,13 @@ impl<'a> Runner<'a> {
 
     fn op(&mut self, b: &mut Bytes) {
         let code = b.u8() % 24;
-        let log_before = self.session.as_ref().map_or(0, |s| s.callbacks.len());
+        let log_before = self.session.as_ref().map_or(0, |s| s.callbacks().len());
         let (name, status): (String, Fmi2Status) = match code {
             0..=3 => {
                 let n = usize::from(b.u8() % 5);
                 let vrs: Vec<Vr> = (0..n).map(|_| self.vr(b, BaseType::Real)).collect();
                 let values: Vec<f64> = vrs.iter().map(|&vr| self.real(b, vr)).collect();
-                let s = self.session_mut().set_real(&vrs, &values);
+                let s = self.session_mut().set_real(&vrs, &values).expect_known();
                 (format!("fmi2SetReal({vrs:?}, {values:?})"), s)
             }
             4 | 5 => {
@@ -260,7 +260,7 @@ impl<'a> Runner<'a> {
                         .collect()
                 };
                 let mut values = vec![0.0; vrs.len()];
-                let s = self.session_mut().get_real(&vrs, &mut values);
+                let s = self.session_mut().get_real(&vrs, &mut values).expect_known();
                 // Inputs hold what the importer set (a model with a lenient input mode
                 // may take NaN); everything the FMU computes must be finite.
                 let computed_non_finite = vrs.iter().zip(&values).any(|(&vr, x)| {
@@ -288,7 +288,7 @@ impl<'a> Runner<'a> {
                     2 => -1.0,
                     _ => self.time_s,
                 };
-                let s = self.session_mut().do_step(t, h);
+                let s = self.session_mut().do_step(t, h).expect_known();
                 if matches!(s, Fmi2Status::Ok | Fmi2Status::Warning) {
                     self.time_s = t + h;
                     self.stats.steps_ok += 1;
@@ -298,13 +298,13 @@ impl<'a> Runner<'a> {
             10 => {
                 let i = usize::from(b.u8()) % self.slots.len();
                 let mut state = self.slots[i].as_ref().map_or(std::ptr::null_mut(), |s| s.state);
-                let c = self.session_mut().c;
+                let c = self.session_mut().component();
                 let s = unsafe { (self.api.get_fmu_state)(c, &mut state) }.expect_known();
                 if s == Fmi2Status::Ok {
                     let mut reals = vec![0.0; self.all_reals.len()];
                     let all = self.all_reals.clone();
                     let readable = self.session_mut().get_real(&all, &mut reals) == Fmi2Status::Ok;
-                    self.session_mut().callbacks.clear();
+                    self.session_mut().callbacks().clear();
                     let bits = readable.then(|| reals.iter().map(|x| x.to_bits()).collect());
                     self.slots[i] = Some(Slot {
                         state,
@@ -316,7 +316,7 @@ impl<'a> Runner<'a> {
             }
             11 => {
                 let i = usize::from(b.u8()) % self.slots.len();
-                let c = self.session_mut().c;
+                let c = self.session_mut().component();
                 let state = self.slots[i].as_ref().map_or(std::ptr::null_mut(), |s| s.state);
                 let s = unsafe { (self.api.set_fmu_state)(c, state) }.expect_known();
                 if s == Fmi2Status::Ok
@@ -340,7 +340,7 @@ impl<'a> Runner<'a> {
             }
             12 => {
                 let i = usize::from(b.u8()) % self.slots.len();
-                let c = self.session_mut().c;
+                let c = self.session_mut().component();
                 let mut state = self.slots[i].take().map_or(std::ptr::null_mut(), |s| s.state);
                 let s = unsafe { (self.api.free_fmu_state)(c, &mut state) }.expect_known();
                 if !state.is_null() {
@@ -350,7 +350,7 @@ impl<'a> Runner<'a> {
             }
             13 => {
                 let i = usize::from(b.u8()) % self.slots.len();
-                let c = self.session_mut().c;
+                let c = self.session_mut().component();
                 let state = self.slots[i].as_ref().map_or(std::ptr::null_mut(), |s| s.state);
                 let mut size = 0usize;
                 let mut s = unsafe { (self.api.serialized_fmu_state_size)(c, state, &mut size) }.expect_known();
@@ -381,7 +381,7 @@ impl<'a> Runner<'a> {
                     _ => {}
                 }
                 let intact = bytes == self.serialized && !bytes.is_empty();
-                let c = self.session_mut().c;
+                let c = self.session_mut().component();
                 let mut state = self.slots[i].as_ref().map_or(std::ptr::null_mut(), |s| s.state);
                 let s = unsafe { (self.api.de_serialize_fmu_state)(c, bytes.as_ptr().cast(), bytes.len(), &mut state) }
                     .expect_known();
@@ -410,14 +410,14 @@ impl<'a> Runner<'a> {
                 )
             }
             15 => {
-                let s = self.session_mut().reset();
+                let s = self.session_mut().reset().expect_known();
                 if s == Fmi2Status::Ok {
                     self.time_s = 0.0;
                     self.errors_reported = true;
                 }
                 ("fmi2Reset".into(), s)
             }
-            16 => ("fmi2Terminate".into(), self.session_mut().terminate()),
+            16 => ("fmi2Terminate".into(), self.session_mut().terminate().expect_known()),
             17 => {
                 let start = match b.u8() % 4 {
                     0 => f64::NAN,
@@ -430,7 +430,7 @@ impl<'a> Runner<'a> {
                     1 => Some(start + 10.0),
                     _ => Some(start - 1.0),
                 };
-                let s = self.session_mut().setup_experiment(start, stop);
+                let s = self.session_mut().setup_experiment(start, stop).expect_known();
                 if s == Fmi2Status::Ok {
                     self.time_s = start;
                 }
@@ -438,18 +438,18 @@ impl<'a> Runner<'a> {
             }
             18 => (
                 "fmi2EnterInitializationMode".into(),
-                self.session_mut().enter_initialization_mode(),
+                self.session_mut().enter_initialization_mode().expect_known(),
             ),
             19 => (
                 "fmi2ExitInitializationMode".into(),
-                self.session_mut().exit_initialization_mode(),
+                self.session_mut().exit_initialization_mode().expect_known(),
             ),
             20 => {
                 let base = [BaseType::Integer, BaseType::Boolean, BaseType::String][usize::from(b.u8() % 3)];
                 let n = usize::from(b.u8() % 3);
                 let vrs: Vec<Vr> = (0..n).map(|_| self.vr(b, base)).collect();
                 let set = b.u8().is_multiple_of(2);
-                let c = self.session_mut().c;
+                let c = self.session_mut().component();
                 let s = match (base, set) {
                     (BaseType::String, true) => {
                         let owned: Vec<CString> = (0..n)
@@ -499,14 +499,14 @@ impl<'a> Runner<'a> {
                         LOG_CATEGORIES.get(k).map_or("noSuchCategory", |c| c.0)
                     })
                     .collect();
-                let s = self.session_mut().set_debug_logging(on, &names);
+                let s = self.session_mut().set_debug_logging(on, &names).expect_known();
                 if s == Fmi2Status::Ok && (names.is_empty() || names.contains(&"logStatusError")) {
                     self.errors_reported = on;
                 }
                 (format!("fmi2SetDebugLogging({on}, {names:?})"), s)
             }
             22 => {
-                let c = self.session_mut().c;
+                let c = self.session_mut().component();
                 let kind = Fmi2StatusKind::from(b.u8() % 5);
                 let (mut r, mut i, mut bo, mut st, mut s0) = (0.0, 0, 0, std::ptr::null(), fmi2_import::Status(0));
                 let s = match b.u8() % 6 {
@@ -540,7 +540,7 @@ impl<'a> Runner<'a> {
             && self.errors_reported
         {
             let s = self.session.as_ref().expect("a live session");
-            let records = s.callbacks.records();
+            let records = s.log();
             let said = records[log_before.min(records.len())..]
                 .iter()
                 .any(|r| r.status == status as i32 && r.category == "logStatusError");
@@ -549,9 +549,9 @@ impl<'a> Runner<'a> {
             }
         }
         if let Some(s) = &self.session
-            && s.callbacks.len() > 256
+            && s.callbacks().len() > 256
         {
-            s.callbacks.clear();
+            s.callbacks().clear();
         }
     }
 

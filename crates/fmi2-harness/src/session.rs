@@ -1,186 +1,68 @@
-//! One FMU instance driven through an [`Api`] table, with a logger that records what the
-//! FMU says, and the variable list of its model description.
+//! Instances of the FMU under test ([`Session`], the importer's one safe `Instance`) set up
+//! the way the checks need them, and the variable list of its model description.
 
-use fmi2::types::*;
 use fmi2::{BaseType, Causality, ModelInfo, Variable};
-use fmi2_import::{Api, Callbacks, LoggerKind, Vr};
-use std::ffi::{CString, c_int};
+use fmi2_import::{Api, Instantiation, LoggerKind, Vr};
 
-/// An instance of an FMU. Dropping it calls fmi2FreeInstance.
-pub struct Session<'a> {
-    pub api: &'a Api,
-    pub c: Fmi2Component,
-    pub callbacks: Box<Callbacks>,
+/// An instance of the FMU under test. Dropping it calls fmi2FreeInstance.
+pub type Session<'a> = fmi2_import::Instance<'a>;
+
+/// fmi2Instantiate as a Co-Simulation FMU with a resource location that does not exist
+/// (the FMUs need no resources); `None` when it returns NULL.
+pub fn instantiate<'a>(
+    api: &'a Api,
+    guid: &str,
+    name: &str,
+    logger: LoggerKind,
+    logging_on: bool,
+) -> Option<Session<'a>> {
+    instantiate_with(
+        api,
+        guid,
+        name,
+        logger,
+        logging_on,
+        Some("file:///nonexistent/resources"),
+    )
 }
 
-// SAFETY: FMI lets an instance be used from any one thread at a time; `&mut self` on
-// every call enforces that, and the callbacks' log is behind a mutex.
-unsafe impl Send for Session<'_> {}
-
-impl<'a> Session<'a> {
-    /// fmi2Instantiate as a Co-Simulation FMU; `None` when it returns NULL.
-    pub fn instantiate(api: &'a Api, guid: &str, name: &str, logger: LoggerKind, logging_on: bool) -> Option<Self> {
-        Self::instantiate_with(
-            api,
-            guid,
-            name,
-            logger,
-            logging_on,
-            Some("file:///nonexistent/resources"),
-        )
-    }
-
-    pub fn instantiate_with(
-        api: &'a Api,
-        guid: &str,
-        name: &str,
-        logger: LoggerKind,
-        logging_on: bool,
-        resource_location: Option<&str>,
-    ) -> Option<Self> {
-        let callbacks = Callbacks::new(logger);
-        let name = CString::new(name).ok()?;
-        let guid = CString::new(guid).ok()?;
-        let location = resource_location.map(|l| CString::new(l).unwrap_or_default());
-        // SAFETY: all pointers are valid for the call; the callbacks outlive the instance.
-        let c = unsafe {
-            (api.instantiate)(
-                name.as_ptr(),
-                FMI2_CO_SIMULATION,
-                guid.as_ptr(),
-                location.as_ref().map_or(std::ptr::null(), |l| l.as_ptr()),
-                &callbacks.functions,
-                FMI2_FALSE,
-                c_int::from(logging_on),
-            )
-        };
-        (!c.is_null()).then_some(Session { api, c, callbacks })
-    }
-
-    /// Instantiated, set up at t = 0 and initialized.
-    pub fn initialized(api: &'a Api, guid: &str, name: &str) -> Self {
-        Self::initialized_as(api, guid, name, |_| {})
-    }
-
-    /// Instantiated, set up at t = 0, `configure`d (parameters) and initialized.
-    pub fn initialized_as(api: &'a Api, guid: &str, name: &str, configure: impl FnOnce(&mut Self)) -> Self {
-        let mut s = Self::instantiate(api, guid, name, LoggerKind::Recording, false).expect("fmi2Instantiate");
-        let st = s.setup_experiment(0.0, None);
-        s.expect_ok(st, "fmi2SetupExperiment");
-        configure(&mut s);
-        let st = s.enter_initialization_mode();
-        s.expect_ok(st, "fmi2EnterInitializationMode");
-        let st = s.exit_initialization_mode();
-        s.expect_ok(st, "fmi2ExitInitializationMode");
-        s
-    }
-
-    pub fn expect_ok(&self, status: Fmi2Status, what: &str) {
-        assert_eq!(status, Fmi2Status::Ok, "{what}: {:?}", self.callbacks.records());
-    }
-
-    pub fn setup_experiment(&mut self, start_s: f64, stop_s: Option<f64>) -> Fmi2Status {
-        let defined = c_int::from(stop_s.is_some());
-        unsafe { (self.api.setup_experiment)(self.c, FMI2_FALSE, 0.0, start_s, defined, stop_s.unwrap_or(0.0)) }
-            .expect_known()
-    }
-    pub fn enter_initialization_mode(&mut self) -> Fmi2Status {
-        unsafe { (self.api.enter_initialization_mode)(self.c) }.expect_known()
-    }
-    pub fn exit_initialization_mode(&mut self) -> Fmi2Status {
-        unsafe { (self.api.exit_initialization_mode)(self.c) }.expect_known()
-    }
-    pub fn terminate(&mut self) -> Fmi2Status {
-        unsafe { (self.api.terminate)(self.c) }.expect_known()
-    }
-    pub fn reset(&mut self) -> Fmi2Status {
-        unsafe { (self.api.reset)(self.c) }.expect_known()
-    }
-    pub fn do_step(&mut self, t_s: f64, h_s: f64) -> Fmi2Status {
-        unsafe { (self.api.do_step)(self.c, t_s, h_s, FMI2_TRUE) }.expect_known()
-    }
-    pub fn set_real(&mut self, vrs: &[Vr], values: &[f64]) -> Fmi2Status {
-        assert_eq!(vrs.len(), values.len());
-        unsafe { (self.api.set_real)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }.expect_known()
-    }
-    pub fn get_real(&mut self, vrs: &[Vr], values: &mut [f64]) -> Fmi2Status {
-        assert_eq!(vrs.len(), values.len());
-        unsafe { (self.api.get_real)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) }.expect_known()
-    }
-    pub fn set_integer(&mut self, vrs: &[Vr], values: &[i32]) -> Fmi2Status {
-        assert_eq!(vrs.len(), values.len());
-        unsafe { (self.api.set_integer)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }.expect_known()
-    }
-    pub fn get_integer(&mut self, vrs: &[Vr], values: &mut [i32]) -> Fmi2Status {
-        assert_eq!(vrs.len(), values.len());
-        unsafe { (self.api.get_integer)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) }.expect_known()
-    }
-    pub fn set_boolean(&mut self, vrs: &[Vr], values: &[i32]) -> Fmi2Status {
-        assert_eq!(vrs.len(), values.len());
-        unsafe { (self.api.set_boolean)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }.expect_known()
-    }
-    pub fn get_boolean(&mut self, vrs: &[Vr], values: &mut [i32]) -> Fmi2Status {
-        assert_eq!(vrs.len(), values.len());
-        unsafe { (self.api.get_boolean)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) }.expect_known()
-    }
-    pub fn set_string(&mut self, vrs: &[Vr], values: &[&str]) -> Fmi2Status {
-        assert_eq!(vrs.len(), values.len());
-        let owned: Vec<CString> = values.iter().map(|v| CString::new(*v).expect("no NUL byte")).collect();
-        let pointers: Vec<*const std::ffi::c_char> = owned.iter().map(|c| c.as_ptr()).collect();
-        unsafe { (self.api.set_string)(self.c, vrs.as_ptr(), vrs.len(), pointers.as_ptr()) }.expect_known()
-    }
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Fmi2Status {
-        let owned: Vec<CString> = categories
-            .iter()
-            .map(|c| CString::new(*c).unwrap_or_default())
-            .collect();
-        let ptrs: Vec<Fmi2String> = owned.iter().map(|c| c.as_ptr()).collect();
-        let p = if ptrs.is_empty() {
-            std::ptr::null()
-        } else {
-            ptrs.as_ptr()
-        };
-        unsafe { (self.api.set_debug_logging)(self.c, c_int::from(on), ptrs.len(), p) }.expect_known()
-    }
-
-    /// fmi2GetFMUstate + size + serialize + free.
-    pub fn serialize_state(&mut self) -> Result<Vec<u8>, Fmi2Status> {
-        let mut state: Fmi2FmuState = std::ptr::null_mut();
-        let s = unsafe { (self.api.get_fmu_state)(self.c, &mut state) }.expect_known();
-        if s != Fmi2Status::Ok {
-            return Err(s);
-        }
-        let mut size = 0;
-        let mut result = Err(unsafe { (self.api.serialized_fmu_state_size)(self.c, state, &mut size) }.expect_known());
-        if result == Err(Fmi2Status::Ok) {
-            let mut bytes = vec![0u8; size];
-            let s = unsafe { (self.api.serialize_fmu_state)(self.c, state, bytes.as_mut_ptr().cast(), size) }
-                .expect_known();
-            result = if s == Fmi2Status::Ok { Ok(bytes) } else { Err(s) };
-        }
-        unsafe { (self.api.free_fmu_state)(self.c, &mut state) }.expect_known();
-        result
-    }
-
-    /// fmi2DeSerializeFMUstate + set + free.
-    pub fn restore_state(&mut self, bytes: &[u8]) -> Fmi2Status {
-        let mut state: Fmi2FmuState = std::ptr::null_mut();
-        let s = unsafe { (self.api.de_serialize_fmu_state)(self.c, bytes.as_ptr().cast(), bytes.len(), &mut state) }
-            .expect_known();
-        if s != Fmi2Status::Ok {
-            return s;
-        }
-        let s = unsafe { (self.api.set_fmu_state)(self.c, state) }.expect_known();
-        unsafe { (self.api.free_fmu_state)(self.c, &mut state) }.expect_known();
-        s
-    }
+pub fn instantiate_with<'a>(
+    api: &'a Api,
+    guid: &str,
+    name: &str,
+    logger: LoggerKind,
+    logging_on: bool,
+    resource_location: Option<&str>,
+) -> Option<Session<'a>> {
+    let args = Instantiation {
+        logger,
+        logging_on,
+        ..Instantiation::co_simulation(name, guid, resource_location)
+    };
+    Session::instantiate(api, &args).ok()
 }
 
-impl Drop for Session<'_> {
-    fn drop(&mut self) {
-        // SAFETY: the component came from this table's fmi2Instantiate and is freed once.
-        unsafe { (self.api.free_instance)(self.c) };
-    }
+/// Instantiated, set up at t = 0 and initialized.
+pub fn initialized<'a>(api: &'a Api, guid: &str, name: &str) -> Session<'a> {
+    initialized_as(api, guid, name, |_| {})
+}
+
+/// Instantiated, set up at t = 0, `configure`d (parameters) and initialized.
+pub fn initialized_as<'a>(
+    api: &'a Api,
+    guid: &str,
+    name: &str,
+    configure: impl FnOnce(&mut Session<'a>),
+) -> Session<'a> {
+    let mut s = instantiate(api, guid, name, LoggerKind::Recording, false).expect("fmi2Instantiate");
+    let st = s.setup_experiment(0.0, None);
+    s.expect_ok(st, "fmi2SetupExperiment");
+    configure(&mut s);
+    let st = s.enter_initialization_mode();
+    s.expect_ok(st, "fmi2EnterInitializationMode");
+    let st = s.exit_initialization_mode();
+    s.expect_ok(st, "fmi2ExitInitializationMode");
+    s
 }
 
 /// The variables of a model description that a master wires: Real inputs and outputs.

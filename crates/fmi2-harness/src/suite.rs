@@ -37,14 +37,13 @@ macro_rules! c_abi_suite {
                     $crate::driver::Target::fmu(&$crate::driver::packaged($model_identifier))
                         .unwrap_or_else(|e| panic!("{e}"))
                 })
-                .loaded
-                .api
+                .api()
         }
 
         #[test]
         fn the_packaged_binary_is_the_one_for_this_platform() {
             let target = $crate::driver::Target::fmu(&$crate::driver::packaged($model_identifier)).unwrap();
-            assert!(target.binary.ends_with($crate::platform_binary($model_identifier)));
+            assert!(target.fmu.binary.ends_with($crate::platform_binary($model_identifier)));
         }
 
         $crate::c_abi_suite!(@checks $spec, $concurrent_steps);

@@ -10,7 +10,7 @@ mod linked {
     );
 
     use fmi2::types::*;
-    use fmi2_harness::Session;
+    use fmi2_harness::session::{self, Session};
     use fmi2_trivial::md::vr;
 
     fn status(s: &Session) -> (f64, Fmi2Boolean) {
@@ -18,11 +18,11 @@ mod linked {
         // SAFETY: a live instance and one writable value each.
         unsafe {
             assert_eq!(
-                (s.api.get_real_status)(s.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t).known(),
+                (s.api().get_real_status)(s.component(), FMI2_LAST_SUCCESSFUL_TIME, &mut t).known(),
                 Some(Fmi2Status::Ok)
             );
             assert_eq!(
-                (s.api.get_boolean_status)(s.c, FMI2_TERMINATED, &mut terminated).known(),
+                (s.api().get_boolean_status)(s.component(), FMI2_TERMINATED, &mut terminated).known(),
                 Some(Fmi2Status::Ok)
             );
         }
@@ -35,16 +35,16 @@ mod linked {
     #[test]
     fn a_discarded_step_reports_where_it_stopped_and_that_the_model_asks_to_end() {
         let api = api();
-        let mut s = Session::initialized_as(&api, fmi2_trivial::md::GUID, "discard", |s| {
+        let mut s = session::initialized_as(&api, fmi2_trivial::md::GUID, "discard", |s| {
             assert_eq!(s.set_integer(&[vr::STEP_LIMIT], &[3]), Fmi2Status::Ok);
         });
         for k in 0..3 {
             assert_eq!(s.do_step(f64::from(k) * 0.1, 0.1), Fmi2Status::Ok, "step {k}");
         }
         assert_eq!(status(&s), (0.30000000000000004, FMI2_FALSE));
-        s.callbacks.clear();
+        s.callbacks().clear();
         assert_eq!(s.do_step(0.30000000000000004, 0.1), Fmi2Status::Discard);
-        let said = s.callbacks.records();
+        let said = s.log();
         assert!(
             said.iter().any(|r| r.status == Fmi2Status::Discard as i32
                 && r.category == "logStatusError"
@@ -69,19 +69,19 @@ mod linked {
     #[test]
     fn a_models_own_log_category_is_switched_by_name() {
         let api = api();
-        let mut s = Session::initialized(&api, fmi2_trivial::md::GUID, "own");
+        let mut s = session::initialized(&api, fmi2_trivial::md::GUID, "own");
         assert_eq!(s.set_debug_logging(true, &["logSteps"]), Fmi2Status::Ok);
         assert_eq!(s.do_step(0.0, 0.1), Fmi2Status::Ok);
-        let said = s.callbacks.records();
+        let said = s.log();
         assert!(
             said.iter()
                 .any(|r| r.category == "logSteps" && r.message == "step 1 done"),
             "{said:?}"
         );
         assert_eq!(s.set_debug_logging(false, &["logSteps"]), Fmi2Status::Ok);
-        s.callbacks.clear();
+        s.callbacks().clear();
         assert_eq!(s.do_step(0.1, 0.1), Fmi2Status::Ok);
-        assert!(s.callbacks.records().iter().all(|r| r.category != "logSteps"));
+        assert!(s.log().iter().all(|r| r.category != "logSteps"));
     }
 
     /// A state whose model bytes were written in another layout (`Model::STATE_LAYOUT`) is
@@ -89,7 +89,7 @@ mod linked {
     #[test]
     fn a_state_of_another_model_layout_is_refused() {
         let api = api();
-        let mut s = Session::initialized(&api, fmi2_trivial::md::GUID, "layout");
+        let mut s = session::initialized(&api, fmi2_trivial::md::GUID, "layout");
         assert_eq!(s.do_step(0.0, 0.1), Fmi2Status::Ok);
         let bytes = s.serialize_state().expect("serialize");
         // envelope: magic 8, format 4, GUID tag 8, payload length 8, payload, checksum 8;
@@ -99,9 +99,9 @@ mod linked {
         let at = other.len() - 20;
         other[at..at + 4].copy_from_slice(&7u32.to_le_bytes());
         let forged = fmi2_harness::checks::forge_state(fmi2_trivial::md::GUID, &other);
-        s.callbacks.clear();
+        s.callbacks().clear();
         assert_eq!(s.restore_state(&forged), Fmi2Status::Error);
-        let said = s.callbacks.records();
+        let said = s.log();
         assert!(
             said.iter()
                 .any(|r| r.message.contains("model state layout 7") && r.message.contains("layout 1")),

@@ -19,13 +19,13 @@ mod packaged {
 /// unstable.
 mod discard {
     use fmi2::types::*;
-    use fmi2_harness::Session;
+    use fmi2_harness::session;
     use plant::md::vr;
 
     #[test]
     fn a_diverging_step_is_discarded_with_the_state_at_its_start() {
         let api = fmi2_harness::linked_api!();
-        let mut s = Session::initialized_as(&api, plant::md::GUID, "diverge", |s| {
+        let mut s = session::initialized_as(&api, plant::md::GUID, "diverge", |s| {
             assert_eq!(s.set_real(&[vr::WHEEL_INERTIA], &[1e-5]), Fmi2Status::Ok);
         });
         let h = 1e-3;
@@ -40,7 +40,7 @@ mod discard {
             k += 1;
         };
         assert_eq!(status, Fmi2Status::Discard, "after {k} steps");
-        let said = s.callbacks.records();
+        let said = s.log();
         assert!(
             said.iter()
                 .any(|r| r.status == Fmi2Status::Discard as i32 && r.message.contains("non-finite")),
@@ -50,11 +50,11 @@ mod discard {
         // SAFETY: a live instance and one writable value each.
         unsafe {
             assert_eq!(
-                (api.get_real_status)(s.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t).known(),
+                (api.get_real_status)(s.component(), FMI2_LAST_SUCCESSFUL_TIME, &mut t).known(),
                 Some(Fmi2Status::Ok)
             );
             assert_eq!(
-                (api.get_boolean_status)(s.c, FMI2_TERMINATED, &mut terminated).known(),
+                (api.get_boolean_status)(s.component(), FMI2_TERMINATED, &mut terminated).known(),
                 Some(Fmi2Status::Ok)
             );
         }

@@ -10,9 +10,9 @@
 
 mod wiring;
 
-use crate::importer::{Fmu, Instance};
 use crate::record::Recording;
 use crate::ssp::{Ssp, Value};
+use fmi2_import::{CallError, Fmu};
 use scenario::Signal;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -99,6 +99,9 @@ pub struct Outcome {
     pub timing: Timing,
 }
 
+/// An instance that keeps its FMU's library loaded.
+type Instance = fmi2_import::Instance<'static>;
+
 struct Member {
     name: String,
     instance: Instance,
@@ -160,7 +163,7 @@ fn set_up<'a>(ssp: &Ssp, experiment: &'a Experiment) -> Result<Prepared<'a>, Str
             .get(&component.name)
             .cloned()
             .unwrap_or_else(|| ssp.fmu_path(i));
-        let fmu = Fmu::load(&path).map_err(|e| format!("component \"{}\": {e}", component.name))?;
+        let fmu = Fmu::open(&path).map_err(|e| format!("component \"{}\": {e}", component.name))?;
         fmus.push(fmu);
     }
     let mut wiring = wire(system, &fmus)?;
@@ -175,8 +178,12 @@ fn set_up<'a>(ssp: &Ssp, experiment: &'a Experiment) -> Result<Prepared<'a>, Str
     let mut members = Vec::new();
     for (i, (component, fmu)) in system.components.iter().zip(&fmus).enumerate() {
         let mut instance = fmu.instantiate(&component.name, false)?;
-        let fail = |e: crate::importer::CallError| format!("component \"{}\": {e}", component.name);
-        instance.setup_experiment(0.0, Some(experiment.stop_s)).map_err(fail)?;
+        let fail = |e: CallError| format!("component \"{}\": {e}", component.name);
+        instance
+            .checked("fmi2SetupExperiment", |i| {
+                i.setup_experiment(0.0, Some(experiment.stop_s))
+            })
+            .map_err(fail)?;
         let overrides = experiment.parameters.iter().filter(|(c, _, _)| c == &component.name);
         for (name, value) in component
             .parameters
@@ -187,7 +194,9 @@ fn set_up<'a>(ssp: &Ssp, experiment: &'a Experiment) -> Result<Prepared<'a>, Str
             set_parameter(&mut instance, fmu, name, value)
                 .map_err(|e| format!("component \"{}\": {e}", component.name))?;
         }
-        instance.enter_initialization_mode().map_err(fail)?;
+        instance
+            .checked("fmi2EnterInitializationMode", Instance::enter_initialization_mode)
+            .map_err(fail)?;
         members.push(Member {
             name: component.name.clone(),
             instance,
@@ -208,7 +217,7 @@ fn set_up<'a>(ssp: &Ssp, experiment: &'a Experiment) -> Result<Prepared<'a>, Str
         member.write_inputs(&bus, 0.0)?;
         member
             .instance
-            .exit_initialization_mode()
+            .checked("fmi2ExitInitializationMode", Instance::exit_initialization_mode)
             .map_err(|e| format!("component \"{}\": {e}", member.name))?;
     }
 
@@ -244,7 +253,9 @@ fn step(
         for (member, before) in members.iter_mut().zip(&busy_before) {
             member.write_inputs(&bus, t)?;
             let begin = Instant::now();
-            let result = member.instance.do_step(t, experiment.step_s);
+            let result = member
+                .instance
+                .checked("fmi2DoStep", |i| i.do_step(t, experiment.step_s));
             member.busy += begin.elapsed();
             result.map_err(|e| format!("component \"{}\" at t = {t} s: {e}", member.name))?;
             let step_ns = (member.busy - *before).as_nanos();
@@ -291,16 +302,22 @@ fn set_parameter(instance: &mut Instance, fmu: &Fmu, name: &str, value: &Value) 
         .ok_or(format!("{}.fmu has no parameter \"{name}\"", fmu.model_identifier))?;
     let mismatch = || format!("parameter \"{name}\" has FMI type {kind}; {value:?} does not fit it");
     let result = match (kind, value) {
-        ("Real", _) => instance.set_real(&[vr], &[value.as_f64().ok_or_else(mismatch)?]),
-        ("Integer" | "Enumeration", Value::Integer(i)) => {
-            let i = i32::try_from(*i).map_err(|_| format!("parameter \"{name}\" = {i} does not fit an FMI Integer"))?;
-            instance.set_integer(&[vr], &[i])
+        ("Real", _) => {
+            let x = value.as_f64().ok_or_else(mismatch)?;
+            instance.checked("fmi2SetReal", |i| i.set_real(&[vr], &[x]))
         }
-        ("Boolean", Value::Boolean(b)) => instance.set_boolean(&[vr], &[*b]),
+        ("Integer" | "Enumeration", Value::Integer(i)) => {
+            let n = i32::try_from(*i).map_err(|_| format!("parameter \"{name}\" = {i} does not fit an FMI Integer"))?;
+            instance.checked("fmi2SetInteger", |i| i.set_integer(&[vr], &[n]))
+        }
+        ("Boolean", Value::Boolean(b)) => {
+            let b = std::ffi::c_int::from(*b);
+            instance.checked("fmi2SetBoolean", |i| i.set_boolean(&[vr], &[b]))
+        }
         ("String", Value::String(text)) => {
             let text = std::ffi::CString::new(text.as_str())
                 .map_err(|_| format!("parameter \"{name}\": a string with a NUL byte cannot be passed to an FMU"))?;
-            instance.set_string(&[vr], &[&text])
+            instance.checked("fmi2SetString", |i| i.set_string(&[vr], &[&text]))
         }
         _ => return Err(mismatch()),
     };
@@ -323,20 +340,16 @@ impl Member {
     }
 }
 
-fn read_groups(
-    instance: &mut Instance,
-    groups: &[Group; 3],
-    bus: &mut [f64],
-) -> Result<(), crate::importer::CallError> {
+fn read_groups(instance: &mut Instance, groups: &[Group; 3], bus: &mut [f64]) -> Result<(), CallError> {
     let [real, integer, boolean] = groups;
     if !real.vrs.is_empty() {
         let mut values = vec![0.0; real.vrs.len()];
-        instance.get_real(&real.vrs, &mut values)?;
+        instance.checked("fmi2GetReal", |i| i.get_real(&real.vrs, &mut values))?;
         real.slots.iter().zip(values).for_each(|(&s, v)| bus[s] = v);
     }
     if !integer.vrs.is_empty() {
         let mut values = vec![0; integer.vrs.len()];
-        instance.get_integer(&integer.vrs, &mut values)?;
+        instance.checked("fmi2GetInteger", |i| i.get_integer(&integer.vrs, &mut values))?;
         integer
             .slots
             .iter()
@@ -344,31 +357,35 @@ fn read_groups(
             .for_each(|(&s, v)| bus[s] = f64::from(v));
     }
     if !boolean.vrs.is_empty() {
-        let mut values = vec![false; boolean.vrs.len()];
-        instance.get_boolean(&boolean.vrs, &mut values)?;
+        let mut values = vec![0; boolean.vrs.len()];
+        instance.checked("fmi2GetBoolean", |i| i.get_boolean(&boolean.vrs, &mut values))?;
         boolean
             .slots
             .iter()
             .zip(values)
-            .for_each(|(&s, v)| bus[s] = f64::from(u8::from(v)));
+            .for_each(|(&s, v)| bus[s] = f64::from(u8::from(v != 0)));
     }
     Ok(())
 }
 
-fn write_groups(instance: &mut Instance, groups: &[Group; 3], bus: &[f64]) -> Result<(), crate::importer::CallError> {
+fn write_groups(instance: &mut Instance, groups: &[Group; 3], bus: &[f64]) -> Result<(), CallError> {
     let [real, integer, boolean] = groups;
     if !real.vrs.is_empty() {
         let values: Vec<f64> = real.slots.iter().map(|&s| bus[s]).collect();
-        instance.set_real(&real.vrs, &values)?;
+        instance.checked("fmi2SetReal", |i| i.set_real(&real.vrs, &values))?;
     }
     if !integer.vrs.is_empty() {
         // Integer slots only ever hold values that came from an FMI Integer.
         let values: Vec<i32> = integer.slots.iter().map(|&s| bus[s] as i32).collect();
-        instance.set_integer(&integer.vrs, &values)?;
+        instance.checked("fmi2SetInteger", |i| i.set_integer(&integer.vrs, &values))?;
     }
     if !boolean.vrs.is_empty() {
-        let values: Vec<bool> = boolean.slots.iter().map(|&s| bus[s] != 0.0).collect();
-        instance.set_boolean(&boolean.vrs, &values)?;
+        let values: Vec<std::ffi::c_int> = boolean
+            .slots
+            .iter()
+            .map(|&s| std::ffi::c_int::from(bus[s] != 0.0))
+            .collect();
+        instance.checked("fmi2SetBoolean", |i| i.set_boolean(&boolean.vrs, &values))?;
     }
     Ok(())
 }

@@ -1,8 +1,8 @@
 //! Turns the SSD's names into value references: checks every connector against the FMU's
 //! model description and resolves every connection to a slot on the master's signal bus.
 
-use crate::importer::Fmu;
 use crate::ssp::{Component, Endpoint, Kind, System, ValueType};
+use fmi2_import::Fmu;
 use std::collections::BTreeMap;
 
 /// Value references of one type, and the bus slot each one reads from or writes to.
