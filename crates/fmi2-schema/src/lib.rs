@@ -12,7 +12,7 @@ use sha2::{Digest, Sha256};
 
 /// XML helpers shared with other readers in the workspace (the bench's SSD reader).
 pub mod xml {
-    pub use crate::parse::{attributes, line_of};
+    pub use crate::parse::{Element, attributes, line_of, walk};
 }
 
 /// The placeholder the source XML carries instead of a GUID: the packager writes the GUID

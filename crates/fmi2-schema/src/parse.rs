@@ -116,18 +116,24 @@ pub fn line_of(xml: &str, offset: u64) -> usize {
     xml.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
 }
 
-pub fn parse(xml: &str) -> Result<ModelDescription, String> {
+/// Every start or empty tag of `xml`, in document order, with its local name (a namespace
+/// prefix dropped), its parent's, its depth (the root is 0), its attributes and the line the
+/// tag starts on. Malformed XML, or a file that ends inside an element, is an error with its
+/// line. Shared with the bench's SSD reader.
+pub fn walk(xml: &str, mut visit: impl FnMut(Element) -> Result<(), String>) -> Result<(), String> {
     let mut reader = Reader::from_str(xml);
     reader.config_mut().trim_text(true);
-    let mut md = ModelDescription::default();
     let mut path: Vec<String> = Vec::new();
-    let mut seen_root = false;
     loop {
         let offset = reader.buffer_position();
         let event = reader
             .read_event()
             .map_err(|err| format!("line {}: malformed XML: {err}", line_of(xml, reader.error_position())))?;
-        let line = line_of(xml, offset);
+        // The reader's position is the end of the previous event: skip the whitespace
+        // between, so that the line is the one the tag starts on.
+        let start = usize::try_from(offset).unwrap_or(xml.len()).min(xml.len());
+        let tag_start = start + xml[start..].len() - xml[start..].trim_start().len();
+        let line = line_of(xml, tag_start as u64);
         let (element, is_empty) = match &event {
             Event::Start(e) => (e, false),
             Event::Empty(e) => (e, true),
@@ -135,13 +141,50 @@ pub fn parse(xml: &str) -> Result<ModelDescription, String> {
                 path.pop();
                 continue;
             }
-            Event::Eof => break,
+            Event::Eof => {
+                if let Some(open) = path.last() {
+                    return Err(format!("line {line}: malformed XML: the file ends inside <{open}>"));
+                }
+                return Ok(());
+            }
             _ => continue,
         };
-        let name = element.name().as_ref().to_string();
-        let attrs = attributes(element, line)?;
-        let parent = path.last().map(String::as_str).unwrap_or("");
-        match (parent, name.as_str()) {
+        let name = element.local_name().as_ref().to_string();
+        visit(Element {
+            attributes: attributes(element, line)?,
+            parent: path.last().map(String::as_str),
+            depth: path.len(),
+            name: &name,
+            line,
+        })?;
+        if !is_empty {
+            path.push(name);
+        }
+    }
+}
+
+/// One tag, as [`walk`] hands it over.
+pub struct Element<'a> {
+    pub name: &'a str,
+    pub parent: Option<&'a str>,
+    pub depth: usize,
+    pub attributes: BTreeMap<String, String>,
+    pub line: usize,
+}
+
+pub fn parse(xml: &str) -> Result<ModelDescription, String> {
+    let mut md = ModelDescription::default();
+    let mut seen_root = false;
+    walk(xml, |element| {
+        let Element {
+            name,
+            parent,
+            attributes: attrs,
+            line,
+            ..
+        } = element;
+        let parent = parent.unwrap_or("");
+        match (parent, name) {
             ("", "fmiModelDescription") => {
                 seen_root = true;
                 md.attributes = attrs;
@@ -227,12 +270,60 @@ pub fn parse(xml: &str) -> Result<ModelDescription, String> {
             }
             _ => {}
         }
-        if !is_empty {
-            path.push(name);
-        }
-    }
+        Ok(())
+    })?;
     if !seen_root {
         return Err("no <fmiModelDescription> element".into());
     }
     Ok(md)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn walk_gives_local_names_parents_depths_and_the_lines_tags_start_on() {
+        let xml = "<?xml version=\"1.0\"?>\n<a:Root x=\"1\">\n\n  <Child y=\"&lt;2\"/>\n  <Child>\n    <Leaf/>\n  </Child>\n</a:Root>\n";
+        let mut seen = Vec::new();
+        walk(xml, |e| {
+            seen.push((
+                e.name.to_string(),
+                e.parent.map(str::to_string),
+                e.depth,
+                e.line,
+                e.attributes.values().cloned().collect::<Vec<_>>(),
+            ));
+            Ok(())
+        })
+        .unwrap();
+        let expected = [
+            ("Root", None, 0, 2, vec!["1"]),
+            ("Child", Some("Root"), 1, 4, vec!["<2"]),
+            ("Child", Some("Root"), 1, 5, vec![]),
+            ("Leaf", Some("Child"), 2, 6, vec![]),
+        ];
+        assert_eq!(seen.len(), expected.len());
+        for (got, want) in seen.iter().zip(expected) {
+            assert_eq!(got.0, want.0);
+            assert_eq!(got.1.as_deref(), want.1);
+            assert_eq!((got.2, got.3), (want.2, want.3), "{}", want.0);
+            assert_eq!(got.4, want.4.iter().map(|s| s.to_string()).collect::<Vec<_>>());
+        }
+    }
+
+    #[test]
+    fn walk_refuses_a_file_that_ends_inside_an_element_and_stops_at_the_visitors_error() {
+        let err = walk("<Root>\n  <Open>\n", |_| Ok(())).unwrap_err();
+        assert!(err.contains("ends inside <Open>"), "{err}");
+        let err = walk("<Root>\n<Bad/>\n</Root>", |e| {
+            if e.name == "Bad" {
+                Err(format!("line {}: bad", e.line))
+            } else {
+                Ok(())
+            }
+        })
+        .unwrap_err();
+        assert_eq!(err, "line 2: bad");
+    }
 }

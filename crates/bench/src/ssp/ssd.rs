@@ -2,9 +2,7 @@
 //! needs: system inputs, components with their connectors and parameter bindings, and the
 //! connections. Elements are matched by local name, so any namespace prefix works.
 
-use fmi2_schema::xml::{attributes, line_of};
-use quick_xml::Reader;
-use quick_xml::events::Event;
+use fmi2_schema::xml::{Element, walk};
 use std::collections::BTreeMap;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -147,42 +145,18 @@ fn parameter_value(local: &str, attrs: &BTreeMap<String, String>, name: &str, li
 /// read: nested systems and external parameter files (.ssv) are refused with a clear message
 /// rather than ignored.
 pub fn parse(xml: &str) -> Result<System, String> {
-    let mut reader = Reader::from_str(xml);
-    reader.config_mut().trim_text(true);
     let mut system = System::default();
-    let mut path: Vec<String> = Vec::new();
     let mut parameter_name: Option<String> = None;
     let mut seen_system = false;
-    loop {
-        let offset = reader.buffer_position();
-        let event = reader
-            .read_event()
-            .map_err(|err| format!("line {}: malformed XML: {err}", line_of(xml, reader.error_position())))?;
-        // The reader's position is the end of the previous event: skip the whitespace
-        // between, so that the line is the one the tag starts on.
-        let start = usize::try_from(offset).unwrap_or(xml.len()).min(xml.len());
-        let tag_start = start + xml[start..].len() - xml[start..].trim_start().len();
-        let line = line_of(xml, tag_start as u64);
-        let (element, is_empty) = match &event {
-            Event::Start(e) => (e, false),
-            Event::Empty(e) => (e, true),
-            Event::End(_) => {
-                path.pop();
-                continue;
-            }
-            Event::Eof => {
-                if let Some(open) = path.last() {
-                    return Err(format!("line {line}: malformed XML: the file ends inside <{open}>"));
-                }
-                break;
-            }
-            _ => continue,
-        };
-        let local = element.local_name().as_ref().to_string();
-        let attrs = attributes(element, line)?;
-        let parent = path.last().map(String::as_str);
-        let depth = path.len();
-        match (parent, local.as_str()) {
+    walk(xml, |element| {
+        let Element {
+            name: local,
+            parent,
+            depth,
+            attributes: attrs,
+            line,
+        } = element;
+        match (parent, local) {
             (None, "SystemStructureDescription") => {}
             (None, other) => {
                 return Err(format!(
@@ -282,10 +256,8 @@ pub fn parse(xml: &str) -> Result<System, String> {
             }
             _ => {}
         }
-        if !is_empty {
-            path.push(local);
-        }
-    }
+        Ok(())
+    })?;
     if !seen_system {
         return Err("no <System> element".into());
     }
