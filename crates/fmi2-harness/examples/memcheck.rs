@@ -58,6 +58,7 @@ fn exercise(target: &Target, drive: fn(&str, f64, usize) -> f64) {
     assert!(none.is_some());
     none.take();
     assert!(session::instantiate(api, "{wrong}", "wrong", LoggerKind::Recording, true).is_none());
+    // SAFETY: fmi2FreeInstance(NULL) must be a no-op; nothing is freed.
     unsafe { (api.free_instance)(std::ptr::null_mut()) };
 }
 

@@ -123,12 +123,14 @@ pub fn importer_quirks(api: &Api, spec: &Spec) {
     let bad_vr: [Vr; 1] = [0x7fff_fff0];
 
     // fmi2FreeInstance(NULL) is a no-op.
+    // SAFETY: fmi2FreeInstance(NULL) must be a no-op; nothing is freed.
     unsafe { (api.free_instance)(std::ptr::null_mut()) };
 
     // NULL callbacks struct, NULL GUID, NULL instance name: NULL, no crash.
     let name = CString::new("q").unwrap();
     let g = CString::new(guid).unwrap();
     let cb = fmi2_import::Callbacks::new(LoggerKind::Recording);
+    // SAFETY: each call passes NULL in one argument, which the FMU must refuse; the others are valid.
     let null = |n: Fmi2String, g: Fmi2String, f: *const Fmi2CallbackFunctions| unsafe {
         (api.instantiate)(n, FMI2_CO_SIMULATION, g, std::ptr::null(), f, FMI2_FALSE, FMI2_FALSE)
     };
@@ -185,6 +187,7 @@ pub fn importer_quirks(api: &Api, spec: &Spec) {
         !s.log().iter().any(|r| r.category == "logEvents"),
         "a rejected fmi2SetDebugLogging must not switch any category"
     );
+    // SAFETY: a NULL category array with n = 2 is the bad argument under test; the FMU must refuse it without reading.
     let status = unsafe { (api.set_debug_logging)(s.component(), FMI2_TRUE, 2, std::ptr::null()) }.expect_known();
     assert_eq!(status, Fmi2Status::Error);
     assert_eq!(s.exit_initialization_mode(), Fmi2Status::Ok);
@@ -352,6 +355,7 @@ pub fn deserialize_arbitrary(api: &Api, spec: &Spec, data: &[u8]) {
             );
         }
         let mut t = 0.0;
+        // SAFETY: a valid out-pointer; any status kind is passed, which the FMU must check.
         let _ = unsafe { (api.get_real_status)(s.component(), FMI2_LAST_SUCCESSFUL_TIME, &mut t) }.expect_known();
         let step = s.do_step(t, 1e-3).expect_known();
         // a state whose values the model cannot step from may also be discarded
@@ -396,6 +400,7 @@ pub fn value_references_resolve_exactly(api: &Api, spec: &Spec) {
                 BaseType::Boolean => s.get_boolean(&[vr], &mut [0]),
                 BaseType::String => {
                     let mut p = [std::ptr::null()];
+                    // SAFETY: one value reference and one out-slot; the FMU writes only the slot.
                     unsafe { (api.get_string)(s.component(), [vr].as_ptr(), 1, p.as_mut_ptr()) }
                 }
             };

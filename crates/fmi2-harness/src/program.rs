@@ -193,6 +193,7 @@ impl<'a> Runner<'a> {
             if let Some(mut slot) = self.slots[i].take()
                 && let Some(s) = &self.session
             {
+                // SAFETY: the state came from this instance (or is NULL, which the FMU must accept) and is freed once.
                 unsafe { (self.api.free_fmu_state)(s.component(), &mut slot.state) }.expect_known();
             }
         }
@@ -299,6 +300,7 @@ impl<'a> Runner<'a> {
                 let i = usize::from(b.u8()) % self.slots.len();
                 let mut state = self.slots[i].as_ref().map_or(std::ptr::null_mut(), |s| s.state);
                 let c = self.session_mut().component();
+                // SAFETY: `state` is a valid out-pointer; the FMU must refuse a call in the wrong state itself.
                 let s = unsafe { (self.api.get_fmu_state)(c, &mut state) }.expect_known();
                 if s == Fmi2Status::Ok {
                     let mut reals = vec![0.0; self.all_reals.len()];
@@ -318,6 +320,7 @@ impl<'a> Runner<'a> {
                 let i = usize::from(b.u8()) % self.slots.len();
                 let c = self.session_mut().component();
                 let state = self.slots[i].as_ref().map_or(std::ptr::null_mut(), |s| s.state);
+                // SAFETY: the state is one this instance made (or NULL, which the FMU must refuse).
                 let s = unsafe { (self.api.set_fmu_state)(c, state) }.expect_known();
                 if s == Fmi2Status::Ok
                     && let Some(slot) = &self.slots[i]
@@ -342,6 +345,7 @@ impl<'a> Runner<'a> {
                 let i = usize::from(b.u8()) % self.slots.len();
                 let c = self.session_mut().component();
                 let mut state = self.slots[i].take().map_or(std::ptr::null_mut(), |s| s.state);
+                // SAFETY: the state came from this instance (or is NULL, which the FMU must accept) and is freed once.
                 let s = unsafe { (self.api.free_fmu_state)(c, &mut state) }.expect_known();
                 if !state.is_null() {
                     self.fail("fmi2FreeFMUstate did not set the pointer to NULL");
@@ -353,9 +357,11 @@ impl<'a> Runner<'a> {
                 let c = self.session_mut().component();
                 let state = self.slots[i].as_ref().map_or(std::ptr::null_mut(), |s| s.state);
                 let mut size = 0usize;
+                // SAFETY: the state came from this instance; `size` is a valid out-pointer.
                 let mut s = unsafe { (self.api.serialized_fmu_state_size)(c, state, &mut size) }.expect_known();
                 if s == Fmi2Status::Ok {
                     let mut bytes = vec![0u8; size];
+                    // SAFETY: the buffer holds the `size` bytes the FMU asked for.
                     s = unsafe { (self.api.serialize_fmu_state)(c, state, bytes.as_mut_ptr().cast(), size) }
                         .expect_known();
                     if s == Fmi2Status::Ok {
@@ -383,6 +389,7 @@ impl<'a> Runner<'a> {
                 let intact = bytes == self.serialized && !bytes.is_empty();
                 let c = self.session_mut().component();
                 let mut state = self.slots[i].as_ref().map_or(std::ptr::null_mut(), |s| s.state);
+                // SAFETY: the bytes (valid or damaged, which the FMU must refuse) are readable for their length.
                 let s = unsafe { (self.api.de_serialize_fmu_state)(c, bytes.as_ptr().cast(), bytes.len(), &mut state) }
                     .expect_known();
                 if s == Fmi2Status::Ok {
@@ -395,8 +402,10 @@ impl<'a> Runner<'a> {
                     });
                     // Bytes that deserialize serialize back to themselves.
                     let mut size = 0usize;
+                    // SAFETY: the state came from this instance; `size` is a valid out-pointer.
                     unsafe { (self.api.serialized_fmu_state_size)(c, state, &mut size) }.expect_known();
                     let mut again = vec![0u8; size];
+                    // SAFETY: the buffer holds the `size` bytes the FMU asked for.
                     unsafe { (self.api.serialize_fmu_state)(c, state, again.as_mut_ptr().cast(), size) }.expect_known();
                     if again != bytes {
                         self.fail("a deserialized state does not serialize back to the same bytes");
@@ -456,16 +465,19 @@ impl<'a> Runner<'a> {
                             .map(|_| CString::new(format!("s{}", b.u8())).unwrap_or_default())
                             .collect();
                         let ptrs: Vec<Fmi2String> = owned.iter().map(|s| s.as_ptr()).collect();
+                        // SAFETY: `vrs` and `ptrs` hold `n` elements, each string NUL-terminated and alive for the call.
                         unsafe { (self.api.set_string)(c, vrs.as_ptr(), n, ptrs.as_ptr()) }.expect_known()
                     }
                     (BaseType::String, false) => {
                         let mut out = vec![std::ptr::null(); n];
+                        // SAFETY: `vrs` and `out` hold the number of elements passed; the FMU writes only `out`.
                         let s = unsafe { (self.api.get_string)(c, vrs.as_ptr(), n, out.as_mut_ptr()) }.expect_known();
                         if s == Fmi2Status::Ok {
                             for p in out {
                                 if p.is_null() {
                                     self.fail("fmi2GetString returned fmi2OK with a NULL string");
                                 }
+                                // SAFETY: the FMU returned fmi2OK, so the pointer is a NUL-terminated string it owns until the next call.
                                 let _ = unsafe { CStr::from_ptr(p) }.to_bytes().len();
                             }
                         }
@@ -474,16 +486,20 @@ impl<'a> Runner<'a> {
                     (_, true) => {
                         let values: Vec<i32> = (0..n).map(|_| b.u32() as i32 % 8).collect();
                         if base == BaseType::Integer {
+                            // SAFETY: `vrs` and `values` hold `n` elements.
                             unsafe { (self.api.set_integer)(c, vrs.as_ptr(), n, values.as_ptr()) }.expect_known()
                         } else {
+                            // SAFETY: `vrs` and `values` hold `n` elements.
                             unsafe { (self.api.set_boolean)(c, vrs.as_ptr(), n, values.as_ptr()) }.expect_known()
                         }
                     }
                     (_, false) => {
                         let mut values = vec![0; n];
                         if base == BaseType::Integer {
+                            // SAFETY: `vrs` and `values` hold `n` elements; the FMU writes only `values`.
                             unsafe { (self.api.get_integer)(c, vrs.as_ptr(), n, values.as_mut_ptr()) }.expect_known()
                         } else {
+                            // SAFETY: `vrs` and `values` hold `n` elements; the FMU writes only `values`.
                             unsafe { (self.api.get_boolean)(c, vrs.as_ptr(), n, values.as_mut_ptr()) }.expect_known()
                         }
                     }
@@ -510,11 +526,17 @@ impl<'a> Runner<'a> {
                 let kind = Fmi2StatusKind::from(b.u8() % 5);
                 let (mut r, mut i, mut bo, mut st, mut s0) = (0.0, 0, 0, std::ptr::null(), fmi2_import::Status(0));
                 let s = match b.u8() % 6 {
+                    // SAFETY: a valid out-pointer; any status kind is passed, which the FMU must check.
                     0 => unsafe { (self.api.get_real_status)(c, kind, &mut r) }.expect_known(),
+                    // SAFETY: a valid out-pointer; any status kind is passed, which the FMU must check.
                     1 => unsafe { (self.api.get_boolean_status)(c, kind, &mut bo) }.expect_known(),
+                    // SAFETY: a valid out-pointer; any status kind is passed, which the FMU must check.
                     2 => unsafe { (self.api.get_integer_status)(c, kind, &mut i) }.expect_known(),
+                    // SAFETY: a valid out-pointer; any status kind is passed, which the FMU must check.
                     3 => unsafe { (self.api.get_string_status)(c, kind, &mut st) }.expect_known(),
+                    // SAFETY: a valid out-pointer (read as a C int); any status kind is passed, which the FMU must check.
                     4 => unsafe { (self.api.get_status)(c, kind, &mut s0) }.expect_known(),
+                    // SAFETY: the component is live.
                     _ => unsafe { (self.api.cancel_step)(c) }.expect_known(),
                 };
                 (format!("status query kind {kind}"), s)
