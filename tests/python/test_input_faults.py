@@ -1,4 +1,4 @@
-"""Sensor faults as a HIL bench sees them (issue 6): by default a NaN or out-of-range
+"""Sensor faults as a HIL bench sees them: by default a NaN or out-of-range
 input is an fmi2Error; with inputFaultMode = hold it is replaced by its last valid value,
 counted in heldInputs, and a one-step 10x wheel-speed spike barely moves mu_est."""
 

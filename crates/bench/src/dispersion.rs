@@ -1,7 +1,7 @@
 //! The dispersion campaign: N cars drawn at random around the nominal one, every uncertain
 //! plant parameter dispersed at once, the observer keeping the nominal values it is told in
 //! the SSD, each car run over the scenario set, and the observer's promises checked on all
-//! of them (issue 12).
+//! of them (the floors: docs/design/honest-band.md).
 //!
 //! The spread of each parameter is what the observer is told it is: the SSD binds the
 //! observer's declared uncertainties (`uncertaintyCyFront`, ...), and the plant's value is
@@ -179,7 +179,7 @@ pub fn car_jobs(scenarios: &[Scenario], car: &Car) -> Vec<Job> {
     jobs
 }
 
-/// The campaign's floors (issue 12).
+/// The campaign's floors: the band holds mu in >= 95 % of the samples in >= 95 % of the runs.
 pub const COVERAGE_SAMPLES: f64 = 0.95;
 pub const COVERAGE_RUNS: f64 = 0.95;
 pub const COVERAGE_WITHIN_2_SIGMA: f64 = 0.8;

@@ -1,4 +1,5 @@
-//! The floors of issue 5 and of the braking issue (13), judged on one run. They apply to the
+//! The floors of a single run (docs/bench-results.md lists them): cornering, braking and
+//! traction, judged on one run. They apply to the
 //! extended observer; the paper's observer is measured and reported beside it but has no
 //! floor to meet.
 

@@ -38,7 +38,7 @@ pub const ROLES: Roles = Roles {
     steering: "steeringWheelAngle",
 };
 
-/// |mu_hat - mu| below which mu counts as converged (the 0.05).
+/// |mu_hat - mu| below which mu counts as converged (the floors' 0.05).
 pub const MU_TOLERANCE: f64 = 0.05;
 /// Velocity errors are scored after this time: the observer starts from a guess.
 pub const VELOCITY_SETTLING_S: f64 = 1.0;

@@ -13,10 +13,10 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 pub type Job = (Scenario, Variant);
 
-/// Initial friction estimates the floors must hold from (issue 5).
+/// Initial friction estimates the floors must hold from.
 pub const MU_INITS: [f64; 2] = [0.5, 1.0];
 /// Observer parameters the robustness runs put off by ±20 % against the plant's: the
-/// vehicle data of issue 5 and the shape of the tire curve (C, E of the Magic Formula).
+/// vehicle data the user gives and the shape of the tire curve (C, E of the Magic Formula).
 pub const MISMATCHED: [&str; 5] = ["Cy", "m", "Iz", "mfShape", "mfCurvature"];
 pub const MISMATCH: f64 = 0.2;
 

@@ -1,13 +1,14 @@
 //! Extended mode against the synthetic truth (eq 1-11 + yaw equation): steady left and right
 //! turns at 80 km/h, mu = 0.85 and 0.3, several friction uses, mu_hat(0) = 0.5 and 1.0,
-//! clean and with 3 % peak white noise. Asserts the floors of issue 2.
+//! clean and with 3 % peak white noise. Asserts the convergence floors of the known car
+//! (docs/observer-core.md).
 mod support;
 
 use observer::{Estimator, Params, Uncertainty};
 use support::*;
 
 /// The synthetic truth is the observer's own model: here the car is known exactly, so no
-/// parameter error is declared (issue 2's floors; the declared errors are tested in
+/// parameter error is declared (the declared errors are tested in
 /// `honest_band.rs`).
 fn exact_car() -> Params {
     Params {

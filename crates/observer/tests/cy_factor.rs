@@ -56,7 +56,7 @@ fn a_free_stiffness_factor_keeps_the_band_honest_when_cy_is_too_stiff() {
 
 #[test]
 fn with_the_right_cy_the_free_factor_costs_little_near_the_limit() {
-    // mu 0.3 at 0.85 use, Cy right: issue 2's near-limit floor still holds with the factor
+    // mu 0.3 at 0.85 use, Cy right: the known car's near-limit floor still holds with the factor
     // free; the end error rises from within 0.001 (Cy fixed, docs/observer-core.md) to 0.020
     let base = Params {
         uncertainty: Uncertainty::NONE,

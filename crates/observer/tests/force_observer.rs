@@ -1,6 +1,6 @@
 //! The force observer (eq 11-14, 28) on a known smooth force: wheel speeds generated from
 //! the wheel dynamics eq 11 with a prescribed Fx(t), sampled at the internal step.
-//! Floors of issue 2: ripple < 1 % of the peak force, converged within 50 ms. An explicit
+//! Floors: ripple < 1 % of the peak force, converged within 50 ms. An explicit
 //! Euler discretization of the same law is run beside it to show the test detects chatter.
 
 use observer::Params;

@@ -1,4 +1,4 @@
-//! Physics checks of issue 4 ("How we will know") and a few sign and energy checks.
+//! Physics checks of the plant (docs/plant.md): steady-state cornering, signs and energy.
 //! Run with `cargo test -p plant --release -- --nocapture` to see the measured figures.
 
 mod common;

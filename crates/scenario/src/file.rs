@@ -21,7 +21,7 @@ pub struct PaperFigure {
     pub result: String,
 }
 
-/// What a braking or traction scenario is, for the floors of the braking issue (13):
+/// What a braking or traction scenario is, for the braking and traction floors:
 /// where no wheel rolls freely, vx must hold; in a straight stop, vy too; under ABS on a
 /// uniform road, mu must be found quickly after the brake onset and after a road change.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
