@@ -5,6 +5,7 @@
 //!   cargo xtask campaign   a validation campaign on Dask (campaign/)
 
 mod docs;
+mod figures;
 mod package;
 mod run;
 mod system;
@@ -18,7 +19,8 @@ commands:
   fmu     build every FMU in release mode: fmu/<modelIdentifier>.fmu and the system fmu/ObserverBench.ssp
   demo    package, then run the default co-simulation (paper's J-turn), print metrics, write the plot
   test    run every check CI runs: fmt, clippy, packaging, cargo test, the C-ABI suites under Wine, the fmpy suite in .venv
-  docs    regenerate the variable tables in docs/variables.md from modelDescription/*.xml
+  docs    regenerate the variable tables in docs/variables.md from modelDescription/*.xml and
+          write the figures of docs/figures.toml into every page that quotes them
   campaign [FILE] [--runs N] [--workers N] [--scheduler tcp://HOST:8786] [--out DIR] [--seed S]
           a validation campaign (default campaigns/dispersion.toml) through the bench on Dask:
           DIR/runs.parquet, DIR/summary.md, plots (docs/campaigns.md)";
@@ -29,7 +31,9 @@ fn main() -> ExitCode {
         Some("fmu") => package::package_all().map(|_| ()),
         Some("demo") => run::demo(&args[1..]),
         Some("test") => run::test_all(),
-        Some("docs") => package::update_variable_docs(false),
+        Some("docs") => {
+            package::update_variable_docs(false).and_then(|()| figures::update(&run::workspace_root(), false))
+        }
         Some("campaign") => run::campaign(&args[1..]),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");

@@ -86,6 +86,7 @@ pub fn campaign(args: &[String]) -> Result<(), String> {
 pub fn test_all() -> Result<(), String> {
     cargo(&["fmt", "--all", "--check"])?;
     crate::package::update_variable_docs(true)?;
+    crate::figures::update(&workspace_root(), true)?;
     cargo(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
     // The win64 binaries are part of every archive CI checks: install what builds them.
     crate::windows::install_toolchain()?;
