@@ -124,6 +124,9 @@ pub fn walk(xml: &str, mut visit: impl FnMut(Element) -> Result<(), String>) -> 
     let mut reader = Reader::from_str(xml);
     reader.config_mut().trim_text(true);
     let mut path: Vec<String> = Vec::new();
+    // Lines are counted from the previous tag on, not from the start of the file for each
+    // tag, which made reading a description quadratic in its length.
+    let (mut counted_to, mut line) = (0usize, 1usize);
     loop {
         let offset = reader.buffer_position();
         let event = reader
@@ -133,7 +136,8 @@ pub fn walk(xml: &str, mut visit: impl FnMut(Element) -> Result<(), String>) -> 
         // between, so that the line is the one the tag starts on.
         let start = usize::try_from(offset).unwrap_or(xml.len()).min(xml.len());
         let tag_start = start + xml[start..].len() - xml[start..].trim_start().len();
-        let line = line_of(xml, tag_start as u64);
+        line += xml.as_bytes()[counted_to..tag_start].iter().filter(|&&b| b == b'\n').count();
+        counted_to = tag_start;
         let (element, is_empty) = match &event {
             Event::Start(e) => (e, false),
             Event::Empty(e) => (e, true),
