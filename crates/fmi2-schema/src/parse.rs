@@ -136,7 +136,10 @@ pub fn walk(xml: &str, mut visit: impl FnMut(Element) -> Result<(), String>) -> 
         // between, so that the line is the one the tag starts on.
         let start = usize::try_from(offset).unwrap_or(xml.len()).min(xml.len());
         let tag_start = start + xml[start..].len() - xml[start..].trim_start().len();
-        line += xml.as_bytes()[counted_to..tag_start].iter().filter(|&&b| b == b'\n').count();
+        line += xml.as_bytes()[counted_to..tag_start]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
         counted_to = tag_start;
         let (element, is_empty) = match &event {
             Event::Start(e) => (e, false),
