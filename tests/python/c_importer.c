@@ -10,7 +10,7 @@
 
 #include "fmi2Functions.h"
 
-/* The layout the Rust definitions in crates/fmi2/src/types.rs assume (and assert). */
+/* The layout the Rust definitions in crates/fmi2-sys/src/lib.rs assume (and assert). */
 _Static_assert(sizeof(fmi2Boolean) == 4, "fmi2Boolean is an int");
 _Static_assert(sizeof(fmi2ValueReference) == 4, "fmi2ValueReference is unsigned int");
 _Static_assert(sizeof(fmi2CallbackFunctions) == 40, "five pointers");

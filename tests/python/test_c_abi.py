@@ -1,6 +1,6 @@
 """The binaries against the FMI 2.0 headers: a C importer compiled with gcc against the
 standard's fmi2Functions.h (as shipped in fmpy) loads each FMU and runs the call sequence.
-Its static asserts pin the layouts that crates/fmi2/src/types.rs writes out by hand."""
+Its static asserts pin the layouts that crates/fmi2-sys/src/lib.rs writes out by hand."""
 
 import os
 import pathlib

@@ -138,7 +138,7 @@ pub unsafe fn instantiate<M: Model>(
     }
     let outcome = catch_unwind(|| {
         // SAFETY: `functions` is not NULL (checked above) and points to the importer's
-        // fmi2CallbackFunctions (the contract), whose layout `types.rs` matches. Any
+        // fmi2CallbackFunctions (the contract), whose layout `fmi2-sys` matches. Any
         // pointer-sized value is valid for its `Option<fn>` and pointer members. The copy
         // is taken now, so the struct need not outlive this call.
         let callbacks = unsafe { *functions };
