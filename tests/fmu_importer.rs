@@ -90,13 +90,15 @@ struct Run {
 impl Run {
     fn start(fmu: &Fmu, name: &str) -> Run {
         let mut instance = fmu.instantiate(name, false).unwrap();
-        for status in [
-            instance.setup_experiment(0.0, None),
-            instance.enter_initialization_mode(),
-            instance.exit_initialization_mode(),
-        ] {
-            instance.expect_ok(status, "initialization");
-        }
+        instance
+            .checked("fmi2SetupExperiment", |i| i.setup_experiment(0.0, None))
+            .unwrap();
+        instance
+            .checked("fmi2EnterInitializationMode", Instance::enter_initialization_mode)
+            .unwrap();
+        instance
+            .checked("fmi2ExitInitializationMode", Instance::exit_initialization_mode)
+            .unwrap();
         let vrs = |names: &[&str]| names.iter().map(|n| fmu.real_vr(n).unwrap()).collect::<Vec<_>>();
         Run {
             instance,
@@ -112,13 +114,11 @@ impl Run {
                 let t = k as f64 * H_S;
                 let i = &mut self.instance;
                 let mut out = [0.0; 15];
-                for status in [
-                    i.set_real(&self.inputs, &flatten(&turn(t))),
-                    i.do_step(t, H_S),
-                    i.get_real(&self.outputs, &mut out),
-                ] {
-                    i.expect_ok(status, "a master step");
-                }
+                i.checked("fmi2SetReal", |i| i.set_real(&self.inputs, &flatten(&turn(t))))
+                    .unwrap();
+                i.checked("fmi2DoStep", |i| i.do_step(t, H_S)).unwrap();
+                i.checked("fmi2GetReal", |i| i.get_real(&self.outputs, &mut out))
+                    .unwrap();
                 out
             })
             .collect()

@@ -45,7 +45,10 @@ pub fn rewrite(text: &str, figures: &BTreeMap<String, String>, page: &str) -> Re
         let body = &after_open[name_end + " -->".len()..];
         let body_end = body
             .find(CLOSE)
-            .ok_or(format!("{page}: figure \"{name}\" has no {CLOSE}"))?;
+            .filter(|&end| !body[..end].contains(OPEN))
+            .ok_or(format!(
+                "{page}: figure \"{name}\" has no {CLOSE} before the next figure"
+            ))?;
         let value = figures
             .get(name)
             .ok_or(format!("{page}: figure \"{name}\" is not in {FIGURES}"))?;
@@ -53,6 +56,17 @@ pub fn rewrite(text: &str, figures: &BTreeMap<String, String>, page: &str) -> Re
         out.push_str(&format!("{OPEN}{name} -->{value}{CLOSE}"));
         quoted.push(name.to_string());
         rest = &body[body_end + CLOSE.len()..];
+    }
+    // Every comment that looks like a marker must have been one of the quotes just read.
+    let markers = text
+        .split("<!--")
+        .skip(1)
+        .filter(|c| c.trim_start().starts_with("fig:") || c.trim_start().starts_with("/fig"))
+        .count();
+    if markers != 2 * quoted.len() {
+        return Err(format!(
+            "{page}: a figure marker not of the form {OPEN}NAME -->VALUE{CLOSE}"
+        ));
     }
     out.push_str(rest);
     Ok((out, quoted))
@@ -132,6 +146,44 @@ mod tests {
         assert!(err.contains("\"nope\" is not in"), "{err}");
         let err = rewrite("<!-- fig:step -->1", &figures(), "p.md").unwrap_err();
         assert!(err.contains("has no"), "{err}");
+    }
+
+    #[test]
+    fn a_stray_or_unclosed_marker_is_an_error_not_a_deletion() {
+        let err = rewrite(
+            "<!-- fig:step -->1 and <!-- fig:step -->2<!-- /fig -->",
+            &figures(),
+            "p.md",
+        )
+        .unwrap_err();
+        assert!(err.contains("before the next figure"), "{err}");
+        let err = rewrite("a lone <!-- /fig --> or <!--fig:step-->", &figures(), "p.md").unwrap_err();
+        assert!(err.contains("not of the form"), "{err}");
+    }
+
+    #[test]
+    fn the_check_fails_on_a_page_that_disagrees_and_names_it() {
+        let root = std::env::temp_dir().join(format!("figures-check-{}", std::process::id()));
+        std::fs::create_dir_all(root.join("docs")).unwrap();
+        std::fs::write(
+            root.join(FIGURES),
+            "[step]\nvalue = \"14,681\"\ncommand = \"step_cost\"\n",
+        )
+        .unwrap();
+        std::fs::write(root.join("README.md"), "costs <!-- fig:step -->14.7k<!-- /fig -->\n").unwrap();
+        let err = update(&root, true).unwrap_err();
+        assert!(err.contains("README.md disagree"), "{err}");
+        update(&root, false).unwrap();
+        update(&root, true).unwrap();
+        std::fs::write(root.join("docs/other.md"), "nothing quoted\n").unwrap();
+        std::fs::write(
+            root.join(FIGURES),
+            "[step]\nvalue = \"1\"\ncommand = \"c\"\n[unused]\nvalue = \"2\"\ncommand = \"c\"\n",
+        )
+        .unwrap();
+        let err = update(&root, false).unwrap_err();
+        assert!(err.contains("quoted nowhere: [\"unused\"]"), "{err}");
+        std::fs::remove_dir_all(&root).unwrap();
     }
 
     #[test]

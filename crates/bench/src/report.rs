@@ -155,7 +155,7 @@ pub fn floors_markdown(runs: &[Run], findings: &[crate::shortfalls::Finding], co
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "# Floors of issues 5 and 13 (braking)\n\nProduced by `{command}` (extended mode, mu_init 0.5 and 1.0, both turn directions).\n"
+        "# Floors: cornering, braking and traction\n\nProduced by `{command}` (extended mode, mu_init 0.5 and 1.0, both turn directions).\n"
     );
     let _ = writeln!(
         out,

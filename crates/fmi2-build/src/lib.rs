@@ -39,11 +39,7 @@ impl Model {
     }
 
     pub fn model_identifier(&self) -> &str {
-        self.description
-            .co_simulation
-            .as_ref()
-            .and_then(|c| c.get("modelIdentifier"))
-            .map_or("", String::as_str)
+        self.description.model_identifier().unwrap_or_default()
     }
 
     /// The modelDescription.xml that ships in the archive: the source with its GUID.

@@ -73,6 +73,9 @@ fn malformed_xml_names_the_line() {
 fn duplicate_value_reference_names_the_variable() {
     let e = error_of(&VALID.replace("name=\"y\" valueReference=\"2\"", "name=\"y\" valueReference=\"1\""));
     assert!(e.contains("\"y\"") && e.contains("value reference 1"), "{e}");
+    // the line the variable's tag starts on
+    let line = VALID.lines().position(|l| l.contains("name=\"y\"")).unwrap() + 1;
+    assert!(e.contains(&format!("line {line}")), "line {line} expected: {e}");
 }
 
 #[test]

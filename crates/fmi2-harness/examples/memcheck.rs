@@ -26,7 +26,7 @@ fn resident_kib() -> u64 {
 }
 
 fn exercise(target: &Target, drive: fn(&str, f64, usize) -> f64) {
-    let api = &target.api();
+    let api = target.api();
     let p = &target.ports;
     // Life cycle with error paths.
     let mut s = session::instantiate(api, &p.guid, "memcheck", LoggerKind::Recording, true).expect("instantiate");

@@ -130,7 +130,7 @@ pub fn importer_quirks(api: &Api, spec: &Spec) {
     let name = CString::new("q").unwrap();
     let g = CString::new(guid).unwrap();
     let cb = fmi2_import::Callbacks::new(LoggerKind::Recording);
-    // SAFETY: each call passes NULL in one argument, which the FMU must refuse; the others are valid.
+    // SAFETY: each call passes NULL for the resource location and for one more argument, which the FMU must refuse; the others are valid.
     let null = |n: Fmi2String, g: Fmi2String, f: *const Fmi2CallbackFunctions| unsafe {
         (api.instantiate)(n, FMI2_CO_SIMULATION, g, std::ptr::null(), f, FMI2_FALSE, FMI2_FALSE)
     };

@@ -1,8 +1,9 @@
 //! Test, fuzz and benchmark harness for FMI 2.0 Co-Simulation FMUs built on the `fmi2`
 //! layer. Everything goes through the C functions of the standard, taken either from an
 //! FMU crate linked into the binary ([`linked_api!`]) or from a binary loaded at run time
-//! ([`Loaded`], [`driver::Target`]); the importer side (function table, unpacking, recording logger) is the
-//! `fmi2-import` crate, which the bench's master uses too.
+//! ([`driver::Target`], over `fmi2_import::Fmu`); the importer side (function table,
+//! unpacking, the one safe `Instance`, recording logger) is the `fmi2-import` crate, which
+//! the bench's master uses too.
 
 pub mod alloc;
 pub mod checks;
@@ -14,7 +15,7 @@ pub mod signals;
 mod suite;
 
 pub use alloc::{CountingAlloc, count_allocations};
-pub use fmi2_import::{Api, Callbacks, Loaded, LoggerKind, Record, Unpacked, Vr, linked_api, platform_binary};
+pub use fmi2_import::{Api, Callbacks, LoggerKind, Record, Vr, linked_api, platform_binary};
 /// Re-exported for [`c_abi_suite!`].
 pub use proptest;
 pub use session::{Session, Spec};

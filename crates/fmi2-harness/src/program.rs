@@ -357,7 +357,7 @@ impl<'a> Runner<'a> {
                 let c = self.session_mut().component();
                 let state = self.slots[i].as_ref().map_or(std::ptr::null_mut(), |s| s.state);
                 let mut size = 0usize;
-                // SAFETY: the state came from this instance; `size` is a valid out-pointer.
+                // SAFETY: the state came from this instance (or is NULL, which the FMU must refuse); `size` is a valid out-pointer.
                 let mut s = unsafe { (self.api.serialized_fmu_state_size)(c, state, &mut size) }.expect_known();
                 if s == Fmi2Status::Ok {
                     let mut bytes = vec![0u8; size];
@@ -389,7 +389,7 @@ impl<'a> Runner<'a> {
                 let intact = bytes == self.serialized && !bytes.is_empty();
                 let c = self.session_mut().component();
                 let mut state = self.slots[i].as_ref().map_or(std::ptr::null_mut(), |s| s.state);
-                // SAFETY: the bytes (valid or damaged, which the FMU must refuse) are readable for their length.
+                // SAFETY: the bytes (valid or damaged, which the FMU must refuse) are readable for their length; `state` is NULL or a state of this instance, which the FMU may overwrite.
                 let s = unsafe { (self.api.de_serialize_fmu_state)(c, bytes.as_ptr().cast(), bytes.len(), &mut state) }
                     .expect_known();
                 if s == Fmi2Status::Ok {

@@ -39,7 +39,9 @@ pub fn instantiate_with<'a>(
         logging_on,
         ..Instantiation::co_simulation(name, guid, resource_location)
     };
-    Session::instantiate(api, &args).ok()
+    // SAFETY: the harness's tables are the linked-in FMU's (`linked_api!`) or those of a
+    // `driver::Target` whose library stays loaded while its sessions live (they borrow it).
+    unsafe { Session::instantiate(api, &args) }.ok()
 }
 
 /// Instantiated, set up at t = 0 and initialized.

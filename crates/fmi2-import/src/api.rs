@@ -16,6 +16,7 @@ pub type Vr = Fmi2ValueReference;
 /// the six values (a Rust enum holding anything else would be undefined behaviour).
 #[repr(transparent)]
 #[derive(Clone, Copy, PartialEq, Eq)]
+#[must_use = "an FMU's status says whether the call did anything"]
 pub struct Status(pub c_int);
 
 impl Status {

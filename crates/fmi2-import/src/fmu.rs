@@ -14,9 +14,22 @@ pub struct Fmu {
     pub guid: String,
     /// The loaded library (inside the unpacked archive for [`Fmu::open`]).
     pub binary: PathBuf,
+    /// Shared with every instance, so that the library and its directory outlive them all.
+    loaded: Arc<Binary>,
+    resource_location: Option<String>,
+}
+
+/// A loaded library and the directory it was unpacked into.
+struct Binary {
     // Field order: the library is unloaded before its directory is removed.
-    loaded: Arc<Loaded>,
-    unpacked: Option<Unpacked>,
+    library: Loaded,
+    _unpacked: Option<Unpacked>,
+}
+
+impl AsRef<Loaded> for Binary {
+    fn as_ref(&self) -> &Loaded {
+        &self.library
+    }
 }
 
 impl Fmu {
@@ -48,24 +61,38 @@ impl Fmu {
     }
 
     fn with(binary: PathBuf, description: ModelDescription, unpacked: Option<Unpacked>) -> Result<Fmu, String> {
-        let loaded = Loaded::load(&binary)?;
+        let model_identifier = description
+            .model_identifier()
+            .ok_or(format!(
+                "{}: the model description declares no Co-Simulation modelIdentifier",
+                binary.display()
+            ))?
+            .to_string();
+        let guid = description
+            .guid()
+            .ok_or(format!("{}: the model description has no guid", binary.display()))?
+            .to_string();
+        let library = Loaded::load(&binary)?;
         Ok(Fmu {
-            model_identifier: description.model_identifier().unwrap_or_default().to_string(),
-            guid: description.guid().unwrap_or_default().to_string(),
+            model_identifier,
+            guid,
             description,
             binary,
-            loaded: Arc::new(loaded),
-            unpacked,
+            resource_location: unpacked.as_ref().map(Unpacked::resource_location),
+            loaded: Arc::new(Binary {
+                library,
+                _unpacked: unpacked,
+            }),
         })
     }
 
     pub fn api(&self) -> &Api {
-        &self.loaded.api
+        &self.loaded.library.api
     }
 
     /// The `resourceLocation` of the unpacked archive; None for a bare library.
     pub fn resource_location(&self) -> Option<String> {
-        self.unpacked.as_ref().map(Unpacked::resource_location)
+        self.resource_location.clone()
     }
 
     /// A Co-Simulation instance with this FMU's GUID, which keeps the library loaded.

@@ -13,7 +13,7 @@ use std::sync::Arc;
 /// library its owner keeps loaded) or shared (an instance that keeps its library loaded).
 enum Table<'a> {
     Borrowed(&'a Api),
-    Shared(Arc<Loaded>),
+    Shared(Arc<dyn AsRef<Loaded> + Send + Sync>),
 }
 
 /// The arguments of fmi2Instantiate.
@@ -74,15 +74,21 @@ impl std::fmt::Display for CallError {
 impl std::error::Error for CallError {}
 
 impl Instance<'static> {
-    /// fmi2Instantiate on a loaded library that the instance keeps loaded.
-    pub fn shared(loaded: Arc<Loaded>, args: &Instantiation) -> Result<Self, Vec<String>> {
+    /// fmi2Instantiate on a loaded library that the instance keeps loaded (with whatever
+    /// else `loaded` owns, e.g. the directory it was unpacked into).
+    pub fn shared(loaded: Arc<dyn AsRef<Loaded> + Send + Sync>, args: &Instantiation) -> Result<Self, Vec<String>> {
         Instance::new(Table::Shared(loaded), args)
     }
 }
 
 impl<'a> Instance<'a> {
     /// fmi2Instantiate; on NULL, the messages the FMU logged.
-    pub fn instantiate(api: &'a Api, args: &Instantiation) -> Result<Self, Vec<String>> {
+    ///
+    /// # Safety
+    /// Every function of `api` must stay callable for `'a`: the table of the FMU linked
+    /// into this process ([`crate::linked_api!`]), or that of a [`Loaded`] library kept
+    /// loaded for `'a` (an `Api` is a plain copy of its pointers).
+    pub unsafe fn instantiate(api: &'a Api, args: &Instantiation) -> Result<Self, Vec<String>> {
         Instance::new(Table::Borrowed(api), args)
     }
 
@@ -97,7 +103,7 @@ impl<'a> Instance<'a> {
             .map_err(|_| vec!["the resource location contains a NUL byte".to_string()])?;
         let api = match &table {
             Table::Borrowed(api) => *api,
-            Table::Shared(loaded) => &loaded.api,
+            Table::Shared(loaded) => &loaded.as_ref().as_ref().api,
         };
         // SAFETY: every pointer is valid for the call; the callbacks are boxed and outlive
         // the instance, which keeps a pointer to them.
@@ -125,7 +131,7 @@ impl<'a> Instance<'a> {
     pub fn api(&self) -> &Api {
         match &self.table {
             Table::Borrowed(api) => api,
-            Table::Shared(loaded) => &loaded.api,
+            Table::Shared(loaded) => &loaded.as_ref().as_ref().api,
         }
     }
 
@@ -147,11 +153,7 @@ impl<'a> Instance<'a> {
     /// an int the standard does not define (a foreign FMU's bug), is an error carrying the
     /// FMU's last messages.
     pub fn checked(&mut self, function: &'static str, call: impl FnOnce(&mut Self) -> Status) -> Result<(), CallError> {
-        let status = call(self);
-        if matches!(status.known(), Some(Fmi2Status::Ok | Fmi2Status::Warning)) {
-            return Ok(());
-        }
-        Err(CallError {
+        passed(call(self)).map_err(|status| CallError {
             function,
             status,
             log: self.callbacks.last_messages(3),
@@ -261,48 +263,60 @@ impl<'a> Instance<'a> {
     }
 
     /// fmi2GetFMUstate + fmi2SerializedFMUstateSize + fmi2SerializeFMUstate +
-    /// fmi2FreeFMUstate; on failure, the first status that was not fmi2OK.
+    /// fmi2FreeFMUstate; on failure, the first status that was neither fmi2OK nor
+    /// fmi2Warning. A state the FMU handed out is freed on every path.
     pub fn serialize_state(&mut self) -> Result<Vec<u8>, Status> {
-        let api = *self.api();
         let c = self.component;
         let mut state: Fmi2FmuState = std::ptr::null_mut();
         // SAFETY: `state` is a valid out-pointer.
-        let s = unsafe { (api.get_fmu_state)(c, &mut state) };
-        if s != Fmi2Status::Ok {
-            return Err(s);
-        }
-        let mut size = 0;
-        // SAFETY: `state` came from this instance; `size` is a valid out-pointer.
-        let s = unsafe { (api.serialized_fmu_state_size)(c, state, &mut size) };
-        let result = if s == Fmi2Status::Ok {
+        let got = unsafe { (self.api().get_fmu_state)(c, &mut state) };
+        let result = passed(got).and_then(|()| {
+            let mut size = 0;
+            // SAFETY: `state` came from this instance; `size` is a valid out-pointer.
+            passed(unsafe { (self.api().serialized_fmu_state_size)(c, state, &mut size) })?;
             let mut bytes = vec![0u8; size];
             // SAFETY: `bytes` holds the `size` bytes the FMU asked for.
-            let s = unsafe { (api.serialize_fmu_state)(c, state, bytes.as_mut_ptr().cast(), size) };
-            if s == Fmi2Status::Ok { Ok(bytes) } else { Err(s) }
-        } else {
-            Err(s)
-        };
-        // SAFETY: `state` came from this instance and is freed once.
-        let freed = unsafe { (api.free_fmu_state)(c, &mut state) };
-        result.and_then(|bytes| if freed == Fmi2Status::Ok { Ok(bytes) } else { Err(freed) })
+            passed(unsafe { (self.api().serialize_fmu_state)(c, state, bytes.as_mut_ptr().cast(), size) })?;
+            Ok(bytes)
+        });
+        let freed = self.free_state(&mut state);
+        result.and_then(|bytes| freed.map(|()| bytes))
     }
 
     /// fmi2DeSerializeFMUstate + fmi2SetFMUstate + fmi2FreeFMUstate: the first status
-    /// that was not fmi2OK, or fmi2OK.
+    /// that was neither fmi2OK nor fmi2Warning, or the worst of the three.
     pub fn restore_state(&mut self, bytes: &[u8]) -> Status {
-        let api = *self.api();
         let c = self.component;
         let mut state: Fmi2FmuState = std::ptr::null_mut();
         // SAFETY: `bytes` is readable for its length; `state` is a valid out-pointer.
-        let s = unsafe { (api.de_serialize_fmu_state)(c, bytes.as_ptr().cast(), bytes.len(), &mut state) };
-        if s != Fmi2Status::Ok {
-            return s;
+        let made = unsafe { (self.api().de_serialize_fmu_state)(c, bytes.as_ptr().cast(), bytes.len(), &mut state) };
+        let set = passed(made).and_then(|()| {
+            // SAFETY: `state` came from this instance.
+            passed(unsafe { (self.api().set_fmu_state)(c, state) })
+        });
+        let freed = self.free_state(&mut state);
+        match (set, freed) {
+            (Err(s), _) | (Ok(()), Err(s)) => s,
+            (Ok(()), Ok(())) => made,
         }
-        // SAFETY: `state` came from this instance.
-        let set = unsafe { (api.set_fmu_state)(c, state) };
-        // SAFETY: `state` came from this instance and is freed once.
-        let freed = unsafe { (api.free_fmu_state)(c, &mut state) };
-        if set == Fmi2Status::Ok { freed } else { set }
+    }
+
+    /// fmi2FreeFMUstate of a state this instance handed out; nothing for NULL.
+    fn free_state(&mut self, state: &mut Fmi2FmuState) -> Result<(), Status> {
+        if state.is_null() {
+            return Ok(());
+        }
+        // SAFETY: `state` came from this instance and is freed once (the FMU sets it NULL).
+        passed(unsafe { (self.api().free_fmu_state)(self.component, state) })
+    }
+}
+
+/// fmi2OK and fmi2Warning let a sequence of calls go on.
+fn passed(status: Status) -> Result<(), Status> {
+    if matches!(status.known(), Some(Fmi2Status::Ok | Fmi2Status::Warning)) {
+        Ok(())
+    } else {
+        Err(status)
     }
 }
 

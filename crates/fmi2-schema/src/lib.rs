@@ -1,8 +1,10 @@
 //! FMI 2.0 modelDescription.xml as plain, typed structs ([`parse`]), each element with its
 //! line so that every error can name it; the GUID of a description ([`guid`]); and the
 //! `[package.metadata.fmu]` declaration by which an FMU crate names its description
-//! ([`manifest`]). It checks nothing beyond well-formedness: the rules our own FMUs must
-//! pass live in `fmi2-build`, and an importer can read any FMU's description with this.
+//! ([`manifest`]). It refuses only what makes a description unreadable (malformed XML,
+//! another root element, a variable with two type elements, an enumeration item without
+//! an integer value): the rules our own FMUs must pass live in `fmi2-build`, and an
+//! importer can read any FMU's description with this.
 
 pub mod manifest;
 mod parse;
@@ -12,7 +14,7 @@ use sha2::{Digest, Sha256};
 
 /// XML helpers shared with other readers in the workspace (the bench's SSD reader).
 pub mod xml {
-    pub use crate::parse::{Element, attributes, line_of, walk};
+    pub use crate::parse::{Element, walk};
 }
 
 /// The placeholder the source XML carries instead of a GUID: the packager writes the GUID

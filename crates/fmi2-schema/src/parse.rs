@@ -95,8 +95,8 @@ pub struct Unknown {
 }
 
 /// An element's attributes by local name (a namespace prefix dropped), unescaped; `line`
-/// goes into the error. Shared with the bench's SSD reader.
-pub fn attributes(e: &BytesStart, line: usize) -> Result<BTreeMap<String, String>, String> {
+/// goes into the error.
+fn attributes(e: &BytesStart, line: usize) -> Result<BTreeMap<String, String>, String> {
     let mut map = BTreeMap::new();
     for attr in e.attributes() {
         let attr = attr.map_err(|err| format!("line {line}: malformed attribute: {err}"))?;
@@ -111,19 +111,20 @@ pub fn attributes(e: &BytesStart, line: usize) -> Result<BTreeMap<String, String
 }
 
 /// The 1-based line of a byte offset into `xml`.
-pub fn line_of(xml: &str, offset: u64) -> usize {
+fn line_of(xml: &str, offset: u64) -> usize {
     let end = usize::try_from(offset).unwrap_or(xml.len()).min(xml.len());
     xml.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
 }
 
-/// Every start or empty tag of `xml`, in document order, with its local name (a namespace
-/// prefix dropped), its parent's, its depth (the root is 0), its attributes and the line the
-/// tag starts on. Malformed XML, or a file that ends inside an element, is an error with its
-/// line. Shared with the bench's SSD reader.
+/// Every start or empty tag of `xml`, in document order, with its name as written and its
+/// local name (a namespace prefix dropped), its parent's (as written), its depth (the root
+/// is 0), its attributes and the line the tag starts on. Malformed XML, or a file that ends
+/// inside an element, is an error with its line. Shared with the bench's SSD reader.
 pub fn walk(xml: &str, mut visit: impl FnMut(Element) -> Result<(), String>) -> Result<(), String> {
     let mut reader = Reader::from_str(xml);
     reader.config_mut().trim_text(true);
-    let mut path: Vec<String> = Vec::new();
+    // The open elements: name as written, local name, and the line each opened on.
+    let mut path: Vec<(String, String, usize)> = Vec::new();
     // Lines are counted from the previous tag on, not from the start of the file for each
     // tag, which made reading a description quadratic in its length.
     let (mut counted_to, mut line) = (0usize, 1usize);
@@ -149,31 +150,41 @@ pub fn walk(xml: &str, mut visit: impl FnMut(Element) -> Result<(), String>) -> 
                 continue;
             }
             Event::Eof => {
-                if let Some(open) = path.last() {
-                    return Err(format!("line {line}: malformed XML: the file ends inside <{open}>"));
+                if let Some((open, _, opened)) = path.last() {
+                    return Err(format!(
+                        "line {opened}: malformed XML: the file ends inside <{open}>, opened here"
+                    ));
                 }
                 return Ok(());
             }
             _ => continue,
         };
-        let name = element.local_name().as_ref().to_string();
+        let name = element.name().as_ref().to_string();
+        let local = element.local_name().as_ref().to_string();
         visit(Element {
             attributes: attributes(element, line)?,
-            parent: path.last().map(String::as_str),
+            parent: path.last().map(|(p, _, _)| p.as_str()),
+            parent_local: path.last().map(|(_, p, _)| p.as_str()),
             depth: path.len(),
             name: &name,
+            local: &local,
             line,
         })?;
         if !is_empty {
-            path.push(name);
+            path.push((name, local, line));
         }
     }
 }
 
 /// One tag, as [`walk`] hands it over.
 pub struct Element<'a> {
+    /// As written, with any namespace prefix.
     pub name: &'a str,
+    /// Without the prefix.
+    pub local: &'a str,
+    /// The parent's name as written, and without its prefix.
     pub parent: Option<&'a str>,
+    pub parent_local: Option<&'a str>,
     pub depth: usize,
     pub attributes: BTreeMap<String, String>,
     pub line: usize,
@@ -291,7 +302,7 @@ mod tests {
 
     #[test]
     fn walk_gives_local_names_parents_depths_and_the_lines_tags_start_on() {
-        let xml = "<?xml version=\"1.0\"?>\n<a:Root x=\"1\">\n\n  <Child y=\"&lt;2\"/>\n  <Child>\n    <Leaf/>\n  </Child>\n</a:Root>\n";
+        let xml = "<?xml version=\"1.0\"?>\n<Root x=\"1\">\n\n  <Child y=\"&lt;2\"/>\n  <Child>\n    <Leaf/>\n  </Child>\n</Root>\n";
         let mut seen = Vec::new();
         walk(xml, |e| {
             seen.push((
@@ -320,9 +331,37 @@ mod tests {
     }
 
     #[test]
+    fn walk_gives_names_as_written_and_without_their_prefix() {
+        let mut seen = Vec::new();
+        walk("<x:A><x:B/></x:A>", |e| {
+            seen.push((
+                e.name.to_string(),
+                e.local.to_string(),
+                e.parent.map(str::to_string),
+                e.parent_local.map(str::to_string),
+            ));
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(
+            seen[1],
+            ("x:B".into(), "B".into(), Some("x:A".into()), Some("A".into()))
+        );
+        // a prefixed root is not FMI 2.0's
+        assert!(
+            parse("<x:fmiModelDescription fmiVersion=\"2.0\"/>")
+                .unwrap_err()
+                .contains("the root element is <x:fmiModelDescription>")
+        );
+    }
+
+    #[test]
     fn walk_refuses_a_file_that_ends_inside_an_element_and_stops_at_the_visitors_error() {
         let err = walk("<Root>\n  <Open>\n", |_| Ok(())).unwrap_err();
-        assert!(err.contains("ends inside <Open>"), "{err}");
+        assert!(
+            err.starts_with("line 2:") && err.contains("ends inside <Open>"),
+            "{err}"
+        );
         let err = walk("<Root>\n<Bad/>\n</Root>", |e| {
             if e.name == "Bad" {
                 Err(format!("line {}: bad", e.line))

@@ -149,12 +149,14 @@ pub fn parse(xml: &str) -> Result<System, String> {
     let mut parameter_name: Option<String> = None;
     let mut seen_system = false;
     walk(xml, |element| {
+        // Matched by local name: any namespace prefix works.
         let Element {
-            name: local,
-            parent,
+            local,
+            parent_local: parent,
             depth,
             attributes: attrs,
             line,
+            ..
         } = element;
         match (parent, local) {
             (None, "SystemStructureDescription") => {}

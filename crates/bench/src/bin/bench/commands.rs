@@ -238,7 +238,7 @@ pub fn floors(
         let text = bench::shortfalls::List::from_measurements(&judged, &list)
             .to_toml()
             .map_err(run_error)?;
-        let header = "# Floors of issues 5 and 13 that the current observer misses (written by `bench floors --write-shortfalls`).\n\
+        let header = "# Floors that the current observer misses (written by `bench floors --write-shortfalls`).\n\
                       # crates/bench/tests/floors.rs fails if a miss is added, grows or disappears: update this\n\
                       # list deliberately, with a reason for every entry.\n\n";
         write_text(list_path, &format!("{header}{text}"))?;
