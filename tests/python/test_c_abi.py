@@ -23,3 +23,15 @@ def test_c_importer_runs_every_fmu(harness, tmp_path):
     assert out.returncode == 0, out.stderr + out.stdout
     assert "ok t=0.500000" in out.stdout
     assert "communicationStepSize" in out.stdout  # the error came through the variadic logger, formatted
+
+
+def test_the_fmi3_types_match_the_standards_headers(tmp_path):
+    """crates/fmi3-sys against fmi3PlatformTypes.h and fmi3FunctionTypes.h: static asserts
+    of the layouts and values the Rust definitions assume."""
+    exe = tmp_path / "fmi3_layouts"
+    subprocess.run(
+        ["gcc", "-std=c11", "-Wall", "-Werror", "-I", str(HEADERS), str(HERE / "fmi3_layouts.c"), "-o", str(exe)],
+        check=True,
+    )
+    out = subprocess.run([str(exe)], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "bool 1 vr 4 status 4 version 3.0"
