@@ -6,7 +6,8 @@
 //!
 //! What FMI 3.0 asks for beyond a renaming: exactly one independent variable (`time`, at
 //! value reference 0, which no 2.0 variable may use), value references in ModelStructure
-//! instead of 1-based indices, and `discrete` for a non-Real variable that 2.0 called
+//! instead of 1-based indices, value references unique across all types (2.0 allows one
+//! per base type; such a description is refused), and `discrete` for a non-Real variable that 2.0 called
 //! continuous. The instantiation token is the 2.0 GUID: both archives carry the binary
 //! built from the same source.
 
@@ -291,6 +292,8 @@ fn model_variables(section: &Node, vr_of_index: &dyn Fn(&str) -> Result<String, 
         ("description", "Simulation time".into()),
     ];
     out.children.push(time);
+    // FMI 2.0 lets a value reference serve one variable per base type; FMI 3.0 one variable.
+    let mut seen: BTreeMap<&str, &str> = BTreeMap::new();
     for variable in &section.children {
         if variable.name != "ScalarVariable" {
             return Err(unexpected(variable, "ModelVariables"));
@@ -304,6 +307,14 @@ fn model_variables(section: &Node, vr_of_index: &dyn Fn(&str) -> Result<String, 
                 variable.line,
                 mapping::TIME_NAME,
                 mapping::TIME_VALUE_REFERENCE
+            ));
+        }
+        if let (Some(vr), Some(name)) = (attr("valueReference"), attr("name"))
+            && let Some(other) = seen.insert(vr, name)
+        {
+            return Err(format!(
+                "line {}: \"{name}\" has value reference {vr}, as \"{other}\" has: FMI 3.0 needs one variable per value reference",
+                variable.line
             ));
         }
         let (t, element, _) = type_element(variable)?;

@@ -140,6 +140,14 @@ fn a_construct_the_mapping_lacks_is_an_error_naming_it_and_its_line() {
             trivial().replace("name=\"gain\"", "name=\"time\""),
             "are FMI 3.0's independent variable's",
         ),
+        // a value reference shared across base types, which FMI 2.0 allows
+        (
+            trivial().replace(
+                "name=\"mode\" valueReference=\"400\"",
+                "name=\"mode\" valueReference=\"200\"",
+            ),
+            "\"mode\" has value reference 200, as \"gain\" has",
+        ),
         // an FMI 3.0 source
         (
             trivial().replace("fmiVersion=\"2.0\"", "fmiVersion=\"3.0\""),
