@@ -4,17 +4,15 @@
 //! state machine, argument and value checks, logging and FMU state; it knows nothing of
 //! any particular model.
 
-pub mod codec;
-pub mod description;
 pub mod ffi;
 pub mod instance;
 mod logging;
 pub mod model;
-pub mod rejection;
 mod snapshot;
+/// The version-neutral parts, under the paths models and generated code use.
+pub use fmi_core::{codec, description, rejection, values};
 /// The C types, from their own crate (the importer uses them too).
 pub use fmi2_sys as types;
-pub mod values;
 
 pub use description::{BaseType, Causality, ModelInfo, Start, Variability, Variable, VrTable};
 pub use instance::{Instance, MachineState};

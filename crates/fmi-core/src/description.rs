@@ -1,4 +1,4 @@
-//! What the generated code (see the `fmi2-build` crate) tells the layer about a model: its
+//! What the generated code (the `fmi2-build` crate) tells the layer about a model: its
 //! identity and its variables, straight from modelDescription.xml.
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

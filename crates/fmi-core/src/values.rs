@@ -1,5 +1,5 @@
 //! The value store: every variable of a model, by base type, at the position the generated
-//! code names. The layer reads and writes it for fmi2Get/Set; the model reads its inputs
+//! code names. The layer reads and writes it for the importer's get and set calls; the model reads its inputs
 //! and parameters from it and writes its outputs into it.
 
 use crate::description::{BaseType, ModelInfo, Start};
