@@ -16,6 +16,15 @@ enum Table<'a> {
     Shared(Arc<dyn AsRef<Loaded> + Send + Sync>),
 }
 
+impl Table<'_> {
+    fn api(&self) -> &Api {
+        match self {
+            Table::Borrowed(api) => api,
+            Table::Shared(loaded) => &loaded.as_ref().as_ref().api,
+        }
+    }
+}
+
 /// The arguments of fmi2Instantiate.
 #[derive(Clone, Copy, Debug)]
 pub struct Instantiation<'s> {
@@ -101,10 +110,7 @@ impl<'a> Instance<'a> {
             .map(CString::new)
             .transpose()
             .map_err(|_| vec!["the resource location contains a NUL byte".to_string()])?;
-        let api = match &table {
-            Table::Borrowed(api) => *api,
-            Table::Shared(loaded) => &loaded.as_ref().as_ref().api,
-        };
+        let api = table.api();
         // SAFETY: every pointer is valid for the call; the callbacks are boxed and outlive
         // the instance, which keeps a pointer to them.
         let component = unsafe {
@@ -129,10 +135,7 @@ impl<'a> Instance<'a> {
     }
 
     pub fn api(&self) -> &Api {
-        match &self.table {
-            Table::Borrowed(api) => api,
-            Table::Shared(loaded) => &loaded.as_ref().as_ref().api,
-        }
+        self.table.api()
     }
 
     /// The fmi2Component, for a caller that calls the table directly (a test of the C

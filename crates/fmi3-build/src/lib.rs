@@ -252,20 +252,21 @@ fn merged(own: &Node, type_node: &Node) -> Result<BTreeMap<String, String>, Stri
 
 fn type_definitions(section: &Node) -> Result<Out, String> {
     let mut out = Out::new("TypeDefinitions");
+    // A type definition carries the type element's attributes except those of one variable.
+    let table: Vec<_> = mapping::SIMPLE_TYPE
+        .iter()
+        .chain(
+            mapping::TYPE_ATTRIBUTES
+                .iter()
+                .filter(|(k, _)| !matches!(*k, "start" | "derivative" | "reinit" | "declaredType")),
+        )
+        .copied()
+        .collect();
     for simple in &section.children {
         if simple.name != "SimpleType" {
             return Err(unexpected(simple, "TypeDefinitions"));
         }
         let (t, _, definition) = type_element(simple)?;
-        let table: Vec<_> = mapping::SIMPLE_TYPE
-            .iter()
-            .chain(
-                mapping::TYPE_ATTRIBUTES
-                    .iter()
-                    .filter(|(k, _)| !matches!(*k, "start" | "derivative" | "reinit" | "declaredType")),
-            )
-            .copied()
-            .collect();
         let mut d = Out::new(definition);
         d.attributes = map(t, &merged(simple, t)?, &table, no_rewrite)?;
         for item in &t.children {
@@ -294,14 +295,18 @@ fn model_variables(section: &Node, vr_of_index: &dyn Fn(&str) -> Result<String, 
     out.children.push(time);
     // FMI 2.0 lets a value reference serve one variable per base type; FMI 3.0 one variable.
     let mut seen: BTreeMap<&str, &str> = BTreeMap::new();
+    let time_vr = mapping::TIME_VALUE_REFERENCE.to_string();
+    let table: Vec<_> = mapping::SCALAR_VARIABLE
+        .iter()
+        .chain(mapping::TYPE_ATTRIBUTES)
+        .copied()
+        .collect();
     for variable in &section.children {
         if variable.name != "ScalarVariable" {
             return Err(unexpected(variable, "ModelVariables"));
         }
         let attr = |k: &str| variable.attributes.get(k).map(String::as_str);
-        if attr("name") == Some(mapping::TIME_NAME)
-            || attr("valueReference") == Some(&mapping::TIME_VALUE_REFERENCE.to_string())
-        {
+        if attr("name") == Some(mapping::TIME_NAME) || attr("valueReference") == Some(time_vr.as_str()) {
             return Err(format!(
                 "line {}: the name \"{}\" and value reference {} are FMI 3.0's independent variable's",
                 variable.line,
@@ -322,11 +327,6 @@ fn model_variables(section: &Node, vr_of_index: &dyn Fn(&str) -> Result<String, 
             return Err(unexpected(child, &t.name));
         }
         let is_real = element == "Float64";
-        let table: Vec<_> = mapping::SCALAR_VARIABLE
-            .iter()
-            .chain(mapping::TYPE_ATTRIBUTES)
-            .copied()
-            .collect();
         let mut all = merged(variable, t)?;
         let string_start = if element == "String" { all.remove("start") } else { None };
         let mut v = Out::new(element);
