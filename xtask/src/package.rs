@@ -76,7 +76,7 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
     let root = workspace_root();
     let fmus = fmus()?;
     let packages = packages(&fmus);
-    let mut args = vec!["build", "--release", "--lib"];
+    let mut args = vec!["build", "--profile", "dist", "--lib"];
     args.extend(packages.iter().flat_map(|p| ["-p", *p]));
     cargo(&args)?;
     let windows_dir = match crate::windows::missing_toolchain() {
@@ -96,7 +96,7 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
         let mut binaries = vec![Binary {
             platform: "linux64",
             extension: "so",
-            file: root.join("target/release").join(format!("lib{}.so", fmu.library)),
+            file: root.join("target/dist").join(format!("lib{}.so", fmu.library)),
         }];
         if let Some(dir) = &windows_dir {
             binaries.push(Binary {

@@ -78,14 +78,15 @@ pub fn install_toolchain() -> Result<(), String> {
         })
 }
 
-/// Builds every FMU's cdylib for Windows; returns the release directory holding the DLLs.
+/// Builds every FMU's cdylib for Windows, as shipped (profile `dist`); returns the
+/// directory holding the DLLs.
 pub fn build_libraries(packages: &[&str]) -> Result<PathBuf, String> {
-    let mut args = vec!["build", "--release", "--lib", "--target", TARGET];
+    let mut args = vec!["build", "--profile", "dist", "--lib", "--target", TARGET];
     for package in packages {
         args.extend(["-p", package]);
     }
     crate::run::cargo(&args)?;
-    Ok(workspace_root().join("target").join(TARGET).join("release"))
+    Ok(workspace_root().join("target").join(TARGET).join("dist"))
 }
 
 /// The C-ABI suite of every FMU (linked in, and on the packaged win64 DLL loaded from

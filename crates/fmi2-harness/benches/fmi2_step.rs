@@ -7,28 +7,13 @@
 //! `cargo xtask fmu && cargo bench -p fmi2-harness` (see docs/performance.md).
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use fmi2_harness::driver::{Stepper, Target, coupled_run, packaged};
+use fmi2_harness::driver::{Stepper, Target, coupled_run, packaged, trivial};
 use fmi2_harness::signals;
 use std::hint::black_box;
-use std::path::Path;
 use std::time::Duration;
 
 /// An input signal by variable name, time and instance.
 type Drive = fn(&str, f64, usize) -> f64;
-
-fn trivial() -> Target {
-    let xml_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fmi2-trivial/Trivial.xml");
-    let xml = std::fs::read_to_string(&xml_path).expect("Trivial.xml");
-    let release = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/release");
-    let so = [
-        release.join("libfmi2_trivial.so"),
-        release.join("deps/libfmi2_trivial.so"),
-    ]
-    .into_iter()
-    .find(|p| p.exists())
-    .expect("libfmi2_trivial.so: build it with `cargo build --release -p fmi2-trivial`");
-    Target::so(&so, &xml, &fmi2_schema::guid(&xml)).expect("load the Trivial FMU")
-}
 
 fn steps(c: &mut Criterion) {
     let observer = Target::fmu(&packaged("VelocityFrictionObserver")).expect("observer FMU");

@@ -8,9 +8,8 @@
 //! target/release/examples/step_cost scenario 0.001 20     # 20 s coupled run, wall time printed
 //! ```
 
-use fmi2_harness::driver::{Stepper, Target, coupled_run, packaged};
+use fmi2_harness::driver::{Stepper, Target, coupled_run, packaged, trivial};
 use fmi2_harness::signals;
-use std::path::Path;
 use std::time::Instant;
 
 fn main() {
@@ -34,19 +33,7 @@ fn main() {
     let target = match which {
         "observer" => Target::fmu(&packaged("VelocityFrictionObserver")),
         "plant" => Target::fmu(&packaged("VehiclePlant")),
-        "trivial" => {
-            let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
-            let xml = std::fs::read_to_string(dir.join("../fmi2-trivial/Trivial.xml")).expect("Trivial.xml");
-            let release = dir.join("../../target/release");
-            let so = [
-                release.join("libfmi2_trivial.so"),
-                release.join("deps/libfmi2_trivial.so"),
-            ]
-            .into_iter()
-            .find(|p| p.exists())
-            .expect("build it with `cargo build --release -p fmi2-trivial`");
-            Target::so(&so, &xml, &fmi2_schema::guid(&xml))
-        }
+        "trivial" => Ok(trivial()),
         _ => panic!("{usage}"),
     }
     .expect("load the FMU");

@@ -191,3 +191,17 @@ pub fn packaged(name: &str) -> std::path::PathBuf {
     );
     path
 }
+
+/// The Trivial FMU (the layer on a model that does nothing), built as the FMUs ship:
+/// `cargo build --profile dist -p fmi2-trivial`. What the layer alone costs per step.
+pub fn trivial() -> Target {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let xml = std::fs::read_to_string(dir.join("../fmi2-trivial/Trivial.xml")).expect("Trivial.xml");
+    let so = dir.join("../../target/dist/libfmi2_trivial.so");
+    assert!(
+        so.exists(),
+        "{} is missing: build it with `cargo build --profile dist -p fmi2-trivial`",
+        so.display()
+    );
+    Target::so(&so, &xml, &fmi2_schema::guid(&xml)).expect("load the Trivial FMU")
+}
