@@ -376,6 +376,7 @@ impl Model for VelocityFrictionObserver {
 }
 
 fmi2::export_fmi2!(VelocityFrictionObserver);
+fmi3::export_fmi3!(VelocityFrictionObserver);
 
 #[cfg(test)]
 mod tests {

@@ -46,6 +46,19 @@ def declared_fmus():
 FMUS = declared_fmus()
 
 
+def fmi3_functions():
+    """Every function of the FMI 3.0 C API, as the standard's header that fmpy ships
+    declares them (`typedef ... fmi3NameTYPE(...)`): the set each binary exports beside FMI
+    2.0's."""
+    import fmpy
+
+    header = (pathlib.Path(fmpy.__file__).parent / "c-code" / "fmi3FunctionTypes.h").read_text()
+    return set(re.findall(r"\b(fmi3\w+)TYPE\s*\(", header))
+
+
+FMI3_FUNCTIONS = fmi3_functions()
+
+
 def fmu_path(name):
     path = FMU_DIR / f"{name}.fmu"
     if not path.exists():

@@ -14,6 +14,8 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2ModelExchange
 from fmpy.validation import validate_fmu
 
+from conftest import FMI3_FUNCTIONS
+
 FMI2_CS_FUNCTIONS = """fmi2GetTypesPlatform fmi2GetVersion fmi2SetDebugLogging fmi2Instantiate
 fmi2FreeInstance fmi2SetupExperiment fmi2EnterInitializationMode fmi2ExitInitializationMode
 fmi2Terminate fmi2Reset fmi2GetReal fmi2GetInteger fmi2GetBoolean fmi2GetString fmi2SetReal
@@ -41,6 +43,9 @@ def test_exports_every_function_and_nothing_prefixed(harness):
     missing = set(FMI2_CS_FUNCTIONS) - exported
     assert not missing
     assert {s for s in exported if s.startswith("fmi2")} == set(FMI2_CS_FUNCTIONS)
+    # The same binary is the FMI 3.0 archive's (fmu/fmi3/): all 75 of that standard too.
+    assert len(FMI3_FUNCTIONS) == 75
+    assert {s for s in exported if s.startswith("fmi3")} == FMI3_FUNCTIONS
 
 
 def test_binary_needs_only_the_c_runtime_and_has_no_rpath(harness):
@@ -52,13 +57,15 @@ def test_binary_needs_only_the_c_runtime_and_has_no_rpath(harness):
 
 
 def test_win64_dll_exports_every_function_and_needs_only_what_windows_ships(harness):
-    """The DLL's export table is exactly the FMI 2.0 CS functions, and it imports only
+    """The DLL's export table is exactly the FMI 2.0 CS and FMI 3.0 functions (one binary
+    serves both archives), and it imports only
     system DLLs: no libgcc_s_seh-1.dll or libwinpthread-1.dll has to sit beside it.
     (Its C-ABI suite runs under Wine in `cargo xtask test`.)"""
     out = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", binary(harness, "win64")], capture_output=True, text=True, check=True).stdout
     table = out.split("[Ordinal/Name Pointer] Table")[1].split("\n\n")[0]
     exported = set(re.findall(r"\]\s+(\S+)", table))
-    assert exported == set(FMI2_CS_FUNCTIONS), exported ^ set(FMI2_CS_FUNCTIONS)
+    expected = set(FMI2_CS_FUNCTIONS) | FMI3_FUNCTIONS
+    assert exported == expected, exported ^ expected
     imported = {name.lower() for name in re.findall(r"DLL Name: (\S+)", out)}
     windows = {"kernel32.dll", "ntdll.dll", "msvcrt.dll", "userenv.dll", "ws2_32.dll", "bcryptprimitives.dll", "api-ms-win-core-synch-l1-2-0.dll"}
     assert imported <= windows, imported - windows

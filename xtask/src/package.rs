@@ -89,7 +89,8 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
         }
     };
     let out_dir = root.join("fmu");
-    std::fs::create_dir_all(&out_dir).map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
+    let fmi3_dir = out_dir.join("fmi3");
+    std::fs::create_dir_all(&fmi3_dir).map_err(|e| format!("cannot create {}: {e}", fmi3_dir.display()))?;
     let mut written = Vec::new();
     for fmu in &fmus {
         let model = Model::load(&fmu.description)?;
@@ -106,7 +107,21 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
             });
         }
         let path = out_dir.join(format!("{}.fmu", model.model_identifier()));
-        write_archive(&model, &binaries, &path)?;
+        write_archive(&model, &model.shipped_xml(), &binaries, &path)?;
+        // The same binaries export both standards' functions; the FMI 3.0 description is
+        // generated from the 2.0 one, with its GUID as the instantiation token.
+        let fmi3_xml = fmi3_build::model_description(&model.source, &model.guid)
+            .map_err(|e| format!("{}: {e}", fmu.description.display()))?;
+        let fmi3_binaries: Vec<Binary> = binaries
+            .iter()
+            .map(|b| Binary {
+                platform: fmi3_platform(b.platform),
+                extension: b.extension,
+                file: b.file.clone(),
+            })
+            .collect();
+        let fmi3_path = fmi3_dir.join(format!("{}.fmu", model.model_identifier()));
+        write_archive(&model, &fmi3_xml, &fmi3_binaries, &fmi3_path)?;
         let size = std::fs::metadata(&path).map_or(0, |m| m.len());
         let platforms: Vec<&str> = binaries.iter().map(|b| b.platform).collect();
         println!(
@@ -117,7 +132,9 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
             model.guid,
             model.variables.len()
         );
+        println!("wrote {}: FMI 3.0, the same binaries", fmi3_path.display());
         written.push(path);
+        written.push(fmi3_path);
     }
     let ssp = out_dir.join(SSP_NAME);
     let scenarios = scenario::Scenario::load_dir(&root.join("scenarios"))?;
@@ -188,9 +205,18 @@ fn write_ssp(ssd_path: &Path, fmu_dir: &Path, scenarios: &[scenario::Scenario], 
     Ok(components)
 }
 
-fn write_archive(model: &Model, binaries: &[Binary], path: &Path) -> Result<(), String> {
+/// FMI 3.0's name of an FMI 2.0 platform directory (FMI 3.0 section 2.5.1.1).
+fn fmi3_platform(fmi2_platform: &'static str) -> &'static str {
+    match fmi2_platform {
+        "linux64" => "x86_64-linux",
+        "win64" => "x86_64-windows",
+        other => other,
+    }
+}
+
+fn write_archive(model: &Model, description: &str, binaries: &[Binary], path: &Path) -> Result<(), String> {
     let mut entries: Vec<(String, Vec<u8>, u32)> =
-        vec![("modelDescription.xml".into(), model.shipped_xml().into_bytes(), 0o644)];
+        vec![("modelDescription.xml".into(), description.as_bytes().to_vec(), 0o644)];
     for binary in binaries {
         let bytes = std::fs::read(&binary.file).map_err(|e| format!("cannot read {}: {e}", binary.file.display()))?;
         let name = format!(
@@ -274,9 +300,9 @@ mod tests {
             file: library,
         }];
         let (a, b) = (dir.join("a.fmu"), dir.join("b.fmu"));
-        write_archive(&model, &binaries, &a).unwrap();
+        write_archive(&model, &model.shipped_xml(), &binaries, &a).unwrap();
         std::thread::sleep(std::time::Duration::from_millis(1100));
-        write_archive(&model, &binaries, &b).unwrap();
+        write_archive(&model, &model.shipped_xml(), &binaries, &b).unwrap();
         let (a, b) = (std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
         std::fs::remove_dir_all(&dir).unwrap();
         assert_eq!(a, b);

@@ -115,6 +115,7 @@ impl Model for ScenarioDriver {
 }
 
 fmi2::export_fmi2!(ScenarioDriver);
+fmi3::export_fmi3!(ScenarioDriver);
 
 #[cfg(test)]
 mod tests {

@@ -77,6 +77,9 @@ pub struct Variable {
     /// The unit of a Real variable, from the XML (its own or its declared type's); "1" for a
     /// dimensionless one.
     pub unit: Option<&'static str>,
+    /// Declared as an Enumeration: stored as an Integer, read and written through FMI
+    /// 2.0's Integer calls and FMI 3.0's Int64 calls (and only those).
+    pub enumeration: bool,
     /// Position in the value store of its base type.
     pub index: usize,
 }

@@ -18,8 +18,10 @@ pub struct Checked {
     pub min: Option<f64>,
     pub max: Option<f64>,
     pub description: String,
-    /// For an Enumeration, its type name.
+    /// The declared type's name, if any (for an Enumeration, always).
     pub declared_type: Option<String>,
+    /// An Enumeration (stored as an Integer; FMI 3.0 reads and writes it as Int64).
+    pub enumeration: bool,
     /// Position in the value store of its base type.
     pub index: usize,
 }
@@ -240,6 +242,7 @@ pub fn check(md: &ModelDescription) -> Result<Vec<Checked>, String> {
             max,
             description,
             declared_type,
+            enumeration: v.kind == "Enumeration",
             index: *counter,
         });
         *counter += 1;

@@ -164,7 +164,7 @@ pub fn generate(md: &ModelDescription, vars: &[Checked], guid: &str) -> Result<S
     for v in vars {
         writeln!(
             w,
-            "    fmi2::Variable {{ name: {:?}, value_reference: {}, base_type: fmi2::BaseType::{}, causality: fmi2::Causality::{}, variability: fmi2::Variability::{}, start: {}, min: {}, max: {}, unit: {:?}, index: {} }},",
+            "    fmi2::Variable {{ name: {:?}, value_reference: {}, base_type: fmi2::BaseType::{}, causality: fmi2::Causality::{}, variability: fmi2::Variability::{}, start: {}, min: {}, max: {}, unit: {:?}, enumeration: {}, index: {} }},",
             v.name,
             v.value_reference,
             v.base_type,
@@ -174,6 +174,7 @@ pub fn generate(md: &ModelDescription, vars: &[Checked], guid: &str) -> Result<S
             option_f64(v.min),
             option_f64(v.max),
             v.unit.as_deref(),
+            v.enumeration,
             v.index
         )
         .unwrap();

@@ -1,24 +1,16 @@
 //! The FMI 2.0 C functions, generic over the model. [`crate::export_fmi2!`] instantiates
 //! each one under its standard symbol name. Every function checks its pointers, catches
-//! panics (none may unwind into the importer) and logs why it failed.
+//! panics (none may unwind into the importer) and logs why it failed; what does not depend
+//! on the standard is `fmi_core::boundary`'s.
 
 use crate::description::BaseType;
 use crate::instance::{CallResult, Instance, allowed};
 use crate::logging::Logger;
 use crate::model::Model;
-use crate::snapshot::Snapshot;
+use crate::sink::{STANDARD, fmi2_status, sink};
 use crate::types::*;
-use std::any::Any;
-use std::ffi::{CStr, CString};
-use std::panic::{AssertUnwindSafe, catch_unwind};
-
-fn panic_text(payload: &(dyn Any + Send)) -> &str {
-    payload
-        .downcast_ref::<&str>()
-        .copied()
-        .or_else(|| payload.downcast_ref::<String>().map(String::as_str))
-        .unwrap_or("unknown panic")
-}
+use fmi_core::boundary::{self, guarded, pairs, string};
+use std::ffi::CString;
 
 /// Runs `f` on the instance behind `c`, turning errors into a logged fmi2Error and a panic
 /// into a logged fmi2Fatal that leaves the instance unusable.
@@ -32,78 +24,8 @@ unsafe fn with_instance<M: Model>(
     function: &str,
     f: impl FnOnce(&mut Instance<M>) -> CallResult<Fmi2Status>,
 ) -> Fmi2Status {
-    if c.is_null() {
-        return Fmi2Status::Error;
-    }
-    let instance = c.cast::<Instance<M>>();
-    let outcome = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: `c` is not NULL (checked above), so by the contract it points to a live
-        // `Instance<M>` that nothing else uses during this call: this is the only reference.
-        let instance = unsafe { &mut *instance };
-        instance.log_call(function);
-        f(instance)
-    }));
-    // SAFETY: as above. The closure's reference ended with it, also on a panic, and
-    // unwinding leaves every field a valid value (the instance is poisoned below).
-    let instance = unsafe { &mut *instance };
-    match outcome {
-        Ok(Ok(status)) => status,
-        Ok(Err(message)) => {
-            instance.log_error(function, &message);
-            Fmi2Status::Error
-        }
-        Err(payload) => {
-            instance.poison();
-            instance.log_error(
-                function,
-                &format!("internal error, the instance is unusable: {}", panic_text(&*payload)),
-            );
-            Fmi2Status::Fatal
-        }
-    }
-}
-
-/// # Safety
-/// `p` is NULL or points to `n` initialized, aligned elements that stay valid and are not
-/// written for `'a`. The callers keep `'a` within the FMI call that passed `p`.
-unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> CallResult<&'a [T]> {
-    if n == 0 {
-        Ok(&[])
-    } else if p.is_null() {
-        Err(format!("{what} is NULL but its length is {n}"))
-    } else {
-        // SAFETY: `p` is not NULL (checked above) and points to `n` valid elements for `'a`
-        // (the contract). An array that exists spans at most isize::MAX bytes.
-        Ok(unsafe { std::slice::from_raw_parts(p, n) })
-    }
-}
-
-/// # Safety
-/// As [`slice`], writable, and nothing else reads or writes the elements for `'a`.
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> CallResult<&'a mut [T]> {
-    if n == 0 {
-        Ok(&mut [])
-    } else if p.is_null() {
-        Err(format!("{what} is NULL but its length is {n}"))
-    } else {
-        // SAFETY: `p` is not NULL (checked above) and points to `n` valid, writable elements
-        // that only this slice accesses for `'a` (the contract).
-        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
-    }
-}
-
-/// # Safety
-/// `s` is NULL or a NUL-terminated string that stays valid and is not written for `'a`.
-/// The callers keep `'a` within the FMI call that passed `s`.
-unsafe fn string<'a>(s: Fmi2String, what: &str) -> CallResult<&'a str> {
-    if s.is_null() {
-        return Err(format!("{what} is NULL"));
-    }
-    // SAFETY: `s` is not NULL (checked above) and NUL-terminated, valid for `'a` (the
-    // contract).
-    unsafe { CStr::from_ptr(s) }
-        .to_str()
-        .map_err(|_| format!("{what} is not valid UTF-8"))
+    // SAFETY: the contract is the same as `boundary::with_instance`'s.
+    unsafe { boundary::with_instance(c, function, f, Fmi2Status::Error, Fmi2Status::Fatal) }
 }
 
 fn ok(result: CallResult) -> CallResult<Fmi2Status> {
@@ -136,7 +58,7 @@ pub unsafe fn instantiate<M: Model>(
     if functions.is_null() {
         return std::ptr::null_mut();
     }
-    let outcome = catch_unwind(|| {
+    guarded(std::ptr::null_mut(), || {
         // SAFETY: `functions` is not NULL (checked above) and points to the importer's
         // fmi2CallbackFunctions (the contract), whose layout `fmi2-sys` matches. Any
         // pointer-sized value is valid for its `Option<fn>` and pointer members. The copy
@@ -147,36 +69,36 @@ pub unsafe fn instantiate<M: Model>(
         let name = match unsafe { string(instance_name, "instanceName") } {
             Ok(name) => CString::new(name).unwrap_or_default(),
             Err(message) => {
-                Logger::new(&callbacks, CString::default(), true, M::INFO.log_categories)
+                Logger::new(sink(&callbacks), CString::default(), true, M::INFO.log_categories)
                     .error(&format!("fmi2Instantiate: {message}"));
                 return std::ptr::null_mut();
             }
         };
+        if fmu_type != FMI2_CO_SIMULATION {
+            Logger::new(sink(&callbacks), name, true, M::INFO.log_categories).error(&format!(
+                "fmi2Instantiate: {} is a Co-Simulation FMU only; fmuType ModelExchange is not supported",
+                M::INFO.model_identifier
+            ));
+            return std::ptr::null_mut();
+        }
         // SAFETY: `guid` is NULL or NUL-terminated (the contract); `string` checks NULL.
         // `Instance::new` only compares and prints it, so it is not kept past this call.
         let guid = match unsafe { string(guid, "fmuGUID") } {
             Ok(guid) => guid,
             Err(message) => {
-                Logger::new(&callbacks, name, true, M::INFO.log_categories)
+                Logger::new(sink(&callbacks), name, true, M::INFO.log_categories)
                     .error(&format!("fmi2Instantiate: {message}"));
                 return std::ptr::null_mut();
             }
         };
-        match Instance::<M>::new(
-            name,
-            guid,
-            fmu_type == FMI2_CO_SIMULATION,
-            &callbacks,
-            logging_on != FMI2_FALSE,
-        ) {
+        match Instance::<M>::new(&STANDARD, name, guid, sink(&callbacks), logging_on != FMI2_FALSE) {
             Ok(instance) => Box::into_raw(Box::new(instance)).cast(),
             Err((logger, message)) => {
-                logger.error(&format!("fmi2Instantiate: {message}"));
+                logger.error(&format!("fmi2Instantiate: GUID {message}"));
                 std::ptr::null_mut()
             }
         }
-    });
-    outcome.unwrap_or(std::ptr::null_mut())
+    })
 }
 
 /// # Safety
@@ -187,7 +109,7 @@ pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
         // SAFETY: `c` is not NULL (checked above), so it is the `Box<Instance<M>>` that
         // `instantiate` leaked and not yet freed (the contract). No call uses it after
         // fmi2FreeInstance, so the box may take it back.
-        let _ = catch_unwind(|| drop(unsafe { Box::from_raw(c.cast::<Instance<M>>()) }));
+        guarded((), || drop(unsafe { Box::from_raw(c.cast::<Instance<M>>()) }));
     }
 }
 
@@ -201,15 +123,9 @@ pub unsafe fn set_debug_logging<M: Model>(
     categories: *const Fmi2String,
 ) -> Fmi2Status {
     let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
-        // SAFETY: `categories` is NULL or holds `n` pointers for this call (the contract);
-        // `slice` checks NULL and the slice is dropped before the call returns.
-        let raw = unsafe { slice(categories, n, "categories") }?;
-        let names = raw
-            .iter()
-            // SAFETY: each entry is NULL or NUL-terminated (the contract); `string` checks
-            // NULL. The names are only read before the call returns.
-            .map(|&s| unsafe { string(s, "a category name") })
-            .collect::<CallResult<Vec<_>>>()?;
+        // SAFETY: `categories` is NULL or holds `n` strings for this call (the contract);
+        // the names are only read before the call returns.
+        let names = unsafe { boundary::strings(categories, n, "categories") }?;
         ok(inst.set_debug_logging(logging_on != FMI2_FALSE, &names))
     };
     // SAFETY: `c` meets `with_instance`'s contract, which is ours.
@@ -270,6 +186,7 @@ pub unsafe fn do_step<M: Model>(
 ) -> Fmi2Status {
     let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
         inst.do_step(current_communication_point, communication_step_size)
+            .map(fmi2_status)
     };
     // SAFETY: `c` meets `with_instance`'s contract, which is ours.
     unsafe { with_instance::<M>(c, "fmi2DoStep", call) }
@@ -287,19 +204,12 @@ macro_rules! getter {
             value: *mut $fmi_type,
         ) -> Fmi2Status {
             let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
-                inst.require_get()?;
-                // SAFETY: `vr` is NULL or holds `nvr` value references for this call (the
-                // contract); `slice` checks NULL.
-                let vrs = unsafe { slice(vr, nvr, "vr") }?;
-                // SAFETY: `value` is NULL or holds `nvr` writable elements apart from `vr`
-                // (the contract), so this is their only reference; `slice_mut` checks NULL.
-                let out = unsafe { slice_mut(value, nvr, "value") }?;
-                for (&r, slot) in vrs.iter().zip(out.iter_mut()) {
-                    let $index = inst.get_index($base, r)?;
-                    let $values = inst.values();
-                    *slot = $read;
-                }
-                Ok(Fmi2Status::Ok)
+                let read = |v: &crate::Variable, $values: &crate::Values| {
+                    let $index = v.index;
+                    Ok($read)
+                };
+                // SAFETY: the arrays' contract is ours.
+                ok(unsafe { boundary::get(inst, $base, vr, value, nvr, read) })
             };
             // SAFETY: `c` meets `with_instance`'s contract, which is ours.
             unsafe { with_instance::<M>(c, $c_name, call) }
@@ -318,68 +228,31 @@ getter!(get_string, "fmi2GetString", Fmi2String, BaseType::String, |v, i| v
     .string[i]
     .as_ptr());
 
-/// # Safety
-/// `c` as in [`with_instance`]; `vr` and `value` are NULL or hold `nvr` elements, valid
-/// until this call returns.
-pub unsafe fn set_real<M: Model>(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    nvr: usize,
-    value: *const Fmi2Real,
-) -> Fmi2Status {
-    let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
-        // SAFETY: `vr` is NULL or holds `nvr` elements for this call (the contract); `slice`
-        // checks NULL.
-        let vrs = unsafe { slice(vr, nvr, "vr") }?;
-        // SAFETY: as for `vr`.
-        let values = unsafe { slice(value, nvr, "value") }?;
-        ok(inst.set_real(vrs, values))
+macro_rules! setter {
+    ($name:ident, $c_name:literal, $fmi_type:ty, $method:ident) => {
+        /// # Safety
+        /// `c` as in [`with_instance`]; `vr` and `value` are NULL or hold `nvr` elements,
+        /// valid until this call returns.
+        pub unsafe fn $name<M: Model>(
+            c: Fmi2Component,
+            vr: *const Fmi2ValueReference,
+            nvr: usize,
+            value: *const $fmi_type,
+        ) -> Fmi2Status {
+            let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
+                // SAFETY: the arrays' contract is ours.
+                let (vrs, values) = unsafe { pairs(vr, value, nvr) }?;
+                ok(inst.$method(vrs, values))
+            };
+            // SAFETY: `c` meets `with_instance`'s contract, which is ours.
+            unsafe { with_instance::<M>(c, $c_name, call) }
+        }
     };
-    // SAFETY: `c` meets `with_instance`'s contract, which is ours.
-    unsafe { with_instance::<M>(c, "fmi2SetReal", call) }
 }
 
-/// # Safety
-/// `c` as in [`with_instance`]; `vr` and `value` are NULL or hold `nvr` elements, valid
-/// until this call returns.
-pub unsafe fn set_integer<M: Model>(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    nvr: usize,
-    value: *const Fmi2Integer,
-) -> Fmi2Status {
-    let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
-        // SAFETY: `vr` is NULL or holds `nvr` elements for this call (the contract); `slice`
-        // checks NULL.
-        let vrs = unsafe { slice(vr, nvr, "vr") }?;
-        // SAFETY: as for `vr`.
-        let values = unsafe { slice(value, nvr, "value") }?;
-        ok(inst.set_integer(vrs, values))
-    };
-    // SAFETY: `c` meets `with_instance`'s contract, which is ours.
-    unsafe { with_instance::<M>(c, "fmi2SetInteger", call) }
-}
-
-/// # Safety
-/// `c` as in [`with_instance`]; `vr` and `value` are NULL or hold `nvr` elements, valid
-/// until this call returns.
-pub unsafe fn set_boolean<M: Model>(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    nvr: usize,
-    value: *const Fmi2Boolean,
-) -> Fmi2Status {
-    let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
-        // SAFETY: `vr` is NULL or holds `nvr` elements for this call (the contract); `slice`
-        // checks NULL.
-        let vrs = unsafe { slice(vr, nvr, "vr") }?;
-        // SAFETY: as for `vr`.
-        let values = unsafe { slice(value, nvr, "value") }?;
-        ok(inst.set_boolean(vrs, values))
-    };
-    // SAFETY: `c` meets `with_instance`'s contract, which is ours.
-    unsafe { with_instance::<M>(c, "fmi2SetBoolean", call) }
-}
+setter!(set_real, "fmi2SetReal", Fmi2Real, set_real);
+setter!(set_integer, "fmi2SetInteger", Fmi2Integer, set_integer);
+setter!(set_boolean, "fmi2SetBoolean", Fmi2Boolean, set_boolean);
 
 /// # Safety
 /// `c` as in [`with_instance`]; `vr` and `value` are NULL or hold `nvr` elements, valid
@@ -391,17 +264,11 @@ pub unsafe fn set_string<M: Model>(
     value: *const Fmi2String,
 ) -> Fmi2Status {
     let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
-        // SAFETY: `value` is NULL or holds `nvr` pointers for this call (the contract);
-        // `slice` checks NULL.
-        let strings = unsafe { slice(value, nvr, "value") }?
-            .iter()
-            // SAFETY: each entry is NULL or NUL-terminated (the contract); `string` checks
-            // NULL. The text is copied into a CString at once.
-            .map(|&s| unsafe { string(s, "a String value") }.map(|s| CString::new(s).unwrap_or_default()))
-            .collect::<CallResult<Vec<_>>>()?;
-        // SAFETY: `vr` is NULL or holds `nvr` elements for this call (the contract); `slice`
-        // checks NULL.
-        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: `value` is NULL or holds `nvr` strings for this call (the contract); they
+        // are copied at once.
+        let strings = unsafe { boundary::owned_strings(value, nvr) }?;
+        // SAFETY: `vr` is NULL or holds `nvr` elements for this call (the contract).
+        let vrs = unsafe { boundary::slice(vr, nvr, "vr") }?;
         ok(inst.set_string(vrs, &strings))
     };
     // SAFETY: `c` meets `with_instance`'s contract, which is ours.
@@ -416,24 +283,8 @@ pub unsafe fn set_string<M: Model>(
 /// is a state this FMU returned before).
 pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
-        if state.is_null() {
-            return Err("FMUstate is NULL".into());
-        }
-        // SAFETY: `state` is not NULL (checked above) and points to a readable fmi2FMUstate
-        // (the contract).
-        let current = unsafe { *state };
-        if current.is_null() {
-            let fresh: Fmi2FmuState = Box::into_raw(Box::new(inst.snapshot()?)).cast();
-            // SAFETY: `state` is not NULL (checked above) and writable (the contract).
-            unsafe { *state = fresh };
-        } else {
-            // SAFETY: a non-NULL `*state` is a live state (the contract): a boxed
-            // `Snapshot<M>` that nothing else references during this call.
-            let target = unsafe { &mut *current.cast::<Snapshot<M>>() };
-            inst.snapshot_into(target)?;
-        }
-        inst.event_log(&format!("FMU state saved (t = {})", inst.time_s()));
-        Ok(Fmi2Status::Ok)
+        // SAFETY: the state's and the arrays' contract is ours.
+        ok(unsafe { boundary::get_state(inst, state) })
     };
     // SAFETY: `c` meets `with_instance`'s contract, which is ours.
     unsafe { with_instance::<M>(c, "fmi2GetFMUstate", call) }
@@ -443,13 +294,8 @@ pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState
 /// `c` as in [`with_instance`]; `state` is NULL or a live state (see [`get_fmu_state`]).
 pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
     let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
-        if state.is_null() {
-            return Err("FMUstate is NULL".into());
-        }
-        // SAFETY: `state` is not NULL (checked above), so it is a live state (the contract):
-        // a boxed `Snapshot<M>` that nothing writes during this call.
-        let snapshot = unsafe { &*state.cast::<Snapshot<M>>() };
-        ok(inst.restore(snapshot))
+        // SAFETY: the state's and the arrays' contract is ours.
+        ok(unsafe { boundary::set_state(inst, state) })
     };
     // SAFETY: `c` meets `with_instance`'s contract, which is ours.
     unsafe { with_instance::<M>(c, "fmi2SetFMUstate", call) }
@@ -461,16 +307,8 @@ pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> 
 /// dangling afterwards.
 pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     let call = |_: &mut Instance<M>| -> CallResult<Fmi2Status> {
-        // SAFETY: `*state` is read only if `state` is not NULL (checked first); then it
-        // points to a readable fmi2FMUstate (the contract).
-        if !state.is_null() && !unsafe { (*state).is_null() } {
-            // SAFETY: a non-NULL `*state` is a live state (the contract): the leaked
-            // `Box<Snapshot<M>>`, which the importer gives up with this call.
-            drop(unsafe { Box::from_raw((*state).cast::<Snapshot<M>>()) });
-            // SAFETY: `state` is not NULL (checked above) and writable (the contract).
-            unsafe { *state = std::ptr::null_mut() };
-        }
-        Ok(Fmi2Status::Ok)
+        // SAFETY: the state's contract is ours.
+        ok(unsafe { boundary::free_state::<M>(state) })
     };
     // SAFETY: `c` meets `with_instance`'s contract, which is ours.
     unsafe { with_instance::<M>(c, "fmi2FreeFMUstate", call) }
@@ -485,17 +323,8 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     size: *mut usize,
 ) -> Fmi2Status {
     let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
-        inst.require(allowed::ANY_BUT_FATAL)?;
-        if state.is_null() || size.is_null() {
-            return Err("FMUstate or size is NULL".into());
-        }
-        // SAFETY: `state` is not NULL (checked above), so it is a live state (the contract):
-        // a boxed `Snapshot<M>` that nothing writes during this call.
-        let snapshot = unsafe { &*state.cast::<Snapshot<M>>() };
-        let n = snapshot.to_bytes().len();
-        // SAFETY: `size` is not NULL (checked above) and writable (the contract).
-        unsafe { *size = n };
-        Ok(Fmi2Status::Ok)
+        // SAFETY: the state's and the arrays' contract is ours.
+        ok(unsafe { boundary::state_size(inst, state, size) })
     };
     // SAFETY: `c` meets `with_instance`'s contract, which is ours.
     unsafe { with_instance::<M>(c, "fmi2SerializedFMUstateSize", call) }
@@ -511,25 +340,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     size: usize,
 ) -> Fmi2Status {
     let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
-        inst.require(allowed::ANY_BUT_FATAL)?;
-        if state.is_null() {
-            return Err("FMUstate is NULL".into());
-        }
-        // SAFETY: `state` is not NULL (checked above), so it is a live state (the contract):
-        // a boxed `Snapshot<M>` that nothing writes during this call.
-        let snapshot = unsafe { &*state.cast::<Snapshot<M>>() };
-        let encoded = snapshot.to_bytes();
-        if size < encoded.len() {
-            return Err(format!(
-                "size = {size} is smaller than the {} bytes fmi2SerializedFMUstateSize reported",
-                encoded.len()
-            ));
-        }
-        // SAFETY: `bytes` is NULL or holds `size` writable bytes used by nothing else (the
-        // contract), and `encoded.len() <= size` (checked above); `slice_mut` checks NULL.
-        let out = unsafe { slice_mut(bytes.cast::<u8>(), encoded.len(), "serializedState") }?;
-        out.copy_from_slice(&encoded);
-        Ok(Fmi2Status::Ok)
+        // SAFETY: the state's and the arrays' contract is ours.
+        ok(unsafe { boundary::serialize_state(inst, state, bytes.cast::<u8>(), size) })
     };
     // SAFETY: `c` meets `with_instance`'s contract, which is ours.
     unsafe { with_instance::<M>(c, "fmi2SerializeFMUstate", call) }
@@ -546,27 +358,8 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
     let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
-        inst.require(allowed::ANY_BUT_FATAL)?;
-        if state.is_null() {
-            return Err("FMUstate is NULL".into());
-        }
-        // SAFETY: `bytes` is NULL or holds `size` bytes for this call (the contract); `slice`
-        // checks NULL. `from_bytes` copies what it keeps.
-        let serialized = unsafe { slice(bytes.cast::<u8>(), size, "serializedState") }?;
-        let snapshot = Snapshot::<M>::from_bytes(serialized)?;
-        // SAFETY: `state` is not NULL (checked above) and points to a readable fmi2FMUstate
-        // (the contract).
-        let current = unsafe { *state };
-        if current.is_null() {
-            let fresh: Fmi2FmuState = Box::into_raw(Box::new(snapshot)).cast();
-            // SAFETY: `state` is not NULL (checked above) and writable (the contract).
-            unsafe { *state = fresh };
-        } else {
-            // SAFETY: a non-NULL `*state` is a live state (the contract): a boxed
-            // `Snapshot<M>` that nothing else references, so it may be replaced in place.
-            unsafe { *current.cast::<Snapshot<M>>() = snapshot };
-        }
-        Ok(Fmi2Status::Ok)
+        // SAFETY: the state's and the arrays' contract is ours.
+        ok(unsafe { boundary::deserialize_state(inst, bytes.cast::<u8>(), size, state) })
     };
     // SAFETY: `c` meets `with_instance`'s contract, which is ours.
     unsafe { with_instance::<M>(c, "fmi2DeSerializeFMUstate", call) }
@@ -595,7 +388,7 @@ pub unsafe fn get_real_status<M: Model>(c: Fmi2Component, kind: Fmi2StatusKind, 
         }
         // SAFETY: `value` is NULL or points to one writable fmi2Real (the contract);
         // `slice_mut` checks NULL.
-        let out = unsafe { slice_mut(value, 1, "value") }?;
+        let out = unsafe { boundary::slice_mut(value, 1, "value") }?;
         *out.first_mut().ok_or("value is NULL")? = inst.last_successful_time_s();
         Ok(Fmi2Status::Ok)
     };
@@ -617,7 +410,7 @@ pub unsafe fn get_boolean_status<M: Model>(
         }
         // SAFETY: `value` is NULL or points to one writable fmi2Boolean (the contract);
         // `slice_mut` checks NULL.
-        let out = unsafe { slice_mut(value, 1, "value") }?;
+        let out = unsafe { boundary::slice_mut(value, 1, "value") }?;
         *out.first_mut().ok_or("value is NULL")? = if inst.terminated() { FMI2_TRUE } else { FMI2_FALSE };
         Ok(Fmi2Status::Ok)
     };

@@ -202,6 +202,7 @@ impl Model for VehiclePlant {
 }
 
 fmi2::export_fmi2!(VehiclePlant);
+fmi3::export_fmi3!(VehiclePlant);
 
 #[cfg(test)]
 mod tests {

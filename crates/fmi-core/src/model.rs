@@ -4,55 +4,57 @@
 
 use crate::description::ModelInfo;
 use crate::logging::{LogCategory, Logger};
-use crate::types::Fmi2Status;
+use crate::status::Status;
 use crate::values::Values;
 
 /// What a step may tell the importer besides its outputs: messages under the model's own
 /// log categories, and warnings. The step's status is the worst that its context saw
-/// (fmi2OK, or fmi2Warning once the model warned), as the Reference FMUs' `CALL` macro
+/// (OK, or Warning once the model warned), as the Reference FMUs' `CALL` macro
 /// escalates it; a failure ([`StepFailure`]) overrides it.
 pub struct StepContext<'a> {
     logger: &'a Logger,
-    status: Fmi2Status,
+    status: Status,
 }
 
 impl<'a> StepContext<'a> {
-    pub(crate) fn new(logger: &'a Logger) -> Self {
+    /// For an adapter: the context of one step, logging through the instance's logger.
+    pub fn new(logger: &'a Logger) -> Self {
         StepContext {
             logger,
-            status: Fmi2Status::Ok,
+            status: Status::Ok,
         }
     }
 
-    pub(crate) fn status(&self) -> Fmi2Status {
+    /// The status the step returns unless it fails.
+    pub fn status(&self) -> Status {
         self.status
     }
 
     /// Whether messages under `category` reach the importer now (a logger, and the
-    /// category switched on by fmi2SetDebugLogging or at instantiation).
+    /// category switched on by SetDebugLogging or at instantiation).
     pub fn logs(&self, category: LogCategory) -> bool {
         self.logger.is_enabled(category.0)
     }
 
-    /// The step returns fmi2Warning, and the message, built only if `category` is on,
+    /// The step returns Warning, and the message, built only if `category` is on,
     /// goes to the importer with that status.
     pub fn warn(&mut self, category: LogCategory, message: impl FnOnce() -> String) {
-        self.status = Fmi2Status::Warning;
+        self.status = Status::Warning;
         if self.logs(category) {
-            self.logger.log(category.0, Fmi2Status::Warning, &message());
+            self.logger.log(category.0, Status::Warning, &message());
         }
     }
 
-    /// The step returns fmi2Warning without a message: the repeat of a warning whose
+    /// The step returns Warning without a message: the repeat of a warning whose
     /// message a rate limit holds back.
     pub fn warn_quietly(&mut self) {
-        self.status = Fmi2Status::Warning;
+        self.status = Status::Warning;
     }
 
-    /// An informative message under `category` (status fmi2OK), built only if it is on.
+    /// An informative message under `category` (status OK), built only if it is on.
     pub fn info(&self, category: LogCategory, message: impl FnOnce() -> String) {
         if self.logs(category) {
-            self.logger.log(category.0, Fmi2Status::Ok, &message());
+            self.logger.log(category.0, Status::Ok, &message());
         }
     }
 }
@@ -60,14 +62,14 @@ impl<'a> StepContext<'a> {
 /// Why `Model::do_step` did not complete its step.
 #[derive(Clone, Debug, PartialEq)]
 pub enum StepFailure {
-    /// The call or the model is broken: fmi2Error, and the instance is unusable until
-    /// fmi2Reset (or a restored FMU state).
+    /// The call or the model is broken: Error, and the instance is unusable until a
+    /// Reset (or a restored FMU state).
     Error(String),
-    /// The step could not be completed, but the model is intact: fmi2Discard. The model
+    /// The step could not be completed, but the model is intact: Discard. The model
     /// has left its state and its outputs as they were at `reached_s` (between the step's
-    /// start and end), which fmi2GetRealStatus(fmi2LastSuccessfulTime) reports; with
-    /// `terminate` the model cannot go on at all and fmi2GetBooleanStatus(fmi2Terminated)
-    /// asks the master to end the simulation. The master may restore an earlier FMU state
+    /// start and end), which the importer reads as the last successful time; with
+    /// `terminate` the model cannot go on at all and the adapter (fmi2Terminated,
+    /// fmi3DoStep's terminateSimulation) asks the master to end the simulation. The master may restore an earlier FMU state
     /// and try again (e.g. with a shorter step).
     Discard {
         reached_s: f64,
@@ -92,15 +94,15 @@ pub trait Model: Clone + Send + Sized + 'static {
     /// Generated from modelDescription.xml by the `fmi2-build` crate.
     const INFO: &'static ModelInfo;
 
-    /// The model right after fmi2Instantiate (and after fmi2Reset), before any parameter is
+    /// The model right after instantiation (and after a reset), before any parameter is
     /// read: it must not fail.
     fn instantiate() -> Self;
 
-    /// fmi2ExitInitializationMode: read and validate parameters and initial inputs from
+    /// ExitInitializationMode: read and validate parameters and initial inputs from
     /// `values`, then write the initial outputs.
     fn exit_initialization(&mut self, values: &mut Values, start_time_s: f64) -> Result<(), String>;
 
-    /// fmi2DoStep: advance from the communication point `t_s` by `h_s` (> 0, finite,
+    /// DoStep: advance from the communication point `t_s` by `h_s` (> 0, finite,
     /// checked by the layer) with the inputs held as they are in `values`, then write the
     /// outputs. `t_s` is the master's, so a model that plays a function of time meets the
     /// master's clock exactly. Must not allocate, except to log or to fail.
@@ -112,7 +114,7 @@ pub trait Model: Clone + Send + Sized + 'static {
         f64::INFINITY
     }
 
-    /// Whether fmi2SetReal may store a non-finite or out-of-range value into an *input*,
+    /// Whether SetReal / SetFloat64 may store a non-finite or out-of-range value into an *input*,
     /// leaving it to `do_step` to deal with (e.g. hold the last valid value), instead of
     /// refusing the call. Parameters are always checked. Default: refuse.
     fn accepts_invalid_inputs(_values: &Values) -> bool {

@@ -1,8 +1,9 @@
-//! Messages to the importer's logger callback, filtered by the log categories that
-//! modelDescription.xml declares and fmi2SetDebugLogging switches.
+//! Messages to the importer's logger, filtered by the log categories that
+//! modelDescription.xml declares and fmi2SetDebugLogging / fmi3SetDebugLogging switch.
+//! Each adapter delivers them through its standard's callback ([`Sink`]).
 
-use crate::types::{Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2ComponentEnvironment, Fmi2Status};
-use std::ffi::CString;
+use crate::status::Status;
+use std::ffi::{CStr, CString};
 
 /// The categories this layer logs under. Every model's XML declares these first, in this
 /// order (the build step checks it); the categories it declares after them are the
@@ -16,54 +17,61 @@ pub const CATEGORIES: [(&str, &str); 3] = [
     ("logCalls", "Every call of the FMI API (verbose)"),
 ];
 const ERROR: usize = 0;
-pub(crate) const EVENTS: usize = 1;
-pub(crate) const CALLS: usize = 2;
+pub const EVENTS: usize = 1;
+pub const CALLS: usize = 2;
 
 /// One of a model's own log categories: its position in the XML's `<LogCategories>`
 /// (after the layer's), as the generated `md::log_category` constants give it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct LogCategory(pub usize);
 
-#[derive(Clone, Debug)]
-pub(crate) struct Logger {
-    callback: Option<Fmi2CallbackLogger>,
-    environment: Fmi2ComponentEnvironment,
+/// The importer's logger callback, as an adapter calls it. The message is formatted and
+/// filtered; a sink only hands it over (FMI 2.0 as "%s" to its variadic logger, FMI 3.0 to
+/// logMessage).
+pub trait Sink: Send {
+    fn emit(&self, instance_name: &CStr, status: Status, category: &CStr, message: &CStr);
+}
+
+pub struct Logger {
+    /// None: the importer gave no callback, so nothing is built or sent.
+    sink: Option<Box<dyn Sink>>,
     instance_name: CString,
     /// every category of the model's XML, the layer's first
     names: &'static [&'static str],
     enabled: Vec<bool>,
 }
 
-// SAFETY: the environment pointer is only handed back to the importer's own callback; FMI
-// lets an instance move between threads as long as it is not used concurrently.
-unsafe impl Send for Logger {}
-
 impl Logger {
     /// With debug logging off, errors are still reported (as the Reference FMUs do): an
     /// importer that passes loggingOn = false still wants to know why a call failed.
-    pub(crate) fn new(
-        callbacks: &Fmi2CallbackFunctions,
+    pub fn new(
+        sink: Option<Box<dyn Sink>>,
         instance_name: CString,
         logging_on: bool,
         names: &'static [&'static str],
     ) -> Self {
-        let mut enabled = vec![logging_on; names.len().max(CATEGORIES.len())];
-        enabled[ERROR] = true;
-        Logger {
-            callback: callbacks.logger,
-            environment: callbacks.component_environment,
+        let mut logger = Logger {
+            sink,
             instance_name,
             names,
-            enabled,
-        }
+            enabled: vec![false; names.len().max(CATEGORIES.len())],
+        };
+        logger.switch_all(logging_on);
+        logger
     }
 
-    pub(crate) fn instance_name(&self) -> &CString {
+    /// Every category on or off as at instantiation (fmi2Reset / fmi3Reset).
+    pub fn switch_all(&mut self, logging_on: bool) {
+        self.enabled.fill(logging_on);
+        self.enabled[ERROR] = true;
+    }
+
+    pub fn instance_name(&self) -> &CString {
         &self.instance_name
     }
 
-    pub(crate) fn is_enabled(&self, category: usize) -> bool {
-        self.callback.is_some() && self.enabled.get(category).copied().unwrap_or(false)
+    pub fn is_enabled(&self, category: usize) -> bool {
+        self.sink.is_some() && self.enabled.get(category).copied().unwrap_or(false)
     }
 
     fn name(&self, category: usize) -> &'static str {
@@ -73,8 +81,8 @@ impl Logger {
         }
     }
 
-    /// fmi2SetDebugLogging. All names are checked before any switch changes.
-    pub(crate) fn set(&mut self, on: bool, names: &[&str]) -> Result<(), String> {
+    /// fmi2SetDebugLogging / fmi3SetDebugLogging. All names are checked before any switch changes.
+    pub fn set(&mut self, on: bool, names: &[&str]) -> Result<(), String> {
         if names.is_empty() {
             self.enabled.fill(on);
             return Ok(());
@@ -100,33 +108,22 @@ impl Logger {
         Ok(())
     }
 
-    pub(crate) fn error(&self, message: &str) {
-        self.log(ERROR, Fmi2Status::Error, message);
+    pub fn error(&self, message: &str) {
+        self.log(ERROR, Status::Error, message);
     }
 
     /// A step the model could not complete: under the error category, always on, with
-    /// the status fmi2Discard.
-    pub(crate) fn discard(&self, message: &str) {
-        self.log(ERROR, Fmi2Status::Discard, message);
+    /// the status Discard.
+    pub fn discard(&self, message: &str) {
+        self.log(ERROR, Status::Discard, message);
     }
 
-    pub(crate) fn log(&self, category: usize, status: Fmi2Status, message: &str) {
-        let Some(callback) = self.callback.filter(|_| self.is_enabled(category)) else {
+    pub fn log(&self, category: usize, status: Status, message: &str) {
+        let Some(sink) = self.sink.as_deref().filter(|_| self.is_enabled(category)) else {
             return;
         };
         let category = CString::new(self.name(category)).unwrap_or_default();
         let message = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
-        // SAFETY: the importer gave us this callback for exactly this use; all strings are
-        // NUL-terminated and outlive the call.
-        unsafe {
-            callback(
-                self.environment,
-                self.instance_name.as_ptr(),
-                status,
-                category.as_ptr(),
-                c"%s".as_ptr(),
-                message.as_ptr(),
-            );
-        }
+        sink.emit(&self.instance_name, status, &category, &message);
     }
 }

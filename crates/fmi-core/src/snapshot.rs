@@ -1,22 +1,22 @@
-//! A saved FMU state (fmi2GetFMUstate) and its versioned byte form
-//! (fmi2SerializeFMUstate / fmi2DeSerializeFMUstate): the layer's values and state
+//! A saved FMU state (GetFMUstate) and its versioned byte form
+//! (SerializeFMUstate / DeSerializeFMUstate): the layer's values and state
 //! machine around the model's own bytes. Decoding hostile bytes fails with a sentence,
-//! never a panic, and never yields values fmi2Set* could not have stored.
+//! never a panic, and never yields values a Set call could not have stored.
 
 use crate::codec::{Reader, Writer, fnv1a};
 use crate::description::{BaseType, Causality};
-use crate::instance::{CallResult, MachineState, check_range};
+use crate::instance::{CallResult, MachineState, Standard, check_range};
 use crate::model::Model;
 use crate::values::Values;
 use std::ffi::CString;
 
 use MachineState as S;
 
-/// A saved FMU state (fmi2GetFMUstate): everything that evolves, nothing that identifies
+/// A saved FMU state: everything that evolves, nothing that identifies
 /// the instance (name, logger).
 #[derive(Clone)]
 pub struct Snapshot<M: Model> {
-    /// Guards fmi2SetFMUstate against a pointer that a different model handed out.
+    /// Guards SetFMUstate against a pointer that a different model handed out.
     pub(crate) tag: u64,
     pub(crate) machine: MachineState,
     pub(crate) time_s: f64,
@@ -25,14 +25,13 @@ pub struct Snapshot<M: Model> {
     pub(crate) model: M,
 }
 
-const STATE_MAGIC: &[u8; 8] = b"RSFMI2ST";
 const STATE_FORMAT_VERSION: u32 = 1;
 
 pub(crate) fn guid_tag<M: Model>() -> u64 {
     fnv1a(M::INFO.guid.as_bytes())
 }
 
-/// A value store read from bytes must hold what fmi2Set* could have put there: finite
+/// A value store read from bytes must hold what a Set call could have put there: finite
 /// Reals, Reals and Integers inside their XML bounds (inputs excepted where the model
 /// accepts invalid inputs).
 fn check_decoded_values<M: Model>(values: &Values) -> CallResult {
@@ -58,10 +57,10 @@ fn check_decoded_values<M: Model>(values: &Values) -> CallResult {
 }
 
 impl<M: Model> Snapshot<M> {
-    /// The versioned byte form of fmi2SerializeFMUstate:
-    /// magic, format version, GUID fingerprint, payload length, payload, payload checksum;
+    /// The versioned byte form of a serialized FMU state: the standard's magic, format
+    /// version, GUID fingerprint, payload length, payload, payload checksum;
     /// the payload ends with the model's layout version (`Model::STATE_LAYOUT`) and bytes.
-    pub fn to_bytes(&self) -> Vec<u8> {
+    pub fn to_bytes(&self, standard: &Standard) -> Vec<u8> {
         let mut payload = Vec::new();
         let mut w = Writer(&mut payload);
         w.u8(self.machine.code());
@@ -82,7 +81,7 @@ impl<M: Model> Snapshot<M> {
         w.bytes(&model);
 
         let mut out = Vec::with_capacity(payload.len() + 36);
-        out.extend_from_slice(STATE_MAGIC);
+        out.extend_from_slice(standard.state_magic);
         let mut w = Writer(&mut out);
         w.u32(STATE_FORMAT_VERSION);
         w.u64(guid_tag::<M>());
@@ -91,10 +90,14 @@ impl<M: Model> Snapshot<M> {
         out
     }
 
-    pub fn from_bytes(bytes: &[u8]) -> CallResult<Self> {
+    pub fn from_bytes(standard: &Standard, bytes: &[u8]) -> CallResult<Self> {
         let mut r = Reader::new(bytes);
-        if r.take(STATE_MAGIC.len()).ok() != Some(STATE_MAGIC.as_slice()) {
-            return Err("the bytes are not a serialized FMU state (wrong magic)".into());
+        let magic = standard.state_magic;
+        if r.take(magic.len()).ok() != Some(magic.as_slice()) {
+            return Err(format!(
+                "the bytes are not a serialized {} FMU state (wrong magic)",
+                standard.prefix
+            ));
         }
         let version = r.u32()?;
         if version != STATE_FORMAT_VERSION {
@@ -116,7 +119,7 @@ impl<M: Model> Snapshot<M> {
 
         let info = M::INFO;
         let mut r = Reader::new(payload);
-        // fmi2GetFMUstate is refused in the fatal state, so no genuine state holds it; a
+        // GetFMUstate is refused in the fatal state, so no genuine state holds it; a
         // forged one must not be able to make the instance unusable.
         let machine = MachineState::from_code(r.u8()?)
             .filter(|&m| m != S::Fatal)

@@ -1,13 +1,33 @@
-//! One FMU instance: the FMI 2.0 Co-Simulation state machine (section 4.2.4) around a
-//! [`Model`], in safe Rust. `ffi.rs` turns C arguments into the slices used here.
+//! One FMU instance: the Co-Simulation state machine around a [`Model`], in safe Rust,
+//! as FMI 2.0 (section 4.2.4) and FMI 3.0 (section 4.2) define it for an FMU without
+//! events, clocks or early return. The two standards differ here only in names and in
+//! what may be read right after instantiation ([`Standard`]); each adapter's `ffi.rs`
+//! turns its C arguments into the slices used here.
 
 use crate::description::{BaseType, Causality, Variability, Variable};
-use crate::logging::{CALLS, EVENTS, Logger};
+use crate::logging::{CALLS, EVENTS, Logger, Sink};
 use crate::model::{Model, StepContext, StepFailure};
 use crate::snapshot::{Snapshot, guid_tag};
-use crate::types::{Fmi2CallbackFunctions, Fmi2Status};
+use crate::status::Status;
 use crate::values::Values;
 use std::ffi::CString;
+
+/// What differs between the standards in the state machine: the names a message uses,
+/// and the tag of the serialized FMU state.
+#[derive(Debug)]
+pub struct Standard {
+    /// "fmi2" or "fmi3", before a function's name in a message.
+    pub prefix: &'static str,
+    /// The call that sets the start and stop time (fmi2SetupExperiment,
+    /// fmi3EnterInitializationMode).
+    pub setup_call: &'static str,
+    /// The standard's name of each [`MachineState`], in its order.
+    pub state_names: [&'static str; 8],
+    /// FMI 3.0 lets the importer read values in the instantiated state (the start values).
+    pub get_when_instantiated: bool,
+    /// The first bytes of a serialized FMU state.
+    pub state_magic: &'static [u8; 8],
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MachineState {
@@ -22,17 +42,8 @@ pub enum MachineState {
 }
 
 impl MachineState {
-    fn name(self) -> &'static str {
-        match self {
-            Self::Instantiated => "instantiated",
-            Self::InitializationMode => "initializationMode",
-            Self::StepComplete => "stepComplete",
-            Self::StepFailed => "stepFailed",
-            Self::StepCanceled => "stepCanceled",
-            Self::Terminated => "terminated",
-            Self::Error => "error",
-            Self::Fatal => "fatal",
-        }
+    fn name(self, standard: &Standard) -> &'static str {
+        standard.state_names[usize::from(self.code())]
     }
 
     pub(crate) fn code(self) -> u8 {
@@ -58,8 +69,8 @@ impl MachineState {
 
 use MachineState as S;
 
-/// The states in which the FMI 2.0 CS table (section 4.2.4) allows each group of calls.
-pub(crate) mod allowed {
+/// The states in which the standards' CS tables allow each group of calls.
+pub mod allowed {
     use super::S;
     pub const SETUP: &[S] = &[S::Instantiated];
     pub const EXIT_INIT: &[S] = &[S::InitializationMode];
@@ -87,9 +98,9 @@ pub(crate) mod allowed {
 }
 
 pub struct Instance<M: Model> {
+    standard: &'static Standard,
     logger: Logger,
     logging_on_at_instantiate: bool,
-    callbacks: Fmi2CallbackFunctions,
     machine: MachineState,
     time_s: f64,
     stop_time_s: Option<f64>,
@@ -154,37 +165,29 @@ fn same_time(a: f64, b: f64) -> bool {
 }
 
 impl<M: Model> Instance<M> {
-    /// fmi2Instantiate after the C arguments were checked.
-    pub(crate) fn new(
+    /// Instantiation after the adapter checked the C arguments. `token` is the GUID
+    /// (FMI 2.0) or instantiationToken (FMI 3.0) the importer read from the XML.
+    pub fn new(
+        standard: &'static Standard,
         name: CString,
-        guid: &str,
-        fmu_type_is_cs: bool,
-        callbacks: &Fmi2CallbackFunctions,
+        token: &str,
+        sink: Option<Box<dyn Sink>>,
         logging_on: bool,
     ) -> Result<Self, (Logger, String)> {
-        let logger = Logger::new(callbacks, name, logging_on, M::INFO.log_categories);
-        if !fmu_type_is_cs {
+        let logger = Logger::new(sink, name, logging_on, M::INFO.log_categories);
+        if token != M::INFO.guid {
             return Err((
                 logger,
                 format!(
-                    "{} is a Co-Simulation FMU only; fmuType ModelExchange is not supported",
-                    M::INFO.model_identifier
-                ),
-            ));
-        }
-        if guid != M::INFO.guid {
-            return Err((
-                logger,
-                format!(
-                    "GUID \"{guid}\" does not match this binary's \"{}\": the modelDescription.xml and the binary come from different builds",
+                    "\"{token}\" does not match this binary's \"{}\": the modelDescription.xml and the binary come from different builds",
                     M::INFO.guid
                 ),
             ));
         }
         let instance = Instance {
+            standard,
             logger,
             logging_on_at_instantiate: logging_on,
-            callbacks: *callbacks,
             machine: S::Instantiated,
             time_s: 0.0,
             stop_time_s: None,
@@ -217,39 +220,43 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    pub(crate) fn log_error(&self, function: &str, message: &str) {
+    pub fn standard(&self) -> &'static Standard {
+        self.standard
+    }
+
+    pub fn log_error(&self, function: &str, message: &str) {
         self.logger.error(&format!("{function}: {message}"));
     }
 
-    pub(crate) fn log_call(&self, function: &str) {
+    pub fn log_call(&self, function: &str) {
         if self.logger.is_enabled(CALLS) {
             self.logger.log(
                 CALLS,
-                Fmi2Status::Ok,
-                &format!("{function} (state {})", self.machine.name()),
+                Status::Ok,
+                &format!("{function} (state {})", self.machine.name(self.standard)),
             );
         }
     }
 
     fn event(&self, message: &str) {
         if self.logger.is_enabled(EVENTS) {
-            self.logger.log(EVENTS, Fmi2Status::Ok, message);
+            self.logger.log(EVENTS, Status::Ok, message);
         }
     }
 
     /// After a panic inside the model nothing about its state can be trusted.
-    pub(crate) fn poison(&mut self) {
+    pub fn poison(&mut self) {
         self.machine = S::Fatal;
     }
 
-    pub(crate) fn require(&self, allowed: &[MachineState]) -> CallResult {
+    pub fn require(&self, allowed: &[MachineState]) -> CallResult {
         if allowed.contains(&self.machine) {
             Ok(())
         } else {
-            let names: Vec<&str> = allowed.iter().map(|s| s.name()).collect();
+            let names: Vec<&str> = allowed.iter().map(|s| s.name(self.standard)).collect();
             Err(format!(
                 "not allowed in state {} (allowed in: {})",
-                self.machine.name(),
+                self.machine.name(self.standard),
                 names.join(", ")
             ))
         }
@@ -317,13 +324,7 @@ impl<M: Model> Instance<M> {
 
     pub fn reset(&mut self) -> CallResult {
         self.require(allowed::ANY_BUT_FATAL)?;
-        let name = self.logger.instance_name().clone();
-        self.logger = Logger::new(
-            &self.callbacks,
-            name,
-            self.logging_on_at_instantiate,
-            M::INFO.log_categories,
-        );
+        self.logger.switch_all(self.logging_on_at_instantiate);
         self.discarded = None;
         self.machine = S::Instantiated;
         self.time_s = 0.0;
@@ -334,8 +335,8 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// fmi2OK, fmi2Warning (the model warned) or fmi2Discard ([`StepFailure::Discard`]).
-    pub fn do_step(&mut self, current_time_s: f64, h_s: f64) -> CallResult<Fmi2Status> {
+    /// OK, Warning (the model warned) or Discard ([`StepFailure::Discard`]).
+    pub fn do_step(&mut self, current_time_s: f64, h_s: f64) -> CallResult<Status> {
         self.require(allowed::DO_STEP)?;
         if !(h_s > 0.0 && h_s.is_finite()) {
             return Err(format!("communicationStepSize = {h_s} must be positive and finite"));
@@ -355,7 +356,8 @@ impl<M: Model> Instance<M> {
         let end_s = current_time_s + h_s;
         if let Some(stop) = self.stop_time_s.filter(|&stop| end_s > stop && !same_time(end_s, stop)) {
             return Err(format!(
-                "a step to {end_s} passes stopTime = {stop} given in fmi2SetupExperiment"
+                "a step to {end_s} passes stopTime = {stop} given in {}",
+                self.standard.setup_call
             ));
         }
         self.reals_before_step.clone_from(&self.values.real);
@@ -390,17 +392,14 @@ impl<M: Model> Instance<M> {
                 self.machine = S::StepFailed;
                 self.discarded = Some(Discarded { reached_s, terminate });
                 self.logger.discard(&format!(
-                    "fmi2DoStep: the step from {current_time_s} to {end_s} s stopped at {reached_s} s{}: {why}",
-                    if terminate {
-                        "; the model cannot go on (fmi2Terminated)"
-                    } else {
-                        ""
-                    }
+                    "{}DoStep: the step from {current_time_s} to {end_s} s stopped at {reached_s} s{}: {why}",
+                    self.standard.prefix,
+                    if terminate { "; the model cannot go on" } else { "" }
                 ));
-                Ok(Fmi2Status::Discard)
+                Ok(Status::Discard)
             }
             Err(failure) => {
-                // fmi2GetReal stays allowed in the error state: it must read the last good values.
+                // reading stays allowed in the error state: it must read the last good values.
                 self.values.real.clone_from(&self.reals_before_step);
                 self.machine = S::Error;
                 Err(match failure {
@@ -413,13 +412,14 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// fmi2GetRealStatus(fmi2LastSuccessfulTime): where a discarded step stopped, else the
-    /// FMU's time.
+    /// Where a discarded step stopped, else the FMU's time (fmi2GetRealStatus with
+    /// fmi2LastSuccessfulTime, fmi3DoStep's lastSuccessfulTime).
     pub fn last_successful_time_s(&self) -> f64 {
         self.discarded.map_or(self.time_s, |d| d.reached_s)
     }
 
-    /// fmi2GetBooleanStatus(fmi2Terminated): whether the model asked to end the simulation.
+    /// Whether the model asked to end the simulation (fmi2GetBooleanStatus with
+    /// fmi2Terminated, fmi3DoStep's terminateSimulation).
     pub fn terminated(&self) -> bool {
         self.discarded.is_some_and(|d| d.terminate)
     }
@@ -441,6 +441,12 @@ impl<M: Model> Instance<M> {
             Some(v) => Ok(v),
             None => Err(no_variable(base_type, vr)),
         }
+    }
+
+    /// The variable of `vr` among those of `base_type`.
+    #[inline]
+    pub fn variable(&self, base_type: BaseType, vr: u32) -> CallResult<&'static Variable> {
+        self.lookup(base_type, vr)
     }
 
     /// Index into the value store of `vr`, for reading.
@@ -469,7 +475,7 @@ impl<M: Model> Instance<M> {
             format!(
                 "{} is a fixed parameter and cannot be set after initialization (state {})",
                 v.name,
-                self.machine.name()
+                self.machine.name(self.standard)
             )
         } else {
             format!("{} has causality {} and cannot be set", v.name, v.causality.name())
@@ -519,23 +525,44 @@ impl<M: Model> Instance<M> {
         self.set(BaseType::Real, vrs, values, valid, invalid, |s, i, &x| s.real[i] = x)
     }
 
+    /// FMI 2.0's fmi2SetInteger: Integers and Enumerations alike.
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
-        let valid = |v: &Variable, &x: &i32| in_range(v, f64::from(x));
-        let invalid = |v: &Variable, &x: &i32| out_of_range(v, f64::from(x));
+        self.set_integer_as(vrs, values, None)
+    }
+
+    /// Integers with `enumerations` = None, else only Enumerations (Some(true), FMI 3.0's
+    /// Int64 calls) or only the others (Some(false), its Int32 calls). A value is stored
+    /// as an i32, so a wider one must fit.
+    pub fn set_integer_as<T: Copy + Into<i64>>(
+        &mut self,
+        vrs: &[u32],
+        values: &[T],
+        enumerations: Option<bool>,
+    ) -> CallResult {
+        let narrow = |x: T| i32::try_from(x.into()).ok();
+        let valid = |v: &Variable, &x: &T| {
+            integer_kind_matches(v, enumerations).is_ok() && narrow(x).is_some_and(|x| in_range(v, f64::from(x)))
+        };
+        let invalid = |v: &Variable, &x: &T| match (integer_kind_matches(v, enumerations), narrow(x)) {
+            (Err(message), _) => message,
+            (Ok(()), Some(x)) => out_of_range(v, f64::from(x)),
+            (Ok(()), None) => format!("{} = {}: the value does not fit a 32-bit integer", v.name, x.into()),
+        };
         self.set(BaseType::Integer, vrs, values, valid, invalid, |s, i, &x| {
-            s.integer[i] = x
+            s.integer[i] = narrow(x).unwrap_or_default()
         })
     }
 
-    /// Takes C `fmi2Boolean`s (any non-zero int is true) to need no conversion buffer.
-    pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
+    /// Takes the C booleans as they are (`fmi2Boolean` an int, `fmi3Boolean` a byte; any
+    /// non-zero value is true) to need no conversion buffer.
+    pub fn set_boolean<B: Copy + Default + PartialEq>(&mut self, vrs: &[u32], values: &[B]) -> CallResult {
         self.set(
             BaseType::Boolean,
             vrs,
             values,
             |_, _| true,
             |_, _| String::new(),
-            |s, i, &x| s.boolean[i] = x != 0,
+            |s, i, &x| s.boolean[i] = x != B::default(),
         )
     }
 
@@ -555,7 +582,9 @@ impl<M: Model> Instance<M> {
     /// changes. If the model cannot initialize yet (parameters not yet consistent), the
     /// start values are read, as before (likewise if it would compute a non-finite value).
     pub fn require_get(&mut self) -> CallResult {
-        self.require(allowed::GET)?;
+        if !(self.standard.get_when_instantiated && self.machine == S::Instantiated) {
+            self.require(allowed::GET)?;
+        }
         self.init_preview = None;
         if self.machine == S::InitializationMode {
             self.init_preview = self.trial_initialization().ok().map(|(values, _)| values);
@@ -603,7 +632,7 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    pub(crate) fn event_log(&self, message: &str) {
+    pub fn event_log(&self, message: &str) {
         self.event(message);
     }
 }
@@ -645,7 +674,26 @@ fn real_name<M: Model>(index: usize) -> &'static str {
         .map_or("an unnamed Real", |v| v.name)
 }
 
-pub(crate) fn check_range(v: &Variable, x: f64) -> CallResult {
+/// Whether `v`, an Integer, may be read or written by a call that takes only
+/// Enumerations (Some(true)) or only the other Integers (Some(false)); None takes both.
+pub fn integer_kind_matches(v: &Variable, enumerations: Option<bool>) -> CallResult {
+    match enumerations {
+        Some(only) if only != v.enumeration => Err(wrong_integer_kind(v)),
+        _ => Ok(()),
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn wrong_integer_kind(v: &Variable) -> String {
+    if v.enumeration {
+        format!("{} is an Enumeration: it is read and written as Int64", v.name)
+    } else {
+        format!("{} is an Int32: it is read and written as Int32", v.name)
+    }
+}
+
+pub fn check_range(v: &Variable, x: f64) -> CallResult {
     if in_range(v, x) {
         Ok(())
     } else {

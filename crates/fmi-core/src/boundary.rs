@@ -1,0 +1,323 @@
+//! The C boundary both adapters share: checked pointers and strings, panics caught at
+//! every entry, and the calls whose logic does not depend on the standard (the values'
+//! get and set loops, the FMU state's life cycle). An adapter keeps only its C signatures
+//! and its status codes.
+
+use crate::description::{BaseType, Variable};
+use crate::instance::{CallResult, Instance, allowed};
+use crate::model::Model;
+use crate::snapshot::Snapshot;
+use crate::values::Values;
+use std::any::Any;
+use std::ffi::{CStr, CString, c_char, c_void};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+fn panic_text(payload: &(dyn Any + Send)) -> &str {
+    payload
+        .downcast_ref::<&str>()
+        .copied()
+        .or_else(|| payload.downcast_ref::<String>().map(String::as_str))
+        .unwrap_or("unknown panic")
+}
+
+/// Runs `f` on the instance behind `c`: an error is logged and answered with `error`, a
+/// panic is logged, leaves the instance unusable and is answered with `fatal`.
+///
+/// # Safety
+/// `c` is NULL or a pointer the adapter's instantiation returned (a boxed `Instance<M>`
+/// for the same `M`) and not yet freed. No other call uses that instance until this one
+/// returns: neither standard allows concurrent calls on one instance, and the importer's
+/// logger callback must not call back into it.
+pub unsafe fn with_instance<M: Model, R>(
+    c: *mut c_void,
+    function: &str,
+    f: impl FnOnce(&mut Instance<M>) -> CallResult<R>,
+    error: R,
+    fatal: R,
+) -> R {
+    if c.is_null() {
+        return error;
+    }
+    let instance = c.cast::<Instance<M>>();
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: `c` is not NULL (checked above), so by the contract it points to a live
+        // `Instance<M>` that nothing else uses during this call: this is the only reference.
+        let instance = unsafe { &mut *instance };
+        instance.log_call(function);
+        f(instance)
+    }));
+    // SAFETY: as above. The closure's reference ended with it, also on a panic, and
+    // unwinding leaves every field a valid value (the instance is poisoned below).
+    let instance = unsafe { &mut *instance };
+    match outcome {
+        Ok(Ok(status)) => status,
+        Ok(Err(message)) => {
+            instance.log_error(function, &message);
+            error
+        }
+        Err(payload) => {
+            instance.poison();
+            instance.log_error(
+                function,
+                &format!("internal error, the instance is unusable: {}", panic_text(&*payload)),
+            );
+            fatal
+        }
+    }
+}
+
+/// Runs `f`, turning a panic into `fallback` (for the calls that have no instance yet).
+pub fn guarded<R>(fallback: R, f: impl FnOnce() -> R) -> R {
+    catch_unwind(AssertUnwindSafe(f)).unwrap_or(fallback)
+}
+
+/// # Safety
+/// `p` is NULL or points to `n` initialized, aligned elements that stay valid and are not
+/// written for `'a`. The callers keep `'a` within the FMI call that passed `p`.
+pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> CallResult<&'a [T]> {
+    if n == 0 {
+        Ok(&[])
+    } else if p.is_null() {
+        Err(format!("{what} is NULL but its length is {n}"))
+    } else {
+        // SAFETY: `p` is not NULL (checked above) and points to `n` valid elements for `'a`
+        // (the contract). An array that exists spans at most isize::MAX bytes.
+        Ok(unsafe { std::slice::from_raw_parts(p, n) })
+    }
+}
+
+/// # Safety
+/// As [`slice`], writable, and nothing else reads or writes the elements for `'a`.
+pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> CallResult<&'a mut [T]> {
+    if n == 0 {
+        Ok(&mut [])
+    } else if p.is_null() {
+        Err(format!("{what} is NULL but its length is {n}"))
+    } else {
+        // SAFETY: `p` is not NULL (checked above) and points to `n` valid, writable elements
+        // that only this slice accesses for `'a` (the contract).
+        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
+    }
+}
+
+/// # Safety
+/// `s` is NULL or a NUL-terminated string that stays valid and is not written for `'a`.
+/// The callers keep `'a` within the FMI call that passed `s`.
+pub unsafe fn string<'a>(s: *const c_char, what: &str) -> CallResult<&'a str> {
+    if s.is_null() {
+        return Err(format!("{what} is NULL"));
+    }
+    // SAFETY: `s` is not NULL (checked above) and NUL-terminated, valid for `'a` (the
+    // contract).
+    unsafe { CStr::from_ptr(s) }
+        .to_str()
+        .map_err(|_| format!("{what} is not valid UTF-8"))
+}
+
+/// The names of a SetDebugLogging call.
+///
+/// # Safety
+/// `categories` is NULL or holds `n` pointers, each NULL or a NUL-terminated string, valid
+/// for `'a`.
+pub unsafe fn strings<'a>(categories: *const *const c_char, n: usize, what: &str) -> CallResult<Vec<&'a str>> {
+    // SAFETY: the contract is `slice`'s; it checks NULL.
+    let raw = unsafe { slice(categories, n, what) }?;
+    raw.iter()
+        // SAFETY: each entry is NULL or NUL-terminated for `'a` (the contract); `string`
+        // checks NULL.
+        .map(|&s| unsafe { string(s, what) })
+        .collect()
+}
+
+/// The values of a Set call on strings, copied.
+///
+/// # Safety
+/// As [`strings`].
+pub unsafe fn owned_strings(value: *const *const c_char, n: usize) -> CallResult<Vec<CString>> {
+    // SAFETY: the contract is ours.
+    let texts = unsafe { strings(value, n, "value") }?;
+    Ok(texts.into_iter().map(|s| CString::new(s).unwrap_or_default()).collect())
+}
+
+/// A Get call: for each value reference of `vr`, `read` gives the value from the
+/// variable and the values the importer may read now.
+///
+/// # Safety
+/// `vr` and `value` are NULL or hold `nvr` elements, valid until the call returns, and do
+/// not overlap; `value` is writable and nothing else uses it meanwhile.
+pub unsafe fn get<M: Model, T>(
+    inst: &mut Instance<M>,
+    base_type: BaseType,
+    vr: *const u32,
+    value: *mut T,
+    nvr: usize,
+    read: impl Fn(&Variable, &Values) -> CallResult<T>,
+) -> CallResult {
+    inst.require_get()?;
+    // SAFETY: `vr` is NULL or holds `nvr` value references for this call (the contract);
+    // `slice` checks NULL.
+    let vrs = unsafe { slice(vr, nvr, "vr") }?;
+    // SAFETY: `value` is NULL or holds `nvr` writable elements apart from `vr` (the
+    // contract), so this is their only reference; `slice_mut` checks NULL.
+    let out = unsafe { slice_mut(value, nvr, "value") }?;
+    for (&r, slot) in vrs.iter().zip(out.iter_mut()) {
+        let variable = inst.variable(base_type, r)?;
+        *slot = read(variable, inst.values())?;
+    }
+    Ok(())
+}
+
+/// A Set call's two arrays, checked.
+///
+/// # Safety
+/// `vr` and `value` are NULL or hold `nvr` elements, valid until the call returns.
+pub unsafe fn pairs<'a, T>(vr: *const u32, value: *const T, nvr: usize) -> CallResult<(&'a [u32], &'a [T])> {
+    // SAFETY: as the contract says; `slice` checks NULL.
+    Ok(unsafe { (slice(vr, nvr, "vr")?, slice(value, nvr, "value")?) })
+}
+
+/// GetFMUState. A live state is a pointer that [`get_state`] or [`deserialize_state`]
+/// stored for the same `M`, that [`free_state`] has not freed, and that no other call uses
+/// meanwhile (a non-NULL `*state` is a state this FMU returned before).
+///
+/// # Safety
+/// `state` is NULL or points to the importer's writable FMU state pointer, which holds
+/// NULL or a live state.
+pub unsafe fn get_state<M: Model>(inst: &mut Instance<M>, state: *mut *mut c_void) -> CallResult {
+    if state.is_null() {
+        return Err("FMUstate is NULL".into());
+    }
+    // SAFETY: `state` is not NULL (checked above) and points to a readable pointer (the
+    // contract).
+    let current = unsafe { *state };
+    if current.is_null() {
+        let fresh: *mut c_void = Box::into_raw(Box::new(inst.snapshot()?)).cast();
+        // SAFETY: `state` is not NULL (checked above) and writable (the contract).
+        unsafe { *state = fresh };
+    } else {
+        // SAFETY: a non-NULL `*state` is a live state (the contract): a boxed
+        // `Snapshot<M>` that nothing else references during this call.
+        let target = unsafe { &mut *current.cast::<Snapshot<M>>() };
+        inst.snapshot_into(target)?;
+    }
+    inst.event_log(&format!("FMU state saved (t = {})", inst.time_s()));
+    Ok(())
+}
+
+/// SetFMUState.
+///
+/// # Safety
+/// `state` is NULL or a live state (see [`get_state`]).
+pub unsafe fn set_state<M: Model>(inst: &mut Instance<M>, state: *mut c_void) -> CallResult {
+    if state.is_null() {
+        return Err("FMUstate is NULL".into());
+    }
+    // SAFETY: `state` is not NULL (checked above), so it is a live state (the contract):
+    // a boxed `Snapshot<M>` that nothing writes during this call.
+    let snapshot = unsafe { &*state.cast::<Snapshot<M>>() };
+    inst.restore(snapshot)
+}
+
+/// FreeFMUState.
+///
+/// # Safety
+/// `state` is NULL or points to the importer's writable FMU state pointer, which holds
+/// NULL or a live state (see [`get_state`]). That state is dangling afterwards.
+pub unsafe fn free_state<M: Model>(state: *mut *mut c_void) -> CallResult {
+    // SAFETY: `*state` is read only if `state` is not NULL (checked first); then it points
+    // to a readable pointer (the contract).
+    if !state.is_null() && !unsafe { (*state).is_null() } {
+        // SAFETY: a non-NULL `*state` is a live state (the contract): the leaked
+        // `Box<Snapshot<M>>`, which the importer gives up with this call.
+        drop(unsafe { Box::from_raw((*state).cast::<Snapshot<M>>()) });
+        // SAFETY: `state` is not NULL (checked above) and writable (the contract).
+        unsafe { *state = std::ptr::null_mut() };
+    }
+    Ok(())
+}
+
+/// SerializedFMUStateSize.
+///
+/// # Safety
+/// `state` is NULL or a live state (see [`get_state`]); `size` is NULL or points to a
+/// writable size_t.
+pub unsafe fn state_size<M: Model>(inst: &mut Instance<M>, state: *mut c_void, size: *mut usize) -> CallResult {
+    inst.require(allowed::ANY_BUT_FATAL)?;
+    if state.is_null() || size.is_null() {
+        return Err("FMUstate or size is NULL".into());
+    }
+    // SAFETY: `state` is not NULL (checked above), so it is a live state (the contract): a
+    // boxed `Snapshot<M>` that nothing writes during this call.
+    let snapshot = unsafe { &*state.cast::<Snapshot<M>>() };
+    let n = snapshot.to_bytes(inst.standard()).len();
+    // SAFETY: `size` is not NULL (checked above) and writable (the contract).
+    unsafe { *size = n };
+    Ok(())
+}
+
+/// SerializeFMUState.
+///
+/// # Safety
+/// `state` is NULL or a live state (see [`get_state`]); `bytes` is NULL or holds `size`
+/// writable bytes that nothing else uses during this call.
+pub unsafe fn serialize_state<M: Model>(
+    inst: &mut Instance<M>,
+    state: *mut c_void,
+    bytes: *mut u8,
+    size: usize,
+) -> CallResult {
+    inst.require(allowed::ANY_BUT_FATAL)?;
+    if state.is_null() {
+        return Err("FMUstate is NULL".into());
+    }
+    // SAFETY: `state` is not NULL (checked above), so it is a live state (the contract): a
+    // boxed `Snapshot<M>` that nothing writes during this call.
+    let snapshot = unsafe { &*state.cast::<Snapshot<M>>() };
+    let encoded = snapshot.to_bytes(inst.standard());
+    if size < encoded.len() {
+        return Err(format!(
+            "size = {size} is smaller than the {} bytes the serialized state size call reported",
+            encoded.len()
+        ));
+    }
+    // SAFETY: `bytes` is NULL or holds `size` writable bytes used by nothing else (the
+    // contract), and `encoded.len() <= size` (checked above); `slice_mut` checks NULL.
+    let out = unsafe { slice_mut(bytes, encoded.len(), "serializedState") }?;
+    out.copy_from_slice(&encoded);
+    Ok(())
+}
+
+/// DeSerializeFMUState.
+///
+/// # Safety
+/// `bytes` is NULL or holds `size` bytes, valid until the call returns; `state` is NULL or
+/// points to the importer's writable FMU state pointer, which holds NULL or a live state
+/// (see [`get_state`]).
+pub unsafe fn deserialize_state<M: Model>(
+    inst: &mut Instance<M>,
+    bytes: *const u8,
+    size: usize,
+    state: *mut *mut c_void,
+) -> CallResult {
+    inst.require(allowed::ANY_BUT_FATAL)?;
+    if state.is_null() {
+        return Err("FMUstate is NULL".into());
+    }
+    // SAFETY: `bytes` is NULL or holds `size` bytes for this call (the contract); `slice`
+    // checks NULL. `from_bytes` copies what it keeps.
+    let serialized = unsafe { slice(bytes, size, "serializedState") }?;
+    let snapshot = Snapshot::<M>::from_bytes(inst.standard(), serialized)?;
+    // SAFETY: `state` is not NULL (checked above) and points to a readable pointer (the
+    // contract).
+    let current = unsafe { *state };
+    if current.is_null() {
+        let fresh: *mut c_void = Box::into_raw(Box::new(snapshot)).cast();
+        // SAFETY: `state` is not NULL (checked above) and writable (the contract).
+        unsafe { *state = fresh };
+    } else {
+        // SAFETY: a non-NULL `*state` is a live state (the contract): a boxed
+        // `Snapshot<M>` that nothing else references, so it may be replaced in place.
+        unsafe { *current.cast::<Snapshot<M>>() = snapshot };
+    }
+    Ok(())
+}
