@@ -210,24 +210,25 @@ def test_an_fmi2_state_is_refused_by_the_fmi3_instance(observer, tmp_path):
 
 
 def test_instances_on_two_threads_give_the_sequential_result(observer):
-    def one(results, key):
-        fmu = initialized(observer) if key is None else observer.new(key)
-        if key is not None:
-            fmu.enterInitializationMode(startTime=0.0)
-            steady_inputs(observer, fmu)
-            fmu.exitInitializationMode()
+    def one(fmu, results, key):
+        fmu.enterInitializationMode(startTime=0.0)
+        steady_inputs(observer, fmu)
+        fmu.exitInitializationMode()
         results[key] = run(observer, fmu, 0.0, 2000)
         fmu.terminate()
         fmu.freeInstance()
 
+    # Loaded and instantiated here: fmpy changes the process's working directory while it
+    # loads a binary, which is not safe on two threads at once.
+    instances = {key: observer.new(key) for key in ("sequential", "t0", "t1")}
     results = {}
-    one(results, None)
-    threads = [threading.Thread(target=one, args=(results, f"t{i}")) for i in range(2)]
+    one(instances.pop("sequential"), results, "sequential")
+    threads = [threading.Thread(target=one, args=(fmu, results, key)) for key, fmu in instances.items()]
     for thread in threads:
         thread.start()
     for thread in threads:
         thread.join()
-    assert results["t0"] == results[None] and results["t1"] == results[None]
+    assert results["t0"] == results["sequential"] and results["t1"] == results["sequential"]
 
 
 def test_model_exchange_is_refused_with_a_message(observer):
