@@ -1,7 +1,8 @@
-/* One FMU binary's step through either of its two C APIs, for callgrind: instantiate,
-   initialize, then n master steps (set every input, do a 1 ms step, get every output).
-   The instructions per step are (Ir(n) - Ir(0)) / n; test_fmi3.py compares the two
-   standards' figures of the same binary.
+/* One FMU binary's step through either of its two C APIs: instantiate, initialize, then
+   n master steps (set every input, do a 1 ms step, get every output), and print the last
+   outputs in hex. Under callgrind the instructions per step are (Ir(n) - Ir(0)) / n;
+   test_fmi3.py compares the two standards' figures of the same binary, and runs the
+   aarch64 build of this program under qemu on the archive's aarch64 binary.
 
    usage: step_cost <library> <2|3> <guid or token> <n> <input vrs> <input values> <output vrs>
    (the lists comma-separated) */
@@ -88,6 +89,7 @@ int main(int argc, char **argv) {
         }
         fmi3FreeInstance(c);
     }
-    printf("%g\n", out[0]);
+    /* the outputs after the last step, exactly: a run on another platform compares bits */
+    for (size_t i = 0; i < n_out; i++) printf("%a\n", out[i]);
     return 0;
 }

@@ -40,6 +40,7 @@ def test_archive_holds_the_fmi2_archives_binaries_under_fmi3_platform_names(name
             "modelDescription.xml",
             f"binaries/x86_64-linux/{name}.so",
             f"binaries/x86_64-windows/{name}.dll",
+            f"binaries/aarch64-linux/{name}.so",
             "documentation/index.html",
         ]
         assert z3.read(f"binaries/x86_64-linux/{name}.so") == z2.read(f"binaries/linux64/{name}.so")
@@ -273,16 +274,47 @@ def test_a_discarded_step_reports_where_it_stopped_through_the_out_arguments(tmp
     fmu.freeInstance()
 
 
-def instructions(exe, library, standard, token, n, inputs, outputs):
-    """Instructions callgrind counts for `n` master steps of `library` through `standard`."""
+def c_master(compiler, tmp_path):
+    """tests/python/step_cost.c built by `compiler` against the standard's headers."""
+    import fmpy
+    import pathlib
+    import subprocess
+
+    if shutil.which(compiler) is None:
+        pytest.fail(f"{compiler} is missing: `cargo xtask test` installs it")
+    headers = pathlib.Path(fmpy.__file__).parent / "c-code"
+    exe = tmp_path / f"step_cost-{compiler}"
+    here = pathlib.Path(__file__).parent
+    subprocess.run([compiler, "-std=c11", "-Wall", "-Werror", "-O2", "-I", str(headers), str(here / "step_cost.c"),
+                    "-o", str(exe), "-ldl"], check=True)
+    return exe
+
+
+def master_arguments(s, name, n):
+    """What step_cost.c takes for `n` steps of `name` in a gentle left turn (the plant:
+    its start inputs and a steering wheel at 1 rad)."""
+    real = [v for v in s.md.modelVariables if v.type == "Float64"]
+    if name == "VelocityFrictionObserver":
+        sensors = {f"omega_{w}": 20.0 / 0.31 for w in ("fl", "fr", "rl", "rr")}
+        sensors.update({"yawRate": 0.1, "ay": 2.0, "delta_fl": 0.03, "delta_fr": 0.03})
+        inputs = [(v.valueReference, sensors.get(v.name, 0.0)) for v in real if v.causality == "input"]
+    else:
+        inputs = [(v.valueReference, 1.0 if v.name == "steeringWheelAngle" else float(v.start))
+                  for v in real if v.causality == "input"]
+    outputs = [v.valueReference for v in real if v.causality == "output"]
+    return [s.md.instantiationToken, str(n), ",".join(str(vr) for vr, _ in inputs),
+            ",".join(repr(x) for _, x in inputs), ",".join(str(vr) for vr in outputs)]
+
+
+def instructions(exe, library, standard, s, name, n):
+    """Instructions callgrind counts per master step of `library` through `standard`."""
     import re
     import subprocess
 
     def run_n(k):
         done = subprocess.run(
-            ["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", str(exe), str(library), standard, token,
-             str(k), ",".join(str(vr) for vr, _ in inputs), ",".join(repr(x) for _, x in inputs),
-             ",".join(str(vr) for vr in outputs)],
+            ["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", str(exe), str(library), standard,
+             *master_arguments(s, name, k)],
             capture_output=True, text=True,
         )
         assert done.returncode == 0, done.stderr
@@ -296,26 +328,36 @@ def test_a_step_costs_the_same_through_both_standards(name, tmp_path):
     """The adapters differ only in their C signatures: the same binary's 1 ms step with
     every input set and every output read costs the same instructions through either
     (callgrind; the figures are printed, `pytest -s` shows them)."""
-    import fmpy
+    import pathlib
+
+    exe = c_master("gcc", tmp_path)
+    s = Slave(name, tmp_path)
+    library = pathlib.Path(s.dir) / "binaries" / "x86_64-linux" / f"{name}.so"
+    fmi2 = instructions(exe, library, "2", s, name, 500)
+    fmi3 = instructions(exe, library, "3", s, name, 500)
+    print(f"{name}: {fmi2:.0f} instructions per step through FMI 2.0, {fmi3:.0f} through FMI 3.0")
+    assert abs(fmi3 - fmi2) <= 0.02 * fmi2, (fmi2, fmi3)
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_the_aarch64_binary_gives_the_x86_64_binarys_bits_under_qemu(name, tmp_path):
+    """The archive's aarch64-linux binary, driven through FMI 3.0 by the C master built for
+    ARM and run by qemu-user, ends 3 s of a turn on exactly the outputs of its x86-64
+    binary: the same source compiles to the same arithmetic on both."""
     import pathlib
     import subprocess
 
-    headers = pathlib.Path(fmpy.__file__).parent / "c-code"
-    exe = tmp_path / "step_cost"
-    here = pathlib.Path(__file__).parent
-    subprocess.run(["gcc", "-std=c11", "-Wall", "-Werror", "-O2", "-I", str(headers), str(here / "step_cost.c"),
-                    "-o", str(exe), "-ldl"], check=True)
+    if shutil.which("qemu-aarch64") is None:
+        pytest.fail("qemu-aarch64 is missing (Debian package qemu-user): `cargo xtask test` installs it")
+    x86 = c_master("gcc", tmp_path)
+    arm = c_master("aarch64-linux-gnu-gcc", tmp_path)
     s = Slave(name, tmp_path)
-    library = pathlib.Path(s.dir) / "binaries" / "x86_64-linux" / f"{name}.so"
-    real = [v for v in s.md.modelVariables if v.type == "Float64"]
-    if name == "VelocityFrictionObserver":
-        rolling = {f"omega_{w}": 20.0 / 0.31 for w in ("fl", "fr", "rl", "rr")}
-        inputs = [(v.valueReference, rolling.get(v.name, 0.0)) for v in real if v.causality == "input"]
-    else:
-        inputs = [(v.valueReference, float(v.start)) for v in real if v.causality == "input"]
-    outputs = [v.valueReference for v in real if v.causality == "output"]
-    token = s.md.instantiationToken
-    fmi2 = instructions(exe, library, "2", token, 500, inputs, outputs)
-    fmi3 = instructions(exe, library, "3", token, 500, inputs, outputs)
-    print(f"{name}: {fmi2:.0f} instructions per step through FMI 2.0, {fmi3:.0f} through FMI 3.0")
-    assert abs(fmi3 - fmi2) <= 0.02 * fmi2, (fmi2, fmi3)
+    binaries = pathlib.Path(s.dir) / "binaries"
+    arguments = master_arguments(s, name, 3000)
+    ours = subprocess.run([str(x86), str(binaries / "x86_64-linux" / f"{name}.so"), "3", *arguments],
+                          capture_output=True, text=True)
+    theirs = subprocess.run(["qemu-aarch64", "-L", "/usr/aarch64-linux-gnu", str(arm),
+                             str(binaries / "aarch64-linux" / f"{name}.so"), "3", *arguments],
+                            capture_output=True, text=True)
+    assert ours.returncode == 0 and theirs.returncode == 0, (ours.stderr, theirs.stderr)
+    assert len(ours.stdout.split()) > 0 and theirs.stdout == ours.stdout

@@ -4,6 +4,8 @@
 //!   cargo xtask test   everything CI checks: format, lints, Rust tests, packaging, fmpy suite
 //!   cargo xtask campaign   a validation campaign on Dask (campaign/)
 
+mod arm;
+mod cross;
 mod docs;
 mod figures;
 mod package;

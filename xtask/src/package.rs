@@ -79,15 +79,8 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
     let mut args = vec!["build", "--profile", "dist", "--lib"];
     args.extend(packages.iter().flat_map(|p| ["-p", *p]));
     cargo(&args)?;
-    let windows_dir = match crate::windows::missing_toolchain() {
-        None => Some(crate::windows::build_libraries(&packages)?),
-        Some(missing) => {
-            eprintln!(
-                "xtask: no binaries/win64 in the archives: this machine lacks {missing} (`cargo xtask test` installs it)"
-            );
-            None
-        }
-    };
+    let windows_dir = crate::cross::WINDOWS.libraries_if_possible(&packages, "the archives")?;
+    let arm_dir = crate::cross::ARM_LINUX.libraries_if_possible(&packages, "the FMI 3.0 archives")?;
     let out_dir = root.join("fmu");
     let fmi3_dir = out_dir.join("fmi3");
     std::fs::create_dir_all(&fmi3_dir).map_err(|e| format!("cannot create {}: {e}", fmi3_dir.display()))?;
@@ -112,7 +105,7 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
         // generated from the 2.0 one, with its GUID as the instantiation token.
         let fmi3_xml = fmi3_build::model_description(&model.source, &model.guid)
             .map_err(|e| format!("{}: {e}", fmu.description.display()))?;
-        let fmi3_binaries: Vec<Binary> = binaries
+        let mut fmi3_binaries: Vec<Binary> = binaries
             .iter()
             .map(|b| Binary {
                 platform: fmi3_platform(b.platform),
@@ -120,6 +113,13 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
                 file: b.file.clone(),
             })
             .collect();
+        if let Some(dir) = &arm_dir {
+            fmi3_binaries.push(Binary {
+                platform: "aarch64-linux",
+                extension: "so",
+                file: dir.join(format!("lib{}.so", fmu.library)),
+            });
+        }
         let fmi3_path = fmi3_dir.join(format!("{}.fmu", model.model_identifier()));
         write_archive(&model, &fmi3_xml, &fmi3_binaries, &fmi3_path)?;
         let size = std::fs::metadata(&path).map_or(0, |m| m.len());
@@ -132,7 +132,12 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
             model.guid,
             model.variables.len()
         );
-        println!("wrote {}: FMI 3.0, the same binaries", fmi3_path.display());
+        let fmi3_platforms: Vec<&str> = fmi3_binaries.iter().map(|b| b.platform).collect();
+        println!(
+            "wrote {}: FMI 3.0, platforms {}",
+            fmi3_path.display(),
+            fmi3_platforms.join(" ")
+        );
         written.push(path);
         written.push(fmi3_path);
     }

@@ -88,8 +88,10 @@ pub fn test_all() -> Result<(), String> {
     crate::package::update_variable_docs(true)?;
     crate::figures::update(&workspace_root(), true)?;
     cargo(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
-    // The win64 binaries are part of every archive CI checks: install what builds them.
-    crate::windows::install_toolchain()?;
+    // The win64 and aarch64 binaries are part of the archives CI checks: install what
+    // builds and runs them.
+    crate::cross::WINDOWS.install_toolchain()?;
+    crate::cross::ARM_LINUX.install_toolchain()?;
     crate::package::package_all()?;
     // A fixed seed makes the property tests the same bounded, deterministic check on every
     // run (`cargo test` without it explores new cases each time).
@@ -97,7 +99,10 @@ pub fn test_all() -> Result<(), String> {
         .args(["test", "--workspace", "--release"])
         .env("PROPTEST_RNG_SEED", PROPTEST_SEED))?;
     memcheck()?;
-    crate::windows::test_under_wine(&crate::package::packages(&crate::package::fmus()?))?;
+    let fmus = crate::package::fmus()?;
+    let packages = crate::package::packages(&fmus);
+    crate::windows::test_under_wine(&packages)?;
+    crate::arm::test_under_qemu(&packages)?;
     // The fmpy suite compares the FMU with the core run by this tool.
     cargo(&["build", "--release", "--bin", "observer-replay"])?;
     let python = python_venv()?;
