@@ -42,6 +42,7 @@ def test_archive_holds_the_fmi2_archives_binaries_under_fmi3_platform_names(name
             f"binaries/x86_64-windows/{name}.dll",
             f"binaries/aarch64-linux/{name}.so",
             "documentation/index.html",
+            "terminalsAndIcons/terminalsAndIcons.xml",
         ]
         assert z3.read(f"binaries/x86_64-linux/{name}.so") == z2.read(f"binaries/linux64/{name}.so")
         assert z3.read(f"binaries/x86_64-windows/{name}.dll") == z2.read(f"binaries/win64/{name}.dll")
@@ -361,3 +362,51 @@ def test_the_aarch64_binary_gives_the_x86_64_binarys_bits_under_qemu(name, tmp_p
                             capture_output=True, text=True)
     assert ours.returncode == 0 and theirs.returncode == 0, (ours.stderr, theirs.stderr)
     assert len(ours.stdout.split()) > 0 and theirs.stdout == ours.stdout
+
+
+def terminals(name):
+    """The buses of an FMI 3.0 archive: name -> (member names, their causalities)."""
+    from lxml import etree
+
+    with zipfile.ZipFile(fmi3_path(name)) as z:
+        root = etree.fromstring(z.read("terminalsAndIcons/terminalsAndIcons.xml"))
+    causality = {v.name: v.causality for v in read_model_description(str(fmi3_path(name))).modelVariables}
+    return {
+        t.get("name"): (
+            [m.get("memberName") for m in t.iter("TerminalMemberVariable")],
+            {causality[m.get("variableName")] for m in t.iter("TerminalMemberVariable")},
+        )
+        for t in root.iter("Terminal")
+    }
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_terminals_and_icons_validate_against_the_fmi3_schema(name):
+    import pathlib
+
+    import fmpy
+    from lxml import etree
+
+    xsd = pathlib.Path(fmpy.__file__).parent / "schema" / "fmi3" / "fmi3TerminalsAndIcons.xsd"
+    schema = etree.XMLSchema(etree.parse(str(xsd)))
+    with zipfile.ZipFile(fmi3_path(name)) as z:
+        document = etree.fromstring(z.read("terminalsAndIcons/terminalsAndIcons.xml"))
+    assert schema.validate(document), schema.error_log
+    md = {v.name for v in read_model_description(str(fmi3_path(name))).modelVariables}
+    assert all(m.get("variableName") in md for m in document.iter("TerminalMemberVariable"))
+
+
+def test_the_buses_connect_driver_to_plant_and_plant_to_observer_whole():
+    """What a system tool needs to connect a bus in one step: the same terminal on both
+    sides, the same member names, outputs on one side and inputs on the other, and every
+    input of the plant and the observer on a bus."""
+    driver, plant, observer = (terminals(n) for n in ("ScenarioDriver", "VehiclePlant", "VelocityFrictionObserver"))
+    assert driver["driverBus"][0] == plant["driverBus"][0]
+    assert (driver["driverBus"][1], plant["driverBus"][1]) == ({"output"}, {"input"})
+    assert plant["sensorBus"][0] == observer["sensorBus"][0] and len(observer["sensorBus"][0]) == 15
+    assert (plant["sensorBus"][1], observer["sensorBus"][1]) == ({"output"}, {"input"})
+    assert observer["estimateBus"][1] == {"output"}
+    for name, buses in (("VehiclePlant", plant), ("VelocityFrictionObserver", observer)):
+        inputs = {v.name for v in read_model_description(str(fmi3_path(name))).modelVariables if v.causality == "input"}
+        on_buses = {m for members, kinds in buses.values() if kinds == {"input"} for m in members}
+        assert inputs == on_buses, name

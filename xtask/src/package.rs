@@ -82,6 +82,7 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
     let windows_dir = crate::cross::WINDOWS.libraries_if_possible(&packages, "the archives")?;
     let arm_dir = crate::cross::ARM_LINUX.libraries_if_possible(&packages, "the FMI 3.0 archives")?;
     let out_dir = root.join("fmu");
+    let terminals = read_terminals(&root.join(TERMINALS))?;
     let fmi3_dir = out_dir.join("fmi3");
     std::fs::create_dir_all(&fmi3_dir).map_err(|e| format!("cannot create {}: {e}", fmi3_dir.display()))?;
     let mut written = Vec::new();
@@ -100,7 +101,7 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
             });
         }
         let path = out_dir.join(format!("{}.fmu", model.model_identifier()));
-        write_archive(&model, &model.shipped_xml(), &binaries, &path)?;
+        write_archive(&model, &model.shipped_xml(), &binaries, &[], &path)?;
         // The same binaries export both standards' functions; the FMI 3.0 description is
         // generated from the 2.0 one, with its GUID as the instantiation token.
         let fmi3_xml = fmi3_build::model_description(&model.source, &model.guid)
@@ -121,7 +122,13 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
             });
         }
         let fmi3_path = fmi3_dir.join(format!("{}.fmu", model.model_identifier()));
-        write_archive(&model, &fmi3_xml, &fmi3_binaries, &fmi3_path)?;
+        let buses = fmi3_build::terminals::terminals_and_icons(&model.source, &terminals)
+            .map_err(|e| format!("{}: {e}", root.join(TERMINALS).display()))?;
+        let extra: Vec<(String, Vec<u8>)> = buses
+            .into_iter()
+            .map(|xml| ("terminalsAndIcons/terminalsAndIcons.xml".to_string(), xml.into_bytes()))
+            .collect();
+        write_archive(&model, &fmi3_xml, &fmi3_binaries, &extra, &fmi3_path)?;
         let size = std::fs::metadata(&path).map_or(0, |m| m.len());
         let platforms: Vec<&str> = binaries.iter().map(|b| b.platform).collect();
         println!(
@@ -219,7 +226,44 @@ fn fmi3_platform(fmi2_platform: &'static str) -> &'static str {
     }
 }
 
-fn write_archive(model: &Model, description: &str, binaries: &[Binary], path: &Path) -> Result<(), String> {
+/// The system's buses (FMI 3.0 terminals), declared once for every FMU.
+const TERMINALS: &str = "modelDescription/terminals.toml";
+
+fn read_terminals(path: &Path) -> Result<Vec<fmi3_build::terminals::Terminal>, String> {
+    #[derive(serde::Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct File {
+        terminal: Vec<Declared>,
+    }
+    #[derive(serde::Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct Declared {
+        name: String,
+        description: String,
+        members: Vec<String>,
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let file: File = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(file
+        .terminal
+        .into_iter()
+        .map(|d| fmi3_build::terminals::Terminal {
+            name: d.name,
+            description: d.description,
+            members: d.members,
+        })
+        .collect())
+}
+
+/// The archive: the description, the binaries, the documentation, and `extra` files
+/// (FMI 3.0's terminalsAndIcons.xml) under their paths.
+fn write_archive(
+    model: &Model,
+    description: &str,
+    binaries: &[Binary],
+    extra: &[(String, Vec<u8>)],
+    path: &Path,
+) -> Result<(), String> {
     let mut entries: Vec<(String, Vec<u8>, u32)> =
         vec![("modelDescription.xml".into(), description.as_bytes().to_vec(), 0o644)];
     for binary in binaries {
@@ -238,6 +282,7 @@ fn write_archive(model: &Model, description: &str, binaries: &[Binary], path: &P
         crate::docs::index_html(model, &platforms).into_bytes(),
         0o644,
     ));
+    entries.extend(extra.iter().map(|(name, bytes)| (name.clone(), bytes.clone(), 0o644)));
     let file = std::fs::File::create(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
     let mut zip = ZipWriter::new(file);
     for (name, bytes, mode) in entries {
@@ -305,9 +350,9 @@ mod tests {
             file: library,
         }];
         let (a, b) = (dir.join("a.fmu"), dir.join("b.fmu"));
-        write_archive(&model, &model.shipped_xml(), &binaries, &a).unwrap();
+        write_archive(&model, &model.shipped_xml(), &binaries, &[], &a).unwrap();
         std::thread::sleep(std::time::Duration::from_millis(1100));
-        write_archive(&model, &model.shipped_xml(), &binaries, &b).unwrap();
+        write_archive(&model, &model.shipped_xml(), &binaries, &[], &b).unwrap();
         let (a, b) = (std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
         std::fs::remove_dir_all(&dir).unwrap();
         assert_eq!(a, b);

@@ -12,6 +12,7 @@
 //! built from the same source.
 
 pub mod mapping;
+pub mod terminals;
 
 use mapping::Rule;
 use std::collections::BTreeMap;
@@ -374,7 +375,7 @@ fn model_structure(section: &Node, vr_of_index: &dyn Fn(&str) -> Result<String, 
     Ok(out)
 }
 
-fn escape(s: &str) -> String {
+pub(crate) fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")

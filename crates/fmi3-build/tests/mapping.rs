@@ -15,6 +15,7 @@ fn sources() -> Vec<(String, String)> {
     let mut paths: Vec<_> = std::fs::read_dir(root().join("modelDescription"))
         .unwrap()
         .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "xml"))
         .collect();
     paths.push(root().join("crates/fmi2-trivial/Trivial.xml"));
     paths.sort();
