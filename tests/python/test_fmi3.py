@@ -142,6 +142,18 @@ def test_state_machine_refuses_a_step_before_initialization_with_fmi3s_state_nam
     assert any("fmi3DoStep: not allowed in state Instantiated" in m for m in observer.errors()), observer.records
     # FMI 3.0 lets an importer read the start values right after instantiation.
     assert fmu.getFloat64([observer.vr["vx_est"]]) == [0.0]
+    assert not any("StepDiscarded" in m or "StepCanceled" in m for m in observer.errors())
+    fmu.freeInstance()
+
+
+def test_time_is_the_instances_time_and_cannot_be_set(observer):
+    fmu = initialized(observer)
+    t, _ = run(observer, fmu, 0.0, 250)
+    assert observer.vr["time"] == 0 and fmu.getFloat64([0]) == [t]
+    with pytest.raises(FMICallException):
+        fmu.setFloat64([0], [1.0])
+    assert any("time (value reference 0) is the independent variable" in m for m in observer.errors())
+    fmu.terminate()
     fmu.freeInstance()
 
 
@@ -271,6 +283,10 @@ def test_a_discarded_step_reports_where_it_stopped_through_the_out_arguments(tmp
     assert last.value == k * h
     assert [f.value for f in flags] == [0, 0, 0]
     assert any("non-finite" in m for st, c, m in s.records if st == 2), s.records
+    # Still in step mode, at the time reached: the importer may try again from there.
+    assert fmu.getFloat64([s.vr["time"]]) == [k * h]
+    again = do_step(fmu.component, k * h, h / 10, 1, *(byref(f) for f in flags), byref(last))
+    assert again in (0, 1, 2), f"a retry from lastSuccessfulTime gave status {again}: {s.errors()}"
     fmu.terminate()
     fmu.freeInstance()
 

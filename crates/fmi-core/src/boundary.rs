@@ -139,19 +139,18 @@ pub unsafe fn owned_strings(value: *const *const c_char, n: usize) -> CallResult
     Ok(texts.into_iter().map(|s| CString::new(s).unwrap_or_default()).collect())
 }
 
-/// A Get call: for each value reference of `vr`, `read` gives the value from the
-/// variable and the values the importer may read now.
+/// A Get call: for each value reference of `vr`, `read` gives its value now (see
+/// [`stored`]).
 ///
 /// # Safety
 /// `vr` and `value` are NULL or hold `nvr` elements, valid until the call returns, and do
 /// not overlap; `value` is writable and nothing else uses it meanwhile.
 pub unsafe fn get<M: Model, T>(
     inst: &mut Instance<M>,
-    base_type: BaseType,
     vr: *const u32,
     value: *mut T,
     nvr: usize,
-    read: impl Fn(&Variable, &Values) -> CallResult<T>,
+    read: impl Fn(&Instance<M>, u32) -> CallResult<T>,
 ) -> CallResult {
     inst.require_get()?;
     // SAFETY: `vr` is NULL or holds `nvr` value references for this call (the contract);
@@ -161,10 +160,21 @@ pub unsafe fn get<M: Model, T>(
     // contract), so this is their only reference; `slice_mut` checks NULL.
     let out = unsafe { slice_mut(value, nvr, "value") }?;
     for (&r, slot) in vrs.iter().zip(out.iter_mut()) {
-        let variable = inst.variable(base_type, r)?;
-        *slot = read(variable, inst.values())?;
+        *slot = read(inst, r)?;
     }
     Ok(())
+}
+
+/// The value of the variable `vr` among those of `base_type`, as `read` takes it from the
+/// values the importer may read now: what most Get calls read.
+#[inline]
+pub fn stored<M: Model, T>(
+    inst: &Instance<M>,
+    base_type: BaseType,
+    vr: u32,
+    read: impl Fn(&Variable, &Values) -> CallResult<T>,
+) -> CallResult<T> {
+    read(inst.variable(base_type, vr)?, inst.values())
 }
 
 /// A Set call's two arrays, checked.

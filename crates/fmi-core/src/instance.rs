@@ -21,10 +21,14 @@ pub struct Standard {
     /// The call that sets the start and stop time (fmi2SetupExperiment,
     /// fmi3EnterInitializationMode).
     pub setup_call: &'static str,
-    /// The standard's name of each [`MachineState`], in its order.
+    /// The standard's name of each [`MachineState`], in its order; empty for one it never
+    /// enters, which messages then leave out.
     pub state_names: [&'static str; 8],
     /// FMI 3.0 lets the importer read values in the instantiated state (the start values).
     pub get_when_instantiated: bool,
+    /// After a discarded step, FMI 3.0 stays in step mode at the time the model reached
+    /// (`lastSuccessfulTime`); FMI 2.0 enters stepFailed.
+    pub discard_keeps_step_mode: bool,
     /// The first bytes of a serialized FMU state.
     pub state_magic: &'static [u8; 8],
 }
@@ -253,7 +257,11 @@ impl<M: Model> Instance<M> {
         if allowed.contains(&self.machine) {
             Ok(())
         } else {
-            let names: Vec<&str> = allowed.iter().map(|s| s.name(self.standard)).collect();
+            let names: Vec<&str> = allowed
+                .iter()
+                .map(|s| s.name(self.standard))
+                .filter(|name| !name.is_empty())
+                .collect();
             Err(format!(
                 "not allowed in state {} (allowed in: {})",
                 self.machine.name(self.standard),
@@ -377,6 +385,8 @@ impl<M: Model> Instance<M> {
         match outcome {
             Ok(()) => {
                 self.time_s = end_s;
+                // a discarded step's report belongs to the step that had it
+                self.discarded = None;
                 Ok(status)
             }
             Err(StepFailure::Discard {
@@ -389,7 +399,13 @@ impl<M: Model> Instance<M> {
                 } else {
                     current_time_s
                 };
-                self.machine = S::StepFailed;
+                // FMI 2.0: only status queries, state restore, terminate or reset may follow.
+                // FMI 3.0: the importer may go on from where the model stopped.
+                if self.standard.discard_keeps_step_mode {
+                    self.time_s = reached_s;
+                } else {
+                    self.machine = S::StepFailed;
+                }
                 self.discarded = Some(Discarded { reached_s, terminate });
                 self.logger.discard(&format!(
                     "{}DoStep: the step from {current_time_s} to {end_s} s stopped at {reached_s} s{}: {why}",
@@ -428,18 +444,20 @@ impl<M: Model> Instance<M> {
     /// built apart (`no_variable`), only when there is one.
     #[inline]
     fn lookup(&self, base_type: BaseType, vr: u32) -> CallResult<&'static Variable> {
+        self.find(base_type, vr).ok_or_else(|| no_variable(base_type, vr))
+    }
+
+    /// The variable of `vr` among those of `base_type`, if there is one (no error built).
+    #[inline]
+    pub fn find(&self, base_type: BaseType, vr: u32) -> Option<&'static Variable> {
         let index = &self.vr_index[base_slot(base_type)];
-        let found = if index.is_empty() {
+        if index.is_empty() {
             M::INFO.find(base_type, vr)
         } else {
             let variables = M::INFO.variables;
             index
                 .get(vr as usize)
                 .and_then(|&position| variables.get(position as usize))
-        };
-        match found {
-            Some(v) => Ok(v),
-            None => Err(no_variable(base_type, vr)),
         }
     }
 

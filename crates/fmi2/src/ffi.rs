@@ -204,12 +204,14 @@ macro_rules! getter {
             value: *mut $fmi_type,
         ) -> Fmi2Status {
             let call = |inst: &mut Instance<M>| -> CallResult<Fmi2Status> {
-                let read = |v: &crate::Variable, $values: &crate::Values| {
-                    let $index = v.index;
-                    Ok($read)
+                let read = |inst: &Instance<M>, r: u32| {
+                    boundary::stored(inst, $base, r, |v: &crate::Variable, $values: &crate::Values| {
+                        let $index = v.index;
+                        Ok($read)
+                    })
                 };
                 // SAFETY: the arrays' contract is ours.
-                ok(unsafe { boundary::get(inst, $base, vr, value, nvr, read) })
+                ok(unsafe { boundary::get(inst, vr, value, nvr, read) })
             };
             // SAFETY: `c` meets `with_instance`'s contract, which is ours.
             unsafe { with_instance::<M>(c, $c_name, call) }

@@ -21,6 +21,7 @@ pub static STANDARD: Standard = Standard {
         "fatal",
     ],
     get_when_instantiated: false,
+    discard_keeps_step_mode: false,
     state_magic: b"RSFMI2ST",
 };
 

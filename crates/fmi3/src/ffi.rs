@@ -253,49 +253,78 @@ pub unsafe fn do_step<M: Model>(
 /// # Safety
 /// `c` as in [`with_instance`]; `vr` and `value` are NULL or hold `nvr` elements, valid
 /// until this call returns, and do not overlap; `value` is writable.
-#[allow(clippy::too_many_arguments)]
 pub unsafe fn get<M: Model, T>(
     c: Fmi3Instance,
     function: &str,
-    base_type: BaseType,
     vr: *const Fmi3ValueReference,
     nvr: usize,
     value: *mut T,
     n_values: usize,
-    read: impl Fn(&Variable, &Values) -> CallResult<T>,
+    read: impl Fn(&Instance<M>, u32) -> CallResult<T>,
 ) -> Fmi3Status {
     let call = |inst: &mut Instance<M>| -> CallResult<Fmi3Status> {
         same_count(nvr, n_values)?;
         // SAFETY: the arrays' contract is ours.
-        ok(unsafe { boundary::get(inst, base_type, vr, value, nvr, read) })
+        ok(unsafe { boundary::get(inst, vr, value, nvr, read) })
     };
     // SAFETY: `c` meets `with_instance`'s contract, which is ours.
     unsafe { with_instance::<M>(c, function, call) }
 }
 
-// What each Get call reads from the store: functions, not pointers to them, so that every
-// one is inlined into its loop.
-pub fn read_float64(v: &Variable, values: &Values) -> CallResult<Fmi3Float64> {
-    Ok(values.real[v.index])
+/// The independent variable `time` that FMI 3.0 requires: `fmi3-build` declares it at this
+/// value reference, which no variable of the FMI 2.0 source may use. Its value is the
+/// instance's time; it cannot be set.
+pub const TIME_VR: Fmi3ValueReference = 0;
+
+// What each Get call reads: functions, not pointers to them, so that every one is inlined
+// into its loop.
+/// `time` is looked for only where no Real has the value reference: the step's reads of
+/// the outputs pay nothing for it.
+pub fn read_float64<M: Model>(inst: &Instance<M>, vr: u32) -> CallResult<Fmi3Float64> {
+    match inst.find(BaseType::Real, vr) {
+        Some(v) => Ok(inst.values().real[v.index]),
+        None if vr == TIME_VR => Ok(inst.time_s()),
+        None => inst.variable(BaseType::Real, vr).map(|_| f64::NAN),
+    }
 }
 
-pub fn read_int32(v: &Variable, values: &Values) -> CallResult<Fmi3Int32> {
-    integer_kind_matches(v, Some(false))?;
-    Ok(values.integer[v.index])
+pub fn read_int32<M: Model>(inst: &Instance<M>, vr: u32) -> CallResult<Fmi3Int32> {
+    boundary::stored(inst, BaseType::Integer, vr, |v: &Variable, values: &Values| {
+        integer_kind_matches(v, Some(false))?;
+        Ok(values.integer[v.index])
+    })
 }
 
-pub fn read_int64(v: &Variable, values: &Values) -> CallResult<Fmi3Int64> {
-    integer_kind_matches(v, Some(true))?;
-    Ok(i64::from(values.integer[v.index]))
+pub fn read_int64<M: Model>(inst: &Instance<M>, vr: u32) -> CallResult<Fmi3Int64> {
+    boundary::stored(inst, BaseType::Integer, vr, |v: &Variable, values: &Values| {
+        integer_kind_matches(v, Some(true))?;
+        Ok(i64::from(values.integer[v.index]))
+    })
 }
 
-pub fn read_boolean(v: &Variable, values: &Values) -> CallResult<Fmi3Boolean> {
-    Ok(Fmi3Boolean::from(values.boolean[v.index]))
+pub fn read_boolean<M: Model>(inst: &Instance<M>, vr: u32) -> CallResult<Fmi3Boolean> {
+    boundary::stored(inst, BaseType::Boolean, vr, |v: &Variable, values: &Values| {
+        Ok(Fmi3Boolean::from(values.boolean[v.index]))
+    })
 }
 
 /// The pointers stay valid until the next call that changes the instance, as FMI requires.
-pub fn read_string(v: &Variable, values: &Values) -> CallResult<Fmi3String> {
-    Ok(values.string[v.index].as_ptr())
+pub fn read_string<M: Model>(inst: &Instance<M>, vr: u32) -> CallResult<Fmi3String> {
+    boundary::stored(inst, BaseType::String, vr, |v: &Variable, values: &Values| {
+        Ok(values.string[v.index].as_ptr())
+    })
+}
+
+/// fmi3SetFloat64: the store's Reals, never `time`. No Real of the store has its value
+/// reference, so the store refuses it; only the refusal's sentence is this function's.
+pub fn store_float64<M: Model>(inst: &mut Instance<M>, vrs: &[u32], values: &[Fmi3Float64]) -> CallResult {
+    inst.set_real(vrs, values).map_err(|e| {
+        if vrs.contains(&TIME_VR) {
+            format!("time (value reference {TIME_VR}) is the independent variable: it cannot be set")
+        } else {
+            e
+        }
+    })
 }
 
 /// # Safety

@@ -27,7 +27,8 @@ pub use sink::STANDARD;
 /// has not freed, and that no other call uses meanwhile. An array holds as many elements
 /// as its length argument says; a string is NUL-terminated; both stay valid and unchanged
 /// until the call returns. Wherever an instance, a state, an array or a string is expected,
-/// NULL is accepted too: the functions check for it.
+/// NULL is accepted too: the functions check for it (and refuse it with fmi3Error where a
+/// value must be written, as fmi3DoStep's out-arguments).
 #[macro_export]
 macro_rules! export_fmi3 {
     ($model:ty) => {
@@ -203,12 +204,12 @@ macro_rules! export_fmi3 {
                 }
             }
 
-            $crate::__fmi3_get!(M, fmi3GetFloat64, Fmi3Float64, Real, ffi::read_float64);
-            $crate::__fmi3_get!(M, fmi3GetInt32, Fmi3Int32, Integer, ffi::read_int32);
-            $crate::__fmi3_get!(M, fmi3GetInt64, Fmi3Int64, Integer, ffi::read_int64);
-            $crate::__fmi3_get!(M, fmi3GetBoolean, Fmi3Boolean, Boolean, ffi::read_boolean);
-            $crate::__fmi3_get!(M, fmi3GetString, Fmi3String, String, ffi::read_string);
-            $crate::__fmi3_set!(M, fmi3SetFloat64, Fmi3Float64, |i: &mut _, r: &[u32], v: &[Fmi3Float64]| i.set_real(r, v));
+            $crate::__fmi3_get!(M, fmi3GetFloat64, Fmi3Float64, ffi::read_float64::<M>);
+            $crate::__fmi3_get!(M, fmi3GetInt32, Fmi3Int32, ffi::read_int32::<M>);
+            $crate::__fmi3_get!(M, fmi3GetInt64, Fmi3Int64, ffi::read_int64::<M>);
+            $crate::__fmi3_get!(M, fmi3GetBoolean, Fmi3Boolean, ffi::read_boolean::<M>);
+            $crate::__fmi3_get!(M, fmi3GetString, Fmi3String, ffi::read_string::<M>);
+            $crate::__fmi3_set!(M, fmi3SetFloat64, Fmi3Float64, ffi::store_float64::<M>);
             $crate::__fmi3_set!(M, fmi3SetInt32, Fmi3Int32, |i: &mut _, r: &[u32], v: &[Fmi3Int32]| i.set_integer_as(r, v, Some(false)));
             $crate::__fmi3_set!(M, fmi3SetInt64, Fmi3Int64, |i: &mut _, r: &[u32], v: &[Fmi3Int64]| i.set_integer_as(r, v, Some(true)));
             $crate::__fmi3_set!(M, fmi3SetBoolean, Fmi3Boolean, |i: &mut _, r: &[u32], v: &[Fmi3Boolean]| i.set_boolean(r, v));
@@ -377,7 +378,7 @@ macro_rules! export_fmi3 {
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi3_get {
-    ($model:ty, $name:ident, $t:ty, $base:ident, $read:expr) => {
+    ($model:ty, $name:ident, $t:ty, $read:expr) => {
         /// # Safety
         /// `instance` is a live instance; `vr` and `values` hold `nvr` elements and do not
         /// overlap; `values` is writable.
@@ -389,20 +390,8 @@ macro_rules! __fmi3_get {
             values: *mut $t,
             n_values: usize,
         ) -> $crate::types::Fmi3Status {
-            let base = $crate::ffi::BaseType::$base;
             // SAFETY: the guarantees above are the ones `ffi::get` requires.
-            unsafe {
-                $crate::ffi::get::<$model, $t>(
-                    instance,
-                    stringify!($name),
-                    base,
-                    vr,
-                    nvr,
-                    values,
-                    n_values,
-                    $read,
-                )
-            }
+            unsafe { $crate::ffi::get::<$model, $t>(instance, stringify!($name), vr, nvr, values, n_values, $read) }
         }
     };
 }

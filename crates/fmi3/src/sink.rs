@@ -15,13 +15,16 @@ pub static STANDARD: Standard = Standard {
         "Instantiated",
         "InitializationMode",
         "StepMode",
-        "StepDiscarded",
-        "StepCanceled",
+        // never entered by FMI 3.0 (a discarded step stays in step mode; no asynchronous
+        // step to cancel): left out of the messages
+        "",
+        "",
         "Terminated",
         "Error",
         "Fatal",
     ],
     get_when_instantiated: true,
+    discard_keeps_step_mode: true,
     state_magic: b"RSFMI3ST",
 };
 
