@@ -4,7 +4,8 @@
 //! and its status codes.
 
 use crate::description::{BaseType, Variable};
-use crate::instance::{CallResult, Instance, allowed};
+use crate::instance::{CallResult, Instance, Standard, allowed};
+use crate::logging::{Logger, Sink};
 use crate::model::Model;
 use crate::snapshot::Snapshot;
 use crate::values::Values;
@@ -69,6 +70,54 @@ pub unsafe fn with_instance<M: Model, R>(
 /// Runs `f`, turning a panic into `fallback` (for the calls that have no instance yet).
 pub fn guarded<R>(fallback: R, f: impl FnOnce() -> R) -> R {
     catch_unwind(AssertUnwindSafe(f)).unwrap_or(fallback)
+}
+
+/// Instantiation once the adapter has read its own arguments: the instance name, then
+/// `refusal` (why those arguments refuse an instance, if they do), then the token, each
+/// failure logged under the standard's instantiate call through a logger on `sink()`
+/// (errors are reported whatever `logging_on` says). The boxed instance, or NULL.
+///
+/// # Safety
+/// `instance_name` and `token` are NULL or NUL-terminated strings valid until the call
+/// returns.
+pub unsafe fn instantiate<M: Model>(
+    standard: &'static Standard,
+    instance_name: *const c_char,
+    token: *const c_char,
+    refusal: Option<String>,
+    sink: impl Fn() -> Option<Box<dyn Sink>>,
+    logging_on: bool,
+) -> *mut c_void {
+    let refuse = |name: CString, message: &str| {
+        Logger::new(sink(), name, true, M::INFO.log_categories)
+            .error(&format!("{}: {message}", standard.instantiate_call));
+        std::ptr::null_mut()
+    };
+    // SAFETY: `instance_name` is NULL or NUL-terminated (the contract); `string` checks
+    // NULL. The name is copied into a CString before this call returns.
+    let name = match unsafe { string(instance_name, "instanceName") } {
+        Ok(name) => CString::new(name).unwrap_or_default(),
+        Err(message) => return refuse(CString::default(), &message),
+    };
+    if let Some(message) = refusal {
+        return refuse(name, &message);
+    }
+    // SAFETY: `token` is NULL or NUL-terminated (the contract); `string` checks NULL.
+    // `Instance::new` only compares and prints it, so it is not kept past this call.
+    let token = match unsafe { string(token, standard.token_argument) } {
+        Ok(token) => token,
+        Err(message) => return refuse(name, &message),
+    };
+    match Instance::<M>::new(standard, name, token, sink(), logging_on) {
+        Ok(instance) => Box::into_raw(Box::new(instance)).cast(),
+        Err((logger, message)) => {
+            logger.error(&format!(
+                "{}: {} {message}",
+                standard.instantiate_call, standard.token_name
+            ));
+            std::ptr::null_mut()
+        }
+    }
 }
 
 /// # Safety

@@ -21,6 +21,12 @@ pub struct Standard {
     /// The call that sets the start and stop time (fmi2SetupExperiment,
     /// fmi3EnterInitializationMode).
     pub setup_call: &'static str,
+    /// The call that instantiates (fmi2Instantiate, fmi3InstantiateCoSimulation), its
+    /// argument that names the build (fmuGUID, instantiationToken) and what a message
+    /// calls that value (GUID, instantiationToken).
+    pub instantiate_call: &'static str,
+    pub token_argument: &'static str,
+    pub token_name: &'static str,
     /// The standard's name of each [`MachineState`], in its order; empty for one it never
     /// enters, which messages then leave out.
     pub state_names: [&'static str; 8],
@@ -440,10 +446,10 @@ impl<M: Model> Instance<M> {
         self.discarded.is_some_and(|d| d.terminate)
     }
 
-    /// The variable of `vr`. Every get and set of a step passes here, so the error text is
-    /// built apart (`no_variable`), only when there is one.
+    /// The variable of `vr` among those of `base_type`. Every get and set of a step passes
+    /// here, so the error text is built apart (`no_variable`), only when there is one.
     #[inline]
-    fn lookup(&self, base_type: BaseType, vr: u32) -> CallResult<&'static Variable> {
+    pub fn variable(&self, base_type: BaseType, vr: u32) -> CallResult<&'static Variable> {
         self.find(base_type, vr).ok_or_else(|| no_variable(base_type, vr))
     }
 
@@ -461,16 +467,10 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// The variable of `vr` among those of `base_type`.
-    #[inline]
-    pub fn variable(&self, base_type: BaseType, vr: u32) -> CallResult<&'static Variable> {
-        self.lookup(base_type, vr)
-    }
-
     /// Index into the value store of `vr`, for reading.
     #[inline]
     pub fn get_index(&self, base_type: BaseType, vr: u32) -> CallResult<usize> {
-        self.lookup(base_type, vr).map(|v| v.index)
+        self.variable(base_type, vr).map(|v| v.index)
     }
 
     /// Whether the standard lets `v` be set now.
@@ -514,7 +514,7 @@ impl<M: Model> Instance<M> {
     ) -> CallResult {
         self.require(allowed::SET)?;
         for (&vr, x) in vrs.iter().zip(values) {
-            let v = self.lookup(base_type, vr)?;
+            let v = self.variable(base_type, vr)?;
             if !self.may_set(v) {
                 return Err(self.not_settable(v));
             }

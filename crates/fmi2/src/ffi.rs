@@ -5,12 +5,10 @@
 
 use crate::description::BaseType;
 use crate::instance::{CallResult, Instance, allowed};
-use crate::logging::Logger;
 use crate::model::Model;
 use crate::sink::{STANDARD, fmi2_status, sink};
 use crate::types::*;
-use fmi_core::boundary::{self, guarded, pairs, string};
-use std::ffi::CString;
+use fmi_core::boundary::{self, guarded, pairs};
 
 /// Runs `f` on the instance behind `c`, turning errors into a logged fmi2Error and a panic
 /// into a logged fmi2Fatal that leaves the instance unusable.
@@ -64,39 +62,23 @@ pub unsafe fn instantiate<M: Model>(
         // pointer-sized value is valid for its `Option<fn>` and pointer members. The copy
         // is taken now, so the struct need not outlive this call.
         let callbacks = unsafe { *functions };
-        // SAFETY: `instance_name` is NULL or NUL-terminated (the contract); `string` checks
-        // NULL. The name is copied into a CString before this call returns.
-        let name = match unsafe { string(instance_name, "instanceName") } {
-            Ok(name) => CString::new(name).unwrap_or_default(),
-            Err(message) => {
-                Logger::new(sink(&callbacks), CString::default(), true, M::INFO.log_categories)
-                    .error(&format!("fmi2Instantiate: {message}"));
-                return std::ptr::null_mut();
-            }
-        };
-        if fmu_type != FMI2_CO_SIMULATION {
-            Logger::new(sink(&callbacks), name, true, M::INFO.log_categories).error(&format!(
-                "fmi2Instantiate: {} is a Co-Simulation FMU only; fmuType ModelExchange is not supported",
+        let refusal = (fmu_type != FMI2_CO_SIMULATION).then(|| {
+            format!(
+                "{} is a Co-Simulation FMU only; fmuType ModelExchange is not supported",
                 M::INFO.model_identifier
-            ));
-            return std::ptr::null_mut();
-        }
-        // SAFETY: `guid` is NULL or NUL-terminated (the contract); `string` checks NULL.
-        // `Instance::new` only compares and prints it, so it is not kept past this call.
-        let guid = match unsafe { string(guid, "fmuGUID") } {
-            Ok(guid) => guid,
-            Err(message) => {
-                Logger::new(sink(&callbacks), name, true, M::INFO.log_categories)
-                    .error(&format!("fmi2Instantiate: {message}"));
-                return std::ptr::null_mut();
-            }
-        };
-        match Instance::<M>::new(&STANDARD, name, guid, sink(&callbacks), logging_on != FMI2_FALSE) {
-            Ok(instance) => Box::into_raw(Box::new(instance)).cast(),
-            Err((logger, message)) => {
-                logger.error(&format!("fmi2Instantiate: GUID {message}"));
-                std::ptr::null_mut()
-            }
+            )
+        });
+        // SAFETY: `instance_name` and `guid` are NULL or NUL-terminated for this call (the
+        // contract), which is all `boundary::instantiate` reads of them.
+        unsafe {
+            boundary::instantiate::<M>(
+                &STANDARD,
+                instance_name,
+                guid,
+                refusal,
+                || sink(&callbacks),
+                logging_on != FMI2_FALSE,
+            )
         }
     })
 }

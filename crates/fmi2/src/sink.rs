@@ -10,6 +10,9 @@ use std::ffi::CStr;
 pub static STANDARD: Standard = Standard {
     prefix: "fmi2",
     setup_call: "fmi2SetupExperiment",
+    instantiate_call: "fmi2Instantiate",
+    token_argument: "fmuGUID",
+    token_name: "GUID",
     state_names: [
         "instantiated",
         "initializationMode",

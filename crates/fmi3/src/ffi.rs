@@ -75,36 +75,19 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     // The resource path is unused: the models need no files. The FMU never returns early
     // and updates no intermediate variables, so those arguments ask for nothing it does.
     guarded(std::ptr::null_mut(), || {
-        let refuse = |name: CString, message: String| {
-            Logger::new(sink(log_message, environment), name, true, M::INFO.log_categories)
-                .error(&format!("fmi3InstantiateCoSimulation: {message}"));
-            std::ptr::null_mut()
-        };
-        // SAFETY: `instance_name` is NULL or NUL-terminated (the contract); `string` checks
-        // NULL. The name is copied into a CString before this call returns.
-        let name = match unsafe { string(instance_name, "instanceName") } {
-            Ok(name) => CString::new(name).unwrap_or_default(),
-            Err(message) => return refuse(CString::default(), message),
-        };
-        if is_true(event_mode_used) {
-            return refuse(
-                name,
-                "eventModeUsed = true, but this FMU has no event mode (hasEventMode = false)".into(),
-            );
-        }
-        // SAFETY: `token` is NULL or NUL-terminated (the contract); `string` checks NULL.
-        // `Instance::new` only compares and prints it, so it is not kept past this call.
-        let token = match unsafe { string(token, "instantiationToken") } {
-            Ok(token) => token,
-            Err(message) => return refuse(name, message),
-        };
-        let sink = sink(log_message, environment);
-        match Instance::<M>::new(&STANDARD, name, token, sink, is_true(logging_on)) {
-            Ok(instance) => Box::into_raw(Box::new(instance)).cast(),
-            Err((logger, message)) => {
-                logger.error(&format!("fmi3InstantiateCoSimulation: instantiationToken {message}"));
-                std::ptr::null_mut()
-            }
+        let refusal = is_true(event_mode_used)
+            .then(|| "eventModeUsed = true, but this FMU has no event mode (hasEventMode = false)".to_string());
+        // SAFETY: `instance_name` and `token` are NULL or NUL-terminated for this call (the
+        // contract), which is all `boundary::instantiate` reads of them.
+        unsafe {
+            boundary::instantiate::<M>(
+                &STANDARD,
+                instance_name,
+                token,
+                refusal,
+                || sink(log_message, environment),
+                is_true(logging_on),
+            )
         }
     })
 }

@@ -11,6 +11,9 @@ use std::ffi::CStr;
 pub static STANDARD: Standard = Standard {
     prefix: "fmi3",
     setup_call: "fmi3EnterInitializationMode",
+    instantiate_call: "fmi3InstantiateCoSimulation",
+    token_argument: "instantiationToken",
+    token_name: "instantiationToken",
     state_names: [
         "Instantiated",
         "InitializationMode",
