@@ -16,7 +16,7 @@ from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
 
-from conftest import FMU_DIR, FMUS, H, OBSERVER_OUTPUTS, fmu_path
+from conftest import FMU_DIR, FMUS, H, OBSERVER_OUTPUTS, SENSORS, fmu_path
 
 FMI3_ERROR = 3
 
@@ -113,10 +113,8 @@ def observer(tmp_path):
 def steady_inputs(s, fmu):
     """The sensors of a car rolling straight at 20 m/s: every input valid."""
     radius_m = 0.31
-    for name in ["ax", "ay", "yawRate"] + [f"{p}_{w}" for p in ("delta", "torque") for w in ("fl", "fr", "rl", "rr")]:
-        fmu.setFloat64([s.vr[name]], [0.0])
-    for w in ("fl", "fr", "rl", "rr"):
-        fmu.setFloat64([s.vr[f"omega_{w}"]], [20.0 / radius_m])
+    values = [20.0 / radius_m if name.startswith("omega_") else 0.0 for name in SENSORS]
+    fmu.setFloat64([s.vr[name] for name in SENSORS], values)
 
 
 def initialized(s):
@@ -291,20 +289,29 @@ def test_a_discarded_step_reports_where_it_stopped_through_the_out_arguments(tmp
     fmu.freeInstance()
 
 
-def c_master(compiler, tmp_path):
-    """tests/python/step_cost.c built by `compiler` against the standard's headers."""
+@pytest.fixture(scope="session")
+def c_master(tmp_path_factory):
+    """tests/python/step_cost.c built against the standard's headers, once per compiler for
+    the whole session: `c_master("gcc")`, `c_master("aarch64-linux-gnu-gcc")`."""
     import fmpy
     import pathlib
     import subprocess
 
-    if shutil.which(compiler) is None:
-        pytest.fail(f"{compiler} is missing: `cargo xtask test` installs it")
-    headers = pathlib.Path(fmpy.__file__).parent / "c-code"
-    exe = tmp_path / f"step_cost-{compiler}"
-    here = pathlib.Path(__file__).parent
-    subprocess.run([compiler, "-std=c11", "-Wall", "-Werror", "-O2", "-I", str(headers), str(here / "step_cost.c"),
-                    "-o", str(exe), "-ldl"], check=True)
-    return exe
+    built = {}
+
+    def build(compiler):
+        if compiler not in built:
+            if shutil.which(compiler) is None:
+                pytest.fail(f"{compiler} is missing: `cargo xtask test` installs it")
+            headers = pathlib.Path(fmpy.__file__).parent / "c-code"
+            exe = tmp_path_factory.mktemp("c-master") / f"step_cost-{compiler}"
+            here = pathlib.Path(__file__).parent
+            subprocess.run([compiler, "-std=c11", "-Wall", "-Werror", "-O2", "-I", str(headers),
+                            str(here / "step_cost.c"), "-o", str(exe), "-ldl"], check=True)
+            built[compiler] = exe
+        return built[compiler]
+
+    return build
 
 
 def master_arguments(s, name, n):
@@ -341,13 +348,13 @@ def instructions(exe, library, standard, s, name, n):
 
 
 @pytest.mark.parametrize("name", ["VelocityFrictionObserver", "VehiclePlant"])
-def test_a_step_costs_the_same_through_both_standards(name, tmp_path):
+def test_a_step_costs_the_same_through_both_standards(name, tmp_path, c_master):
     """The adapters differ only in their C signatures: the same binary's 1 ms step with
     every input set and every output read costs the same instructions through either
     (callgrind; the figures are printed, `pytest -s` shows them)."""
     import pathlib
 
-    exe = c_master("gcc", tmp_path)
+    exe = c_master("gcc")
     s = Slave(name, tmp_path)
     library = pathlib.Path(s.dir) / "binaries" / "x86_64-linux" / f"{name}.so"
     fmi2 = instructions(exe, library, "2", s, name, 500)
@@ -357,7 +364,7 @@ def test_a_step_costs_the_same_through_both_standards(name, tmp_path):
 
 
 @pytest.mark.parametrize("name", FMUS)
-def test_the_aarch64_binary_gives_the_x86_64_binarys_bits_under_qemu(name, tmp_path):
+def test_the_aarch64_binary_gives_the_x86_64_binarys_bits_under_qemu(name, tmp_path, c_master):
     """The archive's aarch64-linux binary, driven through FMI 3.0 by the C master built for
     ARM and run by qemu-user, ends 3 s of a turn on exactly the outputs of its x86-64
     binary: the same source compiles to the same arithmetic on both."""
@@ -366,8 +373,8 @@ def test_the_aarch64_binary_gives_the_x86_64_binarys_bits_under_qemu(name, tmp_p
 
     if shutil.which("qemu-aarch64") is None:
         pytest.fail("qemu-aarch64 is missing (Debian package qemu-user): `cargo xtask test` installs it")
-    x86 = c_master("gcc", tmp_path)
-    arm = c_master("aarch64-linux-gnu-gcc", tmp_path)
+    x86 = c_master("gcc")
+    arm = c_master("aarch64-linux-gnu-gcc")
     s = Slave(name, tmp_path)
     binaries = pathlib.Path(s.dir) / "binaries"
     arguments = master_arguments(s, name, 3000)
