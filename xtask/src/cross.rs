@@ -35,7 +35,7 @@ pub const ARM_LINUX: Cross = Cross {
     runner: "qemu-aarch64",
 };
 
-pub fn succeeds(command: &mut Command) -> bool {
+fn succeeds(command: &mut Command) -> bool {
     command
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
@@ -108,7 +108,7 @@ impl Cross {
 
     /// Builds every FMU's cdylib, as shipped (profile `dist`); returns the directory that
     /// holds them.
-    pub fn build_libraries(&self, packages: &[&str]) -> Result<PathBuf, String> {
+    fn build_libraries(&self, packages: &[&str]) -> Result<PathBuf, String> {
         let mut args = vec!["build", "--profile", "dist", "--lib", "--target", self.target];
         for package in packages {
             args.extend(["-p", package]);
