@@ -3,7 +3,7 @@
 
 use crate::api::{Api, Loaded, Vr};
 use crate::instance::{Instance, Instantiation};
-use crate::unpack::{Unpacked, platform_binary};
+use fmi_import::{Standard, Unpacked, platform_binary};
 use fmi2_schema::ModelDescription;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -36,6 +36,13 @@ impl Fmu {
     /// A packaged `.fmu`, unpacked into a private directory (removed on drop).
     pub fn open(path: &Path) -> Result<Fmu, String> {
         let unpacked = Unpacked::new(path)?;
+        if unpacked.standard != Standard::Fmi2 {
+            return Err(format!(
+                "{} is an {} FMU; this importer reads FMI 2.0 (fmi3-import reads FMI 3.0)",
+                path.display(),
+                unpacked.standard.name()
+            ));
+        }
         let description = fmi2_schema::parse(&unpacked.model_description)
             .map_err(|e| format!("{}: modelDescription.xml: {e}", path.display()))?;
         let model_identifier = description

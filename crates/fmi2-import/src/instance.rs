@@ -63,24 +63,7 @@ pub struct Instance<'a> {
 unsafe impl Send for Instance<'_> {}
 
 /// A failed call: which function, the status it returned, and what the FMU logged last.
-#[derive(Debug)]
-pub struct CallError {
-    pub function: &'static str,
-    pub status: Status,
-    pub log: Vec<String>,
-}
-
-impl std::fmt::Display for CallError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} returned {:?}", self.function, self.status)?;
-        if let Some(last) = self.log.last() {
-            write!(f, ": {last}")?;
-        }
-        Ok(())
-    }
-}
-
-impl std::error::Error for CallError {}
+pub type CallError = fmi_import::CallError<Status>;
 
 impl Instance<'static> {
     /// fmi2Instantiate on a loaded library that the instance keeps loaded (with whatever

@@ -2,17 +2,10 @@
 //! (`logger.c`): the FMI 2.0 logger is a C variadic function, which stable Rust cannot
 //! define.
 
+use fmi_import::Log;
+pub use fmi_import::Record;
 use fmi2_sys::*;
 use std::ffi::{CStr, c_char, c_int, c_void};
-use std::sync::Mutex;
-
-/// One logger call: status, category, message.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Record {
-    pub status: i32,
-    pub category: String,
-    pub message: String,
-}
 
 #[repr(C)]
 struct LogEnv {
@@ -35,15 +28,13 @@ unsafe extern "C" {
 
 extern "C" fn sink(user: *mut c_void, status: c_int, category: *const c_char, message: *const c_char) {
     // SAFETY: `user` is the log of a live Callbacks box; the strings are NUL-terminated.
-    let log = unsafe { &*(user as *const Mutex<Vec<Record>>) };
+    let log = unsafe { &*(user as *const Log) };
     let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
-    if let Ok(mut log) = log.lock() {
-        log.push(Record {
-            status,
-            category: text(category),
-            message: text(message),
-        });
-    }
+    log.push(Record {
+        status,
+        category: text(category),
+        message: text(message),
+    });
 }
 
 /// Which logger the callbacks struct carries.
@@ -61,7 +52,7 @@ pub enum LoggerKind {
 pub struct Callbacks {
     pub functions: Fmi2CallbackFunctions,
     env: LogEnv,
-    log: Mutex<Vec<Record>>,
+    log: Log,
 }
 
 // SAFETY: the raw pointers point into the box itself; the log is behind a mutex.
@@ -81,9 +72,9 @@ impl Callbacks {
                 sink: Some(sink),
                 user: std::ptr::null_mut(),
             },
-            log: Mutex::new(Vec::with_capacity(64)),
+            log: Log::default(),
         });
-        cb.env.user = (&cb.log as *const Mutex<Vec<Record>>).cast_mut().cast();
+        cb.env.user = (&cb.log as *const Log).cast_mut().cast();
         cb.functions.component_environment = (&cb.env as *const LogEnv).cast_mut().cast();
         if kind == LoggerKind::Recording {
             cb.functions.logger = Some(fmi2_import_logger);
@@ -91,29 +82,29 @@ impl Callbacks {
         cb
     }
 
+    /// What the FMU logged.
+    pub fn log(&self) -> &Log {
+        &self.log
+    }
+
     pub fn records(&self) -> Vec<Record> {
-        self.log.lock().map(|l| l.clone()).unwrap_or_default()
+        self.log.records()
     }
 
     /// The last `n` messages, oldest first.
     pub fn last_messages(&self, n: usize) -> Vec<String> {
-        self.log
-            .lock()
-            .map(|l| l.iter().rev().take(n).rev().map(|r| r.message.clone()).collect())
-            .unwrap_or_default()
+        self.log.last_messages(n)
     }
 
     pub fn len(&self) -> usize {
-        self.log.lock().map(|l| l.len()).unwrap_or(0)
+        self.log.len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.len() == 0
+        self.log.is_empty()
     }
 
     pub fn clear(&self) {
-        if let Ok(mut l) = self.log.lock() {
-            l.clear();
-        }
+        self.log.clear()
     }
 }

@@ -1,0 +1,267 @@
+//! A `.fmu` archive unpacked into a private temporary directory, removed again on drop,
+//! for the importers of both standards: the archive's layout is the same in FMI 2.0 and
+//! 3.0 except for the names of the platform folders, which follow the standard that the
+//! model description's `fmiVersion` names.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+/// The FMI standard an archive follows, from its description's `fmiVersion`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Standard {
+    Fmi2,
+    Fmi3,
+}
+
+impl Standard {
+    /// "2.0" is FMI 2.0; FMI 3.0 writes "3.0" or a later "3.x" (FMI 3.0 section 2.4.1).
+    pub fn of_version(version: &str) -> Option<Standard> {
+        match version.trim() {
+            "2.0" => Some(Standard::Fmi2),
+            v if v.starts_with("3.") => Some(Standard::Fmi3),
+            _ => None,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Standard::Fmi2 => "FMI 2.0",
+            Standard::Fmi3 => "FMI 3.0",
+        }
+    }
+
+    /// Where an archive of this standard keeps the binary of `model_identifier` for the
+    /// platform this code runs on.
+    pub fn platform_binary(self, model_identifier: &str) -> String {
+        let folder = match self {
+            Standard::Fmi2 => FMI2_PLATFORM,
+            Standard::Fmi3 => fmi3_platform(),
+        };
+        format!("binaries/{folder}/{model_identifier}.{EXTENSION}")
+    }
+}
+
+/// The unpacked archive: its directory, the text of its modelDescription.xml and the
+/// standard it declares.
+pub struct Unpacked {
+    pub dir: PathBuf,
+    pub model_description: String,
+    pub standard: Standard,
+}
+
+impl Unpacked {
+    /// Unpacks `fmu`; the errors name the file and say what is wrong with it.
+    pub fn new(fmu: &Path) -> Result<Unpacked, String> {
+        let file = std::fs::File::open(fmu).map_err(|e| format!("cannot open FMU {}: {e}", fmu.display()))?;
+        let mut archive =
+            zip::ZipArchive::new(file).map_err(|e| format!("{} is not a zip archive: {e}", fmu.display()))?;
+        let mut model_description = String::new();
+        archive
+            .by_name("modelDescription.xml")
+            .map_err(|_| format!("{} has no modelDescription.xml", fmu.display()))?
+            .read_to_string(&mut model_description)
+            .map_err(|e| format!("{}: modelDescription.xml: {e}", fmu.display()))?;
+        let standard = declared_standard(&model_description)
+            .map_err(|e| format!("{}: modelDescription.xml: {e}", fmu.display()))?;
+        let stem = fmu.file_stem().and_then(|s| s.to_str()).unwrap_or("fmu");
+        let dir = unique_dir(stem);
+        // Only what an importer on this platform uses: the other platforms' binaries (a
+        // megabyte each) would only cost time on every load.
+        let own_folder = standard.platform_binary("");
+        let own_folder = own_folder.rsplit_once('/').map_or("", |(folder, _)| folder);
+        let other_platform = |name: &str| name.starts_with("binaries/") && !name.starts_with(own_folder);
+        let unpack = |e: zip::result::ZipError| format!("cannot unpack {}: {e}", fmu.display());
+        for i in 0..archive.len() {
+            let mut entry = archive.by_index(i).map_err(unpack)?;
+            let Some(relative) = entry.enclosed_name() else {
+                return Err(format!(
+                    "{}: entry {:?} points outside the archive",
+                    fmu.display(),
+                    entry.name()
+                ));
+            };
+            if other_platform(&relative.to_string_lossy().replace('\\', "/")) {
+                continue;
+            }
+            let path = dir.join(relative);
+            if entry.is_dir() {
+                std::fs::create_dir_all(&path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+                continue;
+            }
+            if let Some(parent) = path.parent() {
+                std::fs::create_dir_all(parent).map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
+            }
+            let mut out = std::fs::File::create(&path).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            std::io::copy(&mut entry, &mut out).map_err(|e| format!("cannot unpack {}: {e}", fmu.display()))?;
+        }
+        Ok(Unpacked {
+            dir,
+            model_description,
+            standard,
+        })
+    }
+
+    /// The binary of the model `model_identifier` for the platform this code runs on, in
+    /// the folder the archive's standard names.
+    pub fn binary(&self, model_identifier: &str) -> PathBuf {
+        self.dir.join(self.standard.platform_binary(model_identifier))
+    }
+
+    /// The `resourceLocation` an FMI 2.0 importer passes to fmi2Instantiate: a file URI
+    /// of the archive's resources folder.
+    pub fn resource_location(&self) -> String {
+        let path = self.dir.join("resources").display().to_string();
+        if cfg!(windows) {
+            // C:\x\resources -> file:///C:/x/resources (RFC 8089)
+            format!("file:///{}", path.replace('\\', "/"))
+        } else {
+            format!("file://{path}")
+        }
+    }
+
+    /// The `resourcePath` an FMI 3.0 importer passes to fmi3Instantiate*: the absolute
+    /// path of the resources folder with a trailing separator (FMI 3.0 section 2.3.1).
+    pub fn resource_path(&self) -> String {
+        let mut path = self.dir.join("resources").display().to_string();
+        path.push(std::path::MAIN_SEPARATOR);
+        path
+    }
+}
+
+/// The library extension of the platform this code runs on.
+const EXTENSION: &str = if cfg!(windows) {
+    "dll"
+} else if cfg!(target_os = "macos") {
+    "dylib"
+} else {
+    "so"
+};
+
+/// FMI 2.0's platform folder (section 2.1.5).
+const FMI2_PLATFORM: &str = if cfg!(windows) {
+    "win64"
+} else if cfg!(target_os = "macos") {
+    "darwin64"
+} else {
+    "linux64"
+};
+
+/// FMI 3.0's platform tuple `<arch>-<os>` (section 2.5.1.1: x86_64-linux, aarch64-linux,
+/// x86_64-windows, aarch64-darwin, ...).
+fn fmi3_platform() -> &'static str {
+    match (std::env::consts::ARCH, std::env::consts::OS) {
+        ("x86_64", "windows") => "x86_64-windows",
+        ("x86", "windows") => "x86-windows",
+        ("aarch64", "windows") => "aarch64-windows",
+        ("x86_64", "macos") => "x86_64-darwin",
+        ("aarch64", "macos") => "aarch64-darwin",
+        ("aarch64", _) => "aarch64-linux",
+        ("x86", _) => "x86-linux",
+        _ => "x86_64-linux",
+    }
+}
+
+/// Where an FMI 2.0 archive keeps the binary of `model_identifier` for this platform.
+pub fn platform_binary(model_identifier: &str) -> String {
+    Standard::Fmi2.platform_binary(model_identifier)
+}
+
+/// The standard the root element's `fmiVersion` names.
+fn declared_standard(xml: &str) -> Result<Standard, String> {
+    let mut reader = quick_xml::Reader::from_str(xml);
+    loop {
+        match reader.read_event() {
+            Ok(quick_xml::events::Event::Start(root) | quick_xml::events::Event::Empty(root)) => {
+                let version = root
+                    .try_get_attribute("fmiVersion")
+                    .map_err(|e| format!("malformed root element: {e}"))?
+                    .ok_or("the root element has no fmiVersion")?;
+                let version = version
+                    .normalized_value(quick_xml::XmlVersion::Implicit1_0)
+                    .map_err(|e| format!("malformed fmiVersion: {e}"))?;
+                return Standard::of_version(&version)
+                    .ok_or(format!("fmiVersion=\"{version}\" is neither FMI 2.0 nor FMI 3.0"));
+            }
+            Ok(quick_xml::events::Event::Eof) => return Err("no root element".into()),
+            Ok(_) => {}
+            Err(e) => return Err(format!("malformed XML: {e}")),
+        }
+    }
+}
+
+impl Drop for Unpacked {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+fn unique_dir(stem: &str) -> PathBuf {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    std::env::temp_dir().join(format!("fmu-{stem}-{}-{n}", std::process::id()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::io::Write;
+
+    fn archive(name: &str, fmi_version: &str, entries: &[&str]) -> PathBuf {
+        let path = std::env::temp_dir().join(format!("unpack-test-{name}-{}.fmu", std::process::id()));
+        let mut zip = zip::ZipWriter::new(std::fs::File::create(&path).unwrap());
+        let options = zip::write::SimpleFileOptions::default();
+        zip.start_file("modelDescription.xml", options).unwrap();
+        write!(
+            zip,
+            r#"<?xml version="1.0"?>\n<fmiModelDescription fmiVersion="{fmi_version}"/>"#
+        )
+        .unwrap();
+        for entry in entries {
+            zip.start_file(*entry, options).unwrap();
+            zip.write_all(entry.as_bytes()).unwrap();
+        }
+        zip.finish().unwrap();
+        path
+    }
+
+    #[test]
+    fn only_this_platforms_binary_is_unpacked_under_either_standards_folder_names() {
+        let both = [
+            "binaries/linux64/M.so",
+            "binaries/win64/M.dll",
+            "binaries/darwin64/M.dylib",
+            "binaries/x86_64-linux/M.so",
+            "binaries/aarch64-linux/M.so",
+            "binaries/x86_64-windows/M.dll",
+            "resources/table.csv",
+        ];
+        for (version, standard) in [("2.0", Standard::Fmi2), ("3.0", Standard::Fmi3)] {
+            let path = archive(version, version, &both);
+            let unpacked = Unpacked::new(&path).unwrap();
+            std::fs::remove_file(&path).unwrap();
+            assert_eq!(unpacked.standard, standard);
+            let binary = unpacked.binary("M");
+            assert!(binary.exists(), "{}", binary.display());
+            assert!(unpacked.dir.join("resources/table.csv").exists());
+            let binaries: Vec<_> = std::fs::read_dir(unpacked.dir.join("binaries")).unwrap().collect();
+            assert_eq!(binaries.len(), 1, "one platform folder");
+            assert!(unpacked.resource_path().ends_with(std::path::MAIN_SEPARATOR));
+        }
+        if cfg!(all(target_arch = "x86_64", target_os = "linux")) {
+            assert_eq!(Standard::Fmi3.platform_binary("M"), "binaries/x86_64-linux/M.so");
+            assert_eq!(platform_binary("M"), "binaries/linux64/M.so");
+        }
+    }
+
+    #[test]
+    fn an_archive_of_another_standard_is_refused_with_its_version() {
+        let path = archive("fmi1", "1.0", &[]);
+        let refused = Unpacked::new(&path).err().unwrap();
+        std::fs::remove_file(&path).unwrap();
+        assert!(
+            refused.contains(r#"fmiVersion="1.0" is neither FMI 2.0 nor FMI 3.0"#),
+            "{refused}"
+        );
+    }
+}

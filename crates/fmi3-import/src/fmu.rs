@@ -1,0 +1,117 @@
+//! An FMI 3.0 FMU ready to instantiate: its model description read, its binary for this
+//! platform loaded, from a packaged `.fmu`.
+
+use crate::api::{Api, Loaded, Vr};
+use crate::description::{self, ModelDescription};
+use crate::instance::{Instance, Instantiation};
+use fmi_import::{Standard, Unpacked};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+pub struct Fmu {
+    pub description: ModelDescription,
+    pub model_identifier: String,
+    pub instantiation_token: String,
+    /// The loaded library, inside the unpacked archive.
+    pub binary: PathBuf,
+    /// Shared with every instance, so that the library and its directory outlive them all.
+    loaded: Arc<Binary>,
+    resource_path: String,
+}
+
+/// A loaded library and the directory it was unpacked into.
+struct Binary {
+    // Field order: the library is unloaded before its directory is removed.
+    library: Loaded,
+    _unpacked: Unpacked,
+}
+
+impl AsRef<Loaded> for Binary {
+    fn as_ref(&self) -> &Loaded {
+        &self.library
+    }
+}
+
+impl Fmu {
+    /// A packaged `.fmu`, unpacked into a private directory (removed on drop).
+    pub fn open(path: &Path) -> Result<Fmu, String> {
+        Fmu::unpacked(Unpacked::new(path)?, path)
+    }
+
+    /// An archive already unpacked (e.g. by a master that looked at its standard first);
+    /// `path` names it in errors.
+    pub fn unpacked(unpacked: Unpacked, path: &Path) -> Result<Fmu, String> {
+        let shown = path.display();
+        if unpacked.standard != Standard::Fmi3 {
+            return Err(format!(
+                "{shown} is an {} FMU; this importer reads FMI 3.0",
+                unpacked.standard.name()
+            ));
+        }
+        let description = description::parse(&unpacked.model_description)
+            .map_err(|e| format!("{shown}: modelDescription.xml: {e}"))?;
+        let model_identifier = description
+            .model_identifier()
+            .ok_or(format!("{shown} declares no Co-Simulation interface"))?
+            .to_string();
+        let instantiation_token = description
+            .instantiation_token()
+            .ok_or(format!("{shown}: the model description has no instantiationToken"))?
+            .to_string();
+        let binary = unpacked.binary(&model_identifier);
+        if !binary.exists() {
+            return Err(format!(
+                "{shown} has no {} (`cargo xtask fmu` writes it when the target's toolchain is installed)",
+                Standard::Fmi3.platform_binary(&model_identifier)
+            ));
+        }
+        let library = Loaded::load(&binary)?;
+        Ok(Fmu {
+            description,
+            model_identifier,
+            instantiation_token,
+            binary,
+            resource_path: unpacked.resource_path(),
+            loaded: Arc::new(Binary {
+                library,
+                _unpacked: unpacked,
+            }),
+        })
+    }
+
+    pub fn api(&self) -> &Api {
+        &self.loaded.library.api
+    }
+
+    /// The `resourcePath` of the unpacked archive.
+    pub fn resource_path(&self) -> &str {
+        &self.resource_path
+    }
+
+    /// A Co-Simulation instance with this FMU's instantiation token, which keeps the
+    /// library loaded.
+    pub fn instantiate(&self, name: &str, logging_on: bool) -> Result<Instance, String> {
+        let args = Instantiation {
+            logging_on,
+            ..Instantiation::co_simulation(name, &self.instantiation_token, Some(&self.resource_path))
+        };
+        self.instantiate_as(&args).map_err(|log| {
+            format!(
+                "fmi3InstantiateCoSimulation of \"{name}\" failed: {}",
+                log.last().map_or("no message", String::as_str)
+            )
+        })
+    }
+
+    /// fmi3InstantiateCoSimulation with any arguments (a test of the refusals passes a
+    /// wrong token); on NULL, the messages the FMU logged.
+    pub fn instantiate_as(&self, args: &Instantiation) -> Result<Instance, Vec<String>> {
+        Instance::new(self.loaded.clone(), args)
+    }
+
+    /// Value reference and type ("Float64", "Int32", "Enumeration", ...) of the variable `name`.
+    pub fn variable(&self, name: &str) -> Option<(Vr, &str)> {
+        let v = self.description.variable(name)?;
+        Some((v.value_reference, v.kind.as_str()))
+    }
+}
