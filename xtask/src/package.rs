@@ -2,6 +2,7 @@
 //! byte-identical archives: fixed entry order, timestamps and permissions.
 
 use crate::run::{cargo, workspace_root};
+use fmi_import::Standard;
 use fmi2_build::Model;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -148,15 +149,19 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
         written.push(path);
         written.push(fmi3_path);
     }
-    let ssp = out_dir.join(SSP_NAME);
     let scenarios = scenario::Scenario::load_dir(&root.join("scenarios"))?;
-    let components = write_ssp(&root.join(SSD_SOURCE), &out_dir, &scenarios, &ssp)?;
-    println!(
-        "wrote {}: {components} components, {} scenario parameter files",
-        ssp.display(),
-        scenarios.iter().filter(|s| s.number.is_some()).count()
-    );
-    written.push(ssp);
+    // The same system twice: with the FMI 2.0 archives, and with the FMI 3.0 ones beside them.
+    for (dir, standard) in [(&out_dir, Standard::Fmi2), (&fmi3_dir, Standard::Fmi3)] {
+        let ssp = dir.join(SSP_NAME);
+        let components = write_ssp(&root.join(SSD_SOURCE), dir, &scenarios, standard, &ssp)?;
+        println!(
+            "wrote {}: {components} {} components, {} scenario parameter files",
+            ssp.display(),
+            standard.name(),
+            scenarios.iter().filter(|s| s.number.is_some()).count()
+        );
+        written.push(ssp);
+    }
     Ok(written)
 }
 
@@ -169,7 +174,13 @@ const SSP_NAME: &str = "ObserverBench.ssp";
 /// resources/, a parameter file per scenario under resources/scenarios/ and
 /// documentation/index.html. The FMUs are stored, not deflated again: they are zip files
 /// already. Returns the number of components.
-fn write_ssp(ssd_path: &Path, fmu_dir: &Path, scenarios: &[scenario::Scenario], path: &Path) -> Result<usize, String> {
+fn write_ssp(
+    ssd_path: &Path,
+    fmu_dir: &Path,
+    scenarios: &[scenario::Scenario],
+    standard: Standard,
+    path: &Path,
+) -> Result<usize, String> {
     let ssd = std::fs::read_to_string(ssd_path).map_err(|e| format!("cannot read {}: {e}", ssd_path.display()))?;
     let mut entries = vec![(
         "SystemStructure.ssd".to_string(),
@@ -199,7 +210,7 @@ fn write_ssp(ssd_path: &Path, fmu_dir: &Path, scenarios: &[scenario::Scenario], 
     }
     entries.push((
         "documentation/index.html".into(),
-        crate::system::index_html(scenarios).into_bytes(),
+        crate::system::index_html(scenarios, standard).into_bytes(),
         CompressionMethod::Deflated,
     ));
     let out = std::fs::File::create(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;

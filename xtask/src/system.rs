@@ -3,6 +3,7 @@
 //! files the bench and the ScenarioDriver FMU read, so they cannot disagree with them.
 
 use crate::docs::escape;
+use fmi_import::Standard;
 use scenario::{Scenario, Value};
 use std::fmt::Write;
 
@@ -55,12 +56,12 @@ pub fn ssv(scenario: &Scenario) -> Option<String> {
 }
 
 /// documentation/index.html of the .ssp: what the system is, the scenarios, how to run it.
-pub fn index_html(scenarios: &[Scenario]) -> String {
+pub fn index_html(scenarios: &[Scenario], standard: Standard) -> String {
     let mut html = String::from(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>ObserverBench</title>\n\
 <style>body{font-family:sans-serif;max-width:75em;margin:auto}table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:.2em .5em;text-align:left}</style>\n\
 </head>\n<body>\n<h1>ObserverBench</h1>\n\
-<p>A closed SSP 1.0 system of three FMI 2.0 Co-Simulation FMUs: <code>Driver</code> (ScenarioDriver) plays a driving \
+<p>A closed SSP 1.0 system of three @STANDARD@ Co-Simulation FMUs: <code>Driver</code> (ScenarioDriver) plays a driving \
 scenario into <code>Plant</code> (VehiclePlant, a two-track vehicle with Magic Formula tires), whose sensor signals drive \
 <code>Observer</code> (VelocityFrictionObserver), which estimates vx, vy and the tire-road friction mu with an honest band. \
 Step 1 ms (the OMSimulator annotation and the Open Simulation Platform annotation in the DefaultExperiment say so); \
@@ -80,6 +81,17 @@ which also sets what the scenario changes in the plant:</p>\n\
             escape(&s.title)
         )
         .unwrap();
+    }
+    html = html.replace("@STANDARD@", standard.name());
+    if standard == Standard::Fmi3 {
+        html.push_str(
+            "</table>\n<h2>Running it</h2>\n<ul>\n\
+<li>The bench of the repository: <code>bench --fmi 3</code> (or <code>--ssp fmu/fmi3/ObserverBench.ssp</code>); it gives \
+the same outputs, bit for bit, as the FMI 2.0 system <code>fmu/ObserverBench.ssp</code>.</li>\n\
+<li>fmpy 0.3 (simulate_ssp) and libcosim (libcosimpy 0.0.6) run SSP systems of FMI 1.0 and 2.0 FMUs only: use <code>fmu/ObserverBench.ssp</code> there, \
+or the FMI 3.0 FMUs one by one (fmpy's <code>simulate_fmu</code>).</li>\n</ul>\n</body>\n</html>\n",
+        );
+        return html;
     }
     html.push_str(
         "</table>\n<h2>Running it</h2>\n<ul>\n\

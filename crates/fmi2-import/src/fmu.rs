@@ -35,7 +35,12 @@ impl AsRef<Loaded> for Binary {
 impl Fmu {
     /// A packaged `.fmu`, unpacked into a private directory (removed on drop).
     pub fn open(path: &Path) -> Result<Fmu, String> {
-        let unpacked = Unpacked::new(path)?;
+        Fmu::unpacked(Unpacked::new(path)?, path)
+    }
+
+    /// An archive already unpacked (e.g. by a master that looked at its standard first);
+    /// `path` names it in errors.
+    pub fn unpacked(unpacked: Unpacked, path: &Path) -> Result<Fmu, String> {
         if unpacked.standard != Standard::Fmi2 {
             return Err(format!(
                 "{} is an {} FMU; this importer reads FMI 2.0 (fmi3-import reads FMI 3.0)",

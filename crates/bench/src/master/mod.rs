@@ -8,11 +8,12 @@
 //! observer it is also the physical picture: an ECU samples its sensors at t_k and
 //! integrates forward.
 
+pub mod component;
 mod wiring;
 
 use crate::record::Recording;
 use crate::ssp::{Ssp, Value};
-use fmi2_import::{CallError, Fmu};
+use component::{Exchange, Fmu, Instance};
 use scenario::Signal;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -99,9 +100,6 @@ pub struct Outcome {
     pub timing: Timing,
 }
 
-/// An instance that keeps its FMU's library loaded.
-type Instance = fmi2_import::Instance<'static>;
-
 struct Member {
     name: String,
     instance: Instance,
@@ -177,13 +175,8 @@ fn set_up<'a>(ssp: &Ssp, experiment: &'a Experiment) -> Result<Prepared<'a>, Str
 
     let mut members = Vec::new();
     for (i, (component, fmu)) in system.components.iter().zip(&fmus).enumerate() {
-        let mut instance = fmu.instantiate(&component.name, false)?;
-        let fail = |e: CallError| format!("component \"{}\": {e}", component.name);
-        instance
-            .checked("fmi2SetupExperiment", |i| {
-                i.setup_experiment(0.0, Some(experiment.stop_s))
-            })
-            .map_err(fail)?;
+        let mut instance = fmu.instantiate(&component.name)?;
+        let fail = |e: String| format!("component \"{}\": {e}", component.name);
         let overrides = experiment.parameters.iter().filter(|(c, _, _)| c == &component.name);
         for (name, value) in component
             .parameters
@@ -194,9 +187,7 @@ fn set_up<'a>(ssp: &Ssp, experiment: &'a Experiment) -> Result<Prepared<'a>, Str
             set_parameter(&mut instance, fmu, name, value)
                 .map_err(|e| format!("component \"{}\": {e}", component.name))?;
         }
-        instance
-            .checked("fmi2EnterInitializationMode", Instance::enter_initialization_mode)
-            .map_err(fail)?;
+        instance.enter_initialization(experiment.stop_s).map_err(fail)?;
         members.push(Member {
             name: component.name.clone(),
             instance,
@@ -217,7 +208,7 @@ fn set_up<'a>(ssp: &Ssp, experiment: &'a Experiment) -> Result<Prepared<'a>, Str
         member.write_inputs(&bus, 0.0)?;
         member
             .instance
-            .checked("fmi2ExitInitializationMode", Instance::exit_initialization_mode)
+            .exit_initialization()
             .map_err(|e| format!("component \"{}\": {e}", member.name))?;
     }
 
@@ -253,9 +244,7 @@ fn step(
         for (member, before) in members.iter_mut().zip(&busy_before) {
             member.write_inputs(&bus, t)?;
             let begin = Instant::now();
-            let result = member
-                .instance
-                .checked("fmi2DoStep", |i| i.do_step(t, experiment.step_s));
+            let result = member.instance.do_step(t, experiment.step_s);
             member.busy += begin.elapsed();
             result.map_err(|e| format!("component \"{}\" at t = {t} s: {e}", member.name))?;
             let step_ns = (member.busy - *before).as_nanos();
@@ -297,27 +286,26 @@ fn sample_inputs(signals: &[Option<&Signal>], t: f64, bus: &mut [f64]) {
 }
 
 fn set_parameter(instance: &mut Instance, fmu: &Fmu, name: &str, value: &Value) -> Result<(), String> {
-    let (vr, kind) = fmu
+    let declared = fmu
         .variable(name)
-        .ok_or(format!("{}.fmu has no parameter \"{name}\"", fmu.model_identifier))?;
+        .ok_or(format!("{}.fmu has no parameter \"{name}\"", fmu.model_identifier()))?;
+    let (vr, kind) = (declared.vr, declared.kind);
     let mismatch = || format!("parameter \"{name}\" has FMI type {kind}; {value:?} does not fit it");
-    let result = match (kind, value) {
-        ("Real", _) => {
+    let result = match (declared.exchange, value) {
+        (Some(Exchange::Real), _) => {
             let x = value.as_f64().ok_or_else(mismatch)?;
-            instance.checked("fmi2SetReal", |i| i.set_real(&[vr], &[x]))
+            instance.set_real(&[vr], &[x])
         }
-        ("Integer" | "Enumeration", Value::Integer(i)) => {
+        (Some(Exchange::Integer), Value::Integer(i)) => {
             let n = i32::try_from(*i).map_err(|_| format!("parameter \"{name}\" = {i} does not fit an FMI Integer"))?;
-            instance.checked("fmi2SetInteger", |i| i.set_integer(&[vr], &[n]))
+            instance.set_integer(&[vr], &[n])
         }
-        ("Boolean", Value::Boolean(b)) => {
-            let b = std::ffi::c_int::from(*b);
-            instance.checked("fmi2SetBoolean", |i| i.set_boolean(&[vr], &[b]))
-        }
-        ("String", Value::String(text)) => {
+        (Some(Exchange::Enumeration), Value::Integer(i)) => instance.set_enumeration(&[vr], &[*i]),
+        (Some(Exchange::Boolean), Value::Boolean(b)) => instance.set_boolean(&[vr], &[*b]),
+        (Some(Exchange::String), Value::String(text)) => {
             let text = std::ffi::CString::new(text.as_str())
                 .map_err(|_| format!("parameter \"{name}\": a string with a NUL byte cannot be passed to an FMU"))?;
-            instance.checked("fmi2SetString", |i| i.set_string(&[vr], &[&text]))
+            instance.set_string(&[vr], &[&text])
         }
         _ => return Err(mismatch()),
     };
@@ -340,52 +328,62 @@ impl Member {
     }
 }
 
-fn read_groups(instance: &mut Instance, groups: &[Group; 3], bus: &mut [f64]) -> Result<(), CallError> {
-    let [real, integer, boolean] = groups;
+fn read_groups(instance: &mut Instance, groups: &[Group; 4], bus: &mut [f64]) -> Result<(), String> {
+    let [real, integer, enumeration, boolean] = groups;
     if !real.vrs.is_empty() {
         let mut values = vec![0.0; real.vrs.len()];
-        instance.checked("fmi2GetReal", |i| i.get_real(&real.vrs, &mut values))?;
+        instance.get_real(&real.vrs, &mut values)?;
         real.slots.iter().zip(values).for_each(|(&s, v)| bus[s] = v);
     }
     if !integer.vrs.is_empty() {
         let mut values = vec![0; integer.vrs.len()];
-        instance.checked("fmi2GetInteger", |i| i.get_integer(&integer.vrs, &mut values))?;
+        instance.get_integer(&integer.vrs, &mut values)?;
         integer
             .slots
             .iter()
             .zip(values)
             .for_each(|(&s, v)| bus[s] = f64::from(v));
     }
+    if !enumeration.vrs.is_empty() {
+        let mut values = vec![0; enumeration.vrs.len()];
+        instance.get_enumeration(&enumeration.vrs, &mut values)?;
+        // An enumeration's items are small integers, exact in an f64.
+        enumeration
+            .slots
+            .iter()
+            .zip(values)
+            .for_each(|(&s, v)| bus[s] = v as f64);
+    }
     if !boolean.vrs.is_empty() {
-        let mut values = vec![0; boolean.vrs.len()];
-        instance.checked("fmi2GetBoolean", |i| i.get_boolean(&boolean.vrs, &mut values))?;
+        let mut values = vec![false; boolean.vrs.len()];
+        instance.get_boolean(&boolean.vrs, &mut values)?;
         boolean
             .slots
             .iter()
             .zip(values)
-            .for_each(|(&s, v)| bus[s] = f64::from(u8::from(v != 0)));
+            .for_each(|(&s, v)| bus[s] = f64::from(u8::from(v)));
     }
     Ok(())
 }
 
-fn write_groups(instance: &mut Instance, groups: &[Group; 3], bus: &[f64]) -> Result<(), CallError> {
-    let [real, integer, boolean] = groups;
+fn write_groups(instance: &mut Instance, groups: &[Group; 4], bus: &[f64]) -> Result<(), String> {
+    let [real, integer, enumeration, boolean] = groups;
     if !real.vrs.is_empty() {
         let values: Vec<f64> = real.slots.iter().map(|&s| bus[s]).collect();
-        instance.checked("fmi2SetReal", |i| i.set_real(&real.vrs, &values))?;
+        instance.set_real(&real.vrs, &values)?;
     }
     if !integer.vrs.is_empty() {
         // Integer slots only ever hold values that came from an FMI Integer.
         let values: Vec<i32> = integer.slots.iter().map(|&s| bus[s] as i32).collect();
-        instance.checked("fmi2SetInteger", |i| i.set_integer(&integer.vrs, &values))?;
+        instance.set_integer(&integer.vrs, &values)?;
+    }
+    if !enumeration.vrs.is_empty() {
+        let values: Vec<i64> = enumeration.slots.iter().map(|&s| bus[s] as i64).collect();
+        instance.set_enumeration(&enumeration.vrs, &values)?;
     }
     if !boolean.vrs.is_empty() {
-        let values: Vec<std::ffi::c_int> = boolean
-            .slots
-            .iter()
-            .map(|&s| std::ffi::c_int::from(bus[s] != 0.0))
-            .collect();
-        instance.checked("fmi2SetBoolean", |i| i.set_boolean(&boolean.vrs, &values))?;
+        let values: Vec<bool> = boolean.slots.iter().map(|&s| bus[s] != 0.0).collect();
+        instance.set_boolean(&boolean.vrs, &values)?;
     }
     Ok(())
 }

@@ -1,8 +1,8 @@
 //! Turns the SSD's names into value references: checks every connector against the FMU's
 //! model description and resolves every connection to a slot on the master's signal bus.
 
-use crate::ssp::{Component, Endpoint, Kind, System, ValueType};
-use fmi2_import::Fmu;
+use super::component::{Exchange, Fmu};
+use crate::ssp::{Component, Endpoint, Kind, System};
 use std::collections::BTreeMap;
 
 /// Value references of one type, and the bus slot each one reads from or writes to.
@@ -12,20 +12,19 @@ pub struct Group {
     pub slots: Vec<usize>,
 }
 
-/// One component's exchange with the bus, split by FMI type so that every exchange is a
-/// single batched fmi2Get*/fmi2Set* call.
+/// One component's exchange with the bus, split by how the values travel
+/// ([`Exchange::ON_THE_BUS`]) so that every exchange is a single batched Get/Set call.
 #[derive(Clone, Debug, Default)]
 pub struct Ports {
-    pub outputs: [Group; 3],
-    pub inputs: [Group; 3],
+    pub outputs: [Group; 4],
+    pub inputs: [Group; 4],
 }
 
-fn type_index(t: ValueType) -> usize {
-    match t {
-        ValueType::Real => 0,
-        ValueType::Integer => 1,
-        ValueType::Boolean => 2,
-    }
+fn group_index(exchange: Exchange) -> usize {
+    Exchange::ON_THE_BUS
+        .iter()
+        .position(|&e| e == exchange)
+        .expect("only bus types are wired")
 }
 
 /// The bus: slot names (`name` for system inputs, `Component.name` for outputs) in order.
@@ -57,26 +56,11 @@ impl Wiring {
 
 /// The declared start value of an FMU variable as a bus value (Booleans 0/1; 0 if none).
 fn start_value(fmu: &Fmu, name: &str) -> f64 {
-    let start = fmu
-        .description
-        .variables
-        .iter()
-        .find(|v| v.name == name)
-        .and_then(|v| v.attr("start"));
-    match start {
+    match fmu.variable(name).and_then(|v| v.start) {
         Some("true") => 1.0,
         Some("false") => 0.0,
         Some(text) => text.trim().parse().unwrap_or(0.0),
         None => 0.0,
-    }
-}
-
-fn fmi_type(kind: &str) -> Option<ValueType> {
-    match kind {
-        "Real" => Some(ValueType::Real),
-        "Integer" | "Enumeration" => Some(ValueType::Integer),
-        "Boolean" => Some(ValueType::Boolean),
-        _ => None,
     }
 }
 
@@ -87,17 +71,12 @@ fn checked_vr(
     name: &str,
     kind: Kind,
     line: usize,
-) -> Result<(u32, ValueType), String> {
-    let file = format!("{}.fmu", fmu.model_identifier);
-    let variable = fmu
-        .description
-        .variables
-        .iter()
-        .find(|v| v.name == name)
-        .ok_or(format!(
-            "component \"{}\" (SSD line {line}): {file} has no variable \"{name}\"",
-            component.name
-        ))?;
+) -> Result<(u32, Exchange), String> {
+    let file = format!("{}.fmu", fmu.model_identifier());
+    let variable = fmu.variable(name).ok_or(format!(
+        "component \"{}\" (SSD line {line}): {file} has no variable \"{name}\"",
+        component.name
+    ))?;
     let expected = match kind {
         Kind::Input => "input",
         Kind::Output => "output",
@@ -114,15 +93,16 @@ fn checked_vr(
             component.name, variable.causality
         ));
     }
-    let value_type = fmi_type(&variable.kind).ok_or(format!(
-        "{}.{name}: {} variables are not supported by this master",
-        component.name, variable.kind
-    ))?;
-    let vr = variable
-        .value_reference
-        .parse()
-        .map_err(|_| format!("{file}: \"{name}\" has a bad valueReference"))?;
-    Ok((vr, value_type))
+    let exchange = variable
+        .exchange
+        .filter(|e| Exchange::ON_THE_BUS.contains(e))
+        .ok_or(format!(
+            "{}.{name}: {} variables are not supported by this master ({}, {file})",
+            component.name,
+            variable.kind,
+            fmu.standard().name()
+        ))?;
+    Ok((variable.vr, exchange))
 }
 
 pub fn wire(system: &System, fmus: &[Fmu]) -> Result<Wiring, String> {
@@ -140,7 +120,7 @@ pub fn wire(system: &System, fmus: &[Fmu]) -> Result<Wiring, String> {
     }
     wiring.system_inputs = wiring.slot_names.len();
 
-    let mut input_vrs: Vec<BTreeMap<String, (u32, ValueType)>> = Vec::new();
+    let mut input_vrs: Vec<BTreeMap<String, (u32, Exchange)>> = Vec::new();
     for (component, fmu) in system.components.iter().zip(fmus) {
         let mut ports = Ports::default();
         let mut inputs = BTreeMap::new();
@@ -157,7 +137,7 @@ pub fn wire(system: &System, fmus: &[Fmu]) -> Result<Wiring, String> {
                         },
                         slot,
                     );
-                    let group = &mut ports.outputs[type_index(value_type)];
+                    let group = &mut ports.outputs[group_index(value_type)];
                     group.vrs.push(vr);
                     group.slots.push(slot);
                 }
@@ -201,7 +181,7 @@ pub fn wire(system: &System, fmus: &[Fmu]) -> Result<Wiring, String> {
             started[slot] = true;
             wiring.start_values[slot] = start_value(&fmus[index], &connection.end.connector);
         }
-        let group = &mut wiring.ports[index].inputs[type_index(value_type)];
+        let group = &mut wiring.ports[index].inputs[group_index(value_type)];
         group.vrs.push(vr);
         group.slots.push(slot);
     }

@@ -22,6 +22,17 @@ pub fn ssp() -> Ssp {
     Ssp::open(&ssp_path()).expect("the packaged SSP opens")
 }
 
+/// The same system with the FMI 3.0 archives (`cargo xtask fmu` writes both).
+pub fn fmi3_ssp_path() -> PathBuf {
+    let path = workspace().join("fmu/fmi3/ObserverBench.ssp");
+    assert!(
+        path.exists(),
+        "{} is missing: run `cargo xtask fmu` first",
+        path.display()
+    );
+    path
+}
+
 /// The VehiclePlant inputs a scenario plays (the ScenarioDriver's outputs).
 pub const PLANT_INPUTS: [&str; 6] = [
     "steeringWheelAngle",

@@ -59,7 +59,7 @@ fn options(common: &Common) -> Result<Options, Failure> {
 }
 
 fn open_ssp(common: &Common) -> Result<Ssp, Failure> {
-    Ssp::open(&common.ssp).map_err(input_error)
+    Ssp::open(&common.ssp()).map_err(input_error)
 }
 
 fn classify(failure: bench::master::Failure) -> Failure {
@@ -511,7 +511,7 @@ fn instruction_rows(common: &Common, scenario: &Scenario, options: &Options) -> 
             "--out".into(),
             dir.display().to_string(),
             "--ssp".into(),
-            common.ssp.display().to_string(),
+            common.ssp().display().to_string(),
             "--step".into(),
             h.to_string(),
             "--duration".into(),

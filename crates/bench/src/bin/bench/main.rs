@@ -15,9 +15,9 @@ use std::process::ExitCode;
 #[command(
     name = "bench",
     version,
-    about = "Co-simulation bench: VehiclePlant.fmu drives VelocityFrictionObserver.fmu through the FMI 2.0 C API",
-    long_about = "Co-simulation bench: couples the FMUs of an SSP archive (default fmu/ObserverBench.ssp, written by \
-`cargo xtask fmu`), plays scenario files (scenarios/*.toml) into it and scores the observer against the plant's truth.\n\n\
+    about = "Co-simulation bench: VehiclePlant.fmu drives VelocityFrictionObserver.fmu through the FMI 2.0 or FMI 3.0 C API",
+    long_about = "Co-simulation bench: couples the FMUs of an SSP archive (default fmu/ObserverBench.ssp, or its FMI 3.0 twin \
+fmu/fmi3/ObserverBench.ssp with --fmi 3, both written by `cargo xtask fmu`), plays scenario files (scenarios/*.toml) into it and scores the observer against the plant's truth.\n\n\
 Without a command it runs the paper's J-turn (5.4) in both observer modes, prints the metrics and writes CSV and PNG \
 files under results/.\n\n\
 Exit codes: 0 ok, 1 a run failed, 2 bad input (usage, scenario, SSP, connection), 3 the floors differ from the known-shortfall list (floors --check)."
@@ -45,9 +45,15 @@ pub struct Cli {
 
 #[derive(clap::Args, Clone)]
 pub struct Common {
-    /// The system to simulate (SSP archive)
-    #[arg(long, global = true, default_value = "fmu/ObserverBench.ssp")]
-    ssp: PathBuf,
+    /// The system to simulate (SSP archive) [default: fmu/ObserverBench.ssp, or
+    /// fmu/fmi3/ObserverBench.ssp with --fmi 3]. Each FMU in it runs through the importer of
+    /// the standard its modelDescription.xml declares.
+    #[arg(long, global = true)]
+    ssp: Option<PathBuf>,
+    /// Which archives of the bench system to run when --ssp is not given: the FMI 2.0 ones
+    /// (fmu/) or the FMI 3.0 ones (fmu/fmi3/), both written by `cargo xtask fmu`
+    #[arg(long, global = true, value_enum, default_value = "2")]
+    fmi: FmiArg,
     /// Directory of the scenario files
     #[arg(long, global = true, default_value = "scenarios")]
     scenario_dir: PathBuf,
@@ -69,6 +75,26 @@ pub struct Common {
     /// Skip the PNG plots
     #[arg(long, global = true)]
     no_plot: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum FmiArg {
+    #[value(name = "2")]
+    Fmi2,
+    #[value(name = "3")]
+    Fmi3,
+}
+
+impl Common {
+    /// The SSP to open: --ssp, else the bench system of the chosen standard.
+    pub fn ssp(&self) -> PathBuf {
+        self.ssp.clone().unwrap_or_else(|| {
+            PathBuf::from(match self.fmi {
+                FmiArg::Fmi2 => "fmu/ObserverBench.ssp",
+                FmiArg::Fmi3 => "fmu/fmi3/ObserverBench.ssp",
+            })
+        })
+    }
 }
 
 #[derive(Clone, Copy, ValueEnum)]
