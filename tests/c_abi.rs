@@ -21,3 +21,13 @@ mod packaged {
         2000
     );
 }
+
+/// The FMI 3.0 interface of the same binary, from fmu/fmi3/VelocityFrictionObserver.fmu,
+/// through our own FMI 3.0 importer.
+mod fmi3 {
+    fmi2_harness::fmi3_suite!(
+        "VelocityFrictionObserver",
+        fmi2_harness::Spec::new(&velocity_friction_observer::md::INFO, fmi2_harness::signals::observer),
+        2000
+    );
+}

@@ -1,8 +1,9 @@
 //! The aarch64-linux binaries' test under qemu: the C-ABI suites of every FMU, built for
 //! ARM Linux (`cross.rs` finds and installs the toolchain) and run by qemu-aarch64, the
-//! runner .cargo/config.toml names. The suites link the model in; the packaged binary of
-//! this platform exists only in the FMI 3.0 archive (FMI 2.0 names no ARM platform), where
-//! tests/python/test_fmi3.py runs it under qemu through a C master.
+//! runner .cargo/config.toml names. The FMI 2.0 suites link the model in; the packaged
+//! binary of this platform exists only in the FMI 3.0 archive (FMI 2.0 names no ARM
+//! platform), which the FMI 3.0 suite (`fmi3::`, through our own importer) loads here, and
+//! tests/python/test_fmi3.py through a C master.
 
 use crate::cross::ARM_LINUX;
 
@@ -21,8 +22,10 @@ pub fn test_under_qemu(packages: &[&str]) -> Result<(), String> {
     for package in packages {
         args.extend(["-p", package]);
     }
-    // The `packaged` modules load fmu/*.fmu's binaries/linux64 build: x86-64, not this one.
+    // The `packaged` modules load fmu/*.fmu's binaries/linux64 build: x86-64, not this one;
+    // so does the FMI 3.0 suite's comparison with the FMI 2.0 archive.
     args.extend(["--test", "c_abi", "--", "--skip", "packaged::"]);
+    args.extend(["--skip", "fmi3::the_fmi2_archive_gives_the_same_bits"]);
     for name in LEFT_TO_NATIVE {
         args.extend(["--skip", name]);
     }

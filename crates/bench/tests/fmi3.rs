@@ -11,16 +11,6 @@ use bench::runner::run;
 use bench::ssp::{Ssp, Value};
 use bench::variant::{Mode, Options, Variant};
 
-fn variant(mode: Mode) -> Variant {
-    Variant {
-        mode,
-        mu_init: None,
-        mirrored: false,
-        scale: None,
-        car: None,
-    }
-}
-
 /// Every sample of every signal, as bits: equal NaNs match, -0.0 and 0.0 do not.
 fn assert_same_bits(a: &Recording, b: &Recording, what: &str) {
     assert_eq!(a.names, b.names, "{what}: signals");
@@ -46,8 +36,9 @@ fn every_scenario_in_both_modes_gives_the_same_bits_through_the_fmi3_archives() 
     for scenario in &scenarios {
         for mode in Mode::BOTH {
             let what = format!("{} ({mode:?})", scenario.id);
-            let a = run(&fmi2, scenario, &variant(mode), &options).unwrap_or_else(|e| panic!("{what}: {e}"));
-            let b = run(&fmi3, scenario, &variant(mode), &options).unwrap_or_else(|e| panic!("{what}, FMI 3.0: {e}"));
+            let a = run(&fmi2, scenario, &Variant::new(mode), &options).unwrap_or_else(|e| panic!("{what}: {e}"));
+            let b =
+                run(&fmi3, scenario, &Variant::new(mode), &options).unwrap_or_else(|e| panic!("{what}, FMI 3.0: {e}"));
             assert_same_bits(&a.recording, &b.recording, &what);
             assert!(a.recording.time.len() > 1000, "{what}: a whole run");
         }
@@ -58,11 +49,11 @@ fn every_scenario_in_both_modes_gives_the_same_bits_through_the_fmi3_archives() 
 fn a_system_may_mix_the_standards() {
     let ssp = common::ssp();
     let scenario = scenario::Scenario::find(&common::scenario_dir(), "5.4").unwrap();
-    let fmi3_plant = common::workspace().join("fmu/fmi3/VehiclePlant.fmu");
+    let fmi3_plant = common::packaged("fmu/fmi3/VehiclePlant.fmu");
     let mut mixed = Options::default();
     mixed.replace.insert("Plant".into(), fmi3_plant);
-    let a = run(&ssp, &scenario, &variant(Mode::Extended), &Options::default()).unwrap();
-    let b = run(&ssp, &scenario, &variant(Mode::Extended), &mixed).unwrap();
+    let a = run(&ssp, &scenario, &Variant::new(Mode::Extended), &Options::default()).unwrap();
+    let b = run(&ssp, &scenario, &Variant::new(Mode::Extended), &mixed).unwrap();
     assert_same_bits(&a.recording, &b.recording, "5.4 with an FMI 3.0 plant");
 }
 
@@ -75,7 +66,7 @@ fn an_fmi3_components_refusal_names_its_fmi3_call() {
             parameters: vec![(component.into(), name.into(), value)],
             ..Options::default()
         };
-        match run(&fmi3, &scenario, &variant(Mode::Extended), &options) {
+        match run(&fmi3, &scenario, &Variant::new(Mode::Extended), &options) {
             Err(Failure::Setup(message)) => message,
             other => panic!("{component}.{name} accepted: {:?}", other.err()),
         }
@@ -98,7 +89,7 @@ fn an_fmi3_components_refusal_names_its_fmi3_call() {
 
 #[test]
 fn the_fmi2_importer_refuses_an_fmi3_archive_with_a_sentence_and_back() {
-    let fmi3 = common::workspace().join("fmu/fmi3/VehiclePlant.fmu");
+    let fmi3 = common::packaged("fmu/fmi3/VehiclePlant.fmu");
     let fmi2 = common::workspace().join("fmu/VehiclePlant.fmu");
     let message = fmi2_import::Fmu::open(&fmi3).err().expect("refused");
     assert!(

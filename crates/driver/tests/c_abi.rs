@@ -31,3 +31,14 @@ mod packaged {
         3000
     );
 }
+
+/// The FMI 3.0 interface of the same binary, from fmu/fmi3/ScenarioDriver.fmu, through our
+/// own FMI 3.0 importer. Its instances play the default scenario: the FMI 3.0 suite sets
+/// no parameters.
+mod fmi3 {
+    fmi2_harness::fmi3_suite!(
+        "ScenarioDriver",
+        fmi2_harness::Spec::new(&scenario_driver::md::INFO, fmi2_harness::signals::driver),
+        3000
+    );
+}

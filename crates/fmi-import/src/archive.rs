@@ -128,23 +128,40 @@ impl Unpacked {
     }
 }
 
-/// The library extension of the platform this code runs on.
-const EXTENSION: &str = if cfg!(windows) {
-    "dll"
-} else if cfg!(target_os = "macos") {
-    "dylib"
-} else {
-    "so"
-};
+/// A library loaded from an unpacked archive (`None` for a bare library) and the archive:
+/// what an importer's instances share, so that both outlive them all. The fields drop in
+/// order: the library is unloaded before its directory is removed.
+pub struct Opened<L> {
+    pub library: L,
+    _unpacked: Option<Unpacked>,
+}
 
-/// FMI 2.0's platform folder (section 2.1.5).
-const FMI2_PLATFORM: &str = if cfg!(windows) {
-    "win64"
+impl<L> Opened<L> {
+    pub fn new(library: L, unpacked: Option<Unpacked>) -> Self {
+        Opened {
+            library,
+            _unpacked: unpacked,
+        }
+    }
+}
+
+impl<L> AsRef<L> for Opened<L> {
+    fn as_ref(&self) -> &L {
+        &self.library
+    }
+}
+
+/// FMI 2.0's platform folder (section 2.1.5) and the library extension of the platform
+/// this code runs on.
+const FMI2_PLATFORM_AND_EXTENSION: (&str, &str) = if cfg!(windows) {
+    ("win64", "dll")
 } else if cfg!(target_os = "macos") {
-    "darwin64"
+    ("darwin64", "dylib")
 } else {
-    "linux64"
+    ("linux64", "so")
 };
+const FMI2_PLATFORM: &str = FMI2_PLATFORM_AND_EXTENSION.0;
+const EXTENSION: &str = FMI2_PLATFORM_AND_EXTENSION.1;
 
 /// FMI 3.0's platform tuple `<arch>-<os>` (section 2.5.1.1: x86_64-linux, aarch64-linux,
 /// x86_64-windows, aarch64-darwin, ...).

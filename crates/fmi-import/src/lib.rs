@@ -7,6 +7,6 @@ pub mod archive;
 pub mod call;
 pub mod log;
 
-pub use archive::{Standard, Unpacked, platform_binary};
+pub use archive::{Opened, Standard, Unpacked, platform_binary};
 pub use call::CallError;
 pub use log::{Log, Record};

@@ -8,6 +8,7 @@
 pub mod alloc;
 pub mod checks;
 pub mod driver;
+pub mod fmi3;
 pub mod program;
 pub mod regressions;
 pub mod session;
@@ -16,6 +17,7 @@ mod suite;
 
 pub use alloc::{CountingAlloc, count_allocations};
 pub use fmi2_import::{Api, Callbacks, LoggerKind, Record, Vr, linked_api, platform_binary};
-/// Re-exported for [`c_abi_suite!`].
+/// Re-exported for [`c_abi_suite!`] and [`fmi3_suite!`].
 pub use proptest;
 pub use session::{Session, Spec};
+pub use {fmi_import, fmi3_import};

@@ -3,7 +3,7 @@
 
 use crate::api::{Api, Loaded, Vr};
 use crate::instance::{Instance, Instantiation};
-use fmi_import::{Standard, Unpacked, platform_binary};
+use fmi_import::{Opened, Standard, Unpacked, platform_binary};
 use fmi2_schema::ModelDescription;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -15,21 +15,8 @@ pub struct Fmu {
     /// The loaded library (inside the unpacked archive for [`Fmu::open`]).
     pub binary: PathBuf,
     /// Shared with every instance, so that the library and its directory outlive them all.
-    loaded: Arc<Binary>,
+    loaded: Arc<Opened<Loaded>>,
     resource_location: Option<String>,
-}
-
-/// A loaded library and the directory it was unpacked into.
-struct Binary {
-    // Field order: the library is unloaded before its directory is removed.
-    library: Loaded,
-    _unpacked: Option<Unpacked>,
-}
-
-impl AsRef<Loaded> for Binary {
-    fn as_ref(&self) -> &Loaded {
-        &self.library
-    }
 }
 
 impl Fmu {
@@ -91,10 +78,7 @@ impl Fmu {
             description,
             binary,
             resource_location: unpacked.as_ref().map(Unpacked::resource_location),
-            loaded: Arc::new(Binary {
-                library,
-                _unpacked: unpacked,
-            }),
+            loaded: Arc::new(Opened::new(library, unpacked)),
         })
     }
 

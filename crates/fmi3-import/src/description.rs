@@ -12,25 +12,13 @@ use std::collections::BTreeMap;
 pub struct ModelDescription {
     /// The root element's attributes (fmiVersion, modelName, instantiationToken, ...).
     pub attributes: BTreeMap<String, String>,
-    /// The `<CoSimulation>` element's attributes, if present.
+    /// The `<CoSimulation>` element's attributes, if present; its `modelIdentifier` names
+    /// the binary.
     pub co_simulation: Option<BTreeMap<String, String>>,
     pub variables: Vec<Variable>,
 }
 
 impl ModelDescription {
-    /// The Co-Simulation interface's `modelIdentifier` (the binary's name), if declared.
-    pub fn model_identifier(&self) -> Option<&str> {
-        self.co_simulation
-            .as_ref()
-            .and_then(|cs| cs.get("modelIdentifier"))
-            .map(String::as_str)
-    }
-
-    /// The root element's `instantiationToken`, if present.
-    pub fn instantiation_token(&self) -> Option<&str> {
-        self.attributes.get("instantiationToken").map(String::as_str)
-    }
-
     /// The variable named `name`.
     pub fn variable(&self, name: &str) -> Option<&Variable> {
         self.variables.iter().find(|v| v.name == name)
@@ -193,8 +181,8 @@ mod tests {
     #[test]
     fn every_variable_with_its_type_start_and_defaults() {
         let md = parse(SMALL).unwrap();
-        assert_eq!(md.model_identifier(), Some("M"));
-        assert_eq!(md.instantiation_token(), Some("{token}"));
+        assert_eq!(md.co_simulation.as_ref().unwrap()["modelIdentifier"], "M");
+        assert_eq!(md.attributes["instantiationToken"], "{token}");
         let names: Vec<&str> = md.variables.iter().map(|v| v.name.as_str()).collect();
         assert_eq!(names, ["time", "u", "mode", "label", "table", "on"]);
         let u = md.variable("u").unwrap();

@@ -4,7 +4,7 @@
 use crate::api::{Api, Loaded, Vr};
 use crate::description::{self, ModelDescription};
 use crate::instance::{Instance, Instantiation};
-use fmi_import::{Standard, Unpacked};
+use fmi_import::{Opened, Standard, Unpacked};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -15,21 +15,8 @@ pub struct Fmu {
     /// The loaded library, inside the unpacked archive.
     pub binary: PathBuf,
     /// Shared with every instance, so that the library and its directory outlive them all.
-    loaded: Arc<Binary>,
+    loaded: Arc<Opened<Loaded>>,
     resource_path: String,
-}
-
-/// A loaded library and the directory it was unpacked into.
-struct Binary {
-    // Field order: the library is unloaded before its directory is removed.
-    library: Loaded,
-    _unpacked: Unpacked,
-}
-
-impl AsRef<Loaded> for Binary {
-    fn as_ref(&self) -> &Loaded {
-        &self.library
-    }
 }
 
 impl Fmu {
@@ -51,13 +38,16 @@ impl Fmu {
         let description = description::parse(&unpacked.model_description)
             .map_err(|e| format!("{shown}: modelDescription.xml: {e}"))?;
         let model_identifier = description
-            .model_identifier()
+            .co_simulation
+            .as_ref()
+            .and_then(|cs| cs.get("modelIdentifier"))
             .ok_or(format!("{shown} declares no Co-Simulation interface"))?
-            .to_string();
+            .clone();
         let instantiation_token = description
-            .instantiation_token()
+            .attributes
+            .get("instantiationToken")
             .ok_or(format!("{shown}: the model description has no instantiationToken"))?
-            .to_string();
+            .clone();
         let binary = unpacked.binary(&model_identifier);
         if !binary.exists() {
             return Err(format!(
@@ -72,10 +62,7 @@ impl Fmu {
             instantiation_token,
             binary,
             resource_path: unpacked.resource_path(),
-            loaded: Arc::new(Binary {
-                library,
-                _unpacked: unpacked,
-            }),
+            loaded: Arc::new(Opened::new(library, Some(unpacked))),
         })
     }
 

@@ -13,6 +13,16 @@ mod packaged {
     fmi2_harness::c_abi_suite!(packaged plant, "VehiclePlant", Spec::new(&plant::md::INFO, fmi2_harness::signals::plant), 1000);
 }
 
+/// The FMI 3.0 interface of the same binary, from fmu/fmi3/VehiclePlant.fmu, through our
+/// own FMI 3.0 importer.
+mod fmi3 {
+    fmi2_harness::fmi3_suite!(
+        "VehiclePlant",
+        fmi2_harness::Spec::new(&plant::md::INFO, fmi2_harness::signals::plant),
+        1000
+    );
+}
+
 /// An integration that goes non-finite is a step the plant cannot complete, not a broken
 /// instance: fmi2Discard, the state and the outputs as at the step's start, not
 /// terminated (a shorter step may pass). A wheel of 1e-5 kg m^2 makes the 1 ms RK4 step

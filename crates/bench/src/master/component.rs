@@ -272,41 +272,33 @@ impl Instance {
         }
     }
 
+    /// fmi2Boolean is a C int, fmi3Boolean a byte: the call fills the buffer of its
+    /// standard and leaves the other all false.
     pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Result<(), String> {
-        match self {
-            Instance::Fmi2(instance) => {
-                let mut raw = vec![0; vrs.len()];
-                instance
-                    .checked("fmi2GetBoolean", |i| i.get_boolean(vrs, &mut raw))
-                    .map_err(|e| e.to_string())?;
-                values.iter_mut().zip(raw).for_each(|(v, r)| *v = r != 0);
-            }
-            Instance::Fmi3(instance) => {
-                let mut raw = vec![0; vrs.len()];
-                instance
-                    .checked("fmi3GetBoolean", |i| i.get_boolean(vrs, &mut raw))
-                    .map_err(|e| e.to_string())?;
-                values.iter_mut().zip(raw).for_each(|(v, r)| *v = r != 0);
-            }
+        let (mut int, mut byte) = (vec![0; vrs.len()], vec![0u8; vrs.len()]);
+        call!(
+            self,
+            "fmi2GetBoolean",
+            |i| i.get_boolean(vrs, &mut int),
+            "fmi3GetBoolean",
+            |i| i.get_boolean(vrs, &mut byte)
+        )?;
+        for (v, (&a, &b)) in values.iter_mut().zip(int.iter().zip(&byte)) {
+            *v = a != 0 || b != 0;
         }
         Ok(())
     }
 
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), String> {
-        match self {
-            Instance::Fmi2(instance) => {
-                let raw: Vec<std::ffi::c_int> = values.iter().map(|&b| b.into()).collect();
-                instance
-                    .checked("fmi2SetBoolean", |i| i.set_boolean(vrs, &raw))
-                    .map_err(|e| e.to_string())
-            }
-            Instance::Fmi3(instance) => {
-                let raw: Vec<u8> = values.iter().map(|&b| b.into()).collect();
-                instance
-                    .checked("fmi3SetBoolean", |i| i.set_boolean(vrs, &raw))
-                    .map_err(|e| e.to_string())
-            }
-        }
+        let int: Vec<std::ffi::c_int> = values.iter().map(|&b| b.into()).collect();
+        let byte: Vec<u8> = values.iter().map(|&b| b.into()).collect();
+        call!(
+            self,
+            "fmi2SetBoolean",
+            |i| i.set_boolean(vrs, &int),
+            "fmi3SetBoolean",
+            |i| i.set_boolean(vrs, &byte)
+        )
     }
 
     pub fn set_string(&mut self, vrs: &[u32], values: &[&CStr]) -> Result<(), String> {

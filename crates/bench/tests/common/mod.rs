@@ -8,29 +8,28 @@ pub fn workspace() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-pub fn ssp_path() -> PathBuf {
-    let path = workspace().join("fmu/ObserverBench.ssp");
+/// A file `cargo xtask fmu` writes, which must exist.
+pub fn packaged(relative: &str) -> PathBuf {
+    let path = workspace().join(relative);
     assert!(
         path.exists(),
         "{} is missing: run `cargo xtask fmu` first",
         path.display()
     );
     path
+}
+
+pub fn ssp_path() -> PathBuf {
+    packaged("fmu/ObserverBench.ssp")
 }
 
 pub fn ssp() -> Ssp {
     Ssp::open(&ssp_path()).expect("the packaged SSP opens")
 }
 
-/// The same system with the FMI 3.0 archives (`cargo xtask fmu` writes both).
+/// The same system with the FMI 3.0 archives.
 pub fn fmi3_ssp_path() -> PathBuf {
-    let path = workspace().join("fmu/fmi3/ObserverBench.ssp");
-    assert!(
-        path.exists(),
-        "{} is missing: run `cargo xtask fmu` first",
-        path.display()
-    );
-    path
+    packaged("fmu/fmi3/ObserverBench.ssp")
 }
 
 /// The VehiclePlant inputs a scenario plays (the ScenarioDriver's outputs).
