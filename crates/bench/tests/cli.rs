@@ -126,6 +126,37 @@ fn a_short_run_writes_csv_and_png_and_prints_metrics() {
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
 }
 
+/// `--fmi 3` runs the FMI 3.0 twin of the system and writes the FMI 2.0 system's CSVs, byte
+/// for byte; a standard the bench does not have is a usage error.
+#[test]
+fn fmi_3_runs_the_fmi3_system_with_the_fmi2_systems_results() {
+    let dir = common::temp_dir("cli-fmi3");
+    let csv = |fmi: &str| {
+        let out = dir.join(fmi);
+        let args = [
+            "--fmi",
+            fmi,
+            "run",
+            "5.1",
+            "--mode",
+            "both",
+            "--duration",
+            "1.5",
+            "--no-plot",
+            "--out",
+        ];
+        let run = bench(&[&args[..], &[out.to_str().unwrap()]].concat());
+        assert!(run.status.success(), "--fmi {fmi}: {}", stderr(&run));
+        ["paper", "extended"].map(|mode| std::fs::read(out.join(format!("5.1/{mode}.csv"))).unwrap())
+    };
+    assert!(
+        csv("2") == csv("3"),
+        "the FMI 3.0 system's CSV differs from the FMI 2.0 system's"
+    );
+    let out = bench(&["--fmi", "4", "list"]);
+    assert_input_error(&out, &["'4'", "possible values: 2, 3"]);
+}
+
 #[test]
 fn a_bad_scenario_file_names_line_and_key() {
     let dir = common::temp_dir("bad-scenario");
