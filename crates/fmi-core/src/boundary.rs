@@ -22,14 +22,16 @@ fn panic_text(payload: &(dyn Any + Send)) -> &str {
 }
 
 /// Runs `f` on the instance behind `c`: an error is logged and answered with `error`, a
-/// panic is logged, leaves the instance unusable and is answered with `fatal`.
+/// panic is logged, leaves the instance unusable and is answered with `fatal`. Reporting
+/// is guarded too: a panic there (a panic payload whose own drop panics) poisons the
+/// instance and answers `fatal`, without a message; nothing unwinds into the importer.
 ///
 /// # Safety
 /// `c` is NULL or a pointer the adapter's instantiation returned (a boxed `Instance<M>`
 /// for the same `M`) and not yet freed. No other call uses that instance until this one
 /// returns: neither standard allows concurrent calls on one instance, and the importer's
 /// logger callback must not call back into it.
-pub unsafe fn with_instance<M: Model, R>(
+pub unsafe fn with_instance<M: Model, R: Copy>(
     c: *mut c_void,
     function: &str,
     f: impl FnOnce(&mut Instance<M>) -> CallResult<R>,
@@ -47,24 +49,33 @@ pub unsafe fn with_instance<M: Model, R>(
         instance.log_call(function);
         f(instance)
     }));
-    // SAFETY: as above. The closure's reference ended with it, also on a panic, and
-    // unwinding leaves every field a valid value (the instance is poisoned below).
-    let instance = unsafe { &mut *instance };
-    match outcome {
-        Ok(Ok(status)) => status,
-        Ok(Err(message)) => {
-            instance.log_error(function, &message);
-            error
+    let reported = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: as above. The first closure's reference ended with it, also on a panic,
+        // and unwinding leaves every field a valid value (the instance is poisoned below).
+        let instance = unsafe { &mut *instance };
+        match outcome {
+            Ok(Ok(status)) => status,
+            Ok(Err(message)) => {
+                instance.log_error(function, &message);
+                error
+            }
+            Err(payload) => {
+                instance.poison();
+                instance.log_error(
+                    function,
+                    &format!("internal error, the instance is unusable: {}", panic_text(&*payload)),
+                );
+                fatal
+            }
         }
-        Err(payload) => {
-            instance.poison();
-            instance.log_error(
-                function,
-                &format!("internal error, the instance is unusable: {}", panic_text(&*payload)),
-            );
-            fatal
-        }
-    }
+    }));
+    reported.unwrap_or_else(|payload| {
+        // A second panic's payload is not dropped: its drop could panic once more.
+        std::mem::forget(payload);
+        // SAFETY: as above; the reporting closure's reference ended with it.
+        unsafe { &mut *instance }.poison();
+        fatal
+    })
 }
 
 /// Runs `f`, turning a panic into `fallback` (for the calls that have no instance yet).
@@ -379,4 +390,169 @@ pub unsafe fn deserialize_state<M: Model>(
         unsafe { *current.cast::<Snapshot<M>>() = snapshot };
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::description::{ModelInfo, VrTable};
+    use crate::instance::MachineState;
+    use crate::model::{StepContext, StepFailure};
+    use crate::status::Status;
+    use std::sync::{Arc, Mutex};
+
+    /// A model without variables: the boundary's guard is what is under test.
+    #[derive(Clone)]
+    struct Nothing;
+
+    const NO_VARIABLES: VrTable = VrTable {
+        value_references: &[],
+        variables: &[],
+    };
+
+    static INFO: ModelInfo = ModelInfo {
+        model_name: "Nothing",
+        model_identifier: "Nothing",
+        guid: "{nothing}",
+        variables: &[],
+        log_categories: &["logStatusError", "logEvents", "logCalls"],
+        reals: NO_VARIABLES,
+        integers: NO_VARIABLES,
+        booleans: NO_VARIABLES,
+        strings: NO_VARIABLES,
+        n_reals: 0,
+        n_integers: 0,
+        n_booleans: 0,
+        n_strings: 0,
+    };
+
+    impl Model for Nothing {
+        const INFO: &'static ModelInfo = &INFO;
+        const STATE_LAYOUT: u32 = 1;
+
+        fn instantiate() -> Self {
+            Nothing
+        }
+
+        fn exit_initialization(&mut self, _: &mut Values, _: f64) -> Result<(), String> {
+            Ok(())
+        }
+
+        fn do_step(&mut self, _: &mut StepContext, _: &mut Values, _: f64, _: f64) -> Result<(), StepFailure> {
+            Ok(())
+        }
+
+        fn serialize(&self, _: &mut Vec<u8>) {}
+
+        fn deserialize(_: &Values, _: &[u8]) -> Result<Self, String> {
+            Ok(Nothing)
+        }
+    }
+
+    static STANDARD: Standard = Standard {
+        prefix: "test",
+        setup_call: "testSetup",
+        instantiate_call: "testInstantiate",
+        token_argument: "token",
+        token_name: "token",
+        state_names: [
+            "Instantiated",
+            "InitializationMode",
+            "StepComplete",
+            "StepFailed",
+            "StepCanceled",
+            "Terminated",
+            "Error",
+            "Fatal",
+        ],
+        get_when_instantiated: false,
+        discard_keeps_step_mode: false,
+        state_magic: b"TESTSTAT",
+    };
+
+    #[derive(Clone, Default)]
+    struct Recording(Arc<Mutex<Vec<(Status, String)>>>);
+
+    impl Sink for Recording {
+        fn emit(&self, _: &CStr, status: Status, _: &CStr, message: &CStr) {
+            let text = message.to_string_lossy().into_owned();
+            self.0.lock().unwrap().push((status, text));
+        }
+    }
+
+    fn instance(log: &Recording) -> *mut c_void {
+        let sink: Box<dyn Sink> = Box::new(log.clone());
+        let instance = Instance::<Nothing>::new(&STANDARD, c"guarded".into(), "{nothing}", Some(sink), false)
+            .unwrap_or_else(|_| panic!("the token matches"));
+        Box::into_raw(Box::new(instance)).cast()
+    }
+
+    /// # Safety
+    /// `c` came from `instance` and is freed once.
+    unsafe fn machine_and_free(c: *mut c_void) -> MachineState {
+        // SAFETY: the caller's contract.
+        let instance = unsafe { Box::from_raw(c.cast::<Instance<Nothing>>()) };
+        instance.machine_state()
+    }
+
+    /// A payload whose drop panics again: reporting the first panic must not unwind.
+    struct Bomb;
+
+    impl Drop for Bomb {
+        fn drop(&mut self) {
+            panic!("a panic payload that panics when dropped");
+        }
+    }
+
+    #[test]
+    fn a_panic_is_answered_with_fatal_logged_and_leaves_the_instance_unusable() {
+        let log = Recording::default();
+        let c = instance(&log);
+        // SAFETY: `c` is a live instance of `Nothing`, used by this call only.
+        let status = unsafe { with_instance::<Nothing, i32>(c, "testStep", |_| panic!("the model broke"), 3, 4) };
+        assert_eq!(status, 4);
+        let messages = log.0.lock().unwrap().clone();
+        assert_eq!(
+            messages,
+            [(
+                Status::Error,
+                "testStep: internal error, the instance is unusable: the model broke".to_string()
+            )]
+        );
+        // SAFETY: freed once.
+        assert_eq!(unsafe { machine_and_free(c) }, MachineState::Fatal);
+    }
+
+    #[test]
+    fn a_payload_whose_drop_panics_is_still_fatal_and_unwinds_nothing() {
+        let log = Recording::default();
+        let c = instance(&log);
+        // SAFETY: as above.
+        let status = unsafe { with_instance::<Nothing, i32>(c, "testStep", |_| std::panic::panic_any(Bomb), 3, 4) };
+        assert_eq!(status, 4);
+        // the message went out before the payload's drop panicked
+        let messages = log.0.lock().unwrap().clone();
+        assert_eq!(messages.len(), 1, "{messages:?}");
+        assert!(
+            messages[0].1.ends_with("the instance is unusable: unknown panic"),
+            "{messages:?}"
+        );
+        // SAFETY: freed once.
+        assert_eq!(unsafe { machine_and_free(c) }, MachineState::Fatal);
+    }
+
+    #[test]
+    fn an_error_is_logged_and_answered_with_error_and_a_null_instance_with_error_silently() {
+        let log = Recording::default();
+        let c = instance(&log);
+        // SAFETY: as above.
+        let status = unsafe { with_instance::<Nothing, i32>(c, "testCall", |_| Err("not now".into()), 3, 4) };
+        assert_eq!(status, 3);
+        assert_eq!(log.0.lock().unwrap()[0].1, "testCall: not now");
+        // SAFETY: NULL is checked before anything is read.
+        let null = unsafe { with_instance::<Nothing, i32>(std::ptr::null_mut(), "testCall", |_| Ok(0), 3, 4) };
+        assert_eq!(null, 3);
+        // SAFETY: freed once.
+        assert_eq!(unsafe { machine_and_free(c) }, MachineState::Instantiated);
+    }
 }
