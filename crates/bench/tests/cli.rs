@@ -155,6 +155,8 @@ fn fmi_3_runs_the_fmi3_system_with_the_fmi2_systems_results() {
     );
     let out = bench(&["--fmi", "4", "list"]);
     assert_input_error(&out, &["'4'", "possible values: 2, 3"]);
+    let out = bench(&["--fmi", "3", "--ssp", "fmu/ObserverBench.ssp", "list"]);
+    assert_input_error(&out, &["'--fmi <FMI>' cannot be used with '--ssp <SSP>'"]);
 }
 
 #[test]

@@ -79,8 +79,12 @@ pub unsafe fn with_instance<M: Model, R: Copy>(
 }
 
 /// Runs `f`, turning a panic into `fallback` (for the calls that have no instance yet).
+/// The panic's payload is not dropped: its drop could panic again, outside any guard.
 pub fn guarded<R>(fallback: R, f: impl FnOnce() -> R) -> R {
-    catch_unwind(AssertUnwindSafe(f)).unwrap_or(fallback)
+    catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|payload| {
+        std::mem::forget(payload);
+        fallback
+    })
 }
 
 /// Instantiation once the adapter has read its own arguments: the instance name, then
@@ -539,6 +543,12 @@ mod tests {
         );
         // SAFETY: freed once.
         assert_eq!(unsafe { machine_and_free(c) }, MachineState::Fatal);
+    }
+
+    #[test]
+    fn a_guarded_call_without_an_instance_survives_a_payload_whose_drop_panics() {
+        assert_eq!(guarded(7, || std::panic::panic_any(Bomb)), 7);
+        assert_eq!(guarded(7, || 1), 1);
     }
 
     #[test]

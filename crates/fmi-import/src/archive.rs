@@ -34,7 +34,7 @@ impl Standard {
     /// platform this code runs on.
     pub fn platform_binary(self, model_identifier: &str) -> String {
         let folder = match self {
-            Standard::Fmi2 => FMI2_PLATFORM,
+            Standard::Fmi2 => FMI2_PLATFORM.to_string(),
             Standard::Fmi3 => fmi3_platform(),
         };
         format!("binaries/{folder}/{model_identifier}.{EXTENSION}")
@@ -64,11 +64,18 @@ impl Unpacked {
         let standard = declared_standard(&model_description)
             .map_err(|e| format!("{}: modelDescription.xml: {e}", fmu.display()))?;
         let stem = fmu.file_stem().and_then(|s| s.to_str()).unwrap_or("fmu");
-        let dir = unique_dir(stem);
+        // Made before anything is written, so that an error while unpacking removes the
+        // directory again (on drop).
+        let unpacked = Unpacked {
+            dir: unique_dir(stem),
+            model_description,
+            standard,
+        };
+        let dir = &unpacked.dir;
         // Only what an importer on this platform uses: the other platforms' binaries (a
         // megabyte each) would only cost time on every load.
-        let own_folder = standard.platform_binary("");
-        let own_folder = own_folder.rsplit_once('/').map_or("", |(folder, _)| folder);
+        let own_binary = standard.platform_binary("");
+        let own_folder = &own_binary[..own_binary.rfind('/').map_or(0, |i| i + 1)];
         let other_platform = |name: &str| name.starts_with("binaries/") && !name.starts_with(own_folder);
         let unpack = |e: zip::result::ZipError| format!("cannot unpack {}: {e}", fmu.display());
         for i in 0..archive.len() {
@@ -94,11 +101,7 @@ impl Unpacked {
             let mut out = std::fs::File::create(&path).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
             std::io::copy(&mut entry, &mut out).map_err(|e| format!("cannot unpack {}: {e}", fmu.display()))?;
         }
-        Ok(Unpacked {
-            dir,
-            model_description,
-            standard,
-        })
+        Ok(unpacked)
     }
 
     /// The binary of the model `model_identifier` for the platform this code runs on, in
@@ -164,18 +167,22 @@ const FMI2_PLATFORM: &str = FMI2_PLATFORM_AND_EXTENSION.0;
 const EXTENSION: &str = FMI2_PLATFORM_AND_EXTENSION.1;
 
 /// FMI 3.0's platform tuple `<arch>-<os>` (section 2.5.1.1: x86_64-linux, aarch64-linux,
-/// x86_64-windows, aarch64-darwin, ...).
-fn fmi3_platform() -> &'static str {
-    match (std::env::consts::ARCH, std::env::consts::OS) {
-        ("x86_64", "windows") => "x86_64-windows",
-        ("x86", "windows") => "x86-windows",
-        ("aarch64", "windows") => "aarch64-windows",
-        ("x86_64", "macos") => "x86_64-darwin",
-        ("aarch64", "macos") => "aarch64-darwin",
-        ("aarch64", _) => "aarch64-linux",
-        ("x86", _) => "x86-linux",
-        _ => "x86_64-linux",
-    }
+/// x86_64-windows, aarch64-darwin, ...). A machine the standard names no tuple for gets
+/// Rust's names of its architecture and system, which no archive uses: the importer then
+/// says that the archive lacks that binary instead of loading another platform's.
+fn fmi3_platform() -> String {
+    let arch = match std::env::consts::ARCH {
+        "arm" => "aarch32",
+        "powerpc" => "ppc32",
+        "powerpc64" => "ppc64",
+        // x86, x86_64, aarch64, riscv32, riscv64 are the standard's names too
+        other => other,
+    };
+    let os = match std::env::consts::OS {
+        "macos" => "darwin",
+        other => other,
+    };
+    format!("{arch}-{os}")
 }
 
 /// Where an FMI 2.0 archive keeps the binary of `model_identifier` for this platform.
@@ -251,6 +258,8 @@ mod tests {
             "binaries/x86_64-linux/M.so",
             "binaries/aarch64-linux/M.so",
             "binaries/x86_64-windows/M.dll",
+            "binaries/x86_64-darwin/M.dylib",
+            "binaries/aarch64-darwin/M.dylib",
             "resources/table.csv",
         ];
         for (version, standard) in [("2.0", Standard::Fmi2), ("3.0", Standard::Fmi3)] {
@@ -265,10 +274,16 @@ mod tests {
             assert_eq!(binaries.len(), 1, "one platform folder");
             assert!(unpacked.resource_path().ends_with(std::path::MAIN_SEPARATOR));
         }
-        if cfg!(all(target_arch = "x86_64", target_os = "linux")) {
-            assert_eq!(Standard::Fmi3.platform_binary("M"), "binaries/x86_64-linux/M.so");
-            assert_eq!(platform_binary("M"), "binaries/linux64/M.so");
-        }
+        let expected = if cfg!(all(target_arch = "x86_64", target_os = "linux")) {
+            ["binaries/linux64/M.so", "binaries/x86_64-linux/M.so"]
+        } else if cfg!(all(target_arch = "aarch64", target_os = "linux")) {
+            ["binaries/linux64/M.so", "binaries/aarch64-linux/M.so"]
+        } else if cfg!(all(target_arch = "x86_64", windows)) {
+            ["binaries/win64/M.dll", "binaries/x86_64-windows/M.dll"]
+        } else {
+            return;
+        };
+        assert_eq!([platform_binary("M"), Standard::Fmi3.platform_binary("M")], expected);
     }
 
     #[test]

@@ -47,7 +47,9 @@ pub fn initialized(fmu: &Fmu, spec: &Spec, k: usize) -> Instance {
 
 /// `n` master steps of instance `k` from `t_s`: set the inputs, fmi3DoStep (whose
 /// out-arguments must say: no event, no termination, no early return, the step's end
-/// reached), get the outputs. Returns the end time and every output as bits.
+/// reached), get the outputs. Returns the end time and every output as bits. The steps
+/// keep the right to restore an earlier state (noSetFMUStatePriorToCurrentPoint = false),
+/// which the round-trip check uses.
 pub fn run(i: &mut Instance, spec: &Spec, k: usize, mut t_s: f64, n: usize) -> (f64, Vec<u64>) {
     let mut u = vec![0.0; spec.inputs.len()];
     let mut y = vec![0.0; spec.outputs.len()];
@@ -56,7 +58,7 @@ pub fn run(i: &mut Instance, spec: &Spec, k: usize, mut t_s: f64, n: usize) -> (
         spec.input_values(t_s, k, &mut u);
         let st = i.set_float64(&spec.input_vrs, &u);
         i.expect_ok(st, "fmi3SetFloat64");
-        let (st, out) = i.do_step(t_s, H_S);
+        let (st, out) = i.do_step_as(t_s, H_S, false);
         i.expect_ok(st, "fmi3DoStep");
         let reached = StepResult {
             last_successful_time_s: t_s + H_S,
@@ -143,7 +145,9 @@ pub fn bad_arguments_change_nothing(fmu: &Fmu, spec: &Spec) {
     let (_, _) = run(&mut reference, spec, 0, 0.0, 100);
 
     let null = std::ptr::null_mut();
-    let mut x = [0.0f64; 1];
+    // two slots, though one is asked for: an FMU that believed nValues would write the
+    // second, not past the buffer
+    let mut x = [0.0f64; 2];
     let vr: [Vr; 1] = [spec.output_vrs[0]];
     // SAFETY: NULL instances with valid arrays: the FMU must check the instance first.
     unsafe {
@@ -157,10 +161,10 @@ pub fn bad_arguments_change_nothing(fmu: &Fmu, spec: &Spec) {
         (api.free_instance)(null);
     }
     let from = i.log().len();
-    let st = i.get_float64(&[999_999], &mut x);
+    let st = i.get_float64(&[999_999], &mut x[..1]);
     assert_refused(&i, st, from, "999999");
     let from = i.log().len();
-    // SAFETY: `vr` and `x` hold one element; the FMU is told two values are there.
+    // SAFETY: `vr` holds one element, `x` the two the FMU is told of.
     let st = unsafe { (api.get_float64)(i.raw(), vr.as_ptr(), 1, x.as_mut_ptr(), 2) };
     assert_eq!(st, Status::ERROR, "nValues 2 for one scalar reference");
     assert!(!errors_since(&i, from).is_empty(), "a count mismatch is logged");
@@ -230,7 +234,7 @@ pub fn instantiation_refusals(fmu: &Fmu) {
             std::ptr::null(),
             0,
             environment,
-            Some(record),
+            Some(fmi3_import::log_message),
             None,
         )
     };
@@ -247,33 +251,12 @@ pub fn instantiation_refusals(fmu: &Fmu) {
             FMI3_FALSE,
             FMI3_FALSE,
             environment,
-            Some(record),
+            Some(fmi3_import::log_message),
         )
     };
     assert!(instance.is_null(), "Model Exchange instantiated");
     let messages = log.last_messages(usize::MAX);
     assert!(messages.iter().any(|m| m.contains("Co-Simulation")), "{messages:?}");
-}
-
-/// A logMessage callback over a bare [`fmi_import::Log`], for calls outside an Instance.
-unsafe extern "C" fn record(
-    environment: Fmi3InstanceEnvironment,
-    status: Fmi3Status,
-    _: Fmi3String,
-    message: Fmi3String,
-) {
-    // SAFETY: the environment is the caller's Log; the message is NUL-terminated.
-    let (log, text) = unsafe {
-        (
-            &*(environment as *const fmi_import::Log),
-            std::ffi::CStr::from_ptr(message),
-        )
-    };
-    log.push(fmi_import::Record {
-        status,
-        category: String::new(),
-        message: text.to_string_lossy().into_owned(),
-    });
 }
 
 /// An FMU state taken, serialized, restored in the same instance and in a new one: the
@@ -300,6 +283,7 @@ pub fn state_round_trip(fmu: &Fmu, spec: &Spec) {
         "restored in another instance"
     );
 
+    // Refused restores leave the instance where it was: on at t_end, as `other` is.
     let from = i.log().len();
     let fmi2_bytes = crate::checks::forge_state(spec.guid(), &bytes[8..]);
     let st = i.restore_state(&fmi2_bytes);
@@ -308,12 +292,11 @@ pub fn state_round_trip(fmu: &Fmu, spec: &Spec) {
     let st = i.restore_state(&bytes[..bytes.len() / 2]);
     assert_eq!(st, Status::ERROR, "half a state");
     assert!(!errors_since(&i, from).is_empty(), "half a state is logged");
-    let mut reference = initialized(fmu, spec, 0);
-    let st = reference.restore_state(&bytes);
-    reference.expect_ok(st, "restore");
-    let st = i.restore_state(&bytes);
-    i.expect_ok(st, "restore");
-    assert_eq!(run(&mut i, spec, 0, t, 50), run(&mut reference, spec, 0, t, 50));
+    assert_eq!(
+        run(&mut i, spec, 0, t_end, 50),
+        run(&mut other, spec, 0, t_end, 50),
+        "a refused restore changed the instance"
+    );
 }
 
 /// Instances on four threads at once, each with its own inputs, give what each gives
@@ -377,9 +360,20 @@ macro_rules! fmi3_suite {
             $spec
         }
 
+        /// The folders `cargo xtask fmu` writes, named here and not by the importer's rule.
         #[test]
         fn the_packaged_binary_is_the_one_for_this_platform() {
-            let expected = $crate::fmi_import::Standard::Fmi3.platform_binary($model_identifier);
+            let folder = if cfg!(all(target_arch = "x86_64", target_os = "linux")) {
+                "binaries/x86_64-linux"
+            } else if cfg!(all(target_arch = "aarch64", target_os = "linux")) {
+                "binaries/aarch64-linux"
+            } else if cfg!(all(target_arch = "x86_64", windows)) {
+                "binaries/x86_64-windows"
+            } else {
+                panic!("cargo xtask fmu builds no binary for this platform")
+            };
+            let extension = if cfg!(windows) { "dll" } else { "so" };
+            let expected = std::path::Path::new(folder).join(format!("{}.{extension}", $model_identifier));
             assert!(fmu().binary.ends_with(&expected), "{}", fmu().binary.display());
         }
 

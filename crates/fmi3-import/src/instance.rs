@@ -52,8 +52,9 @@ pub struct StepResult {
 pub struct Instance {
     loaded: Arc<dyn AsRef<Loaded> + Send + Sync>,
     instance: Fmi3Instance,
-    /// Boxed: the FMU keeps its address as the instance environment.
-    log: Box<Log>,
+    /// The FMU keeps its address as the instance environment: shared, so that moving the
+    /// instance leaves the pointee where it is (and the pointer valid).
+    log: Arc<Log>,
 }
 
 // SAFETY: FMI 3.0 lets an instance be used from one thread at a time; `&mut self` on every
@@ -62,8 +63,13 @@ unsafe impl Send for Instance {}
 
 pub type CallError = fmi_import::CallError<Status>;
 
-/// The logMessage callback: `environment` is the instance's boxed [`Log`].
-unsafe extern "C" fn log_message(
+/// A logMessage callback that records into the [`Log`] the instance environment points to
+/// (NULL arguments are ignored or read as empty).
+///
+/// # Safety
+/// `environment` is NULL or points to a live [`Log`]; `category` and `message` are NULL or
+/// NUL-terminated strings valid for the call.
+pub unsafe extern "C" fn log_message(
     environment: Fmi3InstanceEnvironment,
     status: Fmi3Status,
     category: Fmi3String,
@@ -72,7 +78,7 @@ unsafe extern "C" fn log_message(
     if environment.is_null() {
         return;
     }
-    // SAFETY: the environment is the Log box of a live Instance (see `Instance::new`).
+    // SAFETY: the contract above.
     let log = unsafe { &*(environment as *const Log) };
     let text = |p: *const c_char| {
         if p.is_null() {
@@ -98,13 +104,13 @@ impl Instance {
     /// (with whatever else `loaded` owns, e.g. the directory it was unpacked into); on
     /// NULL, the messages the FMU logged.
     pub fn new(loaded: Arc<dyn AsRef<Loaded> + Send + Sync>, args: &Instantiation) -> Result<Self, Vec<String>> {
-        let log = Box::new(Log::default());
+        let log = Arc::new(Log::default());
         let name = c_string(args.name, "instance name")?;
         let token = c_string(args.instantiation_token, "instantiation token")?;
         let path = args.resource_path.map(|p| c_string(p, "resource path")).transpose()?;
         let api = &(*loaded).as_ref().api;
-        // SAFETY: every pointer is valid for the call; the log is boxed and outlives the
-        // instance, which keeps its address as the environment.
+        // SAFETY: every pointer is valid for the call; the log outlives the instance, which
+        // keeps its address as the environment.
         let instance = unsafe {
             (api.instantiate_co_simulation)(
                 name.as_ptr(),
@@ -116,7 +122,7 @@ impl Instance {
                 u8::from(args.early_return_allowed),
                 std::ptr::null(),
                 0,
-                (&*log as *const Log).cast_mut().cast(),
+                Arc::as_ptr(&log).cast_mut().cast(),
                 args.log_message.then_some(log_message as Fmi3LogMessageCallback),
                 None,
             )
@@ -201,6 +207,12 @@ impl Instance {
     /// fmi3DoStep with noSetFMUStatePriorToCurrentPoint = true, as a master that never
     /// rolls back passes; the out-arguments as the FMU left them.
     pub fn do_step(&mut self, t_s: f64, h_s: f64) -> (Status, StepResult) {
+        self.do_step_as(t_s, h_s, true)
+    }
+
+    /// fmi3DoStep with the caller's noSetFMUStatePriorToCurrentPoint: false for an importer
+    /// that may restore an earlier FMU state afterwards.
+    pub fn do_step_as(&mut self, t_s: f64, h_s: f64, no_set_fmu_state_prior: bool) -> (Status, StepResult) {
         let (mut event, mut terminate, mut early) = (FMI3_TRUE, FMI3_TRUE, FMI3_TRUE);
         let mut last = f64::NAN;
         // SAFETY: the instance is live; the four out-pointers are valid for the call.
@@ -209,7 +221,7 @@ impl Instance {
                 self.instance,
                 t_s,
                 h_s,
-                FMI3_TRUE,
+                u8::from(no_set_fmu_state_prior),
                 &mut event,
                 &mut terminate,
                 &mut early,
@@ -341,32 +353,40 @@ impl Instance {
             Ok(bytes)
         });
         let freed = self.free_state(&mut state);
-        result.and_then(|bytes| freed.map(|()| bytes))
+        result.and_then(|bytes| freed.map(|_| bytes))
     }
 
     /// fmi3DeserializeFMUState + fmi3SetFMUState + fmi3FreeFMUState: the first status
-    /// that did not pass, or the deserialization's.
+    /// that did not pass, else fmi3Warning if any call warned, else fmi3OK.
     pub fn restore_state(&mut self, bytes: &[u8]) -> Status {
         let i = self.instance;
         let mut state: Fmi3FmuState = std::ptr::null_mut();
+        let mut warned = false;
+        let mut pass = |status: Status| {
+            warned |= status == Status::WARNING;
+            passed(status)
+        };
         // SAFETY: `bytes` is readable for its length; `state` is a valid out-pointer.
         let made = unsafe { (self.api().deserialize_fmu_state)(i, bytes.as_ptr(), bytes.len(), &mut state) };
         // SAFETY: `state` came from this instance.
-        let set = passed(made).and_then(|()| passed(unsafe { (self.api().set_fmu_state)(i, state) }));
-        let freed = self.free_state(&mut state);
+        let set = pass(made).and_then(|()| pass(unsafe { (self.api().set_fmu_state)(i, state) }));
+        let freed = self.free_state(&mut state).map(|warning| warned |= warning);
         match (set, freed) {
             (Err(s), _) | (Ok(()), Err(s)) => s,
-            (Ok(()), Ok(())) => made,
+            (Ok(()), Ok(())) if warned => Status::WARNING,
+            (Ok(()), Ok(())) => Status::OK,
         }
     }
 
-    /// fmi3FreeFMUState of a state this instance handed out; nothing for NULL.
-    fn free_state(&mut self, state: &mut Fmi3FmuState) -> Result<(), Status> {
+    /// fmi3FreeFMUState of a state this instance handed out; nothing for NULL. Ok(true)
+    /// when it warned.
+    fn free_state(&mut self, state: &mut Fmi3FmuState) -> Result<bool, Status> {
         if state.is_null() {
-            return Ok(());
+            return Ok(false);
         }
         // SAFETY: `state` came from this instance and is freed once (the FMU sets it NULL).
-        passed(unsafe { (self.api().free_fmu_state)(self.instance, state) })
+        let status = unsafe { (self.api().free_fmu_state)(self.instance, state) };
+        passed(status).map(|()| status == Status::WARNING)
     }
 }
 

@@ -13,4 +13,4 @@ pub mod instance;
 pub use api::{Api, Loaded, Status, Vr};
 pub use fmi_import::{Log, Record};
 pub use fmu::Fmu;
-pub use instance::{CallError, Instance, Instantiation, StepResult};
+pub use instance::{CallError, Instance, Instantiation, StepResult, log_message};

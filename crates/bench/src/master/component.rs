@@ -169,7 +169,8 @@ impl Instance {
     }
 
     /// One communication step. An FMI 3.0 FMU that asks to end the simulation
-    /// (terminateSimulation) fails the run as an FMI 2.0 FMU's fmi2Discard would.
+    /// (terminateSimulation), or that stops short of the step's end though the master
+    /// allowed no early return, fails the run as an FMI 2.0 FMU's fmi2Discard would.
     pub fn do_step(&mut self, t_s: f64, h_s: f64) -> Result<(), String> {
         match self {
             Instance::Fmi2(instance) => instance
@@ -187,6 +188,13 @@ impl Instance {
                 if result.terminate_simulation {
                     return Err(format!(
                         "fmi3DoStep asked to terminate the simulation at t = {} s",
+                        result.last_successful_time_s
+                    ));
+                }
+                let end_s = t_s + h_s;
+                if result.early_return || result.last_successful_time_s != end_s {
+                    return Err(format!(
+                        "fmi3DoStep returned at t = {} s, short of the step's end {end_s} s, though the master allowed no early return",
                         result.last_successful_time_s
                     ));
                 }

@@ -50,9 +50,10 @@ pub struct Common {
     /// the standard its modelDescription.xml declares.
     #[arg(long, global = true)]
     ssp: Option<PathBuf>,
-    /// Which archives of the bench system to run when --ssp is not given: the FMI 2.0 ones
-    /// (fmu/) or the FMI 3.0 ones (fmu/fmi3/), both written by `cargo xtask fmu`
-    #[arg(long, global = true, value_enum, default_value = "2")]
+    /// Which archives of the bench system to run: the FMI 2.0 ones (fmu/) or the FMI 3.0
+    /// ones (fmu/fmi3/), both written by `cargo xtask fmu`; not with --ssp, whose FMUs
+    /// say their standard themselves
+    #[arg(long, global = true, value_enum, default_value = "2", conflicts_with = "ssp")]
     fmi: FmiArg,
     /// Directory of the scenario files
     #[arg(long, global = true, default_value = "scenarios")]
