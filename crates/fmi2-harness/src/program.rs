@@ -289,7 +289,8 @@ impl<'a> Runner<'a> {
                     2 => -1.0,
                     _ => self.time_s,
                 };
-                let s = self.session_mut().do_step(t, h).expect_known();
+                // the program may restore an earlier state at any point
+                let s = self.session_mut().do_step_as(t, h, false).expect_known();
                 if matches!(s, Fmi2Status::Ok | Fmi2Status::Warning) {
                     self.time_s = t + h;
                     self.stats.steps_ok += 1;

@@ -183,8 +183,15 @@ impl<'a> Instance<'a> {
     /// fmi2DoStep with noSetFMUStatePriorToCurrentPoint = true, as a master that never
     /// rolls back passes.
     pub fn do_step(&mut self, t_s: f64, h_s: f64) -> Status {
+        self.do_step_as(t_s, h_s, true)
+    }
+
+    /// fmi2DoStep with the caller's noSetFMUStatePriorToCurrentPoint: false for an importer
+    /// that may restore an earlier FMU state afterwards.
+    pub fn do_step_as(&mut self, t_s: f64, h_s: f64, no_set_fmu_state_prior: bool) -> Status {
+        let flag = c_int::from(no_set_fmu_state_prior);
         // SAFETY: the component is live; the arguments are plain values.
-        unsafe { (self.api().do_step)(self.component, t_s, h_s, FMI2_TRUE) }
+        unsafe { (self.api().do_step)(self.component, t_s, h_s, flag) }
     }
 
     /// A category name with a NUL byte is passed as the empty name (which the FMU refuses).
