@@ -3,7 +3,8 @@
 //! FMU crate linked into the binary ([`linked_api!`]) or from a binary loaded at run time
 //! ([`driver::Target`], over `fmi2_import::Fmu`); the importer side (function table,
 //! unpacking, the one safe `Instance`, recording logger) is the `fmi2-import` crate, which
-//! the bench's master uses too.
+//! the bench's master uses too. [`fmi3`] is the FMI 3.0 contract suite, over `fmi3-import`,
+//! on the FMI 3.0 archives' binaries ([`fmi3_suite!`]).
 
 pub mod alloc;
 pub mod checks;
