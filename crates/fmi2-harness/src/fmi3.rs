@@ -10,7 +10,7 @@ use fmi3_import::{Fmu, Instance, Instantiation, Status, StepResult, Vr};
 use fmi3_sys::*;
 use std::path::PathBuf;
 
-/// fmu/fmi3/<ModelIdentifier>.fmu, which `cargo xtask fmu` writes.
+/// `fmu/fmi3/<ModelIdentifier>.fmu`, which `cargo xtask fmu` writes.
 pub fn packaged(model_identifier: &str) -> PathBuf {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../../fmu/fmi3")
