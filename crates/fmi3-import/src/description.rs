@@ -48,7 +48,7 @@ const TYPES: [&str; 15] = [
 pub struct Variable {
     pub name: String,
     pub value_reference: u32,
-    /// One of [`TYPES`]: "Float64", "Int32", "Enumeration", ...
+    /// The element's name: "Float64", "Int32", "Enumeration", ... (FMI 3.0 section 2.4.7)
     pub kind: String,
     /// As written; FMI 3.0's default "local" when absent.
     pub causality: String,
