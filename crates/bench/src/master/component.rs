@@ -191,11 +191,13 @@ impl Instance {
                         result.last_successful_time_s
                     ));
                 }
-                let end_s = t_s + h_s;
-                if result.early_return || result.last_successful_time_s != end_s {
+                // Only the flag: an FMU that accumulates its time may report the step's end
+                // a rounding off t + h.
+                if result.early_return {
                     return Err(format!(
-                        "fmi3DoStep returned at t = {} s, short of the step's end {end_s} s, though the master allowed no early return",
-                        result.last_successful_time_s
+                        "fmi3DoStep returned early, at t = {} s of a step to {} s, though the master allowed no early return",
+                        result.last_successful_time_s,
+                        t_s + h_s
                     ));
                 }
                 Ok(())
