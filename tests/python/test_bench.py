@@ -1,5 +1,6 @@
 """The bench's system from Python: fmpy reads and simulates fmu/ObserverBench.ssp, and an
-independent Python master built on fmpy's FMU2Slave reproduces the Rust master's runs.
+independent Python master built on fmpy's FMU2Slave reproduces the Rust master's runs, and
+on fmpy's FMU3Slave the runs of its FMI 3.0 twin fmu/fmi3/ObserverBench.ssp.
 
 Why a second master: fmpy 0.3.32's simulate_ssp runs the archive, but with other rules
 than ours (measured below): it applies only the parameters passed to it, not the SSD's
@@ -22,6 +23,7 @@ import numpy as np
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi3 import FMU3Slave
 from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd, read_ssv
 
@@ -29,6 +31,7 @@ from conftest import UNITS
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SSP = ROOT / "fmu" / "ObserverBench.ssp"
+SSP3 = ROOT / "fmu" / "fmi3" / "ObserverBench.ssp"
 BENCH = ROOT / "target" / "release" / "bench"
 SCENARIOS = ROOT / "scenarios"
 
@@ -60,7 +63,8 @@ def scenario_parameters(scenario):
 
 
 class Member:
-    """One FMU of the system, with its connectors resolved to value references."""
+    """One FMU of the system, with its connectors resolved to value references: FMI 2.0
+    through FMU2Slave, FMI 3.0 through FMU3Slave (its enumerations are Int64)."""
 
     def __init__(self, component, unzipdir, stop):
         fmu_path = unzipdir / component.source
@@ -68,40 +72,61 @@ class Member:
         self.md = read_model_description(str(fmu_path))
         self.vars = {v.name: v for v in self.md.modelVariables}
         self.dir = extract(str(fmu_path))
-        self.fmu = FMU2Slave(
-            guid=self.md.guid,
+        self.fmi3 = self.md.fmiVersion.startswith("3.")
+        self.stop = stop
+        slave = FMU3Slave if self.fmi3 else FMU2Slave
+        self.fmu = slave(
+            guid=self.md.instantiationToken if self.fmi3 else self.md.guid,
             unzipDirectory=self.dir,
             modelIdentifier=self.md.coSimulation.modelIdentifier,
             instanceName=component.name,
         )
         self.fmu.instantiate()
-        self.fmu.setupExperiment(startTime=0.0, stopTime=stop)
+        if not self.fmi3:
+            self.fmu.setupExperiment(startTime=0.0, stopTime=stop)
         self.outputs = [c.name for c in component.connectors if c.kind == "output"]
         self.inputs = {}  # input name -> bus key
+        f = self.fmu
+        # (set, get) per type, as each standard names its calls
+        boolean = (f.setBoolean, f.getBoolean)
+        if self.fmi3:
+            self.calls = {
+                "Float64": (f.setFloat64, f.getFloat64),
+                "Int32": (f.setInt32, f.getInt32),
+                "Enumeration": (f.setInt64, f.getInt64),
+                "Boolean": boolean,
+                "String": (f.setString, None),
+            }
+        else:
+            integer = (f.setInteger, f.getInteger)
+            self.calls = {
+                "Real": (f.setReal, f.getReal),
+                "Integer": integer,
+                "Enumeration": integer,
+                "Boolean": boolean,
+                "String": (f.setString, None),
+            }
+
+    def enter_initialization_mode(self):
+        if self.fmi3:
+            self.fmu.enterInitializationMode(startTime=0.0, stopTime=self.stop)
+        else:
+            self.fmu.enterInitializationMode()
 
     def set(self, name, value):
         v = self.vars[name]
-        if v.type == "Real":
-            self.fmu.setReal([v.valueReference], [float(value)])
-        elif v.type in ("Integer", "Enumeration"):
-            self.fmu.setInteger([v.valueReference], [int(value)])
-        elif v.type == "Boolean":
-            self.fmu.setBoolean([v.valueReference], [bool(value)])
-        elif v.type == "String":
-            self.fmu.setString([v.valueReference], [str(value)])
-        else:
+        if v.type not in self.calls:
             raise ValueError(f"{self.name}.{name}: unsupported type {v.type}")
+        setter = self.calls[v.type][0]
+        convert = {"Boolean": bool, "String": str}.get(v.type, float if v.type in ("Real", "Float64") else int)
+        setter([v.valueReference], [convert(value)])
 
     def read(self, bus):
         for name in self.outputs:
             v = self.vars[name]
-            if v.type == "Real":
-                value = self.fmu.getReal([v.valueReference])[0]
-            elif v.type in ("Integer", "Enumeration"):
-                value = float(self.fmu.getInteger([v.valueReference])[0])
-            else:
-                value = 1.0 if self.fmu.getBoolean([v.valueReference])[0] else 0.0
-            bus[f"{self.name}.{name}"] = value
+            value = self.calls[v.type][1]([v.valueReference])[0]
+            # the bus carries floats; Booleans as 0/1
+            bus[f"{self.name}.{name}"] = float(value)
 
     def write(self, bus):
         for name, key in self.inputs.items():
@@ -137,7 +162,7 @@ def python_master(ssp_path, scenario_file, mode, duration, step=1e-3, mu_init=No
         for component, name, value in overrides:
             if component == member.name:
                 member.set(name, value)
-        member.fmu.enterInitializationMode()
+        member.enter_initialization_mode()
 
     bus = {}
     for m in members:
@@ -166,9 +191,9 @@ def python_master(ssp_path, scenario_file, mode, duration, step=1e-3, mu_init=No
     return {name: data[:, i] for i, name in enumerate(columns)}
 
 
-def rust_run(bench, tmp, scenario_file, mode, duration, mu_init=None, mirror=False, extra=()):
+def rust_run(bench, tmp, scenario_file, mode, duration, mu_init=None, mirror=False, extra=(), ssp=SSP):
     args = [str(bench), "run", str(scenario_file), "--mode", mode, "--duration", str(duration), "--no-plot"]
-    args += ["--out", str(tmp), "--ssp", str(SSP), *extra]
+    args += ["--out", str(tmp), "--ssp", str(ssp), *extra]
     if mu_init is not None:
         args += ["--mu-init", str(mu_init)]
     if mirror:
@@ -207,6 +232,27 @@ def test_python_and_rust_masters_agree(ssp, bench_binary, tmp_path, file, mode, 
     # The run is not trivial: the car turns (or brakes) and the observer estimates.
     assert np.max(np.abs(rust["Plant.ay"])) > 1.0
     assert np.max(np.abs(rust["Observer.vy_est"])) > 0.05
+
+
+@pytest.mark.parametrize("file,mode,duration,mu_init,mirror", CASES, ids=[c[0] for c in CASES])
+def test_the_fmi3_system_through_fmu3slave_gives_the_rust_masters_bits(
+    bench_binary, tmp_path, file, mode, duration, mu_init, mirror
+):
+    """fmu/fmi3/ObserverBench.ssp, driven by the Python master on fmpy's FMU3Slave, against
+    `bench --ssp fmu/fmi3/ObserverBench.ssp` (our FMI 3.0 importer) and the FMI 2.0 system:
+    the same bits all three ways (the CSV keeps 17 significant digits, a float64's round
+    trip)."""
+    if not SSP3.exists():
+        pytest.fail(f"{SSP3} is missing: run `cargo xtask fmu` first")
+    scenario_file = SCENARIOS / file
+    rust3 = rust_run(bench_binary, tmp_path / "fmi3", scenario_file, mode, duration, mu_init, mirror, ssp=SSP3)
+    rust2 = rust_run(bench_binary, tmp_path / "fmi2", scenario_file, mode, duration, mu_init, mirror)
+    python3 = python_master(SSP3, scenario_file, mode, duration, mu_init=mu_init, mirror=mirror)
+    assert sorted(rust3) == sorted(python3) == sorted(rust2)
+    for name in rust3:
+        assert np.array_equal(rust3[name], rust2[name]), f"{name}: the FMI 3.0 and FMI 2.0 systems differ"
+        assert np.array_equal(rust3[name], python3[name]), f"{name}: FMU3Slave and our master differ"
+    assert np.max(np.abs(rust3["Plant.ay"])) > 1.0
 
 
 def ssd_bindings(ssp):
