@@ -110,6 +110,33 @@ impl Unpacked {
         self.dir.join(self.standard.platform_binary(model_identifier))
     }
 
+    /// The importer's check that the archive follows its standard; `path` names the
+    /// archive in the error.
+    pub fn expect_standard(&self, standard: Standard, path: &Path) -> Result<(), String> {
+        if self.standard == standard {
+            return Ok(());
+        }
+        Err(format!(
+            "{} is an {} FMU; this importer reads {}",
+            path.display(),
+            self.standard.name(),
+            standard.name()
+        ))
+    }
+
+    /// [`Unpacked::binary`], if the archive has it; else why not, naming the archive.
+    pub fn existing_binary(&self, model_identifier: &str, path: &Path) -> Result<PathBuf, String> {
+        let binary = self.binary(model_identifier);
+        if binary.exists() {
+            return Ok(binary);
+        }
+        Err(format!(
+            "{} has no {} (`cargo xtask fmu` writes it when the target's toolchain is installed)",
+            path.display(),
+            self.standard.platform_binary(model_identifier)
+        ))
+    }
+
     /// The `resourceLocation` an FMI 2.0 importer passes to fmi2Instantiate: a file URI
     /// of the archive's resources folder.
     pub fn resource_location(&self) -> String {

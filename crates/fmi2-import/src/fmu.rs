@@ -3,7 +3,7 @@
 
 use crate::api::{Api, Loaded, Vr};
 use crate::instance::{Instance, Instantiation};
-use fmi_import::{Opened, Standard, Unpacked, platform_binary};
+use fmi_import::{Opened, Standard, Unpacked};
 use fmi2_schema::ModelDescription;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -28,27 +28,16 @@ impl Fmu {
     /// An archive already unpacked (e.g. by a master that looked at its standard first);
     /// `path` names it in errors.
     pub fn unpacked(unpacked: Unpacked, path: &Path) -> Result<Fmu, String> {
-        if unpacked.standard != Standard::Fmi2 {
-            return Err(format!(
-                "{} is an {} FMU; this importer reads FMI 2.0 (fmi3-import reads FMI 3.0)",
-                path.display(),
-                unpacked.standard.name()
-            ));
-        }
+        unpacked
+            .expect_standard(Standard::Fmi2, path)
+            .map_err(|e| format!("{e} (fmi3-import reads FMI 3.0)"))?;
         let description = fmi2_schema::parse(&unpacked.model_description)
             .map_err(|e| format!("{}: modelDescription.xml: {e}", path.display()))?;
         let model_identifier = description
             .model_identifier()
             .ok_or(format!("{} declares no Co-Simulation interface", path.display()))?
             .to_string();
-        let binary = unpacked.binary(&model_identifier);
-        if !binary.exists() {
-            return Err(format!(
-                "{} has no {} (`cargo xtask fmu` writes it when the target's toolchain is installed)",
-                path.display(),
-                platform_binary(&model_identifier)
-            ));
-        }
+        let binary = unpacked.existing_binary(&model_identifier, path)?;
         Fmu::with(binary, description, Some(unpacked))
     }
 

@@ -1,7 +1,7 @@
 //! An FMI 3.0 FMU ready to instantiate: its model description read, its binary for this
 //! platform loaded, from a packaged `.fmu`.
 
-use crate::api::{Api, Loaded, Vr};
+use crate::api::{Api, Loaded};
 use crate::description::{self, ModelDescription};
 use crate::instance::{Instance, Instantiation};
 use fmi_import::{Opened, Standard, Unpacked};
@@ -29,12 +29,7 @@ impl Fmu {
     /// `path` names it in errors.
     pub fn unpacked(unpacked: Unpacked, path: &Path) -> Result<Fmu, String> {
         let shown = path.display();
-        if unpacked.standard != Standard::Fmi3 {
-            return Err(format!(
-                "{shown} is an {} FMU; this importer reads FMI 3.0",
-                unpacked.standard.name()
-            ));
-        }
+        unpacked.expect_standard(Standard::Fmi3, path)?;
         let description = description::parse(&unpacked.model_description)
             .map_err(|e| format!("{shown}: modelDescription.xml: {e}"))?;
         let model_identifier = description
@@ -48,13 +43,7 @@ impl Fmu {
             .get("instantiationToken")
             .ok_or(format!("{shown}: the model description has no instantiationToken"))?
             .clone();
-        let binary = unpacked.binary(&model_identifier);
-        if !binary.exists() {
-            return Err(format!(
-                "{shown} has no {} (`cargo xtask fmu` writes it when the target's toolchain is installed)",
-                Standard::Fmi3.platform_binary(&model_identifier)
-            ));
-        }
+        let binary = unpacked.existing_binary(&model_identifier, path)?;
         let library = Loaded::load(&binary)?;
         Ok(Fmu {
             description,
@@ -94,11 +83,5 @@ impl Fmu {
     /// wrong token); on NULL, the messages the FMU logged.
     pub fn instantiate_as(&self, args: &Instantiation) -> Result<Instance, Vec<String>> {
         Instance::new(self.loaded.clone(), args)
-    }
-
-    /// Value reference and type ("Float64", "Int32", "Enumeration", ...) of the variable `name`.
-    pub fn variable(&self, name: &str) -> Option<(Vr, &str)> {
-        let v = self.description.variable(name)?;
-        Some((v.value_reference, v.kind.as_str()))
     }
 }
