@@ -34,6 +34,12 @@ pub fn initialized(fmu: &Fmu, spec: &Spec, k: usize) -> Instance {
     let mut i = fmu
         .instantiate(&format!("contract{k}"), false)
         .unwrap_or_else(|e| panic!("{e}"));
+    initialize(&mut i, spec, k);
+    i
+}
+
+/// From Instantiated to step mode, with instance `k`'s inputs at t = 0.
+fn initialize(i: &mut Instance, spec: &Spec, k: usize) {
     let st = i.enter_initialization_mode(0.0, None);
     i.expect_ok(st, "fmi3EnterInitializationMode");
     let mut u = vec![0.0; spec.inputs.len()];
@@ -42,7 +48,6 @@ pub fn initialized(fmu: &Fmu, spec: &Spec, k: usize) -> Instance {
     i.expect_ok(st, "fmi3SetFloat64 of the inputs");
     let st = i.exit_initialization_mode();
     i.expect_ok(st, "fmi3ExitInitializationMode");
-    i
 }
 
 /// `n` master steps of instance `k` from `t_s`: set the inputs, fmi3DoStep (whose
@@ -121,14 +126,7 @@ pub fn state_machine(fmu: &Fmu, spec: &Spec) {
     assert_refused(&i, st, from, "fmi3DoStep: not allowed in state Terminated");
     let st = i.reset();
     i.expect_ok(st, "fmi3Reset");
-    let st = i.enter_initialization_mode(0.0, None);
-    i.expect_ok(st, "fmi3EnterInitializationMode after fmi3Reset");
-    let mut u = vec![0.0; spec.inputs.len()];
-    spec.input_values(0.0, 0, &mut u);
-    let st = i.set_float64(&spec.input_vrs, &u);
-    i.expect_ok(st, "fmi3SetFloat64");
-    let st = i.exit_initialization_mode();
-    i.expect_ok(st, "fmi3ExitInitializationMode");
+    initialize(&mut i, spec, 0);
     let (_, again) = run(&mut i, spec, 0, 0.0, 200);
     assert!(first == again, "a run after fmi3Reset differs from the first");
 }
