@@ -282,33 +282,28 @@ impl Instance {
         }
     }
 
-    /// fmi2Boolean is a C int, fmi3Boolean a byte: the call fills the buffer of its
-    /// standard and leaves the other all false.
+    /// fmi2Boolean is a C int, fmi3Boolean a byte: each standard's call fills a buffer of
+    /// its own type.
     pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Result<(), String> {
-        let (mut int, mut byte) = (vec![0; vrs.len()], vec![0u8; vrs.len()]);
-        call!(
-            self,
-            "fmi2GetBoolean",
-            |i| i.get_boolean(vrs, &mut int),
-            "fmi3GetBoolean",
-            |i| i.get_boolean(vrs, &mut byte)
-        )?;
-        for (v, (&a, &b)) in values.iter_mut().zip(int.iter().zip(&byte)) {
-            *v = a != 0 || b != 0;
+        match self {
+            Instance::Fmi2(instance) => read_booleans(values, |raw| {
+                instance.checked("fmi2GetBoolean", |i| i.get_boolean(vrs, raw))
+            }),
+            Instance::Fmi3(instance) => read_booleans(values, |raw| {
+                instance.checked("fmi3GetBoolean", |i| i.get_boolean(vrs, raw))
+            }),
         }
-        Ok(())
     }
 
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), String> {
-        let int: Vec<std::ffi::c_int> = values.iter().map(|&b| b.into()).collect();
-        let byte: Vec<u8> = values.iter().map(|&b| b.into()).collect();
-        call!(
-            self,
-            "fmi2SetBoolean",
-            |i| i.set_boolean(vrs, &int),
-            "fmi3SetBoolean",
-            |i| i.set_boolean(vrs, &byte)
-        )
+        match self {
+            Instance::Fmi2(instance) => write_booleans(values, |raw: &[std::ffi::c_int]| {
+                instance.checked("fmi2SetBoolean", |i| i.set_boolean(vrs, raw))
+            }),
+            Instance::Fmi3(instance) => write_booleans(values, |raw: &[u8]| {
+                instance.checked("fmi3SetBoolean", |i| i.set_boolean(vrs, raw))
+            }),
+        }
     }
 
     pub fn set_string(&mut self, vrs: &[u32], values: &[&CStr]) -> Result<(), String> {
@@ -320,4 +315,26 @@ impl Instance {
             |i| i.set_string(vrs, values)
         )
     }
+}
+
+/// Booleans through a call that fills C booleans of type `B` (non-zero is true).
+fn read_booleans<B: Copy + Default + PartialEq, E: std::fmt::Display>(
+    values: &mut [bool],
+    get: impl FnOnce(&mut [B]) -> Result<(), E>,
+) -> Result<(), String> {
+    let mut raw = vec![B::default(); values.len()];
+    get(&mut raw).map_err(|e| e.to_string())?;
+    for (v, r) in values.iter_mut().zip(raw) {
+        *v = r != B::default();
+    }
+    Ok(())
+}
+
+/// Booleans through a call that takes C booleans of type `B` (0 or 1).
+fn write_booleans<B: From<bool>, E: std::fmt::Display>(
+    values: &[bool],
+    set: impl FnOnce(&[B]) -> Result<(), E>,
+) -> Result<(), String> {
+    let raw: Vec<B> = values.iter().map(|&b| B::from(b)).collect();
+    set(&raw).map_err(|e| e.to_string())
 }
