@@ -83,6 +83,17 @@ fn friction_accel_mps2(p: &Params, inp: &Inputs, vx_mps: f64) -> f64 {
     (tires - p.rolling_resistance * p.g_mps2).max(0.0)
 }
 
+/// The present |a| as a share of its filtered value, at most 1: how far the forces behind
+/// the filtered evidence have fallen since (`accel_now_mps2`, `accel_filtered_mps2` from
+/// `friction_accel_mps2`).
+fn present_share(accel_now_mps2: f64, accel_filtered_mps2: f64) -> f64 {
+    if accel_now_mps2 < accel_filtered_mps2 {
+        accel_now_mps2 / accel_filtered_mps2
+    } else {
+        1.0
+    }
+}
+
 /// One set of saturation bounds (lower, upper, informed upper) through the fast-attack,
 /// slow-release hold of `Observer::hold_saturation_bounds`; `settling` withdraws the
 /// informed bound and the lower one: both rest on the filtered forces, which after a road
@@ -466,13 +477,16 @@ impl Observer {
             // |a| falling below its slow filter (a road change, a slide): the filtered
             // forces behind the held lower bounds and the filtered |a| still hold the old
             // road's, and until they show the new one only the present |a| bounds mu from
-            // below (the filters' lag put the lower end up to 0.38 above the new mu of
-            // `abs-mu-drop` for 0.1 s)
+            // below. Before the drop is clear of the noise, the held bounds follow the
+            // present |a| down in proportion: they rest on forces a filter behind, and a
+            // force that falls with |a| takes its bound with it (5 % of |a| is more than the
+            // margin the bounds keep below a road that changes within 50 ms, `abs-mu-drop`)
             let accel_now = friction_accel_mps2(p, inp, st.vx_mps);
-            let (held_lower, floor_mps2) = if st.accel_falling_at(accel_now) {
-                (0.0, accel_bound.min(accel_now))
+            let floor_mps2 = accel_bound.min(accel_now);
+            let held_lower = if st.accel_falling_at(accel_now) {
+                0.0
             } else {
-                (lateral.lower.max(long.lower), accel_bound)
+                lateral.lower.max(long.lower) * present_share(accel_now, st.accel_filter.y)
             };
             let held_upper = lateral.upper.min(long.upper);
             informed = moving && lateral.informed_upper.min(long.informed_upper) < p.mu_max;
