@@ -291,6 +291,10 @@ pub struct WheelBounds<const K: usize> {
     /// mu at the nominal slip stiffness and loads: the load-weighted mean over the wheels
     /// whose slip says something (`saturation::nominal_mu`); None where none does
     pub nominal_mu: Option<f64>,
+    /// each wheel's own mu at the nominal slip stiffness and load, its side force's share
+    /// counted, 0 where its slip says nothing: what a wheel on another road than the
+    /// others shows (split mu)
+    pub wheel_mu: [f64; 4],
 }
 
 /// (lower, upper) on mu from the wheels' longitudinal slip and force (`saturation.rs`, with
@@ -306,6 +310,7 @@ pub fn longitudinal_bounds<const K: usize>(
 ) -> WheelBounds<K> {
     let mut bounds = [(0.0f64, f64::INFINITY); K];
     let (mut sum, mut weight) = (0.0, 0.0);
+    let mut wheel_mu = [0.0; 4];
     for i in 0..4 {
         let Some(evidence) = wheel_evidence(p, geo, e, i) else {
             continue;
@@ -318,11 +323,18 @@ pub fn longitudinal_bounds<const K: usize>(
         if let Some(mu) = nominal_mu(table, &evidence.0) {
             sum += mu * e.fz_n[i];
             weight += e.fz_n[i];
+            // the friction its side force uses as well: a wheel at its peak carries
+            // hypot(Fx, Fy) = mu Fz, and Fx alone would read a turning wheel's mu low
+            let fx = e.fx_n[i].abs();
+            if fx > 0.0 {
+                wheel_mu[i] = mu * fx.hypot(e.fy_share_n[i]) / fx;
+            }
         }
     }
     WheelBounds {
         bounds,
         nominal_mu: (weight > 0.0).then(|| sum / weight),
+        wheel_mu,
     }
 }
 
@@ -383,6 +395,43 @@ mod tests {
         // the same ABS slip with vx known only to 2 m/s: it could be fake, no upper bound
         let [(_, up)] = longitudinal_bounds(&p, &geo, &table, &braked(&p, 0.3, -0.042, 1.0, 2.0), [BAND_SIGMAS]).bounds;
         assert!(up.is_infinite(), "{up}");
+    }
+
+    /// Split mu: each wheel's own mu is its road's, and a side force (the car yawing on
+    /// split mu) counts in it, where Fx alone would read the wheel's friction low.
+    #[test]
+    fn each_wheel_reads_its_own_road_on_split_mu() {
+        let p = Params {
+            tire_curve_x: TireCurve::MagicFormula {
+                shape_c: 1.65,
+                curvature_e: 0.0,
+            },
+            ..Params::default()
+        };
+        let (geo, table) = (Geometry::new(&p), SaturationTable::new(&p.tire_curve_x));
+        let roads = [0.85, 0.3, 0.85, 0.3];
+        let mut e = braked(&p, 0.85, -0.1, 1.0, 0.05);
+        for (i, &mu) in roads.iter().enumerate() {
+            let kappa = -1.1 * 0.128 * mu;
+            e.fx_n[i] = mu * e.fz_n[i] * p.tire_curve_x.eval(p.slip_stiffness_per_load * kappa / mu).0;
+            e.linear_n[i] = p.slip_stiffness_per_load * e.fz_n[i] * kappa;
+        }
+        let read = longitudinal_bounds(&p, &geo, &table, &e, [BAND_SIGMAS]).wheel_mu;
+        for (i, (&got, &mu)) in read.iter().zip(&roads).enumerate() {
+            assert!((got - mu).abs() < 0.01 * mu, "wheel {i}: {got} vs {mu}");
+        }
+        // the same wheels with a side force of half their Fx each read sqrt(1.25) more
+        e.fy_share_n = e.fx_n.map(|fx| 0.5 * fx);
+        let turning = longitudinal_bounds(&p, &geo, &table, &e, [BAND_SIGMAS]).wheel_mu;
+        for (got, flat) in turning.iter().zip(&read) {
+            assert!((got / flat - 1.25f64.sqrt()).abs() < 1e-12, "{got} vs {flat}");
+        }
+        // a wheel rolling freely says nothing
+        e.linear_n[0] = 0.0;
+        assert_eq!(
+            longitudinal_bounds(&p, &geo, &table, &e, [BAND_SIGMAS]).wheel_mu[0],
+            0.0
+        );
     }
 
     /// Braking at 0.85 g moves load forwards; tires whose peak friction falls with the load

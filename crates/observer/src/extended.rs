@@ -591,7 +591,12 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         }
         let (yf_pred, yr_pred) = (yf_model + hf[3] * x_lin[3], yr_model + hr[3] * x_lin[3]);
         let innovations = [yf_meas - yf_pred, yr_meas - yr_pred];
-        let combined = combined_slip_error_n(&held.grip_loads_n, x_lin[2].max(p.mu_min), &st.filtered_fx_n());
+        let combined = combined_slip_error_n(
+            &held.grip_loads_n,
+            x_lin[2].max(p.mu_min),
+            &st.filtered_fx_n(),
+            &st.long_mu_wheel,
+        );
         let densities = [
             axle_noise_density(p, yf_pred, combined[0]) + ambiguity_n[0] * ambiguity_n[0] * MODEL_ERROR_CORR_S,
             axle_noise_density(p, yr_pred, combined[1]) + ambiguity_n[1] * ambiguity_n[1] * MODEL_ERROR_CORR_S,

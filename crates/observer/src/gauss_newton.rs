@@ -41,7 +41,12 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let (yf_p, yr_p) = to_axles(geo, m1_lagged, m2_lagged);
     let (f_vy, r_vy) = to_axles(geo, model.dm1[1], model.dm2[1]);
     let (f_mu, r_mu) = to_axles(geo, model.dm1[2], model.dm2[2]);
-    let combined = combined_slip_error_n(&held.grip_loads_n, mu.max(p.mu_min), &st.filtered_fx_n());
+    let combined = combined_slip_error_n(
+        &held.grip_loads_n,
+        mu.max(p.mu_min),
+        &st.filtered_fx_n(),
+        &st.long_mu_wheel,
+    );
     let wf = 1.0 / axle_noise_density(p, yf_p, combined[0]);
     let wr = 1.0 / axle_noise_density(p, yr_p, combined[1]);
     let (ef, er) = (yf_m - yf_p, yr_m - yr_p);

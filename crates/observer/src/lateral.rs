@@ -134,15 +134,28 @@ pub fn to_axles(geo: &Geometry, m1: f64, m2: f64) -> (f64, f64) {
 /// not as a correction of the model: measured as a correction it overshot under braking
 /// (docs/bench-results.md). `grip_loads_n` are the loads friction acts on
 /// (`grip::FrictionLoad::grip_loads_n`), `fx_n` the force observer's, filtered; `mu` the
-/// estimate.
-pub fn combined_slip_error_n(grip_loads_n: &[f64; 4], mu: f64, fx_n: &[f64; 4]) -> [f64; 2] {
+/// estimate. `wheel_mu` is each wheel's own friction where its slip and force tell it
+/// (`band::WheelBounds::wheel_mu`, 0 elsewhere): on split mu a wheel on the low side has an
+/// ellipse smaller than the car's, which the model gives it, and errs by the difference.
+/// Only the wheels' difference counts, each against the grippiest of them: after a road
+/// change every wheel reads the new road before mu_est does, and the error of mu_est is
+/// the filter's to learn, not a model error to discount (judged against mu_est, the
+/// dispersed mu step's runs within 0.05 in 1 s fell from 100 % to 92 %).
+pub fn combined_slip_error_n(grip_loads_n: &[f64; 4], mu: f64, fx_n: &[f64; 4], wheel_mu: &[f64; 4]) -> [f64; 2] {
+    let grippiest = wheel_mu.iter().fold(0.0f64, |a, &b| a.max(b));
     let gap = |i: usize| {
         let peak_n = mu * grip_loads_n[i].max(0.0);
         if peak_n <= 0.0 {
             return 0.0;
         }
-        let use_x = (fx_n[i].abs() / peak_n).min(1.0);
-        peak_n * (1.0 - (1.0 - use_x * use_x).sqrt())
+        // the wheel's own ellipse as a share of the car's
+        let own = if wheel_mu[i] > 0.0 && wheel_mu[i] < grippiest {
+            wheel_mu[i] / grippiest
+        } else {
+            1.0
+        };
+        let use_x = fx_n[i].abs() / peak_n;
+        peak_n * (1.0 - (own * own - use_x * use_x).max(0.0).sqrt())
     };
     [gap(0) + gap(1), gap(2) + gap(3)]
 }
@@ -172,10 +185,11 @@ mod tests {
     use super::combined_slip_error_n;
 
     const FZ_N: [f64; 4] = [4000.0, 4000.0, 4500.0, 4500.0];
+    const NO_WHEEL_MU: [f64; 4] = [0.0; 4];
 
     #[test]
     fn free_rolling_tires_have_no_combined_slip_error() {
-        assert_eq!(combined_slip_error_n(&FZ_N, 0.85, &[0.0; 4]), [0.0, 0.0]);
+        assert_eq!(combined_slip_error_n(&FZ_N, 0.85, &[0.0; 4], &NO_WHEEL_MU), [0.0, 0.0]);
     }
 
     #[test]
@@ -183,7 +197,7 @@ mod tests {
         // rear tires at 0.6 of their peak longitudinally: sideways at most 0.8 of it
         let peak_r = 0.3 * 4500.0;
         let fx = [0.0, 0.0, 0.6 * peak_r, -0.6 * peak_r];
-        let [front, rear] = combined_slip_error_n(&FZ_N, 0.3, &fx);
+        let [front, rear] = combined_slip_error_n(&FZ_N, 0.3, &fx, &NO_WHEEL_MU);
         assert_eq!(front, 0.0);
         assert!((rear - 2.0 * 0.2 * peak_r).abs() < 1e-9, "{rear}");
     }
@@ -192,8 +206,32 @@ mod tests {
     fn a_tire_using_all_its_friction_longitudinally_has_nothing_left_sideways() {
         let peak_f = 0.85 * 4000.0;
         let fx = [-2.0 * peak_f, 0.0, 0.0, 0.0];
-        let [front, rear] = combined_slip_error_n(&FZ_N, 0.85, &fx);
+        let [front, rear] = combined_slip_error_n(&FZ_N, 0.85, &fx, &NO_WHEEL_MU);
         assert!((front - peak_f).abs() < 1e-9 && rear == 0.0, "{front} {rear}");
+    }
+
+    #[test]
+    fn a_wheel_on_ice_beside_dry_ones_errs_by_its_whole_ellipse() {
+        // split mu, the select-low rear braked lightly on the dry side: the car's mu 0.45,
+        // the front wheels at their peaks of 0.85 and 0.3, the icy rear one at its peak
+        let fx = [-0.85 * 4000.0, -0.3 * 4000.0, -0.2 * 4500.0, -0.3 * 4500.0];
+        let own = [0.85, 0.3, 0.0, 0.3];
+        let [front, rear] = combined_slip_error_n(&FZ_N, 0.45, &fx, &own);
+        // both front wheels use all of their friction: the model's whole 0.45 Fz each
+        assert!((front - 2.0 * 0.45 * 4000.0).abs() < 1e-9, "{front}");
+        // rear left (no peak shown): the car's ellipse, 0.2 of 0.45 used; rear right all
+        let u: f64 = 0.2 / 0.45;
+        let rl = 0.45 * 4500.0 * (1.0 - (1.0 - u * u).sqrt());
+        assert!((rear - (rl + 0.45 * 4500.0)).abs() < 1e-9, "{rear}");
+        // the same wheels judged by the car's mu alone: the icy front wheel's gap a quarter
+        let [alone, _] = combined_slip_error_n(&FZ_N, 0.45, &fx, &NO_WHEEL_MU);
+        assert!(alone < 0.7 * front, "{alone} vs {front}");
+        // a road change: every wheel at 0.3 before mu_est follows, no wheel differs
+        let dropped = [-0.3 * 4000.0, -0.3 * 4000.0, -0.3 * 4500.0, -0.3 * 4500.0];
+        assert_eq!(
+            combined_slip_error_n(&FZ_N, 0.85, &dropped, &[0.3; 4]),
+            combined_slip_error_n(&FZ_N, 0.85, &dropped, &NO_WHEEL_MU)
+        );
     }
 
     /// The model's derivatives by mu, by the loads (the mass sensitivity) and by the
@@ -245,7 +283,7 @@ mod tests {
     #[test]
     fn a_lifted_wheel_contributes_nothing() {
         let fz = [0.0, 4000.0, -10.0, 4500.0];
-        let [front, rear] = combined_slip_error_n(&fz, 0.85, &[500.0, 0.0, 500.0, 0.0]);
+        let [front, rear] = combined_slip_error_n(&fz, 0.85, &[500.0, 0.0, 500.0, 0.0], &NO_WHEEL_MU);
         assert_eq!((front, rear), (0.0, 0.0));
     }
 }

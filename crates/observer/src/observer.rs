@@ -352,6 +352,7 @@ impl Observer {
             let none = WheelBounds {
                 bounds: open,
                 nominal_mu: None,
+                wheel_mu: [0.0; 4],
             };
             (open, none)
         };
@@ -365,6 +366,10 @@ impl Observer {
         let settling = st.accel_falling();
         let mu_max = p.mu_max;
         self.state.long_mu_nominal = long_nominal.map_or(0.0, |mu| mu.clamp(p.mu_min, mu_max));
+        // 0 stays 0 (nothing said); clamped like the mean, so a restored state stays in range
+        self.state.long_mu_wheel = wheels
+            .wheel_mu
+            .map(|mu| if mu > 0.0 { mu.clamp(p.mu_min, mu_max) } else { 0.0 });
         self.state.long_width_now = if long_upper < mu_max {
             long_upper - long_lower
         } else {
@@ -450,7 +455,12 @@ impl Observer {
             Estimator::GaussNewton => 0.0,
         };
         let combined = if p.estimator.is_extended() {
-            combined_slip_error_n(&held.grip_loads_n, st.mu.max(p.mu_min), &st.filtered_fx_n())
+            combined_slip_error_n(
+                &held.grip_loads_n,
+                st.mu.max(p.mu_min),
+                &st.filtered_fx_n(),
+                &st.long_mu_wheel,
+            )
         } else {
             // paper mode's band is the physical range and never weighs an axle
             [0.0; 2]

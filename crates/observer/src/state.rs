@@ -88,6 +88,9 @@ pub struct State {
     /// mu at the nominal slip stiffness from the wheels' slip and force, of the last step
     /// (0: the wheels say nothing; `band::WheelBounds::nominal_mu`)
     pub(crate) long_mu_nominal: f64,
+    /// each wheel's own mu at the nominal slip stiffness, of the last step (0: its slip and
+    /// force say nothing; `band::WheelBounds::wheel_mu`)
+    pub(crate) long_mu_wheel: [f64; 4],
     /// the width of the wheels' 2-sigma bounds on mu of the last step, before the hold
     /// (mu_max: they do not bound it from above)
     pub(crate) long_width_now: f64,
@@ -135,7 +138,7 @@ const MAGIC: [u8; 4] = *b"VFOS";
 // Version 8: the learned ax offset (1 f64).
 // Version 9: the width of the wheels' present bounds (1 f64).
 // Version 10: the friction load sensitivity considered (cross-covariance 5 x 7).
-const VERSION: u16 = 10;
+const VERSION: u16 = 11;
 const HEADER_LEN: usize = 4 + 2 + 4;
 /// f64 fields: vx, vy, mu (3), cov (25), wheels (8), five 2nd-order filters (10), |a| filter
 /// (1), mu-rate filter (1), innovation filters (2), last inputs (15), ay offset (1), Fx
@@ -144,7 +147,7 @@ const HEADER_LEN: usize = 4 + 2 + 4;
 /// longitudinal linear-tire filters (8), held longitudinal bounds (3), nominal mu and the
 /// present bounds' width (2), the wheels' vx weight and gap (2), ax offset (1).
 const N_CROSS: usize = N_STATES * N_PARAMS;
-const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1 + 3 + 2 + 8 + 3 + 1 + 2 + 2;
+const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1 + 3 + 2 + 8 + 3 + 1 + 2 + 2 + 4;
 /// 1-based position of the Cy factor in `for_each_f64` (for the decode error).
 const CY_FACTOR_INDEX: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1;
 const PAYLOAD_LEN: usize = 1 + 8 * N_F64;
@@ -260,6 +263,9 @@ impl State {
         f(&mut self.long_saturation.upper);
         f(&mut self.long_saturation.informed_upper);
         f(&mut self.long_mu_nominal);
+        for mu in &mut self.long_mu_wheel {
+            f(mu);
+        }
         f(&mut self.long_width_now);
         f(&mut self.vx_wheel_weight);
         f(&mut self.vx_wheel_gap_filter.y);
