@@ -327,7 +327,7 @@ pub fn longitudinal_bounds<const K: usize>(
             // hypot(Fx, Fy) = mu Fz, and Fx alone would read a turning wheel's mu low
             let fx = e.fx_n[i].abs();
             if fx > 0.0 {
-                wheel_mu[i] = mu * fx.hypot(e.fy_share_n[i]) / fx;
+                wheel_mu[i] = mu * magnitude(fx, e.fy_share_n[i]) / fx;
             }
         }
     }
