@@ -344,6 +344,17 @@ mod tests {
     use crate::params::Uncertainty;
     use crate::tire::TireCurve;
 
+    /// The observer with the bench plant's longitudinal tire shape (C = 1.65, E = 0).
+    fn bench_plant_longitudinal_curve() -> Params {
+        Params {
+            tire_curve_x: TireCurve::MagicFormula {
+                shape_c: 1.65,
+                curvature_e: 0.0,
+            },
+            ..Params::default()
+        }
+    }
+
     /// Four equal wheels of load `fz` braked at slip `kappa` on a road of `mu`, their true
     /// slip stiffness `c` times the observer's, vx known to `vx_std`.
     fn braked(p: &Params, mu: f64, kappa: f64, c: f64, vx_std: f64) -> LongitudinalEvidence {
@@ -362,13 +373,7 @@ mod tests {
 
     #[test]
     fn the_wheels_bound_mu_from_both_sides_past_the_peak_and_hold_the_truth() {
-        let p = Params {
-            tire_curve_x: TireCurve::MagicFormula {
-                shape_c: 1.65,
-                curvature_e: 0.0,
-            },
-            ..Params::default()
-        };
+        let p = bench_plant_longitudinal_curve();
         let geo = Geometry::new(&p);
         let table = SaturationTable::new(&p.tire_curve_x);
         // an ABS just past the peak (the plant's kappa_peak = 0.128 mu): on every road and
@@ -401,13 +406,7 @@ mod tests {
     /// split mu) counts in it, where Fx alone would read the wheel's friction low.
     #[test]
     fn each_wheel_reads_its_own_road_on_split_mu() {
-        let p = Params {
-            tire_curve_x: TireCurve::MagicFormula {
-                shape_c: 1.65,
-                curvature_e: 0.0,
-            },
-            ..Params::default()
-        };
+        let p = bench_plant_longitudinal_curve();
         let (geo, table) = (Geometry::new(&p), SaturationTable::new(&p.tire_curve_x));
         let roads = [0.85, 0.3, 0.85, 0.3];
         let mut e = braked(&p, 0.85, -0.1, 1.0, 0.05);
