@@ -243,6 +243,9 @@ pub struct LongitudinalEvidence {
     /// large against the slip of a lightly braked wheel
     pub vx_mps: f64,
     pub vx_std_mps: f64,
+    /// m (ax + drag) in the observer's mass m, N, through the same filter: what the tires
+    /// push the car with, measured without the loads (`longitudinal_bounds`)
+    pub body_fx_n: f64,
 }
 
 /// Wheel i's longitudinal saturation evidence and the relative 1-sigma error of its load,
@@ -310,6 +313,7 @@ pub fn longitudinal_bounds<const K: usize>(
 ) -> WheelBounds<K> {
     let mut bounds = [(0.0f64, f64::INFINITY); K];
     let (mut sum, mut weight) = (0.0, 0.0);
+    let mut reading = 0;
     let mut wheel_mu = [0.0; 4];
     for i in 0..4 {
         let Some(evidence) = wheel_evidence(p, geo, e, i) else {
@@ -323,6 +327,7 @@ pub fn longitudinal_bounds<const K: usize>(
         if let Some(mu) = nominal_mu(table, &evidence.0) {
             sum += mu * e.fz_n[i];
             weight += e.fz_n[i];
+            reading += 1;
             // the friction its side force uses as well: a wheel at its peak carries
             // hypot(Fx, Fy) = mu Fz, and Fx alone would read a turning wheel's mu low
             let fx = e.fx_n[i].abs();
@@ -331,9 +336,20 @@ pub fn longitudinal_bounds<const K: usize>(
             }
         }
     }
+    // Every wheel reads mu = |Fx_i| / (Fz_i g_i) through a load Fz_i that rests on the
+    // declared mass: a car 7 % heavier than declared reads 7 % high. The wheels' forces
+    // also sum to what the accelerometer measures, m a with the true mass, so where every
+    // wheel reads a mu (and carries the force) m |a| / sum |Fx_i| is the declared mass over
+    // the true one, and takes that error off (a common scale error of the Fx too).
+    let fx_sum: f64 = e.fx_n.iter().map(|f| f.abs()).sum();
+    let nominal_mu = if reading == 4 && fx_sum > 0.0 {
+        Some(sum / weight * e.body_fx_n.abs() / fx_sum)
+    } else {
+        (weight > 0.0).then(|| sum / weight)
+    };
     WheelBounds {
         bounds,
-        nominal_mu: (weight > 0.0).then(|| sum / weight),
+        nominal_mu,
         wheel_mu,
     }
 }
@@ -368,6 +384,8 @@ mod tests {
             fy_share_n: [0.0; 4],
             vx_mps: 20.0,
             vx_std_mps: vx_std,
+            // the car the observer was told: m a is the wheels' force
+            body_fx_n: 4.0 * fx,
         }
     }
 
@@ -400,6 +418,39 @@ mod tests {
         // the same ABS slip with vx known only to 2 m/s: it could be fake, no upper bound
         let [(_, up)] = longitudinal_bounds(&p, &geo, &table, &braked(&p, 0.3, -0.042, 1.0, 2.0), [BAND_SIGMAS]).bounds;
         assert!(up.is_infinite(), "{up}");
+    }
+
+    /// A car 10 % heavier than declared: its wheels' loads are 10 % above the observer's,
+    /// each reads mu 10 % high, and the accelerometer's m a (in the declared mass, 10 %
+    /// below the wheels' summed force) takes it off.
+    #[test]
+    fn the_wheels_mean_is_free_of_a_mass_error() {
+        let p = bench_plant_longitudinal_curve();
+        let (geo, table) = (Geometry::new(&p), SaturationTable::new(&p.tire_curve_x));
+        let (mu, heavier) = (0.85, 1.1);
+        let kappa = -1.1 * 0.128 * mu;
+        let mut e = braked(&p, mu, kappa, 1.0, 0.05);
+        e.fx_n = e.fx_n.map(|fx| heavier * fx);
+        let wheels_sum: f64 = e.fx_n.iter().sum();
+        e.body_fx_n = wheels_sum / heavier;
+        let read = longitudinal_bounds(&p, &geo, &table, &e, [BAND_SIGMAS]);
+        assert!(
+            (read.nominal_mu.unwrap() - mu).abs() < 0.01 * mu,
+            "{:?}",
+            read.nominal_mu
+        );
+        // each wheel alone still reads the heavier car's 10 % more
+        assert!(
+            read.wheel_mu.iter().all(|&m| (m / mu - heavier).abs() < 0.01),
+            "{:?}",
+            read.wheel_mu
+        );
+        // with a wheel that reads nothing the mean cannot tell the mass: as before
+        e.linear_n[3] = 0.0;
+        let three = longitudinal_bounds(&p, &geo, &table, &e, [BAND_SIGMAS])
+            .nominal_mu
+            .unwrap();
+        assert!((three / mu - heavier).abs() < 0.01, "{three}");
     }
 
     /// Split mu: each wheel's own mu is its road's, and a side force (the car yawing on
@@ -471,6 +522,7 @@ mod tests {
                 fy_share_n: [0.0; 4],
                 vx_mps: 20.0,
                 vx_std_mps: 0.05,
+                body_fx_n: fx.iter().sum(),
             }
         };
         let bounds = |p: &Params| {

@@ -141,6 +141,7 @@ pub fn longitudinal_evidence(
         fy_share_n: [f0, f1, r0, r1],
         vx_mps: st.vx_mps,
         vx_std_mps: vx_doubt_mps(st),
+        body_fx_n: st.body_fx_filter.y,
     }
 }
 

@@ -78,9 +78,14 @@ const AIR_DENSITY_KGPM3: f64 = 1.2;
 /// `rolling_resistance` g) give: the bound mu >= |a| / g that physics guarantees. An
 /// accelerometer measures specific force, so a road grade does not enter it.
 fn friction_accel_mps2(p: &Params, inp: &Inputs, vx_mps: f64) -> f64 {
-    let drag_mps2 = 0.5 * AIR_DENSITY_KGPM3 * p.drag_area_m2 * vx_mps * vx_mps.abs() / p.m_kg;
-    let tires = magnitude(inp.ax_mps2 + drag_mps2, inp.ay_mps2);
+    let tires = magnitude(inp.ax_mps2 + drag_mps2(p, vx_mps), inp.ay_mps2);
     (tires - p.rolling_resistance * p.g_mps2).max(0.0)
+}
+
+/// The deceleration the air drag gives at `vx_mps`, m/s^2 (positive forwards for a car
+/// moving backwards): what the accelerometer feels beyond the tires' forces.
+fn drag_mps2(p: &Params, vx_mps: f64) -> f64 {
+    0.5 * AIR_DENSITY_KGPM3 * p.drag_area_m2 * vx_mps * vx_mps.abs() / p.m_kg
 }
 
 /// The present |a| as a share of its filtered value, at most 1: how far the forces behind
@@ -310,6 +315,8 @@ impl Observer {
                 for (filt, &fx_n) in st.fx_filter.iter_mut().zip(&fx) {
                     filt.step_with(fx_n, c);
                 }
+                st.body_fx_filter
+                    .step_with(p.m_kg * (inp.ax_mps2 + drag_mps2(p, st.vx_mps)), c);
                 let linear_fx =
                     wheel_speed::linear_fx_n(p, &self.geo, inp, &held.steer, (st.vx_mps, st.vy_mps), &held.fz_n);
                 for (filt, &fx_n) in st.long_linear_filter.iter_mut().zip(&linear_fx) {

@@ -91,6 +91,9 @@ pub struct State {
     /// each wheel's own mu at the nominal slip stiffness, of the last step (0: its slip and
     /// force say nothing; `band::WheelBounds::wheel_mu`)
     pub(crate) long_mu_wheel: [f64; 4],
+    /// m (ax + drag), the body's longitudinal force in the observer's mass, through the
+    /// filter of the wheels' Fx (`band::LongitudinalEvidence::body_fx_n`)
+    pub(crate) body_fx_filter: SecondOrderLowPass,
     /// the width of the wheels' 2-sigma bounds on mu of the last step, before the hold
     /// (mu_max: they do not bound it from above)
     pub(crate) long_width_now: f64,
@@ -147,7 +150,8 @@ const HEADER_LEN: usize = 4 + 2 + 4;
 /// longitudinal linear-tire filters (8), held longitudinal bounds (3), nominal mu and the
 /// present bounds' width (2), the wheels' vx weight and gap (2), ax offset (1).
 const N_CROSS: usize = N_STATES * N_PARAMS;
-const N_F64: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1 + 3 + 2 + 8 + 3 + 1 + 2 + 2 + 4;
+const N_F64: usize =
+    3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1 + 3 + 2 + 8 + 3 + 1 + 2 + 2 + 4 + 2;
 /// 1-based position of the Cy factor in `for_each_f64` (for the decode error).
 const CY_FACTOR_INDEX: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1;
 const PAYLOAD_LEN: usize = 1 + 8 * N_F64;
@@ -266,6 +270,8 @@ impl State {
         for mu in &mut self.long_mu_wheel {
             f(mu);
         }
+        f(&mut self.body_fx_filter.y);
+        f(&mut self.body_fx_filter.dy);
         f(&mut self.long_width_now);
         f(&mut self.vx_wheel_weight);
         f(&mut self.vx_wheel_gap_filter.y);
