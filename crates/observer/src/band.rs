@@ -298,6 +298,9 @@ pub struct WheelBounds<const K: usize> {
     /// counted, 0 where its slip says nothing: what a wheel on another road than the
     /// others shows (split mu)
     pub wheel_mu: [f64; 4],
+    /// m |a| / sum |Fx_i|, the declared mass over the true one, where every wheel reads a
+    /// mu (and so carries force): what `nominal_mu` is to be scaled by, averaged over time
+    pub mass_ratio: Option<f64>,
 }
 
 /// (lower, upper) on mu from the wheels' longitudinal slip and force (`saturation.rs`, with
@@ -340,17 +343,13 @@ pub fn longitudinal_bounds<const K: usize>(
     // declared mass: a car 7 % heavier than declared reads 7 % high. The wheels' forces
     // also sum to what the accelerometer measures, m a with the true mass, so where every
     // wheel reads a mu (and carries the force) m |a| / sum |Fx_i| is the declared mass over
-    // the true one, and takes that error off (a common scale error of the Fx too).
+    // the true one (and a common scale error of the Fx).
     let fx_sum: f64 = e.fx_n.iter().map(|f| f.abs()).sum();
-    let nominal_mu = if reading == 4 && fx_sum > 0.0 {
-        Some(sum / weight * e.body_fx_n.abs() / fx_sum)
-    } else {
-        (weight > 0.0).then(|| sum / weight)
-    };
     WheelBounds {
         bounds,
-        nominal_mu,
+        nominal_mu: (weight > 0.0).then(|| sum / weight),
         wheel_mu,
+        mass_ratio: (reading == 4 && fx_sum > 0.0).then(|| e.body_fx_n.abs() / fx_sum),
     }
 }
 
@@ -422,7 +421,7 @@ mod tests {
 
     /// A car 10 % heavier than declared: its wheels' loads are 10 % above the observer's,
     /// each reads mu 10 % high, and the accelerometer's m a (in the declared mass, 10 %
-    /// below the wheels' summed force) takes it off.
+    /// below the wheels' summed force) gives the ratio that takes it off.
     #[test]
     fn the_wheels_mean_is_free_of_a_mass_error() {
         let p = bench_plant_longitudinal_curve();
@@ -434,23 +433,20 @@ mod tests {
         let wheels_sum: f64 = e.fx_n.iter().sum();
         e.body_fx_n = wheels_sum / heavier;
         let read = longitudinal_bounds(&p, &geo, &table, &e, [BAND_SIGMAS]);
-        assert!(
-            (read.nominal_mu.unwrap() - mu).abs() < 0.01 * mu,
-            "{:?}",
-            read.nominal_mu
-        );
+        let corrected = read.nominal_mu.unwrap() * read.mass_ratio.unwrap();
+        assert!((corrected - mu).abs() < 0.01 * mu, "{corrected}");
         // each wheel alone still reads the heavier car's 10 % more
         assert!(
             read.wheel_mu.iter().all(|&m| (m / mu - heavier).abs() < 0.01),
             "{:?}",
             read.wheel_mu
         );
-        // with a wheel that reads nothing the mean cannot tell the mass: as before
+        // with a wheel that reads nothing the forces cannot tell the mass
         e.linear_n[3] = 0.0;
-        let three = longitudinal_bounds(&p, &geo, &table, &e, [BAND_SIGMAS])
-            .nominal_mu
-            .unwrap();
-        assert!((three / mu - heavier).abs() < 0.01, "{three}");
+        assert_eq!(
+            longitudinal_bounds(&p, &geo, &table, &e, [BAND_SIGMAS]).mass_ratio,
+            None
+        );
     }
 
     /// Split mu: each wheel's own mu is its road's, and a side force (the car yawing on

@@ -30,6 +30,11 @@ pub const MAX_SUBSTEPS: f64 = 1.0e7;
 /// lower 5th-percentile coverage (5.1: 69 % against 82 %), and the mu step's band 2 s
 /// after the change 0.11-0.13 wide against 0.16-0.22 (`bench floors`).
 pub const SATURATION_RELEASE_TAU_S: f64 = 0.1;
+/// Time constant of the average of the declared over the true mass that the wheels' mean mu
+/// is scaled by (`band::WheelBounds::mass_ratio`): the mass does not change within a stop,
+/// while the ratio of the filtered forces swings with each cycle of an ABS, against the
+/// wheels' readings (unaveraged, it put the cycling stop 0.2 s later within 0.05).
+pub const MASS_RATIO_TAU_S: f64 = 0.3;
 
 /// The estimator outputs (docs/variables.md).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -197,6 +202,7 @@ impl Observer {
         st.saturation = SaturationHeld::open(p);
         st.long_saturation = SaturationHeld::open(p);
         st.long_width_now = p.mu_max;
+        st.mass_ratio_filter = FirstOrderLowPass { y: 1.0 };
         st.ay_bias_mps2 = 0.0;
         st.ax_bias_mps2 = 0.0;
         st.cy_factor = 1.0;
@@ -360,6 +366,7 @@ impl Observer {
                 bounds: open,
                 nominal_mu: None,
                 wheel_mu: [0.0; 4],
+                mass_ratio: None,
             };
             (open, none)
         };
@@ -372,7 +379,12 @@ impl Observer {
         // road change, a slide): until the filtered forces show it, nothing is pinned down
         let settling = st.accel_falling();
         let mu_max = p.mu_max;
-        self.state.long_mu_nominal = long_nominal.map_or(0.0, |mu| mu.clamp(p.mu_min, mu_max));
+        if let Some(ratio) = wheels.mass_ratio {
+            let gain = first_order_gain(MASS_RATIO_TAU_S, dt_s);
+            self.state.mass_ratio_filter.step_gain(ratio, gain);
+        }
+        let mass_ratio = self.state.mass_ratio_filter.y;
+        self.state.long_mu_nominal = long_nominal.map_or(0.0, |mu| (mu * mass_ratio).clamp(p.mu_min, mu_max));
         // 0 stays 0 (nothing said); clamped like the mean, so a restored state stays in range
         self.state.long_mu_wheel = wheels
             .wheel_mu

@@ -94,6 +94,9 @@ pub struct State {
     /// m (ax + drag), the body's longitudinal force in the observer's mass, through the
     /// filter of the wheels' Fx (`band::LongitudinalEvidence::body_fx_n`)
     pub(crate) body_fx_filter: SecondOrderLowPass,
+    /// the declared over the true mass, averaged while every wheel reads a mu
+    /// (`observer::MASS_RATIO_TAU_S`); 1 until then
+    pub(crate) mass_ratio_filter: FirstOrderLowPass,
     /// the width of the wheels' 2-sigma bounds on mu of the last step, before the hold
     /// (mu_max: they do not bound it from above)
     pub(crate) long_width_now: f64,
@@ -151,7 +154,7 @@ const HEADER_LEN: usize = 4 + 2 + 4;
 /// present bounds' width (2), the wheels' vx weight and gap (2), ax offset (1).
 const N_CROSS: usize = N_STATES * N_PARAMS;
 const N_F64: usize =
-    3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1 + 3 + 2 + 8 + 3 + 1 + 2 + 2 + 4 + 2;
+    3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1 + 3 + 2 + 8 + 3 + 1 + 2 + 2 + 4 + 2 + 1;
 /// 1-based position of the Cy factor in `for_each_f64` (for the decode error).
 const CY_FACTOR_INDEX: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1;
 const PAYLOAD_LEN: usize = 1 + 8 * N_F64;
@@ -272,6 +275,7 @@ impl State {
         }
         f(&mut self.body_fx_filter.y);
         f(&mut self.body_fx_filter.dy);
+        f(&mut self.mass_ratio_filter.y);
         f(&mut self.long_width_now);
         f(&mut self.vx_wheel_weight);
         f(&mut self.vx_wheel_gap_filter.y);
