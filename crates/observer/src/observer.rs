@@ -321,8 +321,10 @@ impl Observer {
                 for (filt, &fx_n) in st.fx_filter.iter_mut().zip(&fx) {
                     filt.step_with(fx_n, c);
                 }
+                // the accelerometer as the EKF integrates it, its learned offset off
+                let ax_mps2 = inp.ax_mps2 - st.ax_bias_mps2;
                 st.body_fx_filter
-                    .step_with(p.m_kg * (inp.ax_mps2 + drag_mps2(p, st.vx_mps)), c);
+                    .step_with(p.m_kg * (ax_mps2 + drag_mps2(p, st.vx_mps)), c);
                 let linear_fx =
                     wheel_speed::linear_fx_n(p, &self.geo, inp, &held.steer, (st.vx_mps, st.vy_mps), &held.fz_n);
                 for (filt, &fx_n) in st.long_linear_filter.iter_mut().zip(&linear_fx) {
