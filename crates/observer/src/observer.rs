@@ -4,7 +4,7 @@ use crate::band::{
     BAND_SIGMAS, INFORMED_SIGMAS, WheelBounds, band, identifiability_variance, longitudinal_bounds, saturation_bounds,
 };
 use crate::extended;
-use crate::filters::{FirstOrderLowPass, SecondOrderLowPass, first_order_gain};
+use crate::filters::{FirstOrderLowPass, SecondOrderLowPass};
 use crate::force_observer::WheelObserverState;
 use crate::gauss_newton;
 use crate::inputs::{InputError, Inputs, StepError};
@@ -17,24 +17,12 @@ use crate::state::{SaturationHeld, State};
 use crate::step::{Held, StepSize};
 use crate::wheel_speed;
 
-/// A `step` may sub-step at most this many times; beyond it dt is refused rather than
-/// stalling the caller for minutes.
 /// Sub-steps shorter than this fraction of the internal step are skipped.
 const MIN_SUBSTEP_FRACTION: f64 = 1e-9;
 
+/// A `step` may sub-step at most this many times; beyond it dt is refused rather than
+/// stalling the caller for minutes.
 pub const MAX_SUBSTEPS: f64 = 1.0e7;
-
-/// How fast a held saturation bound may narrow (`Observer::hold_saturation_bounds`): a few
-/// times the tires' relaxation lag (0.25 m at 20 m/s is 12 ms). Measured against 0.3 s on
-/// 50 dispersed cars: the same share of runs with >= 95 % coverage in every scenario, a
-/// lower 5th-percentile coverage (5.1: 69 % against 82 %), and the mu step's band 2 s
-/// after the change 0.11-0.13 wide against 0.16-0.22 (`bench floors`).
-pub const SATURATION_RELEASE_TAU_S: f64 = 0.1;
-/// Time constant of the average of the declared over the true mass that the wheels' mean mu
-/// is scaled by (`band::WheelBounds::mass_ratio`): the mass does not change within a stop,
-/// while the ratio of the filtered forces swings with each cycle of an ABS, against the
-/// wheels' readings (unaveraged, it put the cycling stop 0.2 s later within 0.05).
-pub const MASS_RATIO_TAU_S: f64 = 0.3;
 
 /// The estimator outputs (docs/variables.md).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -79,11 +67,12 @@ pub struct Observer {
 const AIR_DENSITY_KGPM3: f64 = 1.2;
 
 /// The part of the measured acceleration that the tires' friction must carry, |a| less what
-/// the air drag (`drag_area_m2` at `vx_mps`) and the rolling resistance (an allowance of
-/// `rolling_resistance` g) give: the bound mu >= |a| / g that physics guarantees. An
-/// accelerometer measures specific force, so a road grade does not enter it.
-fn friction_accel_mps2(p: &Params, inp: &Inputs, vx_mps: f64) -> f64 {
-    let tires = magnitude(inp.ax_mps2 + drag_mps2(p, vx_mps), inp.ay_mps2);
+/// the air drag (`drag_mps2`, from `drag_mps2()` at the present vx) and the rolling
+/// resistance (an allowance of `rolling_resistance` g) give: the bound mu >= |a| / g that
+/// physics guarantees. An accelerometer measures specific force, so a road grade does not
+/// enter it.
+fn friction_accel_mps2(p: &Params, inp: &Inputs, drag_mps2: f64) -> f64 {
+    let tires = magnitude(inp.ax_mps2 + drag_mps2, inp.ay_mps2);
     (tires - p.rolling_resistance * p.g_mps2).max(0.0)
 }
 
@@ -212,7 +201,8 @@ impl Observer {
         st.lateral_speed_filter = SecondOrderLowPass::settled(fx.lateral_speed_radps);
         st.fx_moment_filter = SecondOrderLowPass::settled(fx.moment_static_nm);
         st.moment_speed_filter = SecondOrderLowPass::settled(fx.moment_speed_mradps);
-        let accel_mps2 = friction_accel_mps2(p, inp, st.vx_mps);
+        let drag = drag_mps2(p, st.vx_mps);
+        let accel_mps2 = friction_accel_mps2(p, inp, drag);
         st.accel_filter = FirstOrderLowPass { y: accel_mps2 };
         st.accel_fast_filter = FirstOrderLowPass { y: accel_mps2 };
         st.fx_filter = st.wheels.map(|w| SecondOrderLowPass::settled(w.fx_n(p)));
@@ -310,7 +300,8 @@ impl Observer {
         st.fx_moment_filter.step_with(terms.moment_static_nm, c);
         st.moment_speed_filter.step_with(terms.moment_speed_mradps, c);
         // per sub-step, with the vx it starts from: a step is its sub-steps
-        let accel_mps2 = friction_accel_mps2(p, inp, st.vx_mps);
+        let drag = drag_mps2(p, st.vx_mps);
+        let accel_mps2 = friction_accel_mps2(p, inp, drag);
         st.accel_filter.step_gain(accel_mps2, step.accel_gain);
         st.accel_fast_filter.step_gain(accel_mps2, step.accel_fast_gain);
         let mu_before = st.mu;
@@ -323,8 +314,7 @@ impl Observer {
                 }
                 // the accelerometer as the EKF integrates it, its learned offset off
                 let ax_mps2 = inp.ax_mps2 - st.ax_bias_mps2;
-                st.body_fx_filter
-                    .step_with(p.m_kg * (ax_mps2 + drag_mps2(p, st.vx_mps)), c);
+                st.body_fx_filter.step_with(p.m_kg * (ax_mps2 + drag), c);
                 let linear_fx =
                     wheel_speed::linear_fx_n(p, &self.geo, inp, &held.steer, (st.vx_mps, st.vy_mps), &held.fz_n);
                 for (filt, &fx_n) in st.long_linear_filter.iter_mut().zip(&linear_fx) {
@@ -342,15 +332,15 @@ impl Observer {
         // per sub-step, so that a step is its sub-steps (at the default 1 ms step that is
         // once per step anyway)
         if self.considers_parameters() {
-            self.hold_saturation_bounds(&held.fz_n, h_s);
+            self.hold_saturation_bounds(&held.fz_n, step);
         }
     }
 
     /// The saturation bounds once per sub-step, through a fast-attack, slow-release hold: a
-    /// bound widens at once and narrows with `SATURATION_RELEASE_TAU_S`. On a rising force
+    /// bound widens at once and narrows with `step::SATURATION_RELEASE_TAU_S`. On a rising force
     /// the measured one lags the linear-tire force by the tire's relaxation (which the
     /// observer does not know), and for that moment the axle looks saturated.
-    fn hold_saturation_bounds(&mut self, fz_n: &[f64; 4], dt_s: f64) {
+    fn hold_saturation_bounds(&mut self, fz_n: &[f64; 4], step: &StepSize) {
         let p = &self.params;
         let st = &self.state;
         let sigmas = [BAND_SIGMAS, INFORMED_SIGMAS];
@@ -376,14 +366,13 @@ impl Observer {
         let [(lower, upper), (_, informed_upper)] = axles.map(clamp);
         let [(long_lower, long_upper), (_, long_informed_upper)] = wheels.bounds.map(clamp);
         let long_nominal = wheels.nominal_mu;
-        let gain = first_order_gain(SATURATION_RELEASE_TAU_S, dt_s);
+        let gain = step.saturation_release_gain;
         // |a| falling faster than the slow filter follows means the forces are changing (a
         // road change, a slide): until the filtered forces show it, nothing is pinned down
         let settling = st.accel_falling();
         let mu_max = p.mu_max;
         if let Some(ratio) = wheels.mass_ratio {
-            let gain = first_order_gain(MASS_RATIO_TAU_S, dt_s);
-            self.state.mass_ratio_filter.step_gain(ratio, gain);
+            self.state.mass_ratio_filter.step_gain(ratio, step.mass_ratio_gain);
         }
         let mass_ratio = self.state.mass_ratio_filter.y;
         self.state.long_mu_nominal = long_nominal.map_or(0.0, |mu| (mu * mass_ratio).clamp(p.mu_min, mu_max));
@@ -512,7 +501,7 @@ impl Observer {
             // present |a| down in proportion: they rest on forces a filter behind, and a
             // force that falls with |a| takes its bound with it (5 % of |a| is more than the
             // margin the bounds keep below a road that changes within 50 ms, `abs-mu-drop`)
-            let accel_now = friction_accel_mps2(p, inp, st.vx_mps);
+            let accel_now = friction_accel_mps2(p, inp, drag_mps2(p, st.vx_mps));
             let floor_mps2 = accel_bound.min(accel_now);
             let held_lower = if st.accel_falling_at(accel_now) {
                 0.0

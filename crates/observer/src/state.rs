@@ -95,7 +95,7 @@ pub struct State {
     /// filter of the wheels' Fx (`band::LongitudinalEvidence::body_fx_n`)
     pub(crate) body_fx_filter: SecondOrderLowPass,
     /// the declared over the true mass, averaged while every wheel reads a mu
-    /// (`observer::MASS_RATIO_TAU_S`); 1 until then
+    /// (`step::MASS_RATIO_TAU_S`); 1 until then
     pub(crate) mass_ratio_filter: FirstOrderLowPass,
     /// the width of the wheels' 2-sigma bounds on mu of the last step, before the hold
     /// (mu_max: they do not bound it from above)

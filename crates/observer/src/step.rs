@@ -15,6 +15,18 @@ use crate::params::Params;
 /// 0.2 meet every floor and differ by < 0.02 elsewhere; 0.2 keeps twice the smoothing.
 pub const MU_RATE_TAU_S: f64 = 0.2;
 
+/// How fast a held saturation bound may narrow (`Observer::hold_saturation_bounds` in `observer.rs`): a few
+/// times the tires' relaxation lag (0.25 m at 20 m/s is 12 ms). Measured against 0.3 s on
+/// 50 dispersed cars: the same share of runs with >= 95 % coverage in every scenario, a
+/// lower 5th-percentile coverage (5.1: 69 % against 82 %), and the mu step's band 2 s
+/// after the change 0.11-0.13 wide against 0.16-0.22 (`bench floors`).
+pub const SATURATION_RELEASE_TAU_S: f64 = 0.1;
+/// Time constant of the average of the declared over the true mass that the wheels' mean mu
+/// is scaled by (`band::WheelBounds::mass_ratio`): the mass does not change within a stop,
+/// while the ratio of the filtered forces swings with each cycle of an ABS, against the
+/// wheels' readings (unaveraged, it put the cycling stop 0.2 s later within 0.05).
+pub const MASS_RATIO_TAU_S: f64 = 0.3;
+
 /// Time constant of the fast |a| filter (`State::accel_bound_mps2`): 20 ms follows a road
 /// change within the force filters' own lag and still averages 5.5's sensor noise down by 6.
 pub const ACCEL_FAST_TAU_S: f64 = 0.02;
@@ -72,6 +84,8 @@ pub(crate) struct StepSize {
     pub accel_fast_gain: f64,
     pub mu_rate_gain: f64,
     pub innovation_gain: f64,
+    pub saturation_release_gain: f64,
+    pub mass_ratio_gain: f64,
 }
 
 impl StepSize {
@@ -85,6 +99,8 @@ impl StepSize {
             accel_fast_gain: first_order_gain(ACCEL_FAST_TAU_S, h_s),
             mu_rate_gain: first_order_gain(MU_RATE_TAU_S, h_s),
             innovation_gain: first_order_gain(INNOVATION_TAU_S, h_s),
+            saturation_release_gain: first_order_gain(SATURATION_RELEASE_TAU_S, h_s),
+            mass_ratio_gain: first_order_gain(MASS_RATIO_TAU_S, h_s),
         }
     }
 }
