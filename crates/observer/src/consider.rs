@@ -67,6 +67,15 @@ pub fn axle_sensitivities(geo: &Geometry, model: &LateralModel, meas: &Measured)
     out
 }
 
+/// `a . b` over the first `M` entries, summed in index order.
+pub(crate) fn dot_first<const M: usize>(a: &[f64; N_STATES], b: &[f64; N_STATES]) -> f64 {
+    let mut sum = a[0] * b[0];
+    for j in 1..M {
+        sum += a[j] * b[j];
+    }
+    sum
+}
+
 /// Ppp's diagonal.
 pub fn variances(p: &Params) -> [f64; N_PARAMS] {
     p.uncertainty.std_devs().map(|s| s * s)
@@ -105,8 +114,9 @@ pub fn scalar_update<const M: usize>(
     r: f64,
     mask: &[bool; N_STATES],
 ) {
-    // w = C hp, ph = P h + w (= cov(x, y)), q = C'h + Ppp hp (= cov(p, y))
+    // w = C hp, g = P h, ph = g + w (= cov(x, y)), q = C'h + Ppp hp (= cov(p, y))
     let mut w = [0.0; N_STATES];
+    let mut g = [0.0; N_STATES];
     let mut ph = [0.0; N_STATES];
     for i in 0..M {
         let mut wi = 0.0;
@@ -114,11 +124,8 @@ pub fn scalar_update<const M: usize>(
             wi += cross[i][k] * hp[k];
         }
         w[i] = wi;
-        let mut sum = wi;
-        for j in 0..M {
-            sum += cov[i][j] * h[j];
-        }
-        ph[i] = sum;
+        g[i] = dot_first::<M>(&cov[i], h);
+        ph[i] = g[i] + wi;
     }
     let mut q = [0.0; N_PARAMS];
     for k in 0..N_PARAMS {
@@ -128,10 +135,7 @@ pub fn scalar_update<const M: usize>(
         }
         q[k] = sum;
     }
-    let mut s = r;
-    for i in 0..M {
-        s += h[i] * ph[i];
-    }
+    let mut s = r + dot_first::<M>(h, &ph);
     for k in 0..N_PARAMS {
         s += hp[k] * q[k];
     }
@@ -155,53 +159,25 @@ pub fn scalar_update<const M: usize>(
         return;
     }
     // Any gain k, with A = I - k h': P <- A P A' - (A w) k' - k (A w)' + (hp'Ppp hp + r) k k',
-    // C <- A C - k (Ppp hp)'.
-    let hw = {
-        let mut sum = 0.0;
-        for i in 0..M {
-            sum += h[i] * w[i];
-        }
-        sum
-    };
-    let aw: [f64; N_STATES] = std::array::from_fn(|i| w[i] - k_gain[i] * hw);
-    let mut ap = [[0.0; N_STATES]; N_STATES];
+    // C <- A C - k (Ppp hp)' (the joint Joseph update's x rows, the test below). Written
+    // out with g = P h: A P A' = P - k g' - g k' + (h'g) k k', and A w = w - k (h'w), so
+    // P <- P - k u' - u k' + c k k' with u = g + A w = ph - k (h'w), c = h'g + hp'Ppp hp + r;
+    // and A C - k (Ppp hp)' = C - k q'. O(M^2) where the matrix products were O(M^3), and
+    // symmetric by construction (k_i k_j is exact in either order).
+    let hg = dot_first::<M>(h, &g);
+    let hw = dot_first::<M>(h, &w);
+    let u: [f64; N_STATES] = std::array::from_fn(|i| ph[i] - k_gain[i] * hw);
+    let c = hg + parameter_variance(hp, var_p) + r;
     for i in 0..M {
-        for j in 0..M {
-            let mut hp_j = 0.0;
-            for l in 0..M {
-                hp_j += h[l] * cov[l][j];
-            }
-            ap[i][j] = cov[i][j] - k_gain[i] * hp_j;
+        for j in i..M {
+            let next = cov[i][j] - (k_gain[i] * u[j] + u[i] * k_gain[j]) + c * (k_gain[i] * k_gain[j]);
+            cov[i][j] = next;
+            cov[j][i] = next;
         }
-    }
-    let noise = parameter_variance(hp, var_p) + r;
-    let mut next = [[0.0; N_STATES]; N_STATES];
-    for i in 0..M {
-        for j in 0..M {
-            let mut sum = 0.0;
-            for l in 0..M {
-                let a_jl = f64::from(u8::from(j == l)) - k_gain[j] * h[l];
-                sum += ap[i][l] * a_jl;
-            }
-            next[i][j] = sum - aw[i] * k_gain[j] - k_gain[i] * aw[j] + noise * k_gain[i] * k_gain[j];
-        }
-    }
-    for i in 0..M {
-        for j in 0..M {
-            cov[i][j] = 0.5 * (next[i][j] + next[j][i]);
-        }
-    }
-    let mut next_cross = [[0.0; N_PARAMS]; N_STATES];
-    for i in 0..M {
         for k in 0..N_PARAMS {
-            let mut sum = cross[i][k];
-            for l in 0..M {
-                sum -= k_gain[i] * h[l] * cross[l][k];
-            }
-            next_cross[i][k] = sum - k_gain[i] * var_p[k] * hp[k];
+            cross[i][k] -= k_gain[i] * q[k];
         }
     }
-    cross[..M].copy_from_slice(&next_cross[..M]);
 }
 
 #[cfg(test)]

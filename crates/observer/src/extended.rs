@@ -245,15 +245,6 @@ fn predict_covariance(cov: &mut Matrix, a: f64, b: f64, c: f64, q_h: &Vector) {
     ];
 }
 
-/// `a . b` over the first `M` entries, summed in index order.
-fn dot_first<const M: usize>(a: &Vector, b: &Vector) -> f64 {
-    let mut sum = a[0] * b[0];
-    for j in 1..M {
-        sum += a[j] * b[j];
-    }
-    sum
-}
-
 /// One scalar measurement update of the first `M` states. A state whose row and column of P
 /// are zero (the offset while off or set aside, the stiffness factor while off) has gain 0
 /// and adds exactly 0 to every term, so leaving trailing ones out gives the same bits: `M` =
@@ -269,11 +260,11 @@ fn scalar_update<const M: usize>(
 ) {
     let mut ph = [0.0; N];
     for i in 0..M {
-        ph[i] = dot_first::<M>(&cov[i], h);
+        ph[i] = consider::dot_first::<M>(&cov[i], h);
     }
     // for a positive semi-definite P the innovation variance is >= r; the floor keeps a
     // covariance damaged by a foreign state from dividing by ~0
-    let inv_s = 1.0 / (dot_first::<M>(h, &ph) + r_discrete).max(r_discrete);
+    let inv_s = 1.0 / (consider::dot_first::<M>(h, &ph) + r_discrete).max(r_discrete);
     let mut k: Vector = std::array::from_fn(|i| ph[i] * inv_s);
     if mask[..M].iter().all(|&m| m) {
         // optimal gain: P+ = P - P h h' P / s (symmetric by construction)
@@ -291,33 +282,15 @@ fn scalar_update<const M: usize>(
         }
         x[j] += k[j] * innovation;
     }
-    // Joseph form for the masked (suboptimal) gain: (I - k h') P (I - k h')' + k r k'
-    let mut a = [[0.0; N]; N];
+    // Joseph form for the masked (suboptimal) gain, (I - k h') P (I - k h')' + k r k', written
+    // out: P - k ph' - ph k' + (h'ph + r) k k' (ph = P h), O(M^2) and symmetric by
+    // construction (`consider::scalar_update` likewise)
+    let c = consider::dot_first::<M>(h, &ph) + r_discrete;
     for i in 0..M {
-        for j in 0..M {
-            a[i][j] = f64::from(u8::from(i == j)) - k[i] * h[j];
-        }
-    }
-    let mut ap = [[0.0; N]; N];
-    for i in 0..M {
-        for j in 0..M {
-            let mut sum = a[i][0] * cov[0][j];
-            for l in 1..M {
-                sum += a[i][l] * cov[l][j];
-            }
-            ap[i][j] = sum;
-        }
-    }
-    for i in 0..M {
-        for j in 0..M {
-            cov[i][j] = dot_first::<M>(&ap[i], &a[j]) + k[i] * k[j] * r_discrete;
-        }
-    }
-    for i in 0..M {
-        for j in 0..i {
-            let m = 0.5 * (cov[i][j] + cov[j][i]);
-            cov[i][j] = m;
-            cov[j][i] = m;
+        for j in i..M {
+            let next = cov[i][j] - (k[i] * ph[j] + ph[i] * k[j]) + c * (k[i] * k[j]);
+            cov[i][j] = next;
+            cov[j][i] = next;
         }
     }
 }
@@ -733,5 +706,40 @@ mod tests {
         assert!((long_mu_std(&p, &st).unwrap() - 0.15).abs() < 1e-12, "the held bounds");
         st.long_saturation.upper = p.mu_max;
         assert_eq!(long_mu_std(&p, &st), None, "nothing bounds mu from above");
+    }
+
+    /// With nothing considered the plain update is the consider update (which its own test
+    /// checks against the joint Joseph update), masked or not.
+    #[test]
+    fn the_plain_update_is_the_consider_update_without_parameters() {
+        let mut cov = [[0.0; N]; N];
+        for i in 0..N {
+            for j in 0..N {
+                cov[i][j] = 0.2 * (1.0 + (i * j) as f64) / (1.0 + (i + j) as f64);
+            }
+            cov[i][i] += 1.0 + 0.3 * i as f64;
+        }
+        let h = [0.4, -1.2, 2.0, 0.3, 0.7];
+        for mask in [
+            [true; N],
+            [false, true, true, true, true],
+            [true, true, false, true, false],
+        ] {
+            let (mut x, mut c) = ([0.0; N], cov);
+            scalar_update::<N>(&mut x, &mut c, &h, 1.5, 0.3, &mask);
+            let (mut x_ref, mut c_ref, mut cross) = ([0.0; N], cov, [[0.0; N_PARAMS]; N]);
+            let none = [0.0; N_PARAMS];
+            consider::scalar_update::<N>(&mut x_ref, &mut c_ref, &mut cross, &h, &none, &none, 1.5, 0.3, &mask);
+            for i in 0..N {
+                assert!((x[i] - x_ref[i]).abs() < 1e-12, "x[{i}] {mask:?}");
+                for j in 0..N {
+                    assert!((c[i][j] - c_ref[i][j]).abs() < 1e-12, "P[{i}][{j}] {mask:?}");
+                    // the masked form is symmetric to the bit, the optimal one to rounding
+                    if mask.contains(&false) {
+                        assert_eq!(c[i][j], c[j][i], "P symmetric {mask:?}");
+                    }
+                }
+            }
+        }
     }
 }
