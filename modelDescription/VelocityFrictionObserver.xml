@@ -567,6 +567,30 @@
     <ScalarVariable name="uncertaintyCyPeakLoadFactor" valueReference="283" causality="parameter" variability="fixed" description="How well CyPeakLoadFactor is known: relative 1-sigma error (how much an axle's stiffness drops under load transfer is rarely measured); widens the saturation bounds; 0 = exact">
       <Real unit="1" start="0.25" min="0"/>
     </ScalarVariable>
+    <!-- 109 -->
+    <ScalarVariable name="mu_est_left" valueReference="284" causality="output" variability="continuous" description="Friction under the left wheels (fl, rl), from their slip and force alone (extended mode with uncertainties declared): on split mu each side has its own road. Where the left wheels say nothing about it (rolling freely), mu_est">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- 110 -->
+    <ScalarVariable name="mu_lower_left" valueReference="285" causality="output" variability="continuous" description="Lower end of the band that contains the friction under the left wheels, from their own slip and force (95 %, the declared uncertainties allowed for); mu_min where they say nothing">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- 111 -->
+    <ScalarVariable name="mu_upper_left" valueReference="286" causality="output" variability="continuous" description="Upper end of the band that contains the friction under the left wheels, from their own slip and force; mu_max where they do not bound it">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- 112 -->
+    <ScalarVariable name="mu_est_right" valueReference="287" causality="output" variability="continuous" description="Friction under the right wheels (fr, rr), from their slip and force alone, as mu_est_left">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- 113 -->
+    <ScalarVariable name="mu_lower_right" valueReference="288" causality="output" variability="continuous" description="Lower end of the band that contains the friction under the right wheels, as mu_lower_left">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- 114 -->
+    <ScalarVariable name="mu_upper_right" valueReference="289" causality="output" variability="continuous" description="Upper end of the band that contains the friction under the right wheels, as mu_upper_left">
+      <Real unit="1"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -591,6 +615,12 @@
       <Unknown index="82"/>
       <Unknown index="89"/>
       <Unknown index="105"/>
+      <Unknown index="109"/>
+      <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="16"/>
@@ -614,6 +644,12 @@
       <Unknown index="82"/>
       <Unknown index="89"/>
       <Unknown index="105"/>
+      <Unknown index="109"/>
+      <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -181,6 +181,13 @@ fn write_outputs(values: &mut Values, e: &Estimate) {
     v[real::AY_BIAS_EST] = e.ay_bias_mps2;
     v[real::AX_BIAS_EST] = e.ax_bias_mps2;
     v[real::CY_FACTOR_EST] = e.cy_factor;
+    let [left, right] = &e.sides;
+    v[real::MU_EST_LEFT] = left.mu;
+    v[real::MU_LOWER_LEFT] = left.mu_lower;
+    v[real::MU_UPPER_LEFT] = left.mu_upper;
+    v[real::MU_EST_RIGHT] = right.mu;
+    v[real::MU_LOWER_RIGHT] = right.mu_lower;
+    v[real::MU_UPPER_RIGHT] = right.mu_upper;
     values.boolean[boolean::MU_INFORMED] = e.mu_informed;
     values.integer[integer::VX_WHEELS_USED] = i32::from(e.vx_wheels_used);
 }

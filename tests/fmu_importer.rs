@@ -27,7 +27,7 @@ const INPUTS: [&str; 15] = [
     "torque_rl",
     "torque_rr",
 ];
-const OUTPUTS: [&str; 15] = [
+const OUTPUTS: [&str; 21] = [
     "vx_est",
     "vy_est",
     "mu_est",
@@ -43,6 +43,12 @@ const OUTPUTS: [&str; 15] = [
     "mu_lower",
     "mu_upper",
     "excitation",
+    "mu_est_left",
+    "mu_lower_left",
+    "mu_upper_left",
+    "mu_est_right",
+    "mu_lower_right",
+    "mu_upper_right",
 ];
 
 fn fmu() -> Fmu {
@@ -108,12 +114,12 @@ impl Run {
     }
 
     /// Steps [k0, k1) and returns the outputs after each step.
-    fn steps(&mut self, k0: usize, k1: usize) -> Vec<[f64; 15]> {
+    fn steps(&mut self, k0: usize, k1: usize) -> Vec<[f64; OUTPUTS.len()]> {
         (k0..k1)
             .map(|k| {
                 let t = k as f64 * H_S;
                 let i = &mut self.instance;
-                let mut out = [0.0; 15];
+                let mut out = [0.0; OUTPUTS.len()];
                 i.checked("fmi2SetReal", |i| i.set_real(&self.inputs, &flatten(&turn(t))))
                     .unwrap();
                 i.checked("fmi2DoStep", |i| i.do_step(t, H_S)).unwrap();
@@ -149,6 +155,12 @@ fn fmu_matches_the_core_called_directly() {
             e.mu_lower,
             e.mu_upper,
             e.excitation,
+            e.sides[0].mu,
+            e.sides[0].mu_lower,
+            e.sides[0].mu_upper,
+            e.sides[1].mu,
+            e.sides[1].mu_lower,
+            e.sides[1].mu_upper,
         ];
         for (i, (a, b)) in out.iter().zip(direct).enumerate() {
             assert!(a.is_finite(), "{} not finite at step {k}", OUTPUTS[i]);
@@ -168,7 +180,7 @@ fn an_instance_in_another_thread_gives_bit_identical_results() {
     let fmu = fmu();
     let here = Run::start(&fmu, "main").steps(0, 2000);
     let there = std::thread::scope(|s| s.spawn(|| Run::start(&fmu, "thread").steps(0, 2000)).join().unwrap());
-    let bits = |rows: &[[f64; 15]]| rows.iter().flat_map(|r| r.map(f64::to_bits)).collect::<Vec<_>>();
+    let bits = |rows: &[[f64; OUTPUTS.len()]]| rows.iter().flat_map(|r| r.map(f64::to_bits)).collect::<Vec<_>>();
     assert_eq!(bits(&here), bits(&there));
 }
 

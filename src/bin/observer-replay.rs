@@ -17,7 +17,7 @@ use std::process::ExitCode;
 use velocity_friction_observer::{inputs_from, md};
 
 const USAGE: &str = "usage: observer-replay [--mode paper|extended] INPUTS.csv [OUTPUTS.csv]";
-const OUTPUTS: &str = "time,vx_est,vy_est,mu_est,sideslip_est,Fx_est_fl,Fx_est_fr,Fx_est_rl,Fx_est_rr,Fy_est_fl,Fy_est_fr,Fy_est_rl,Fy_est_rr,mu_lower,mu_upper,excitation,mu_informed,ay_bias_est,cyFactor_est";
+const OUTPUTS: &str = "time,vx_est,vy_est,mu_est,sideslip_est,Fx_est_fl,Fx_est_fr,Fx_est_rl,Fx_est_rr,Fy_est_fl,Fy_est_fr,Fy_est_rl,Fy_est_rr,mu_lower,mu_upper,excitation,mu_informed,ay_bias_est,cyFactor_est,mu_est_left,mu_lower_left,mu_upper_left,mu_est_right,mu_lower_right,mu_upper_right";
 
 /// The value-store position of the observer input called `name` in the FMU's XML.
 fn input_index(name: &str) -> Option<usize> {
@@ -39,6 +39,9 @@ fn row(t: f64, e: &Estimate) -> String {
         e.ay_bias_mps2,
         e.cy_factor,
     ]);
+    for side in &e.sides {
+        fields.extend([side.mu, side.mu_lower, side.mu_upper]);
+    }
     fields.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(",")
 }
 

@@ -208,6 +208,7 @@ SENSORS = ["ax", "ay", "yawRate"] + [f"{p}_{w}" for p in ("delta", "omega", "tor
 OBSERVER_OUTPUTS = ["vx_est", "vy_est", "mu_est", "sideslip_est"]
 OBSERVER_OUTPUTS += [f"F{a}_est_{w}" for a in "xy" for w in ("fl", "fr", "rl", "rr")]
 OBSERVER_OUTPUTS += ["mu_lower", "mu_upper", "excitation", "mu_informed"]
+OBSERVER_OUTPUTS += [f"mu_{q}_{side}" for side in ("left", "right") for q in ("est", "lower", "upper")]
 H = 0.001
 STOP_5_2 = 6.0
 

@@ -12,7 +12,7 @@
 //! seeded generator in car order: the same seed gives the same cars whatever the number of
 //! threads.
 
-use crate::metrics::{Metrics, ROLES, USE_BINS};
+use crate::metrics::{Metrics, ROLES, SideMetrics, USE_BINS};
 use crate::runner::Run;
 use crate::ssp::{System, Value};
 use crate::sweep::{Job, MU_INITS};
@@ -247,6 +247,38 @@ pub struct ScenarioSummary {
     pub rmse_vy_max: f64,
     pub rmse_vy_of_trivial_max: f64,
     pub peak_use_median: f64,
+    /// Each side's band and estimate (`Metrics::sides`), None where the runs lack them.
+    pub sides: Option<SidesSummary>,
+}
+
+/// The sides' figures of one scenario's runs: the share of runs whose worse side's band
+/// holds its mu in >= `COVERAGE_SAMPLES` of the samples, the sides' final errors (median
+/// over both sides of every run, worst) and the median of the sides' mean band widths.
+#[derive(Clone, Debug)]
+pub struct SidesSummary {
+    pub runs_covered: f64,
+    pub final_error_median: f64,
+    pub final_error_worst: f64,
+    pub band_width_median: f64,
+}
+
+fn sides_summary(metrics: &[Metrics]) -> Option<SidesSummary> {
+    let sides: Vec<&[SideMetrics; 2]> = metrics.iter().map(|m| m.sides.as_ref()).collect::<Option<_>>()?;
+    let n = sides.len() as f64;
+    let each = || sides.iter().flat_map(|s| s.iter());
+    let finals = sorted(each().map(|s| s.final_mu_error));
+    Some(SidesSummary {
+        runs_covered: sides
+            .iter()
+            .filter(|s| s.iter().all(|side| side.band_coverage >= COVERAGE_SAMPLES))
+            .count() as f64
+            / n,
+        final_error_median: percentile(&finals, 0.5),
+        final_error_worst: each()
+            .map(|s| s.final_mu_error)
+            .fold(0.0, |a: f64, b| if b.abs() > a.abs() { b } else { a }),
+        band_width_median: percentile(&sorted(each().map(|s| s.mean_band_width)), 0.5),
+    })
 }
 
 pub fn summarize(runs: &[CarRun]) -> Vec<ScenarioSummary> {
@@ -311,6 +343,7 @@ pub fn summarize(runs: &[CarRun]) -> Vec<ScenarioSummary> {
                 rmse_vy_max: max(&|m| m.rmse_vy),
                 rmse_vy_of_trivial_max: max(&|m| m.rmse_vy / m.rmse_vy_trivial.max(1e-9)),
                 peak_use_median: percentile(&sorted(metrics.iter().map(|m| m.peak_friction_use)), 0.5),
+                sides: sides_summary(&metrics),
             }
         })
         .collect()
@@ -394,6 +427,19 @@ pub fn misses(s: &ScenarioSummary) -> Vec<Miss> {
             ),
         ));
     }
+    if let Some(sides) = s.sides.as_ref().filter(|sides| sides.runs_covered < COVERAGE_RUNS) {
+        out.push(miss(
+            s,
+            "side-coverage-runs",
+            format!(
+                "{}: both sides' bands hold their mu in >= {:.0} % of the samples in {:.1} % of the runs (floor {:.0} %)",
+                s.scenario,
+                pct(COVERAGE_SAMPLES),
+                pct(sides.runs_covered),
+                pct(COVERAGE_RUNS)
+            ),
+        ));
+    }
     if s.rmse_vy_max > RMSE_VY_MPS {
         out.push(miss(
             s,
@@ -472,7 +518,8 @@ pub fn runs_csv(runs: &[CarRun]) -> String {
         out += &format!(",{name}");
     }
     out += ",coverage,coverage_from_0.5s,confidently_wrong_share,t_mu_0.05_s,final_mu_error,mean_band_width,\
-            near_limit_band_width,rmse_vx_mps,rmse_vy_mps,rmse_vy_trivial_mps,peak_friction_use,lost_control_s\n";
+            near_limit_band_width,rmse_vx_mps,rmse_vy_mps,rmse_vy_trivial_mps,peak_friction_use,lost_control_s,\
+            coverage_left,coverage_right,final_mu_error_left,final_mu_error_right\n";
     let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
     for r in runs {
         let m = &r.run.metrics;
@@ -487,7 +534,7 @@ pub fn runs_csv(runs: &[CarRun]) -> String {
             out += &format!(",{value}");
         }
         out += &format!(
-            ",{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            ",{},{},{},{},{},{},{},{},{},{},{},{}",
             m.band_coverage,
             m.band_coverage_settled,
             m.confidently_wrong_share,
@@ -501,6 +548,10 @@ pub fn runs_csv(runs: &[CarRun]) -> String {
             m.peak_friction_use,
             opt(m.lost_control_s),
         );
+        let side = |f: fn(&SideMetrics) -> f64| m.sides.map(|[l, r]| [f(&l), f(&r)]);
+        let [cov_l, cov_r] = side(|s| s.band_coverage).map_or([None; 2], |v| v.map(Some));
+        let [err_l, err_r] = side(|s| s.final_mu_error).map_or([None; 2], |v| v.map(Some));
+        out += &format!(",{},{},{},{}\n", opt(cov_l), opt(cov_r), opt(err_l), opt(err_r));
     }
     out
 }

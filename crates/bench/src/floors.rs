@@ -36,6 +36,9 @@ pub enum Floor {
     StopVyMax,
     /// Every run: mu_lower never above the true mu by more than 0.01.
     LowerNotAboveMu,
+    /// Each side's band (mu_lower_left/right, mu_upper_left/right) contains the friction
+    /// under that side's wheels in >= 95 % of the samples after onset.
+    SideBandCoverage,
 }
 
 pub const CONVERGENCE_LIMIT_S: f64 = 2.0;
@@ -55,7 +58,7 @@ pub const STOP_VY_MAX_MPS: f64 = 0.3;
 pub const LOWER_ABOVE_MU: f64 = 0.01;
 
 impl Floor {
-    pub const ALL: [Floor; 13] = [
+    pub const ALL: [Floor; 14] = [
         Floor::NearLimitConvergence,
         Floor::NearLimitBandWidth,
         Floor::BandCoverage,
@@ -69,6 +72,7 @@ impl Floor {
         Floor::BrakingVxMax,
         Floor::StopVyMax,
         Floor::LowerNotAboveMu,
+        Floor::SideBandCoverage,
     ];
 
     pub fn name(self) -> &'static str {
@@ -86,6 +90,7 @@ impl Floor {
             Floor::BrakingVxMax => "braking-vx-max",
             Floor::StopVyMax => "stop-vy-max",
             Floor::LowerNotAboveMu => "lower-not-above-mu",
+            Floor::SideBandCoverage => "side-band-coverage",
         }
     }
 
@@ -97,7 +102,7 @@ impl Floor {
     pub fn higher_is_better(self) -> bool {
         matches!(
             self,
-            Floor::BandCoverage | Floor::EstimateInBand | Floor::BandWideWhenUnobservable
+            Floor::BandCoverage | Floor::EstimateInBand | Floor::BandWideWhenUnobservable | Floor::SideBandCoverage
         )
     }
 
@@ -128,6 +133,10 @@ impl Floor {
             Floor::BrakingVxMax => format!("max vx error <= {BRAKING_VX_MAX_MPS} m/s (braking, traction)"),
             Floor::StopVyMax => format!("max vy error <= {STOP_VY_MAX_MPS} m/s (straight stop)"),
             Floor::LowerNotAboveMu => format!("mu_lower never above mu by more than {LOWER_ABOVE_MU}"),
+            Floor::SideBandCoverage => format!(
+                "each side's band contains that side's mu in >= {:.0} % of samples after onset",
+                COVERAGE * 100.0
+            ),
         }
     }
 }
@@ -200,6 +209,10 @@ pub fn check(run: &Run) -> Vec<Check> {
     push(Floor::BandCoverage, m.band_coverage, COVERAGE);
     push(Floor::EstimateInBand, m.estimate_in_band, 1.0);
     push(Floor::LowerNotAboveMu, m.lower_above_mu_max, LOWER_ABOVE_MU);
+    if let Some(sides) = &m.sides {
+        let worst = sides.iter().map(|s| s.band_coverage).fold(f64::INFINITY, f64::min);
+        push(Floor::SideBandCoverage, worst, COVERAGE);
+    }
     push(Floor::RmseVx, m.rmse_vx, RMSE_VX);
     push(Floor::RmseVy, m.rmse_vy, RMSE_VY);
     checks

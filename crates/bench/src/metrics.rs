@@ -102,7 +102,38 @@ pub struct Metrics {
     /// Mean band width over the window's samples in each friction-use bin of
     /// `USE_BINS` (None: the run never was in that bin).
     pub band_width_by_use: [Option<f64>; USE_BINS.len()],
+    /// Each side's friction, [left, right] (`SIDES`), where the recording has it (None: the
+    /// plant or the observer does not give it).
+    pub sides: Option<[SideMetrics; 2]>,
 }
+
+/// How well one side's estimate and band followed the friction under that side's wheels.
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct SideMetrics {
+    /// Share of the window's samples with the side's truth inside the side's band.
+    pub band_coverage: f64,
+    /// The side's mu_est - mu at the end of the window, and its largest |error| from
+    /// `COVERAGE_SETTLING_S` after the onset on.
+    pub final_mu_error: f64,
+    pub max_mu_error_settled: f64,
+    pub mean_band_width: f64,
+}
+
+/// The recorded signals of each side: (truth, estimate, lower, upper).
+pub const SIDES: [[&str; 4]; 2] = [
+    [
+        "Plant.mu_left",
+        "Observer.mu_est_left",
+        "Observer.mu_lower_left",
+        "Observer.mu_upper_left",
+    ],
+    [
+        "Plant.mu_right",
+        "Observer.mu_est_right",
+        "Observer.mu_lower_right",
+        "Observer.mu_upper_right",
+    ],
+];
 
 /// Coverage for the dispersion floors counts from this long after onset.
 pub const COVERAGE_SETTLING_S: f64 = 0.5;
@@ -252,8 +283,32 @@ pub fn evaluate(recording: &Recording, scenario: &Scenario) -> Result<Metrics, S
         (!widths.is_empty()).then(|| widths.iter().sum::<f64>() / widths.len() as f64)
     });
 
+    let side = |[truth, est, lo, up]: [&str; 4]| -> Option<SideMetrics> {
+        let (mu, est, lo, up) = (
+            recording.column(truth)?,
+            recording.column(est)?,
+            recording.column(lo)?,
+            recording.column(up)?,
+        );
+        let n = window.len() as f64;
+        Some(SideMetrics {
+            band_coverage: window.iter().filter(|&&k| lo[k] <= mu[k] && mu[k] <= up[k]).count() as f64 / n,
+            final_mu_error: est[last] - mu[last],
+            max_mu_error_settled: settled_window
+                .iter()
+                .map(|&k| (est[k] - mu[k]).abs())
+                .fold(0.0, f64::max),
+            mean_band_width: window.iter().map(|&k| up[k] - lo[k]).sum::<f64>() / n,
+        })
+    };
+    let sides = match SIDES.map(side) {
+        [Some(left), Some(right)] => Some([left, right]),
+        _ => None,
+    };
+
     Ok(Metrics {
         onset_s: onset,
+        sides,
         band_coverage_settled,
         rmse_vy_trivial,
         confidently_wrong_share: share(&|k| {

@@ -263,6 +263,27 @@ pub fn dispersion_markdown(
             }
         );
     }
+    if summaries.iter().any(|s| s.sides.is_some()) {
+        let _ = writeln!(
+            out,
+            "\nEach side's friction (`mu_est_left`/`_right` and their bands against the plant's `mu_left`/`_right`; \
+             both sides of every run):\n\n| scenario | runs with both sides >= 95 % | final side mu err median / worst | \
+             side band width median |\n|---|---|---|---|"
+        );
+        for s in summaries {
+            if let Some(sides) = &s.sides {
+                let _ = writeln!(
+                    out,
+                    "| {} | {} | {:+.3} / {:+.3} | {:.3} |",
+                    s.scenario,
+                    pct(sides.runs_covered),
+                    sides.final_error_median,
+                    sides.final_error_worst,
+                    sides.band_width_median
+                );
+            }
+        }
+    }
     let _ = writeln!(
         out,
         "\nMedian band width against friction use (mean width of each run's samples in the bin, median over the runs \

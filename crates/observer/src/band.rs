@@ -301,7 +301,30 @@ pub struct WheelBounds<const K: usize> {
     /// m |a| / sum |Fx_i|, the declared mass over the true one, where every wheel reads a
     /// mu (and so carries force): what `nominal_mu` is to be scaled by, averaged over time
     pub mass_ratio: Option<f64>,
+    /// the same bounds and nominal mu per side of the car, [left, right], from the two
+    /// wheels on that side only: each bounds the road under it, which on split mu is not
+    /// the other side's
+    pub sides: [SideBounds<K>; 2],
 }
+
+/// What one side's wheels (fl and rl, or fr and rr) say about the friction under them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SideBounds<const K: usize> {
+    pub bounds: [(f64, f64); K],
+    /// their load-weighted mean of `WheelBounds::wheel_mu`, None where neither reads one
+    pub nominal_mu: Option<f64>,
+}
+
+impl<const K: usize> SideBounds<K> {
+    /// Nothing said: (0, inf) at every sigma.
+    pub const OPEN: Self = SideBounds {
+        bounds: [(0.0, f64::INFINITY); K],
+        nominal_mu: None,
+    };
+}
+
+/// The wheels on the car's left (fl, rl) and right (fr, rr) side, in wheel order.
+pub const SIDE_WHEELS: [[usize; 2]; 2] = [[0, 2], [1, 3]];
 
 /// (lower, upper) on mu from the wheels' longitudinal slip and force (`saturation.rs`, with
 /// the longitudinal curve), one pair per entry of `sigmas`: for a wheel as for an axle,
@@ -318,14 +341,13 @@ pub fn longitudinal_bounds<const K: usize>(
     let (mut sum, mut weight) = (0.0, 0.0);
     let mut reading = 0;
     let mut wheel_mu = [0.0; 4];
+    let mut wheel_bounds = [[(0.0f64, f64::INFINITY); K]; 4];
     for i in 0..4 {
         let Some(evidence) = wheel_evidence(p, geo, e, i) else {
             continue;
         };
-        for (k, (lower, upper)) in sigmas.iter().zip(&mut bounds) {
-            let (lo, up) = load_scaled_bounds(table, &evidence, *k);
-            *lower = lower.max(lo);
-            *upper = upper.min(up);
+        for (k, wheel) in sigmas.iter().zip(&mut wheel_bounds[i]) {
+            *wheel = load_scaled_bounds(table, &evidence, *k);
         }
         if let Some(mu) = nominal_mu(table, &evidence.0) {
             sum += mu * e.fz_n[i];
@@ -339,6 +361,37 @@ pub fn longitudinal_bounds<const K: usize>(
             }
         }
     }
+    let intersect = |into: &mut [(f64, f64); K], of: &[(f64, f64); K]| {
+        for ((lower, upper), (lo, up)) in into.iter_mut().zip(of) {
+            *lower = lower.max(*lo);
+            *upper = upper.min(*up);
+        }
+    };
+    for wheel in &wheel_bounds {
+        intersect(&mut bounds, wheel);
+    }
+    let sides = SIDE_WHEELS.map(|[front, rear]| {
+        let mut side = SideBounds::OPEN;
+        intersect(&mut side.bounds, &wheel_bounds[front]);
+        intersect(&mut side.bounds, &wheel_bounds[rear]);
+        // Bounds that cross say the two wheels are on different roads (a road change
+        // reaches the front wheel first): the side's road is then either's.
+        for (k, bounds) in side.bounds.iter_mut().enumerate() {
+            let ((lo_f, up_f), (lo_r, up_r)) = (wheel_bounds[front][k], wheel_bounds[rear][k]);
+            if bounds.0 > bounds.1 {
+                *bounds = (lo_f.min(lo_r), up_f.max(up_r));
+            }
+        }
+        let (mut sum, mut weight) = (0.0, 0.0);
+        for i in [front, rear] {
+            if wheel_mu[i] > 0.0 {
+                sum += wheel_mu[i] * e.fz_n[i];
+                weight += e.fz_n[i];
+            }
+        }
+        side.nominal_mu = (weight > 0.0).then(|| sum / weight);
+        side
+    });
     // Every wheel reads mu = |Fx_i| / (Fz_i g_i) through a load Fz_i that rests on the
     // declared mass: a car 7 % heavier than declared reads 7 % high. The wheels' forces
     // also sum to what the accelerometer measures, m a with the true mass, so where every
@@ -350,6 +403,7 @@ pub fn longitudinal_bounds<const K: usize>(
         nominal_mu: (weight > 0.0).then(|| sum / weight),
         wheel_mu,
         mass_ratio: (reading == 4 && fx_sum > 0.0).then(|| e.body_fx_n.abs() / fx_sum),
+        sides,
     }
 }
 
@@ -462,9 +516,22 @@ mod tests {
             e.fx_n[i] = mu * e.fz_n[i] * p.tire_curve_x.eval(p.slip_stiffness_per_load * kappa / mu).0;
             e.linear_n[i] = p.slip_stiffness_per_load * e.fz_n[i] * kappa;
         }
-        let read = longitudinal_bounds(&p, &geo, &table, &e, [BAND_SIGMAS]).wheel_mu;
+        let bounds = longitudinal_bounds(&p, &geo, &table, &e, [BAND_SIGMAS]);
+        let read = bounds.wheel_mu;
         for (i, (&got, &mu)) in read.iter().zip(&roads).enumerate() {
             assert!((got - mu).abs() < 0.01 * mu, "wheel {i}: {got} vs {mu}");
+        }
+        // each side's bounds hold its own road, and the dry side's lower bound is above the
+        // icy side's upper: one band for both would have to exclude one of them
+        let [left, right] = bounds.sides;
+        let [(lo_l, up_l)] = left.bounds;
+        let [(lo_r, up_r)] = right.bounds;
+        assert!(lo_l <= 0.85 && 0.85 <= up_l, "left [{lo_l}, {up_l}]");
+        assert!(lo_r <= 0.3 && 0.3 <= up_r, "right [{lo_r}, {up_r}]");
+        assert!(lo_l > up_r, "left [{lo_l}, {up_l}], right [{lo_r}, {up_r}]");
+        for (side, mu) in [(left, 0.85), (right, 0.3)] {
+            let got = side.nominal_mu.unwrap();
+            assert!((got - mu).abs() < 0.01 * mu, "{got} vs {mu}");
         }
         // the same wheels with a side force of half their Fx each read sqrt(1.25) more
         e.fy_share_n = e.fx_n.map(|fx| 0.5 * fx);
@@ -478,6 +545,25 @@ mod tests {
             longitudinal_bounds(&p, &geo, &table, &e, [BAND_SIGMAS]).wheel_mu[0],
             0.0
         );
+    }
+
+    /// A road change reaches a side's front wheel first: its two wheels' bounds cross, and
+    /// the side's band is then the hull of both, which holds either road.
+    #[test]
+    fn a_side_on_two_roads_bounds_either() {
+        let p = bench_plant_longitudinal_curve();
+        let (geo, table) = (Geometry::new(&p), SaturationTable::new(&p.tire_curve_x));
+        let roads = [0.3, 0.3, 0.85, 0.85];
+        let mut e = braked(&p, 0.85, -0.1, 1.0, 0.05);
+        for (i, &mu) in roads.iter().enumerate() {
+            let kappa = -1.1 * 0.128 * mu;
+            e.fx_n[i] = mu * e.fz_n[i] * p.tire_curve_x.eval(p.slip_stiffness_per_load * kappa / mu).0;
+            e.linear_n[i] = p.slip_stiffness_per_load * e.fz_n[i] * kappa;
+        }
+        for side in longitudinal_bounds(&p, &geo, &table, &e, [BAND_SIGMAS]).sides {
+            let [(lo, up)] = side.bounds;
+            assert!(lo <= 0.3 && 0.85 <= up, "[{lo}, {up}]");
+        }
     }
 
     /// Braking at 0.85 g moves load forwards; tires whose peak friction falls with the load

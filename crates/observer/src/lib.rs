@@ -42,7 +42,7 @@ pub mod tire;
 pub mod wheel_speed;
 
 pub use inputs::{InputError, Inputs, StepError};
-pub use observer::{Estimate, MAX_SUBSTEPS, Observer};
+pub use observer::{Estimate, MAX_SUBSTEPS, Observer, SideEstimate};
 pub use params::{Estimator, ParamError, Params, Uncertainty};
 pub use state::{DecodeError, State};
 pub use tire::TireCurve;

@@ -1,7 +1,8 @@
 //! The observer: validated inputs, fixed internal sub-steps, seeding and outputs.
 
 use crate::band::{
-    BAND_SIGMAS, INFORMED_SIGMAS, WheelBounds, band, identifiability_variance, longitudinal_bounds, saturation_bounds,
+    BAND_SIGMAS, INFORMED_SIGMAS, SideBounds, WheelBounds, band, identifiability_variance, longitudinal_bounds,
+    saturation_bounds,
 };
 use crate::extended;
 use crate::filters::{FirstOrderLowPass, SecondOrderLowPass};
@@ -45,6 +46,20 @@ pub struct Estimate {
     pub cy_factor: f64,
     /// Wheels whose speed corrects vx (bit i for wheel i, fl fr rl rr; `wheel_speed.rs`).
     pub vx_wheels_used: u8,
+    /// The friction under each side's wheels, [left, right] (`SideEstimate`).
+    pub sides: [SideEstimate; 2],
+}
+
+/// The friction under one side's two wheels, from their slip and force alone (`band::
+/// WheelBounds::sides`): on split mu each side has its own road, which neither the axles'
+/// lateral forces (they sum both sides) nor the car's |a| (the mean of both) tell apart.
+/// Where the side's wheels say nothing (rolling freely, in a turn without braking or drive)
+/// its band is the physical range and `mu` the car's estimate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SideEstimate {
+    pub mu: f64,
+    pub mu_lower: f64,
+    pub mu_upper: f64,
 }
 
 /// Velocity and friction observer (one of the two modes of `Params::mode`).
@@ -190,6 +205,7 @@ impl Observer {
         st.cross_cov = Default::default();
         st.saturation = SaturationHeld::open(p);
         st.long_saturation = SaturationHeld::open(p);
+        st.side_saturation = [SaturationHeld::open(p); 2];
         st.long_width_now = p.mu_max;
         st.mass_ratio_filter = FirstOrderLowPass { y: 1.0 };
         st.ay_bias_mps2 = 0.0;
@@ -359,6 +375,7 @@ impl Observer {
                 nominal_mu: None,
                 wheel_mu: [0.0; 4],
                 mass_ratio: None,
+                sides: [SideBounds::OPEN; 2],
             };
             (open, none)
         };
@@ -399,6 +416,27 @@ impl Observer {
             gain,
             mu_max,
         );
+        for (side, (held, mu_nominal)) in wheels.sides.iter().zip(
+            self.state
+                .side_saturation
+                .iter_mut()
+                .zip(&mut self.state.side_mu_nominal),
+        ) {
+            let [(side_lower, side_upper), (_, side_informed_upper)] = side.bounds.map(clamp);
+            // the wheels' reading counts where they bound mu from above, as the car's does
+            // (`extended::long_mu_std`; near the linear range, in a turn, it says little),
+            // and is kept until they do again
+            if let Some(mu) = side.nominal_mu.filter(|_| side_upper < mu_max) {
+                *mu_nominal = (mu * mass_ratio).clamp(p.mu_min, mu_max);
+            }
+            hold(
+                held,
+                (side_lower, side_upper, side_informed_upper),
+                settling,
+                gain,
+                mu_max,
+            );
+        }
     }
 
     /// The wheels whose speed corrects vx now: the EKF weighs each wheel by how freely it
@@ -442,6 +480,11 @@ impl Observer {
                 ax_bias_mps2: 0.0,
                 cy_factor: 1.0,
                 vx_wheels_used: 0,
+                sides: [SideEstimate {
+                    mu: p.mu_init,
+                    mu_lower: p.mu_min,
+                    mu_upper: p.mu_max,
+                }; 2],
             };
         }
         let inp = &st.last_inputs;
@@ -485,6 +528,11 @@ impl Observer {
         let (mut mu_lower, mut mu_upper) = band(p, st.mu, var, st.mu_rate_filter.y, accel_bound);
         let moving = st.vx_mps >= p.vx_min_mps;
         let mut informed = moving && exc >= p.excitation_threshold;
+        let mut sides = [SideEstimate {
+            mu: st.mu,
+            mu_lower: p.mu_min,
+            mu_upper: p.mu_max,
+        }; 2];
         if self.considers_parameters() {
             // The band is the union of the consider covariance's interval and the
             // saturation bounds: the first is local and fails where a wrong mu makes the
@@ -503,17 +551,30 @@ impl Observer {
             // margin the bounds keep below a road that changes within 50 ms, `abs-mu-drop`)
             let accel_now = friction_accel_mps2(p, inp, drag_mps2(p, st.vx_mps));
             let floor_mps2 = accel_bound.min(accel_now);
-            let held_lower = if st.accel_falling_at(accel_now) {
+            let lower_share = if st.accel_falling_at(accel_now) {
                 0.0
             } else {
-                lateral.lower.max(long.lower) * present_share(accel_now, st.accel_filter.y)
+                present_share(accel_now, st.accel_filter.y)
             };
+            let held_lower = lateral.lower.max(long.lower) * lower_share;
             let held_upper = lateral.upper.min(long.upper);
             informed = moving && lateral.informed_upper.min(long.informed_upper) < p.mu_max;
             let physical = (floor_mps2 / p.g_mps2).clamp(p.mu_min, p.mu_max);
             // clamped: a restored FMU state is finite, not necessarily in range
             mu_lower = mu_lower.min(held_lower.max(physical));
             mu_upper = mu_upper.max(held_upper.min(p.mu_max));
+            // a side's own wheels only: |a| is both sides' mean and bounds neither
+            for (side, (held, &nominal)) in sides.iter_mut().zip(st.side_saturation.iter().zip(&st.side_mu_nominal)) {
+                let lower = (held.lower * lower_share).clamp(p.mu_min, p.mu_max);
+                // the hold may keep a lower bound of the last road above the upper of this one
+                let upper = held.upper.clamp(lower, p.mu_max);
+                let mu = if nominal > 0.0 { nominal } else { st.mu };
+                *side = SideEstimate {
+                    mu: mu.clamp(lower, upper),
+                    mu_lower: lower,
+                    mu_upper: upper,
+                };
+            }
         }
         Estimate {
             vx_mps: st.vx_mps,
@@ -530,6 +591,7 @@ impl Observer {
             ax_bias_mps2: st.ax_bias_mps2,
             cy_factor: st.cy_factor,
             vx_wheels_used: self.vx_wheels_used(&held.fz_n),
+            sides,
         }
     }
 }

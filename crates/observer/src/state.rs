@@ -108,6 +108,12 @@ pub struct State {
     /// learned constant offset of the longitudinal accelerometer, m/s^2
     /// (`extended::learn_ax_offset`)
     pub(crate) ax_bias_mps2: f64,
+    /// the longitudinal saturation bounds of each side's two wheels, [left, right], as held
+    /// (`band::WheelBounds::sides`)
+    pub(crate) side_saturation: [SaturationHeld; 2],
+    /// each side's wheels' mean mu at the nominal slip stiffness, mass-corrected, as last
+    /// read while they bounded it from above (0: not yet)
+    pub(crate) side_mu_nominal: [f64; 2],
 }
 
 /// The saturation bounds on mu after the hold: the band's (2 sigma) and the upper end at
@@ -144,17 +150,22 @@ const MAGIC: [u8; 4] = *b"VFOS";
 // Version 8: the learned ax offset (1 f64).
 // Version 9: the width of the wheels' present bounds (1 f64).
 // Version 10: the friction load sensitivity considered (cross-covariance 5 x 7).
-const VERSION: u16 = 11;
+// Version 11: the wheels' own mu (4 f64), the body force filter (2 f64) and the mass ratio
+// (1 f64).
+// Version 12: each side's held bounds (2 x 3 f64) and nominal mu (2 f64).
+const VERSION: u16 = 12;
 const HEADER_LEN: usize = 4 + 2 + 4;
 /// f64 fields: vx, vy, mu (3), cov (25), wheels (8), five 2nd-order filters (10), |a| filter
 /// (1), mu-rate filter (1), innovation filters (2), last inputs (15), ay offset (1), Fx
 /// filters (8), lagged model (4), Cy factor (1), cross-covariance (35), linear-tire filters (4),
 /// fast |a| filter (1), held saturation bounds (3), consistency ratio and the lagged model's mu (2),
 /// longitudinal linear-tire filters (8), held longitudinal bounds (3), nominal mu and the
-/// present bounds' width (2), the wheels' vx weight and gap (2), ax offset (1).
+/// present bounds' width (2), the wheels' vx weight and gap (2), ax offset (1), the wheels'
+/// own mu (4), the body force filter (2), the mass ratio (1), each side's held bounds (6) and
+/// nominal mu (2).
 const N_CROSS: usize = N_STATES * N_PARAMS;
 const N_F64: usize =
-    3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1 + 3 + 2 + 8 + 3 + 1 + 2 + 2 + 4 + 2 + 1;
+    3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1 + N_CROSS + 4 + 1 + 3 + 2 + 8 + 3 + 1 + 2 + 2 + 4 + 2 + 1 + 6 + 2;
 /// 1-based position of the Cy factor in `for_each_f64` (for the decode error).
 const CY_FACTOR_INDEX: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1;
 const PAYLOAD_LEN: usize = 1 + 8 * N_F64;
@@ -280,6 +291,12 @@ impl State {
         f(&mut self.vx_wheel_weight);
         f(&mut self.vx_wheel_gap_filter.y);
         f(&mut self.ax_bias_mps2);
+        for (held, mu) in self.side_saturation.iter_mut().zip(&mut self.side_mu_nominal) {
+            f(&mut held.lower);
+            f(&mut held.upper);
+            f(&mut held.informed_upper);
+            f(mu);
+        }
     }
 
     /// |a| falling faster than its slow filter follows: the forces are changing (a road
