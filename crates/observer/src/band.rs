@@ -323,6 +323,12 @@ impl<const K: usize> SideBounds<K> {
     };
 }
 
+/// Largest |Fy| / |Fx| of a wheel whose own mu counts in its side's reading: at 0.25 the
+/// side force adds 3 % to it, so a share off by half moves it by 1.5 %. On the nominal
+/// split-mu stop the readings without this drifted from 0.85 / 0.30 to 0.71 / 0.44 as the
+/// car yawed (`docs/design/braking.md`).
+pub const SIDE_READING_FY_SHARE: f64 = 0.25;
+
 /// The wheels on the car's left (fl, rl) and right (fr, rr) side, in wheel order.
 pub const SIDE_WHEELS: [[usize; 2]; 2] = [[0, 2], [1, 3]];
 
@@ -384,7 +390,11 @@ pub fn longitudinal_bounds<const K: usize>(
         }
         let (mut sum, mut weight) = (0.0, 0.0);
         for i in [front, rear] {
-            if wheel_mu[i] > 0.0 {
+            // the side force in a wheel's own mu is its share of the axle's by load, which
+            // on split mu is a guess (the icy wheel, its friction used up by the braking,
+            // carries less): its reading counts where that guess can matter little
+            let side_force_small = e.fy_share_n[i].abs() <= SIDE_READING_FY_SHARE * e.fx_n[i].abs();
+            if wheel_mu[i] > 0.0 && side_force_small {
                 sum += wheel_mu[i] * e.fz_n[i];
                 weight += e.fz_n[i];
             }

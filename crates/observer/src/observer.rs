@@ -425,9 +425,9 @@ impl Observer {
             let [(side_lower, side_upper), (_, side_informed_upper)] = side.bounds.map(clamp);
             // the wheels' reading counts where they bound mu from above, as the car's does
             // (`extended::long_mu_std`; near the linear range, in a turn, it says little),
-            // and is kept until they do again
+            // within what they bound it to then, and is kept until they do again
             if let Some(mu) = side.nominal_mu.filter(|_| side_upper < mu_max) {
-                *mu_nominal = (mu * mass_ratio).clamp(p.mu_min, mu_max);
+                *mu_nominal = (mu * mass_ratio).clamp(side_lower.max(p.mu_min), side_upper.max(p.mu_min));
             }
             hold(
                 held,
