@@ -39,6 +39,11 @@ const INPUTS: [usize; CHANNELS] = [
 const WHEELS: usize = 4;
 const FX_EST: [usize; WHEELS] = [real::FX_EST_FL, real::FX_EST_FR, real::FX_EST_RL, real::FX_EST_RR];
 const FY_EST: [usize; WHEELS] = [real::FY_EST_FL, real::FY_EST_FR, real::FY_EST_RL, real::FY_EST_RR];
+/// Each side's (mu_est, mu_lower, mu_upper), [left, right] as `Estimate::sides`.
+const SIDE_OUTPUTS: [[usize; 3]; 2] = [
+    [real::MU_EST_LEFT, real::MU_LOWER_LEFT, real::MU_UPPER_LEFT],
+    [real::MU_EST_RIGHT, real::MU_LOWER_RIGHT, real::MU_UPPER_RIGHT],
+];
 const USE_WHEEL: [usize; WHEELS] = [
     boolean::USE_WHEEL_SPEED_FL,
     boolean::USE_WHEEL_SPEED_FR,
@@ -181,13 +186,11 @@ fn write_outputs(values: &mut Values, e: &Estimate) {
     v[real::AY_BIAS_EST] = e.ay_bias_mps2;
     v[real::AX_BIAS_EST] = e.ax_bias_mps2;
     v[real::CY_FACTOR_EST] = e.cy_factor;
-    let [left, right] = &e.sides;
-    v[real::MU_EST_LEFT] = left.mu;
-    v[real::MU_LOWER_LEFT] = left.mu_lower;
-    v[real::MU_UPPER_LEFT] = left.mu_upper;
-    v[real::MU_EST_RIGHT] = right.mu;
-    v[real::MU_LOWER_RIGHT] = right.mu_lower;
-    v[real::MU_UPPER_RIGHT] = right.mu_upper;
+    for (side, [mu, lower, upper]) in e.sides.iter().zip(SIDE_OUTPUTS) {
+        v[mu] = side.mu;
+        v[lower] = side.mu_lower;
+        v[upper] = side.mu_upper;
+    }
     values.boolean[boolean::MU_INFORMED] = e.mu_informed;
     values.integer[integer::VX_WHEELS_USED] = i32::from(e.vx_wheels_used);
 }

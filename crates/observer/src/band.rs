@@ -452,6 +452,17 @@ mod tests {
         }
     }
 
+    /// `braked` with each wheel on its own road, held just past its peak.
+    fn braked_on(p: &Params, roads: [f64; 4]) -> LongitudinalEvidence {
+        let mut e = braked(p, 0.85, -0.1, 1.0, 0.05);
+        for (i, &mu) in roads.iter().enumerate() {
+            let kappa = -1.1 * 0.128 * mu;
+            e.fx_n[i] = mu * e.fz_n[i] * p.tire_curve_x.eval(p.slip_stiffness_per_load * kappa / mu).0;
+            e.linear_n[i] = p.slip_stiffness_per_load * e.fz_n[i] * kappa;
+        }
+        e
+    }
+
     #[test]
     fn the_wheels_bound_mu_from_both_sides_past_the_peak_and_hold_the_truth() {
         let p = bench_plant_longitudinal_curve();
@@ -520,12 +531,7 @@ mod tests {
         let p = bench_plant_longitudinal_curve();
         let (geo, table) = (Geometry::new(&p), SaturationTable::new(&p.tire_curve_x));
         let roads = [0.85, 0.3, 0.85, 0.3];
-        let mut e = braked(&p, 0.85, -0.1, 1.0, 0.05);
-        for (i, &mu) in roads.iter().enumerate() {
-            let kappa = -1.1 * 0.128 * mu;
-            e.fx_n[i] = mu * e.fz_n[i] * p.tire_curve_x.eval(p.slip_stiffness_per_load * kappa / mu).0;
-            e.linear_n[i] = p.slip_stiffness_per_load * e.fz_n[i] * kappa;
-        }
+        let mut e = braked_on(&p, roads);
         let bounds = longitudinal_bounds(&p, &geo, &table, &e, [BAND_SIGMAS]);
         let read = bounds.wheel_mu;
         for (i, (&got, &mu)) in read.iter().zip(&roads).enumerate() {
@@ -563,13 +569,7 @@ mod tests {
     fn a_side_on_two_roads_bounds_either() {
         let p = bench_plant_longitudinal_curve();
         let (geo, table) = (Geometry::new(&p), SaturationTable::new(&p.tire_curve_x));
-        let roads = [0.3, 0.3, 0.85, 0.85];
-        let mut e = braked(&p, 0.85, -0.1, 1.0, 0.05);
-        for (i, &mu) in roads.iter().enumerate() {
-            let kappa = -1.1 * 0.128 * mu;
-            e.fx_n[i] = mu * e.fz_n[i] * p.tire_curve_x.eval(p.slip_stiffness_per_load * kappa / mu).0;
-            e.linear_n[i] = p.slip_stiffness_per_load * e.fz_n[i] * kappa;
-        }
+        let e = braked_on(&p, [0.3, 0.3, 0.85, 0.85]);
         for side in longitudinal_bounds(&p, &geo, &table, &e, [BAND_SIGMAS]).sides {
             let [(lo, up)] = side.bounds;
             assert!(lo <= 0.3 && 0.85 <= up, "[{lo}, {up}]");
