@@ -2,7 +2,7 @@
 //! Drawn with plotters' bitmap backend and an embedded DejaVu Sans (ab_glyph), so the
 //! machine needs no fontconfig or freetype.
 
-use crate::metrics::ROLES;
+use crate::metrics::{ROLES, SIDES};
 use crate::record::Recording;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
@@ -15,6 +15,8 @@ const ESTIMATE: RGBColor = RGBColor(214, 39, 40);
 const BAND: RGBColor = RGBColor(31, 119, 180);
 const INFORMED: RGBColor = RGBColor(44, 160, 44);
 const MARKER: RGBColor = RGBColor(120, 120, 120);
+/// Each side's estimate, band edges and truth where the sides' roads differ: left, right.
+const SIDE_COLOURS: [RGBColor; 2] = [RGBColor(148, 103, 189), RGBColor(255, 127, 14)];
 
 fn register_font() -> Result<(), String> {
     static ONCE: Once = Once::new();
@@ -192,6 +194,9 @@ pub fn write_png(recording: &Recording, title: &str, markers: &[(f64, String)], 
                 .label("mu_informed")
                 .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], INFORMED.filled()));
         }
+        if is_mu {
+            draw_sides(&mut chart, recording).map_err(|e| err(&e))?;
+        }
         for (at, label) in markers {
             let line = PathElement::new([(*at, y0), (*at, y1)], MARKER.stroke_width(1));
             let text = Text::new(label.clone(), (*at, y1), (FONT, 14).into_font().color(&MARKER));
@@ -220,6 +225,41 @@ pub fn write_png(recording: &Recording, title: &str, markers: &[(f64, String)], 
         draw_legend(&mut chart, SeriesLabelPosition::UpperRight).map_err(|e| err(&e))?;
     }
     root.present().map_err(|e| err(&e))?;
+    Ok(())
+}
+
+/// Where the two sides' roads differ somewhere in the run (split mu), each side's truth
+/// (thin), its band's edges (dotted: every fourth point) and its estimate (`metrics::SIDES`).
+fn draw_sides<DB: DrawingBackend>(
+    chart: &mut ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    recording: &Recording,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let t = recording.time.as_slice();
+    let columns = SIDES.map(|names| names.map(|name| recording.column(name)));
+    let [[Some(mu_l), ..], [Some(mu_r), ..]] = columns else {
+        return Ok(());
+    };
+    if mu_l.iter().zip(mu_r).all(|(l, r)| l == r) {
+        return Ok(());
+    }
+    for (names, (side, colour)) in columns.iter().zip(["left", "right"].into_iter().zip(SIDE_COLOURS)) {
+        let [Some(truth), Some(estimate), Some(lower), Some(upper)] = *names else {
+            continue;
+        };
+        chart.draw_series(LineSeries::new(thin(t, truth), colour.stroke_width(1)))?;
+        for edge in [lower, upper] {
+            let dots = thin(t, edge).step_by(4).map(|p| Circle::new(p, 1, colour.filled()));
+            chart.draw_series(dots)?;
+        }
+        chart
+            .draw_series(LineSeries::new(thin(t, estimate), colour.stroke_width(2)))?
+            .label(format!("mu_est_{side} (dotted: its band; thin: true mu_{side})"))
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2)));
+    }
     Ok(())
 }
 

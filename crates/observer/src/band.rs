@@ -549,11 +549,20 @@ mod tests {
             let got = side.nominal_mu.unwrap();
             assert!((got - mu).abs() < 0.01 * mu, "{got} vs {mu}");
         }
-        // the same wheels with a side force of half their Fx each read sqrt(1.25) more
+        // the same wheels with a side force of half their Fx each read sqrt(1.25) more,
+        // and their sides read nothing: the side force's split is a guess there
         e.fy_share_n = e.fx_n.map(|fx| 0.5 * fx);
-        let turning = longitudinal_bounds(&p, &geo, &table, &e, [BAND_SIGMAS]).wheel_mu;
-        for (got, flat) in turning.iter().zip(&read) {
+        let turning = longitudinal_bounds(&p, &geo, &table, &e, [BAND_SIGMAS]);
+        for (got, flat) in turning.wheel_mu.iter().zip(&read) {
             assert!((got / flat - 1.25f64.sqrt()).abs() < 1e-12, "{got} vs {flat}");
+        }
+        assert!(turning.sides.iter().all(|side| side.nominal_mu.is_none()));
+        // a side force of a fifth of Fx: read, 2 % above the road
+        e.fy_share_n = e.fx_n.map(|fx| 0.2 * fx);
+        let sides = longitudinal_bounds(&p, &geo, &table, &e, [BAND_SIGMAS]).sides;
+        for (side, mu) in sides.iter().zip([0.85, 0.3]) {
+            let got = side.nominal_mu.unwrap();
+            assert!((got / mu - 1.04f64.sqrt()).abs() < 0.01, "{got} vs {mu}");
         }
         // a wheel rolling freely says nothing
         e.linear_n[0] = 0.0;
