@@ -58,6 +58,43 @@ def test_plant_and_observer_coupled_in_libcosim():
     assert lower <= mu <= upper
 
 
+def test_each_side_s_friction_on_split_mu_in_libcosim():
+    """An ABS stop on split mu (left 0.85, right 0.3) from 100 km/h, the brake stepped to
+    3000 N m on every wheel after 1 s of driving (libcosim's override manipulator), plant and
+    observer coupled by libcosim: each side's band holds the plant's friction under that
+    side's wheels at every 0.1 s of the stop, and each side's estimate is within 0.05 of it
+    from 0.5 s after the brake on."""
+    from libcosimpy.CosimManipulator import CosimManipulator
+
+    execution = CosimExecution.from_step_size(step_size=NS // 1000)
+    plant, p = add(execution, "VehiclePlant")
+    obs, o = add(execution, "VelocityFrictionObserver")
+    for name in SENSORS:
+        assert execution.connect_real_variables(
+            output_slave_index=plant, output_variable_reference=p[name], input_slave_index=obs, input_variable_reference=o[name]
+        ) == 0
+    for name, value in [("initialSpeed", 100 / 3.6), ("speedSetpoint", 100 / 3.6), ("absSlipOverPeak", 1.1),
+                        ("mu_road_left", 0.85), ("mu_road_right", 0.3)]:
+        execution.real_initial_value(slave_index=plant, variable_reference=p[name], value=value)
+    manipulator = CosimManipulator.create_override()
+    execution.add_manipulator(manipulator=manipulator)
+    last = CosimObserver.create_last_value()
+    execution.add_observer(observer=last)
+    assert execution.simulate_until(target_time=NS)
+    manipulator.slave_real_values(slave_index=plant, variable_references=[p["speedSetpoint"], p["brakeTorqueCommand"]],
+                                  values=[0.0, 3000.0])
+    sides = [("mu_left", "mu_est_left", "mu_lower_left", "mu_upper_left"),
+             ("mu_right", "mu_est_right", "mu_lower_right", "mu_upper_right")]
+    for k in range(11, 41):
+        assert execution.simulate_until(target_time=k * NS // 10)
+        for truth, est, lo, up in sides:
+            (mu,) = last.last_real_values(slave_index=plant, variable_references=[p[truth]])
+            mu_est, lower, upper = last.last_real_values(slave_index=obs, variable_references=[o[est], o[lo], o[up]])
+            assert lower <= mu <= upper, (k, truth, lower, mu, upper)
+            if k >= 15:
+                assert abs(mu_est - mu) <= 0.05, (k, truth, mu_est, mu)
+
+
 def cosim_ssp_run(ssp, names, seconds, initial=()):
     """Runs fmu/ObserverBench.ssp in libcosim from its own SSD; `initial` = (component,
     variable, value) set before the start. Returns {"Component.variable": np.array} per step."""
