@@ -427,7 +427,9 @@ impl Observer {
             // (`extended::long_mu_std`; near the linear range, in a turn, it says little),
             // within what they bound it to then, and is kept until they do again
             if let Some(mu) = side.nominal_mu.filter(|_| side_upper < mu_max) {
-                *mu_nominal = (mu * mass_ratio).clamp(side_lower.max(p.mu_min), side_upper.max(p.mu_min));
+                // (max/min, not clamp: bounds that cross must not panic)
+                let lowest = side_lower.max(p.mu_min);
+                *mu_nominal = (mu * mass_ratio).min(side_upper).max(lowest);
             }
             hold(
                 held,
