@@ -108,15 +108,16 @@ fn present_share(accel_now_mps2: f64, accel_filtered_mps2: f64) -> f64 {
     }
 }
 
-/// One set of saturation bounds (lower, upper, informed upper) through the fast-attack,
-/// slow-release hold of `Observer::hold_saturation_bounds`; `settling` withdraws the
+/// One set of saturation bounds, [(lower, upper) at the band's sigmas, (_, informed upper)
+/// at the informed gate's], through the fast-attack, slow-release hold of
+/// `Observer::hold_saturation_bounds`; `settling` withdraws the
 /// informed bound and the lower one: both rest on the filtered forces, which after a road
 /// change still hold the old road's for a moment (the lower bound stood up to 0.38 above
 /// the new mu for 0.1 s after the drop of `abs-mu-drop`), while the physical bound on |a|
 /// follows it through the fast filter.
 fn hold(
     h: &mut SaturationHeld,
-    (lower, upper, informed_upper): (f64, f64, f64),
+    [(lower, upper), (_, informed_upper)]: [(f64, f64); 2],
     settling: bool,
     gain: f64,
     mu_max: f64,
@@ -380,8 +381,9 @@ impl Observer {
             (open, none)
         };
         let clamp = |(lower, upper): (f64, f64)| (lower.min(p.mu_max), upper.min(p.mu_max));
-        let [(lower, upper), (_, informed_upper)] = axles.map(clamp);
-        let [(long_lower, long_upper), (_, long_informed_upper)] = wheels.bounds.map(clamp);
+        let axles = axles.map(clamp);
+        let long = wheels.bounds.map(clamp);
+        let [(long_lower, long_upper), _] = long;
         let long_nominal = wheels.nominal_mu;
         let gain = step.saturation_release_gain;
         // |a| falling faster than the slow filter follows means the forces are changing (a
@@ -402,27 +404,16 @@ impl Observer {
         } else {
             mu_max
         };
-        hold(
-            &mut self.state.saturation,
-            (lower, upper, informed_upper),
-            settling,
-            gain,
-            mu_max,
-        );
-        hold(
-            &mut self.state.long_saturation,
-            (long_lower, long_upper, long_informed_upper),
-            settling,
-            gain,
-            mu_max,
-        );
+        hold(&mut self.state.saturation, axles, settling, gain, mu_max);
+        hold(&mut self.state.long_saturation, long, settling, gain, mu_max);
         for (side, (held, mu_nominal)) in wheels.sides.iter().zip(
             self.state
                 .side_saturation
                 .iter_mut()
                 .zip(&mut self.state.side_mu_nominal),
         ) {
-            let [(side_lower, side_upper), (_, side_informed_upper)] = side.bounds.map(clamp);
+            let bounds = side.bounds.map(clamp);
+            let [(side_lower, side_upper), _] = bounds;
             // the wheels' reading counts where they bound mu from above, as the car's does
             // (`extended::long_mu_std`; near the linear range, in a turn, it says little),
             // within what they bound it to then, and is kept until they do again
@@ -431,13 +422,7 @@ impl Observer {
                 let lowest = side_lower.max(p.mu_min);
                 *mu_nominal = (mu * mass_ratio).min(side_upper).max(lowest);
             }
-            hold(
-                held,
-                (side_lower, side_upper, side_informed_upper),
-                settling,
-                gain,
-                mu_max,
-            );
+            hold(held, bounds, settling, gain, mu_max);
         }
     }
 
