@@ -76,6 +76,25 @@ pub(crate) fn dot_first<const M: usize>(a: &[f64; N_STATES], b: &[f64; N_STATES]
     sum
 }
 
+/// P <- P - k u' - u k' + c k k' over the first `M` states: the covariance after a scalar
+/// update with a gain `k` that is not the optimal one (a state held), written out
+/// (`scalar_update` derives `u` and `c`), symmetric by construction: k_i k_j is exact in
+/// either order.
+pub(crate) fn masked_covariance_update<const M: usize>(
+    cov: &mut [[f64; N_STATES]; N_STATES],
+    k: &[f64; N_STATES],
+    u: &[f64; N_STATES],
+    c: f64,
+) {
+    for i in 0..M {
+        for j in i..M {
+            let next = cov[i][j] - (k[i] * u[j] + u[i] * k[j]) + c * (k[i] * k[j]);
+            cov[i][j] = next;
+            cov[j][i] = next;
+        }
+    }
+}
+
 /// Ppp's diagonal.
 pub fn variances(p: &Params) -> [f64; N_PARAMS] {
     p.uncertainty.std_devs().map(|s| s * s)
@@ -168,12 +187,8 @@ pub fn scalar_update<const M: usize>(
     let hw = dot_first::<M>(h, &w);
     let u: [f64; N_STATES] = std::array::from_fn(|i| ph[i] - k_gain[i] * hw);
     let c = hg + parameter_variance(hp, var_p) + r;
+    masked_covariance_update::<M>(cov, &k_gain, &u, c);
     for i in 0..M {
-        for j in i..M {
-            let next = cov[i][j] - (k_gain[i] * u[j] + u[i] * k_gain[j]) + c * (k_gain[i] * k_gain[j]);
-            cov[i][j] = next;
-            cov[j][i] = next;
-        }
         for k in 0..N_PARAMS {
             cross[i][k] -= k_gain[i] * q[k];
         }

@@ -283,16 +283,9 @@ fn scalar_update<const M: usize>(
         x[j] += k[j] * innovation;
     }
     // Joseph form for the masked (suboptimal) gain, (I - k h') P (I - k h')' + k r k', written
-    // out: P - k ph' - ph k' + (h'ph + r) k k' (ph = P h), O(M^2) and symmetric by
-    // construction (`consider::scalar_update` likewise)
+    // out: P - k ph' - ph k' + (h'ph + r) k k' (ph = P h)
     let c = consider::dot_first::<M>(h, &ph) + r_discrete;
-    for i in 0..M {
-        for j in i..M {
-            let next = cov[i][j] - (k[i] * ph[j] + ph[i] * k[j]) + c * (k[i] * k[j]);
-            cov[i][j] = next;
-            cov[j][i] = next;
-        }
-    }
+    consider::masked_covariance_update::<M>(cov, &k, &ph, c);
 }
 
 /// The scalar update over the first `m_states` states: the plain one while no car
