@@ -256,7 +256,7 @@
       <Real unit="1"/>
     </ScalarVariable>
     <!-- 31 -->
-    <ScalarVariable name="mu_informed" valueReference="115" causality="output" variability="discrete" description="True while the data bound mu even for a car 3.5 declared sigmas off what it was told (extended mode with uncertainties declared), or, with every uncertainty 0, while the excitation suffices to update mu_est">
+    <ScalarVariable name="mu_informed" valueReference="115" causality="output" variability="discrete" description="True while the data bound mu even for a car 3.5 declared sigmas off what it was told and the two sides' wheels do not read two roads (extended mode with uncertainties declared; on split mu see mu_est_left, mu_est_right), or, with every uncertainty 0, while the excitation suffices to update mu_est">
       <Boolean/>
     </ScalarVariable>
     <!-- 32 -->

@@ -63,6 +63,24 @@ pub struct SideEstimate {
     pub mu_upper: f64,
 }
 
+impl SideEstimate {
+    fn holds(&self, mu: f64) -> bool {
+        self.mu_lower <= mu && mu <= self.mu_upper
+    }
+}
+
+/// Whether each side's wheels read a mu that the other side's band excludes: the car is on
+/// two roads (split mu), and its one mu, between them, is the friction of neither, so it is
+/// not informed whatever bounds it; each side's own outputs say what its wheels show. On
+/// one road both bands hold its mu, and a side's reading lies outside the other's band only
+/// where one of them is not honest, where `mu_informed` should not hold either. In
+/// `split-mu-abs` the single mu had been informed and more than 0.1 off the load-weighted
+/// mean, outside its band, in 0.25 % of a dispersed car's samples, each time with the sides
+/// reading 0.66 and 0.30 (docs/design/braking.md, "Split mu").
+fn on_two_roads([left, right]: &[SideEstimate; 2]) -> bool {
+    !left.holds(right.mu) && !right.holds(left.mu)
+}
+
 /// Velocity and friction observer (one of the two modes of `Params::mode`).
 #[derive(Clone, Debug)]
 pub struct Observer {
@@ -589,6 +607,7 @@ impl Observer {
                     mu_upper: upper,
                 };
             }
+            informed &= !on_two_roads(&sides);
         }
         Estimate {
             vx_mps: st.vx_mps,
@@ -607,5 +626,26 @@ impl Observer {
             vx_wheels_used: self.vx_wheels_used(&held.fz_n),
             sides,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn side(mu: f64, mu_lower: f64, mu_upper: f64) -> SideEstimate {
+        SideEstimate { mu, mu_lower, mu_upper }
+    }
+
+    #[test]
+    fn sides_that_each_exclude_the_others_reading_are_two_roads() {
+        // car 92 of the campaign on split mu (0.85 left, 0.3 right)
+        assert!(on_two_roads(&[side(0.658, 0.516, 1.088), side(0.300, 0.197, 0.524)]));
+        // one road: each band holds the other's reading
+        assert!(!on_two_roads(&[side(0.84, 0.70, 1.00), side(0.86, 0.75, 0.95)]));
+        // open bands (no wheel at its limit) say nothing
+        assert!(!on_two_roads(&[side(0.5, 0.05, 1.5), side(0.5, 0.05, 1.5)]));
+        // one side's reading outside the other's band is not yet two roads
+        assert!(!on_two_roads(&[side(0.70, 0.60, 0.80), side(0.55, 0.30, 0.90)]));
     }
 }
