@@ -75,8 +75,8 @@ impl SideEstimate {
 /// one road both bands hold its mu, and a side's reading lies outside the other's band only
 /// where one of them is not honest, where `mu_informed` should not hold either. In
 /// `split-mu-abs` the single mu had been informed and more than 0.1 off the load-weighted
-/// mean, outside its band, in 0.25 % of a dispersed car's samples, each time with the sides
-/// reading 0.66 and 0.30 (docs/design/braking.md, "Split mu").
+/// mean, outside its band, in 0.25 % of a dispersed car's samples (car 92, its sides
+/// reading 0.66 and 0.30 then), and in none since (docs/design/braking.md, "Split mu").
 fn on_two_roads([left, right]: &[SideEstimate; 2]) -> bool {
     !left.holds(right.mu) && !right.holds(left.mu)
 }
