@@ -69,6 +69,9 @@
     <Unit name="s">
       <BaseUnit s="1"/>
     </Unit>
+    <Unit name="N.m/s">
+      <BaseUnit kg="1" m="2" s="-3"/>
+    </Unit>
     <Unit name="Hz">
       <BaseUnit s="-1"/>
     </Unit>
@@ -606,6 +609,18 @@
     <!-- 131 -->
     <ScalarVariable name="wheelTeeth" valueReference="278" causality="parameter" variability="fixed" description="Sensor model: teeth of each tone wheel (48 is common; Hyundai uses 44); the ECU counts edges and times them once per wheelSpeedPeriod; 0 = the wheel speed is read exactly">
       <Integer start="0" min="0" max="1000"/>
+    </ScalarVariable>
+    <!-- 132 -->
+    <ScalarVariable name="absPiProportionalGain" valueReference="288" causality="parameter" variability="fixed" description="> 0: the anti-lock controller is a PI on each wheel's braking slip s, holding it at absSlipOverPeak times the tire's peak slip without release cycles: T = clamp(I + Kp e, 0, Tmax), dI/dt = Ki e, e = target - s, I clamped to [0, Tmax], Tmax the pedal's torque or absPiTorqueLimit, whichever is less; this is Kp, the torque per unit of slip (3000 N.m: 300 N.m at 0.1 slip). 0 with absPiIntegralGain 0 = another controller; exclusive with absCycleTime">
+      <Real unit="N.m" start="0" min="0"/>
+    </ScalarVariable>
+    <!-- 133 -->
+    <ScalarVariable name="absPiIntegralGain" valueReference="289" causality="parameter" variability="fixed" description="The PI anti-lock controller's Ki: the integral's rate per unit of slip error (40000 N.m/s: 4000 N.m/s at 0.1 slip)">
+      <Real unit="N.m/s" start="0" min="0"/>
+    </ScalarVariable>
+    <!-- 134 -->
+    <ScalarVariable name="absPiTorqueLimit" valueReference="290" causality="parameter" variability="fixed" description="The PI anti-lock controller's largest brake torque per wheel">
+      <Real unit="N.m" start="4000" min="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

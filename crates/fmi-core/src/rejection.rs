@@ -16,7 +16,7 @@ pub struct Rejected {
 
 /// `e`, what `check` (the core's verdict on a set of values) rejected in `values`, in the
 /// XML's names. The culprit is the parameter set away from its start value whose start
-/// value, put back, makes the core accept the rest or reject something else. First a Real one that holds the rejected
+/// value, put back, makes the core accept the rest (or else reject something else). First a Real one that holds the rejected
 /// value itself (not a switch that only turns the check off, such as a curve selector),
 /// unless the core names an expression; then any that feeds it. Clones the values once per
 /// candidate: for the error path only.
@@ -25,19 +25,26 @@ pub fn explain(info: &ModelInfo, values: &Values, e: Rejected, check: impl Fn(&V
     let starts = Values::from_starts(info);
     let parameters = || info.variables.iter().filter(|v| v.causality == Causality::Parameter);
     let plain_field = !e.name.contains(' ');
-    for v in parameters().filter(|v| plain_field && v.base_type == BaseType::Real) {
-        let i = v.index;
-        if values.real[i] == e.value && values.real[i] != starts.real[i] {
-            let mut trial = values.clone();
-            trial.real[i] = starts.real[i];
-            if !still_rejected(&trial) {
-                return format!(
-                    "parameter {} = {}{} is invalid: {}",
-                    v.name,
-                    e.value,
-                    v.unit_suffix(),
-                    e.rule
-                );
+    // a reset that makes the core accept everything names the culprit before one that only
+    // trades this rejection for another (two parameters holding the same value, one of
+    // which the other's rule needs: a bus latency equal to another bus's period)
+    let accepted = |trial: &Values| check(trial).is_none();
+    let tiers: [&dyn Fn(&Values) -> bool; 2] = [&accepted, &|trial| !still_rejected(trial)];
+    for explains in tiers {
+        for v in parameters().filter(|v| plain_field && v.base_type == BaseType::Real) {
+            let i = v.index;
+            if values.real[i] == e.value && values.real[i] != starts.real[i] {
+                let mut trial = values.clone();
+                trial.real[i] = starts.real[i];
+                if explains(&trial) {
+                    return format!(
+                        "parameter {} = {}{} is invalid: {}",
+                        v.name,
+                        e.value,
+                        v.unit_suffix(),
+                        e.rule
+                    );
+                }
             }
         }
     }

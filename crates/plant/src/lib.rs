@@ -72,6 +72,9 @@ pub fn params_from(values: &Values) -> PlantParams {
         abs_min_speed_mps: r(real::ABS_MIN_SPEED),
         traction_slip_over_peak: r(real::TRACTION_SLIP_OVER_PEAK),
         abs_cycle_time_s: r(real::ABS_CYCLE_TIME),
+        abs_pi_proportional_nm: r(real::ABS_PI_PROPORTIONAL_GAIN),
+        abs_pi_integral_nm_per_s: r(real::ABS_PI_INTEGRAL_GAIN),
+        abs_pi_torque_limit_nm: r(real::ABS_PI_TORQUE_LIMIT),
         noise_peak_fraction: r(real::NOISE_PEAK_FRACTION),
         noise_accel_peak_mps2: r(real::NOISE_ACCEL_PEAK),
         noise_yaw_rate_peak_radps: r(real::NOISE_YAW_RATE_PEAK),
@@ -277,5 +280,21 @@ mod tests {
         let base = Values::from_starts(&md::INFO);
         let rejected = rejection::check_named_as_in_xml(&md::INFO, &base, &[], model_rejection);
         assert!(rejected.as_ref().is_ok_and(|&n| n > 50), "{rejected:?}");
+    }
+
+    /// A latency without a period is named, not the other bus's period of the same value
+    /// (resetting that one would only trade this rejection for another).
+    #[test]
+    fn a_latency_without_its_period_is_named_before_another_bus_of_the_same_value() {
+        let mut values = Values::from_starts(&md::INFO);
+        values.real[real::IMU_PERIOD] = 0.01;
+        values.real[real::IMU_LATENCY] = 0.01;
+        values.real[real::WHEEL_SPEED_LATENCY] = 0.01;
+        let e = params_from(&values).validate().unwrap_err();
+        let message = rejection(&values, &e);
+        assert!(
+            message.starts_with("parameter wheelSpeedLatency = 0.01 s is invalid"),
+            "{message}"
+        );
     }
 }

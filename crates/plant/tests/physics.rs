@@ -404,6 +404,69 @@ fn cycling_abs_swings_each_wheel_through_its_peak_and_still_brakes_near_the_limi
     assert!(decel > 0.85 && decel < 1.05, "{decel}");
 }
 
+/// PI-ABS stop from 100 km/h on mu 0.3 and 0.85 with the brake command that locks every
+/// wheel without it: after the first second each wheel's braking slip settles at the
+/// target (1.15 kappa_peak) with no release cycles (it crosses the target a few times,
+/// not several times a second as the cycling controller does), the car decelerates at the
+/// peak friction, and the controller lets go below `abs_min_speed_mps` so the car stops.
+#[test]
+fn pi_abs_holds_each_wheel_steadily_at_its_target_slip_and_brakes_at_the_limit() {
+    for mu in [0.3, 0.85] {
+        let mut plant = plant_with(|p| {
+            p.initial_mu_road = mu;
+            p.initial_speed_mps = 100.0 / 3.6;
+            p.abs_slip_over_peak = 1.15;
+            p.abs_pi_proportional_nm = 3000.0;
+            p.abs_pi_integral_nm_per_s = 40000.0;
+        });
+        let p = *plant.params();
+        let peak = TireParams::new(p.static_load_f_n(), p.cornering_stiffness_f_n_per_rad, &p).peak_slip_ratio(mu);
+        let target = 1.15 * peak;
+        let brake = PlantInputs {
+            mu_road: mu,
+            speed_setpoint_mps: 0.0,
+            brake_torque_command_nm: 3000.0,
+            ..PlantInputs::default()
+        };
+        let (mut crossings, mut above, mut slip) = (0, false, (f64::INFINITY, 0.0f64));
+        let mut v_at = [0.0; 2];
+        run(
+            &mut plant,
+            15.0,
+            0.001,
+            |_| brake,
+            |t, o| {
+                assert!(all_finite(o));
+                if t > 1.0 && o.vx_mps > 5.0 {
+                    let s = -o.kappa[0];
+                    slip = (slip.0.min(s), slip.1.max(s));
+                    if (s > target) != above {
+                        above = !above;
+                        crossings += 1;
+                    }
+                }
+                for (k, at) in [1.0, 2.0].iter().enumerate() {
+                    if (t - at).abs() < 1e-9 {
+                        v_at[k] = o.vx_mps;
+                    }
+                }
+            },
+        );
+        let decel = (v_at[0] - v_at[1]) / (mu * p.gravity_mps2);
+        println!(
+            "PI ABS on mu {mu}: target slip {target:.3}, front-left slip in [{:.3}, {:.3}], {crossings} crossings, deceleration {decel:.3} mu g",
+            slip.0, slip.1
+        );
+        assert!(
+            slip.0 > 0.9 * target && slip.1 < 1.1 * target,
+            "{slip:?} against {target}"
+        );
+        assert!(crossings <= 6, "{crossings} crossings: the PI cycles");
+        assert!(decel > 0.9 && decel < 1.1, "{decel}");
+        assert!(plant.outputs().vx_mps.abs() < 0.01, "stops: {}", plant.outputs().vx_mps);
+    }
+}
+
 /// Full throttle from standstill on snow with three times the torque the road takes: the
 /// traction control holds each rear wheel's drive slip past its peak (never the runaway
 /// spin of an uncontrolled wheel), the free front wheels roll without slip, and the car

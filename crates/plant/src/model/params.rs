@@ -121,6 +121,14 @@ pub struct PlantParams {
     /// system does, the brake pressure rising over this time below the target slip and
     /// falling `ABS_RELEASE_SPEEDUP` times faster past it.
     pub abs_cycle_time_s: f64,
+    /// > 0: the anti-lock controller is a PI on each wheel's slip (`powertrain::pi_brake`):
+    /// the brake torque per unit of slip below the target.
+    pub abs_pi_proportional_nm: f64,
+    /// The PI anti-lock controller's integral gain: torque per second per unit of slip error.
+    pub abs_pi_integral_nm_per_s: f64,
+    /// The PI anti-lock controller's largest brake torque per wheel (its integral clamps to
+    /// the same range).
+    pub abs_pi_torque_limit_nm: f64,
     /// Traction control: the drive slip each driven wheel is held at, as a multiple of
     /// its tire's peak slip on its road (1.1: just past the peak). 0 = none.
     pub traction_slip_over_peak: f64,
@@ -211,6 +219,9 @@ impl Default for PlantParams {
             abs_slip_over_peak: 0.0,
             abs_min_speed_mps: 2.0,
             abs_cycle_time_s: 0.0,
+            abs_pi_proportional_nm: 0.0,
+            abs_pi_integral_nm_per_s: 0.0,
+            abs_pi_torque_limit_nm: 4000.0,
             traction_slip_over_peak: 0.0,
             noise_peak_fraction: 0.0,
             noise_accel_peak_mps2: 0.0,
@@ -314,6 +325,9 @@ impl PlantParams {
             ("abs_min_speed_mps", self.abs_min_speed_mps),
             ("traction_slip_over_peak", self.traction_slip_over_peak),
             ("abs_cycle_time_s", self.abs_cycle_time_s),
+            ("abs_pi_proportional_nm", self.abs_pi_proportional_nm),
+            ("abs_pi_integral_nm_per_s", self.abs_pi_integral_nm_per_s),
+            ("abs_pi_torque_limit_nm", self.abs_pi_torque_limit_nm),
             ("noise_peak_fraction", self.noise_peak_fraction),
             ("noise_accel_peak_mps2", self.noise_accel_peak_mps2),
             ("noise_yaw_rate_peak_radps", self.noise_yaw_rate_peak_radps),
@@ -324,6 +338,12 @@ impl PlantParams {
         for (name, v) in nonneg {
             check(name, v, v >= 0.0, NONNEG)?;
         }
+        check(
+            "abs_pi_proportional_nm",
+            self.abs_pi_proportional_nm,
+            !(self.pi_anti_lock() && self.abs_cycle_time_s > 0.0),
+            "must be 0 while abs_cycle_time_s > 0 (one anti-lock controller at a time)",
+        )?;
         // negative means "the common road value", so any finite value is one
         check(
             "initial_mu_road_left",
@@ -414,6 +434,11 @@ impl PlantParams {
             "must be 0 (quasi-static) or in [internal_step_s, 1]",
         )?;
         self.sensors.check()
+    }
+
+    /// Whether the anti-lock controller is the PI one (either gain set).
+    pub fn pi_anti_lock(&self) -> bool {
+        self.abs_pi_proportional_nm > 0.0 || self.abs_pi_integral_nm_per_s > 0.0
     }
 
     /// Wheelbase L = lf + lr.

@@ -36,6 +36,12 @@
 //!   With `abs_cycle_time_s` > 0 the controller cycles as a production one does instead
 //!   of holding the slip (`cycled_pressure`): each wheel's brake pressure is a state that
 //!   falls fast past the target, rises slowly below it and holds between.
+//!   With `abs_pi_proportional_nm` or `abs_pi_integral_nm_per_s` > 0 it is a PI on each
+//!   wheel's slip that holds the wheel at the target without release cycles (`pi_brake`):
+//!   `T = clamp(I + Kp e, 0, T_max)`, `I' = Ki e`, `e = s* - s` (braking slip positive),
+//!   `I` clamped to `[0, T_max]` and `T_max` the pedal's torque or the controller's limit,
+//!   whichever is less; the slip controllers of Savaresi and Tanelli (2010), ch. 5, in
+//!   their plainest form. The integral is an ECU's: updated once per internal step.
 //! * Traction control (`traction_slip_over_peak` > 0): the same ideal controller on the
 //!   drive torque of each driven wheel, on the drive slip `(omega Reff - v_xw) / v_ref`
 //!   with `v_ref = max(|v_xw|, abs_min_speed_mps, 0.5 m/s)`, so that it also holds a
@@ -83,6 +89,8 @@ pub struct WheelSlip {
     /// The cycling controller's brake pressure, as a fraction of the command (1 with the
     /// ideal controller).
     pub abs_pressure: f64,
+    /// The PI controller's integral torque (0 with the other controllers).
+    pub abs_integral_nm: f64,
 }
 
 /// The traction control's least reference speed for the drive slip.
@@ -97,6 +105,9 @@ pub fn anti_lock_share(p: &PlantParams, brake_nm: f64, omega_radps: f64, w: &Whe
     }
     if p.abs_cycle_time_s > 0.0 {
         return w.abs_pressure;
+    }
+    if p.pi_anti_lock() {
+        return pi_brake(p, brake_nm, omega_radps, w).torque_nm / brake_nm;
     }
     slip_limit_share(
         p,
@@ -133,6 +144,50 @@ pub fn cycled_pressure(p: &PlantParams, brake_nm: f64, omega_radps: f64, w: &Whe
     } else {
         w.abs_pressure
     }
+}
+
+/// What the PI anti-lock controller does with one wheel: the torque it applies, and its
+/// integral's rate (both 0 when it is idle: no brake, or below `abs_min_speed_mps`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PiBrake {
+    pub torque_nm: f64,
+    pub integral_rate_nm_per_s: f64,
+}
+
+/// The PI anti-lock controller on a wheel spinning at `omega_radps` under a brake
+/// torque `brake_nm` from the pedal. Its proportional part reads the slip as it is, so the
+/// loop gain `Kp Reff / (|v| Iw)` is capped at `2 / h` for the fixed-step integration, as
+/// the ideal controller's band is.
+pub fn pi_brake(p: &PlantParams, brake_nm: f64, omega_radps: f64, w: &WheelSlip) -> PiBrake {
+    if pi_idle(p, brake_nm, w) {
+        return PiBrake {
+            torque_nm: brake_nm.max(0.0),
+            integral_rate_nm_per_s: 0.0,
+        };
+    }
+    let error = p.abs_slip_over_peak * w.peak_slip - braking_slip(p, omega_radps, w);
+    let stable_kp = 2.0 * p.wheel_inertia_kgm2 * w.speed_mps.abs() / (p.wheel_radius_m * p.internal_step_s);
+    let cap = brake_nm.min(p.abs_pi_torque_limit_nm);
+    PiBrake {
+        torque_nm: (w.abs_integral_nm + p.abs_pi_proportional_nm.min(stable_kp) * error).clamp(0.0, cap),
+        integral_rate_nm_per_s: p.abs_pi_integral_nm_per_s * error,
+    }
+}
+
+/// The PI anti-lock controller's integral after an internal step of `h_s`: clamped to
+/// `[0, T_max]`, and back to 0 whenever the controller is idle.
+pub fn pi_integral(p: &PlantParams, brake_nm: f64, omega_radps: f64, w: &WheelSlip, h_s: f64) -> f64 {
+    if pi_idle(p, brake_nm, w) {
+        return 0.0;
+    }
+    let rate = pi_brake(p, brake_nm, omega_radps, w).integral_rate_nm_per_s;
+    (w.abs_integral_nm + rate * h_s).clamp(0.0, brake_nm.min(p.abs_pi_torque_limit_nm))
+}
+
+/// The PI anti-lock controller is idle without a brake and below `abs_min_speed_mps`
+/// (where it lets the wheel lock, as the other controllers do).
+fn pi_idle(p: &PlantParams, brake_nm: f64, w: &WheelSlip) -> bool {
+    brake_nm <= 0.0 || w.speed_mps.abs() < p.abs_min_speed_mps
 }
 
 /// Each wheel's brake torque before the anti-lock controller: the external command plus
@@ -237,6 +292,7 @@ mod tests {
         speed_mps: 21.18,
         peak_slip: 0.11,
         abs_pressure: 1.0,
+        abs_integral_nm: 0.0,
     }; 4];
 
     #[test]
@@ -249,6 +305,7 @@ mod tests {
             speed_mps: 25.0,
             peak_slip: 0.1,
             abs_pressure: 1.0,
+            abs_integral_nm: 0.0,
         };
         // omega for a braking slip s at 25 m/s
         let omega = |s: f64| 25.0 * (1.0 - s) / p.wheel_radius_m;

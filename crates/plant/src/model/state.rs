@@ -44,6 +44,8 @@ pub struct PlantState {
     /// The cycling anti-lock controller's brake pressure per wheel, as a fraction of the
     /// command (1: none released; `powertrain::cycled_pressure`).
     pub abs_pressure: [f64; 4],
+    /// The PI anti-lock controller's integral torque per wheel (`powertrain::pi_integral`).
+    pub abs_integral_nm: [f64; 4],
     /// Body accelerations (ax, ay) that set the load transfer when it lags
     /// (`load_transfer_time_constant_s > 0`); unused, and kept at 0, when it is quasi-static.
     pub load_transfer_accel_mps2: [f64; 2],
@@ -90,10 +92,10 @@ impl fmt::Display for DecodeError {
 impl Error for DecodeError {}
 
 const MAGIC: [u8; 4] = *b"VPLT";
-const VERSION: u32 = 5;
+const VERSION: u32 = 6;
 const HEADER: usize = 12;
 /// Where the sensor model's values start.
-const SENSORS_AT: usize = 1 + 3 + 4 + 4 + 4 + 1 + 4 + 2 + 8 + 3 + 4 + 4 + 4;
+const SENSORS_AT: usize = 1 + 3 + 4 + 4 + 4 + 1 + 4 + 4 + 2 + 8 + 3 + 4 + 4 + 4;
 const N_F64: usize = SENSORS_AT + SensorState::FIELDS_F64;
 /// The two generators' words.
 const N_U64: usize = 8;
@@ -119,6 +121,7 @@ impl PlantState {
         self.tan_alpha.iter().for_each(|&x| push(x));
         push(self.driver_integral_m);
         self.abs_pressure.iter().for_each(|&x| push(x));
+        self.abs_integral_nm.iter().for_each(|&x| push(x));
         self.load_transfer_accel_mps2.iter().for_each(|&x| push(x));
         push(self.inputs.steering_wheel_angle_rad);
         push(self.inputs.mu_road);
@@ -198,24 +201,25 @@ impl PlantState {
             tan_alpha: four(12),
             driver_integral_m: f(16),
             abs_pressure: four(17),
-            load_transfer_accel_mps2: [f(21), f(22)],
+            abs_integral_nm: four(21),
+            load_transfer_accel_mps2: [f(25), f(26)],
             inputs: PlantInputs {
-                steering_wheel_angle_rad: f(23),
-                mu_road: f(24),
-                mu_road_left: f(25),
-                mu_road_right: f(26),
-                speed_setpoint_mps: f(27),
-                brake_torque_command_nm: f(28),
-                road_bank_rad: f(29),
-                road_grade_rad: f(30),
+                steering_wheel_angle_rad: f(27),
+                mu_road: f(28),
+                mu_road_left: f(29),
+                mu_road_right: f(30),
+                speed_setpoint_mps: f(31),
+                brake_torque_command_nm: f(32),
+                road_bank_rad: f(33),
+                road_grade_rad: f(34),
             },
             sensor: SensorSample {
-                ax_mps2: f(31),
-                ay_mps2: f(32),
-                yaw_rate_radps: f(33),
-                omega_radps: four(34),
-                delta_rad: four(38),
-                torque_nm: four(42),
+                ax_mps2: f(35),
+                ay_mps2: f(36),
+                yaw_rate_radps: f(37),
+                omega_radps: four(38),
+                delta_rad: four(42),
+                torque_nm: four(46),
             },
             rng: words(N_F64),
             sensors: SensorState::read(&f, SENSORS_AT, words(N_F64 + 4)),
@@ -244,6 +248,7 @@ mod tests {
             tan_alpha: [next(), next(), f64::MIN_POSITIVE, next()],
             driver_integral_m: next(),
             abs_pressure: [next(), next(), next(), next()],
+            abs_integral_nm: [next(), -next(), next(), next()],
             load_transfer_accel_mps2: [-next(), next()],
             inputs: PlantInputs {
                 steering_wheel_angle_rad: next(),

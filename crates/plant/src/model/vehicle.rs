@@ -46,7 +46,7 @@ use super::io::{MAX_SUBSTEPS, PlantInputs, PlantOutputs, StepError};
 use super::loads::normal_loads;
 use super::noise::Rng;
 use super::params::{ParamError, PlantParams};
-use super::powertrain::{WheelSlip, WheelTorques, brake_commands, cycled_pressure, driver, wheel_torques};
+use super::powertrain::{WheelSlip, WheelTorques, brake_commands, cycled_pressure, driver, pi_integral, wheel_torques};
 use super::sensors::{Reading, SensorParams, SensorState, Truth};
 use super::state::{PlantState, SensorSample};
 use super::steering::wheel_angles;
@@ -204,6 +204,7 @@ impl Plant {
             tan_alpha: [0.0; 4],
             driver_integral_m: 0.0,
             abs_pressure: [1.0; 4],
+            abs_integral_nm: [0.0; 4],
             load_transfer_accel_mps2: [0.0; 2],
             inputs: PlantInputs::default(),
             rng: [0; 4],
@@ -281,8 +282,8 @@ impl Plant {
         // A tiny tolerance so that dt = k h gives k sub-steps despite rounding.
         let n = ((dt_s / h_max) * (1.0 - 1e-12)).ceil().max(1.0) as u64;
         let h = dt_s / n as f64;
-        // the sub-steps change only the cycling ABS's pressures before the check below
-        let saved_pressure = self.state.abs_pressure;
+        // the sub-steps change only the anti-lock controllers' states before the check below
+        let saved = (self.state.abs_pressure, self.state.abs_integral_nm);
         let mut x = self.pack();
         let held = Held::new(&self.params, inputs);
         let mut guess = StageGuess {
@@ -291,12 +292,12 @@ impl Plant {
         };
         for _ in 0..n {
             self.rk4(&mut x, inputs, &held, h, &mut guess);
-            if self.params.abs_cycle_time_s > 0.0 {
-                self.cycle_anti_lock(&x, inputs, &held, h);
+            if self.params.abs_cycle_time_s > 0.0 || self.params.pi_anti_lock() {
+                self.update_anti_lock(&x, inputs, &held, h);
             }
         }
         if x.iter().any(|v| !v.is_finite()) {
-            self.state.abs_pressure = saved_pressure;
+            (self.state.abs_pressure, self.state.abs_integral_nm) = saved;
             return Err(StepError::NonFinite);
         }
         self.unpack(&x);
@@ -474,18 +475,24 @@ impl Plant {
                 0.0
             },
             abs_pressure: self.state.abs_pressure[i],
+            abs_integral_nm: self.state.abs_integral_nm[i],
         })
     }
 
-    /// The cycling anti-lock controller after a sub-step of `h_s` that ended at `x`: a
-    /// discrete controller, as an ECU is, whose pressures stay put within a sub-step.
-    fn cycle_anti_lock(&mut self, x: &[f64; NX], u: &PlantInputs, held: &Held, h_s: f64) {
+    /// The cycling or the PI anti-lock controller after a sub-step of `h_s` that ended at
+    /// `x`: a discrete controller, as an ECU is, whose pressures or integrals stay put
+    /// within a sub-step.
+    fn update_anti_lock(&mut self, x: &[f64; NX], u: &PlantInputs, held: &Held, h_s: f64) {
         let p = &self.params;
         let slip = self.wheel_slips(&self.contact_velocities(x, held), u);
         let cmd = driver(p, u.speed_setpoint_mps - x[VX], x[Z]);
         let brake = brake_commands(p, &cmd, u.brake_torque_command_nm);
-        let pressure = std::array::from_fn(|i| cycled_pressure(p, brake[i], x[OMEGA + i], &slip[i], h_s));
-        self.state.abs_pressure = pressure;
+        if p.pi_anti_lock() {
+            self.state.abs_integral_nm = std::array::from_fn(|i| pi_integral(p, brake[i], x[OMEGA + i], &slip[i], h_s));
+        } else {
+            self.state.abs_pressure =
+                std::array::from_fn(|i| cycled_pressure(p, brake[i], x[OMEGA + i], &slip[i], h_s));
+        }
     }
 
     /// The right-hand side: state derivative and the quantities the outputs need.
