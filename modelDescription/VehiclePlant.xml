@@ -304,7 +304,7 @@
     </ScalarVariable>
     <!-- 55 -->
     <ScalarVariable name="g" valueReference="207" causality="parameter" variability="fixed" description="Gravitational acceleration">
-      <Real unit="m/s2" start="9.81"/>
+      <Real unit="m/s2" start="9.81" min="1" max="100"/>
     </ScalarVariable>
     <!-- 56 -->
     <ScalarVariable name="airDensity" valueReference="208" causality="parameter" variability="fixed" description="Air density for the aerodynamic drag">

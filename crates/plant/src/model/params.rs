@@ -121,8 +121,8 @@ pub struct PlantParams {
     /// system does, the brake pressure rising over this time below the target slip and
     /// falling `ABS_RELEASE_SPEEDUP` times faster past it.
     pub abs_cycle_time_s: f64,
-    /// > 0: the anti-lock controller is a PI on each wheel's slip (`powertrain::pi_brake`):
-    /// the brake torque per unit of slip below the target.
+    /// Positive: the anti-lock controller is a PI on each wheel's slip
+    /// (`powertrain::pi_brake`), and this is the brake torque per unit of slip below the target.
     pub abs_pi_proportional_nm: f64,
     /// The PI anti-lock controller's integral gain: torque per second per unit of slip error.
     pub abs_pi_integral_nm_per_s: f64,
@@ -284,7 +284,6 @@ impl PlantParams {
             ("lr_m", self.lr_m),
             ("track_f_m", self.track_f_m),
             ("track_r_m", self.track_r_m),
-            ("gravity_mps2", self.gravity_mps2),
             ("wheel_radius_m", self.wheel_radius_m),
             ("wheel_inertia_kgm2", self.wheel_inertia_kgm2),
             ("steering_ratio", self.steering_ratio),
@@ -369,6 +368,13 @@ impl PlantParams {
                 "must be at most 0.35 rad (20 deg) either way",
             )?;
         }
+        // the same range as the observer's: a vanishing g is no car's world
+        check(
+            "gravity_mps2",
+            self.gravity_mps2,
+            (1.0..=100.0).contains(&self.gravity_mps2),
+            "must be in [1, 100] m/s^2",
+        )?;
         let unit = [
             ("ackermann_fraction", self.ackermann_fraction),
             ("brake_balance_front", self.brake_balance_front),
