@@ -309,7 +309,7 @@
     </ScalarVariable>
     <!-- 44 -->
     <ScalarVariable name="g" valueReference="211" causality="parameter" variability="fixed" description="Gravitational acceleration">
-      <Real unit="m/s2" start="9.81"/>
+      <Real unit="m/s2" start="9.81" min="1" max="100"/>
     </ScalarVariable>
     <!-- 45 -->
     <ScalarVariable name="Cy" valueReference="212" causality="parameter" variability="fixed" description="Deprecated (use CyFront and CyRear): when greater than 0, the cornering stiffness of every tire, overriding CyFront and CyRear; 0 = unused">
@@ -606,6 +606,10 @@
     <!-- 118 -->
     <ScalarVariable name="pitchGradient" valueReference="293" causality="parameter" variability="fixed" description="Input conditioning: the body's pitch angle (nose down) per g of braking (rad per 9.81 m/s2; passenger cars about 1-3 deg/g): the gravity the pitch puts into ax is taken out; 0 = level">
       <Real unit="rad" start="0" min="-0.5" max="0.5"/>
+    </ScalarVariable>
+    <!-- 119 -->
+    <ScalarVariable name="uncertaintyAx" valueReference="294" causality="parameter" variability="fixed" description="How well the longitudinal acceleration the observer integrates while no wheel measures vx is known: 1-sigma error (the accelerometer's offset left after calibration and learning, its drift, a levelling error of the pitch); vx's doubt in a stop grows by it each second, and the wheels' slip is read against that doubt; 0 = exact">
+      <Real unit="m/s2" start="0.05" min="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

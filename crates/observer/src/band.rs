@@ -243,13 +243,15 @@ pub struct LongitudinalEvidence {
     /// bound a tire's side force uses friction too (friction ellipse)
     pub fy_share_n: [f64; 4],
     /// the estimated vx and how far it may be off for a wheel's slip
-    /// (`extended::vx_doubt_mps`): a vx error moves every slip by sigma_vx / vx, which is
+    /// (`extended::drift_vx_doubt`): a vx error moves every slip by sigma_vx / vx, which is
     /// large against the slip of a lightly braked wheel
     pub vx_mps: f64,
     pub vx_std_mps: f64,
     /// m (ax + drag) in the observer's mass m, N, through the same filter: what the tires
     /// push the car with, measured without the loads (`longitudinal_bounds`)
     pub body_fx_n: f64,
+    /// its rate, N/s, through the same filter
+    pub body_fx_rate_nps: f64,
     /// each wheel's slip stiffness factor its reading of mu is taken at: its last ramp's
     /// (`slip_slope.rs`) or 1
     pub reading_factor: [f64; 4],
@@ -312,6 +314,16 @@ fn wheel_evidence(p: &Params, geo: &Geometry, e: &LongitudinalEvidence, i: usize
     };
     Some((evidence, load_std))
 }
+
+/// The mass ratio m |a| / sum |Fx_i| compares the accelerometer with the wheel torques,
+/// which reach the observer by different paths: bus frames and latencies (10-30 ms on a
+/// production car), the torque estimates' own lags, the force observer's. Over an unshared
+/// lag tau the ratio is off by tau |B'/B - S'/S| (B the body force, S the sum, both
+/// through the same filter), so a sample counts only while that is at most
+/// `MASS_RATIO_STEADY_ERROR` for a lag of `MASS_RATIO_LAG_S`: not on a brake ramp, where
+/// the ratio read 2.5 with a production car's buses (docs/design/braking.md).
+const MASS_RATIO_LAG_S: f64 = 0.05;
+const MASS_RATIO_STEADY_ERROR: f64 = 0.01;
 
 /// What the wheels' longitudinal slip and force say about mu (`longitudinal_bounds`).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -435,11 +447,21 @@ pub fn longitudinal_bounds<const K: usize>(
     // wheel reads a mu (and carries the force) m |a| / sum |Fx_i| is the declared mass over
     // the true one (and a common scale error of the Fx).
     let fx_sum: f64 = e.fx_n.iter().map(|f| f.abs()).sum();
+    let fx_sum_rate: f64 = e
+        .fx_n
+        .iter()
+        .zip(&e.fx_rate_nps)
+        .map(|(f, rate)| f.signum() * rate)
+        .sum();
+    let body_rate = e.body_fx_n.signum() * e.body_fx_rate_nps;
+    let steady = fx_sum > 0.0
+        && e.body_fx_n != 0.0
+        && MASS_RATIO_LAG_S * (body_rate / e.body_fx_n.abs() - fx_sum_rate / fx_sum).abs() <= MASS_RATIO_STEADY_ERROR;
     WheelBounds {
         bounds,
         nominal_mu: (weight > 0.0).then(|| sum / weight),
         wheel_mu,
-        mass_ratio: (reading == 4 && fx_sum > 0.0).then(|| e.body_fx_n.abs() / fx_sum),
+        mass_ratio: (reading == 4 && steady).then(|| e.body_fx_n.abs() / fx_sum),
         sides,
     }
 }
@@ -478,6 +500,7 @@ mod tests {
             vx_std_mps: vx_std,
             // the car the observer was told: m a is the wheels' force
             body_fx_n: 4.0 * fx,
+            body_fx_rate_nps: 0.0,
             reading_factor: [1.0; 4],
         }
     }
@@ -712,6 +735,7 @@ mod tests {
                 vx_mps: 20.0,
                 vx_std_mps: 0.05,
                 body_fx_n: fx.iter().sum(),
+                body_fx_rate_nps: 0.0,
                 reading_factor: [1.0; 4],
             }
         };

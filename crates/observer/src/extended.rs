@@ -143,8 +143,9 @@ pub fn longitudinal_evidence(
         fz_n: *fz_n,
         fy_share_n: [f0, f1, r0, r1],
         vx_mps: st.vx_mps,
-        vx_std_mps: vx_doubt_mps(st),
+        vx_std_mps: st.vx_doubt_mps,
         body_fx_n: st.body_fx_filter.y,
+        body_fx_rate_nps: st.body_fx_filter.dy,
         reading_factor: {
             // the friction the data guarantee, the wheels' own bound included (a stop)
             let mu_floor = wheel_speed::guaranteed_mu(p, st, true).max(st.long_saturation.lower);
@@ -153,16 +154,29 @@ pub fn longitudinal_evidence(
     }
 }
 
-/// How far vx_est may be off for the slip of a wheel, m/s. Where free-rolling wheels
-/// measure vx, a wheel's slip is known against theirs: to the low-passed gap between their
-/// speed and vx_est (the rolling radii's spread is `band::SLIP_RESOLUTION`'s). Where none
-/// does, the EKF's standard deviation of vx, which grows while it integrates the
-/// accelerometer and, in steady state under its wheel-speed noise, is 0.15 m/s: far more
-/// than the free wheels' gap (about 0.001 m/s on the bench). In between, weighted by the
-/// share of the wheels that measure.
-fn vx_doubt_mps(st: &State) -> f64 {
-    let anchored = st.vx_wheel_weight.clamp(0.0, 1.0);
-    anchored * st.vx_wheel_gap_filter.y.abs() + (1.0 - anchored) * st.cov[0][0].max(0.0).sqrt()
+/// How far vx_est may be off for the wheels' slip, m/s, after a step of `h_s` in which the share `weight` of the
+/// wheels measured vx. Where free-rolling wheels measure vx, a wheel's slip is known
+/// against theirs: to the low-passed gap between their speed and vx_est (the rolling
+/// radii's spread is `band::SLIP_RESOLUTION`'s). Where none does, vx is the accelerometer's
+/// integral from there on and drifts by at most the declared error of the acceleration it
+/// integrates (`Uncertainty::accel_x_mps2`) each second; in between, weighted by the
+/// share that measures. Not the EKF's standard deviation: its process noise is a white
+/// density that stands for every error of its vx model, 0.15 m/s in steady state and
+/// 0.3-0.5 m/s after 1-4 s of a stop, where the bench's vx is off by 0.002 m/s with ideal
+/// sensors and by 0.14 m/s at most with a production ESC's (docs/design/braking.md).
+fn drift_vx_doubt(p: &Params, st: &mut State, weight: f64, h_s: f64) {
+    let anchored = weight.clamp(0.0, 1.0);
+    let gap = st.vx_wheel_gap_filter.y.abs();
+    let drifted = st.vx_doubt_mps + p.uncertainty.accel_x_mps2 * h_s;
+    // the shares picked apart, so that a doubt gone infinite (a step of 1e300 s) is not
+    // multiplied by a share of 0
+    st.vx_doubt_mps = if anchored >= 1.0 {
+        gap
+    } else if anchored <= 0.0 {
+        drifted
+    } else {
+        anchored * gap + (1.0 - anchored) * drifted
+    };
 }
 
 /// Share of the selected wheels that must measure vx (free rolling) for the ax offset to be
@@ -520,6 +534,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let forces = wheel_speed::WheelForces::of(p, st, fz_n, mu_floor);
     let wheels = wheel_speed::measure(p, geo, inp, &held.steer, x[1], &forces);
     st.vx_wheel_weight = wheels.weight;
+    drift_vx_doubt(p, st, wheels.weight, h_s);
     if wheels.weight > 0.0 {
         let vx_innovation = wheels.vx_mps - x[0];
         st.vx_wheel_gap_filter.step_gain(vx_innovation, step.innovation_gain);

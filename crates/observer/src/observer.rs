@@ -15,7 +15,7 @@ use crate::lateral::{combined_slip_error_n, evaluate_scaled, excitation};
 use crate::paper;
 use crate::params::{Estimator, ParamError, Params};
 use crate::saturation::{SaturationTable, ShapeFamily};
-use crate::slip_slope::{STRAIGHT_LATERAL_G, SlipSlope};
+use crate::slip_slope::{RampSample, STRAIGHT_LATERAL_G, SlipSlope};
 use crate::state::{SaturationHeld, State};
 use crate::step::{Held, StepSize};
 use crate::wheel_speed;
@@ -259,6 +259,7 @@ impl Observer {
         st.vx_wheel_gap_filter = FirstOrderLowPass {
             y: extended::VX_INIT_STD_MPS,
         };
+        st.vx_doubt_mps = extended::VX_INIT_STD_MPS;
         extended::reset_lagged_model(p, st);
         st.last_inputs = *inp;
         st.seeded = true;
@@ -316,24 +317,29 @@ impl Observer {
         if !self.state.seeded {
             self.seed(&held);
         }
+        // a wheel speed held from the last step is no new sample (a bus frame's hold);
+        // sub-steps after the first see the same one again
+        let last = self.state.last_inputs.omega_radps;
+        let mut fresh: [bool; 4] = std::array::from_fn(|i| inputs.omega_radps[i] != last[i]);
         let full = StepSize::new(&self.params, h);
         for _ in 0..n_full as u64 {
-            self.substep(&held, &full);
+            self.substep(&held, &full, std::mem::take(&mut fresh));
         }
         // A sliver below 1e-9 internal steps is not integrated: the filters divide by the
         // step, and a master's rounding step (even 1e-300 s, which fuzzing sent) would turn
         // the yaw-acceleration derivative into inf and the state into NaN.
         if rest_s > MIN_SUBSTEP_FRACTION * h {
-            self.substep(&held, &StepSize::new(&self.params, rest_s));
+            self.substep(&held, &StepSize::new(&self.params, rest_s), fresh);
         } else if n_full == 0.0 && dt_s > MIN_SUBSTEP_FRACTION * h {
-            self.substep(&held, &StepSize::new(&self.params, dt_s));
+            self.substep(&held, &StepSize::new(&self.params, dt_s), fresh);
         }
         self.state.last_inputs = *inputs;
         self.held = held;
         Ok(())
     }
 
-    fn substep(&mut self, held: &Held, step: &StepSize) {
+    /// One internal step; `fresh`: which wheel speeds are new samples.
+    fn substep(&mut self, held: &Held, step: &StepSize, fresh: [bool; 4]) {
         let h_s = step.h_s;
         let p = &self.params;
         let inp = &held.inputs;
@@ -379,16 +385,14 @@ impl Observer {
                 let straight = inp.ay_mps2.abs() <= STRAIGHT_LATERAL_G * p.g_mps2;
                 for i in 0..4 {
                     let fz_n = held.fz_n[i];
-                    st.slip_slopes[i].step(
-                        linear_fx[i],
-                        relax_gain,
-                        fx[i],
-                        p.slip_stiffness_per_load * fz_n,
+                    let sample = RampSample {
+                        linear_n: linear_fx[i],
+                        fx_n: fx[i],
+                        c_kappa_fz_n: p.slip_stiffness_per_load * fz_n,
                         fz_n,
-                        p.uncertainty.slip_stiffness_rel,
-                        straight,
-                        h_s,
-                    );
+                        fresh: fresh[i],
+                    };
+                    st.slip_slopes[i].step(&sample, relax_gain, p.uncertainty.slip_stiffness_rel, straight, h_s);
                 }
                 if extended_estimator == Estimator::GaussNewton {
                     gauss_newton::step(p, &self.geo, st, held, step);

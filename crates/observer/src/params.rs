@@ -198,6 +198,12 @@ pub struct Uncertainty {
     /// It widens the saturation bounds (`band::saturation_bounds`) and is not one of the
     /// parameters the EKF considers.
     pub cy_peak_load_rel: f64,
+    /// The longitudinal acceleration the observer integrates where no wheel measures vx
+    /// (a stop, wheelspin), m/s^2: the accelerometer's offset left after calibration and
+    /// learning, its drift, a levelling error of the pitch. vx's doubt grows by it each
+    /// second of such dead reckoning (`extended::drift_vx_doubt`); a production MEMS
+    /// accelerometer's offset over temperature is +-7 mg (0.07 m/s^2, Murata SCH16T).
+    pub accel_x_mps2: f64,
 }
 
 impl Uncertainty {
@@ -212,6 +218,7 @@ impl Uncertainty {
         slip_stiffness_rel: 0.0,
         friction_load_sensitivity: 0.0,
         cy_peak_load_rel: 0.0,
+        accel_x_mps2: 0.0,
     };
 
     /// The standard deviations in the order of `consider::Param`.
@@ -228,7 +235,10 @@ impl Uncertainty {
     }
 
     pub fn is_none(&self) -> bool {
-        self.std_devs().iter().all(|&s| s == 0.0) && self.slip_stiffness_rel == 0.0 && self.cy_peak_load_rel == 0.0
+        self.std_devs().iter().all(|&s| s == 0.0)
+            && self.slip_stiffness_rel == 0.0
+            && self.cy_peak_load_rel == 0.0
+            && self.accel_x_mps2 == 0.0
     }
 }
 
@@ -244,6 +254,7 @@ impl Default for Uncertainty {
             slip_stiffness_rel: 0.2,
             friction_load_sensitivity: 0.1,
             cy_peak_load_rel: 0.25,
+            accel_x_mps2: 0.05,
         }
     }
 }
@@ -370,7 +381,14 @@ impl Params {
         non_negative("h_m", self.h_m)?;
         non_negative("drag_area_m2", self.drag_area_m2)?;
         non_negative("rolling_resistance", self.rolling_resistance)?;
-        positive("g_mps2", self.g_mps2)?;
+        // 1/g scales every acceleration into friction: a vanishing g makes 0 * inf of a car
+        // at rest (a fuzzer's 5e-324); any planet a car drives on lies well inside
+        check(
+            "g_mps2",
+            self.g_mps2,
+            (1.0..=100.0).contains(&self.g_mps2),
+            "must be in [1, 100] m/s^2",
+        )?;
         positive("cy_front_npr", self.cy_front_npr)?;
         positive("cy_rear_npr", self.cy_rear_npr)?;
         check(
@@ -481,6 +499,7 @@ impl Params {
         non_negative("uncertainty.slip_stiffness_rel", u.slip_stiffness_rel)?;
         non_negative("uncertainty.friction_load_sensitivity", u.friction_load_sensitivity)?;
         non_negative("uncertainty.cy_peak_load_rel", u.cy_peak_load_rel)?;
+        non_negative("uncertainty.accel_x_mps2", u.accel_x_mps2)?;
         Ok(())
     }
 

@@ -44,6 +44,27 @@ pub const STRAIGHT_LATERAL_G: f64 = 0.1;
 /// bump, a wheel leaving the ground).
 const PLAUSIBLE_SIGMAS: f64 = 3.0;
 
+/// Fewest wheel-speed samples a chord must span: the ramp to `CHORD_SLIP` takes about
+/// 10 ms of a hard stop, ten samples at 1 kHz, but one or two where the wheel speeds come
+/// in 10 ms bus frames, and a chord between two held frames compares a force of now with
+/// a slip of up to a frame ago (it read a production car's tires at 0.49-0.68 of their
+/// stiffness, and its stops' mu 0.07-0.12 high: docs/design/braking.md).
+const CHORD_MIN_SAMPLES: f64 = 5.0;
+
+/// What a wheel's ramp is judged on in one sub-step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RampSample {
+    /// C_kappa Fz kappa at the kinematic slip, N
+    pub linear_n: f64,
+    /// the force observer's Fx, N
+    pub fx_n: f64,
+    /// the per-load linear force C_kappa Fz, N
+    pub c_kappa_fz_n: f64,
+    pub fz_n: f64,
+    /// the wheel's speed is a new sample (not the last one held)
+    pub fresh: bool,
+}
+
 /// One wheel's ramp: where it left free rolling, and the chord once taken.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SlipSlope {
@@ -56,6 +77,8 @@ pub struct SlipSlope {
     pub(crate) anchor_linear_n: f64,
     pub(crate) free_s: f64,
     pub(crate) anchored: f64,
+    /// fresh wheel-speed samples since the anchor
+    pub(crate) samples: f64,
     /// the chord's stiffness factor (0: none) and its end's force per load
     pub(crate) factor: f64,
     pub(crate) end_use: f64,
@@ -70,23 +93,18 @@ impl SlipSlope {
         }
     }
 
-    /// One sub-step of `h_s`: the linear force `linear_n` (C_kappa Fz kappa at the
-    /// kinematic slip) relaxed with `relax_gain`, the wheel's force `fx_n` and its load; the
-    /// per-load linear force `c_kappa_fz_n` = C_kappa Fz. `plausible` is the declared
-    /// relative 1-sigma error of C_kappa; `straight`: the car drives straight enough for a
-    /// ramp to count (`STRAIGHT_LATERAL_G`).
-    #[allow(clippy::too_many_arguments)]
-    pub fn step(
-        &mut self,
-        linear_n: f64,
-        relax_gain: f64,
-        fx_n: f64,
-        c_kappa_fz_n: f64,
-        fz_n: f64,
-        plausible: f64,
-        straight: bool,
-        h_s: f64,
-    ) {
+    /// One sub-step of `h_s` on the wheel's `sample`, its linear force relaxed with
+    /// `relax_gain`. `plausible` is the declared relative 1-sigma error of C_kappa;
+    /// `straight`: the car drives straight enough for a ramp to count
+    /// (`STRAIGHT_LATERAL_G`).
+    pub fn step(&mut self, sample: &RampSample, relax_gain: f64, plausible: f64, straight: bool, h_s: f64) {
+        let RampSample {
+            linear_n,
+            fx_n,
+            c_kappa_fz_n,
+            fz_n,
+            fresh,
+        } = *sample;
         self.linear_relaxed.step_gain(linear_n, relax_gain);
         let lin = self.linear_relaxed.y;
         if c_kappa_fz_n <= 0.0 || fz_n <= 0.0 || !straight {
@@ -96,6 +114,7 @@ impl SlipSlope {
         if lin.abs() < FREE_SLIP * c_kappa_fz_n {
             self.anchor_fx_n = fx_n;
             self.anchor_linear_n = lin;
+            self.samples = 0.0;
             self.free_s += h_s;
             self.anchored = if self.free_s >= FREE_ROLL_S { 1.0 } else { 0.0 };
             return;
@@ -104,12 +123,16 @@ impl SlipSlope {
         if self.anchored == 0.0 {
             return;
         }
+        if fresh {
+            self.samples += 1.0;
+        }
         let d_lin = lin - self.anchor_linear_n;
         if d_lin.abs() >= CHORD_SLIP * c_kappa_fz_n {
             self.anchored = 0.0;
             let factor = (fx_n - self.anchor_fx_n) / d_lin;
             let spread = PLAUSIBLE_SIGMAS * plausible;
-            (self.factor, self.end_use) = if (factor - 1.0).abs() <= spread {
+            let counts = (factor - 1.0).abs() <= spread && self.samples >= CHORD_MIN_SAMPLES;
+            (self.factor, self.end_use) = if counts {
                 (factor, fx_n.abs() / fz_n)
             } else {
                 (0.0, 0.0)
@@ -145,21 +168,32 @@ mod tests {
     /// steps on a linear tire whose force is `stiffness` times the declared one; the
     /// declared doubt 0.2.
     fn ramp(stiffness: f64, straight: bool, h_s: f64) -> SlipSlope {
+        ramp_sampled(stiffness, straight, h_s, 1)
+    }
+
+    /// The same ramp with a new wheel-speed sample every `every` steps.
+    fn ramp_sampled(stiffness: f64, straight: bool, h_s: f64, every: usize) -> SlipSlope {
         let mut wheel = SlipSlope::seeded(0.0);
         for k in 0..40 {
-            let linear = C_KAPPA * FZ_N * (-0.0005 * k as f64);
-            wheel.step(
-                linear,
-                1.0,
-                stiffness * linear,
-                C_KAPPA * FZ_N,
-                FZ_N,
-                0.2,
-                straight,
-                h_s,
-            );
+            let linear_n = C_KAPPA * FZ_N * (-0.0005 * k as f64);
+            let sample = RampSample {
+                linear_n,
+                fx_n: stiffness * linear_n,
+                c_kappa_fz_n: C_KAPPA * FZ_N,
+                fz_n: FZ_N,
+                fresh: k % every == 0,
+            };
+            wheel.step(&sample, 1.0, 0.2, straight, h_s);
         }
         wheel
+    }
+
+    /// A ramp seen in few wheel-speed samples (a bus frame every 10 steps: the chord ends
+    /// 19 steps into the ramp, after two) shows nothing: its two sides are not of one time.
+    #[test]
+    fn a_ramp_in_too_few_wheel_speed_samples_counts_for_nothing() {
+        assert_eq!(ramp_sampled(0.7, true, 0.01, 10).factor, 0.0);
+        assert!((ramp_sampled(0.7, true, 0.01, 3).factor - 0.7).abs() < 1e-12);
     }
 
     /// A ramp on a linear tire 30 % softer than declared: the chord is its factor, and it

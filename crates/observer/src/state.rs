@@ -104,9 +104,11 @@ pub struct State {
     pub(crate) long_width_now: f64,
     /// the weight of the wheels' vx measurement in the last EKF update (0: none measured,
     /// 1: every selected wheel fully) and the gap between it and vx_est, low-passed: what
-    /// the slip of a wheel is known to against the free-rolling ones (`extended::vx_doubt_mps`)
+    /// the slip of a wheel is known to against the free-rolling ones (`extended::drift_vx_doubt`)
     pub(crate) vx_wheel_weight: f64,
     pub(crate) vx_wheel_gap_filter: FirstOrderLowPass,
+    /// how far vx_est may be off for the wheels' slip (`extended::drift_vx_doubt`)
+    pub(crate) vx_doubt_mps: f64,
     /// each wheel's last brake or drive ramp and the slip stiffness it showed
     /// (`slip_slope.rs`)
     pub(crate) slip_slopes: [SlipSlope; 4],
@@ -162,16 +164,18 @@ const MAGIC: [u8; 4] = *b"VFOS";
 // Version 12: each side's held bounds (2 x 3 f64) and nominal mu (2 f64).
 // Version 13: each wheel's slip slope (4 x 7 f64).
 // Version 14: the input low-pass filters (3 x 2 f64).
-const VERSION: u16 = 14;
+// Version 15: vx's doubt for the wheels' slip (1 f64), each slip slope's
+// wheel-speed samples (4 x 1 f64).
+const VERSION: u16 = 15;
 const HEADER_LEN: usize = 4 + 2 + 4;
 /// f64 fields: vx, vy, mu (3), cov (25), wheels (8), five 2nd-order filters (10), |a| filter
 /// (1), mu-rate filter (1), innovation filters (2), last inputs (15), ay offset (1), Fx
 /// filters (8), lagged model (4), Cy factor (1), cross-covariance (35), linear-tire filters (4),
 /// fast |a| filter (1), held saturation bounds (3), consistency ratio and the lagged model's mu (2),
 /// longitudinal linear-tire filters (8), held longitudinal bounds (3), nominal mu and the
-/// present bounds' width (2), the wheels' vx weight and gap (2), ax offset (1), the wheels'
+/// present bounds' width (2), the wheels' vx weight, gap and doubt (3), ax offset (1), the wheels'
 /// own mu (4), the body force filter (2), the mass ratio (1), each side's held bounds (6) and
-/// nominal mu (2), each wheel's slip slope (28), the input low-pass filters (6).
+/// nominal mu (2), each wheel's slip slope (32), the input low-pass filters (6).
 const N_CROSS: usize = N_STATES * N_PARAMS;
 const N_F64: usize = 3
     + 25
@@ -194,13 +198,13 @@ const N_F64: usize = 3
     + 3
     + 1
     + 2
-    + 2
+    + 3
     + 4
     + 2
     + 1
     + 6
     + 2
-    + 28
+    + 32
     + 6;
 /// 1-based position of the Cy factor in `for_each_f64` (for the decode error).
 const CY_FACTOR_INDEX: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1;
@@ -326,6 +330,7 @@ impl State {
         f(&mut self.long_width_now);
         f(&mut self.vx_wheel_weight);
         f(&mut self.vx_wheel_gap_filter.y);
+        f(&mut self.vx_doubt_mps);
         f(&mut self.ax_bias_mps2);
         for (held, mu) in self.side_saturation.iter_mut().zip(&mut self.side_mu_nominal) {
             f(&mut held.lower);
@@ -339,6 +344,7 @@ impl State {
             f(&mut slope.anchor_linear_n);
             f(&mut slope.free_s);
             f(&mut slope.anchored);
+            f(&mut slope.samples);
             f(&mut slope.factor);
             f(&mut slope.end_use);
         }

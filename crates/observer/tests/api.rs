@@ -137,6 +137,18 @@ fn every_non_physical_parameter_is_rejected() {
             },
             "uncertainty.friction_load_sensitivity",
         ),
+        // a fuzzer's denormal g: 1/g is inf, and a car at rest read 0 * inf as its friction
+        (Params { g_mps2: 5e-324, ..d }, "g_mps2"),
+        (
+            Params {
+                uncertainty: observer::Uncertainty {
+                    accel_x_mps2: -0.1,
+                    ..d.uncertainty
+                },
+                ..d
+            },
+            "uncertainty.accel_x_mps2",
+        ),
     ];
     for (p, name) in cases {
         let e: ParamError = p.validate().unwrap_err();
