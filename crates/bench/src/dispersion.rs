@@ -38,39 +38,78 @@ pub struct Spread {
     pub scale: Scale,
     /// The observer's parameter that declares the standard deviation.
     pub declared_by: &'static str,
+    /// The observer's parameter for the same quantity: what a told-wrong campaign draws.
+    pub observer: &'static str,
+}
+
+/// Which side of the comparison a campaign's draw goes to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Drawn {
+    /// The car: each plant dispersed within the declared spreads, the observer told the
+    /// nominal values (a fleet of cars, one datasheet).
+    Plant,
+    /// The observer: the nominal car, the observer told each value off by a draw of its
+    /// declared spread (one car, a datasheet that is off as datasheets are). The sensors a
+    /// preset disperses stay the car's.
+    Observer,
 }
 
 /// The plant parameters the observer declares uncertain, each with the declaring parameter.
 /// The curvature E of the lateral Magic Formula is dispersed with the shape factor's
 /// relative spread: the observer considers C only, so E's error is one it was not told of.
 pub const DECLARED: [Spread; 10] = [
-    spread("corneringStiffnessFront", Scale::Relative, "uncertaintyCyFront"),
-    spread("corneringStiffnessRear", Scale::Relative, "uncertaintyCyRear"),
-    spread("mfShapeY", Scale::Relative, "uncertaintyTireShape"),
-    spread("mfCurvatureY", Scale::Relative, "uncertaintyTireShape"),
-    spread("mass", Scale::Relative, "uncertaintyMass"),
-    spread("yawInertia", Scale::Relative, "uncertaintyYawInertia"),
+    spread(
+        "corneringStiffnessFront",
+        Scale::Relative,
+        "uncertaintyCyFront",
+        "CyFront",
+    ),
+    spread("corneringStiffnessRear", Scale::Relative, "uncertaintyCyRear", "CyRear"),
+    spread("mfShapeY", Scale::Relative, "uncertaintyTireShape", "mfShape"),
+    spread("mfCurvatureY", Scale::Relative, "uncertaintyTireShape", "mfCurvature"),
+    spread("mass", Scale::Relative, "uncertaintyMass", "m"),
+    spread("yawInertia", Scale::Relative, "uncertaintyYawInertia", "Iz"),
     // lr follows so that the wheelbase stays
-    spread("lf", Scale::Absolute, "uncertaintyCgPosition"),
-    spread("slipStiffnessPerLoad", Scale::Relative, "uncertaintySlipStiffness"),
+    spread("lf", Scale::Absolute, "uncertaintyCgPosition", "lf"),
+    spread(
+        "slipStiffnessPerLoad",
+        Scale::Relative,
+        "uncertaintySlipStiffness",
+        "slipStiffnessPerLoad",
+    ),
     spread(
         "frictionLoadSensitivity",
         Scale::Absolute,
         "uncertaintyFrictionLoadSensitivity",
+        "frictionLoadSensitivity",
     ),
     spread(
         "corneringStiffnessPeakLoadFactor",
         Scale::Relative,
         "uncertaintyCyPeakLoadFactor",
+        "CyPeakLoadFactor",
     ),
 ];
 
-const fn spread(plant: &'static str, scale: Scale, declared_by: &'static str) -> Spread {
+/// The plant's wheelbase partner of `lf`, which a draw moves with it.
+const LR: (&str, &str) = ("lr", "lr");
+
+const fn spread(plant: &'static str, scale: Scale, declared_by: &'static str, observer: &'static str) -> Spread {
     Spread {
         plant,
         scale,
         declared_by,
+        observer,
     }
+}
+
+/// The observer's name for the plant parameter `plant`, where the draw can go to it.
+fn observer_name(plant: &str) -> Option<&'static str> {
+    DECLARED
+        .iter()
+        .find(|s| s.plant == plant)
+        .map(|s| s.observer)
+        .or((plant == LR.0).then_some(LR.1))
 }
 
 /// Draws are cut at this many standard deviations.
@@ -92,10 +131,19 @@ impl Car {
         self.drawn.iter().map(|(_, _, z)| z.abs()).fold(0.0, f64::max)
     }
 
-    fn overrides(&self) -> Vec<Binding> {
+    /// The draw as parameter bindings: each value to the plant, or where `drawn` is the
+    /// observer and it has the quantity, to the observer.
+    fn overrides(&self, drawn: Drawn) -> Vec<Binding> {
         self.drawn
             .iter()
-            .map(|(name, value, _)| (PLANT.to_string(), name.clone(), Value::Real(*value)))
+            .map(|(name, value, _)| {
+                let to_observer = (drawn == Drawn::Observer).then(|| observer_name(name)).flatten();
+                let (component, name) = match to_observer {
+                    Some(observer) => (OBSERVER, observer.to_string()),
+                    None => (PLANT, name.clone()),
+                };
+                (component.to_string(), name, Value::Real(*value))
+            })
             .collect()
     }
 }
@@ -183,7 +231,7 @@ pub fn draw_cars(system: &System, n: usize, seed: u64, extra: &[ExtraSpread]) ->
             }
             drawn.push((name.to_string(), value, if sigma > 0.0 { z } else { 0.0 }));
             if name == "lf" {
-                drawn.push(("lr".to_string(), wheelbase_m - value, 0.0));
+                drawn.push((LR.0.to_string(), wheelbase_m - value, 0.0));
             }
         }
         for e in extra {
@@ -198,10 +246,10 @@ pub fn draw_cars(system: &System, n: usize, seed: u64, extra: &[ExtraSpread]) ->
     Ok(cars)
 }
 
-/// The runs of one car: every scenario that steers, extended mode, from the default mu_init;
-/// the at-the-limit scenarios (turns and ABS stops) also from both `MU_INITS`, the turns in
-/// both directions.
-pub fn car_jobs(scenarios: &[Scenario], car: &Car) -> Vec<Job> {
+/// The runs of one car, its draw given to the `drawn` side: every scenario that steers,
+/// extended mode, from the default mu_init; the at-the-limit scenarios (turns and ABS
+/// stops) also from both `MU_INITS`, the turns in both directions.
+pub fn car_jobs(scenarios: &[Scenario], car: &Car, drawn: Drawn) -> Vec<Job> {
     let mut jobs = Vec::new();
     for s in scenarios.iter().filter(|s| s.steers(ROLES.steering) || s.near_limit) {
         let directions: &[bool] = if s.mirrorable(ROLES.steering) {
@@ -223,7 +271,7 @@ pub fn car_jobs(scenarios: &[Scenario], car: &Car) -> Vec<Job> {
                 mu_init,
                 mirrored,
                 scale: None,
-                car: Some((car.index, car.overrides())),
+                car: Some((car.index, car.overrides(drawn))),
             };
             jobs.push((s.clone(), variant));
         }
@@ -244,6 +292,11 @@ pub const LIMIT_BAND_WIDTH: f64 = 0.1;
 pub const LIMIT_REACHED_USE: f64 = 0.9;
 pub const RMSE_VY_MPS: f64 = 0.3;
 pub const RMSE_VY_OF_TRIVIAL: f64 = 0.5;
+/// Runs that used this much of the friction (peak |a| / (g mu)) end with mu_est at most
+/// `OVERSTATED_MU` above the truth in >= `LIMIT_RUNS` of them: a controller reading mu_est
+/// must not see grip the road does not have, informed or not.
+pub const HIGH_USE: f64 = 0.8;
+pub const OVERSTATED_MU: f64 = 0.1;
 
 /// A run of the campaign with the car it drove.
 pub struct CarRun<'a> {
@@ -292,6 +345,10 @@ pub struct ScenarioSummary {
     pub limit_converged: Option<f64>,
     pub limit_band_width_max: Option<f64>,
     pub limit_band_narrow: Option<f64>,
+    /// runs with peak friction use >= `HIGH_USE`, and the share of them whose final mu_est
+    /// is at most `OVERSTATED_MU` above the truth (None: no such run)
+    pub high_use_runs: usize,
+    pub high_use_not_overstated: Option<f64>,
     pub final_error_median: f64,
     pub final_error_worst: f64,
     pub band_width_median: f64,
@@ -365,6 +422,8 @@ pub fn summarize(runs: &[CarRun]) -> Vec<ScenarioSummary> {
                 (!at_limit.is_empty()).then(|| at_limit.iter().filter(|m| ok(m)).count() as f64 / at_limit.len() as f64)
             };
             let widths = sorted(at_limit.iter().filter_map(|m| m.near_limit_band_width));
+            let high_use: Vec<&Metrics> = metrics.iter().filter(|m| m.peak_friction_use >= HIGH_USE).collect();
+            let not_overstated = high_use.iter().filter(|m| m.final_mu_error <= OVERSTATED_MU).count();
             let finals = sorted(metrics.iter().map(|m| m.final_mu_error));
             ScenarioSummary {
                 scenario: id.clone(),
@@ -387,6 +446,8 @@ pub fn summarize(runs: &[CarRun]) -> Vec<ScenarioSummary> {
                 limit_converged: limit_share(&|m| m.mu_convergence_s.is_some_and(|t| t <= LIMIT_CONVERGENCE_S)),
                 limit_band_width_max: widths.last().copied(),
                 limit_band_narrow: limit_share(&|m| m.near_limit_band_width.is_some_and(|w| w <= LIMIT_BAND_WIDTH)),
+                high_use_runs: high_use.len(),
+                high_use_not_overstated: (!high_use.is_empty()).then(|| not_overstated as f64 / high_use.len() as f64),
                 final_error_median: percentile(&finals, 0.5),
                 final_error_worst: metrics
                     .iter()
@@ -483,6 +544,18 @@ pub fn misses(s: &ScenarioSummary) -> Vec<Miss> {
             "limit-band-width",
             format!(
                 "{}: band <= {LIMIT_BAND_WIDTH} at the limit in {:.1} % of the runs that reach it (floor {:.0} %)",
+                s.scenario,
+                pct(c),
+                pct(LIMIT_RUNS)
+            ),
+        ));
+    }
+    if let Some(c) = s.high_use_not_overstated.filter(|&c| c < LIMIT_RUNS) {
+        out.push(miss(
+            s,
+            "overstated-at-end",
+            format!(
+                "{}: mu_est ends at most {OVERSTATED_MU} above mu in {:.1} % of the runs that use >= {HIGH_USE} of the friction (floor {:.0} %)",
                 s.scenario,
                 pct(c),
                 pct(LIMIT_RUNS)
@@ -629,5 +702,34 @@ mod tests {
         assert_eq!(percentile(&v, 0.5), 3.0);
         assert_eq!(percentile(&v, 1.0), 5.0);
         assert!((percentile(&v, 0.05) - 1.2).abs() < 1e-12);
+    }
+
+    /// A told-wrong car gives every declared quantity, lr with lf, to the observer under
+    /// its own name, and a sensor the preset disperses to the plant.
+    #[test]
+    fn a_told_wrong_draw_goes_to_the_observer_and_the_sensors_stay_the_cars() {
+        let car = Car {
+            index: 0,
+            drawn: vec![
+                ("corneringStiffnessFront".into(), 18000.0, -1.0),
+                ("mass".into(), 1800.0, 0.9),
+                ("lf".into(), 1.3, 1.4),
+                ("lr".into(), 1.4, 0.0),
+                ("brakeTorqueGain".into(), 1.2, 0.7),
+            ],
+        };
+        let at = |b: &[Binding], name: &str| b.iter().find(|(_, n, _)| n == name).map(|(c, _, _)| c.clone());
+        let told = car.overrides(Drawn::Observer);
+        assert_eq!(at(&told, "CyFront").as_deref(), Some(OBSERVER));
+        assert_eq!(at(&told, "m").as_deref(), Some(OBSERVER));
+        assert_eq!(at(&told, "lf").as_deref(), Some(OBSERVER));
+        assert_eq!(at(&told, "lr").as_deref(), Some(OBSERVER));
+        assert_eq!(at(&told, "brakeTorqueGain").as_deref(), Some(PLANT));
+        let dispersed = car.overrides(Drawn::Plant);
+        assert!(dispersed.iter().all(|(c, _, _)| c == PLANT));
+        assert_eq!(at(&dispersed, "mass").as_deref(), Some(PLANT));
+        for s in &DECLARED {
+            assert_eq!(observer_name(s.plant), Some(s.observer));
+        }
     }
 }

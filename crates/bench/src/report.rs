@@ -190,20 +190,30 @@ pub fn dispersion_markdown(
     by_use: &[(f64, Option<f64>, usize)],
     cars: usize,
     seed: u64,
+    drawn: crate::dispersion::Drawn,
     command: &str,
 ) -> String {
     use crate::dispersion as d;
     let pct = |x: f64| format!("{:.1} %", x * 100.0);
     let opt_pct = |x: Option<f64>| x.map_or("—".to_string(), pct);
+    let what = match drawn {
+        d::Drawn::Plant => {
+            "every declared uncertain plant parameter (and the tire curve's curvature, which the observer does not \
+             declare) dispersed at once, the observer told the nominal car"
+        }
+        d::Drawn::Observer => {
+            "the nominal car, the observer told every declared parameter (and the tire curve's curvature) off by a \
+             draw of its declared spread at once"
+        }
+    };
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "# Dispersion campaign\n\nProduced by `{command}`: {cars} cars (seed {seed}), every declared uncertain plant parameter \
-         (and the tire curve's curvature, which the observer does not declare) dispersed at once, the observer told \
-         the nominal car. Coverage: share \
+        "# Dispersion campaign\n\nProduced by `{command}`: {cars} cars (seed {seed}), {what}. Coverage: share \
          of the samples from {} s after onset with mu_lower <= mu <= mu_upper. Floors: coverage >= {:.0} % in >= {:.0} % of \
          the runs, >= {:.0} % in every run within 2 sigma, never informed and wrong by > 0.1 outside the band; at the limit \
-         within 0.05 in {} s and a band <= {} in >= {:.0} % of the runs that reach it (peak friction use >= {}); vy RMSE <= {} m/s and <= {} of vy = 0's where that exceeds the same.\n",
+         within 0.05 in {} s and a band <= {} in >= {:.0} % of the runs that reach it (peak friction use >= {}); where a run uses >= {} \
+         of the friction, mu_est ends at most {} above mu in >= {:.0} % of them; vy RMSE <= {} m/s and <= {} of vy = 0's where that exceeds the same.\n",
         crate::metrics::COVERAGE_SETTLING_S,
         d::COVERAGE_SAMPLES * 100.0,
         d::COVERAGE_RUNS * 100.0,
@@ -212,6 +222,9 @@ pub fn dispersion_markdown(
         d::LIMIT_BAND_WIDTH,
         d::LIMIT_RUNS * 100.0,
         d::LIMIT_REACHED_USE,
+        d::HIGH_USE,
+        d::OVERSTATED_MU,
+        d::LIMIT_RUNS * 100.0,
         d::RMSE_VY_MPS,
         d::RMSE_VY_OF_TRIVIAL,
     );
@@ -219,8 +232,8 @@ pub fn dispersion_markdown(
         out,
         "| scenario | runs | peak use (median) | coverage lowest / 5th pct / median | runs >= 95 % | lowest within 2 sigma | \
          informed and wrong | within 2 sigma: runs / >= 95 % / informed and wrong | at the limit: runs / t <= 1 s / band <= 0.1 (widest) | \
-         final mu err median / worst | band width median | RMSE vx / vy max | vy RMSE / trivial max | floors |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+         final mu err median / worst | use >= 0.8: runs / ends <= mu + 0.1 | band width median | RMSE vx / vy max | vy RMSE / trivial max | floors |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for s in summaries {
         let limit = match (s.limit_converged, s.limit_band_narrow) {
@@ -236,7 +249,7 @@ pub fn dispersion_markdown(
         let missed = d::misses(s).len();
         let _ = writeln!(
             out,
-            "| {} | {} | {:.2} | {} / {} / {} | {} | {} | {} | {} / {} / {} | {} | {:+.3} / {:+.3} | {:.3} | {:.3} / {:.3} m/s | {:.2} | {} |",
+            "| {} | {} | {:.2} | {} / {} / {} | {} | {} | {} | {} / {} / {} | {} | {:+.3} / {:+.3} | {} / {} | {:.3} | {:.3} / {:.3} m/s | {:.2} | {} |",
             s.scenario,
             s.runs,
             s.peak_use_median,
@@ -252,6 +265,8 @@ pub fn dispersion_markdown(
             limit,
             s.final_error_median,
             s.final_error_worst,
+            s.high_use_runs,
+            opt_pct(s.high_use_not_overstated),
             s.band_width_median,
             s.rmse_vx_max,
             s.rmse_vy_max,

@@ -133,3 +133,30 @@ fn the_ci_campaign_on_production_sensors_misses_exactly_its_known_floors() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// The CI-sized told-wrong campaign: the nominal car, the observer told each declared
+/// parameter off by a draw of its declared spread, against its own list.
+#[test]
+fn the_ci_campaign_told_wrong_values_misses_exactly_its_known_floors() {
+    common::ssp_path();
+    let dir = common::temp_dir("dispersion-ci-told-wrong");
+    let out = campaign(
+        &dir,
+        &[
+            "--cars",
+            "10",
+            "--seed",
+            "1",
+            "--told-wrong",
+            "--known-misses",
+            "crates/bench/known-told-wrong-misses.txt",
+            "--check",
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "{}\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -272,6 +272,8 @@ pub struct DispersionSelection<'a> {
     pub only_cars: &'a [usize],
     /// Empty: every scenario of the directory.
     pub scenarios: &'a [String],
+    /// Which side the draw goes to.
+    pub drawn: bench::dispersion::Drawn,
 }
 
 pub fn dispersion(
@@ -324,7 +326,7 @@ pub fn dispersion(
     let mut work = Vec::new();
     let mut owner = Vec::new();
     for (k, car) in drawn.iter().enumerate() {
-        for job in car_jobs(&scenarios, car) {
+        for job in car_jobs(&scenarios, car, selection.drawn) {
             work.push(job);
             owner.push(k);
         }
@@ -361,7 +363,8 @@ pub fn dispersion(
     let summaries = summarize(&car_runs);
     let by_use = band_width_by_use(&car_runs);
     let out = common.out.join("dispersion");
-    let mut text = bench::report::dispersion_markdown(&summaries, &by_use, cars, seed, &command_line());
+    let mut text =
+        bench::report::dispersion_markdown(&summaries, &by_use, cars, seed, selection.drawn, &command_line());
     if !failed.is_empty() {
         text += &format!("\n{} run(s) not evaluated:\n\n", failed.len());
         for f in &failed {

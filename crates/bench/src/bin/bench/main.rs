@@ -179,6 +179,12 @@ pub enum Command {
         /// Run only these scenarios (ids or file stems, comma-separated)
         #[arg(long, value_delimiter = ',', value_name = "ID")]
         scenarios: Vec<String>,
+        /// Tell the observer wrong values instead of dispersing the car: the plant stays
+        /// the nominal car, the observer is told each declared parameter off by a draw of
+        /// its declared spread (as a datasheet is off); a preset's sensor spreads stay the
+        /// car's
+        #[arg(long)]
+        told_wrong: bool,
     },
     /// Step latency for HIL budgets: each component's time per communication step (read
     /// outputs, set inputs, fmi2DoStep) over STEPS steps of a steady turn (5.1) and of the
@@ -227,6 +233,7 @@ fn main() -> ExitCode {
             known_misses,
             only_cars,
             scenarios,
+            told_wrong,
         }) => commands::dispersion(
             common,
             cli.jobs,
@@ -235,6 +242,11 @@ fn main() -> ExitCode {
                 seed: *seed,
                 only_cars,
                 scenarios,
+                drawn: if *told_wrong {
+                    bench::dispersion::Drawn::Observer
+                } else {
+                    bench::dispersion::Drawn::Plant
+                },
             },
             cli.check.then_some(known_misses.as_path()),
         ),
