@@ -1,6 +1,12 @@
-//! `atan` and `sin` for the tire curves of the plant and the observer.
+//! The elementary functions of the plant and the observer, none from the system's math
+//! library: glibc's `exp` of 2.29 and an older glibc's, msvcrt's and musl's differ in the
+//! last bits, and an FMU whose outputs depend on where it runs gives one scenario two
+//! digests. `atan`, `sin` and `sin_cos` are this crate's own; the others are the pure-Rust
+//! `libm` crate's (a port of musl's, the same code on every target). The models call these
+//! instead of `f64`'s methods, which their `clippy.toml` forbids.
 //!
-//! The Magic Formula costs two arctangents and a sine per tire and force, and the plant
+//! `atan` and `sin` are written out for the tire curves: the Magic Formula costs two
+//! arctangents and a sine per tire and force, and the plant
 //! evaluates it 32 times per 1 ms step (four tires, two directions, four Runge-Kutta
 //! stages): glibc's `atan` and `sin` took 7.3k of the plant's 19k instructions per step
 //! (callgrind), 1.2k of it for saving and restoring the rounding mode; the Magic Formula
@@ -9,6 +15,8 @@
 //! Mathematical Functions*, 1989; `atan.c`, `sin.c`): the same range reductions and
 //! rational and polynomial approximations, without that bookkeeping. The tests hold them
 //! within 2 ulp of the standard library's over the whole range the models use and beyond.
+
+pub use libm::{atan2, cos, exp, hypot, log as ln, tan};
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
@@ -103,12 +111,12 @@ fn cos_poly(z: f64) -> f64 {
     1.0 - 0.5 * z + z * z * poly(z, &COS_C)
 }
 
-/// The sine, within 2 ulp of `f64::sin` (for |x| above 1e8, `f64::sin` itself).
+/// The sine, within 2 ulp of `f64::sin` (for |x| above 1e8, `libm::sin`).
 #[inline]
 pub fn sin(x: f64) -> f64 {
     let a = x.abs();
     if a.is_nan() || a > SIN_REDUCTION_LIMIT {
-        return x.sin();
+        return libm::sin(x);
     }
     let (r, octant) = reduce(a);
     let z = r * r;
@@ -121,13 +129,13 @@ pub fn sin(x: f64) -> f64 {
     if negative { -value } else { value }
 }
 
-/// (sin x, cos x), each within 2 ulp of the standard library's (for |x| above 1e8, its
-/// own `sin_cos`).
+/// (sin x, cos x), each within 2 ulp of the standard library's (for |x| above 1e8,
+/// `libm::sincos`).
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     let a = x.abs();
     if a.is_nan() || a > SIN_REDUCTION_LIMIT {
-        return x.sin_cos();
+        return libm::sincos(x);
     }
     let (r, octant) = reduce(a);
     let z = r * r;
@@ -143,6 +151,8 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 }
 
 #[cfg(test)]
+// the standard library's functions are what these are measured against
+#[allow(clippy::disallowed_methods)]
 mod tests {
     use super::*;
 

@@ -277,7 +277,7 @@ pub fn linearize(p: &Params, op: &OperatingPoint) -> Linearization {
             let eig = m
                 .complex_eigenvalues()
                 .iter()
-                .map(|l| Complex::new(l.norm().max(f64::MIN_POSITIVE).ln() / h, l.arg() / h))
+                .map(|l| Complex::new(elementary::ln(l.norm().max(f64::MIN_POSITIVE)) / h, l.arg() / h))
                 .collect();
             (m, eig)
         }

@@ -84,8 +84,8 @@ pub fn level_body(p: &ConditioningParams, g_mps2: f64, inp: &Inputs) -> Inputs {
     let roll_rad = kr * inp.ay_mps2 / (g_mps2 * (1.0 + kr));
     let pitch_rad = -kp * inp.ax_mps2 / (g_mps2 * (1.0 + kp));
     Inputs {
-        ax_mps2: (inp.ax_mps2 + g_mps2 * pitch_rad.sin()) / pitch_rad.cos(),
-        ay_mps2: (inp.ay_mps2 - g_mps2 * roll_rad.sin()) / roll_rad.cos(),
+        ax_mps2: (inp.ax_mps2 + g_mps2 * elementary::sin(pitch_rad)) / elementary::cos(pitch_rad),
+        ay_mps2: (inp.ay_mps2 - g_mps2 * elementary::sin(roll_rad)) / elementary::cos(roll_rad),
         ..*inp
     }
 }
@@ -100,8 +100,8 @@ mod tests {
     fn tilted_reading(ax: f64, ay: f64, kr: f64, kp: f64) -> (f64, f64) {
         let roll = kr * ay / G;
         let pitch = -kp * ax / G;
-        let (sr, cr) = roll.sin_cos();
-        let (sp, cp) = pitch.sin_cos();
+        let (sr, cr) = elementary::sin_cos(roll);
+        let (sp, cp) = elementary::sin_cos(pitch);
         (ax * cp - G * sp, ax * sp * sr + ay * cr + G * cp * sr)
     }
 
@@ -160,7 +160,8 @@ mod tests {
         let h = 1e-3;
         let at = |t: f64| Inputs {
             // a 1 Hz manoeuvre under 4 m/s^2 of 85 Hz vibration
-            ay_mps2: 3.0 * (std::f64::consts::TAU * t).sin() + 4.0 * (std::f64::consts::TAU * 85.0 * t).sin(),
+            ay_mps2: 3.0 * elementary::sin(std::f64::consts::TAU * t)
+                + 4.0 * elementary::sin(std::f64::consts::TAU * 85.0 * t),
             ..Inputs::default()
         };
         let mut c = InputConditioning::settled(&at(0.0));
@@ -170,7 +171,7 @@ mod tests {
             let out = c.condition(&p, G, &at(t), h);
             if t > 0.5 {
                 // a 10 Hz filter delays a 1 Hz signal by about 23 ms
-                let motion = 3.0 * (std::f64::consts::TAU * (t - 0.023)).sin();
+                let motion = 3.0 * elementary::sin(std::f64::consts::TAU * (t - 0.023));
                 worst = worst.max((out.ay_mps2 - motion).abs());
             }
         }

@@ -162,8 +162,8 @@ mod tests {
             let delta = if i < 2 { d } else { 0.0 };
             let s = slip_angle(&geo, i, vx, vy, r, &Steering::new(&[delta; 4]), 1.0);
             assert!(s.tan_alpha > 0.0, "wheel {i} must push left in a left turn");
-            let alpha = delta - ((vy + geo.x_m[i] * r) / (vx - geo.y_m[i] * r)).atan();
-            assert!((s.tan_alpha - alpha.tan()).abs() < 1e-12);
+            let alpha = delta - elementary::atan((vy + geo.x_m[i] * r) / (vx - geo.y_m[i] * r));
+            assert!((s.tan_alpha - elementary::tan(alpha)).abs() < 1e-12);
             assert!(s.dalpha_dvy < 0.0, "Lemma 1: alpha falls as vy rises");
         }
     }
@@ -176,7 +176,7 @@ mod tests {
         for i in 0..4 {
             let delta: f64 = if i < 2 { 0.06 } else { 0.0 };
             // hub speed along the wheel heading of a free-rolling wheel
-            let u = (vx - geo.y_m[i] * r) * delta.cos() + (vy + geo.x_m[i] * r) * delta.sin();
+            let u = (vx - geo.y_m[i] * r) * elementary::cos(delta) + (vy + geo.x_m[i] * r) * elementary::sin(delta);
             let omega = u / p.reff_m;
             let steer = Steering::new(&[delta; 4]);
             let exact = wheel_speed_vx_exact_mps(&geo, &p, i, omega, r, &steer, vy);

@@ -631,7 +631,7 @@ impl Observer {
             vx_mps: st.vx_mps,
             vy_mps: st.vy_mps,
             mu: st.mu,
-            sideslip_rad: st.vy_mps.atan2(st.vx_mps),
+            sideslip_rad: elementary::atan2(st.vy_mps, st.vx_mps),
             fx_n: st.wheels.map(|w| w.fx_n(p)),
             fy_n: model.fy_n,
             mu_lower,

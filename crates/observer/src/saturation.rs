@@ -69,8 +69,8 @@ impl SaturationTable {
     /// Needs g(q)/q strictly decreasing for q > 0, i.e. g - q g' > 0 (dFy/dmu > 0), which
     /// eq 4 and the Magic Formula with 1 <= C < 2, E < 1 satisfy (`tests`).
     pub fn new(curve: &TireCurve) -> Self {
-        let ln_step = (Q_MAX / Q_MIN).ln() / (SAMPLES - 1) as f64;
-        let q_at = |j: usize| Q_MIN * (ln_step * j as f64).exp();
+        let ln_step = elementary::ln(Q_MAX / Q_MIN) / (SAMPLES - 1) as f64;
+        let q_at = |j: usize| Q_MIN * elementary::exp(ln_step * j as f64);
         let ratio = |q: f64| curve.eval(q).0 / q;
         let mut y = Box::new([0.0; TABLE_N + 1]);
         // s = 0 (t = 1): linear, q -> 0, g -> 0
@@ -477,10 +477,10 @@ mod tests {
     /// One axle of two tires at load 4000 N each, true stiffness `c_true` times nominal.
     fn evidence(curve: &TireCurve, mu: f64, alpha: f64, c_true: f64, factor_std: f64) -> AxleEvidence {
         let (cy, fz) = (19350.0, 8000.0);
-        let q = c_true * cy * alpha.tan() / (mu * fz);
+        let q = c_true * cy * elementary::tan(alpha) / (mu * fz);
         AxleEvidence {
             y_meas_n: mu * fz * curve.eval(q).0,
-            linear_n: cy * alpha.tan(),
+            linear_n: cy * elementary::tan(alpha),
             fz_n: fz,
             fx_abs_n: 0.0,
             factor_std,
@@ -585,7 +585,7 @@ mod tests {
         let table = SaturationTable::new(&MF);
         let mut one_tire_missed = false;
         for &alpha in &[0.04, 0.08, 0.12, 0.16, 0.2, 0.25] {
-            let t = f64::tan(alpha);
+            let t = elementary::tan(alpha);
             let y: f64 = (0..2)
                 .map(|i| mu * fz[i] * MF.eval(truth[i] * t / (mu * fz[i])).0)
                 .sum();

@@ -100,7 +100,7 @@ mod tests {
         let (c, h) = (2.0, 1e-6);
         let (cs, lo, hi) = (with(c), with(c * (1.0 - h)), with(c * (1.0 + h)));
         for fz in [1500.0, 4600.0, 7000.0] {
-            let fd = (hi.at(0, fz).0.ln() - lo.at(0, fz).0.ln()) / (2.0 * h);
+            let fd = (elementary::ln(hi.at(0, fz).0) - elementary::ln(lo.at(0, fz).0)) / (2.0 * h);
             let slope = cs.log_slope_per_peak_factor(0, fz);
             assert!((slope - fd).abs() < 1e-6, "{fz}: {slope} vs {fd}");
         }

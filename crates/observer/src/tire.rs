@@ -91,7 +91,7 @@ pub struct LateralForce {
 
 /// Eq 3-4 for a slip angle in radians (see `lateral_force_tan`).
 pub fn lateral_force(alpha_rad: f64, fz_n: f64, mu: f64, cy_npr: f64, curve: &TireCurve) -> LateralForce {
-    lateral_force_tan(alpha_rad.tan(), fz_n, mu, cy_npr, curve)
+    lateral_force_tan(elementary::tan(alpha_rad), fz_n, mu, cy_npr, curve)
 }
 
 /// Eq 3 with the normalized curve `curve`, from tan(alpha); for eq 4 with the sign the
@@ -225,8 +225,8 @@ mod tests {
     fn the_magic_formula_peaks_at_mu_fz_and_slides_below_it() {
         let (c, e) = (1.3, -1.0);
         // peak where C atan(u) = pi/2, i.e. u = tan(pi / (2C)); u(q) is increasing, so bisect
-        let u_peak = (std::f64::consts::FRAC_PI_2 / c).tan();
-        let u = |q: f64| q / c - e * (q / c - (q / c).atan());
+        let u_peak = elementary::tan(std::f64::consts::FRAC_PI_2 / c);
+        let u = |q: f64| q / c - e * (q / c - elementary::atan(q / c));
         let (mut lo, mut hi) = (0.0, 20.0);
         for _ in 0..100 {
             let mid = 0.5 * (lo + hi);
@@ -237,7 +237,7 @@ mod tests {
         // it peaks before eq 4 saturates (q = 3): this tire is "sharper" than the paper's
         assert!(lo > 2.0 && lo < Q_SATURATION, "peak at q = {lo}");
         let (g_slide, _) = MF.eval(1e9);
-        assert!((g_slide - (c * std::f64::consts::FRAC_PI_2).sin()).abs() < 1e-6);
+        assert!((g_slide - elementary::sin(c * std::f64::consts::FRAC_PI_2)).abs() < 1e-6);
         let (g_neg, slope_neg) = MF.eval(-lo);
         assert_eq!((g_neg, slope_neg), (-g_peak, slope_peak), "odd curve");
     }

@@ -1,3 +1,5 @@
+// the standard library's functions check the models here, not run them
+#![allow(clippy::disallowed_methods)]
 //! The longitudinal-accelerometer offset the extended EKF learns while the free wheels
 //! measure vx (`ax_offset_learn_time_s`), against the synthetic truth with a constant
 //! offset on the ax signal, driving straight at constant speed.

@@ -1,3 +1,5 @@
+// the standard library's functions check the models here, not run them
+#![allow(clippy::disallowed_methods)]
 //! Throttle in a turn against a synthetic truth with combined slip: the rear tires' side
 //! force shrinks on a friction ellipse as they take the drive force, the car oversteers and
 //! spins (power oversteer, the end of the paper's 5.3 on the bench). The pure-slip tire

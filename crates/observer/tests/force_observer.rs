@@ -1,3 +1,5 @@
+// the standard library's functions check the models here, not run them
+#![allow(clippy::disallowed_methods)]
 //! The force observer (eq 11-14, 28) on a known smooth force: wheel speeds generated from
 //! the wheel dynamics eq 11 with a prescribed Fx(t), sampled at the internal step.
 //! Floors: ripple < 1 % of the peak force, converged within 50 ms. An explicit

@@ -1,3 +1,5 @@
+// the standard library's functions check the models here, not run them
+#![allow(clippy::disallowed_methods)]
 //! Physics checks of the plant (docs/plant.md): steady-state cornering, signs and energy.
 //! Run with `cargo test -p plant --release -- --nocapture` to see the measured figures.
 

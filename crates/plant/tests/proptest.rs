@@ -1,3 +1,5 @@
+// the standard library's functions check the models here, not run them
+#![allow(clippy::disallowed_methods)]
 //! Random finite inputs inside a physical envelope never make the state non-finite and
 //! never break the basic bounds (loads non-negative, slips bounded, forces within the
 //! friction ellipse of the applied mu).

@@ -1,3 +1,5 @@
+// the standard library's functions check the models here, not run them
+#![allow(clippy::disallowed_methods)]
 //! The sensor model and the sloped road through the whole plant: what each effect does to
 //! the signals the observer reads, against the truth the plant reports beside them.
 

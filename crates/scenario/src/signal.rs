@@ -29,7 +29,8 @@ impl Sine {
         if t < self.start_s || t > end_s {
             self.offset
         } else {
-            self.offset + self.amplitude * (2.0 * std::f64::consts::PI * self.frequency_hz * (t - self.start_s)).sin()
+            self.offset
+                + self.amplitude * elementary::sin(2.0 * std::f64::consts::PI * self.frequency_hz * (t - self.start_s))
         }
     }
 

@@ -120,7 +120,7 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let a = op.inputs.ax_mps2.hypot(op.inputs.ay_mps2);
+    let a = elementary::hypot(op.inputs.ax_mps2, op.inputs.ay_mps2);
     println!(
         "operating point: vx {:.2} m/s, yaw rate {:.3} rad/s, steer {:.2} deg, mu {:.2} -> vy {:.3} m/s, |a| {:.2} m/s2 = {:.2} of mu g",
         vx,

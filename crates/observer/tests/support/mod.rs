@@ -1,3 +1,5 @@
+// the standard library's functions check the models here, not run them
+#![allow(clippy::disallowed_methods)]
 //! Synthetic truth for the observer tests: the paper's vehicle model (eq 1-11) plus a yaw
 //! equation with the same Iz, written independently of the observer's own code so that a
 //! bug in a shared model function cannot hide itself.

@@ -397,7 +397,7 @@ impl PlantParams {
         // Ackermann: the inner wheel angle atan(tan d / (1 - k b/(2L) tan d)) must stay
         // below 90 deg up to the rack end stop.
         let ack = self.ackermann_fraction * self.track_f_m / (2.0 * (self.lf_m + self.lr_m))
-            * self.max_road_wheel_angle_rad.tan();
+            * elementary::tan(self.max_road_wheel_angle_rad);
         check(
             "ackermann_fraction",
             self.ackermann_fraction,

@@ -14,11 +14,11 @@ pub fn wheel_angles(p: &PlantParams, steering_wheel_angle_rad: f64) -> [f64; 4] 
     if p.ackermann_fraction == 0.0 {
         return [d, d, 0.0, 0.0];
     }
-    let t = d.tan();
+    let t = elementary::tan(d);
     let k = p.ackermann_fraction * p.track_f_m / (2.0 * p.wheelbase_m());
     // validate() keeps k |t| < 0.9, so neither denominator vanishes.
-    let left = (t / (1.0 - k * t)).atan();
-    let right = (t / (1.0 + k * t)).atan();
+    let left = elementary::atan(t / (1.0 - k * t));
+    let right = elementary::atan(t / (1.0 + k * t));
     [left, right, 0.0, 0.0]
 }
 
@@ -45,7 +45,7 @@ mod tests {
         let d = wheel_angles(&p, 3.0);
         assert!(d[0] > d[1] && d[1] > 0.0, "{d:?}");
         let l = p.wheelbase_m();
-        let gap = 1.0 / d[1].tan() - 1.0 / d[0].tan();
+        let gap = 1.0 / elementary::tan(d[1]) - 1.0 / elementary::tan(d[0]);
         assert!((gap - p.track_f_m / l).abs() < 1e-9, "{gap}");
         let d = wheel_angles(&p, -3.0);
         assert!(d[1] < d[0] && d[0] < 0.0);

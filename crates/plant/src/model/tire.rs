@@ -151,10 +151,10 @@ fn mf_ratio(c: f64, e: f64, x: f64) -> f64 {
 /// `y = (1 - E) x + E atan x`, which is strictly increasing in x for E < 1, so Newton
 /// from `x = y` converges to the unique root.
 pub fn peak_argument(c: f64, e: f64) -> f64 {
-    let y = (std::f64::consts::FRAC_PI_2 / c).tan();
+    let y = elementary::tan(std::f64::consts::FRAC_PI_2 / c);
     let mut x = y;
     for _ in 0..60 {
-        let f = (1.0 - e) * x + e * x.atan() - y;
+        let f = (1.0 - e) * x + e * elementary::atan(x) - y;
         let df = (1.0 - e) + e / (1.0 + x * x);
         let step = f / df;
         x -= step;

@@ -106,8 +106,8 @@ impl RoadGravity {
                 normal_mps2: g,
             };
         }
-        let (s_g, c_g) = u.road_grade_rad.sin_cos();
-        let (s_b, c_b) = u.road_bank_rad.sin_cos();
+        let (s_g, c_g) = elementary::sin_cos(u.road_grade_rad);
+        let (s_b, c_b) = elementary::sin_cos(u.road_bank_rad);
         RoadGravity {
             along_mps2: -g * s_g,
             across_mps2: -g * c_g * s_b,
@@ -121,8 +121,8 @@ impl Held {
         let delta = wheel_angles(p, u.steering_wheel_angle_rad);
         Held {
             delta,
-            sin_d: delta.map(f64::sin),
-            cos_d: delta.map(f64::cos),
+            sin_d: delta.map(elementary::sin),
+            cos_d: delta.map(elementary::cos),
             gravity: RoadGravity::new(p, u),
         }
     }
@@ -326,7 +326,7 @@ impl Plant {
             pitch_rad: s.sensors.tilt.pitch_rad,
             vx_mps: s.vx_mps,
             vy_mps: s.vy_mps,
-            sideslip_rad: s.vy_mps.atan2(s.vx_mps),
+            sideslip_rad: elementary::atan2(s.vy_mps, s.vx_mps),
             mu: load_weighted(&mu, &a.fz_n),
             mu_left: mu[0],
             mu_right: mu[1],
@@ -536,7 +536,7 @@ impl Plant {
             dx[KAPPA + i] = dk;
             dx[TAN_ALPHA + i] = dt;
             let fade = if speed < p.low_speed_threshold_mps {
-                0.5 * (1.0 + (std::f64::consts::PI * speed / p.low_speed_threshold_mps).cos())
+                0.5 * (1.0 + elementary::cos(std::f64::consts::PI * speed / p.low_speed_threshold_mps))
             } else {
                 0.0
             };
@@ -546,7 +546,7 @@ impl Plant {
         }
 
         // Aerodynamic drag against the body velocity, at the CG.
-        let v = vx.hypot(vy);
+        let v = elementary::hypot(vx, vy);
         let c_drag = 0.5 * p.air_density_kgpm3 * p.drag_area_m2 * v;
         let (drag_x, drag_y) = (c_drag * vx, c_drag * vy);
 

@@ -38,7 +38,11 @@ impl TiltParams {
 /// The fraction of the way a first-order lag of time constant `tau_s` moves towards its
 /// input over `dt_s` (exact for an input held over the step; 1 without a lag).
 pub fn lag_fraction(dt_s: f64, tau_s: f64) -> f64 {
-    if tau_s > 0.0 { 1.0 - (-dt_s / tau_s).exp() } else { 1.0 }
+    if tau_s > 0.0 {
+        1.0 - elementary::exp(-dt_s / tau_s)
+    } else {
+        1.0
+    }
 }
 
 impl BodyTilt {
@@ -63,8 +67,8 @@ impl BodyTilt {
     /// about y, then rolled by `roll_rad` about the new x, so its axes in the road frame
     /// are `x_b = (c_p, 0, -s_p)` and `y_b = (s_p s_r, c_r, c_p s_r)`.
     pub fn accelerometer(&self, f: &[f64; 3]) -> (f64, f64) {
-        let (s_r, c_r) = self.roll_rad.sin_cos();
-        let (s_p, c_p) = self.pitch_rad.sin_cos();
+        let (s_r, c_r) = elementary::sin_cos(self.roll_rad);
+        let (s_p, c_p) = elementary::sin_cos(self.pitch_rad);
         (
             f[0] * c_p - f[2] * s_p,
             f[0] * s_p * s_r + f[1] * c_r + f[2] * c_p * s_r,
@@ -98,13 +102,13 @@ impl BandPass {
     pub fn new(low_hz: f64, high_hz: f64, dt_s: f64) -> BandPass {
         let w0 = 2.0 * std::f64::consts::PI * (low_hz * high_hz).sqrt();
         let zeta = (high_hz - low_hz) / (2.0 * (low_hz * high_hz).sqrt());
-        let decay = (-zeta * w0 * dt_s).exp();
+        let decay = elementary::exp(-zeta * w0 * dt_s);
         let (a1, a2) = if zeta < 1.0 {
             let wd = w0 * (1.0 - zeta * zeta).sqrt() * dt_s;
-            (2.0 * decay * wd.cos(), -decay * decay)
+            (2.0 * decay * elementary::cos(wd), -decay * decay)
         } else {
             let s = w0 * (zeta * zeta - 1.0).sqrt() * dt_s;
-            let (r1, r2) = (decay * s.exp(), decay * (-s).exp());
+            let (r1, r2) = (decay * elementary::exp(s), decay * elementary::exp(-s));
             (r1 + r2, -r1 * r2)
         };
         // Autocovariances of the AR(2) part for a unit innovation (Box and Jenkins, Time
@@ -139,7 +143,7 @@ impl Vibration {
 /// deviation `std` and correlation time `tau_s`, discretized exactly,
 /// `b_n = phi b_{n-1} + std sqrt(1 - phi^2) w_n`, `phi = exp(-dt/tau)`.
 pub fn drift(bias: f64, std: f64, tau_s: f64, dt_s: f64, rng: &mut Rng) -> f64 {
-    let phi = (-dt_s / tau_s).exp();
+    let phi = elementary::exp(-dt_s / tau_s);
     phi * bias + std * (1.0 - phi * phi).sqrt() * SQRT_3 * rng.uniform_pm1()
 }
 
@@ -177,7 +181,7 @@ mod tests {
             tilt.advance(&p, &f, 0.001);
         }
         // one time constant: 1 - 1/e of the way
-        assert!((tilt.roll_rad / 0.1 - (1.0 - (-1.0f64).exp())).abs() < 1e-12);
+        assert!((tilt.roll_rad / 0.1 - (1.0 - elementary::exp(-1.0))).abs() < 1e-12);
     }
 
     /// The band-pass gives the asked standard deviation and puts its power in the band.
@@ -196,8 +200,8 @@ mod tests {
             let (mut c, mut s) = (0.0, 0.0);
             for (k, x) in y.iter().enumerate() {
                 let ph = 2.0 * std::f64::consts::PI * f_hz * k as f64 * dt;
-                c += x * ph.cos();
-                s += x * ph.sin();
+                c += x * elementary::cos(ph);
+                s += x * elementary::sin(ph);
             }
             c * c + s * s
         };
@@ -232,6 +236,6 @@ mod tests {
         let var = sum2 / n as f64;
         assert!((var.sqrt() / std - 1.0).abs() < 0.05, "{}", var.sqrt());
         // one-step correlation exp(-dt/tau)
-        assert!((lag_sum / sum2 - (-dt / tau).exp()).abs() < 0.005);
+        assert!((lag_sum / sum2 - elementary::exp(-dt / tau)).abs() < 0.005);
     }
 }

@@ -520,7 +520,7 @@ mod tests {
             tr.time_s = k as f64 * 0.001;
             r = s.sample(&p, &tr);
         }
-        let lagged = -1000.0 * (1.0 - (-1.0f64).exp());
+        let lagged = -1000.0 * (1.0 - elementary::exp(-1.0));
         assert!((r.torque_nm[2] - (1.1 * 100.0 + 0.85 * lagged)).abs() < 1e-9);
         assert!((r.torque_nm[0] - 0.85 * lagged).abs() < 1e-9);
     }
