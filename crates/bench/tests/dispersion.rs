@@ -91,13 +91,14 @@ fn a_campaign_gives_the_same_table_on_one_thread_and_on_two() {
     assert_eq!(strip(read(&one, "summary.md")), strip(read(&two, "summary.md")));
 }
 
-/// The CI-sized campaign (10 cars, seed 1) against crates/bench/known-dispersion-misses.txt:
+/// The CI-sized campaign (10 cars, seed 1) with `extra` options, checked against its list:
 /// fails on a new miss and on a listed one that is met now.
-#[test]
-fn the_ci_campaign_misses_exactly_the_known_floors() {
+fn ci_campaign_matches_its_list(name: &str, extra: &[&str]) {
     common::ssp_path();
-    let dir = common::temp_dir("dispersion-ci");
-    let out = campaign(&dir, &["--cars", "10", "--seed", "1", "--check"]);
+    let dir = common::temp_dir(name);
+    let mut args = vec!["--cars", "10", "--seed", "1", "--check"];
+    args.extend_from_slice(extra);
+    let out = campaign(&dir, &args);
     assert!(
         out.status.success(),
         "{}\n{}",
@@ -106,57 +107,37 @@ fn the_ci_campaign_misses_exactly_the_known_floors() {
     );
 }
 
-/// The same CI-sized campaign on the production sensors, each car's sensors drawn too
+/// The dispersed cars against crates/bench/known-dispersion-misses.txt.
+#[test]
+fn the_ci_campaign_misses_exactly_the_known_floors() {
+    ci_campaign_matches_its_list("dispersion-ci", &[]);
+}
+
+/// The same on the production sensors, each car's sensors drawn too
 /// (`sensors/production-esc.toml`, its [spreads]), against its own list.
 #[test]
 fn the_ci_campaign_on_production_sensors_misses_exactly_its_known_floors() {
-    common::ssp_path();
-    let dir = common::temp_dir("dispersion-ci-production");
-    let out = campaign(
-        &dir,
+    ci_campaign_matches_its_list(
+        "dispersion-ci-production",
         &[
-            "--cars",
-            "10",
-            "--seed",
-            "1",
             "--parameters",
             "sensors/production-esc.toml",
             "--known-misses",
             "crates/bench/known-dispersion-misses-production-esc.txt",
-            "--check",
         ],
-    );
-    assert!(
-        out.status.success(),
-        "{}\n{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
     );
 }
 
-/// The CI-sized told-wrong campaign: the nominal car, the observer told each declared
-/// parameter off by a draw of its declared spread, against its own list.
+/// The told-wrong campaign: the nominal car, the observer told each declared parameter off
+/// by a draw of its declared spread, against its own list.
 #[test]
 fn the_ci_campaign_told_wrong_values_misses_exactly_its_known_floors() {
-    common::ssp_path();
-    let dir = common::temp_dir("dispersion-ci-told-wrong");
-    let out = campaign(
-        &dir,
+    ci_campaign_matches_its_list(
+        "dispersion-ci-told-wrong",
         &[
-            "--cars",
-            "10",
-            "--seed",
-            "1",
             "--told-wrong",
             "--known-misses",
             "crates/bench/known-told-wrong-misses.txt",
-            "--check",
         ],
-    );
-    assert!(
-        out.status.success(),
-        "{}\n{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
     );
 }

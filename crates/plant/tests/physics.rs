@@ -354,14 +354,49 @@ fn abs_holds_every_wheel_just_past_its_peak_and_stops_at_the_friction_limit() {
 #[test]
 fn cycling_abs_swings_each_wheel_through_its_peak_and_still_brakes_near_the_limit() {
     let mu = 0.85;
+    let stop = abs_stop_record(mu, 1.1, 3.0, 0.5, |p| p.abs_cycle_time_s = 0.3);
+    let (peak, slip) = (stop.peak_slip, stop.slip);
+    let per_s = stop.crossings as f64 / 2.0 / 2.5;
+    println!(
+        "cycling ABS on mu {mu}: peak slip {peak:.3}, front-left slip in [{:.3}, {:.3}], {per_s:.1} cycles/s, deceleration {:.3} mu g",
+        slip.0, slip.1, stop.decel_mu_g
+    );
+    assert!(
+        slip.0 < 1.1 * peak && slip.1 > 1.1 * peak && slip.1 < 2.0 * peak,
+        "{slip:?} against {peak}"
+    );
+    assert!((3.0..=20.0).contains(&per_s), "{per_s} cycles/s");
+    assert!(stop.decel_mu_g > 0.85 && stop.decel_mu_g < 1.05, "{}", stop.decel_mu_g);
+}
+
+/// What an ABS stop from 100 km/h with 3000 N.m on every wheel shows of the front-left
+/// wheel from `from_s` on (above 5 m/s): its braking slip's range, how often it crosses
+/// the target (`over_peak` times the tire's peak slip), and the deceleration over the second
+/// from `from_s`, in mu g.
+struct AbsStop {
+    peak_slip: f64,
+    slip: (f64, f64),
+    crossings: u32,
+    decel_mu_g: f64,
+    end_vx_mps: f64,
+}
+
+fn abs_stop_record(
+    mu: f64,
+    over_peak: f64,
+    duration_s: f64,
+    from_s: f64,
+    controller: impl Fn(&mut PlantParams),
+) -> AbsStop {
     let mut plant = plant_with(|p| {
         p.initial_mu_road = mu;
         p.initial_speed_mps = 100.0 / 3.6;
-        p.abs_slip_over_peak = 1.1;
-        p.abs_cycle_time_s = 0.3;
+        p.abs_slip_over_peak = over_peak;
+        controller(p);
     });
     let p = *plant.params();
-    let peak = TireParams::new(p.static_load_f_n(), p.cornering_stiffness_f_n_per_rad, &p).peak_slip_ratio(mu);
+    let peak_slip = TireParams::new(p.static_load_f_n(), p.cornering_stiffness_f_n_per_rad, &p).peak_slip_ratio(mu);
+    let target = over_peak * peak_slip;
     let brake = PlantInputs {
         mu_road: mu,
         speed_setpoint_mps: 0.0,
@@ -372,38 +407,33 @@ fn cycling_abs_swings_each_wheel_through_its_peak_and_still_brakes_near_the_limi
     let mut v_at = [0.0; 2];
     run(
         &mut plant,
-        3.0,
+        duration_s,
         0.001,
         |_| brake,
         |t, o| {
             assert!(all_finite(o));
-            if t > 0.5 && o.vx_mps > 5.0 {
+            if t > from_s && o.vx_mps > 5.0 {
                 let s = -o.kappa[0];
                 slip = (slip.0.min(s), slip.1.max(s));
-                if (s > 1.1 * peak) != above {
+                if (s > target) != above {
                     above = !above;
                     crossings += 1;
                 }
             }
-            for (k, at) in [0.5, 1.5].iter().enumerate() {
+            for (k, at) in [from_s, from_s + 1.0].iter().enumerate() {
                 if (t - at).abs() < 1e-9 {
                     v_at[k] = o.vx_mps;
                 }
             }
         },
     );
-    let decel = (v_at[0] - v_at[1]) / (mu * p.gravity_mps2);
-    let per_s = crossings as f64 / 2.0 / 2.5;
-    println!(
-        "cycling ABS on mu {mu}: peak slip {peak:.3}, front-left slip in [{:.3}, {:.3}], {per_s:.1} cycles/s, deceleration {decel:.3} mu g",
-        slip.0, slip.1
-    );
-    assert!(
-        slip.0 < 1.1 * peak && slip.1 > 1.1 * peak && slip.1 < 2.0 * peak,
-        "{slip:?} against {peak}"
-    );
-    assert!((3.0..=20.0).contains(&per_s), "{per_s} cycles/s");
-    assert!(decel > 0.85 && decel < 1.05, "{decel}");
+    AbsStop {
+        peak_slip,
+        slip,
+        crossings,
+        decel_mu_g: (v_at[0] - v_at[1]) / (mu * p.gravity_mps2),
+        end_vx_mps: plant.outputs().vx_mps,
+    }
 }
 
 /// PI-ABS stop from 100 km/h on mu 0.3 and 0.85 with the brake command that locks every
@@ -414,58 +444,22 @@ fn cycling_abs_swings_each_wheel_through_its_peak_and_still_brakes_near_the_limi
 #[test]
 fn pi_abs_holds_each_wheel_steadily_at_its_target_slip_and_brakes_at_the_limit() {
     for mu in [0.3, 0.85] {
-        let mut plant = plant_with(|p| {
-            p.initial_mu_road = mu;
-            p.initial_speed_mps = 100.0 / 3.6;
-            p.abs_slip_over_peak = 1.15;
+        let stop = abs_stop_record(mu, 1.15, 15.0, 1.0, |p| {
             p.abs_pi_proportional_nm = 3000.0;
             p.abs_pi_integral_nm_per_s = 40000.0;
         });
-        let p = *plant.params();
-        let peak = TireParams::new(p.static_load_f_n(), p.cornering_stiffness_f_n_per_rad, &p).peak_slip_ratio(mu);
-        let target = 1.15 * peak;
-        let brake = PlantInputs {
-            mu_road: mu,
-            speed_setpoint_mps: 0.0,
-            brake_torque_command_nm: 3000.0,
-            ..PlantInputs::default()
-        };
-        let (mut crossings, mut above, mut slip) = (0, false, (f64::INFINITY, 0.0f64));
-        let mut v_at = [0.0; 2];
-        run(
-            &mut plant,
-            15.0,
-            0.001,
-            |_| brake,
-            |t, o| {
-                assert!(all_finite(o));
-                if t > 1.0 && o.vx_mps > 5.0 {
-                    let s = -o.kappa[0];
-                    slip = (slip.0.min(s), slip.1.max(s));
-                    if (s > target) != above {
-                        above = !above;
-                        crossings += 1;
-                    }
-                }
-                for (k, at) in [1.0, 2.0].iter().enumerate() {
-                    if (t - at).abs() < 1e-9 {
-                        v_at[k] = o.vx_mps;
-                    }
-                }
-            },
-        );
-        let decel = (v_at[0] - v_at[1]) / (mu * p.gravity_mps2);
+        let (target, slip, crossings) = (1.15 * stop.peak_slip, stop.slip, stop.crossings);
         println!(
-            "PI ABS on mu {mu}: target slip {target:.3}, front-left slip in [{:.3}, {:.3}], {crossings} crossings, deceleration {decel:.3} mu g",
-            slip.0, slip.1
+            "PI ABS on mu {mu}: target slip {target:.3}, front-left slip in [{:.3}, {:.3}], {crossings} crossings, deceleration {:.3} mu g",
+            slip.0, slip.1, stop.decel_mu_g
         );
         assert!(
             slip.0 > 0.9 * target && slip.1 < 1.1 * target,
             "{slip:?} against {target}"
         );
         assert!(crossings <= 6, "{crossings} crossings: the PI cycles");
-        assert!(decel > 0.9 && decel < 1.1, "{decel}");
-        assert!(plant.outputs().vx_mps.abs() < 0.01, "stops: {}", plant.outputs().vx_mps);
+        assert!(stop.decel_mu_g > 0.9 && stop.decel_mu_g < 1.1, "{}", stop.decel_mu_g);
+        assert!(stop.end_vx_mps.abs() < 0.01, "stops: {}", stop.end_vx_mps);
     }
 }
 
