@@ -94,7 +94,12 @@ def test_every_scenario_is_played_as_written(driver, file):
             expected[name] = signal(spec, sign) if spec else (lambda t, d=default: d)
         for t, values in rows:
             for (name, f), value in zip(expected.items(), values):
-                assert value == f(t), f"{file.stem} mirror={mirror} {name} at t = {t}: {value} != {f(t)}"
+                # exact but for a sine: the driver takes it from crates/elementary (the same
+                # bits on every platform), Python from the system's libm: within 2 ulp of it,
+                # and near a zero of the sine within 1e-15 of the amplitude
+                assert value == pytest.approx(f(t), rel=1e-15, abs=1e-15), (
+                    f"{file.stem} mirror={mirror} {name} at t = {t}: {value} != {f(t)}"
+                )
 
 
 def test_a_built_in_number_plays_the_same_as_its_file(driver):
