@@ -167,17 +167,13 @@ pub fn longitudinal_evidence(
 fn drift_vx_doubt(p: &Params, st: &mut State, weight: f64, h_s: f64) {
     let anchored = weight.clamp(0.0, 1.0);
     let gap = st.vx_wheel_gap_filter.y.abs();
-    let drifted = st.vx_doubt_mps + p.uncertainty.accel_x_mps2 * h_s;
-    // the shares picked apart, so that a doubt gone infinite (a step of 1e300 s) is not
-    // multiplied by a share of 0
-    st.vx_doubt_mps = if anchored >= 1.0 {
-        gap
-    } else if anchored <= 0.0 {
-        drifted
-    } else {
-        anchored * gap + (1.0 - anchored) * drifted
-    };
+    let drifted = (st.vx_doubt_mps + p.uncertainty.accel_x_mps2 * h_s).min(MAX_VX_DOUBT_MPS);
+    st.vx_doubt_mps = anchored * gap + (1.0 - anchored) * drifted;
 }
+
+/// A vx doubt beyond this says nothing more of any wheel's slip (the faked slip's share is
+/// capped at 1), and keeps the state finite for any declared `uncertaintyAx`.
+const MAX_VX_DOUBT_MPS: f64 = 100.0;
 
 /// Share of the selected wheels that must measure vx (free rolling) for the ax offset to be
 /// learned from them.
@@ -721,6 +717,33 @@ mod tests {
         assert!((long_mu_std(&p, &st).unwrap() - 0.15).abs() < 1e-12, "the held bounds");
         st.long_saturation.upper = p.mu_max;
         assert_eq!(long_mu_std(&p, &st), None, "nothing bounds mu from above");
+    }
+
+    /// vx's doubt grows by the declared ax error while no wheel measures, takes the wheels'
+    /// gap where they all do, mixes by their share between, and stays finite for any
+    /// declared error.
+    #[test]
+    fn the_vx_doubt_drifts_by_the_declared_ax_error_and_the_wheels_take_it_off() {
+        let mut p = Params::default();
+        let mut st = State::default();
+        st.vx_wheel_gap_filter.y = -0.01;
+        for _ in 0..1000 {
+            drift_vx_doubt(&p, &mut st, 0.0, 1e-3);
+        }
+        assert!((st.vx_doubt_mps - 0.05).abs() < 1e-12, "{}", st.vx_doubt_mps);
+        drift_vx_doubt(&p, &mut st, 0.5, 1e-3);
+        assert!(
+            (st.vx_doubt_mps - (0.005 + 0.5 * 0.05005)).abs() < 1e-12,
+            "{}",
+            st.vx_doubt_mps
+        );
+        drift_vx_doubt(&p, &mut st, 1.0, 1e-3);
+        assert_eq!(st.vx_doubt_mps, 0.01);
+        p.uncertainty.accel_x_mps2 = 1e308;
+        for weight in [0.0, 0.0, 0.5] {
+            drift_vx_doubt(&p, &mut st, weight, 10.0);
+            assert!(st.vx_doubt_mps.is_finite() && st.vx_doubt_mps <= MAX_VX_DOUBT_MPS);
+        }
     }
 
     /// With nothing considered the plain update is the consider update (which its own test
