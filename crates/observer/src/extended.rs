@@ -529,7 +529,6 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let mu_floor = wheel_speed::guaranteed_mu(p, st, considered.is_some());
     let forces = wheel_speed::WheelForces::of(p, st, fz_n, mu_floor);
     let wheels = wheel_speed::measure(p, geo, inp, &held.steer, x[1], &forces);
-    st.vx_wheel_weight = wheels.weight;
     drift_vx_doubt(p, st, wheels.weight, h_s);
     if wheels.weight > 0.0 {
         let vx_innovation = wheels.vx_mps - x[0];

@@ -255,7 +255,6 @@ impl Observer {
         st.slip_slopes = linear_fx.map(SlipSlope::seeded);
         // the slips just seeded come from one noisy sample each: until the gap filter has
         // seen the wheels, vx is as uncertain for them as the EKF's start says
-        st.vx_wheel_weight = 0.0;
         st.vx_wheel_gap_filter = FirstOrderLowPass {
             y: extended::VX_INIT_STD_MPS,
         };

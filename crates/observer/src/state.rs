@@ -102,10 +102,8 @@ pub struct State {
     /// the width of the wheels' 2-sigma bounds on mu of the last step, before the hold
     /// (mu_max: they do not bound it from above)
     pub(crate) long_width_now: f64,
-    /// the weight of the wheels' vx measurement in the last EKF update (0: none measured,
-    /// 1: every selected wheel fully) and the gap between it and vx_est, low-passed: what
-    /// the slip of a wheel is known to against the free-rolling ones (`extended::drift_vx_doubt`)
-    pub(crate) vx_wheel_weight: f64,
+    /// the gap between the wheels' vx measurement and vx_est, low-passed: what the slip of
+    /// a wheel is known to against the free-rolling ones (`extended::drift_vx_doubt`)
     pub(crate) vx_wheel_gap_filter: FirstOrderLowPass,
     /// how far vx_est may be off for the wheels' slip (`extended::drift_vx_doubt`)
     pub(crate) vx_doubt_mps: f64,
@@ -164,8 +162,8 @@ const MAGIC: [u8; 4] = *b"VFOS";
 // Version 12: each side's held bounds (2 x 3 f64) and nominal mu (2 f64).
 // Version 13: each wheel's slip slope (4 x 7 f64).
 // Version 14: the input low-pass filters (3 x 2 f64).
-// Version 15: vx's doubt for the wheels' slip (1 f64), each slip slope's
-// wheel-speed samples (4 x 1 f64).
+// Version 15: vx's doubt for the wheels' slip in place of the wheels' vx weight (1 f64),
+// each slip slope's wheel-speed samples (4 x 1 f64).
 const VERSION: u16 = 15;
 const HEADER_LEN: usize = 4 + 2 + 4;
 /// f64 fields: vx, vy, mu (3), cov (25), wheels (8), five 2nd-order filters (10), |a| filter
@@ -173,7 +171,7 @@ const HEADER_LEN: usize = 4 + 2 + 4;
 /// filters (8), lagged model (4), Cy factor (1), cross-covariance (35), linear-tire filters (4),
 /// fast |a| filter (1), held saturation bounds (3), consistency ratio and the lagged model's mu (2),
 /// longitudinal linear-tire filters (8), held longitudinal bounds (3), nominal mu and the
-/// present bounds' width (2), the wheels' vx weight, gap and doubt (3), ax offset (1), the wheels'
+/// present bounds' width (2), the wheels' vx gap and doubt (2), ax offset (1), the wheels'
 /// own mu (4), the body force filter (2), the mass ratio (1), each side's held bounds (6) and
 /// nominal mu (2), each wheel's slip slope (32), the input low-pass filters (6).
 const N_CROSS: usize = N_STATES * N_PARAMS;
@@ -198,7 +196,7 @@ const N_F64: usize = 3
     + 3
     + 1
     + 2
-    + 3
+    + 2
     + 4
     + 2
     + 1
@@ -328,7 +326,6 @@ impl State {
         f(&mut self.body_fx_filter.dy);
         f(&mut self.mass_ratio_filter.y);
         f(&mut self.long_width_now);
-        f(&mut self.vx_wheel_weight);
         f(&mut self.vx_wheel_gap_filter.y);
         f(&mut self.vx_doubt_mps);
         f(&mut self.ax_bias_mps2);
