@@ -122,7 +122,7 @@ pub struct PlantParams {
     /// falling `ABS_RELEASE_SPEEDUP` times faster past it.
     pub abs_cycle_time_s: f64,
     /// Positive: the anti-lock controller is a PI on each wheel's slip
-    /// (`powertrain::pi_brake`), and this is the brake torque per unit of slip below the target.
+    /// (`powertrain::pi_brake_nm`), and this is the brake torque per unit of slip below the target.
     pub abs_pi_proportional_nm: f64,
     /// The PI anti-lock controller's integral gain: torque per second per unit of slip error.
     pub abs_pi_integral_nm_per_s: f64,

@@ -37,7 +37,7 @@
 //!   of holding the slip (`cycled_pressure`): each wheel's brake pressure is a state that
 //!   falls fast past the target, rises slowly below it and holds between.
 //!   With `abs_pi_proportional_nm` or `abs_pi_integral_nm_per_s` > 0 it is a PI on each
-//!   wheel's slip that holds the wheel at the target without release cycles (`pi_brake`):
+//!   wheel's slip that holds the wheel at the target without release cycles (`pi_brake_nm`):
 //!   `T = clamp(I + Kp e, 0, T_max)`, `I' = Ki e`, `e = s* - s` (braking slip positive),
 //!   `I` clamped to `[0, T_max]` and `T_max` the pedal's torque or the controller's limit,
 //!   whichever is less; the slip controllers of Savaresi and Tanelli (2010), ch. 5, in
@@ -107,7 +107,7 @@ pub fn anti_lock_share(p: &PlantParams, brake_nm: f64, omega_radps: f64, w: &Whe
         return w.abs_pressure;
     }
     if p.pi_anti_lock() {
-        return pi_brake(p, brake_nm, omega_radps, w).torque_nm / brake_nm;
+        return pi_brake_nm(p, brake_nm, omega_radps, w) / brake_nm;
     }
     slip_limit_share(
         p,
@@ -146,48 +146,35 @@ pub fn cycled_pressure(p: &PlantParams, brake_nm: f64, omega_radps: f64, w: &Whe
     }
 }
 
-/// What the PI anti-lock controller does with one wheel: the torque it applies, and its
-/// integral's rate (both 0 when it is idle: no brake, or below `abs_min_speed_mps`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PiBrake {
-    pub torque_nm: f64,
-    pub integral_rate_nm_per_s: f64,
-}
-
-/// The PI anti-lock controller on a wheel spinning at `omega_radps` under a brake
-/// torque `brake_nm` from the pedal. Its proportional part reads the slip as it is, so the
-/// loop gain `Kp Reff / (|v| Iw)` is capped at `2 / h` for the fixed-step integration, as
-/// the ideal controller's band is.
-pub fn pi_brake(p: &PlantParams, brake_nm: f64, omega_radps: f64, w: &WheelSlip) -> PiBrake {
-    if pi_idle(p, brake_nm, w) {
-        return PiBrake {
-            torque_nm: brake_nm.max(0.0),
-            integral_rate_nm_per_s: 0.0,
-        };
-    }
-    let error = p.abs_slip_over_peak * w.peak_slip - braking_slip(p, omega_radps, w);
+/// The PI anti-lock controller's torque on a wheel spinning at `omega_radps` under a brake
+/// torque `brake_nm` from the pedal (the controller active: `anti_lock_share`). Its
+/// proportional part reads the slip as it is, so the loop gain `Kp Reff / (|v| Iw)` is
+/// capped at `2 / h` for the fixed-step integration, as the ideal controller's band is.
+fn pi_brake_nm(p: &PlantParams, brake_nm: f64, omega_radps: f64, w: &WheelSlip) -> f64 {
     let stable_kp = 2.0 * p.wheel_inertia_kgm2 * w.speed_mps.abs() / (p.wheel_radius_m * p.internal_step_s);
-    let cap = brake_nm.min(p.abs_pi_torque_limit_nm);
-    PiBrake {
-        torque_nm: (w.abs_integral_nm + p.abs_pi_proportional_nm.min(stable_kp) * error).clamp(0.0, cap),
-        integral_rate_nm_per_s: p.abs_pi_integral_nm_per_s * error,
-    }
+    let kp = p.abs_pi_proportional_nm.min(stable_kp);
+    (w.abs_integral_nm + kp * pi_slip_error(p, omega_radps, w)).clamp(0.0, pi_torque_cap_nm(p, brake_nm))
 }
 
-/// The PI anti-lock controller's integral after an internal step of `h_s`: clamped to
-/// `[0, T_max]`, and back to 0 whenever the controller is idle.
+/// The PI anti-lock controller's integral after an internal step of `h_s`: `I' = Ki e`,
+/// clamped to `[0, T_max]`, and back to 0 without a brake and below `abs_min_speed_mps`
+/// (where it lets the wheel lock, as the other controllers do).
 pub fn pi_integral(p: &PlantParams, brake_nm: f64, omega_radps: f64, w: &WheelSlip, h_s: f64) -> f64 {
-    if pi_idle(p, brake_nm, w) {
+    if brake_nm <= 0.0 || w.speed_mps.abs() < p.abs_min_speed_mps {
         return 0.0;
     }
-    let rate = pi_brake(p, brake_nm, omega_radps, w).integral_rate_nm_per_s;
-    (w.abs_integral_nm + rate * h_s).clamp(0.0, brake_nm.min(p.abs_pi_torque_limit_nm))
+    let rate = p.abs_pi_integral_nm_per_s * pi_slip_error(p, omega_radps, w);
+    (w.abs_integral_nm + rate * h_s).clamp(0.0, pi_torque_cap_nm(p, brake_nm))
 }
 
-/// The PI anti-lock controller is idle without a brake and below `abs_min_speed_mps`
-/// (where it lets the wheel lock, as the other controllers do).
-fn pi_idle(p: &PlantParams, brake_nm: f64, w: &WheelSlip) -> bool {
-    brake_nm <= 0.0 || w.speed_mps.abs() < p.abs_min_speed_mps
+/// The PI controller's error `e = s* - s`: the target braking slip less the wheel's.
+fn pi_slip_error(p: &PlantParams, omega_radps: f64, w: &WheelSlip) -> f64 {
+    p.abs_slip_over_peak * w.peak_slip - braking_slip(p, omega_radps, w)
+}
+
+/// T_max: the pedal's torque or the controller's limit, whichever is less.
+fn pi_torque_cap_nm(p: &PlantParams, brake_nm: f64) -> f64 {
+    brake_nm.min(p.abs_pi_torque_limit_nm)
 }
 
 /// Each wheel's brake torque before the anti-lock controller: the external command plus
