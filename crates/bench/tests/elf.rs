@@ -1,7 +1,7 @@
 //! The shipped Linux binaries take no elementary function from the system's math library:
 //! glibc's `exp` of 2.29 and an older glibc's (and msvcrt's, musl's) differ in the last
 //! bits, and an FMU whose outputs depend on where it runs gives one scenario two digests
-//! (the models call `crates/elementary` instead; their `clippy.toml` forbids `f64`'s
+//! (the models call `crates/elementary` instead; `crates/clippy.toml` forbids `f64`'s
 //! methods). Read with binutils' `readelf`, which reads any ELF whatever its machine.
 
 mod common;

@@ -3,7 +3,7 @@
 //! last bits, and an FMU whose outputs depend on where it runs gives one scenario two
 //! digests. `atan`, `sin` and `sin_cos` are this crate's own; the others are the pure-Rust
 //! `libm` crate's (a port of musl's, the same code on every target). The models call these
-//! instead of `f64`'s methods, which their `clippy.toml` forbids.
+//! instead of `f64`'s methods, which `crates/clippy.toml` forbids.
 //!
 //! `atan` and `sin` are written out for the tire curves: the Magic Formula costs two
 //! arctangents and a sine per tire and force, and the plant
