@@ -44,7 +44,7 @@ fn succeeds(command: &mut Command) -> bool {
 }
 
 impl Cross {
-    fn rust_target_installed(&self) -> bool {
+    pub fn rust_target_installed(&self) -> bool {
         Command::new("rustup")
             .args(["target", "list", "--installed"])
             .output()

@@ -12,6 +12,7 @@ mod package;
 mod run;
 mod system;
 mod windows;
+mod zig;
 
 use std::process::ExitCode;
 

@@ -77,11 +77,8 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
     let root = workspace_root();
     let fmus = fmus()?;
     let packages = packages(&fmus);
-    let mut args = vec!["build", "--profile", "dist", "--lib"];
-    args.extend(packages.iter().flat_map(|p| ["-p", *p]));
-    cargo(&args)?;
+    let linux = linux_libraries(&packages)?;
     let windows_dir = crate::cross::WINDOWS.libraries_if_possible(&packages, "the archives")?;
-    let arm_dir = crate::cross::ARM_LINUX.libraries_if_possible(&packages, "the FMI 3.0 archives")?;
     let out_dir = root.join("fmu");
     let terminals = read_terminals(&root.join(TERMINALS))?;
     let fmi3_dir = out_dir.join("fmi3");
@@ -92,7 +89,7 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
         let mut binaries = vec![Binary {
             platform: "linux64",
             extension: "so",
-            file: root.join("target/dist").join(format!("lib{}.so", fmu.library)),
+            file: linux.x86_64.join(format!("lib{}.so", fmu.library)),
         }];
         if let Some(dir) = &windows_dir {
             binaries.push(Binary {
@@ -115,7 +112,7 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
                 file: b.file.clone(),
             })
             .collect();
-        if let Some(dir) = &arm_dir {
+        if let Some(dir) = &linux.aarch64 {
             fmi3_binaries.push(Binary {
                 platform: "aarch64-linux",
                 extension: "so",
@@ -163,6 +160,41 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
         written.push(ssp);
     }
     Ok(written)
+}
+
+/// Where the Linux libraries of the archives were built.
+struct LinuxLibraries {
+    x86_64: PathBuf,
+    /// None where this machine cannot build for ARM.
+    aarch64: Option<PathBuf>,
+}
+
+/// The Linux libraries against the glibc baseline (`zig.rs`); where zig does not install
+/// (no PyPI), linked by this machine's own toolchain, and then they need its glibc.
+fn linux_libraries(packages: &[&str]) -> Result<LinuxLibraries, String> {
+    let arm = &crate::cross::ARM_LINUX;
+    match crate::zig::Zig::install() {
+        Ok(zig) => Ok(LinuxLibraries {
+            x86_64: zig.build_libraries("x86_64-unknown-linux-gnu", packages)?,
+            aarch64: match arm.rust_target_installed() {
+                true => Some(zig.build_libraries(arm.target, packages)?),
+                false => arm.libraries_if_possible(packages, "the FMI 3.0 archives")?,
+            },
+        }),
+        Err(why) => {
+            eprintln!(
+                "xtask: {why}: the Linux binaries are linked by this machine's toolchain and need its glibc, not {}",
+                crate::zig::GLIBC_BASELINE
+            );
+            let mut args = vec!["build", "--profile", "dist", "--lib"];
+            args.extend(packages.iter().flat_map(|p| ["-p", *p]));
+            cargo(&args)?;
+            Ok(LinuxLibraries {
+                x86_64: workspace_root().join("target/dist"),
+                aarch64: arm.libraries_if_possible(packages, "the FMI 3.0 archives")?,
+            })
+        }
+    }
 }
 
 /// The bench system (driver, plant, observer) as SSP: the hand-written SSD plus the FMUs it

@@ -35,42 +35,64 @@ pub fn cargo(args: &[&str]) -> Result<(), String> {
 
 /// The Python environment of the fmpy suite and the campaign runner: .venv with the pinned
 /// packages of tests/python/requirements.txt and campaign/requirements.txt, and the
-/// campaign package itself (editable), created when missing or when a pin changed. Only
-/// python3 (3.11) is assumed.
+/// campaign package itself (editable). Only python3 (3.11) is assumed.
 fn python_venv() -> Result<PathBuf, String> {
-    let root = workspace_root();
-    let python = root.join(".venv/bin/python");
-    let requirements = ["tests/python/requirements.txt", "campaign/requirements.txt"];
-    let stamp = root.join(".venv/requirements.installed");
-    let mut wanted = String::new();
-    for file in requirements.iter().chain(&["campaign/pyproject.toml"]) {
-        let path = root.join(file);
-        wanted += &std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let venv = Venv {
+        dir: ".venv",
+        requirements: &["tests/python/requirements.txt", "campaign/requirements.txt"],
+        editable: Some("campaign"),
+    };
+    venv.ensure()?;
+    Ok(venv.bin("python"))
+}
+
+/// A Python virtual environment of the workspace with pinned packages, created when missing
+/// and brought up to date when a pin changed (a stamp holds what was installed).
+pub struct Venv {
+    /// Relative to the workspace root.
+    pub dir: &'static str,
+    pub requirements: &'static [&'static str],
+    /// A package of the workspace installed editable, without its dependencies (they are
+    /// pinned in the requirements).
+    pub editable: Option<&'static str>,
+}
+
+impl Venv {
+    pub fn bin(&self, program: &str) -> PathBuf {
+        workspace_root().join(self.dir).join("bin").join(program)
     }
-    if std::fs::read_to_string(&stamp).ok().as_deref() == Some(wanted.as_str()) && python.exists() {
-        return Ok(python);
+
+    pub fn ensure(&self) -> Result<(), String> {
+        let root = workspace_root();
+        let python = self.bin("python");
+        let stamp = root.join(self.dir).join("requirements.installed");
+        let mut wanted = String::new();
+        let pyproject = self.editable.map(|dir| format!("{dir}/pyproject.toml"));
+        for file in self.requirements.iter().copied().chain(pyproject.as_deref()) {
+            let path = root.join(file);
+            wanted += &std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        }
+        if std::fs::read_to_string(&stamp).ok().as_deref() == Some(wanted.as_str()) && python.exists() {
+            return Ok(());
+        }
+        if !python.exists() {
+            run(Command::new("python3").args(["-m", "venv", self.dir]))?;
+        }
+        let pip = |args: &[&str]| {
+            run(Command::new(&python)
+                .args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check"])
+                .args(args))
+        };
+        let mut requirements = Vec::new();
+        for file in self.requirements {
+            requirements.extend(["-r", file]);
+        }
+        pip(&requirements)?;
+        if let Some(dir) = self.editable {
+            pip(&["--no-deps", "-e", dir])?;
+        }
+        std::fs::write(&stamp, wanted).map_err(|e| format!("{}: {e}", stamp.display()))
     }
-    if !python.exists() {
-        run(Command::new("python3").args(["-m", "venv", ".venv"]))?;
-    }
-    let mut install = Command::new(&python);
-    install.args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check"]);
-    for file in requirements {
-        install.args(["-r", file]);
-    }
-    run(&mut install)?;
-    run(Command::new(&python).args([
-        "-m",
-        "pip",
-        "install",
-        "--quiet",
-        "--disable-pip-version-check",
-        "--no-deps",
-        "-e",
-        "campaign",
-    ]))?;
-    std::fs::write(&stamp, wanted).map_err(|e| format!("{}: {e}", stamp.display()))?;
-    Ok(python)
 }
 
 /// `cargo xtask campaign [FILE] [--runs N] [--workers N] [--scheduler ADDR] [--out DIR]
