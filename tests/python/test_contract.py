@@ -51,7 +51,8 @@ def test_exports_every_function_and_nothing_prefixed(harness):
 def test_binary_needs_only_the_c_runtime_and_has_no_rpath(harness):
     out = subprocess.run(["readelf", "-d", binary(harness)], capture_output=True, text=True, check=True).stdout
     needed = set(re.findall(r"\(NEEDED\).*\[(.+)\]", out))
-    allowed = {"libc.so.6", "libm.so.6", "libgcc_s.so.1", "ld-linux-x86-64.so.2"}
+    # Linked against glibc 2.17, where threads and dlopen still live in their own libraries.
+    allowed = {"libc.so.6", "libm.so.6", "libdl.so.2", "libpthread.so.0", "libgcc_s.so.1", "ld-linux-x86-64.so.2"}
     assert needed <= allowed, needed - allowed
     assert "RPATH" not in out and "RUNPATH" not in out
 
@@ -83,7 +84,7 @@ def test_archive_layout_and_documentation(harness):
         names = z.namelist()
         html = z.read("documentation/index.html").decode()
     ident = harness.md.coSimulation.modelIdentifier
-    binaries = [f"binaries/linux64/{ident}.so", f"binaries/win64/{ident}.dll"]
+    binaries = [f"binaries/linux64/{ident}.so", f"binaries/win64/{ident}.dll", f"binaries/darwin64/{ident}.dylib"]
     assert names == ["modelDescription.xml", *binaries, "documentation/index.html"]
     for v in harness.md.modelVariables:
         assert f"<code>{v.name}</code>" in html

@@ -40,12 +40,15 @@ def test_archive_holds_the_fmi2_archives_binaries_under_fmi3_platform_names(name
             "modelDescription.xml",
             f"binaries/x86_64-linux/{name}.so",
             f"binaries/x86_64-windows/{name}.dll",
+            f"binaries/x86_64-darwin/{name}.dylib",
             f"binaries/aarch64-linux/{name}.so",
+            f"binaries/aarch64-darwin/{name}.dylib",
             "documentation/index.html",
             "terminalsAndIcons/terminalsAndIcons.xml",
         ]
         assert z3.read(f"binaries/x86_64-linux/{name}.so") == z2.read(f"binaries/linux64/{name}.so")
         assert z3.read(f"binaries/x86_64-windows/{name}.dll") == z2.read(f"binaries/win64/{name}.dll")
+        assert z3.read(f"binaries/x86_64-darwin/{name}.dylib") == z2.read(f"binaries/darwin64/{name}.dylib")
 
 
 def same_run(name, **kw):

@@ -8,6 +8,7 @@ mod arm;
 mod cross;
 mod docs;
 mod figures;
+mod macos;
 mod package;
 mod run;
 mod system;

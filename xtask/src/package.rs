@@ -77,7 +77,19 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
     let root = workspace_root();
     let fmus = fmus()?;
     let packages = packages(&fmus);
-    let linux = linux_libraries(&packages)?;
+    let zig = crate::zig::Zig::install()
+        .map_err(|why| {
+            eprintln!(
+                "xtask: {why}: the Linux binaries are linked by this machine's toolchain and need its glibc, not {}; no macOS binaries",
+                crate::zig::GLIBC_BASELINE
+            )
+        })
+        .ok();
+    let linux = linux_libraries(zig.as_ref(), &packages)?;
+    let apple = match &zig {
+        Some(zig) => crate::macos::libraries_if_possible(zig, &packages)?,
+        None => Vec::new(),
+    };
     let windows_dir = crate::cross::WINDOWS.libraries_if_possible(&packages, "the archives")?;
     let out_dir = root.join("fmu");
     let terminals = read_terminals(&root.join(TERMINALS))?;
@@ -98,6 +110,15 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
                 file: dir.join(format!("{}.dll", fmu.library)),
             });
         }
+        for (platform, dir) in &apple {
+            if let Some(name) = platform.fmi2_platform {
+                binaries.push(Binary {
+                    platform: name,
+                    extension: "dylib",
+                    file: dir.join(format!("lib{}.dylib", fmu.library)),
+                });
+            }
+        }
         let path = out_dir.join(format!("{}.fmu", model.model_identifier()));
         write_archive(&model, &model.shipped_xml(), &binaries, &[], &path)?;
         // The same binaries export both standards' functions; the FMI 3.0 description is
@@ -117,6 +138,14 @@ pub fn package_all() -> Result<Vec<PathBuf>, String> {
                 platform: "aarch64-linux",
                 extension: "so",
                 file: dir.join(format!("lib{}.so", fmu.library)),
+            });
+        }
+        // FMI 3.0 has a folder for every Mac; the x86-64 one came over from the 2.0 list.
+        for (platform, dir) in apple.iter().filter(|(p, _)| p.fmi2_platform.is_none()) {
+            fmi3_binaries.push(Binary {
+                platform: platform.fmi3_platform,
+                extension: "dylib",
+                file: dir.join(format!("lib{}.dylib", fmu.library)),
             });
         }
         let fmi3_path = fmi3_dir.join(format!("{}.fmu", model.model_identifier()));
@@ -171,21 +200,17 @@ struct LinuxLibraries {
 
 /// The Linux libraries against the glibc baseline (`zig.rs`); where zig does not install
 /// (no PyPI), linked by this machine's own toolchain, and then they need its glibc.
-fn linux_libraries(packages: &[&str]) -> Result<LinuxLibraries, String> {
+fn linux_libraries(zig: Option<&crate::zig::Zig>, packages: &[&str]) -> Result<LinuxLibraries, String> {
     let arm = &crate::cross::ARM_LINUX;
-    match crate::zig::Zig::install() {
-        Ok(zig) => Ok(LinuxLibraries {
+    match zig {
+        Some(zig) => Ok(LinuxLibraries {
             x86_64: zig.build_libraries("x86_64-unknown-linux-gnu", packages)?,
             aarch64: match arm.rust_target_installed() {
                 true => Some(zig.build_libraries(arm.target, packages)?),
                 false => arm.libraries_if_possible(packages, "the FMI 3.0 archives")?,
             },
         }),
-        Err(why) => {
-            eprintln!(
-                "xtask: {why}: the Linux binaries are linked by this machine's toolchain and need its glibc, not {}",
-                crate::zig::GLIBC_BASELINE
-            );
+        None => {
             let mut args = vec!["build", "--profile", "dist", "--lib"];
             args.extend(packages.iter().flat_map(|p| ["-p", *p]));
             cargo(&args)?;
@@ -265,6 +290,7 @@ fn fmi3_platform(fmi2_platform: &'static str) -> &'static str {
     match fmi2_platform {
         "linux64" => "x86_64-linux",
         "win64" => "x86_64-windows",
+        "darwin64" => "x86_64-darwin",
         other => other,
     }
 }

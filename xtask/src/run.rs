@@ -110,10 +110,11 @@ pub fn test_all() -> Result<(), String> {
     crate::package::update_variable_docs(true)?;
     crate::figures::update(&workspace_root(), true)?;
     cargo(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
-    // The win64 and aarch64 binaries are part of the archives CI checks: install what
-    // builds and runs them.
+    // The win64, aarch64 and macOS binaries are part of the archives CI checks: install
+    // what builds (and, but for macOS, runs) them.
     crate::cross::WINDOWS.install_toolchain()?;
     crate::cross::ARM_LINUX.install_toolchain()?;
+    crate::macos::install_targets()?;
     crate::package::package_all()?;
     // A fixed seed makes the property tests the same bounded, deterministic check on every
     // run (`cargo test` without it explores new cases each time).

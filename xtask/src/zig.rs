@@ -35,6 +35,21 @@ impl Zig {
         })
     }
 
+    /// zig's library directory: its libc headers and stubs.
+    pub fn lib_dir(&self) -> Result<PathBuf, String> {
+        let out = Command::new(self.bin.join("python3"))
+            .args(["-c", "import os, ziglang; print(os.path.dirname(ziglang.__file__))"])
+            .output()
+            .map_err(|e| format!("cannot ask the zig toolchain where it is: {e}"))?;
+        if !out.status.success() {
+            return Err(format!(
+                "the ziglang package does not import: {}",
+                String::from_utf8_lossy(&out.stderr)
+            ));
+        }
+        Ok(PathBuf::from(String::from_utf8_lossy(&out.stdout).trim()).join("lib"))
+    }
+
     /// Builds every FMU's cdylib for `target` (a Rust target triple of Linux), as shipped
     /// (profile `dist`), against the glibc baseline; returns the directory that holds them.
     pub fn build_libraries(&self, target: &str, packages: &[&str]) -> Result<PathBuf, String> {

@@ -60,7 +60,11 @@ impl Model {
 /// Any problem fails the build with a message that names the variable and its line.
 pub fn generate(xml_path: &str, file_name: &str) {
     println!("cargo::rerun-if-changed={xml_path}");
-    let result = Model::load(Path::new(xml_path)).and_then(|m| m.rust_source());
+    let model = Model::load(Path::new(xml_path));
+    if let Ok(model) = &model {
+        install_name(model.model_identifier());
+    }
+    let result = model.and_then(|m| m.rust_source());
     match result {
         Ok(code) => {
             let out_dir = std::env::var("OUT_DIR").expect("cargo sets OUT_DIR for build scripts");
@@ -73,6 +77,16 @@ pub fn generate(xml_path: &str, file_name: &str) {
             println!("cargo::error={message}");
             std::process::exit(1);
         }
+    }
+}
+
+/// On macOS, the library's install name as the archive names the file: `@rpath/<modelIdentifier>.dylib`,
+/// not the build directory's path the linker writes by default (both ld64 and clang take
+/// `-install_name`).
+fn install_name(model_identifier: &str) {
+    if std::env::var("CARGO_CFG_TARGET_OS").is_ok_and(|os| os == "macos") {
+        println!("cargo::rustc-cdylib-link-arg=-install_name");
+        println!("cargo::rustc-cdylib-link-arg=@rpath/{model_identifier}.dylib");
     }
 }
 
