@@ -11,6 +11,7 @@ mod figures;
 mod macos;
 mod package;
 mod run;
+mod same_bits;
 mod system;
 mod windows;
 mod zig;

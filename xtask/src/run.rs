@@ -126,6 +126,7 @@ pub fn test_all() -> Result<(), String> {
     let packages = crate::package::packages(&fmus);
     crate::windows::test_under_wine(&packages)?;
     crate::arm::test_under_qemu(&packages)?;
+    crate::same_bits::same_digests_everywhere()?;
     // The fmpy suite compares the FMU with the core run by this tool.
     cargo(&["build", "--release", "-p", "observer-replay"])?;
     let python = python_venv()?;

@@ -4,6 +4,7 @@
 
 use crate::cross::WINDOWS;
 use crate::run::{cargo_binary, run, workspace_root};
+use std::path::Path;
 use std::process::Command;
 
 pub const TARGET: &str = WINDOWS.target;
@@ -23,13 +24,7 @@ pub fn test_under_wine(packages: &[&str]) -> Result<(), String> {
     }
     args.extend(["--test", "c_abi"]);
     crate::run::cargo(&[&args[..], &["--no-run"]].concat())?;
-    let deps = root.join("target").join(TARGET).join(PROFILE_DIR).join("deps");
-    run(Command::new(LINKER)
-        .args(["-shared", "-O2", "-o"])
-        .arg(deps.join("bcryptprimitives.dll"))
-        .arg(root.join("tests/wine/bcryptprimitives.c"))
-        .arg(root.join("tests/wine/bcryptprimitives.def"))
-        .arg("-ladvapi32"))?;
+    prng_stand_in(&root.join("target").join(TARGET).join(PROFILE_DIR).join("deps"))?;
     // One wineserver for every test binary: left alone, each binary's server lingers 3 s
     // after it and exits, and a binary that connects while it does fails with "wine client
     // error: recvmsg: Connection reset by peer" (seen in CI). Where the command is missing
@@ -44,8 +39,30 @@ pub fn test_under_wine(packages: &[&str]) -> Result<(), String> {
         .status();
     let _ = Command::new("wineserver").arg("-w").status();
     let persistent = Command::new("wineserver").arg("-p").status().is_ok_and(|s| s.success());
-    let result = run(Command::new(cargo_binary())
-        .args(&args)
+    let result =
+        run(under_wine(Command::new(cargo_binary()).args(&args)).env("PROPTEST_RNG_SEED", crate::run::PROPTEST_SEED));
+    if persistent {
+        let _ = Command::new("wineserver").arg("-k").status();
+    }
+    result
+}
+
+/// Builds tests/wine's ProcessPrng stand-in (Wine's bcryptprimitives.dll lacks it and
+/// Rust's std needs it) into the directory of the Windows binaries that will run.
+pub fn prng_stand_in(dir: &Path) -> Result<(), String> {
+    let root = workspace_root();
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    run(Command::new(LINKER)
+        .args(["-shared", "-O2", "-o"])
+        .arg(dir.join("bcryptprimitives.dll"))
+        .arg(root.join("tests/wine/bcryptprimitives.c"))
+        .arg(root.join("tests/wine/bcryptprimitives.def"))
+        .arg("-ladvapi32"))
+}
+
+/// A cargo command whose Windows binaries run under Wine, with the stand-in preferred.
+pub fn under_wine(cargo: &mut Command) -> &mut Command {
+    cargo
         .env(
             format!("CARGO_TARGET_{}_RUNNER", TARGET.to_uppercase().replace('-', "_")),
             "wine",
@@ -53,9 +70,4 @@ pub fn test_under_wine(packages: &[&str]) -> Result<(), String> {
         .env("WINEDEBUG", "-all")
         // Prefer the stand-in beside the binary over Wine's own, incomplete DLL.
         .env("WINEDLLOVERRIDES", "bcryptprimitives=n,b")
-        .env("PROPTEST_RNG_SEED", crate::run::PROPTEST_SEED));
-    if persistent {
-        let _ = Command::new("wineserver").arg("-k").status();
-    }
-    result
 }

@@ -6,6 +6,7 @@
 //! steps the coupled system and records it, `variant` turns a scenario into an experiment, `metrics` scores a recording,
 //! `plot` and `report` show it, `runner` ties one run together.
 
+pub mod digest;
 pub mod dispersion;
 pub mod floors;
 pub mod instructions;

@@ -39,7 +39,7 @@ fn floors_match(list: &str, options: &Options) -> Vec<String> {
     // the recordings are dropped after each run: their digests are taken on the way
     let digests = std::sync::Mutex::new(Vec::new());
     let runs = run_jobs(&ssp, &jobs, options, default_threads(), &|_| false, &|_, _, run| {
-        digests.lock().unwrap().push(digest(run))
+        digests.lock().unwrap().push(bench::digest::line(run))
     })
     .unwrap();
     let checks: Vec<_> = runs.iter().map(check).collect();
@@ -99,22 +99,9 @@ fn floors_match(list: &str, options: &Options) -> Vec<String> {
 const DIGESTS: &str = "crates/bench/known-output-digests.txt";
 
 /// A refactoring that means to change nothing must change no bit of any recorded signal
-/// (driver, plant and observer, every sample) of the floor matrix: each run's recording is
-/// hashed (FNV-1a over the names and the f64 bits, `digest`) and compared with the list in `DIGESTS`. A change
-/// that means to move the outputs records the new digests with `BENCH_WRITE_DIGESTS=1`.
-/// The digests hold for the toolchain and the libm that wrote them.
-fn digest(run: &bench::runner::Run) -> String {
-    let r = &run.recording;
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let bits = r.time.iter().chain(r.columns.iter().flatten()).map(|x| x.to_bits());
-    for word in r.names.iter().flat_map(|n| n.bytes().map(u64::from)).chain(bits) {
-        for byte in word.to_le_bytes() {
-            h = (h ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3);
-        }
-    }
-    format!("{} {} {h:016x}", run.scenario.id, run.variant.label())
-}
-
+/// (driver, plant and observer, every sample) of the floor matrix: each run's digest
+/// (`bench::digest`) is compared with the list in `DIGESTS`. A change that means to move
+/// the outputs records the new digests with `BENCH_WRITE_DIGESTS=1`.
 fn outputs_match_the_recorded_digests(mut measured: Vec<String>) {
     measured.sort();
     let path = common::workspace().join(DIGESTS);

@@ -193,6 +193,29 @@ pub fn all(common: &Common, jobs: Option<usize>) -> Result<(), Failure> {
     write_text(&common.out.join("summary.md"), &text)
 }
 
+pub fn digests(common: &Common, jobs: Option<usize>) -> Result<(), Failure> {
+    let scenarios = Scenario::load_dir(&common.scenario_dir).map_err(input_error)?;
+    let ssp = open_ssp(common)?;
+    let options = options(common)?;
+    let threads = jobs.unwrap_or_else(bench::sweep::default_threads);
+    let jobs = bench::sweep::summary_jobs(&scenarios);
+    // the recordings are dropped after each run: their digests are taken on the way
+    let lines = std::sync::Mutex::new(Vec::new());
+    let keep_line = |done: usize, total: usize, run: &Run| {
+        progress(done, total, run);
+        if let Ok(mut lines) = lines.lock() {
+            lines.push(bench::digest::line(run));
+        }
+    };
+    bench::sweep::run_jobs(&ssp, &jobs, &options, threads, &|_| false, &keep_line).map_err(classify)?;
+    let mut lines = lines
+        .into_inner()
+        .map_err(|_| run_error("a worker thread panicked".into()))?;
+    lines.sort();
+    println!("{}", lines.join("\n"));
+    Ok(())
+}
+
 pub fn floors(
     common: &Common,
     jobs: Option<usize>,

@@ -146,6 +146,11 @@ pub enum Command {
     Batch,
     /// Every scenario in both modes: CSV and PNG per run, results/summary.md
     All,
+    /// Every scenario in both modes, one line per run on stdout: `scenario mode digest`,
+    /// a hash of every bit of every recorded signal. The same system gives the same lines
+    /// on every platform it runs on (`cargo xtask test` compares linux64, win64 under Wine
+    /// and aarch64-linux under qemu)
+    Digests,
     /// The floor matrix (extended mode, mu_init 0.5 and 1.0, both directions) against the
     /// known-shortfall list; results/floors.md
     Floors {
@@ -222,6 +227,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         _ if cli.bench => commands::benchmark(common, cli.repeat),
         Some(Command::All) => commands::all(common, cli.jobs),
+        Some(Command::Digests) => commands::digests(common, cli.jobs),
         Some(Command::Floors {
             shortfalls,
             write_shortfalls,
