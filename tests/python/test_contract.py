@@ -72,11 +72,12 @@ def test_win64_dll_exports_every_function_and_needs_only_what_windows_ships(harn
     assert imported <= windows, imported - windows
 
 
-def test_glibc_floor_is_2_35(harness):
-    # The README promises glibc >= 2.35; a newer symbol version would break older hosts.
+def test_glibc_floor_is_2_17(harness):
+    # docs/fmus.md promises glibc >= 2.17 (manylinux2014); a newer symbol version would
+    # break older hosts (crates/bench/tests/elf.rs checks every shipped ELF the same way).
     out = subprocess.run(["objdump", "-T", binary(harness)], capture_output=True, text=True, check=True).stdout
     versions = {tuple(int(x) for x in v.split(".")) for v in re.findall(r"GLIBC_([0-9.]+)", out)}
-    assert max(versions) <= (2, 35), max(versions)
+    assert max(versions) <= (2, 17), max(versions)
 
 
 def test_archive_layout_and_documentation(harness):

@@ -1,8 +1,9 @@
-//! Extended mode: an EKF on x = [vx, vy, mu, b] whose measurements are the wheel-speed vx
+//! Extended mode: an EKF on x = [vx, vy, mu, b, c] whose measurements are the wheel-speed vx
 //! and the front- and rear-axle lateral forces (docs/design/observer.md, defect 3). b is a constant
 //! offset of the lateral accelerometer; it is estimated only when
-//! `ekf_ay_bias_init_std_mps2 > 0` (otherwise its variance is 0 and it stays 0, which is
-//! exactly the three-state filter).
+//! `ekf_ay_bias_init_std_mps2 > 0` (otherwise its variance is 0 and it stays 0). c scales
+//! the declared cornering stiffness; it is estimated only when `ekf_cy_factor_init_std > 0`
+//! (otherwise it stays 1). With both off the filter is exactly the three-state one.
 //!
 //! Process (eq 1, mu' = 0 + random walk, b' = 0 + random walk):
 //! vx' = r vy + ax,  vy' = -r vx + (ay - b).
@@ -64,7 +65,7 @@ pub fn axle_noise_density(p: &Params, axle_force_n: f64, combined_slip_error_n: 
 }
 
 /// Measured (M1, M2) from the filtered channels; Fx enters through the wheel dynamics,
-/// Fx = (T - B omega)/Reff - (Iw/Reff) omega' (see `observer.rs`, `fx_terms`).
+/// Fx = (T - B omega)/Reff - (Iw/Reff) omega' (`step.rs`, `fx_terms`).
 pub fn measured_generalized_forces(p: &Params, st: &State) -> (f64, f64) {
     let inertia = p.iw_kgm2 / p.reff_m;
     let m1 = st.lateral_filter.y + inertia * st.lateral_speed_filter.dy;

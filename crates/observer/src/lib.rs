@@ -3,14 +3,28 @@
 //! vehicle control systems", as restated and corrected in `docs/design/observer.md`
 //! (equation numbers below refer to it).
 //!
+//! Where a step goes (`observer.rs`: validated inputs, fixed internal sub-steps, outputs):
+//! * `inputs`: the sensor inputs of one step and their validation.
 //! * `conditioning`: the observer's own input low-pass and body levelling.
+//! * `step`: what every sub-step reads (the step size, the held inputs' loads and forces).
+//! * `kinematics`, `loads`: slip angles and wheel-speed velocities (eq 5-6, 31); normal
+//!   loads with load transfer (eq 7-10).
 //! * `force_observer`: per-wheel super-twisting force observer (eq 11-14, 28), implicit.
+//! * `tire`, `lateral`, `grip`, `stiffness`: the lateral tire model (eq 3-4), summed over
+//!   the wheels with its Jacobians; each tire's peak friction and cornering stiffness at
+//!   its load.
 //! * `paper`: eq 29-31 as published with the right-turn fix.
-//! * `extended` (default): EKF on [vx, vy, mu] with front/rear axle residuals.
-//! * `consider`: the car parameters the EKF considers (Schmidt-Kalman) without estimating.
+//! * `extended` (default): the 5-state EKF on [vx, vy, mu, ay bias, Cy factor] with front/rear axle
+//!   residuals and the wheels' evidence; `gauss_newton` is its alternative update.
+//! * `consider`, `considered`: the car parameters the EKF considers (Schmidt-Kalman)
+//!   without estimating, and their positions in its vectors.
+//! * `saturation`, `slip_slope`, `wheel_speed`: how far along its force curve each axle and
+//!   wheel is; each wheel's slip stiffness from its last ramp; vx from the wheels that roll
+//!   freely enough.
 //! * `band`: the honest uncertainty band around mu_est.
-//! * `grip`, `stiffness`: each tire's peak friction and cornering stiffness at its load.
-//! * `wheel_speed`: vx from the wheels that roll freely enough to measure it.
+//! * `filters`: the causal low-pass filters everything above uses.
+//! * `state`: everything that evolves, and its versioned byte encoding.
+//! * `params`: the vehicle data, gains and tuning, validated.
 //! * `analysis`: linearized error dynamics and Theorem 1 checks.
 //!
 //! Usage: `Observer::new(Params::default())?`, then `step(&inputs, dt)` and `estimate()`.

@@ -85,7 +85,7 @@ pub struct Params {
     /// Below this speed the slip angles are meaningless: vy and mu updates freeze.
     pub vx_min_mps: f64,
     pub internal_step_s: f64,
-    /// mu is updated only while the excitation measure (0..1, see `excitation.rs`) is at or
+    /// mu is updated only while the excitation measure (0..1, `lateral::excitation`) is at or
     /// above this value.
     pub excitation_threshold: f64,
     /// Cut-off of the second-order filter behind the causal yaw-acceleration derivative; the
