@@ -106,33 +106,73 @@ pub fn campaign(args: &[String]) -> Result<(), String> {
 }
 
 pub fn test_all() -> Result<(), String> {
-    cargo(&["fmt", "--all", "--check"])?;
-    crate::package::update_variable_docs(true)?;
-    crate::figures::update(&workspace_root(), true)?;
-    cargo(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
+    let mut phases = Phases::default();
+    phases.time("format, generated docs, figures", || {
+        cargo(&["fmt", "--all", "--check"])?;
+        crate::package::update_variable_docs(true)?;
+        crate::figures::update(&workspace_root(), true)
+    })?;
+    phases.time("clippy", || {
+        cargo(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])
+    })?;
     // The win64, aarch64 and macOS binaries are part of the archives CI checks: install
     // what builds (and, but for macOS, runs) them.
-    crate::cross::WINDOWS.install_toolchain()?;
-    crate::cross::ARM_LINUX.install_toolchain()?;
-    crate::macos::install_targets()?;
-    crate::package::package_all()?;
+    phases.time("toolchains", || {
+        crate::cross::WINDOWS.install_toolchain()?;
+        crate::cross::ARM_LINUX.install_toolchain()?;
+        crate::macos::install_targets()
+    })?;
+    phases.time("packaging, every platform", || {
+        crate::package::package_all().map(|_| ())
+    })?;
     // A fixed seed makes the property tests the same bounded, deterministic check on every
     // run (`cargo test` without it explores new cases each time).
-    run(Command::new(cargo_binary())
-        .args(["test", "--workspace", "--release"])
-        .env("PROPTEST_RNG_SEED", PROPTEST_SEED))?;
-    memcheck()?;
+    phases.time("cargo test --workspace --release", || {
+        run(Command::new(cargo_binary())
+            .args(["test", "--workspace", "--release"])
+            .env("PROPTEST_RNG_SEED", PROPTEST_SEED))
+    })?;
+    phases.time("valgrind memcheck", memcheck)?;
     let fmus = crate::package::fmus()?;
     let packages = crate::package::packages(&fmus);
-    crate::windows::test_under_wine(&packages)?;
-    crate::arm::test_under_qemu(&packages)?;
-    crate::same_bits::same_digests_everywhere()?;
+    phases.time("C-ABI suites under Wine", || crate::windows::test_under_wine(&packages))?;
+    phases.time("C-ABI suites under qemu", || crate::arm::test_under_qemu(&packages))?;
+    phases.time(
+        "the same bits on every platform",
+        crate::same_bits::same_digests_everywhere,
+    )?;
     // The fmpy suite compares the FMU with the core run by this tool.
-    cargo(&["build", "--release", "-p", "observer-replay"])?;
-    let python = python_venv()?;
-    run(Command::new(python).args(["-m", "pytest", "-q", "tests/python"]))?;
+    phases.time("Python suites", || {
+        cargo(&["build", "--release", "-p", "observer-replay"])?;
+        let python = python_venv()?;
+        run(Command::new(python).args(["-m", "pytest", "-q", "tests/python"]))
+    })?;
+    phases.report();
     println!("all checks passed");
     Ok(())
+}
+
+/// How long each phase of `cargo xtask test` took, for the log: where CI's time goes.
+#[derive(Default)]
+struct Phases {
+    done: Vec<(&'static str, std::time::Duration)>,
+}
+
+impl Phases {
+    fn time(&mut self, name: &'static str, phase: impl FnOnce() -> Result<(), String>) -> Result<(), String> {
+        let start = std::time::Instant::now();
+        let result = phase();
+        self.done.push((name, start.elapsed()));
+        result
+    }
+
+    fn report(&self) {
+        let total: std::time::Duration = self.done.iter().map(|(_, d)| *d).sum();
+        for (name, duration) in &self.done {
+            println!("xtask: {:>6.0} s  {name}", duration.as_secs_f64());
+        }
+        println!("xtask: {:>6.0} s  in all", total.as_secs_f64());
+    }
 }
 
 /// Memory: a Rust importer run of both packaged FMUs (dlopen, full life cycle, error

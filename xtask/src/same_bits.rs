@@ -11,18 +11,24 @@ use std::process::Command;
 
 /// The digest lists of every platform, compared with the native one.
 pub fn same_digests_everywhere() -> Result<(), String> {
-    let native = digests(&mut cargo_run(None, &[]))?;
-    let release = workspace_root().join("target").join(WINDOWS.target).join("release");
+    let native = digests(&mut cargo_run(None, Profile::Release, &[]))?;
+    // Each bench build shares its dependencies with the C-ABI suites of its platform: a
+    // debug build for Windows, a release one for ARM (the FMUs are the shipped builds).
+    let debug = workspace_root().join("target").join(WINDOWS.target).join("debug");
     let mut platforms = vec![("win64 under Wine", {
-        crate::windows::prng_stand_in(&release)?;
-        let mut command = cargo_run(Some(WINDOWS.target), &[]);
+        crate::windows::prng_stand_in(&debug)?;
+        let mut command = cargo_run(Some(WINDOWS.target), Profile::Debug, &[]);
         crate::windows::under_wine(&mut command);
         digests(&mut command)?
     })];
     // qemu is the runner .cargo/config.toml names; FMI 2.0 has no ARM platform.
     platforms.push((
         "aarch64-linux under qemu",
-        digests(&mut cargo_run(Some(ARM_LINUX.target), &["--fmi", "3"]))?,
+        digests(&mut cargo_run(
+            Some(ARM_LINUX.target),
+            Profile::Release,
+            &["--fmi", "3"],
+        ))?,
     ));
     for (platform, lines) in &platforms {
         let differing: Vec<String> = native
@@ -49,10 +55,19 @@ pub fn same_digests_everywhere() -> Result<(), String> {
     Ok(())
 }
 
-/// `cargo run` of the bench's `digests` (release) for a target, or for this machine.
-fn cargo_run(target: Option<&str>, bench_args: &[&str]) -> Command {
+#[derive(PartialEq)]
+enum Profile {
+    Debug,
+    Release,
+}
+
+/// `cargo run` of the bench's `digests` for a target, or for this machine.
+fn cargo_run(target: Option<&str>, profile: Profile, bench_args: &[&str]) -> Command {
     let mut command = Command::new(cargo_binary());
-    command.args(["run", "--quiet", "--release", "-p", "bench", "--bin", "bench"]);
+    command.args(["run", "--quiet", "-p", "bench", "--bin", "bench"]);
+    if profile == Profile::Release {
+        command.arg("--release");
+    }
     if let Some(target) = target {
         command.args(["--target", target]);
     }
