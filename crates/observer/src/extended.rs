@@ -306,29 +306,60 @@ fn scalar_update<const M: usize>(
     consider::masked_covariance_update::<M>(cov, &k, &ph, c);
 }
 
-/// The scalar update over the first `m_states` states: the plain one while no car
-/// parameter is considered (`hp` and `cross` are then all zero and stay so), the consider
-/// update otherwise.
-#[allow(clippy::too_many_arguments)]
-fn update(
+/// The filter during one step: the state with its covariance and its cross-covariance
+/// with the considered car parameters (all zero while none is).
+struct Ekf<'a> {
+    x: Vector,
+    cov: Matrix,
+    cross: CrossCov,
+    /// 3, 4 or 5: the states whose rows of P may be non-zero (the offset's and the
+    /// factor's stay zero while they are not learned)
     m_states: usize,
-    considered: Option<&[f64; N_PARAMS]>,
-    x: &mut Vector,
-    cov: &mut Matrix,
-    cross: &mut CrossCov,
-    h: &Vector,
-    hp: &[f64; N_PARAMS],
+    /// the considered parameters' variances; None while nothing is considered
+    considered: Option<&'a [f64; N_PARAMS]>,
+}
+
+/// One scalar measurement y = h'x + hp'p + v: its innovation, the variance of v at this
+/// step, and the states it may correct.
+struct Scalar<'a> {
+    h: &'a Vector,
+    hp: &'a [f64; N_PARAMS],
     innovation: f64,
     r_discrete: f64,
-    mask: &[bool; N],
-) {
-    match (considered, m_states) {
-        (None, 5) => scalar_update::<5>(x, cov, h, innovation, r_discrete, mask),
-        (None, 4) => scalar_update::<4>(x, cov, h, innovation, r_discrete, mask),
-        (None, _) => scalar_update::<3>(x, cov, h, innovation, r_discrete, mask),
-        (Some(var_p), 5) => consider::scalar_update::<5>(x, cov, cross, h, hp, var_p, innovation, r_discrete, mask),
-        (Some(var_p), 4) => consider::scalar_update::<4>(x, cov, cross, h, hp, var_p, innovation, r_discrete, mask),
-        (Some(var_p), _) => consider::scalar_update::<3>(x, cov, cross, h, hp, var_p, innovation, r_discrete, mask),
+    mask: &'a [bool; N],
+}
+
+impl Ekf<'_> {
+    /// The scalar update over the first `m_states` states: the plain one while no car
+    /// parameter is considered (`hp` and `cross` are then all zero and stay so), the
+    /// consider update otherwise.
+    #[inline(always)]
+    fn update(&mut self, y: &Scalar) {
+        let (x, cov, cross) = (&mut self.x, &mut self.cov, &mut self.cross);
+        let (h, hp, innovation, r, mask) = (y.h, y.hp, y.innovation, y.r_discrete, y.mask);
+        match (self.considered, self.m_states) {
+            (None, 5) => scalar_update::<5>(x, cov, h, innovation, r, mask),
+            (None, 4) => scalar_update::<4>(x, cov, h, innovation, r, mask),
+            (None, _) => scalar_update::<3>(x, cov, h, innovation, r, mask),
+            (Some(var_p), 5) => consider::scalar_update::<5>(x, cov, cross, h, hp, var_p, innovation, r, mask),
+            (Some(var_p), 4) => consider::scalar_update::<4>(x, cov, cross, h, hp, var_p, innovation, r, mask),
+            (Some(var_p), _) => consider::scalar_update::<3>(x, cov, cross, h, hp, var_p, innovation, r, mask),
+        }
+    }
+
+    /// mu's variance no larger than `cap`: its row and column of P and its cross-covariance
+    /// scaled down together, which keeps P a covariance.
+    fn cap_mu_variance(&mut self, cap: f64) {
+        if self.cov[2][2] > cap {
+            let scale = (cap / self.cov[2][2]).sqrt();
+            for j in 0..N {
+                self.cov[2][j] *= scale;
+                self.cov[j][2] *= scale;
+            }
+            for c in &mut self.cross[2] {
+                *c *= scale;
+            }
+        }
     }
 }
 
@@ -408,16 +439,16 @@ fn model_and_mu_evidence(
     var_p: &[f64; N_PARAMS],
     (mu_hat, mu_std): (f64, f64),
     evaluate_at: &impl Fn(f64) -> LateralModel,
-) -> (LateralModel, bool, f64, [f64; 2]) {
+) -> Linearization {
     // the state's evidence first: it spares the evaluation at the most linear mu
     let informed = st.saturation.informed_upper.min(st.long_saturation.informed_upper) < p.mu_max;
     if informed || st.inconsistency > 1.0 || st.accel_falling() {
-        return (evaluate_at(mu_hat), true, mu_hat, [0.0; 2]);
+        return Linearization::at_estimate(evaluate_at(mu_hat), mu_hat);
     }
     let mu_linear = (mu_hat + BAND_SIGMAS * mu_std).min(p.mu_max);
     let model_linear = evaluate_at(mu_linear);
     if mu_signal_exceeds_parameters(geo, &model_linear, meas, var_p, mu_linear) {
-        return (evaluate_at(mu_hat), true, mu_hat, [0.0; 2]);
+        return Linearization::at_estimate(evaluate_at(mu_hat), mu_hat);
     }
     // The most saturated tire physics allows (mu = |a|/g) may be the true one: the axle
     // forces the two models disagree on are not a measurement of vy either.
@@ -427,7 +458,34 @@ fn model_and_mu_evidence(
     let linear = to_axles(geo, model_linear.m1_n, model_linear.m2_nm);
     let floor = to_axles(geo, model_floor.m1_n, model_floor.m2_nm);
     let ambiguity_n = [0.5 * (linear.0 - floor.0), 0.5 * (linear.1 - floor.1)];
-    (model_linear, false, mu_linear, ambiguity_n)
+    Linearization {
+        model: model_linear,
+        mu_evidence: false,
+        mu: mu_linear,
+        ambiguity_n,
+    }
+}
+
+/// The tire model the axle updates linearize at, and what the data say of mu there.
+struct Linearization {
+    model: LateralModel,
+    /// whether the data carry mu: only then may the axle updates move it
+    mu_evidence: bool,
+    /// the mu the model is evaluated at: the estimate, or the most linear mu while held
+    mu: f64,
+    /// per axle, half the force the held mu's range leaves open: a model error of its residual
+    ambiguity_n: [f64; 2],
+}
+
+impl Linearization {
+    fn at_estimate(model: LateralModel, mu_hat: f64) -> Linearization {
+        Linearization {
+            model,
+            mu_evidence: true,
+            mu: mu_hat,
+            ambiguity_n: [0.0; 2],
+        }
+    }
 }
 
 /// One predict/update cycle of length `h_s`.
@@ -439,11 +497,8 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let low_speed = st.vx_mps < p.vx_min_mps;
     let bias_on = p.ekf_ay_bias_init_std_mps2 > 0.0;
     let cy_on = p.ekf_cy_factor_init_std > 0.0;
-    let mut x = [st.vx_mps, st.vy_mps, st.mu, st.ay_bias_mps2, st.cy_factor];
-    let mut cov = st.cov;
     let var_p = consider::variances(p);
     let considered = (!p.uncertainty.is_none()).then_some(&var_p);
-    let mut cross = st.cross_cov;
     // The offset is learned only while driving straight, where nothing but an offset can
     // explain a lateral acceleration. In a turn a slowly growing vy looks the same for
     // seconds (a slide after a road change), and that must stay vy's and mu's: there the
@@ -453,13 +508,26 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         && !low_speed
         && r.abs() < STRAIGHT_YAW_RATE_RADPS
         && inp.delta_rad.iter().all(|d| d.abs() < STRAIGHT_STEER_RAD);
+    let mut ekf = Ekf {
+        x: [st.vx_mps, st.vy_mps, st.mu, st.ay_bias_mps2, st.cy_factor],
+        cov: st.cov,
+        cross: st.cross_cov,
+        m_states: if cy_on {
+            5
+        } else if learn_bias {
+            4
+        } else {
+            3
+        },
+        considered,
+    };
     let set_aside_bias_var = if bias_on && !learn_bias {
-        let var = cov[3][3];
+        let var = ekf.cov[3][3];
         for j in 0..N {
-            cov[3][j] = 0.0;
-            cov[j][3] = 0.0;
+            ekf.cov[3][j] = 0.0;
+            ekf.cov[j][3] = 0.0;
         }
-        cross[3] = [0.0; N_PARAMS];
+        ekf.cross[3] = [0.0; N_PARAMS];
         Some(var)
     } else {
         None
@@ -469,10 +537,10 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let vy_rate = if low_speed {
         0.0
     } else {
-        -r * x[0] + (inp.ay_mps2 - x[3])
+        -r * ekf.x[0] + (inp.ay_mps2 - ekf.x[3])
     };
-    x[0] += h_s * (r * x[1] + inp.ax_mps2 - st.ax_bias_mps2);
-    x[1] += h_s * vy_rate;
+    ekf.x[0] += h_s * (r * ekf.x[1] + inp.ax_mps2 - st.ax_bias_mps2);
+    ekf.x[1] += h_s * vy_rate;
     let vy_coupling = if low_speed { 0.0 } else { -h_s * r };
     let bias_coupling = if learn_bias { -h_s } else { 0.0 };
     let q_bias = if learn_bias { p.ekf_q_ay_bias_m2ps5 * h_s } else { 0.0 };
@@ -484,9 +552,9 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         q_bias,
         q_cy,
     ];
-    predict_covariance(&mut cov, h_s * r, vy_coupling, bias_coupling, &q_h);
+    predict_covariance(&mut ekf.cov, h_s * r, vy_coupling, bias_coupling, &q_h);
     if considered.is_some() {
-        consider::predict(&mut cross, h_s * r, vy_coupling, bias_coupling);
+        consider::predict(&mut ekf.cross, h_s * r, vy_coupling, bias_coupling);
     }
 
     // With b's variance 0 (off, or set aside) its gain is 0 whatever the mask says; `true`
@@ -495,9 +563,19 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     // One linearization at the prediction serves all three updates; later ones see the
     // earlier corrections to first order. This also keeps the tire model off the
     // critical path of the vx update.
-    let x_lin = x;
-    let evaluate_at =
-        |mu: f64| evaluate_scaled(p, geo, fz_n, &held.dfz_dcg_npm, [x[0], x[1], mu], r, &held.steer, x[4]);
+    let x_lin = ekf.x;
+    let evaluate_at = |mu: f64| {
+        evaluate_scaled(
+            p,
+            geo,
+            fz_n,
+            &held.dfz_dcg_npm,
+            [ekf.x[0], ekf.x[1], mu],
+            r,
+            &held.steer,
+            ekf.x[4],
+        )
+    };
     let meas =
         considered.map(|_| consider::Measured::new(p, inp.ay_mps2, st.yaw_filter.dy, &st.filtered_fx_n(), &held.steer));
     let (model, mu_evidence, ambiguity_n) = if low_speed {
@@ -505,48 +583,32 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     } else {
         match (considered, &meas) {
             (Some(var_p), Some(meas)) => {
-                let mu = (x[2], cov[2][2].max(0.0).sqrt());
-                let (model, evidence, mu_eval, ambiguity_n) =
-                    model_and_mu_evidence(p, geo, st, meas, var_p, mu, &evaluate_at);
-                move_lagged_model_to(st, &model, mu_eval, &evaluate_at);
-                (Some(model), evidence, ambiguity_n)
+                let mu = (ekf.x[2], ekf.cov[2][2].max(0.0).sqrt());
+                let at = model_and_mu_evidence(p, geo, st, meas, var_p, mu, &evaluate_at);
+                move_lagged_model_to(st, &at.model, at.mu, &evaluate_at);
+                (Some(at.model), at.mu_evidence, at.ambiguity_n)
             }
-            _ => (Some(evaluate_at(x[2])), true, [0.0; 2]),
+            _ => (Some(evaluate_at(ekf.x[2])), true, [0.0; 2]),
         }
-    };
-
-    // the offset's row and column of P are zero unless it is being learned, the factor's
-    // unless it is on
-    let m_states = if cy_on {
-        5
-    } else if learn_bias {
-        4
-    } else {
-        3
     };
 
     // wheel-speed vx from the wheels that roll freely enough to measure it; with none,
     // vx follows the accelerometer alone (no considered parameter enters it)
     let mu_floor = wheel_speed::guaranteed_mu(p, st, considered.is_some());
     let forces = wheel_speed::WheelForces::of(p, st, fz_n, mu_floor);
-    let wheels = wheel_speed::measure(p, geo, inp, &held.steer, x[1], &forces);
+    let wheels = wheel_speed::measure(p, geo, inp, &held.steer, ekf.x[1], &forces);
     drift_vx_doubt(p, st, wheels.weight, h_s);
     if wheels.weight > 0.0 {
-        let vx_innovation = wheels.vx_mps - x[0];
+        let vx_innovation = wheels.vx_mps - ekf.x[0];
         st.vx_wheel_gap_filter.step_gain(vx_innovation, step.innovation_gain);
         learn_ax_offset(p, st, vx_innovation, wheels.weight, h_s);
-        update(
-            m_states,
-            considered,
-            &mut x,
-            &mut cov,
-            &mut cross,
-            &[1.0, 0.0, 0.0, 0.0, 0.0],
-            &[0.0; N_PARAMS],
-            vx_innovation,
-            p.ekf_r_vx_m2s * step.inv_h / wheels.weight,
-            &mask,
-        );
+        ekf.update(&Scalar {
+            h: &[1.0, 0.0, 0.0, 0.0, 0.0],
+            hp: &[0.0; N_PARAMS],
+            innovation: vx_innovation,
+            r_discrete: p.ekf_r_vx_m2s * step.inv_h / wheels.weight,
+            mask: &mask,
+        });
     }
 
     if let Some(model) = model {
@@ -606,19 +668,27 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         st.inconsistency = worst_sq / limit_sq;
         if mask[2] && worst_sq > limit_sq {
             let excess = worst_sq / limit_sq - 1.0;
-            cov[2][2] += h_s * p.ekf_q_mu_inconsistent_1ps * excess;
+            ekf.cov[2][2] += h_s * p.ekf_q_mu_inconsistent_1ps * excess;
         }
-        let moved = |x: &Vector| -> Vector { std::array::from_fn(|k| x[k] - x_lin[k]) };
-        let yf_now = innovations[0] - dot(&hf, &moved(&x));
+        let moved = |now: &Vector| -> Vector { std::array::from_fn(|k| now[k] - x_lin[k]) };
+        let yf_now = innovations[0] - dot(&hf, &moved(&ekf.x));
         let r_front = densities[0] * step.inv_h;
-        update(
-            m_states, considered, &mut x, &mut cov, &mut cross, &hf, &hp[0], yf_now, r_front, &mask,
-        );
-        let yr_now = innovations[1] - dot(&hr, &moved(&x));
+        ekf.update(&Scalar {
+            h: &hf,
+            hp: &hp[0],
+            innovation: yf_now,
+            r_discrete: r_front,
+            mask: &mask,
+        });
+        let yr_now = innovations[1] - dot(&hr, &moved(&ekf.x));
         let r_rear = densities[1] * step.inv_h;
-        update(
-            m_states, considered, &mut x, &mut cov, &mut cross, &hr, &hp[1], yr_now, r_rear, &mask,
-        );
+        ekf.update(&Scalar {
+            h: &hr,
+            hp: &hp[1],
+            innovation: yr_now,
+            r_discrete: r_rear,
+            mask: &mask,
+        });
     }
 
     // The wheels' slip and force (`band::longitudinal_bounds`) measure mu once they bound it
@@ -627,38 +697,24 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     // `LONG_MU_CORRELATION_S` (in a straight stop nothing else measures mu; in a turn it
     // joins the axles' residuals).
     if let Some(sigma) = long_mu_std(p, st).filter(|_| considered.is_some() && !low_speed) {
-        let innovation = st.long_mu_nominal - x[2];
-        update(
-            m_states,
-            considered,
-            &mut x,
-            &mut cov,
-            &mut cross,
-            &[0.0, 0.0, 1.0, 0.0, 0.0],
-            &[0.0; N_PARAMS],
+        let innovation = st.long_mu_nominal - ekf.x[2];
+        ekf.update(&Scalar {
+            h: &[0.0, 0.0, 1.0, 0.0, 0.0],
+            hp: &[0.0; N_PARAMS],
             innovation,
-            sigma * sigma * LONG_MU_CORRELATION_S * step.inv_h,
-            &[false, false, true, false, false],
-        );
+            r_discrete: sigma * sigma * LONG_MU_CORRELATION_S * step.inv_h,
+            mask: &[false, false, true, false, false],
+        });
     }
 
     // the prior is the most the filter may be unsure about mu: never exceed it while gated
     let mu_var_cap = p.mu_init_std * p.mu_init_std;
-    if cov[2][2] > mu_var_cap {
-        let scale = (mu_var_cap / cov[2][2]).sqrt();
-        for j in 0..N {
-            cov[2][j] *= scale;
-            cov[j][2] *= scale;
-        }
-        for c in &mut cross[2] {
-            *c *= scale;
-        }
-    }
-    st.vx_mps = x[0];
-    st.vy_mps = x[1];
-    st.mu = project_mu(p, geo, x[2], st.accel_bound_mps2(considered.is_some()));
-    st.ay_bias_mps2 = x[3];
-    st.cy_factor = x[4].clamp(CY_FACTOR_MIN, CY_FACTOR_MAX);
+    ekf.cap_mu_variance(mu_var_cap);
+    st.vx_mps = ekf.x[0];
+    st.vy_mps = ekf.x[1];
+    st.mu = project_mu(p, geo, ekf.x[2], st.accel_bound_mps2(considered.is_some()));
+    st.ay_bias_mps2 = ekf.x[3];
+    st.cy_factor = ekf.x[4].clamp(CY_FACTOR_MIN, CY_FACTOR_MAX);
     // the update's effect on the lagged model, with mu and the factor as stored (projected)
     match model {
         Some(model) => {
@@ -683,10 +739,10 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         }
     }
     if let Some(var) = set_aside_bias_var {
-        cov[3][3] = var + p.ekf_q_ay_bias_m2ps5 * h_s;
+        ekf.cov[3][3] = var + p.ekf_q_ay_bias_m2ps5 * h_s;
     }
-    st.cov = cov;
-    st.cross_cov = cross;
+    st.cov = ekf.cov;
+    st.cross_cov = ekf.cross;
 }
 
 #[cfg(test)]
