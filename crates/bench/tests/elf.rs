@@ -12,7 +12,6 @@
 
 mod common;
 
-use std::io::Read;
 use std::process::Command;
 
 /// What libm exports that a model could call for its physics.
@@ -46,33 +45,15 @@ const MATH: [&str; 24] = [
 /// Every ELF binary in the packaged FMUs (FMI 2.0 and 3.0), as (archive entry, bytes).
 fn shipped_elfs() -> Vec<(String, Vec<u8>)> {
     let mut out = Vec::new();
-    for dir in ["fmu", "fmu/fmi3"] {
-        let dir = common::packaged(dir);
-        let mut archives: Vec<_> = std::fs::read_dir(&dir)
-            .expect("the FMU directory reads")
-            .map(|e| e.expect("an entry").path())
-            .filter(|p| p.extension().is_some_and(|e| e == "fmu"))
-            .collect();
-        archives.sort();
-        for archive in archives {
-            let file = std::fs::File::open(&archive).expect("the FMU opens");
-            let mut zip = zip::ZipArchive::new(file).expect("the FMU is a zip archive");
-            for k in 0..zip.len() {
-                let mut entry = zip.by_index(k).expect("an entry reads");
-                let entry_name = entry.name().expect("an entry's name is UTF-8").to_string();
-                if !entry_name.ends_with(".so") {
-                    continue;
-                }
-                let mut bytes = Vec::new();
-                entry.read_to_end(&mut bytes).expect("the binary reads");
-                assert_eq!(
-                    &bytes[..4],
-                    b"\x7fELF",
-                    "{}: {entry_name} is not an ELF",
-                    archive.display()
-                );
-                out.push((format!("{}:{entry_name}", archive.display()), bytes));
-            }
+    for archive in common::shipped_archives() {
+        for (entry, bytes) in archive.binaries.into_iter().filter(|(name, _)| name.ends_with(".so")) {
+            assert_eq!(
+                &bytes[..4],
+                b"\x7fELF",
+                "{}: {entry} is not an ELF",
+                archive.path.display()
+            );
+            out.push((format!("{}:{entry}", archive.path.display()), bytes));
         }
     }
     out

@@ -12,7 +12,6 @@ use object::macho::{self, MachHeader64};
 use object::read::macho::{LoadCommandVariant, MachHeader};
 use object::{Endianness, NameOrOrdinal, Object, ObjectSymbol};
 use std::collections::BTreeSet;
-use std::io::Read;
 
 /// The folders of the Mac binaries and what each must hold: (folder, CPU type, oldest macOS
 /// as (major, minor): Rust's deployment targets).
@@ -28,44 +27,6 @@ const LIBSYSTEM: &str = "/usr/lib/libSystem.B.dylib";
 const MATH: [&str; 12] = [
     "_exp", "_log", "_pow", "_sin", "_cos", "_tan", "_atan", "_atan2", "_hypot", "_sqrt", "_expm1", "_log1p",
 ];
-
-struct Archive {
-    name: String,
-    /// (entry name, bytes) of every binary.
-    binaries: Vec<(String, Vec<u8>)>,
-}
-
-fn archives() -> Vec<Archive> {
-    let mut out = Vec::new();
-    for dir in ["fmu", "fmu/fmi3"] {
-        let dir = common::packaged(dir);
-        let mut paths: Vec<_> = std::fs::read_dir(&dir)
-            .expect("the FMU directory reads")
-            .map(|e| e.expect("an entry").path())
-            .filter(|p| p.extension().is_some_and(|e| e == "fmu"))
-            .collect();
-        paths.sort();
-        for path in paths {
-            let mut zip = zip::ZipArchive::new(std::fs::File::open(&path).expect("the FMU opens"))
-                .expect("the FMU is a zip archive");
-            let mut binaries = Vec::new();
-            for k in 0..zip.len() {
-                let mut entry = zip.by_index(k).expect("an entry reads");
-                let name = entry.name().expect("an entry's name is UTF-8").to_string();
-                if name.starts_with("binaries/") && !name.ends_with('/') {
-                    let mut bytes = Vec::new();
-                    entry.read_to_end(&mut bytes).expect("the binary reads");
-                    binaries.push((name, bytes));
-                }
-            }
-            out.push(Archive {
-                name: path.display().to_string(),
-                binaries,
-            });
-        }
-    }
-    out
-}
 
 /// The names a binary exports, without the Mach-O leading underscore.
 fn exports(bytes: &[u8]) -> BTreeSet<String> {
@@ -114,17 +75,18 @@ fn load_commands(bytes: &[u8]) -> (macho::CpuType, macho::FileType, LoadCommands
 #[test]
 fn every_mac_binary_is_a_dylib_that_needs_only_libsystem() {
     let mut checked = 0;
-    for archive in archives() {
+    for archive in common::shipped_archives() {
+        let archive_name = archive.path.display().to_string();
         let linux = archive
             .binaries
             .iter()
             .find(|(name, _)| name.starts_with("binaries/linux64/") || name.starts_with("binaries/x86_64-linux/"))
-            .unwrap_or_else(|| panic!("{} has no x86-64 Linux binary to compare with", archive.name));
+            .unwrap_or_else(|| panic!("{} has no x86-64 Linux binary to compare with", archive_name));
         let linux_exports = exports(&linux.1);
         assert!(
             ["fmi2DoStep", "fmi3DoStep"].iter().all(|f| linux_exports.contains(*f)),
             "{}: the Linux binary exports no FMI 2.0 and 3.0 functions ({} exports)",
-            archive.name,
+            archive_name,
             linux_exports.len()
         );
         assert!(
@@ -132,22 +94,22 @@ fn every_mac_binary_is_a_dylib_that_needs_only_libsystem() {
                 .iter()
                 .all(|e| e.starts_with("fmi2") || e.starts_with("fmi3")),
             "{}: the Linux binary exports more than FMI functions",
-            archive.name
+            archive_name
         );
         let macs: Vec<_> = archive
             .binaries
             .iter()
             .filter(|(name, _)| name.ends_with(".dylib"))
             .collect();
-        let expected = if archive.name.contains("fmi3") { 2 } else { 1 };
-        assert_eq!(macs.len(), expected, "{}: {} Mac binaries", archive.name, macs.len());
+        let expected = if archive_name.contains("fmi3") { 2 } else { 1 };
+        assert_eq!(macs.len(), expected, "{}: {} Mac binaries", archive_name, macs.len());
         for (name, bytes) in macs {
             let folder = name.split('/').nth(1).expect("binaries/<platform>/<file>");
             let &(_, cpu, oldest) = MAC
                 .iter()
                 .find(|(f, _, _)| *f == folder)
-                .unwrap_or_else(|| panic!("{}: {name} is in no Mac platform folder", archive.name));
-            let where_ = format!("{}:{name}", archive.name);
+                .unwrap_or_else(|| panic!("{}: {name} is in no Mac platform folder", archive_name));
+            let where_ = format!("{}:{name}", archive_name);
             let (cputype, filetype, commands) = load_commands(bytes);
             assert_eq!(filetype, macho::MH_DYLIB, "{where_} is not a dylib");
             assert_eq!(cputype, cpu, "{where_} is for another CPU");

@@ -110,3 +110,41 @@ pub fn temp_dir(name: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).expect("temp dir");
     dir
 }
+
+/// A packaged FMU (FMI 2.0 in fmu/, 3.0 in fmu/fmi3/) and the binaries it holds, as
+/// (entry name, bytes), in archive order.
+pub struct ShippedArchive {
+    pub path: PathBuf,
+    pub binaries: Vec<(String, Vec<u8>)>,
+}
+
+/// Every packaged FMU of both standards, sorted by path within each directory.
+pub fn shipped_archives() -> Vec<ShippedArchive> {
+    use std::io::Read;
+    let mut out = Vec::new();
+    for dir in ["fmu", "fmu/fmi3"] {
+        let dir = packaged(dir);
+        let mut paths: Vec<_> = std::fs::read_dir(&dir)
+            .expect("the FMU directory reads")
+            .map(|e| e.expect("an entry").path())
+            .filter(|p| p.extension().is_some_and(|e| e == "fmu"))
+            .collect();
+        paths.sort();
+        for path in paths {
+            let file = std::fs::File::open(&path).expect("the FMU opens");
+            let mut zip = zip::ZipArchive::new(file).expect("the FMU is a zip archive");
+            let mut binaries = Vec::new();
+            for k in 0..zip.len() {
+                let mut entry = zip.by_index(k).expect("an entry reads");
+                let name = entry.name().expect("an entry's name is UTF-8").to_string();
+                if name.starts_with("binaries/") && !name.ends_with('/') {
+                    let mut bytes = Vec::new();
+                    entry.read_to_end(&mut bytes).expect("the binary reads");
+                    binaries.push((name, bytes));
+                }
+            }
+            out.push(ShippedArchive { path, binaries });
+        }
+    }
+    out
+}
