@@ -441,7 +441,7 @@ fn model_and_mu_evidence(
     evaluate_at: &impl Fn(f64) -> LateralModel,
 ) -> Linearization {
     // the state's evidence first: it spares the evaluation at the most linear mu
-    let informed = st.saturation.informed_upper.min(st.long_saturation.informed_upper) < p.mu_max;
+    let informed = st.bounds_inform_mu(p.mu_max);
     if informed || st.inconsistency > 1.0 || st.accel_falling() {
         return Linearization::at_estimate(evaluate_at(mu_hat), mu_hat);
     }

@@ -126,6 +126,11 @@ fn present_share(accel_now_mps2: f64, accel_filtered_mps2: f64) -> f64 {
     }
 }
 
+/// Bounds no higher than mu_max, which stands for "unbounded" from above.
+fn capped(bounds: [(f64, f64); 2], mu_max: f64) -> [(f64, f64); 2] {
+    bounds.map(|(lower, upper)| (lower.min(mu_max), upper.min(mu_max)))
+}
+
 /// One set of saturation bounds, [(lower, upper) at the band's sigmas, (_, informed upper)
 /// at the informed gate's], through the fast-attack, slow-release hold of
 /// `Observer::hold_saturation_bounds`; `settling` withdraws the
@@ -414,11 +419,56 @@ impl Observer {
     /// the measured one lags the linear-tire force by the tire's relaxation (which the
     /// observer does not know), and for that moment the axle looks saturated.
     fn hold_saturation_bounds(&mut self, fz_n: &[f64; 4], step: &StepSize) {
+        let (axles, wheels) = self.saturation_now(fz_n);
+        // |a| falling faster than the slow filter follows means the forces are changing (a
+        // road change, a slide): until the filtered forces show it, nothing is pinned down
+        let settling = self.state.accel_falling();
+        if settling {
+            // the road may have changed under the wheels, and its slip stiffness with it
+            for slope in &mut self.state.slip_slopes {
+                slope.forget();
+            }
+        }
+        let mass_ratio = self.read_wheels_mu(&wheels, step);
+        let (gain, mu_max) = (step.saturation_release_gain, self.params.mu_max);
+        let clamp = |bounds| capped(bounds, mu_max);
+        hold(&mut self.state.saturation, clamp(axles), settling, gain, mu_max);
+        hold(
+            &mut self.state.long_saturation,
+            clamp(wheels.bounds),
+            settling,
+            gain,
+            mu_max,
+        );
+        let p = &self.params;
+        for (side, (held, mu_nominal)) in wheels.sides.iter().zip(
+            self.state
+                .side_saturation
+                .iter_mut()
+                .zip(&mut self.state.side_mu_nominal),
+        ) {
+            let bounds = clamp(side.bounds);
+            let [(side_lower, side_upper), _] = bounds;
+            // the wheels' reading counts where they bound mu from above, as the car's does
+            // (`extended::long_mu_std`; near the linear range, in a turn, it says little),
+            // within what they bound it to then, and is kept until they do again
+            if let Some(mu) = side.nominal_mu.filter(|_| side_upper < mu_max) {
+                // (max/min, not clamp: bounds that cross must not panic)
+                let lowest = side_lower.max(p.mu_min);
+                *mu_nominal = (mu * mass_ratio).min(side_upper).max(lowest);
+            }
+            hold(held, bounds, settling, gain, mu_max);
+        }
+    }
+
+    /// The axles' and the wheels' saturation bounds of this sub-step, at the band's and the
+    /// informed gate's sigmas; open at a standstill, where nothing bounds mu.
+    #[inline(always)]
+    fn saturation_now(&self, fz_n: &[f64; 4]) -> ([(f64, f64); 2], WheelBounds<2>) {
         let p = &self.params;
         let st = &self.state;
         let sigmas = [BAND_SIGMAS, INFORMED_SIGMAS];
-        // nothing bounds mu at a standstill; mu_max stands for unbounded
-        let (axles, wheels) = if st.vx_mps >= p.vx_min_mps {
+        if st.vx_mps >= p.vx_min_mps {
             let evidence = extended::saturation_evidence(p, st, fz_n);
             let long_evidence = extended::longitudinal_evidence(p, &self.geo, st, fz_n, evidence.measured);
             (
@@ -435,57 +485,35 @@ impl Observer {
                 sides: [SideBounds::OPEN; 2],
             };
             (open, none)
-        };
-        let clamp = |(lower, upper): (f64, f64)| (lower.min(p.mu_max), upper.min(p.mu_max));
-        let axles = axles.map(clamp);
-        let long = wheels.bounds.map(clamp);
-        let [(long_lower, long_upper), _] = long;
-        let long_nominal = wheels.nominal_mu;
-        let gain = step.saturation_release_gain;
-        // |a| falling faster than the slow filter follows means the forces are changing (a
-        // road change, a slide): until the filtered forces show it, nothing is pinned down
-        let settling = st.accel_falling();
-        if settling {
-            // the road may have changed under the wheels, and its slip stiffness with it
-            for slope in &mut self.state.slip_slopes {
-                slope.forget();
-            }
         }
+    }
+
+    /// What the wheels read of mu this sub-step, into the state: the mass ratio's filter,
+    /// the car's mu at the nominal slip stiffness, each wheel's, and the width of their
+    /// present bounds. Returns the filtered mass ratio.
+    #[inline(always)]
+    fn read_wheels_mu(&mut self, wheels: &WheelBounds<2>, step: &StepSize) -> f64 {
+        let p = &self.params;
         let mu_max = p.mu_max;
+        let st = &mut self.state;
         if let Some(ratio) = wheels.mass_ratio {
-            self.state.mass_ratio_filter.step_gain(ratio, step.mass_ratio_gain);
+            st.mass_ratio_filter.step_gain(ratio, step.mass_ratio_gain);
         }
-        let mass_ratio = self.state.mass_ratio_filter.y;
-        self.state.long_mu_nominal = long_nominal.map_or(0.0, |mu| (mu * mass_ratio).clamp(p.mu_min, mu_max));
+        let mass_ratio = st.mass_ratio_filter.y;
+        st.long_mu_nominal = wheels
+            .nominal_mu
+            .map_or(0.0, |mu| (mu * mass_ratio).clamp(p.mu_min, mu_max));
         // 0 stays 0 (nothing said); clamped like the mean, so a restored state stays in range
-        self.state.long_mu_wheel = wheels
+        st.long_mu_wheel = wheels
             .wheel_mu
             .map(|mu| if mu > 0.0 { mu.clamp(p.mu_min, mu_max) } else { 0.0 });
-        self.state.long_width_now = if long_upper < mu_max {
+        let [(long_lower, long_upper), _] = capped(wheels.bounds, mu_max);
+        st.long_width_now = if long_upper < mu_max {
             long_upper - long_lower
         } else {
             mu_max
         };
-        hold(&mut self.state.saturation, axles, settling, gain, mu_max);
-        hold(&mut self.state.long_saturation, long, settling, gain, mu_max);
-        for (side, (held, mu_nominal)) in wheels.sides.iter().zip(
-            self.state
-                .side_saturation
-                .iter_mut()
-                .zip(&mut self.state.side_mu_nominal),
-        ) {
-            let bounds = side.bounds.map(clamp);
-            let [(side_lower, side_upper), _] = bounds;
-            // the wheels' reading counts where they bound mu from above, as the car's does
-            // (`extended::long_mu_std`; near the linear range, in a turn, it says little),
-            // within what they bound it to then, and is kept until they do again
-            if let Some(mu) = side.nominal_mu.filter(|_| side_upper < mu_max) {
-                // (max/min, not clamp: bounds that cross must not panic)
-                let lowest = side_lower.max(p.mu_min);
-                *mu_nominal = (mu * mass_ratio).min(side_upper).max(lowest);
-            }
-            hold(held, bounds, settling, gain, mu_max);
-        }
+        mass_ratio
     }
 
     /// The wheels whose speed corrects vx now: the EKF weighs each wheel by how freely it
@@ -576,7 +604,6 @@ impl Observer {
         let accel_bound = st.accel_bound_mps2(self.considers_parameters());
         let (mut mu_lower, mut mu_upper) = band(p, st.mu, var, st.mu_rate_filter.y, accel_bound);
         let moving = st.vx_mps >= p.vx_min_mps;
-        let mut informed = moving && exc >= p.excitation_threshold;
         let mut sides = [SideEstimate {
             mu: st.mu,
             mu_lower: p.mu_min,
@@ -607,7 +634,6 @@ impl Observer {
             };
             let held_lower = lateral.lower.max(long.lower) * lower_share;
             let held_upper = lateral.upper.min(long.upper);
-            informed = moving && lateral.informed_upper.min(long.informed_upper) < p.mu_max;
             let physical = (floor_mps2 / p.g_mps2).clamp(p.mu_min, p.mu_max);
             // clamped: a restored FMU state is finite, not necessarily in range
             mu_lower = mu_lower.min(held_lower.max(physical));
@@ -624,8 +650,15 @@ impl Observer {
                     mu_upper: upper,
                 };
             }
-            informed &= !on_two_roads(&sides);
         }
+        // Considering the car's errors, mu is informed once the data bound it from above
+        // (and one mu describes the road); paper mode and the plain EKF have only the
+        // excitation measure.
+        let informed = if self.considers_parameters() {
+            moving && st.bounds_inform_mu(p.mu_max) && !on_two_roads(&sides)
+        } else {
+            moving && exc >= p.excitation_threshold
+        };
         Estimate {
             vx_mps: st.vx_mps,
             vy_mps: st.vy_mps,

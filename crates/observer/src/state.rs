@@ -352,6 +352,14 @@ impl State {
         }
     }
 
+    /// The held saturation bounds inform mu: the axles' or the wheels' bound at the informed
+    /// gate's sigmas has come below mu_max, so the data bound mu from above even for a car
+    /// `band::INFORMED_SIGMAS` off in what it declared. The one rule behind `mu_informed` and
+    /// behind the EKF's moving mu (`extended.rs`).
+    pub(crate) fn bounds_inform_mu(&self, mu_max: f64) -> bool {
+        self.saturation.informed_upper.min(self.long_saturation.informed_upper) < mu_max
+    }
+
     /// |a| falling faster than its slow filter follows: the forces are changing (a road
     /// change, a slide) faster than the filtered channels show.
     pub(crate) fn accel_falling(&self) -> bool {
