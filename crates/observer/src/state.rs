@@ -7,7 +7,7 @@
 use std::fmt;
 
 use crate::conditioning::InputConditioning;
-use crate::consider::{CrossCov, N_PARAMS, N_STATES};
+use crate::consider::CrossCov;
 use crate::filters::{FirstOrderLowPass, SecondOrderLowPass};
 use crate::force_observer::WheelObserverState;
 use crate::inputs::Inputs;
@@ -144,69 +144,18 @@ impl SaturationHeld {
 }
 
 const MAGIC: [u8; 4] = *b"VFOS";
-// Version 2: the EKF got the lateral-accelerometer offset (4x4 covariance, one more f64).
-// Version 3: the filtered Fx of the four wheels, the lagged model (M1, M2) and the
-// cornering-stiffness factor with its 5x5 covariance (22 more f64).
-// Version 4: the cross-covariance with the considered car parameters (5 x 6 f64) and the
-// filtered linear-tire forces (4 f64), the fast |a| filter (1 f64), the held saturation
-// bounds (3 f64).
-// Version 5: the consistency monitor's last ratio and the lagged model's mu (2 f64).
-// Version 6: the wheels' filtered linear-tire Fx (8 f64), the held longitudinal
-// saturation bounds (3 f64) and the wheels' nominal mu (1 f64).
-// Version 7: the wheels' vx weight and their filtered gap to vx_est (2 f64).
-// Version 8: the learned ax offset (1 f64).
-// Version 9: the width of the wheels' present bounds (1 f64).
-// Version 10: the friction load sensitivity considered (cross-covariance 5 x 7).
-// Version 11: the wheels' own mu (4 f64), the body force filter (2 f64) and the mass ratio
-// (1 f64).
-// Version 12: each side's held bounds (2 x 3 f64) and nominal mu (2 f64).
-// Version 13: each wheel's slip slope (4 x 7 f64).
-// Version 14: the input low-pass filters (3 x 2 f64).
-// Version 15: vx's doubt for the wheels' slip in place of the wheels' vx weight (1 f64),
-// each slip slope's wheel-speed samples (4 x 1 f64).
+// The layout's version: raised whenever `for_each_f64` visits other fields, so that a state
+// of another layout is refused rather than misread (what each version added: git log).
 const VERSION: u16 = 15;
 const HEADER_LEN: usize = 4 + 2 + 4;
-/// f64 fields: vx, vy, mu (3), cov (25), wheels (8), five 2nd-order filters (10), |a| filter
-/// (1), mu-rate filter (1), innovation filters (2), last inputs (15), ay offset (1), Fx
-/// filters (8), lagged model (4), Cy factor (1), cross-covariance (35), linear-tire filters (4),
-/// fast |a| filter (1), held saturation bounds (3), consistency ratio and the lagged model's mu (2),
-/// longitudinal linear-tire filters (8), held longitudinal bounds (3), nominal mu and the
-/// present bounds' width (2), the wheels' vx gap and doubt (2), ax offset (1), the wheels'
-/// own mu (4), the body force filter (2), the mass ratio (1), each side's held bounds (6) and
-/// nominal mu (2), each wheel's slip slope (32), the input low-pass filters (6).
-const N_CROSS: usize = N_STATES * N_PARAMS;
-const N_F64: usize = 3
-    + 25
-    + 8
-    + 10
-    + 1
-    + 1
-    + 2
-    + 15
-    + 1
-    + 8
-    + 4
-    + 1
-    + N_CROSS
-    + 4
-    + 1
-    + 3
-    + 2
-    + 8
-    + 3
-    + 1
-    + 2
-    + 2
-    + 4
-    + 2
-    + 1
-    + 6
-    + 2
-    + 32
-    + 6;
-/// 1-based position of the Cy factor in `for_each_f64` (for the decode error).
-const CY_FACTOR_INDEX: usize = 3 + 25 + 8 + 10 + 1 + 1 + 2 + 15 + 1 + 8 + 4 + 1;
-const PAYLOAD_LEN: usize = 1 + 8 * N_F64;
+
+/// The payload's length: the seeded flag and every f64 `for_each_f64` visits, so that the
+/// layout has one definition.
+fn payload_len() -> usize {
+    let mut n = 0;
+    State::default().for_each_f64(|_| n += 1);
+    1 + 8 * n
+}
 
 /// Why bytes are not a `State`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -379,10 +328,11 @@ impl State {
 
     /// Versioned encoding; `from_bytes(&s.to_bytes()) == Ok(s)` bit for bit.
     pub fn to_bytes(&self) -> Vec<u8> {
-        let mut out = Vec::with_capacity(HEADER_LEN + PAYLOAD_LEN);
+        let payload_len = payload_len();
+        let mut out = Vec::with_capacity(HEADER_LEN + payload_len);
         out.extend_from_slice(&MAGIC);
         out.extend_from_slice(&VERSION.to_le_bytes());
-        out.extend_from_slice(&(PAYLOAD_LEN as u32).to_le_bytes());
+        out.extend_from_slice(&(payload_len as u32).to_le_bytes());
         out.push(u8::from(self.seeded));
         let mut copy = *self;
         copy.for_each_f64(|v| out.extend_from_slice(&v.to_le_bytes()));
@@ -404,18 +354,19 @@ impl State {
             return Err(DecodeError::UnsupportedVersion { version });
         }
         let declared = u32::from_le_bytes([header[6], header[7], header[8], header[9]]) as usize;
-        if declared != PAYLOAD_LEN {
+        let payload_len = payload_len();
+        if declared != payload_len {
             return Err(DecodeError::BadLength {
-                expected: PAYLOAD_LEN,
+                expected: payload_len,
                 found: declared,
             });
         }
-        if payload.len() < PAYLOAD_LEN {
+        if payload.len() < payload_len {
             return Err(DecodeError::Truncated { len: bytes.len() });
         }
-        if payload.len() > PAYLOAD_LEN {
+        if payload.len() > payload_len {
             return Err(DecodeError::BadLength {
-                expected: PAYLOAD_LEN,
+                expected: payload_len,
                 found: payload.len(),
             });
         }
@@ -446,19 +397,40 @@ impl State {
             return Err(DecodeError::InvalidValue { index });
         }
         // finite is not enough for the estimator: a non-positive mu or a negative variance
-        // would turn into NaN a few steps later (field indices as in `for_each_f64`)
+        // would turn into NaN a few steps later
+        let invalid = |st: &mut State, field: *const f64| {
+            Err(DecodeError::InvalidValue {
+                index: st.position_of(field),
+            })
+        };
         if st.mu <= 0.0 {
-            return Err(DecodeError::InvalidValue { index: 3 });
+            let field: *const f64 = &st.mu;
+            return invalid(&mut st, field);
         }
         for i in 0..5 {
             if st.cov[i][i] < 0.0 {
-                return Err(DecodeError::InvalidValue { index: 4 + 6 * i });
+                let field: *const f64 = &st.cov[i][i];
+                return invalid(&mut st, field);
             }
         }
         if st.cy_factor <= 0.0 {
-            return Err(DecodeError::InvalidValue { index: CY_FACTOR_INDEX });
+            let field: *const f64 = &st.cy_factor;
+            return invalid(&mut st, field);
         }
         Ok(st)
+    }
+
+    /// The 1-based position of `field` in the order of `for_each_f64`: what a decode error
+    /// names.
+    fn position_of(&mut self, field: *const f64) -> usize {
+        let (mut index, mut found) = (0, 0);
+        self.for_each_f64(|v| {
+            index += 1;
+            if std::ptr::eq(v, field) {
+                found = index;
+            }
+        });
+        found
     }
 
     /// EKF covariance of (vx, vy, mu) (extended mode; the seed value in paper mode).
@@ -501,12 +473,34 @@ impl State {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::consider::{N_PARAMS, N_STATES};
 
     #[test]
-    fn field_count_matches_the_layout() {
+    fn the_payload_holds_every_field_once() {
         let mut n = 0;
         State::default().for_each_f64(|_| n += 1);
-        assert_eq!(n, N_F64);
+        assert_eq!(State::default().to_bytes().len(), HEADER_LEN + 1 + 8 * n);
+        // the fields of every version up to this one (15): a layout change shows here too
+        assert_eq!(n, 158 + N_STATES * N_PARAMS);
+    }
+
+    #[test]
+    fn a_decode_error_names_the_field_by_its_place() {
+        let mut st = State {
+            mu: -1.0,
+            cy_factor: 1.0,
+            ..State::default()
+        };
+        assert_eq!(
+            State::from_bytes(&st.to_bytes()),
+            Err(DecodeError::InvalidValue { index: 3 })
+        );
+        st.mu = 0.5;
+        st.cov[1][1] = -1.0;
+        assert_eq!(
+            State::from_bytes(&st.to_bytes()),
+            Err(DecodeError::InvalidValue { index: 4 + 6 })
+        );
     }
 
     #[test]
@@ -522,6 +516,8 @@ mod tests {
         });
         assert_eq!(State::from_bytes(&st.to_bytes()), Ok(st));
         // the decode error names the Cy factor by its place in that order
-        assert_eq!(st.cy_factor, CY_FACTOR_INDEX as f64 * 1.000_000_1);
+        let target: *const f64 = &st.cy_factor;
+        let index = st.position_of(target);
+        assert_eq!(st.cy_factor, index as f64 * 1.000_000_1);
     }
 }
