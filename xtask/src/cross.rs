@@ -43,16 +43,17 @@ fn succeeds(command: &mut Command) -> bool {
         .is_ok_and(|s| s.success())
 }
 
+/// Whether rustup has the standard library of this target.
+pub fn rust_target_installed(target: &str) -> bool {
+    Command::new("rustup")
+        .args(["target", "list", "--installed"])
+        .output()
+        .is_ok_and(|o| String::from_utf8_lossy(&o.stdout).lines().any(|l| l.trim() == target))
+}
+
 impl Cross {
     pub fn rust_target_installed(&self) -> bool {
-        Command::new("rustup")
-            .args(["target", "list", "--installed"])
-            .output()
-            .is_ok_and(|o| {
-                String::from_utf8_lossy(&o.stdout)
-                    .lines()
-                    .any(|l| l.trim() == self.target)
-            })
+        rust_target_installed(self.target)
     }
 
     /// Why the binaries cannot be built here, or None when they can.

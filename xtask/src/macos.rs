@@ -4,6 +4,7 @@
 //! the exported-symbols list rustc passes and so exports every Rust symbol.
 //! `crates/bench/tests/macho.rs` checks the result statically.
 
+use crate::cross::rust_target_installed;
 use crate::run::{run, workspace_root};
 use crate::zig::Zig;
 use std::path::{Path, PathBuf};
@@ -70,14 +71,6 @@ fn without_unknown_targets(text: &str) -> String {
     }
     out.push_str(rest);
     out
-}
-
-/// Whether rustup has the standard library of this target.
-fn rust_target_installed(target: &str) -> bool {
-    Command::new("rustup")
-        .args(["target", "list", "--installed"])
-        .output()
-        .is_ok_and(|o| String::from_utf8_lossy(&o.stdout).lines().any(|l| l.trim() == target))
 }
 
 /// Adds the Rust targets (`cargo xtask test` builds them).
