@@ -68,9 +68,9 @@ pub fn axle_noise_density(p: &Params, axle_force_n: f64, combined_slip_error_n: 
 /// Fx = (T - B omega)/Reff - (Iw/Reff) omega' (`step.rs`, `fx_terms`).
 pub fn measured_generalized_forces(p: &Params, st: &State) -> (f64, f64) {
     let inertia = p.iw_kgm2 / p.reff_m;
-    let m1 = st.lateral_filter.y + inertia * st.lateral_speed_filter.dy;
-    let fx_moment = st.fx_moment_filter.y - inertia * st.moment_speed_filter.dy;
-    let m2 = p.iz_kgm2 * st.yaw_filter.dy - fx_moment;
+    let m1 = st.channels.lateral.y + inertia * st.channels.lateral_speed.dy;
+    let fx_moment = st.channels.fx_moment.y - inertia * st.channels.moment_speed.dy;
+    let m2 = p.iz_kgm2 * st.channels.yaw.dy - fx_moment;
     (m1, m2)
 }
 
@@ -83,7 +83,7 @@ pub fn measured_generalized_forces(p: &Params, st: &State) -> (f64, f64) {
 /// been the trajectory, so the lag acts on what the inputs drive and stays out of the
 /// correction loop (inside it, mu oscillated by +-0.04 at 5 Hz in 5.3).
 pub fn lagged_model(st: &mut State, model: &LateralModel, c: &SecondOrderCoeffs) -> (f64, f64) {
-    let [m1, m2] = &mut st.model_filter;
+    let [m1, m2] = &mut st.channels.model;
     m1.step_with(model.m1_n, c);
     m2.step_with(model.m2_nm, c);
     (m1.y, m2.y)
@@ -92,28 +92,28 @@ pub fn lagged_model(st: &mut State, model: &LateralModel, c: &SecondOrderCoeffs)
 /// See `lagged_model`: the estimate moved by `dx` (vx, vy, mu, Cy factor) in an update.
 pub fn shift_lagged_model(st: &mut State, model: &LateralModel, dx: [f64; 4]) {
     let effect = |d: &[f64; 3], d_cy: f64| d[0] * dx[0] + d[1] * dx[1] + d[2] * dx[2] + d_cy * dx[3];
-    st.model_filter[0].y += effect(&model.dm1, model.dm1_cy);
-    st.model_filter[1].y += effect(&model.dm2, model.dm2_cy);
+    st.channels.model[0].y += effect(&model.dm1, model.dm1_cy);
+    st.channels.model[1].y += effect(&model.dm2, model.dm2_cy);
 }
 
 /// Restarts the lagged model on the measured channels (zero innovation): at seeding, and
 /// while the low-speed guard keeps the model unevaluated.
 pub fn reset_lagged_model(p: &Params, st: &mut State) {
-    st.model_mu = 0.0;
+    st.channels.model_mu = 0.0;
     let (m1, m2) = measured_generalized_forces(p, st);
-    st.model_filter = [SecondOrderLowPass::settled(m1), SecondOrderLowPass::settled(m2)];
+    st.channels.model = [SecondOrderLowPass::settled(m1), SecondOrderLowPass::settled(m2)];
 }
 
 /// What the saturation bounds read from the state (`band::saturation_bounds`).
 pub fn saturation_evidence(p: &Params, st: &State, fz_n: &[f64; 4]) -> Evidence {
     Evidence {
         measured: measured_generalized_forces(p, st),
-        linear: (st.linear_filter[0].y, st.linear_filter[1].y),
+        linear: (st.channels.linear[0].y, st.channels.linear[1].y),
         fz_n: *fz_n,
         fx_n: st.filtered_fx_n(),
-        yaw_accel_radps2: st.yaw_filter.dy,
-        vx_mps: st.vx_mps,
-        vy_std_mps: st.cov[1][1].max(0.0).sqrt(),
+        yaw_accel_radps2: st.channels.yaw.dy,
+        vx_mps: st.filter.vx_mps,
+        vy_std_mps: st.filter.cov[1][1].max(0.0).sqrt(),
     }
 }
 
@@ -138,19 +138,19 @@ pub fn longitudinal_evidence(
     let ([f0, f1], [r0, r1]) = (share(yf, 0), share(yr, 1));
     LongitudinalEvidence {
         fx_n: st.filtered_fx_n(),
-        linear_n: st.long_linear_filter.map(|f| f.y),
-        fx_rate_nps: st.fx_filter.map(|f| f.dy),
-        linear_rate_nps: st.long_linear_filter.map(|f| f.dy),
+        linear_n: st.channels.long_linear.map(|f| f.y),
+        fx_rate_nps: st.channels.fx.map(|f| f.dy),
+        linear_rate_nps: st.channels.long_linear.map(|f| f.dy),
         fz_n: *fz_n,
         fy_share_n: [f0, f1, r0, r1],
-        vx_mps: st.vx_mps,
-        vx_std_mps: st.vx_doubt_mps,
-        body_fx_n: st.body_fx_filter.y,
-        body_fx_rate_nps: st.body_fx_filter.dy,
+        vx_mps: st.filter.vx_mps,
+        vx_std_mps: st.filter.vx_doubt_mps,
+        body_fx_n: st.channels.body_fx.y,
+        body_fx_rate_nps: st.channels.body_fx.dy,
         reading_factor: {
             // the friction the data guarantee, the wheels' own bound included (a stop)
-            let mu_floor = wheel_speed::guaranteed_mu(p, st, true).max(st.long_saturation.lower);
-            st.slip_slopes.map(|s| s.reading_factor(mu_floor))
+            let mu_floor = wheel_speed::guaranteed_mu(p, st, true).max(st.bounds.longitudinal.lower);
+            st.wheels.slip_slopes.map(|s| s.reading_factor(mu_floor))
         },
     }
 }
@@ -167,9 +167,9 @@ pub fn longitudinal_evidence(
 /// sensors and by 0.14 m/s at most with a production ESC's (docs/design/braking.md).
 fn drift_vx_doubt(p: &Params, st: &mut State, weight: f64, h_s: f64) {
     let anchored = weight.clamp(0.0, 1.0);
-    let gap = st.vx_wheel_gap_filter.y.abs();
-    let drifted = (st.vx_doubt_mps + p.uncertainty.accel_x_mps2 * h_s).min(MAX_VX_DOUBT_MPS);
-    st.vx_doubt_mps = anchored * gap + (1.0 - anchored) * drifted;
+    let gap = st.filter.vx_wheel_gap_filter.y.abs();
+    let drifted = (st.filter.vx_doubt_mps + p.uncertainty.accel_x_mps2 * h_s).min(MAX_VX_DOUBT_MPS);
+    st.filter.vx_doubt_mps = anchored * gap + (1.0 - anchored) * drifted;
 }
 
 /// A vx doubt beyond this says nothing more of any wheel's slip (the faked slip's share is
@@ -195,12 +195,12 @@ const AX_OFFSET_MAX_INNOVATION_MPS: f64 = 0.5;
 /// as known. The offset it learns is the sensor's and a constant road grade's; the pitch
 /// of a braking car adds one it cannot see beforehand.
 fn learn_ax_offset(p: &Params, st: &mut State, innovation_mps: f64, weight: f64, h_s: f64) {
-    if p.ax_offset_learn_time_s <= 0.0 || weight < AX_OFFSET_LEARN_WEIGHT || st.vx_mps < p.vx_min_mps {
+    if p.ax_offset_learn_time_s <= 0.0 || weight < AX_OFFSET_LEARN_WEIGHT || st.filter.vx_mps < p.vx_min_mps {
         return;
     }
     let tau_s = (p.ekf_r_vx_m2s / p.ekf_q_vx_m2ps3.max(f64::MIN_POSITIVE)).sqrt();
     let innovation_mps = innovation_mps.clamp(-AX_OFFSET_MAX_INNOVATION_MPS, AX_OFFSET_MAX_INNOVATION_MPS);
-    st.ax_bias_mps2 -= h_s * innovation_mps / (tau_s * p.ax_offset_learn_time_s);
+    st.filter.ax_bias_mps2 -= h_s * innovation_mps / (tau_s * p.ax_offset_learn_time_s);
 }
 
 /// How long an error of the longitudinal mu measurement persists: the saturation hold's
@@ -220,9 +220,9 @@ const LONG_MU_MIN_STD: f64 = 0.005;
 /// only its worst moments counted (mu within 0.05 0.60 s into the stop, 0.50 s with the
 /// present width).
 pub(crate) fn long_mu_std(p: &Params, st: &State) -> Option<f64> {
-    let long = &st.long_saturation;
-    let width = (long.upper - long.lower).min(st.long_width_now);
-    (st.long_mu_nominal > 0.0 && long.upper < p.mu_max && long.upper > long.lower)
+    let long = &st.bounds.longitudinal;
+    let width = (long.upper - long.lower).min(st.bounds.wheels_width_now);
+    (st.bounds.wheels_mu_nominal > 0.0 && long.upper < p.mu_max && long.upper > long.lower)
         .then(|| (0.25 * width).max(LONG_MU_MIN_STD))
 }
 
@@ -401,13 +401,13 @@ fn move_lagged_model_to(
     mu_eval: f64,
     evaluate_at: &impl Fn(f64) -> LateralModel,
 ) {
-    if st.model_mu == 0.0 {
-        st.model_mu = mu_eval;
-    } else if (mu_eval - st.model_mu).abs() > MODEL_MU_SHIFT {
-        let before = evaluate_at(st.model_mu);
-        st.model_filter[0].y += model.m1_n - before.m1_n;
-        st.model_filter[1].y += model.m2_nm - before.m2_nm;
-        st.model_mu = mu_eval;
+    if st.channels.model_mu == 0.0 {
+        st.channels.model_mu = mu_eval;
+    } else if (mu_eval - st.channels.model_mu).abs() > MODEL_MU_SHIFT {
+        let before = evaluate_at(st.channels.model_mu);
+        st.channels.model[0].y += model.m1_n - before.m1_n;
+        st.channels.model[1].y += model.m2_nm - before.m2_nm;
+        st.channels.model_mu = mu_eval;
     }
 }
 
@@ -442,7 +442,7 @@ fn model_and_mu_evidence(
 ) -> Linearization {
     // the state's evidence first: it spares the evaluation at the most linear mu
     let informed = st.bounds_inform_mu(p.mu_max);
-    if informed || st.inconsistency > 1.0 || st.accel_falling() {
+    if informed || st.filter.inconsistency > 1.0 || st.accel_falling() {
         return Linearization::at_estimate(evaluate_at(mu_hat), mu_hat);
     }
     let mu_linear = (mu_hat + BAND_SIGMAS * mu_std).min(p.mu_max);
@@ -494,7 +494,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let inp = &held.inputs;
     let fz_n = &held.fz_n;
     let r = inp.yaw_rate_radps;
-    let low_speed = st.vx_mps < p.vx_min_mps;
+    let low_speed = st.filter.vx_mps < p.vx_min_mps;
     let bias_on = p.ekf_ay_bias_init_std_mps2 > 0.0;
     let cy_on = p.ekf_cy_factor_init_std > 0.0;
     let var_p = consider::variances(p);
@@ -509,9 +509,15 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         && r.abs() < STRAIGHT_YAW_RATE_RADPS
         && inp.delta_rad.iter().all(|d| d.abs() < STRAIGHT_STEER_RAD);
     let mut ekf = Ekf {
-        x: [st.vx_mps, st.vy_mps, st.mu, st.ay_bias_mps2, st.cy_factor],
-        cov: st.cov,
-        cross: st.cross_cov,
+        x: [
+            st.filter.vx_mps,
+            st.filter.vy_mps,
+            st.filter.mu,
+            st.filter.ay_bias_mps2,
+            st.filter.cy_factor,
+        ],
+        cov: st.filter.cov,
+        cross: st.filter.cross_cov,
         m_states: if cy_on {
             5
         } else if learn_bias {
@@ -539,7 +545,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     } else {
         -r * ekf.x[0] + (inp.ay_mps2 - ekf.x[3])
     };
-    ekf.x[0] += h_s * (r * ekf.x[1] + inp.ax_mps2 - st.ax_bias_mps2);
+    ekf.x[0] += h_s * (r * ekf.x[1] + inp.ax_mps2 - st.filter.ax_bias_mps2);
     ekf.x[1] += h_s * vy_rate;
     let vy_coupling = if low_speed { 0.0 } else { -h_s * r };
     let bias_coupling = if learn_bias { -h_s } else { 0.0 };
@@ -576,8 +582,8 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
             ekf.x[4],
         )
     };
-    let meas =
-        considered.map(|_| consider::Measured::new(p, inp.ay_mps2, st.yaw_filter.dy, &st.filtered_fx_n(), &held.steer));
+    let meas = considered
+        .map(|_| consider::Measured::new(p, inp.ay_mps2, st.channels.yaw.dy, &st.filtered_fx_n(), &held.steer));
     let (model, mu_evidence, ambiguity_n) = if low_speed {
         (None, false, [0.0; 2])
     } else {
@@ -600,7 +606,9 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     drift_vx_doubt(p, st, wheels.weight, h_s);
     if wheels.weight > 0.0 {
         let vx_innovation = wheels.vx_mps - ekf.x[0];
-        st.vx_wheel_gap_filter.step_gain(vx_innovation, step.innovation_gain);
+        st.filter
+            .vx_wheel_gap_filter
+            .step_gain(vx_innovation, step.innovation_gain);
         learn_ax_offset(p, st, vx_innovation, wheels.weight, h_s);
         ekf.update(&Scalar {
             h: &[1.0, 0.0, 0.0, 0.0, 0.0],
@@ -642,7 +650,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
             &held.grip_loads_n,
             x_lin[2].max(p.mu_min),
             &st.filtered_fx_n(),
-            &st.long_mu_wheel,
+            &st.bounds.wheel_mu,
         );
         let densities = [
             axle_noise_density(p, yf_pred, combined[0]) + ambiguity_n[0] * ambiguity_n[0] * MODEL_ERROR_CORR_S,
@@ -656,7 +664,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         // averaged over tau is sqrt(density / tau); a parameter error does not average out
         let mut worst_sq = 0.0f64;
         for a in 0..2 {
-            let f = &mut st.innovation_filter[a];
+            let f = &mut st.filter.innovation_filter[a];
             f.step_gain(innovations[a], step.innovation_gain);
             let expected = match considered {
                 Some(var_p) => densities[a] + INNOVATION_TAU_S * consider::parameter_variance(&hp[a], var_p),
@@ -665,7 +673,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
             worst_sq = worst_sq.max(f.y * f.y * INNOVATION_TAU_S / expected);
         }
         let limit_sq = INCONSISTENCY_SIGMAS * INCONSISTENCY_SIGMAS;
-        st.inconsistency = worst_sq / limit_sq;
+        st.filter.inconsistency = worst_sq / limit_sq;
         if mask[2] && worst_sq > limit_sq {
             let excess = worst_sq / limit_sq - 1.0;
             ekf.cov[2][2] += h_s * p.ekf_q_mu_inconsistent_1ps * excess;
@@ -697,7 +705,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     // `LONG_MU_CORRELATION_S` (in a straight stop nothing else measures mu; in a turn it
     // joins the axles' residuals).
     if let Some(sigma) = long_mu_std(p, st).filter(|_| considered.is_some() && !low_speed) {
-        let innovation = st.long_mu_nominal - ekf.x[2];
+        let innovation = st.bounds.wheels_mu_nominal - ekf.x[2];
         ekf.update(&Scalar {
             h: &[0.0, 0.0, 1.0, 0.0, 0.0],
             hp: &[0.0; N_PARAMS],
@@ -710,39 +718,39 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     // the prior is the most the filter may be unsure about mu: never exceed it while gated
     let mu_var_cap = p.mu_init_std * p.mu_init_std;
     ekf.cap_mu_variance(mu_var_cap);
-    st.vx_mps = ekf.x[0];
-    st.vy_mps = ekf.x[1];
-    st.mu = project_mu(p, geo, ekf.x[2], st.accel_bound_mps2(considered.is_some()));
-    st.ay_bias_mps2 = ekf.x[3];
-    st.cy_factor = ekf.x[4].clamp(CY_FACTOR_MIN, CY_FACTOR_MAX);
+    st.filter.vx_mps = ekf.x[0];
+    st.filter.vy_mps = ekf.x[1];
+    st.filter.mu = project_mu(p, geo, ekf.x[2], st.accel_bound_mps2(considered.is_some()));
+    st.filter.ay_bias_mps2 = ekf.x[3];
+    st.filter.cy_factor = ekf.x[4].clamp(CY_FACTOR_MIN, CY_FACTOR_MAX);
     // the update's effect on the lagged model, with mu and the factor as stored (projected)
     match model {
         Some(model) => {
-            let [m1, m2] = &mut st.linear_filter;
+            let [m1, m2] = &mut st.channels.linear;
             m1.step_with(model.linear_m1_n, &step.filter);
             m2.step_with(model.linear_m2_nm, &step.filter);
             let moved_by = [
-                st.vx_mps - x_lin[0],
-                st.vy_mps - x_lin[1],
-                st.mu - x_lin[2],
-                st.cy_factor - x_lin[4],
+                st.filter.vx_mps - x_lin[0],
+                st.filter.vy_mps - x_lin[1],
+                st.filter.mu - x_lin[2],
+                st.filter.cy_factor - x_lin[4],
             ];
             shift_lagged_model(st, &model, moved_by);
             // that shift moved the lagged model's mu with mu_hat
-            if st.model_mu != 0.0 {
-                st.model_mu += moved_by[2];
+            if st.channels.model_mu != 0.0 {
+                st.channels.model_mu += moved_by[2];
             }
         }
         None => {
             reset_lagged_model(p, st);
-            st.linear_filter = Default::default();
+            st.channels.linear = Default::default();
         }
     }
     if let Some(var) = set_aside_bias_var {
         ekf.cov[3][3] = var + p.ekf_q_ay_bias_m2ps5 * h_s;
     }
-    st.cov = ekf.cov;
-    st.cross_cov = ekf.cross;
+    st.filter.cov = ekf.cov;
+    st.filter.cross_cov = ekf.cross;
 }
 
 #[cfg(test)]
@@ -755,23 +763,21 @@ mod tests {
     #[test]
     fn the_wheels_measure_mu_as_precisely_as_their_narrower_bounds() {
         let p = Params::default();
-        let mut st = State {
-            long_mu_nominal: 0.85,
-            long_saturation: SaturationHeld {
-                lower: 0.7,
-                upper: 1.3,
-                informed_upper: p.mu_max,
-            },
-            long_width_now: 0.2,
-            ..State::default()
+        let mut st = State::default();
+        st.bounds.wheels_mu_nominal = 0.85;
+        st.bounds.longitudinal = SaturationHeld {
+            lower: 0.7,
+            upper: 1.3,
+            informed_upper: p.mu_max,
         };
+        st.bounds.wheels_width_now = 0.2;
         assert!(
             (long_mu_std(&p, &st).unwrap() - 0.05).abs() < 1e-12,
             "the present bounds"
         );
-        st.long_width_now = p.mu_max;
+        st.bounds.wheels_width_now = p.mu_max;
         assert!((long_mu_std(&p, &st).unwrap() - 0.15).abs() < 1e-12, "the held bounds");
-        st.long_saturation.upper = p.mu_max;
+        st.bounds.longitudinal.upper = p.mu_max;
         assert_eq!(long_mu_std(&p, &st), None, "nothing bounds mu from above");
     }
 
@@ -782,23 +788,27 @@ mod tests {
     fn the_vx_doubt_drifts_by_the_declared_ax_error_and_the_wheels_take_it_off() {
         let mut p = Params::default();
         let mut st = State::default();
-        st.vx_wheel_gap_filter.y = -0.01;
+        st.filter.vx_wheel_gap_filter.y = -0.01;
         for _ in 0..1000 {
             drift_vx_doubt(&p, &mut st, 0.0, 1e-3);
         }
-        assert!((st.vx_doubt_mps - 0.05).abs() < 1e-12, "{}", st.vx_doubt_mps);
+        assert!(
+            (st.filter.vx_doubt_mps - 0.05).abs() < 1e-12,
+            "{}",
+            st.filter.vx_doubt_mps
+        );
         drift_vx_doubt(&p, &mut st, 0.5, 1e-3);
         assert!(
-            (st.vx_doubt_mps - (0.005 + 0.5 * 0.05005)).abs() < 1e-12,
+            (st.filter.vx_doubt_mps - (0.005 + 0.5 * 0.05005)).abs() < 1e-12,
             "{}",
-            st.vx_doubt_mps
+            st.filter.vx_doubt_mps
         );
         drift_vx_doubt(&p, &mut st, 1.0, 1e-3);
-        assert_eq!(st.vx_doubt_mps, 0.01);
+        assert_eq!(st.filter.vx_doubt_mps, 0.01);
         p.uncertainty.accel_x_mps2 = 1e308;
         for weight in [0.0, 0.0, 0.5] {
             drift_vx_doubt(&p, &mut st, weight, 10.0);
-            assert!(st.vx_doubt_mps.is_finite() && st.vx_doubt_mps <= MAX_VX_DOUBT_MPS);
+            assert!(st.filter.vx_doubt_mps.is_finite() && st.filter.vx_doubt_mps <= MAX_VX_DOUBT_MPS);
         }
     }
 

@@ -27,9 +27,9 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let h_s = step.h_s;
     let inp = &held.inputs;
     let r = inp.yaw_rate_radps;
-    let (vx, vy, mu) = (st.vx_mps, st.vy_mps, st.mu);
+    let (vx, vy, mu) = (st.filter.vx_mps, st.filter.vy_mps, st.filter.mu);
     let vw = wheel_speed_vx_mps(p, geo, inp, &held.steer, vy);
-    st.vx_mps = vx + h_s * (r * vy + inp.ax_mps2 + p.l1 * (vw - vx));
+    st.filter.vx_mps = vx + h_s * (r * vy + inp.ax_mps2 + p.l1 * (vw - vx));
     if vx < p.vx_min_mps {
         reset_lagged_model(p, st);
         return;
@@ -45,7 +45,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         &held.grip_loads_n,
         mu.max(p.mu_min),
         &st.filtered_fx_n(),
-        &st.long_mu_wheel,
+        &st.bounds.wheel_mu,
     );
     let wf = 1.0 / axle_noise_density(p, yf_p, combined[0]);
     let wr = 1.0 / axle_noise_density(p, yr_p, combined[1]);
@@ -62,9 +62,14 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     } else {
         (b0 / a00, 0.0)
     };
-    st.vy_mps = vy + h_s * (-r * vx + inp.ay_mps2 + p.gn_rate_1ps * d_vy);
-    st.mu = project_mu(p, geo, mu + h_s * p.gn_rate_1ps * d_mu, st.accel_filter.y);
+    st.filter.vy_mps = vy + h_s * (-r * vx + inp.ay_mps2 + p.gn_rate_1ps * d_vy);
+    st.filter.mu = project_mu(p, geo, mu + h_s * p.gn_rate_1ps * d_mu, st.channels.accel.y);
     // the corrections, not the kinematics, move the lagged model at once
-    let corrections = [h_s * p.l1 * (vw - vx), h_s * p.gn_rate_1ps * d_vy, st.mu - mu, 0.0];
+    let corrections = [
+        h_s * p.l1 * (vw - vx),
+        h_s * p.gn_rate_1ps * d_vy,
+        st.filter.mu - mu,
+        0.0,
+    ];
     shift_lagged_model(st, &model, corrections);
 }

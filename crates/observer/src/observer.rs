@@ -16,7 +16,7 @@ use crate::paper;
 use crate::params::{Estimator, ParamError, Params};
 use crate::saturation::{SaturationTable, ShapeFamily};
 use crate::slip_slope::{RampSample, STRAIGHT_LATERAL_G, SlipSlope};
-use crate::state::{SaturationHeld, State};
+use crate::state::{SaturationHeld, SideHeld, State};
 use crate::step::{Held, StepSize};
 use crate::wheel_speed;
 
@@ -176,11 +176,10 @@ impl Observer {
     }
 
     fn initial_state(p: &Params) -> State {
-        State {
-            mu: p.mu_init,
-            cy_factor: 1.0,
-            ..State::default()
-        }
+        let mut state = State::default();
+        state.filter.mu = p.mu_init;
+        state.filter.cy_factor = 1.0;
+        state
     }
 
     pub fn params(&self) -> &Params {
@@ -218,52 +217,55 @@ impl Observer {
         let inp = &held.inputs;
         let st = &mut self.state;
         for i in 0..4 {
-            st.wheels[i] = WheelObserverState::seeded(p, inp.omega_radps[i], inp.torque_nm[i]);
+            st.wheels.observers[i] = WheelObserverState::seeded(p, inp.omega_radps[i], inp.torque_nm[i]);
         }
-        st.vx_mps = match p.estimator {
+        st.filter.vx_mps = match p.estimator {
             Estimator::Paper => paper::wheel_speed_vx_mps(p, &self.geo, inp, &held.steer),
             Estimator::Ekf | Estimator::GaussNewton => {
                 wheel_speed::wheel_speed_vx_mps(p, &self.geo, inp, &held.steer, 0.0)
             }
         };
-        st.vy_mps = 0.0;
-        st.mu = p.mu_init;
-        st.cov = [
+        st.filter.vy_mps = 0.0;
+        st.filter.mu = p.mu_init;
+        st.filter.cov = [
             [extended::VX_INIT_STD_MPS.powi(2), 0.0, 0.0, 0.0, 0.0],
             [0.0, extended::VY_INIT_STD_MPS.powi(2), 0.0, 0.0, 0.0],
             [0.0, 0.0, p.mu_init_std * p.mu_init_std, 0.0, 0.0],
             [0.0, 0.0, 0.0, p.ekf_ay_bias_init_std_mps2.powi(2), 0.0],
             [0.0, 0.0, 0.0, 0.0, p.ekf_cy_factor_init_std.powi(2)],
         ];
-        st.cross_cov = Default::default();
-        st.saturation = SaturationHeld::open(p);
-        st.long_saturation = SaturationHeld::open(p);
-        st.side_saturation = [SaturationHeld::open(p); 2];
-        st.long_width_now = p.mu_max;
-        st.mass_ratio_filter = FirstOrderLowPass { y: 1.0 };
-        st.ay_bias_mps2 = 0.0;
-        st.ax_bias_mps2 = 0.0;
-        st.cy_factor = 1.0;
+        st.filter.cross_cov = Default::default();
+        st.bounds.lateral = SaturationHeld::open(p);
+        st.bounds.longitudinal = SaturationHeld::open(p);
+        st.bounds.sides = [SideHeld {
+            held: SaturationHeld::open(p),
+            mu_nominal: 0.0,
+        }; 2];
+        st.bounds.wheels_width_now = p.mu_max;
+        st.bounds.mass_ratio_filter = FirstOrderLowPass { y: 1.0 };
+        st.filter.ay_bias_mps2 = 0.0;
+        st.filter.ax_bias_mps2 = 0.0;
+        st.filter.cy_factor = 1.0;
         let fx = &held.fx;
-        st.yaw_filter = SecondOrderLowPass::settled(inp.yaw_rate_radps);
-        st.lateral_filter = SecondOrderLowPass::settled(p.m_kg * inp.ay_mps2 - fx.lateral_static_n);
-        st.lateral_speed_filter = SecondOrderLowPass::settled(fx.lateral_speed_radps);
-        st.fx_moment_filter = SecondOrderLowPass::settled(fx.moment_static_nm);
-        st.moment_speed_filter = SecondOrderLowPass::settled(fx.moment_speed_mradps);
-        let drag = drag_mps2(p, st.vx_mps);
+        st.channels.yaw = SecondOrderLowPass::settled(inp.yaw_rate_radps);
+        st.channels.lateral = SecondOrderLowPass::settled(p.m_kg * inp.ay_mps2 - fx.lateral_static_n);
+        st.channels.lateral_speed = SecondOrderLowPass::settled(fx.lateral_speed_radps);
+        st.channels.fx_moment = SecondOrderLowPass::settled(fx.moment_static_nm);
+        st.channels.moment_speed = SecondOrderLowPass::settled(fx.moment_speed_mradps);
+        let drag = drag_mps2(p, st.filter.vx_mps);
         let accel_mps2 = friction_accel_mps2(p, inp, drag);
-        st.accel_filter = FirstOrderLowPass { y: accel_mps2 };
-        st.accel_fast_filter = FirstOrderLowPass { y: accel_mps2 };
-        st.fx_filter = st.wheels.map(|w| SecondOrderLowPass::settled(w.fx_n(p)));
-        let linear_fx = wheel_speed::linear_fx_n(p, &self.geo, inp, &held.steer, (st.vx_mps, 0.0), &held.fz_n);
-        st.long_linear_filter = linear_fx.map(SecondOrderLowPass::settled);
-        st.slip_slopes = linear_fx.map(SlipSlope::seeded);
+        st.channels.accel = FirstOrderLowPass { y: accel_mps2 };
+        st.channels.accel_fast = FirstOrderLowPass { y: accel_mps2 };
+        st.channels.fx = st.wheels.observers.map(|w| SecondOrderLowPass::settled(w.fx_n(p)));
+        let linear_fx = wheel_speed::linear_fx_n(p, &self.geo, inp, &held.steer, (st.filter.vx_mps, 0.0), &held.fz_n);
+        st.channels.long_linear = linear_fx.map(SecondOrderLowPass::settled);
+        st.wheels.slip_slopes = linear_fx.map(SlipSlope::seeded);
         // the slips just seeded come from one noisy sample each: until the gap filter has
         // seen the wheels, vx is as uncertain for them as the EKF's start says
-        st.vx_wheel_gap_filter = FirstOrderLowPass {
+        st.filter.vx_wheel_gap_filter = FirstOrderLowPass {
             y: extended::VX_INIT_STD_MPS,
         };
-        st.vx_doubt_mps = extended::VX_INIT_STD_MPS;
+        st.filter.vx_doubt_mps = extended::VX_INIT_STD_MPS;
         extended::reset_lagged_model(p, st);
         st.last_inputs = *inp;
         st.seeded = true;
@@ -284,7 +286,7 @@ impl Observer {
         self.state.conditioning = InputConditioning::settled(inputs);
         let inputs = self.condition(inputs, 0.0);
         self.seed(&Held::new(&self.params, &self.geo, &inputs));
-        if self.state.vx_mps < self.params.vx_min_mps {
+        if self.state.filter.vx_mps < self.params.vx_min_mps {
             self.set_state(before);
             return Ok(false);
         }
@@ -349,40 +351,47 @@ impl Observer {
         let inp = &held.inputs;
         let st = &mut self.state;
         for i in 0..4 {
-            st.wheels[i].step(p, inp.omega_radps[i], inp.torque_nm[i], h_s);
+            st.wheels.observers[i].step(p, inp.omega_radps[i], inp.torque_nm[i], h_s);
         }
-        let fx = st.wheels.map(|w| w.fx_n(p));
+        let fx = st.wheels.observers.map(|w| w.fx_n(p));
         let terms = &held.fx;
         let c = &step.filter;
-        st.yaw_filter.step_with(inp.yaw_rate_radps, c);
-        st.lateral_filter
+        st.channels.yaw.step_with(inp.yaw_rate_radps, c);
+        st.channels
+            .lateral
             .step_with(p.m_kg * inp.ay_mps2 - terms.lateral_static_n, c);
-        st.lateral_speed_filter.step_with(terms.lateral_speed_radps, c);
-        st.fx_moment_filter.step_with(terms.moment_static_nm, c);
-        st.moment_speed_filter.step_with(terms.moment_speed_mradps, c);
+        st.channels.lateral_speed.step_with(terms.lateral_speed_radps, c);
+        st.channels.fx_moment.step_with(terms.moment_static_nm, c);
+        st.channels.moment_speed.step_with(terms.moment_speed_mradps, c);
         // per sub-step, with the vx it starts from: a step is its sub-steps
-        let drag = drag_mps2(p, st.vx_mps);
+        let drag = drag_mps2(p, st.filter.vx_mps);
         let accel_mps2 = friction_accel_mps2(p, inp, drag);
-        st.accel_filter.step_gain(accel_mps2, step.accel_gain);
-        st.accel_fast_filter.step_gain(accel_mps2, step.accel_fast_gain);
-        let mu_before = st.mu;
+        st.channels.accel.step_gain(accel_mps2, step.accel_gain);
+        st.channels.accel_fast.step_gain(accel_mps2, step.accel_fast_gain);
+        let mu_before = st.filter.mu;
         match p.estimator {
             Estimator::Paper => paper::step(p, &self.geo, st, held, &fx, h_s),
             extended_estimator => {
                 // only the extended residuals weigh combined slip
-                for (filt, &fx_n) in st.fx_filter.iter_mut().zip(&fx) {
+                for (filt, &fx_n) in st.channels.fx.iter_mut().zip(&fx) {
                     filt.step_with(fx_n, c);
                 }
                 // the accelerometer as the EKF integrates it, its learned offset off
-                let ax_mps2 = inp.ax_mps2 - st.ax_bias_mps2;
-                st.body_fx_filter.step_with(p.m_kg * (ax_mps2 + drag), c);
-                let linear_fx =
-                    wheel_speed::linear_fx_n(p, &self.geo, inp, &held.steer, (st.vx_mps, st.vy_mps), &held.fz_n);
-                for (filt, &fx_n) in st.long_linear_filter.iter_mut().zip(&linear_fx) {
+                let ax_mps2 = inp.ax_mps2 - st.filter.ax_bias_mps2;
+                st.channels.body_fx.step_with(p.m_kg * (ax_mps2 + drag), c);
+                let linear_fx = wheel_speed::linear_fx_n(
+                    p,
+                    &self.geo,
+                    inp,
+                    &held.steer,
+                    (st.filter.vx_mps, st.filter.vy_mps),
+                    &held.fz_n,
+                );
+                for (filt, &fx_n) in st.channels.long_linear.iter_mut().zip(&linear_fx) {
                     filt.step_with(fx_n, c);
                 }
                 let relax_gain = if p.relaxation_length_x_m > 0.0 {
-                    first_order_gain(p.relaxation_time_x_s(st.vx_mps), h_s)
+                    first_order_gain(p.relaxation_time_x_s(st.filter.vx_mps), h_s)
                 } else {
                     1.0
                 };
@@ -396,7 +405,7 @@ impl Observer {
                         fz_n,
                         fresh: fresh[i],
                     };
-                    st.slip_slopes[i].step(&sample, relax_gain, p.uncertainty.slip_stiffness_rel, straight, h_s);
+                    st.wheels.slip_slopes[i].step(&sample, relax_gain, p.uncertainty.slip_stiffness_rel, straight, h_s);
                 }
                 if extended_estimator == Estimator::GaussNewton {
                     gauss_newton::step(p, &self.geo, st, held, step);
@@ -405,8 +414,9 @@ impl Observer {
                 }
             }
         }
-        st.mu_rate_filter
-            .step_gain((st.mu - mu_before) * step.inv_h, step.mu_rate_gain);
+        st.filter
+            .mu_rate_filter
+            .step_gain((st.filter.mu - mu_before) * step.inv_h, step.mu_rate_gain);
         // per sub-step, so that a step is its sub-steps (at the default 1 ms step that is
         // once per step anyway)
         if self.considers_parameters() {
@@ -425,28 +435,23 @@ impl Observer {
         let settling = self.state.accel_falling();
         if settling {
             // the road may have changed under the wheels, and its slip stiffness with it
-            for slope in &mut self.state.slip_slopes {
+            for slope in &mut self.state.wheels.slip_slopes {
                 slope.forget();
             }
         }
         let mass_ratio = self.read_wheels_mu(&wheels, step);
         let (gain, mu_max) = (step.saturation_release_gain, self.params.mu_max);
         let clamp = |bounds| capped(bounds, mu_max);
-        hold(&mut self.state.saturation, clamp(axles), settling, gain, mu_max);
+        hold(&mut self.state.bounds.lateral, clamp(axles), settling, gain, mu_max);
         hold(
-            &mut self.state.long_saturation,
+            &mut self.state.bounds.longitudinal,
             clamp(wheels.bounds),
             settling,
             gain,
             mu_max,
         );
         let p = &self.params;
-        for (side, (held, mu_nominal)) in wheels.sides.iter().zip(
-            self.state
-                .side_saturation
-                .iter_mut()
-                .zip(&mut self.state.side_mu_nominal),
-        ) {
+        for (side, SideHeld { held, mu_nominal }) in wheels.sides.iter().zip(&mut self.state.bounds.sides) {
             let bounds = clamp(side.bounds);
             let [(side_lower, side_upper), _] = bounds;
             // the wheels' reading counts where they bound mu from above, as the car's does
@@ -468,7 +473,7 @@ impl Observer {
         let p = &self.params;
         let st = &self.state;
         let sigmas = [BAND_SIGMAS, INFORMED_SIGMAS];
-        if st.vx_mps >= p.vx_min_mps {
+        if st.filter.vx_mps >= p.vx_min_mps {
             let evidence = extended::saturation_evidence(p, st, fz_n);
             let long_evidence = extended::longitudinal_evidence(p, &self.geo, st, fz_n, evidence.measured);
             (
@@ -497,18 +502,18 @@ impl Observer {
         let mu_max = p.mu_max;
         let st = &mut self.state;
         if let Some(ratio) = wheels.mass_ratio {
-            st.mass_ratio_filter.step_gain(ratio, step.mass_ratio_gain);
+            st.bounds.mass_ratio_filter.step_gain(ratio, step.mass_ratio_gain);
         }
-        let mass_ratio = st.mass_ratio_filter.y;
-        st.long_mu_nominal = wheels
+        let mass_ratio = st.bounds.mass_ratio_filter.y;
+        st.bounds.wheels_mu_nominal = wheels
             .nominal_mu
             .map_or(0.0, |mu| (mu * mass_ratio).clamp(p.mu_min, mu_max));
         // 0 stays 0 (nothing said); clamped like the mean, so a restored state stays in range
-        st.long_mu_wheel = wheels
+        st.bounds.wheel_mu = wheels
             .wheel_mu
             .map(|mu| if mu > 0.0 { mu.clamp(p.mu_min, mu_max) } else { 0.0 });
         let [(long_lower, long_upper), _] = capped(wheels.bounds, mu_max);
-        st.long_width_now = if long_upper < mu_max {
+        st.bounds.wheels_width_now = if long_upper < mu_max {
             long_upper - long_lower
         } else {
             mu_max
@@ -566,7 +571,7 @@ impl Observer {
         }
         let inp = &st.last_inputs;
         let held = &self.held;
-        let x = [st.vx_mps, st.vy_mps, st.mu];
+        let x = [st.filter.vx_mps, st.filter.vy_mps, st.filter.mu];
         let model = evaluate_scaled(
             p,
             &self.geo,
@@ -575,21 +580,21 @@ impl Observer {
             x,
             inp.yaw_rate_radps,
             &held.steer,
-            st.cy_factor,
+            st.filter.cy_factor,
         );
-        let exc = excitation(p, &model, st.mu);
+        let exc = excitation(p, &model, st.filter.mu);
         let estimator_var = match p.estimator {
             Estimator::Paper => 0.0,
-            Estimator::Ekf => st.cov[2][2],
+            Estimator::Ekf => st.filter.cov[2][2],
             // the GN law keeps no covariance: identifiability and the rate term only
             Estimator::GaussNewton => 0.0,
         };
         let combined = if p.estimator.is_extended() {
             combined_slip_error_n(
                 &held.grip_loads_n,
-                st.mu.max(p.mu_min),
+                st.filter.mu.max(p.mu_min),
                 &st.filtered_fx_n(),
-                &st.long_mu_wheel,
+                &st.bounds.wheel_mu,
             )
         } else {
             // paper mode's band is the physical range and never weighs an axle
@@ -602,10 +607,10 @@ impl Observer {
         };
         let var = estimator_var + identifiability_variance(p, &self.geo, &model, combined, wheel_mu_std);
         let accel_bound = st.accel_bound_mps2(self.considers_parameters());
-        let (mut mu_lower, mut mu_upper) = band(p, st.mu, var, st.mu_rate_filter.y, accel_bound);
-        let moving = st.vx_mps >= p.vx_min_mps;
+        let (mut mu_lower, mut mu_upper) = band(p, st.filter.mu, var, st.filter.mu_rate_filter.y, accel_bound);
+        let moving = st.filter.vx_mps >= p.vx_min_mps;
         let mut sides = [SideEstimate {
-            mu: st.mu,
+            mu: st.filter.mu,
             mu_lower: p.mu_min,
             mu_upper: p.mu_max,
         }; 2];
@@ -617,7 +622,7 @@ impl Observer {
             // even for a car INFORMED_SIGMAS off in what it declared: a claim a controller may
             // act on, where the band is the 2-sigma statement.
             // the axles' and the wheels' bounds bound the one mu
-            let (lateral, long) = (&st.saturation, &st.long_saturation);
+            let (lateral, long) = (&st.bounds.lateral, &st.bounds.longitudinal);
             // |a| falling below its slow filter (a road change, a slide): the filtered
             // forces behind the held lower bounds and the filtered |a| still hold the old
             // road's, and until they show the new one only the present |a| bounds mu from
@@ -625,12 +630,12 @@ impl Observer {
             // present |a| down in proportion: they rest on forces a filter behind, and a
             // force that falls with |a| takes its bound with it (5 % of |a| is more than the
             // margin the bounds keep below a road that changes within 50 ms, `abs-mu-drop`)
-            let accel_now = friction_accel_mps2(p, inp, drag_mps2(p, st.vx_mps));
+            let accel_now = friction_accel_mps2(p, inp, drag_mps2(p, st.filter.vx_mps));
             let floor_mps2 = accel_bound.min(accel_now);
             let lower_share = if st.accel_falling_at(accel_now) {
                 0.0
             } else {
-                present_share(accel_now, st.accel_filter.y)
+                present_share(accel_now, st.channels.accel.y)
             };
             let held_lower = lateral.lower.max(long.lower) * lower_share;
             let held_upper = lateral.upper.min(long.upper);
@@ -639,11 +644,18 @@ impl Observer {
             mu_lower = mu_lower.min(held_lower.max(physical));
             mu_upper = mu_upper.max(held_upper.min(p.mu_max));
             // a side's own wheels only: |a| is both sides' mean and bounds neither
-            for (side, (held, &nominal)) in sides.iter_mut().zip(st.side_saturation.iter().zip(&st.side_mu_nominal)) {
+            for (
+                side,
+                &SideHeld {
+                    held,
+                    mu_nominal: nominal,
+                },
+            ) in sides.iter_mut().zip(&st.bounds.sides)
+            {
                 let lower = (held.lower * lower_share).clamp(p.mu_min, p.mu_max);
                 // the hold may keep a lower bound of the last road above the upper of this one
                 let upper = held.upper.clamp(lower, p.mu_max);
-                let mu = if nominal > 0.0 { nominal } else { st.mu };
+                let mu = if nominal > 0.0 { nominal } else { st.filter.mu };
                 *side = SideEstimate {
                     mu: mu.clamp(lower, upper),
                     mu_lower: lower,
@@ -660,19 +672,19 @@ impl Observer {
             moving && exc >= p.excitation_threshold
         };
         Estimate {
-            vx_mps: st.vx_mps,
-            vy_mps: st.vy_mps,
-            mu: st.mu,
-            sideslip_rad: elementary::atan2(st.vy_mps, st.vx_mps),
-            fx_n: st.wheels.map(|w| w.fx_n(p)),
+            vx_mps: st.filter.vx_mps,
+            vy_mps: st.filter.vy_mps,
+            mu: st.filter.mu,
+            sideslip_rad: elementary::atan2(st.filter.vy_mps, st.filter.vx_mps),
+            fx_n: st.wheels.observers.map(|w| w.fx_n(p)),
             fy_n: model.fy_n,
             mu_lower,
             mu_upper,
             mu_informed: informed,
             excitation: exc,
-            ay_bias_mps2: st.ay_bias_mps2,
-            ax_bias_mps2: st.ax_bias_mps2,
-            cy_factor: st.cy_factor,
+            ay_bias_mps2: st.filter.ay_bias_mps2,
+            ax_bias_mps2: st.filter.ax_bias_mps2,
+            cy_factor: st.filter.cy_factor,
             vx_wheels_used: self.vx_wheels_used(&held.fz_n),
             sides,
         }

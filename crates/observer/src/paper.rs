@@ -66,9 +66,9 @@ pub fn derivatives(
 /// One explicit Euler step; mu is projected onto [max(mu_min, |a|/g), mu_max]. Projection
 /// (not an integrator clamp) means there is nothing to wind up.
 pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, fx_n: &[f64; 4], h_s: f64) {
-    let x = [st.vx_mps, st.vy_mps, st.mu];
+    let x = [st.filter.vx_mps, st.filter.vy_mps, st.filter.mu];
     let d = derivatives(p, geo, &held.inputs, &held.steer, fx_n, &held.fz_n, x);
-    st.vx_mps += h_s * d[0];
-    st.vy_mps += h_s * d[1];
-    st.mu = project_mu(p, geo, st.mu + h_s * d[2], st.accel_filter.y);
+    st.filter.vx_mps += h_s * d[0];
+    st.filter.vy_mps += h_s * d[1];
+    st.filter.mu = project_mu(p, geo, st.filter.mu + h_s * d[2], st.channels.accel.y);
 }

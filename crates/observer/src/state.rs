@@ -22,105 +22,139 @@ pub const ACCEL_DROP_FRACTION: f64 = 0.1;
 /// lower end for that sample.
 pub const ACCEL_PRESENT_DROP_FRACTION: f64 = 0.05;
 
-/// The complete observer state. Fields are crate-private so a `State` can only come from an
-/// observer or from `from_bytes`, which both keep it finite.
+/// The complete observer state, in four groups: the filter's estimate, the channels its
+/// measurements pass through, the saturation bounds as held, and the wheels. Fields are
+/// crate-private so a `State` can only come from an observer or from `from_bytes`, which
+/// both keep it finite.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct State {
     /// false until the first step seeded the estimates from the measurements
     pub(crate) seeded: bool,
+    pub(crate) filter: Filter,
+    pub(crate) channels: Channels,
+    pub(crate) bounds: HeldBounds,
+    pub(crate) wheels: Wheels,
+    /// the inputs of the last step, so `estimate()` can evaluate the model
+    pub(crate) last_inputs: Inputs,
+    /// the input low-pass filters (`conditioning.rs`)
+    pub(crate) conditioning: InputConditioning,
+}
+
+/// The estimate with its covariance, and what the filter keeps about its own trust in it.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Filter {
     pub(crate) vx_mps: f64,
     pub(crate) vy_mps: f64,
     pub(crate) mu: f64,
-    /// EKF covariance of (vx, vy, mu, ay offset, Cy factor); extended mode only, unused in
-    /// paper mode
-    pub(crate) cov: [[f64; 5]; 5],
     /// estimated constant offset of the lateral accelerometer, m/s^2 (extended mode with
     /// `ekf_ay_bias_init_std_mps2 > 0`; stays 0 otherwise)
     pub(crate) ay_bias_mps2: f64,
     /// estimated factor on the cornering stiffness (extended mode with
     /// `ekf_cy_factor_init_std > 0`; stays 1 otherwise)
     pub(crate) cy_factor: f64,
-    pub(crate) wheels: [WheelObserverState; 4],
-    /// yaw rate; its `dy` is the filtered yaw acceleration
-    pub(crate) yaw_filter: SecondOrderLowPass,
-    /// m ay - sum sin d (T - B omega)/Reff (static part of the measured M1)
-    pub(crate) lateral_filter: SecondOrderLowPass,
-    /// sum sin d omega; its `dy` gives the wheel-inertia part of M1
-    pub(crate) lateral_speed_filter: SecondOrderLowPass,
-    /// sum (x sin d - y cos d) (T - B omega)/Reff (static Fx part of the yaw moment)
-    pub(crate) fx_moment_filter: SecondOrderLowPass,
-    /// sum (x sin d - y cos d) omega; its `dy` gives the wheel-inertia part
-    pub(crate) moment_speed_filter: SecondOrderLowPass,
-    /// |a| = sqrt(ax^2 + ay^2), behind mu >= |a|/g
-    pub(crate) accel_filter: FirstOrderLowPass,
-    /// the inputs of the last step, so `estimate()` can evaluate the model
-    pub(crate) last_inputs: Inputs,
+    /// EKF covariance of (vx, vy, mu, ay offset, Cy factor); extended mode only, unused in
+    /// paper mode
+    pub(crate) cov: [[f64; 5]; 5],
+    /// cov(x, p) of the EKF's states with the considered car parameters (`consider.rs`);
+    /// zero while nothing is considered
+    pub(crate) cross_cov: CrossCov,
+    /// learned constant offset of the longitudinal accelerometer, m/s^2
+    /// (`extended::learn_ax_offset`)
+    pub(crate) ax_bias_mps2: f64,
     /// low-passed rate of mu_hat, 1/s: a band term while mu_hat is still moving
     pub(crate) mu_rate_filter: FirstOrderLowPass,
     /// low-passed front/rear axle innovations of the extended mode (consistency monitor)
     pub(crate) innovation_filter: [FirstOrderLowPass; 2],
-    /// the force observer's Fx per wheel through the filter of the measured M1/M2, so the
-    /// combined-slip error (`lateral::combined_slip_error_n`) sees the same lag and not
-    /// the sliding-mode estimate's noise
-    pub(crate) fx_filter: [SecondOrderLowPass; 4],
-    /// the model's (M1, M2) at the estimate through the same filter, so an extended-mode
-    /// innovation compares equal lags (`extended::lagged_model`)
-    pub(crate) model_filter: [SecondOrderLowPass; 2],
-    /// cov(x, p) of the EKF's states with the considered car parameters (`consider.rs`);
-    /// zero while nothing is considered
-    pub(crate) cross_cov: CrossCov,
-    /// the linear-tire (M1, M2) at the estimate through the filter of the measured channels
-    /// (`saturation.rs`)
-    pub(crate) linear_filter: [SecondOrderLowPass; 2],
-    /// |a| through a fast low-pass: after a road change the slow one lags the falling
-    /// acceleration, and the bound mu >= |a|/g then exceeds the new road's mu for 0.2 s
-    pub(crate) accel_fast_filter: FirstOrderLowPass,
-    /// the saturation bounds as held between steps (`Observer::hold_saturation_bounds`)
-    pub(crate) saturation: SaturationHeld,
     /// the axle innovations' worst normalized square over what the declared uncertainties
     /// explain, of the last extended step (> 1: the data contradict the model at mu_hat)
     pub(crate) inconsistency: f64,
-    /// the mu the lagged model was last evaluated at (0: none yet, `extended::step`)
-    pub(crate) model_mu: f64,
-    /// each wheel's linear-tire Fx, C_kappa Fz kappa at the estimated slip, through the
-    /// filter of the measured Fx (`band::longitudinal_bounds`)
-    pub(crate) long_linear_filter: [SecondOrderLowPass; 4],
-    /// the longitudinal saturation bounds as held between steps
-    pub(crate) long_saturation: SaturationHeld,
-    /// mu at the nominal slip stiffness from the wheels' slip and force, of the last step
-    /// (0: the wheels say nothing; `band::WheelBounds::nominal_mu`)
-    pub(crate) long_mu_nominal: f64,
-    /// each wheel's own mu at the nominal slip stiffness, of the last step (0: its slip and
-    /// force say nothing; `band::WheelBounds::wheel_mu`)
-    pub(crate) long_mu_wheel: [f64; 4],
-    /// m (ax + drag), the body's longitudinal force in the observer's mass, through the
-    /// filter of the wheels' Fx (`band::LongitudinalEvidence::body_fx_n`)
-    pub(crate) body_fx_filter: SecondOrderLowPass,
-    /// the declared over the true mass, averaged while every wheel reads a mu
-    /// (`step::MASS_RATIO_TAU_S`); 1 until then
-    pub(crate) mass_ratio_filter: FirstOrderLowPass,
-    /// the width of the wheels' 2-sigma bounds on mu of the last step, before the hold
-    /// (mu_max: they do not bound it from above)
-    pub(crate) long_width_now: f64,
     /// the gap between the wheels' vx measurement and vx_est, low-passed: what the slip of
     /// a wheel is known to against the free-rolling ones (`extended::drift_vx_doubt`)
     pub(crate) vx_wheel_gap_filter: FirstOrderLowPass,
     /// how far vx_est may be off for the wheels' slip (`extended::drift_vx_doubt`)
     pub(crate) vx_doubt_mps: f64,
+}
+
+/// The measured channels and the model's counterparts, each through the same low-pass so
+/// that an innovation or a force ratio compares equal lags (`extended.rs`, `saturation.rs`).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Channels {
+    /// yaw rate; its `dy` is the filtered yaw acceleration
+    pub(crate) yaw: SecondOrderLowPass,
+    /// m ay - sum sin d (T - B omega)/Reff (static part of the measured M1)
+    pub(crate) lateral: SecondOrderLowPass,
+    /// sum sin d omega; its `dy` gives the wheel-inertia part of M1
+    pub(crate) lateral_speed: SecondOrderLowPass,
+    /// sum (x sin d - y cos d) (T - B omega)/Reff (static Fx part of the yaw moment)
+    pub(crate) fx_moment: SecondOrderLowPass,
+    /// sum (x sin d - y cos d) omega; its `dy` gives the wheel-inertia part
+    pub(crate) moment_speed: SecondOrderLowPass,
+    /// |a| = sqrt(ax^2 + ay^2), behind mu >= |a|/g
+    pub(crate) accel: FirstOrderLowPass,
+    /// |a| through a fast low-pass: after a road change the slow one lags the falling
+    /// acceleration, and the bound mu >= |a|/g then exceeds the new road's mu for 0.2 s
+    pub(crate) accel_fast: FirstOrderLowPass,
+    /// the force observer's Fx per wheel through the filter of the measured M1/M2, so the
+    /// combined-slip error (`lateral::combined_slip_error_n`) sees the same lag and not
+    /// the sliding-mode estimate's noise
+    pub(crate) fx: [SecondOrderLowPass; 4],
+    /// m (ax + drag), the body's longitudinal force in the observer's mass, through the
+    /// filter of the wheels' Fx (`bounds::wheels::LongitudinalEvidence::body_fx_n`)
+    pub(crate) body_fx: SecondOrderLowPass,
+    /// each wheel's linear-tire Fx, C_kappa Fz kappa at the estimated slip, through the
+    /// filter of the measured Fx (`bounds::wheels`)
+    pub(crate) long_linear: [SecondOrderLowPass; 4],
+    /// the model's (M1, M2) at the estimate through the same filter, so an extended-mode
+    /// innovation compares equal lags (`extended::lagged_model`)
+    pub(crate) model: [SecondOrderLowPass; 2],
+    /// the mu the lagged model was last evaluated at (0: none yet, `extended::step`)
+    pub(crate) model_mu: f64,
+    /// the linear-tire (M1, M2) at the estimate through the filter of the measured channels
+    /// (`saturation.rs`)
+    pub(crate) linear: [SecondOrderLowPass; 2],
+}
+
+/// The saturation bounds on mu as held between steps (`Observer::hold_saturation_bounds`),
+/// and what the wheels last read of mu.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct HeldBounds {
+    /// the axles' lateral saturation bounds
+    pub(crate) lateral: SaturationHeld,
+    /// the wheels' longitudinal saturation bounds
+    pub(crate) longitudinal: SaturationHeld,
+    /// each side's two wheels' longitudinal bounds and reading, [left, right]
+    /// (`bounds::wheels::WheelBounds::sides`)
+    pub(crate) sides: [SideHeld; 2],
+    /// mu at the nominal slip stiffness from the wheels' slip and force, of the last step
+    /// (0: the wheels say nothing; `bounds::wheels::WheelBounds::nominal_mu`)
+    pub(crate) wheels_mu_nominal: f64,
+    /// each wheel's own mu at the nominal slip stiffness, of the last step (0: its slip and
+    /// force say nothing; `bounds::wheels::WheelBounds::wheel_mu`)
+    pub(crate) wheel_mu: [f64; 4],
+    /// the width of the wheels' 2-sigma bounds on mu of the last step, before the hold
+    /// (mu_max: they do not bound it from above)
+    pub(crate) wheels_width_now: f64,
+    /// the declared over the true mass, averaged while every wheel reads a mu
+    /// (`step::MASS_RATIO_TAU_S`); 1 until then
+    pub(crate) mass_ratio_filter: FirstOrderLowPass,
+}
+
+/// One side's wheels' bounds as held, and their reading of mu.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct SideHeld {
+    pub(crate) held: SaturationHeld,
+    /// the wheels' mean mu at the nominal slip stiffness, mass-corrected, as last read while
+    /// they bounded it from above (0: not yet)
+    pub(crate) mu_nominal: f64,
+}
+
+/// Each wheel's force observer and the slip stiffness its ramps showed.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Wheels {
+    pub(crate) observers: [WheelObserverState; 4],
     /// each wheel's last brake or drive ramp and the slip stiffness it showed
     /// (`slip_slope.rs`)
     pub(crate) slip_slopes: [SlipSlope; 4],
-    /// learned constant offset of the longitudinal accelerometer, m/s^2
-    /// (`extended::learn_ax_offset`)
-    pub(crate) ax_bias_mps2: f64,
-    /// the longitudinal saturation bounds of each side's two wheels, [left, right], as held
-    /// (`band::WheelBounds::sides`)
-    pub(crate) side_saturation: [SaturationHeld; 2],
-    /// each side's wheels' mean mu at the nominal slip stiffness, mass-corrected, as last
-    /// read while they bounded it from above (0: not yet)
-    pub(crate) side_mu_nominal: [f64; 2],
-    /// the input low-pass filters (`conditioning.rs`)
-    pub(crate) conditioning: InputConditioning,
 }
 
 /// The saturation bounds on mu after the hold: the band's (2 sigma) and the upper end at
@@ -203,31 +237,31 @@ impl State {
     /// Visits every f64 of the state in the one fixed order of the encoding, so writing and
     /// reading cannot disagree.
     fn for_each_f64(&mut self, mut f: impl FnMut(&mut f64)) {
-        f(&mut self.vx_mps);
-        f(&mut self.vy_mps);
-        f(&mut self.mu);
-        for row in &mut self.cov {
+        f(&mut self.filter.vx_mps);
+        f(&mut self.filter.vy_mps);
+        f(&mut self.filter.mu);
+        for row in &mut self.filter.cov {
             for v in row {
                 f(v);
             }
         }
-        for w in &mut self.wheels {
+        for w in &mut self.wheels.observers {
             f(&mut w.omega_hat_radps);
             f(&mut w.z_radps2);
         }
         for filt in [
-            &mut self.yaw_filter,
-            &mut self.lateral_filter,
-            &mut self.lateral_speed_filter,
-            &mut self.fx_moment_filter,
-            &mut self.moment_speed_filter,
+            &mut self.channels.yaw,
+            &mut self.channels.lateral,
+            &mut self.channels.lateral_speed,
+            &mut self.channels.fx_moment,
+            &mut self.channels.moment_speed,
         ] {
             f(&mut filt.y);
             f(&mut filt.dy);
         }
-        f(&mut self.accel_filter.y);
-        f(&mut self.mu_rate_filter.y);
-        for filt in &mut self.innovation_filter {
+        f(&mut self.channels.accel.y);
+        f(&mut self.filter.mu_rate_filter.y);
+        for filt in &mut self.filter.innovation_filter {
             f(&mut filt.y);
         }
         let i = &mut self.last_inputs;
@@ -239,52 +273,52 @@ impl State {
             f(&mut i.omega_radps[k]);
             f(&mut i.torque_nm[k]);
         }
-        f(&mut self.ay_bias_mps2);
-        for filt in self.fx_filter.iter_mut().chain(self.model_filter.iter_mut()) {
+        f(&mut self.filter.ay_bias_mps2);
+        for filt in self.channels.fx.iter_mut().chain(self.channels.model.iter_mut()) {
             f(&mut filt.y);
             f(&mut filt.dy);
         }
-        f(&mut self.cy_factor);
-        for row in &mut self.cross_cov {
+        f(&mut self.filter.cy_factor);
+        for row in &mut self.filter.cross_cov {
             for v in row {
                 f(v);
             }
         }
-        for filt in &mut self.linear_filter {
+        for filt in &mut self.channels.linear {
             f(&mut filt.y);
             f(&mut filt.dy);
         }
-        f(&mut self.accel_fast_filter.y);
-        f(&mut self.saturation.lower);
-        f(&mut self.saturation.upper);
-        f(&mut self.saturation.informed_upper);
-        f(&mut self.inconsistency);
-        f(&mut self.model_mu);
-        for filt in &mut self.long_linear_filter {
+        f(&mut self.channels.accel_fast.y);
+        f(&mut self.bounds.lateral.lower);
+        f(&mut self.bounds.lateral.upper);
+        f(&mut self.bounds.lateral.informed_upper);
+        f(&mut self.filter.inconsistency);
+        f(&mut self.channels.model_mu);
+        for filt in &mut self.channels.long_linear {
             f(&mut filt.y);
             f(&mut filt.dy);
         }
-        f(&mut self.long_saturation.lower);
-        f(&mut self.long_saturation.upper);
-        f(&mut self.long_saturation.informed_upper);
-        f(&mut self.long_mu_nominal);
-        for mu in &mut self.long_mu_wheel {
+        f(&mut self.bounds.longitudinal.lower);
+        f(&mut self.bounds.longitudinal.upper);
+        f(&mut self.bounds.longitudinal.informed_upper);
+        f(&mut self.bounds.wheels_mu_nominal);
+        for mu in &mut self.bounds.wheel_mu {
             f(mu);
         }
-        f(&mut self.body_fx_filter.y);
-        f(&mut self.body_fx_filter.dy);
-        f(&mut self.mass_ratio_filter.y);
-        f(&mut self.long_width_now);
-        f(&mut self.vx_wheel_gap_filter.y);
-        f(&mut self.vx_doubt_mps);
-        f(&mut self.ax_bias_mps2);
-        for (held, mu) in self.side_saturation.iter_mut().zip(&mut self.side_mu_nominal) {
-            f(&mut held.lower);
-            f(&mut held.upper);
-            f(&mut held.informed_upper);
-            f(mu);
+        f(&mut self.channels.body_fx.y);
+        f(&mut self.channels.body_fx.dy);
+        f(&mut self.bounds.mass_ratio_filter.y);
+        f(&mut self.bounds.wheels_width_now);
+        f(&mut self.filter.vx_wheel_gap_filter.y);
+        f(&mut self.filter.vx_doubt_mps);
+        f(&mut self.filter.ax_bias_mps2);
+        for side in &mut self.bounds.sides {
+            f(&mut side.held.lower);
+            f(&mut side.held.upper);
+            f(&mut side.held.informed_upper);
+            f(&mut side.mu_nominal);
         }
-        for slope in &mut self.slip_slopes {
+        for slope in &mut self.wheels.slip_slopes {
             f(&mut slope.linear_relaxed.y);
             f(&mut slope.anchor_fx_n);
             f(&mut slope.anchor_linear_n);
@@ -306,24 +340,28 @@ impl State {
     /// `band::INFORMED_SIGMAS` off in what it declared. The one rule behind `mu_informed` and
     /// behind the EKF's moving mu (`extended.rs`).
     pub(crate) fn bounds_inform_mu(&self, mu_max: f64) -> bool {
-        self.saturation.informed_upper.min(self.long_saturation.informed_upper) < mu_max
+        self.bounds
+            .lateral
+            .informed_upper
+            .min(self.bounds.longitudinal.informed_upper)
+            < mu_max
     }
 
     /// |a| falling faster than its slow filter follows: the forces are changing (a road
     /// change, a slide) faster than the filtered channels show.
     pub(crate) fn accel_falling(&self) -> bool {
-        self.accel_fast_filter.y < (1.0 - ACCEL_DROP_FRACTION) * self.accel_filter.y
+        self.channels.accel_fast.y < (1.0 - ACCEL_DROP_FRACTION) * self.channels.accel.y
     }
 
     /// The same, or the present |a| (`accel_now_mps2`, unfiltered) already below the slow
     /// filter by `ACCEL_PRESENT_DROP_FRACTION`: seen a few milliseconds earlier.
     pub(crate) fn accel_falling_at(&self, accel_now_mps2: f64) -> bool {
-        self.accel_falling() || accel_now_mps2 < (1.0 - ACCEL_PRESENT_DROP_FRACTION) * self.accel_filter.y
+        self.accel_falling() || accel_now_mps2 < (1.0 - ACCEL_PRESENT_DROP_FRACTION) * self.channels.accel.y
     }
 
     /// The filtered Fx of the four wheels, N.
     pub(crate) fn filtered_fx_n(&self) -> [f64; 4] {
-        self.fx_filter.map(|f| f.y)
+        self.channels.fx.map(|f| f.y)
     }
 
     /// Versioned encoding; `from_bytes(&s.to_bytes()) == Ok(s)` bit for bit.
@@ -403,18 +441,18 @@ impl State {
                 index: st.position_of(field),
             })
         };
-        if st.mu <= 0.0 {
-            let field: *const f64 = &st.mu;
+        if st.filter.mu <= 0.0 {
+            let field: *const f64 = &st.filter.mu;
             return invalid(&mut st, field);
         }
         for i in 0..5 {
-            if st.cov[i][i] < 0.0 {
-                let field: *const f64 = &st.cov[i][i];
+            if st.filter.cov[i][i] < 0.0 {
+                let field: *const f64 = &st.filter.cov[i][i];
                 return invalid(&mut st, field);
             }
         }
-        if st.cy_factor <= 0.0 {
-            let field: *const f64 = &st.cy_factor;
+        if st.filter.cy_factor <= 0.0 {
+            let field: *const f64 = &st.filter.cy_factor;
             return invalid(&mut st, field);
         }
         Ok(st)
@@ -435,7 +473,7 @@ impl State {
 
     /// EKF covariance of (vx, vy, mu) (extended mode; the seed value in paper mode).
     pub fn covariance(&self) -> [[f64; 3]; 3] {
-        let c = &self.cov;
+        let c = &self.filter.cov;
         [
             [c[0][0], c[0][1], c[0][2]],
             [c[1][0], c[1][1], c[1][2]],
@@ -445,12 +483,12 @@ impl State {
 
     /// Estimated offset of the lateral accelerometer, m/s^2 (0 unless the EKF estimates it).
     pub fn ay_bias_mps2(&self) -> f64 {
-        self.ay_bias_mps2
+        self.filter.ay_bias_mps2
     }
 
     /// The estimated factor on the cornering stiffness (1 unless the EKF estimates it).
     pub fn cy_factor(&self) -> f64 {
-        self.cy_factor
+        self.filter.cy_factor
     }
 
     /// |a| behind the physical bound mu >= |a|/g, m/s^2: the slow filter's, or with car
@@ -458,9 +496,9 @@ impl State {
     /// road change, where the slow one still holds the old road's acceleration).
     pub(crate) fn accel_bound_mps2(&self, considered: bool) -> f64 {
         if considered {
-            self.accel_filter.y.min(self.accel_fast_filter.y)
+            self.channels.accel.y.min(self.channels.accel_fast.y)
         } else {
-            self.accel_filter.y
+            self.channels.accel.y
         }
     }
 
@@ -486,17 +524,15 @@ mod tests {
 
     #[test]
     fn a_decode_error_names_the_field_by_its_place() {
-        let mut st = State {
-            mu: -1.0,
-            cy_factor: 1.0,
-            ..State::default()
-        };
+        let mut st = State::default();
+        st.filter.mu = -1.0;
+        st.filter.cy_factor = 1.0;
         assert_eq!(
             State::from_bytes(&st.to_bytes()),
             Err(DecodeError::InvalidValue { index: 3 })
         );
-        st.mu = 0.5;
-        st.cov[1][1] = -1.0;
+        st.filter.mu = 0.5;
+        st.filter.cov[1][1] = -1.0;
         assert_eq!(
             State::from_bytes(&st.to_bytes()),
             Err(DecodeError::InvalidValue { index: 4 + 6 })
@@ -516,8 +552,8 @@ mod tests {
         });
         assert_eq!(State::from_bytes(&st.to_bytes()), Ok(st));
         // the decode error names the Cy factor by its place in that order
-        let target: *const f64 = &st.cy_factor;
+        let target: *const f64 = &st.filter.cy_factor;
         let index = st.position_of(target);
-        assert_eq!(st.cy_factor, index as f64 * 1.000_000_1);
+        assert_eq!(st.filter.cy_factor, index as f64 * 1.000_000_1);
     }
 }

@@ -99,7 +99,7 @@ pub fn linear_fx_n(
 /// `considered`, the held saturation lower bound.
 pub(crate) fn guaranteed_mu(p: &Params, st: &State, considered: bool) -> f64 {
     let physical = st.accel_bound_mps2(true) / p.g_mps2;
-    let saturation = if considered { st.saturation.lower } else { 0.0 };
+    let saturation = if considered { st.bounds.lateral.lower } else { 0.0 };
     physical.max(saturation).max(p.mu_min)
 }
 
@@ -131,7 +131,7 @@ impl WheelForces {
     /// linear-tire force at the estimated slip (`State::long_linear_filter`).
     pub(crate) fn of(p: &Params, st: &State, fz_n: &[f64; 4], mu_floor: f64) -> WheelForces {
         let fx_n = st.filtered_fx_n();
-        let linear_n = st.long_linear_filter.map(|f| f.y);
+        let linear_n = st.channels.long_linear.map(|f| f.y);
         let beyond = slip_beyond_linear(p, &linear_n, &fx_n, fz_n);
         WheelForces {
             fx_n,
