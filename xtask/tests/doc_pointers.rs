@@ -122,8 +122,12 @@ fn every_file_and_function_the_docs_name_exists() {
                     stale.push(format!("{page}: `{span}` is no file of the workspace"));
                 }
             }
-            if let Some((module, item)) = span.split_once("::") {
-                let item = item.split(['(', ':']).next().unwrap_or("");
+            // every `module::item` along a path: `bounds::wheels::wheel_reading` names the
+            // module `wheels` of `bounds` and the function `wheel_reading` of `wheels.rs`
+            let path = span.split(['(', ' ']).next().unwrap_or("");
+            let segments: Vec<&str> = path.split("::").collect();
+            for pair in segments.windows(2) {
+                let (module, item) = (pair[0], pair[1]);
                 let lowercase = item.chars().next().is_some_and(|c| c.is_ascii_lowercase() || c == '_');
                 if !is_identifier(module) || !is_identifier(item) || !lowercase {
                     continue;

@@ -24,7 +24,7 @@
 //! threshold the mu row of each gain is zeroed (mu held, not informed); the Joseph form
 //! keeps the covariance right for such a deliberately suboptimal gain.
 
-use crate::band::{BAND_SIGMAS, Evidence, LongitudinalEvidence};
+use crate::band::BAND_SIGMAS;
 use crate::consider::{self, CrossCov, N_PARAMS};
 use crate::filters::{SecondOrderCoeffs, SecondOrderLowPass};
 use crate::kinematics::Geometry;
@@ -104,61 +104,10 @@ pub fn reset_lagged_model(p: &Params, st: &mut State) {
     st.channels.model = [SecondOrderLowPass::settled(m1), SecondOrderLowPass::settled(m2)];
 }
 
-/// What the saturation bounds read from the state (`band::saturation_bounds`).
-pub fn saturation_evidence(p: &Params, st: &State, fz_n: &[f64; 4]) -> Evidence {
-    Evidence {
-        measured: measured_generalized_forces(p, st),
-        linear: (st.channels.linear[0].y, st.channels.linear[1].y),
-        fz_n: *fz_n,
-        fx_n: st.filtered_fx_n(),
-        yaw_accel_radps2: st.channels.yaw.dy,
-        vx_mps: st.filter.vx_mps,
-        vy_std_mps: st.filter.cov[1][1].max(0.0).sqrt(),
-    }
-}
-
-/// What the longitudinal saturation bounds read from the state (`band::longitudinal_bounds`);
-/// `measured`: the measured (M1, M2) the axles' evidence holds (`saturation_evidence`).
-pub fn longitudinal_evidence(
-    p: &Params,
-    geo: &Geometry,
-    st: &State,
-    fz_n: &[f64; 4],
-    measured: (f64, f64),
-) -> LongitudinalEvidence {
-    let (yf, yr) = to_axles(geo, measured.0, measured.1);
-    let share = |y: f64, a: usize| {
-        let axle = fz_n[2 * a] + fz_n[2 * a + 1];
-        if axle > 0.0 {
-            [y * fz_n[2 * a] / axle, y * fz_n[2 * a + 1] / axle]
-        } else {
-            [0.0; 2]
-        }
-    };
-    let ([f0, f1], [r0, r1]) = (share(yf, 0), share(yr, 1));
-    LongitudinalEvidence {
-        fx_n: st.filtered_fx_n(),
-        linear_n: st.channels.long_linear.map(|f| f.y),
-        fx_rate_nps: st.channels.fx.map(|f| f.dy),
-        linear_rate_nps: st.channels.long_linear.map(|f| f.dy),
-        fz_n: *fz_n,
-        fy_share_n: [f0, f1, r0, r1],
-        vx_mps: st.filter.vx_mps,
-        vx_std_mps: st.filter.vx_doubt_mps,
-        body_fx_n: st.channels.body_fx.y,
-        body_fx_rate_nps: st.channels.body_fx.dy,
-        reading_factor: {
-            // the friction the data guarantee, the wheels' own bound included (a stop)
-            let mu_floor = wheel_speed::guaranteed_mu(p, st, true).max(st.bounds.longitudinal.lower);
-            st.wheels.slip_slopes.map(|s| s.reading_factor(mu_floor))
-        },
-    }
-}
-
 /// How far vx_est may be off for the wheels' slip, m/s, after a step of `h_s` in which the share `weight` of the
 /// wheels measured vx. Where free-rolling wheels measure vx, a wheel's slip is known
 /// against theirs: to the low-passed gap between their speed and vx_est (the rolling
-/// radii's spread is `band::SLIP_RESOLUTION`'s). Where none does, vx is the accelerometer's
+/// radii's spread is `bounds::wheels::SLIP_RESOLUTION`'s). Where none does, vx is the accelerometer's
 /// integral from there on and drifts by at most the declared error of the acceleration it
 /// integrates (`Uncertainty::accel_x_mps2`) each second; in between, weighted by the
 /// share that measures. Not the EKF's standard deviation: its process noise is a white
@@ -211,7 +160,7 @@ const LONG_MU_CORRELATION_S: f64 = 0.1;
 /// Floor of that measurement's standard deviation (bounds that touch are not exact).
 const LONG_MU_MIN_STD: f64 = 0.005;
 
-/// The standard deviation of the wheels' mu measurement (`State::long_mu_nominal`): a
+/// The standard deviation of the wheels' mu measurement (`HeldBounds::wheels_mu_nominal`): a
 /// quarter of the 2-sigma longitudinal bounds' width, while the held bounds bound mu from
 /// above and the wheels give a nominal mu; None otherwise. The width is the narrower of the
 /// held and the present bounds': the hold keeps the band honest through a moment of false
@@ -420,7 +369,7 @@ fn move_lagged_model_to(
 /// closed on |a|/g = 0.38 with the truth at 0.85). So without evidence about mu the states
 /// are fitted to the most linear tire the band allows (mu_hat + `BAND_SIGMAS` sigma) and mu is
 /// held. Evidence is any of: the saturation bound behind `mu_informed` is finite (the tires
-/// are past their linear range even for a car `band::INFORMED_SIGMAS` off in what it declared:
+/// are past their linear range even for a car `bounds::INFORMED_SIGMAS` off in what it declared:
 /// mu moves on what it would claim, and at the band's 2 sigma 7-8 % of the dispersed cars
 /// learned a wrong mu), the consistency monitor fired on the last step (the data contradict
 /// the model beyond those errors), |a| is falling faster than the filters follow (a road
@@ -441,8 +390,8 @@ fn model_and_mu_evidence(
     evaluate_at: &impl Fn(f64) -> LateralModel,
 ) -> Linearization {
     // the state's evidence first: it spares the evaluation at the most linear mu
-    let informed = st.bounds_inform_mu(p.mu_max);
-    if informed || st.filter.inconsistency > 1.0 || st.accel_falling() {
+    let informed = st.bounds.inform_mu(p.mu_max);
+    if informed || st.filter.inconsistency > 1.0 || st.channels.accel_falling() {
         return Linearization::at_estimate(evaluate_at(mu_hat), mu_hat);
     }
     let mu_linear = (mu_hat + BAND_SIGMAS * mu_std).min(p.mu_max);
@@ -453,7 +402,7 @@ fn model_and_mu_evidence(
     // The most saturated tire physics allows (mu = |a|/g) may be the true one: the axle
     // forces the two models disagree on are not a measurement of vy either.
     // (a restored FMU state may hold a mu below mu_min: the bounds must not cross)
-    let mu_floor = (st.accel_bound_mps2(true) / p.g_mps2).clamp(p.mu_min, mu_linear.max(p.mu_min));
+    let mu_floor = (st.channels.accel_bound_mps2(true) / p.g_mps2).clamp(p.mu_min, mu_linear.max(p.mu_min));
     let model_floor = evaluate_at(mu_floor);
     let linear = to_axles(geo, model_linear.m1_n, model_linear.m2_nm);
     let floor = to_axles(geo, model_floor.m1_n, model_floor.m2_nm);
@@ -582,8 +531,15 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
             ekf.x[4],
         )
     };
-    let meas = considered
-        .map(|_| consider::Measured::new(p, inp.ay_mps2, st.channels.yaw.dy, &st.filtered_fx_n(), &held.steer));
+    let meas = considered.map(|_| {
+        consider::Measured::new(
+            p,
+            inp.ay_mps2,
+            st.channels.yaw.dy,
+            &st.channels.filtered_fx_n(),
+            &held.steer,
+        )
+    });
     let (model, mu_evidence, ambiguity_n) = if low_speed {
         (None, false, [0.0; 2])
     } else {
@@ -649,7 +605,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         let combined = combined_slip_error_n(
             &held.grip_loads_n,
             x_lin[2].max(p.mu_min),
-            &st.filtered_fx_n(),
+            &st.channels.filtered_fx_n(),
             &st.bounds.wheel_mu,
         );
         let densities = [
@@ -699,7 +655,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
         });
     }
 
-    // The wheels' slip and force (`band::longitudinal_bounds`) measure mu once they bound it
+    // The wheels' slip and force (`bounds::wheels::longitudinal_bounds`) measure mu once they bound it
     // from above: mu at the nominal slip stiffness, with the 2-sigma bounds' half width
     // (`long_mu_std`) as a 2-sigma error that does not average out within
     // `LONG_MU_CORRELATION_S` (in a straight stop nothing else measures mu; in a turn it
@@ -720,7 +676,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     ekf.cap_mu_variance(mu_var_cap);
     st.filter.vx_mps = ekf.x[0];
     st.filter.vy_mps = ekf.x[1];
-    st.filter.mu = project_mu(p, geo, ekf.x[2], st.accel_bound_mps2(considered.is_some()));
+    st.filter.mu = project_mu(p, geo, ekf.x[2], st.channels.accel_bound_mps2(considered.is_some()));
     st.filter.ay_bias_mps2 = ekf.x[3];
     st.filter.cy_factor = ekf.x[4].clamp(CY_FACTOR_MIN, CY_FACTOR_MAX);
     // the update's effect on the lagged model, with mu and the factor as stored (projected)
@@ -756,7 +712,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::state::SaturationHeld;
+    use crate::bounds::hold::SaturationHeld;
 
     /// The wheels' mu measurement is as precise as the narrower of the held and the present
     /// bounds, and absent while the held bounds say nothing from above.

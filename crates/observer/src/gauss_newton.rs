@@ -44,7 +44,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let combined = combined_slip_error_n(
         &held.grip_loads_n,
         mu.max(p.mu_min),
-        &st.filtered_fx_n(),
+        &st.channels.filtered_fx_n(),
         &st.bounds.wheel_mu,
     );
     let wf = 1.0 / axle_noise_density(p, yf_p, combined[0]);

@@ -135,7 +135,7 @@ pub fn to_axles(geo: &Geometry, m1: f64, m2: f64) -> (f64, f64) {
 /// (docs/bench-results.md). `grip_loads_n` are the loads friction acts on
 /// (`grip::FrictionLoad::grip_loads_n`), `fx_n` the force observer's, filtered; `mu` the
 /// estimate. `wheel_mu` is each wheel's own friction where its slip and force tell it
-/// (`band::WheelBounds::wheel_mu`, 0 elsewhere): on split mu a wheel on the low side has an
+/// (`bounds::wheels::WheelBounds::wheel_mu`, 0 elsewhere): on split mu a wheel on the low side has an
 /// ellipse smaller than the car's, which the model gives it, and errs by the difference.
 /// Only the wheels' difference counts, each against the grippiest of them: after a road
 /// change every wheel reads the new road before mu_est does, and the error of mu_est is

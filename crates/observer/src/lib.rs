@@ -18,10 +18,12 @@
 //!   residuals and the wheels' evidence; `gauss_newton` is its alternative update.
 //! * `consider`, `considered`: the car parameters the EKF considers (Schmidt-Kalman)
 //!   without estimating, and their positions in its vectors.
-//! * `saturation`, `slip_slope`, `wheel_speed`: how far along its force curve each axle and
-//!   wheel is; each wheel's slip stiffness from its last ramp; vx from the wheels that roll
-//!   freely enough.
-//! * `band`: the honest uncertainty band around mu_est.
+//! * `saturation`: a tire curve's inverse, how far along it a measured force is.
+//! * `bounds`: the saturation bounds on mu from the axles, the wheels and each side, their
+//!   doubts, their hold, and the one rule by which they inform mu.
+//! * `slip_slope`, `wheel_speed`: each wheel's slip stiffness from its last ramp; vx from
+//!   the wheels that roll freely enough.
+//! * `band`: the honest uncertainty band around mu_est, widened by the bounds.
 //! * `filters`: the causal low-pass filters everything above uses.
 //! * `state`: everything that evolves, and its versioned byte encoding.
 //! * `params`: the vehicle data, gains and tuning, validated.
@@ -35,6 +37,7 @@
 
 pub mod analysis;
 pub mod band;
+pub mod bounds;
 pub mod conditioning;
 pub mod consider;
 mod considered;
@@ -58,9 +61,10 @@ pub mod stiffness;
 pub mod tire;
 pub mod wheel_speed;
 
+pub use bounds::sides::SideEstimate;
 pub use conditioning::ConditioningParams;
 pub use inputs::{InputError, Inputs, StepError};
-pub use observer::{Estimate, MAX_SUBSTEPS, Observer, SideEstimate};
+pub use observer::{Estimate, MAX_SUBSTEPS, Observer};
 pub use params::{Estimator, ParamError, Params, Uncertainty};
 pub use state::{DecodeError, State};
 pub use tire::TireCurve;

@@ -1,9 +1,9 @@
 //! The observer: validated inputs, fixed internal sub-steps, seeding and outputs.
 
-use crate::band::{
-    BAND_SIGMAS, INFORMED_SIGMAS, SideBounds, WheelBounds, band, identifiability_variance, longitudinal_bounds,
-    saturation_bounds,
-};
+use crate::band::{band, identifiability_variance};
+use crate::bounds::hold::HeldBounds;
+use crate::bounds::sides::{SideEstimate, on_two_roads};
+use crate::bounds::{Now, Tables};
 use crate::conditioning::InputConditioning;
 use crate::extended;
 use crate::filters::{FirstOrderLowPass, SecondOrderLowPass, first_order_gain};
@@ -14,9 +14,8 @@ use crate::kinematics::{Geometry, magnitude};
 use crate::lateral::{combined_slip_error_n, evaluate_scaled, excitation};
 use crate::paper;
 use crate::params::{Estimator, ParamError, Params};
-use crate::saturation::{SaturationTable, ShapeFamily};
 use crate::slip_slope::{RampSample, STRAIGHT_LATERAL_G, SlipSlope};
-use crate::state::{SaturationHeld, SideHeld, State};
+use crate::state::State;
 use crate::step::{Held, StepSize};
 use crate::wheel_speed;
 
@@ -52,44 +51,13 @@ pub struct Estimate {
     pub sides: [SideEstimate; 2],
 }
 
-/// The friction under one side's two wheels, from their slip and force alone (`band::
-/// WheelBounds::sides`): on split mu each side has its own road, which neither the axles'
-/// lateral forces (they sum both sides) nor the car's |a| (the mean of both) tell apart.
-/// Where the side's wheels say nothing (rolling freely, in a turn without braking or drive)
-/// its band is the physical range and `mu` the car's estimate.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SideEstimate {
-    pub mu: f64,
-    pub mu_lower: f64,
-    pub mu_upper: f64,
-}
-
-impl SideEstimate {
-    fn holds(&self, mu: f64) -> bool {
-        self.mu_lower <= mu && mu <= self.mu_upper
-    }
-}
-
-/// Whether each side's wheels read a mu that the other side's band excludes: the car is on
-/// two roads (split mu), and its one mu, between them, is the friction of neither, so it is
-/// not informed whatever bounds it; each side's own outputs say what its wheels show. On
-/// one road both bands hold its mu, and a side's reading lies outside the other's band only
-/// where one of them is not honest, where `mu_informed` should not hold either
-/// (docs/design/braking.md, "Split mu", has what it measured).
-fn on_two_roads([left, right]: &[SideEstimate; 2]) -> bool {
-    !left.holds(right.mu) && !right.holds(left.mu)
-}
-
 /// Velocity and friction observer (one of the two modes of `Params::mode`).
 #[derive(Clone, Debug)]
 pub struct Observer {
     params: Params,
     geo: Geometry,
-    /// the tire curve's inverses behind the saturation bounds, over its declared shape
-    /// error (`saturation.rs`), for the band's and the informed gate's sigmas
-    tables: ShapeFamily<2>,
-    /// the same for the longitudinal curve (`band::longitudinal_bounds`)
-    long_table: SaturationTable,
+    /// the tire curves' inverses behind the saturation bounds (`bounds::Tables`)
+    tables: Tables,
     state: State,
     /// What the inputs of `state.last_inputs` give (steering, loads), kept beside the state
     /// so that `estimate` does not compute it again; rebuilt wherever the state is replaced
@@ -126,36 +94,6 @@ fn present_share(accel_now_mps2: f64, accel_filtered_mps2: f64) -> f64 {
     }
 }
 
-/// Bounds no higher than mu_max, which stands for "unbounded" from above.
-fn capped(bounds: [(f64, f64); 2], mu_max: f64) -> [(f64, f64); 2] {
-    bounds.map(|(lower, upper)| (lower.min(mu_max), upper.min(mu_max)))
-}
-
-/// One set of saturation bounds, [(lower, upper) at the band's sigmas, (_, informed upper)
-/// at the informed gate's], through the fast-attack, slow-release hold of
-/// `Observer::hold_saturation_bounds`; `settling` withdraws the
-/// informed bound and the lower one: both rest on the filtered forces, which after a road
-/// change still hold the old road's for a moment (the lower bound stood up to 0.38 above
-/// the new mu for 0.1 s after the drop of `abs-mu-drop`), while the physical bound on |a|
-/// follows it through the fast filter.
-fn hold(
-    h: &mut SaturationHeld,
-    [(lower, upper), (_, informed_upper)]: [(f64, f64); 2],
-    settling: bool,
-    gain: f64,
-    mu_max: f64,
-) {
-    let widen_up = |held: f64, now: f64| if now >= held { now } else { held + gain * (now - held) };
-    let widen_down = |held: f64, now: f64| if now <= held { now } else { held + gain * (now - held) };
-    h.upper = widen_up(h.upper, upper);
-    h.informed_upper = if settling {
-        mu_max
-    } else {
-        widen_up(h.informed_upper, informed_upper)
-    };
-    h.lower = if settling { 0.0 } else { widen_down(h.lower, lower) };
-}
-
 impl Observer {
     pub fn new(params: Params) -> Result<Observer, ParamError> {
         params.validate()?;
@@ -165,12 +103,7 @@ impl Observer {
             params,
             held: Held::new(&params, &geo, &state.last_inputs),
             geo,
-            tables: ShapeFamily::new(
-                &params.tire_curve,
-                params.uncertainty.tire_shape_rel,
-                [BAND_SIGMAS, INFORMED_SIGMAS],
-            ),
-            long_table: SaturationTable::new(&params.tire_curve_x),
+            tables: Tables::new(&params),
             state,
         })
     }
@@ -235,14 +168,7 @@ impl Observer {
             [0.0, 0.0, 0.0, 0.0, p.ekf_cy_factor_init_std.powi(2)],
         ];
         st.filter.cross_cov = Default::default();
-        st.bounds.lateral = SaturationHeld::open(p);
-        st.bounds.longitudinal = SaturationHeld::open(p);
-        st.bounds.sides = [SideHeld {
-            held: SaturationHeld::open(p),
-            mu_nominal: 0.0,
-        }; 2];
-        st.bounds.wheels_width_now = p.mu_max;
-        st.bounds.mass_ratio_filter = FirstOrderLowPass { y: 1.0 };
+        st.bounds = HeldBounds::open(p);
         st.filter.ay_bias_mps2 = 0.0;
         st.filter.ax_bias_mps2 = 0.0;
         st.filter.cy_factor = 1.0;
@@ -424,101 +350,17 @@ impl Observer {
         }
     }
 
-    /// The saturation bounds once per sub-step, through a fast-attack, slow-release hold: a
-    /// bound widens at once and narrows with `step::SATURATION_RELEASE_TAU_S`. On a rising force
-    /// the measured one lags the linear-tire force by the tire's relaxation (which the
-    /// observer does not know), and for that moment the axle looks saturated.
+    /// The saturation bounds of this sub-step into their hold (`bounds::hold`).
     fn hold_saturation_bounds(&mut self, fz_n: &[f64; 4], step: &StepSize) {
-        let (axles, wheels) = self.saturation_now(fz_n);
-        // |a| falling faster than the slow filter follows means the forces are changing (a
-        // road change, a slide): until the filtered forces show it, nothing is pinned down
-        let settling = self.state.accel_falling();
+        let now = Now::of(&self.params, &self.geo, &self.tables, &self.state, fz_n);
+        let settling = self.state.channels.accel_falling();
         if settling {
             // the road may have changed under the wheels, and its slip stiffness with it
             for slope in &mut self.state.wheels.slip_slopes {
                 slope.forget();
             }
         }
-        let mass_ratio = self.read_wheels_mu(&wheels, step);
-        let (gain, mu_max) = (step.saturation_release_gain, self.params.mu_max);
-        let clamp = |bounds| capped(bounds, mu_max);
-        hold(&mut self.state.bounds.lateral, clamp(axles), settling, gain, mu_max);
-        hold(
-            &mut self.state.bounds.longitudinal,
-            clamp(wheels.bounds),
-            settling,
-            gain,
-            mu_max,
-        );
-        let p = &self.params;
-        for (side, SideHeld { held, mu_nominal }) in wheels.sides.iter().zip(&mut self.state.bounds.sides) {
-            let bounds = clamp(side.bounds);
-            let [(side_lower, side_upper), _] = bounds;
-            // the wheels' reading counts where they bound mu from above, as the car's does
-            // (`extended::long_mu_std`; near the linear range, in a turn, it says little),
-            // within what they bound it to then, and is kept until they do again
-            if let Some(mu) = side.nominal_mu.filter(|_| side_upper < mu_max) {
-                // (max/min, not clamp: bounds that cross must not panic)
-                let lowest = side_lower.max(p.mu_min);
-                *mu_nominal = (mu * mass_ratio).min(side_upper).max(lowest);
-            }
-            hold(held, bounds, settling, gain, mu_max);
-        }
-    }
-
-    /// The axles' and the wheels' saturation bounds of this sub-step, at the band's and the
-    /// informed gate's sigmas; open at a standstill, where nothing bounds mu.
-    #[inline(always)]
-    fn saturation_now(&self, fz_n: &[f64; 4]) -> ([(f64, f64); 2], WheelBounds<2>) {
-        let p = &self.params;
-        let st = &self.state;
-        let sigmas = [BAND_SIGMAS, INFORMED_SIGMAS];
-        if st.filter.vx_mps >= p.vx_min_mps {
-            let evidence = extended::saturation_evidence(p, st, fz_n);
-            let long_evidence = extended::longitudinal_evidence(p, &self.geo, st, fz_n, evidence.measured);
-            (
-                saturation_bounds(p, &self.geo, &self.tables, &evidence, sigmas),
-                longitudinal_bounds(p, &self.geo, &self.long_table, &long_evidence, sigmas),
-            )
-        } else {
-            let open = [(0.0, f64::INFINITY); 2];
-            let none = WheelBounds {
-                bounds: open,
-                nominal_mu: None,
-                wheel_mu: [0.0; 4],
-                mass_ratio: None,
-                sides: [SideBounds::OPEN; 2],
-            };
-            (open, none)
-        }
-    }
-
-    /// What the wheels read of mu this sub-step, into the state: the mass ratio's filter,
-    /// the car's mu at the nominal slip stiffness, each wheel's, and the width of their
-    /// present bounds. Returns the filtered mass ratio.
-    #[inline(always)]
-    fn read_wheels_mu(&mut self, wheels: &WheelBounds<2>, step: &StepSize) -> f64 {
-        let p = &self.params;
-        let mu_max = p.mu_max;
-        let st = &mut self.state;
-        if let Some(ratio) = wheels.mass_ratio {
-            st.bounds.mass_ratio_filter.step_gain(ratio, step.mass_ratio_gain);
-        }
-        let mass_ratio = st.bounds.mass_ratio_filter.y;
-        st.bounds.wheels_mu_nominal = wheels
-            .nominal_mu
-            .map_or(0.0, |mu| (mu * mass_ratio).clamp(p.mu_min, mu_max));
-        // 0 stays 0 (nothing said); clamped like the mean, so a restored state stays in range
-        st.bounds.wheel_mu = wheels
-            .wheel_mu
-            .map(|mu| if mu > 0.0 { mu.clamp(p.mu_min, mu_max) } else { 0.0 });
-        let [(long_lower, long_upper), _] = capped(wheels.bounds, mu_max);
-        st.bounds.wheels_width_now = if long_upper < mu_max {
-            long_upper - long_lower
-        } else {
-            mu_max
-        };
-        mass_ratio
+        self.state.bounds.hold(&self.params, &now, settling, step);
     }
 
     /// The wheels whose speed corrects vx now: the EKF weighs each wheel by how freely it
@@ -539,6 +381,39 @@ impl Observer {
     fn considers_parameters(&self) -> bool {
         let p = &self.params;
         p.estimator == Estimator::Ekf && !p.uncertainty.is_none()
+    }
+
+    /// The band widened to its union with the held saturation bounds, and each side's
+    /// outputs from its own wheels' (with the car's errors considered). The band of the
+    /// consider covariance is local and fails where a wrong mu makes the model believe it
+    /// saturates; the saturation bounds rest on approximations of their own
+    /// (`saturation.rs`): the union holds where either does. `accel_bound_mps2`: the
+    /// filtered |a| behind the band's lower end.
+    fn widened_by_held_bounds(&self, band: (f64, f64), accel_bound_mps2: f64) -> ((f64, f64), [SideEstimate; 2]) {
+        let p = &self.params;
+        let st = &self.state;
+        // |a| falling below its slow filter (a road change, a slide): the filtered forces
+        // behind the held lower bounds and the filtered |a| still hold the old road's, and
+        // until they show the new one only the present |a| bounds mu from below. Before the
+        // drop is clear of the noise, the held bounds follow the present |a| down in
+        // proportion: they rest on forces a filter behind, and a force that falls with |a|
+        // takes its bound with it (5 % of |a| is more than the margin the bounds keep below
+        // a road that changes within 50 ms, `abs-mu-drop`)
+        let accel_now = friction_accel_mps2(p, &st.last_inputs, drag_mps2(p, st.filter.vx_mps));
+        let lower_share = if st.channels.accel_falling_at(accel_now) {
+            0.0
+        } else {
+            present_share(accel_now, st.channels.accel.y)
+        };
+        // clamped: a restored FMU state is finite, not necessarily in range
+        let physical = (accel_bound_mps2.min(accel_now) / p.g_mps2).clamp(p.mu_min, p.mu_max);
+        let widened = st.bounds.widen(band, lower_share, physical, p.mu_max);
+        // a side's own wheels only: |a| is both sides' mean and bounds neither
+        let sides = st
+            .bounds
+            .sides
+            .map(|side| SideEstimate::held(p, &side, lower_share, st.filter.mu));
+        (widened, sides)
     }
 
     /// Outputs at the current state and the last inputs. Before the first step: vx = 0,
@@ -562,11 +437,7 @@ impl Observer {
                 ax_bias_mps2: 0.0,
                 cy_factor: 1.0,
                 vx_wheels_used: 0,
-                sides: [SideEstimate {
-                    mu: p.mu_init,
-                    mu_lower: p.mu_min,
-                    mu_upper: p.mu_max,
-                }; 2],
+                sides: [SideEstimate::open(p, p.mu_init); 2],
             };
         }
         let inp = &st.last_inputs;
@@ -593,7 +464,7 @@ impl Observer {
             combined_slip_error_n(
                 &held.grip_loads_n,
                 st.filter.mu.max(p.mu_min),
-                &st.filtered_fx_n(),
+                &st.channels.filtered_fx_n(),
                 &st.bounds.wheel_mu,
             )
         } else {
@@ -606,68 +477,19 @@ impl Observer {
             None
         };
         let var = estimator_var + identifiability_variance(p, &self.geo, &model, combined, wheel_mu_std);
-        let accel_bound = st.accel_bound_mps2(self.considers_parameters());
-        let (mut mu_lower, mut mu_upper) = band(p, st.filter.mu, var, st.filter.mu_rate_filter.y, accel_bound);
+        let accel_bound = st.channels.accel_bound_mps2(self.considers_parameters());
+        let band = band(p, st.filter.mu, var, st.filter.mu_rate_filter.y, accel_bound);
+        let ((mu_lower, mu_upper), sides) = if self.considers_parameters() {
+            self.widened_by_held_bounds(band, accel_bound)
+        } else {
+            (band, [SideEstimate::open(p, st.filter.mu); 2])
+        };
         let moving = st.filter.vx_mps >= p.vx_min_mps;
-        let mut sides = [SideEstimate {
-            mu: st.filter.mu,
-            mu_lower: p.mu_min,
-            mu_upper: p.mu_max,
-        }; 2];
-        if self.considers_parameters() {
-            // The band is the union of the consider covariance's interval and the
-            // saturation bounds: the first is local and fails where a wrong mu makes the
-            // model believe it saturates, the second rests on approximations of its own
-            // (`saturation.rs`). mu counts as informed once the data bound it from above
-            // even for a car INFORMED_SIGMAS off in what it declared: a claim a controller may
-            // act on, where the band is the 2-sigma statement.
-            // the axles' and the wheels' bounds bound the one mu
-            let (lateral, long) = (&st.bounds.lateral, &st.bounds.longitudinal);
-            // |a| falling below its slow filter (a road change, a slide): the filtered
-            // forces behind the held lower bounds and the filtered |a| still hold the old
-            // road's, and until they show the new one only the present |a| bounds mu from
-            // below. Before the drop is clear of the noise, the held bounds follow the
-            // present |a| down in proportion: they rest on forces a filter behind, and a
-            // force that falls with |a| takes its bound with it (5 % of |a| is more than the
-            // margin the bounds keep below a road that changes within 50 ms, `abs-mu-drop`)
-            let accel_now = friction_accel_mps2(p, inp, drag_mps2(p, st.filter.vx_mps));
-            let floor_mps2 = accel_bound.min(accel_now);
-            let lower_share = if st.accel_falling_at(accel_now) {
-                0.0
-            } else {
-                present_share(accel_now, st.channels.accel.y)
-            };
-            let held_lower = lateral.lower.max(long.lower) * lower_share;
-            let held_upper = lateral.upper.min(long.upper);
-            let physical = (floor_mps2 / p.g_mps2).clamp(p.mu_min, p.mu_max);
-            // clamped: a restored FMU state is finite, not necessarily in range
-            mu_lower = mu_lower.min(held_lower.max(physical));
-            mu_upper = mu_upper.max(held_upper.min(p.mu_max));
-            // a side's own wheels only: |a| is both sides' mean and bounds neither
-            for (
-                side,
-                &SideHeld {
-                    held,
-                    mu_nominal: nominal,
-                },
-            ) in sides.iter_mut().zip(&st.bounds.sides)
-            {
-                let lower = (held.lower * lower_share).clamp(p.mu_min, p.mu_max);
-                // the hold may keep a lower bound of the last road above the upper of this one
-                let upper = held.upper.clamp(lower, p.mu_max);
-                let mu = if nominal > 0.0 { nominal } else { st.filter.mu };
-                *side = SideEstimate {
-                    mu: mu.clamp(lower, upper),
-                    mu_lower: lower,
-                    mu_upper: upper,
-                };
-            }
-        }
         // Considering the car's errors, mu is informed once the data bound it from above
         // (and one mu describes the road); paper mode and the plain EKF have only the
         // excitation measure.
         let informed = if self.considers_parameters() {
-            moving && st.bounds_inform_mu(p.mu_max) && !on_two_roads(&sides)
+            moving && st.bounds.inform_mu(p.mu_max) && !on_two_roads(&sides)
         } else {
             moving && exc >= p.excitation_threshold
         };
@@ -688,26 +510,5 @@ impl Observer {
             vx_wheels_used: self.vx_wheels_used(&held.fz_n),
             sides,
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn side(mu: f64, mu_lower: f64, mu_upper: f64) -> SideEstimate {
-        SideEstimate { mu, mu_lower, mu_upper }
-    }
-
-    #[test]
-    fn sides_that_each_exclude_the_others_reading_are_two_roads() {
-        // car 92 of the campaign on split mu (0.85 left, 0.3 right)
-        assert!(on_two_roads(&[side(0.658, 0.516, 1.088), side(0.300, 0.197, 0.524)]));
-        // one road: each band holds the other's reading
-        assert!(!on_two_roads(&[side(0.84, 0.70, 1.00), side(0.86, 0.75, 0.95)]));
-        // open bands (no wheel at its limit) say nothing
-        assert!(!on_two_roads(&[side(0.5, 0.05, 1.5), side(0.5, 0.05, 1.5)]));
-        // one side's reading outside the other's band is not yet two roads
-        assert!(!on_two_roads(&[side(0.70, 0.60, 0.80), side(0.55, 0.30, 0.90)]));
     }
 }

@@ -99,7 +99,7 @@ pub struct Params {
     pub slip_stiffness_per_load: f64,
     /// The tires' longitudinal relaxation length, m: the slip their force follows lags the
     /// wheel's kinematic slip over this rolled distance. Not modelled; while forces change
-    /// its lag is a doubt of the wheels' saturation bounds (`band::wheel_evidence`).
+    /// its lag is a doubt of the wheels' saturation bounds (`bounds::wheels::wheel_reading`).
     pub relaxation_length_x_m: f64,
     /// Drag coefficient times frontal area, m^2: the drag it gives is taken off the measured
     /// acceleration before that bounds mu from below.
@@ -187,7 +187,7 @@ pub struct Uncertainty {
     pub cg_position_m: f64,
     /// Longitudinal slip stiffness per load (`Params::slip_stiffness_per_load`): it varies
     /// with the tire, its pressure and wear and the road's texture, more than Cy does. It
-    /// widens the longitudinal saturation bounds (`band::longitudinal_bounds`) and is not
+    /// widens the longitudinal saturation bounds (`bounds::wheels::longitudinal_bounds`) and is not
     /// one of the parameters the EKF considers.
     pub slip_stiffness_rel: f64,
     /// `Params::friction_load_sensitivity`, absolute: datasheets rarely give p_Dy2, and
@@ -195,7 +195,7 @@ pub struct Uncertainty {
     pub friction_load_sensitivity: f64,
     /// `Params::cy_peak_load_factor`, relative: how much an axle's stiffness drops under
     /// load transfer is rarely measured (p_Ky2 of passenger-car tires lies around 1.5-2.5).
-    /// It widens the saturation bounds (`band::saturation_bounds`) and is not one of the
+    /// It widens the saturation bounds (`bounds::axles::lateral_bounds`) and is not one of the
     /// parameters the EKF considers.
     pub cy_peak_load_rel: f64,
     /// The longitudinal acceleration the observer integrates where no wheel measures vx
@@ -360,7 +360,7 @@ fn non_negative(name: &'static str, value: f64) -> Result<(), ParamError> {
 impl Params {
     /// The time over which a tire's force follows its slip at `vx_mps` (the relaxation
     /// length rolled, the speed floored at `vx_min_mps`), s: the lag the wheels' bounds
-    /// doubt (`band::wheel_evidence`) and the ramp's linear force takes (`slip_slope.rs`).
+    /// doubt (`bounds::wheels::wheel_reading`) and the ramp's linear force takes (`slip_slope.rs`).
     pub fn relaxation_time_x_s(&self, vx_mps: f64) -> f64 {
         self.relaxation_length_x_m / vx_mps.abs().max(self.vx_min_mps)
     }

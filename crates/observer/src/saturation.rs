@@ -238,14 +238,19 @@ impl<const K: usize> ShapeFamily<K> {
     }
 }
 
-/// One axle's evidence: filtered measured lateral force, the equally filtered linear-tire
-/// force at the nominal Cy, the axle's load and the sum of its tires' |Fx|.
+/// Where one tire, or an axle taken as one tire, works on its force curve as the filtered
+/// data show it: the force along the curve (an axle's side force, a wheel's Fx) against
+/// the force a linear tire at the nominal stiffness gives at the same slip, the grip load
+/// it is measured against, and the force across it, which uses friction too (an axle's
+/// tires' |Fx|, a wheel's share of its axle's side force). The same rho = force / linear
+/// holds for both directions.
 #[derive(Clone, Copy, Debug)]
-pub struct AxleEvidence {
-    pub y_meas_n: f64,
+pub struct CurvePoint {
+    pub force_n: f64,
     pub linear_n: f64,
-    pub fz_n: f64,
-    pub fx_abs_n: f64,
+    /// the grip load, sum k_i Fz_i (`grip.rs`), N
+    pub grip_load_n: f64,
+    pub cross_force_n: f64,
     /// combined relative 1-sigma of the stiffness factor c (Cy, mass, model error, ...)
     pub factor_std: f64,
     /// the axle's two tires, for the upper end; None: one tire (a wheel's own bounds)
@@ -355,7 +360,7 @@ impl TireSplit {
 
 /// The axle's g at `ratio` for the upper end: per tire where the evidence has two, at the
 /// split of the Cy load law `sigmas` deviations soft.
-fn upper_g(table: &SaturationTable, e: &AxleEvidence, sigmas: f64, ratio: f64) -> f64 {
+fn upper_g(table: &SaturationTable, e: &CurvePoint, sigmas: f64, ratio: f64) -> f64 {
     let g_one = table.g_at_ratio(ratio);
     // a linear tire (g 0) or a sliding one: no split changes that
     if g_one <= 0.0 || ratio <= 0.0 {
@@ -375,7 +380,7 @@ const MIN_LINEAR_PER_LOAD: f64 = 0.05;
 
 /// (lower, upper) bound on mu from one axle at `sigmas` standard deviations of the
 /// stiffness factor; (0, infinity) where the axle says nothing.
-pub fn axle_bounds(table: &SaturationTable, e: &AxleEvidence, sigmas: f64) -> (f64, f64) {
+pub fn axle_bounds(table: &SaturationTable, e: &CurvePoint, sigmas: f64) -> (f64, f64) {
     let Some(rho) = force_ratio(e) else {
         return (0.0, f64::INFINITY);
     };
@@ -383,8 +388,8 @@ pub fn axle_bounds(table: &SaturationTable, e: &AxleEvidence, sigmas: f64) -> (f
     // a soft linear tire's, and the data do not bound mu from above
     let c_soft = 1.0 - sigmas * e.factor_std;
     let c_stiff = 1.0 + sigmas * e.factor_std;
-    let y_abs = e.y_meas_n.abs();
-    let y_total = magnitude(y_abs, e.fx_abs_n);
+    let y_abs = e.force_n.abs();
+    let y_total = magnitude(y_abs, e.cross_force_n);
     // mu = Y / (Fz g) for each plausible c; before the peak the softest c gives the least
     // g (the largest mu) and the stiffest the largest, past it the order turns, and a range
     // of c spanning the peak reaches g = 1 (the smallest mu)
@@ -400,11 +405,15 @@ pub fn axle_bounds(table: &SaturationTable, e: &AxleEvidence, sigmas: f64) -> (f
             soft
         };
         let g = upper_g(table, e, sigmas, ratio);
-        if g > 0.0 { y_total / (e.fz_n * g) } else { f64::INFINITY }
+        if g > 0.0 {
+            y_total / (e.grip_load_n * g)
+        } else {
+            f64::INFINITY
+        }
     };
     let lower = {
         let (_, g) = table.g_range(rho / c_stiff, rho / c_soft.max(MIN_SOFT_FACTOR));
-        if g > 0.0 { y_abs / (e.fz_n * g) } else { 0.0 }
+        if g > 0.0 { y_abs / (e.grip_load_n * g) } else { 0.0 }
     };
     (lower, upper)
 }
@@ -412,18 +421,22 @@ pub fn axle_bounds(table: &SaturationTable, e: &AxleEvidence, sigmas: f64) -> (f
 /// `axle_bounds` at no spread of the stiffness factor (c = 1 exactly) and with the axle as
 /// one tire, with one table lookup per end: `ShapeFamily::widened` reads the shape's
 /// deviation from it.
-pub fn point_bounds(table: &SaturationTable, e: &AxleEvidence) -> (f64, f64) {
+pub fn point_bounds(table: &SaturationTable, e: &CurvePoint) -> (f64, f64) {
     let Some(rho) = force_ratio(e) else {
         return (0.0, f64::INFINITY);
     };
-    let y_abs = e.y_meas_n.abs();
-    let y_total = magnitude(y_abs, e.fx_abs_n);
+    let y_abs = e.force_n.abs();
+    let y_total = magnitude(y_abs, e.cross_force_n);
     let g_upper = table.g_at_ratio(y_total / e.linear_n.abs());
     let g_lower = table.g_at_ratio(rho);
     (
-        if g_lower > 0.0 { y_abs / (e.fz_n * g_lower) } else { 0.0 },
+        if g_lower > 0.0 {
+            y_abs / (e.grip_load_n * g_lower)
+        } else {
+            0.0
+        },
         if g_upper > 0.0 {
-            y_total / (e.fz_n * g_upper)
+            y_total / (e.grip_load_n * g_upper)
         } else {
             f64::INFINITY
         },
@@ -433,19 +446,19 @@ pub fn point_bounds(table: &SaturationTable, e: &AxleEvidence) -> (f64, f64) {
 /// mu at the stiffness factor `factor` (1: the nominal stiffness, the point the bounds of
 /// `axle_bounds` spread around); None where the evidence says nothing (a linear tire, too
 /// little slip).
-pub fn nominal_mu(table: &SaturationTable, e: &AxleEvidence, factor: f64) -> Option<f64> {
+pub fn nominal_mu(table: &SaturationTable, e: &CurvePoint, factor: f64) -> Option<f64> {
     let g = table.g_at_ratio(force_ratio(e)? / factor);
-    (g > 0.0).then(|| e.y_meas_n.abs() / (e.fz_n * g))
+    (g > 0.0).then(|| e.force_n.abs() / (e.grip_load_n * g))
 }
 
 /// rho = Y / L where the evidence can say anything: None for an unloaded axle or wheel, a
 /// linear force too small to tell, or force and slip of opposite signs (a transient the
 /// filters have not caught up with).
-fn force_ratio(e: &AxleEvidence) -> Option<f64> {
-    if e.fz_n <= 0.0 || e.linear_n.abs() < MIN_LINEAR_PER_LOAD * e.fz_n {
+fn force_ratio(e: &CurvePoint) -> Option<f64> {
+    if e.grip_load_n <= 0.0 || e.linear_n.abs() < MIN_LINEAR_PER_LOAD * e.grip_load_n {
         return None;
     }
-    let rho = e.y_meas_n / e.linear_n;
+    let rho = e.force_n / e.linear_n;
     (rho > 0.0).then_some(rho)
 }
 
@@ -475,14 +488,14 @@ mod tests {
     }
 
     /// One axle of two tires at load 4000 N each, true stiffness `c_true` times nominal.
-    fn evidence(curve: &TireCurve, mu: f64, alpha: f64, c_true: f64, factor_std: f64) -> AxleEvidence {
+    fn evidence(curve: &TireCurve, mu: f64, alpha: f64, c_true: f64, factor_std: f64) -> CurvePoint {
         let (cy, fz) = (19350.0, 8000.0);
         let q = c_true * cy * elementary::tan(alpha) / (mu * fz);
-        AxleEvidence {
-            y_meas_n: mu * fz * curve.eval(q).0,
+        CurvePoint {
+            force_n: mu * fz * curve.eval(q).0,
             linear_n: cy * elementary::tan(alpha),
-            fz_n: fz,
-            fx_abs_n: 0.0,
+            grip_load_n: fz,
+            cross_force_n: 0.0,
             factor_std,
             tires: None,
         }
@@ -589,16 +602,16 @@ mod tests {
             let y: f64 = (0..2)
                 .map(|i| mu * fz[i] * MF.eval(truth[i] * t / (mu * fz[i])).0)
                 .sum();
-            let e = AxleEvidence {
-                y_meas_n: y,
+            let e = CurvePoint {
+                force_n: y,
                 linear_n: (declared[0] + declared[1]) * t,
-                fz_n: fz[0] + fz[1],
-                fx_abs_n: 0.0,
+                grip_load_n: fz[0] + fz[1],
+                cross_force_n: 0.0,
                 factor_std: 0.1,
                 tires: Some(tires),
             };
             let (lo, up) = axle_bounds(&table, &e, 2.0);
-            let (_, up_one) = axle_bounds(&table, &AxleEvidence { tires: None, ..e }, 2.0);
+            let (_, up_one) = axle_bounds(&table, &CurvePoint { tires: None, ..e }, 2.0);
             assert!(lo <= mu && mu <= up, "alpha {alpha}: [{lo}, {up}]");
             one_tire_missed |= up_one < mu;
             // per tire the upper end only widens

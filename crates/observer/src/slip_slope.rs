@@ -1,6 +1,6 @@
 //! Each wheel's slip stiffness as its last brake or drive ramp showed it.
 //!
-//! A wheel's mu read from its slip and force past the peak (`band::longitudinal_bounds`)
+//! A wheel's mu read from its slip and force past the peak (`bounds::wheels::longitudinal_bounds`)
 //! rests on the slip stiffness: at the nominal C_kappa a tire softer than declared, held
 //! just past its true peak, reads as one far past it, and past the peak a lower g means a
 //! higher mu (0.05-0.13 high on the dispersed cars whose slip stiffness is 1.1-2.7 sigma
@@ -11,7 +11,7 @@
 //!
 //! The tire's force follows its relaxed slip, not the kinematic one: the linear force here
 //! is lagged over the relaxation length (`relaxation_length_x_m`) before it is compared
-//! with the force observer's Fx, whose own lag (about 1.5 ms, `band::FORCE_OBSERVER_LAG_S`)
+//! with the force observer's Fx, whose own lag (about 1.5 ms, `bounds::wheels::FORCE_OBSERVER_LAG_S`)
 //! the default's margin over the bench plant's 0.25 m holds. The chord counts only where
 //! its end lies in the linear range for any road the data allow: a force per load at most
 //! `LINEAR_USE` of the friction guaranteed later in the same stop. It sets the stiffness

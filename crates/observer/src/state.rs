@@ -6,6 +6,7 @@
 
 use std::fmt;
 
+use crate::bounds::hold::HeldBounds;
 use crate::conditioning::InputConditioning;
 use crate::consider::CrossCov;
 use crate::filters::{FirstOrderLowPass, SecondOrderLowPass};
@@ -14,7 +15,7 @@ use crate::inputs::Inputs;
 use crate::slip_slope::SlipSlope;
 
 /// The fast |a| below the slow one by this fraction: the acceleration is dropping faster
-/// than the force filters follow, and `mu_informed` is withdrawn (`hold_saturation_bounds`).
+/// than the force filters follow, and `mu_informed` is withdrawn (`bounds::hold`).
 pub const ACCEL_DROP_FRACTION: f64 = 0.1;
 /// The present |a| below the slow one by this fraction: the same, seen a few milliseconds
 /// earlier (the bench's road change takes 50 ms, and 0.1 of |a| is 10 ms of it). Above the
@@ -114,38 +115,34 @@ pub struct Channels {
     pub(crate) linear: [SecondOrderLowPass; 2],
 }
 
-/// The saturation bounds on mu as held between steps (`Observer::hold_saturation_bounds`),
-/// and what the wheels last read of mu.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct HeldBounds {
-    /// the axles' lateral saturation bounds
-    pub(crate) lateral: SaturationHeld,
-    /// the wheels' longitudinal saturation bounds
-    pub(crate) longitudinal: SaturationHeld,
-    /// each side's two wheels' longitudinal bounds and reading, [left, right]
-    /// (`bounds::wheels::WheelBounds::sides`)
-    pub(crate) sides: [SideHeld; 2],
-    /// mu at the nominal slip stiffness from the wheels' slip and force, of the last step
-    /// (0: the wheels say nothing; `bounds::wheels::WheelBounds::nominal_mu`)
-    pub(crate) wheels_mu_nominal: f64,
-    /// each wheel's own mu at the nominal slip stiffness, of the last step (0: its slip and
-    /// force say nothing; `bounds::wheels::WheelBounds::wheel_mu`)
-    pub(crate) wheel_mu: [f64; 4],
-    /// the width of the wheels' 2-sigma bounds on mu of the last step, before the hold
-    /// (mu_max: they do not bound it from above)
-    pub(crate) wheels_width_now: f64,
-    /// the declared over the true mass, averaged while every wheel reads a mu
-    /// (`step::MASS_RATIO_TAU_S`); 1 until then
-    pub(crate) mass_ratio_filter: FirstOrderLowPass,
-}
+impl Channels {
+    /// |a| falling faster than its slow filter follows: the forces are changing (a road
+    /// change, a slide) faster than the filtered channels show.
+    pub(crate) fn accel_falling(&self) -> bool {
+        self.accel_fast.y < (1.0 - ACCEL_DROP_FRACTION) * self.accel.y
+    }
 
-/// One side's wheels' bounds as held, and their reading of mu.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct SideHeld {
-    pub(crate) held: SaturationHeld,
-    /// the wheels' mean mu at the nominal slip stiffness, mass-corrected, as last read while
-    /// they bounded it from above (0: not yet)
-    pub(crate) mu_nominal: f64,
+    /// The same, or the present |a| (`accel_now_mps2`, unfiltered) already below the slow
+    /// filter by `ACCEL_PRESENT_DROP_FRACTION`: seen a few milliseconds earlier.
+    pub(crate) fn accel_falling_at(&self, accel_now_mps2: f64) -> bool {
+        self.accel_falling() || accel_now_mps2 < (1.0 - ACCEL_PRESENT_DROP_FRACTION) * self.accel.y
+    }
+
+    /// |a| behind the physical bound mu >= |a|/g, m/s^2: the slow filter's, or with car
+    /// parameters considered the lower of the slow and the fast one (honest right after a
+    /// road change, where the slow one still holds the old road's acceleration).
+    pub(crate) fn accel_bound_mps2(&self, considered: bool) -> f64 {
+        if considered {
+            self.accel.y.min(self.accel_fast.y)
+        } else {
+            self.accel.y
+        }
+    }
+
+    /// The filtered Fx of the four wheels, N.
+    pub(crate) fn filtered_fx_n(&self) -> [f64; 4] {
+        self.fx.map(|f| f.y)
+    }
 }
 
 /// Each wheel's force observer and the slip stiffness its ramps showed.
@@ -155,26 +152,6 @@ pub struct Wheels {
     /// each wheel's last brake or drive ramp and the slip stiffness it showed
     /// (`slip_slope.rs`)
     pub(crate) slip_slopes: [SlipSlope; 4],
-}
-
-/// The saturation bounds on mu after the hold: the band's (2 sigma) and the upper end at
-/// `band::INFORMED_SIGMAS` behind `mu_informed`. mu_max stands for "unbounded".
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct SaturationHeld {
-    pub(crate) lower: f64,
-    pub(crate) upper: f64,
-    pub(crate) informed_upper: f64,
-}
-
-impl SaturationHeld {
-    /// Nothing known yet: [0, mu_max].
-    pub(crate) fn open(p: &crate::params::Params) -> Self {
-        SaturationHeld {
-            lower: 0.0,
-            upper: p.mu_max,
-            informed_upper: p.mu_max,
-        }
-    }
 }
 
 const MAGIC: [u8; 4] = *b"VFOS";
@@ -335,35 +312,6 @@ impl State {
         }
     }
 
-    /// The held saturation bounds inform mu: the axles' or the wheels' bound at the informed
-    /// gate's sigmas has come below mu_max, so the data bound mu from above even for a car
-    /// `band::INFORMED_SIGMAS` off in what it declared. The one rule behind `mu_informed` and
-    /// behind the EKF's moving mu (`extended.rs`).
-    pub(crate) fn bounds_inform_mu(&self, mu_max: f64) -> bool {
-        self.bounds
-            .lateral
-            .informed_upper
-            .min(self.bounds.longitudinal.informed_upper)
-            < mu_max
-    }
-
-    /// |a| falling faster than its slow filter follows: the forces are changing (a road
-    /// change, a slide) faster than the filtered channels show.
-    pub(crate) fn accel_falling(&self) -> bool {
-        self.channels.accel_fast.y < (1.0 - ACCEL_DROP_FRACTION) * self.channels.accel.y
-    }
-
-    /// The same, or the present |a| (`accel_now_mps2`, unfiltered) already below the slow
-    /// filter by `ACCEL_PRESENT_DROP_FRACTION`: seen a few milliseconds earlier.
-    pub(crate) fn accel_falling_at(&self, accel_now_mps2: f64) -> bool {
-        self.accel_falling() || accel_now_mps2 < (1.0 - ACCEL_PRESENT_DROP_FRACTION) * self.channels.accel.y
-    }
-
-    /// The filtered Fx of the four wheels, N.
-    pub(crate) fn filtered_fx_n(&self) -> [f64; 4] {
-        self.channels.fx.map(|f| f.y)
-    }
-
     /// Versioned encoding; `from_bytes(&s.to_bytes()) == Ok(s)` bit for bit.
     pub fn to_bytes(&self) -> Vec<u8> {
         let payload_len = payload_len();
@@ -489,17 +437,6 @@ impl State {
     /// The estimated factor on the cornering stiffness (1 unless the EKF estimates it).
     pub fn cy_factor(&self) -> f64 {
         self.filter.cy_factor
-    }
-
-    /// |a| behind the physical bound mu >= |a|/g, m/s^2: the slow filter's, or with car
-    /// parameters considered the lower of the slow and the fast one (honest right after a
-    /// road change, where the slow one still holds the old road's acceleration).
-    pub(crate) fn accel_bound_mps2(&self, considered: bool) -> f64 {
-        if considered {
-            self.channels.accel.y.min(self.channels.accel_fast.y)
-        } else {
-            self.channels.accel.y
-        }
     }
 
     /// Whether the first step has seeded the estimates yet.

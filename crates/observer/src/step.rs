@@ -15,14 +15,14 @@ use crate::params::Params;
 /// 0.2 meet every floor and differ by < 0.02 elsewhere; 0.2 keeps twice the smoothing.
 pub const MU_RATE_TAU_S: f64 = 0.2;
 
-/// How fast a held saturation bound may narrow (`Observer::hold_saturation_bounds` in `observer.rs`): a few
+/// How fast a held saturation bound may narrow (`bounds::hold`): a few
 /// times the tires' relaxation lag (0.25 m at 20 m/s is 12 ms). Measured against 0.3 s on
 /// 50 dispersed cars: the same share of runs with >= 95 % coverage in every scenario, a
 /// lower 5th-percentile coverage (5.1: 69 % against 82 %), and the mu step's band 2 s
 /// after the change 0.11-0.13 wide against 0.16-0.22 (`bench floors`).
 pub const SATURATION_RELEASE_TAU_S: f64 = 0.1;
 /// Time constant of the average of the declared over the true mass that the wheels' mean mu
-/// is scaled by (`band::WheelBounds::mass_ratio`): the mass does not change within a stop,
+/// is scaled by (`bounds::wheels::WheelBounds::mass_ratio`): the mass does not change within a stop,
 /// while the ratio of the filtered forces swings with each cycle of an ABS, against the
 /// wheels' readings (unaveraged, it put the cycling stop 0.2 s later within 0.05).
 pub const MASS_RATIO_TAU_S: f64 = 0.3;

@@ -98,7 +98,7 @@ pub fn linear_fx_n(
 /// judged against it would look free while it slides) and, where car-parameter errors are
 /// `considered`, the held saturation lower bound.
 pub(crate) fn guaranteed_mu(p: &Params, st: &State, considered: bool) -> f64 {
-    let physical = st.accel_bound_mps2(true) / p.g_mps2;
+    let physical = st.channels.accel_bound_mps2(true) / p.g_mps2;
     let saturation = if considered { st.bounds.lateral.lower } else { 0.0 };
     physical.max(saturation).max(p.mu_min)
 }
@@ -130,7 +130,7 @@ impl WheelForces {
     /// From the observer's state: its filtered forces and, per wheel, the filtered
     /// linear-tire force at the estimated slip (`State::long_linear_filter`).
     pub(crate) fn of(p: &Params, st: &State, fz_n: &[f64; 4], mu_floor: f64) -> WheelForces {
-        let fx_n = st.filtered_fx_n();
+        let fx_n = st.channels.filtered_fx_n();
         let linear_n = st.channels.long_linear.map(|f| f.y);
         let beyond = slip_beyond_linear(p, &linear_n, &fx_n, fz_n);
         WheelForces {
