@@ -37,7 +37,7 @@ pub const BAND_SIGMAS: f64 = 2.0;
 /// `combined_slip_error_n` is each axle's combined-slip error
 /// (`lateral::combined_slip_error_n`), weighted as in the EKF so that the band doubts an
 /// axle exactly when the filter does. `wheel_mu_std`: the wheels' own measurement of mu
-/// (`extended::long_mu_std`), where they give one: its information adds to the axles'.
+/// (`wheel_mu::long_mu_std`), where they give one: its information adds to the axles'.
 pub fn identifiability_variance(
     p: &Params,
     geo: &Geometry,

@@ -110,7 +110,7 @@ pub fn parameter_variance(hp: &[f64; N_PARAMS], var_p: &[f64; N_PARAMS]) -> f64 
 }
 
 /// C <- Phi C for the EKF's transition Phi = I except Phi[0][1] = a, Phi[1][0] = b,
-/// Phi[1][3] = c (`extended::predict_covariance`).
+/// Phi[1][3] = c (`ekf::predict_covariance`).
 pub fn predict(cross: &mut CrossCov, a: f64, b: f64, c: f64) {
     let [r0, r1, _, r3, _] = *cross;
     for k in 0..N_PARAMS {

@@ -16,7 +16,7 @@ pub enum Estimator {
     Paper,
     /// Extended mode's EKF on [vx, vy, mu] with front- and rear-axle residuals from the
     /// lateral-force and yaw-moment balances; fixes the (vy, mu) ambiguity (defect 2)
-    /// (`extended.rs`).
+    /// (`extended/mod.rs`).
     #[default]
     Ekf,
     /// Extended mode's damped Gauss-Newton law on (vy, mu) at rate `gn_rate_1ps`, eq 30's
@@ -127,7 +127,7 @@ pub struct Params {
     /// Process noise density of that offset (how fast it may drift), (m/s^2)^2/s.
     pub ekf_q_ay_bias_m2ps5: f64,
     /// Time over which the longitudinal accelerometer's constant offset is learned while the
-    /// free-rolling wheels measure vx, and then taken off ax (`extended::learn_ax_offset`);
+    /// free-rolling wheels measure vx, and then taken off ax (`vx::learn_ax_offset`);
     /// 0 = not learned.
     pub ax_offset_learn_time_s: f64,
     /// Initial standard deviation of a factor on the cornering stiffness (Cy = factor *
@@ -201,7 +201,7 @@ pub struct Uncertainty {
     /// The longitudinal acceleration the observer integrates where no wheel measures vx
     /// (a stop, wheelspin), m/s^2: the accelerometer's offset left after calibration and
     /// learning, its drift, a levelling error of the pitch. vx's doubt grows by it each
-    /// second of such dead reckoning (`extended::drift_vx_doubt`); a production MEMS
+    /// second of such dead reckoning (`vx::drift_vx_doubt`); a production MEMS
     /// accelerometer's offset over temperature is +-7 mg (0.07 m/s^2, Murata SCH16T).
     pub accel_x_mps2: f64,
 }

@@ -31,7 +31,7 @@
 //! Other approximations, each on the safe side or second order: for the upper end the
 //! axle's longitudinal force is added to Y (a tire carrying Fx has less side force left,
 //! which would read as saturation); the filtered measurement is compared with an equally
-//! filtered L (equal lags, as in `extended.rs`).
+//! filtered L (equal lags, as in `extended/mod.rs`).
 
 use crate::kinematics::magnitude;
 use crate::tire::TireCurve;

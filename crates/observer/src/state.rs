@@ -60,7 +60,7 @@ pub struct Filter {
     /// zero while nothing is considered
     pub(crate) cross_cov: CrossCov,
     /// learned constant offset of the longitudinal accelerometer, m/s^2
-    /// (`extended::learn_ax_offset`)
+    /// (`vx::learn_ax_offset`)
     pub(crate) ax_bias_mps2: f64,
     /// low-passed rate of mu_hat, 1/s: a band term while mu_hat is still moving
     pub(crate) mu_rate_filter: FirstOrderLowPass,
@@ -70,14 +70,14 @@ pub struct Filter {
     /// explain, of the last extended step (> 1: the data contradict the model at mu_hat)
     pub(crate) inconsistency: f64,
     /// the gap between the wheels' vx measurement and vx_est, low-passed: what the slip of
-    /// a wheel is known to against the free-rolling ones (`extended::drift_vx_doubt`)
+    /// a wheel is known to against the free-rolling ones (`vx::drift_vx_doubt`)
     pub(crate) vx_wheel_gap_filter: FirstOrderLowPass,
-    /// how far vx_est may be off for the wheels' slip (`extended::drift_vx_doubt`)
+    /// how far vx_est may be off for the wheels' slip (`vx::drift_vx_doubt`)
     pub(crate) vx_doubt_mps: f64,
 }
 
 /// The measured channels and the model's counterparts, each through the same low-pass so
-/// that an innovation or a force ratio compares equal lags (`extended.rs`, `saturation.rs`).
+/// that an innovation or a force ratio compares equal lags (`extended/mod.rs`, `saturation.rs`).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Channels {
     /// yaw rate; its `dy` is the filtered yaw acceleration
@@ -106,7 +106,7 @@ pub struct Channels {
     /// filter of the measured Fx (`bounds::wheels`)
     pub(crate) long_linear: [SecondOrderLowPass; 4],
     /// the model's (M1, M2) at the estimate through the same filter, so an extended-mode
-    /// innovation compares equal lags (`extended::lagged_model`)
+    /// innovation compares equal lags (`lagged::lagged_model`)
     pub(crate) model: [SecondOrderLowPass; 2],
     /// the mu the lagged model was last evaluated at (0: none yet, `extended::step`)
     pub(crate) model_mu: f64,

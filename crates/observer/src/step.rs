@@ -1,6 +1,6 @@
 //! What every estimator's sub-step reads: the step size and what the held inputs give
 //! (computed once per `Observer::step`), and the physical range of mu. Below the
-//! estimators (`paper.rs`, `extended.rs`, `gauss_newton.rs`), which the observer drives.
+//! estimators (`paper.rs`, `extended/mod.rs`, `gauss_newton.rs`), which the observer drives.
 
 use crate::filters::{SecondOrderCoeffs, first_order_gain};
 use crate::inputs::Inputs;
@@ -31,7 +31,7 @@ pub const MASS_RATIO_TAU_S: f64 = 0.3;
 /// change within the force filters' own lag and still averages 5.5's sensor noise down by 6.
 pub const ACCEL_FAST_TAU_S: f64 = 0.02;
 
-/// The consistency monitor (`extended.rs`) low-passes the axle innovations with this time
+/// The consistency monitor (`extended/mod.rs`) low-passes the axle innovations with this time
 /// constant.
 pub const INNOVATION_TAU_S: f64 = 0.2;
 

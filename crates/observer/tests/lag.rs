@@ -1,5 +1,5 @@
 //! The measured axle forces reach the extended observer through a 5 Hz filter; the model it
-//! compares them with must carry the same lag (`extended::lagged_model`). Without it, while
+//! compares them with must carry the same lag (`lagged::lagged_model`). Without it, while
 //! the forces rise the lagged measurement reads as less force than the model gives: mu_hat
 //! dips below the truth at the start of every steering step and vy_hat trails the slide.
 mod support;

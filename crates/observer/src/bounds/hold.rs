@@ -106,7 +106,7 @@ impl HeldBounds {
     /// The held bounds inform mu: the axles' or the wheels' bound at the informed gate's
     /// sigmas has come below mu_max, so the data bound mu from above even for a car
     /// `bounds::INFORMED_SIGMAS` off in what it declared. The one rule behind `mu_informed`
-    /// and behind the EKF's moving mu (`extended.rs`).
+    /// and behind the EKF's moving mu (`extended/mod.rs`).
     pub(crate) fn inform_mu(&self, mu_max: f64) -> bool {
         self.lateral.informed_upper.min(self.longitudinal.informed_upper) < mu_max
     }
@@ -124,7 +124,7 @@ impl HeldBounds {
             let bounds = capped(side.bounds, mu_max);
             let [(side_lower, side_upper), _] = bounds;
             // the wheels' reading counts where they bound mu from above, as the car's does
-            // (`extended::long_mu_std`; near the linear range, in a turn, it says little),
+            // (`wheel_mu::long_mu_std`; near the linear range, in a turn, it says little),
             // within what they bound it to then, and is kept until they do again
             if let Some(mu) = side.nominal_mu.filter(|_| side_upper < mu_max) {
                 // (max/min, not clamp: bounds that cross must not panic)

@@ -33,7 +33,7 @@ pub struct LongitudinalEvidence {
     /// bound a tire's side force uses friction too (friction ellipse)
     pub fy_share_n: [f64; 4],
     /// the estimated vx and how far it may be off for a wheel's slip
-    /// (`extended::drift_vx_doubt`): a vx error moves every slip by sigma_vx / vx, which is
+    /// (`vx::drift_vx_doubt`): a vx error moves every slip by sigma_vx / vx, which is
     /// large against the slip of a lightly braked wheel
     pub vx_mps: f64,
     pub vx_std_mps: f64,

@@ -1,0 +1,197 @@
+//! The filter's algebra: a state with its covariance and its cross-covariance with the
+//! considered car parameters, predicted through a sparse transition and updated by scalar
+//! measurements (plain, or Schmidt-Kalman while parameters are considered, `consider.rs`).
+
+use crate::consider::{self, CrossCov, N_PARAMS};
+
+/// States: vx, vy, mu, the accelerometer offset b, the cornering-stiffness factor.
+pub(super) const N: usize = consider::N_STATES;
+pub(super) type Vector = [f64; N];
+pub(super) type Matrix = [[f64; N]; N];
+
+pub(super) fn dot(a: &Vector, b: &Vector) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4]
+}
+
+/// The state transition of one step, Phi = I but for the three couplings of eq 1:
+/// vx from vy (h r), vy from vx (-h r) and vy from the ay offset (-h).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Transition {
+    pub vx_from_vy: f64,
+    pub vy_from_vx: f64,
+    pub vy_from_bias: f64,
+}
+
+/// P -> Phi P Phi' + Q h for Phi = I except Phi[0][1] = a, Phi[1][0] = b, Phi[1][3] = c
+/// (written out: the generic products were a third of the cycle's cost).
+fn predict_covariance(cov: &mut Matrix, phi: &Transition, q_h: &Vector) {
+    let (a, b, c) = (phi.vx_from_vy, phi.vy_from_vx, phi.vy_from_bias);
+    let p = *cov;
+    // rows of Phi P
+    let m0: Vector = std::array::from_fn(|k| p[0][k] + a * p[1][k]);
+    let m1: Vector = std::array::from_fn(|k| b * p[0][k] + p[1][k] + c * p[3][k]);
+    let (m2, m3, m4) = (p[2], p[3], p[4]);
+    let p00 = m0[0] + a * m0[1] + q_h[0];
+    let p01 = b * m0[0] + m0[1] + c * m0[3];
+    let p11 = b * m1[0] + m1[1] + c * m1[3] + q_h[1];
+    let (p02, p03, p04, p12, p13, p14) = (m0[2], m0[3], m0[4], m1[2], m1[3], m1[4]);
+    let (p22, p23, p24, p33, p34) = (m2[2] + q_h[2], m2[3], m2[4], m3[3] + q_h[3], m3[4]);
+    let p44 = m4[4] + q_h[4];
+    *cov = [
+        [p00, p01, p02, p03, p04],
+        [p01, p11, p12, p13, p14],
+        [p02, p12, p22, p23, p24],
+        [p03, p13, p23, p33, p34],
+        [p04, p14, p24, p34, p44],
+    ];
+}
+
+/// One scalar measurement update of the first `M` states. A state whose row and column of P
+/// are zero (the offset while off or set aside, the stiffness factor while off) has gain 0
+/// and adds exactly 0 to every term, so leaving trailing ones out gives the same bits: `M` =
+/// 3 with both off saves two thirds of the work of the 5x5 loops (this update was the
+/// largest single cost of a sub-step).
+pub(super) fn scalar_update<const M: usize>(
+    x: &mut Vector,
+    cov: &mut Matrix,
+    h: &Vector,
+    innovation: f64,
+    r_discrete: f64,
+    mask: &[bool; N],
+) {
+    let mut ph = [0.0; N];
+    for i in 0..M {
+        ph[i] = consider::dot_first::<M>(&cov[i], h);
+    }
+    // for a positive semi-definite P the innovation variance is >= r; the floor keeps a
+    // covariance damaged by a foreign state from dividing by ~0
+    let inv_s = 1.0 / (consider::dot_first::<M>(h, &ph) + r_discrete).max(r_discrete);
+    let mut k: Vector = std::array::from_fn(|i| ph[i] * inv_s);
+    if mask[..M].iter().all(|&m| m) {
+        // optimal gain: P+ = P - P h h' P / s (symmetric by construction)
+        for i in 0..M {
+            x[i] += k[i] * innovation;
+            for j in 0..M {
+                cov[i][j] -= k[i] * ph[j];
+            }
+        }
+        return;
+    }
+    for j in 0..M {
+        if !mask[j] {
+            k[j] = 0.0;
+        }
+        x[j] += k[j] * innovation;
+    }
+    // Joseph form for the masked (suboptimal) gain, (I - k h') P (I - k h')' + k r k', written
+    // out: P - k ph' - ph k' + (h'ph + r) k k' (ph = P h)
+    let c = consider::dot_first::<M>(h, &ph) + r_discrete;
+    consider::masked_covariance_update::<M>(cov, &k, &ph, c);
+}
+
+/// The filter during one step: the state with its covariance and its cross-covariance
+/// with the considered car parameters (all zero while none is).
+pub(super) struct Ekf<'a> {
+    pub x: Vector,
+    pub cov: Matrix,
+    pub cross: CrossCov,
+    /// 3, 4 or 5: the states whose rows of P may be non-zero (the offset's and the
+    /// factor's stay zero while they are not learned)
+    pub m_states: usize,
+    /// the considered parameters' variances; None while nothing is considered
+    pub considered: Option<&'a [f64; N_PARAMS]>,
+}
+
+/// One scalar measurement y = h'x + hp'p + v: its innovation, the variance of v at this
+/// step, and the states it may correct.
+pub(super) struct Scalar<'a> {
+    pub h: &'a Vector,
+    pub hp: &'a [f64; N_PARAMS],
+    pub innovation: f64,
+    pub r_discrete: f64,
+    pub mask: &'a [bool; N],
+}
+
+impl Ekf<'_> {
+    /// The covariance and the cross-covariance through one step's transition, with the
+    /// process noise `q_h` (the densities times the step).
+    #[inline(always)]
+    pub fn predict_covariance(&mut self, phi: &Transition, q_h: &Vector) {
+        predict_covariance(&mut self.cov, phi, q_h);
+        if self.considered.is_some() {
+            consider::predict(&mut self.cross, phi.vx_from_vy, phi.vy_from_vx, phi.vy_from_bias);
+        }
+    }
+
+    /// The scalar update over the first `m_states` states: the plain one while no car
+    /// parameter is considered (`hp` and `cross` are then all zero and stay so), the
+    /// consider update otherwise.
+    #[inline(always)]
+    pub fn update(&mut self, y: &Scalar) {
+        let (x, cov, cross) = (&mut self.x, &mut self.cov, &mut self.cross);
+        let (h, hp, innovation, r, mask) = (y.h, y.hp, y.innovation, y.r_discrete, y.mask);
+        match (self.considered, self.m_states) {
+            (None, 5) => scalar_update::<5>(x, cov, h, innovation, r, mask),
+            (None, 4) => scalar_update::<4>(x, cov, h, innovation, r, mask),
+            (None, _) => scalar_update::<3>(x, cov, h, innovation, r, mask),
+            (Some(var_p), 5) => consider::scalar_update::<5>(x, cov, cross, h, hp, var_p, innovation, r, mask),
+            (Some(var_p), 4) => consider::scalar_update::<4>(x, cov, cross, h, hp, var_p, innovation, r, mask),
+            (Some(var_p), _) => consider::scalar_update::<3>(x, cov, cross, h, hp, var_p, innovation, r, mask),
+        }
+    }
+
+    /// mu's variance no larger than `cap`: its row and column of P and its cross-covariance
+    /// scaled down together, which keeps P a covariance.
+    pub fn cap_mu_variance(&mut self, cap: f64) {
+        if self.cov[2][2] > cap {
+            let scale = (cap / self.cov[2][2]).sqrt();
+            for j in 0..N {
+                self.cov[2][j] *= scale;
+                self.cov[j][2] *= scale;
+            }
+            for c in &mut self.cross[2] {
+                *c *= scale;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// With nothing considered the plain update is the consider update (which its own test
+    /// checks against the joint Joseph update), masked or not.
+    #[test]
+    fn the_plain_update_is_the_consider_update_without_parameters() {
+        let mut cov = [[0.0; N]; N];
+        for i in 0..N {
+            for j in 0..N {
+                cov[i][j] = 0.2 * (1.0 + (i * j) as f64) / (1.0 + (i + j) as f64);
+            }
+            cov[i][i] += 1.0 + 0.3 * i as f64;
+        }
+        let h = [0.4, -1.2, 2.0, 0.3, 0.7];
+        for mask in [
+            [true; N],
+            [false, true, true, true, true],
+            [true, true, false, true, false],
+        ] {
+            let (mut x, mut c) = ([0.0; N], cov);
+            scalar_update::<N>(&mut x, &mut c, &h, 1.5, 0.3, &mask);
+            let (mut x_ref, mut c_ref, mut cross) = ([0.0; N], cov, [[0.0; N_PARAMS]; N]);
+            let none = [0.0; N_PARAMS];
+            consider::scalar_update::<N>(&mut x_ref, &mut c_ref, &mut cross, &h, &none, &none, 1.5, 0.3, &mask);
+            for i in 0..N {
+                assert!((x[i] - x_ref[i]).abs() < 1e-12, "x[{i}] {mask:?}");
+                for j in 0..N {
+                    assert!((c[i][j] - c_ref[i][j]).abs() < 1e-12, "P[{i}][{j}] {mask:?}");
+                    // the masked form is symmetric to the bit, the optimal one to rounding
+                    if mask.contains(&false) {
+                        assert_eq!(c[i][j], c[j][i], "P symmetric {mask:?}");
+                    }
+                }
+            }
+        }
+    }
+}
