@@ -181,7 +181,7 @@ pub fn scalar_update<const M: usize>(
     // C <- A C - k (Ppp hp)' (the joint Joseph update's x rows, the test below). Written
     // out with g = P h: A P A' = P - k g' - g k' + (h'g) k k', and A w = w - k (h'w), so
     // P <- P - k u' - u k' + c k k' with u = g + A w = ph - k (h'w), c = h'g + hp'Ppp hp + r;
-    // and A C - k (Ppp hp)' = C - k q'. O(M^2) where the matrix products were O(M^3), and
+    // and A C - k (Ppp hp)' = C - k q'. O(M^2) where the matrix products are O(M^3), and
     // symmetric by construction (k_i k_j is exact in either order).
     let hg = dot_first::<M>(h, &g);
     let hw = dot_first::<M>(h, &w);

@@ -2,7 +2,7 @@
 //!
 //! Layout (all little endian): magic `VFOS`, version u16, payload length u32, then the
 //! payload: `seeded` as one byte (0 or 1) followed by every f64 as `to_le_bytes` in the
-//! fixed order of `State::fields`. Bit-exact round trip; anything else is a `DecodeError`.
+//! fixed order of `State::for_each_f64`. Bit-exact round trip; anything else is a `DecodeError`.
 
 use std::fmt;
 

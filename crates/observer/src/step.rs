@@ -8,11 +8,11 @@ use crate::kinematics::{Geometry, Steering};
 use crate::loads::{load_shift_per_cg_npm, normal_loads_n};
 use crate::params::Params;
 
-/// Time constant of the low-pass on mu_hat's rate that widens the band while mu_hat moves.
-/// Its memory of a fast drop outlasts the drop: from mu_hat(0) = 1.0 in 5.3, 1.2 s after the
-/// estimate had settled, 0.3 s (an earlier, unmeasured choice) still added 0.018
-/// to the band. Swept 0.1 / 0.2 / 0.3 / 0.5 s on the bench (docs/bench-results.md): 0.1 and
-/// 0.2 meet every floor and differ by < 0.02 elsewhere; 0.2 keeps twice the smoothing.
+/// Time constant of the low-pass on mu_hat's rate that widens the band while mu_hat moves:
+/// short enough that its memory of a fast drop does not outlast the drop (from mu_hat(0) =
+/// 1.0 in 5.3, 0.3 s still added 0.018 to the band 1.2 s after the estimate had settled),
+/// long enough to smooth the rate's noise. 0.1 and 0.2 s meet every floor and differ by
+/// < 0.02 elsewhere (docs/experiments.md); 0.2 keeps twice the smoothing.
 pub const MU_RATE_TAU_S: f64 = 0.2;
 
 /// How fast a held saturation bound may narrow (`bounds::hold`): a few
@@ -27,7 +27,7 @@ pub const SATURATION_RELEASE_TAU_S: f64 = 0.1;
 /// wheels' readings (unaveraged, it put the cycling stop 0.2 s later within 0.05).
 pub const MASS_RATIO_TAU_S: f64 = 0.3;
 
-/// Time constant of the fast |a| filter (`State::accel_bound_mps2`): 20 ms follows a road
+/// Time constant of the fast |a| filter (`Channels::accel_bound_mps2`): 20 ms follows a road
 /// change within the force filters' own lag and still averages 5.5's sensor noise down by 6.
 pub const ACCEL_FAST_TAU_S: f64 = 0.02;
 

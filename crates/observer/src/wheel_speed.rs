@@ -128,7 +128,7 @@ pub struct WheelForces {
 
 impl WheelForces {
     /// From the observer's state: its filtered forces and, per wheel, the filtered
-    /// linear-tire force at the estimated slip (`State::long_linear_filter`).
+    /// linear-tire force at the estimated slip (`Channels::long_linear`).
     pub(crate) fn of(p: &Params, st: &State, fz_n: &[f64; 4], mu_floor: f64) -> WheelForces {
         let fx_n = st.channels.filtered_fx_n();
         let linear_n = st.channels.long_linear.map(|f| f.y);

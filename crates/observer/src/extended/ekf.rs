@@ -23,7 +23,7 @@ pub(super) struct Transition {
 }
 
 /// P -> Phi P Phi' + Q h for Phi = I except Phi[0][1] = a, Phi[1][0] = b, Phi[1][3] = c
-/// (written out: the generic products were a third of the cycle's cost).
+/// (written out: the generic products cost a third of the cycle, docs/performance.md).
 fn predict_covariance(cov: &mut Matrix, phi: &Transition, q_h: &Vector) {
     let (a, b, c) = (phi.vx_from_vy, phi.vy_from_vx, phi.vy_from_bias);
     let p = *cov;
