@@ -115,11 +115,11 @@ impl HeldBounds {
     /// its slow filter follows (`state::Channels::accel_falling`), so the forces are
     /// changing faster than the filtered channels show and nothing is pinned down.
     pub(crate) fn hold(&mut self, p: &Params, now: &Now, settling: bool, step: &StepSize) {
-        let mass_ratio = self.read_wheels(p, &now.wheels, step.mass_ratio_gain);
         let (gain, mu_max) = (step.saturation_release_gain, p.mu_max);
+        let wheels_bounds = capped(now.wheels.bounds, mu_max);
+        let mass_ratio = self.read_wheels(p, &now.wheels, &wheels_bounds, step.mass_ratio_gain);
         self.lateral.hold(capped(now.axles, mu_max), settling, gain, mu_max);
-        self.longitudinal
-            .hold(capped(now.wheels.bounds, mu_max), settling, gain, mu_max);
+        self.longitudinal.hold(wheels_bounds, settling, gain, mu_max);
         for (side, SideHeld { held, mu_nominal }) in now.wheels.sides.iter().zip(&mut self.sides) {
             let bounds = capped(side.bounds, mu_max);
             let [(side_lower, side_upper), _] = bounds;
@@ -137,9 +137,10 @@ impl HeldBounds {
 
     /// What the wheels read of mu this sub-step: the mass ratio's filter (`gain` per
     /// sub-step), the car's mu at the nominal slip stiffness, each wheel's, and the width of
-    /// their present bounds. Returns the filtered mass ratio.
+    /// their present bounds (`capped`: those bounds no higher than mu_max). Returns the
+    /// filtered mass ratio.
     #[inline(always)]
-    fn read_wheels(&mut self, p: &Params, wheels: &WheelBounds<2>, gain: f64) -> f64 {
+    fn read_wheels(&mut self, p: &Params, wheels: &WheelBounds<2>, capped: &[(f64, f64); 2], gain: f64) -> f64 {
         let mu_max = p.mu_max;
         if let Some(ratio) = wheels.mass_ratio {
             self.mass_ratio_filter.step_gain(ratio, gain);
@@ -152,7 +153,7 @@ impl HeldBounds {
         self.wheel_mu = wheels
             .wheel_mu
             .map(|mu| if mu > 0.0 { mu.clamp(p.mu_min, mu_max) } else { 0.0 });
-        let [(long_lower, long_upper), _] = capped(wheels.bounds, mu_max);
+        let [(long_lower, long_upper), _] = *capped;
         self.wheels_width_now = if long_upper < mu_max {
             long_upper - long_lower
         } else {

@@ -343,22 +343,16 @@ impl<'a> Cycle<'a> {
         };
         self.monitor_consistency(st, ekf, &innovations, &densities, &hp, mask[2]);
         let moved = |now: &Vector| -> Vector { std::array::from_fn(|k| now[k] - x_lin[k]) };
-        let yf_now = innovations[0] - dot(&hf, &moved(&ekf.x));
-        ekf.update(&Scalar {
-            h: &hf,
-            hp: &hp[0],
-            innovation: yf_now,
-            r_discrete: densities[0] * step.inv_h,
-            mask: &mask,
-        });
-        let yr_now = innovations[1] - dot(&hr, &moved(&ekf.x));
-        ekf.update(&Scalar {
-            h: &hr,
-            hp: &hp[1],
-            innovation: yr_now,
-            r_discrete: densities[1] * step.inv_h,
-            mask: &mask,
-        });
+        // front, then rear: the rear sees the front's correction to first order
+        for (a, h) in [&hf, &hr].into_iter().enumerate() {
+            ekf.update(&Scalar {
+                h,
+                hp: &hp[a],
+                innovation: innovations[a] - dot(h, &moved(&ekf.x)),
+                r_discrete: densities[a] * step.inv_h,
+                mask: &mask,
+            });
+        }
     }
 
     /// The consistency monitor: each axle's innovation low-passed, against what its noise
