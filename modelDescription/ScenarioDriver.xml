@@ -72,8 +72,8 @@
       <Real unit="1"/>
     </ScalarVariable>
     <!-- 7 -->
-    <ScalarVariable name="scenarioNumber" valueReference="200" causality="parameter" variability="fixed" description="The built-in scenario to play: 1 = 5.1, 2 = 5.2, 3 = 5.3, 4 = 5.4, 5 = 5.5, 6 = brake-turn, 7 = low-speed, 8 = mu-step, 9 = sine, 10 = straight, 11 = abs-0.3, 12 = abs-0.85, 13 = abs-1.0, 14 = abs-mu-drop, 15 = gentle-brake, 16 = launch-0.3, 17 = split-mu-abs, 18 = abs-cycling, 19 = bank-turn, 20 = downhill-abs, 21 = pi-abs-0.3, 22 = pi-abs-0.85, 23 = pi-abs-1.0, 24 = pi-abs-mu-drop">
-      <Integer start="4" min="1" max="24"/>
+    <ScalarVariable name="scenarioNumber" valueReference="200" causality="parameter" variability="fixed" description="The built-in scenario to play: 1 = 5.1, 2 = 5.2, 3 = 5.3, 4 = 5.4, 5 = 5.5, 6 = brake-turn, 7 = low-speed, 8 = mu-step, 9 = sine, 10 = straight, 11 = abs-0.3, 12 = abs-0.85, 13 = abs-1.0, 14 = abs-mu-drop, 15 = gentle-brake, 16 = launch-0.3, 17 = split-mu-abs, 18 = abs-cycling, 19 = bank-turn, 20 = downhill-abs, 21 = pi-abs-0.3, 22 = pi-abs-0.85, 23 = pi-abs-1.0, 24 = pi-abs-mu-drop, 25 = bend-superelevated">
+      <Integer start="4" min="1" max="25"/>
     </ScalarVariable>
     <!-- 8 -->
     <ScalarVariable name="scenarioFile" valueReference="201" causality="parameter" variability="fixed" description="The path (or file:// URI) of a scenario .toml file to play instead of the built-in one; empty: play scenarioNumber">

@@ -611,6 +611,10 @@
     <ScalarVariable name="uncertaintyAx" valueReference="294" causality="parameter" variability="fixed" description="How well the longitudinal acceleration the observer integrates while no wheel measures vx is known: 1-sigma error (the accelerometer's offset left after calibration and learning, its drift, a levelling error of the pitch); vx's doubt in a stop grows by it each second, and the wheels' slip is read against that doubt; 0 = exact">
       <Real unit="m/s2" start="0.05" min="0"/>
     </ScalarVariable>
+    <!-- 120 -->
+    <ScalarVariable name="uncertaintyAy" valueReference="295" causality="parameter" variability="fixed" description="A lateral acceleration the observer's kinematics integrate that the accelerometer does not feel: 1-sigma size (gravity's cross component on a banked road, g sin(bank): 0.49 m/s2 on 5 %); considered as a constant, vy's covariance grows by its integral until the axle forces bound vy, and the saturation bounds doubt the slip angles by it; 0 = a level road">
+      <Real unit="m/s2" start="0" min="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

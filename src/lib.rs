@@ -154,6 +154,7 @@ pub fn params_from(values: &Values) -> Params {
             friction_load_sensitivity: r(real::UNCERTAINTY_FRICTION_LOAD_SENSITIVITY),
             cy_peak_load_rel: r(real::UNCERTAINTY_CY_PEAK_LOAD_FACTOR),
             accel_x_mps2: r(real::UNCERTAINTY_AX),
+            accel_y_mps2: r(real::UNCERTAINTY_AY),
         },
     }
 }

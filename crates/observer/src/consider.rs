@@ -9,8 +9,16 @@
 //! s = h'Ph + 2 h'C hp + hp'Ppp hp + r, the gain k = (P h + C hp)/s is small wherever a
 //! parameter error could explain the residual, and P keeps the parameters' share of the
 //! uncertainty, so the band built from it stays honest. At saturation dFy/dCy -> 0 and the
-//! band still narrows. The process model (eq 1) contains none of p, so the prediction only
-//! carries C along: C <- Phi C.
+//! band still narrows. The measured parameters p do not enter the process model (eq 1), so
+//! the prediction only carries C along: C <- Phi C.
+//!
+//! One considered quantity enters the process model and no measurement: a lateral
+//! acceleration e the kinematics integrate that the accelerometer does not feel (gravity on
+//! a banked road, `Uncertainty::accel_y_mps2`), vy+ = vy + ... + g e with g the step. With
+//! x+ = Phi x + G e its column c = cov(x, e) predicts as c <- Phi c + G var_e, and P gains
+//! (Phi c) G' + G (Phi c)' + G var_e G' (`extended::ekf::Ekf::predict_process`). No
+//! measurement depends on e, so an update moves P and x by their own gain only and moves c by
+//! c <- c - k (c'h) (`extended::ekf::Ekf::update_process`).
 
 use crate::kinematics::{Geometry, Steering};
 use crate::lateral::{LateralModel, to_axles};
@@ -23,6 +31,9 @@ pub const N_STATES: usize = 5;
 
 /// cov(x, p): one row per EKF state.
 pub type CrossCov = [[f64; N_PARAMS]; N_STATES];
+
+/// cov(x, e) of the considered process quantity (the module's doc): one entry per state.
+pub type ProcessColumn = [f64; N_STATES];
 
 /// The measured channels' share of the axle residuals' parameter sensitivity.
 #[derive(Clone, Copy, Debug)]
@@ -120,7 +131,8 @@ pub fn predict(cross: &mut CrossCov, a: f64, b: f64, c: f64) {
 }
 
 /// One scalar measurement y = h'dx + hp'dp + v (variance `r`) on the first `M` states, with
-/// the gain zeroed where `mask` is false (a held state). Updates x, P and C.
+/// the gain zeroed where `mask` is false (a held state). Updates x, P and C; returns the
+/// gain applied.
 #[allow(clippy::too_many_arguments)]
 pub fn scalar_update<const M: usize>(
     x: &mut [f64; N_STATES],
@@ -132,7 +144,7 @@ pub fn scalar_update<const M: usize>(
     innovation: f64,
     r: f64,
     mask: &[bool; N_STATES],
-) {
+) -> [f64; N_STATES] {
     // w = C hp, g = P h, ph = g + w (= cov(x, y)), q = C'h + Ppp hp (= cov(p, y))
     let mut w = [0.0; N_STATES];
     let mut g = [0.0; N_STATES];
@@ -175,7 +187,7 @@ pub fn scalar_update<const M: usize>(
                 cross[i][k] -= k_gain[i] * q[k];
             }
         }
-        return;
+        return k_gain;
     }
     // Any gain k, with A = I - k h': P <- A P A' - (A w) k' - k (A w)' + (hp'Ppp hp + r) k k',
     // C <- A C - k (Ppp hp)' (the joint Joseph update's x rows, the test below). Written
@@ -193,6 +205,7 @@ pub fn scalar_update<const M: usize>(
             cross[i][k] -= k_gain[i] * q[k];
         }
     }
+    k_gain
 }
 
 #[cfg(test)]

@@ -204,6 +204,15 @@ pub struct Uncertainty {
     /// second of such dead reckoning (`vx::drift_vx_doubt`); a production MEMS
     /// accelerometer's offset over temperature is +-7 mg (0.07 m/s^2, Murata SCH16T).
     pub accel_x_mps2: f64,
+    /// A lateral acceleration the kinematics vy' = ay - r vx integrate that the
+    /// accelerometer does not feel, m/s^2: gravity's cross component on a banked road,
+    /// g sin(bank) (0.49 m/s^2 on a 5 % bank; road crossfall is 2-2.5 %, superelevation in
+    /// bends up to 8 %). Considered as a constant of this 1-sigma size, vy's covariance grows
+    /// by its integral (`extended::ekf::Ekf::predict_process`) until the axle forces bound vy, so the
+    /// saturation bounds doubt the slip angles as far as it may have moved them. An offset of
+    /// the sensor itself is in ay and in the measured lateral force alike: that is the
+    /// offset state's (`ekf_ay_bias_init_std_mps2`).
+    pub accel_y_mps2: f64,
 }
 
 impl Uncertainty {
@@ -219,10 +228,13 @@ impl Uncertainty {
         friction_load_sensitivity: 0.0,
         cy_peak_load_rel: 0.0,
         accel_x_mps2: 0.0,
+        accel_y_mps2: 0.0,
     };
 
-    /// The standard deviations in the order of `consider::Param`.
-    pub fn std_devs(&self) -> [f64; 7] {
+    /// The standard deviations of the considered parameters that the measurements depend
+    /// on, in the order of `considered.rs` (`accel_y_mps2`, which the process model depends
+    /// on, is considered apart: `consider.rs`).
+    pub fn std_devs(&self) -> [f64; crate::considered::N_PARAMS] {
         [
             self.cy_front_rel,
             self.cy_rear_rel,
@@ -239,6 +251,7 @@ impl Uncertainty {
             && self.slip_stiffness_rel == 0.0
             && self.cy_peak_load_rel == 0.0
             && self.accel_x_mps2 == 0.0
+            && self.accel_y_mps2 == 0.0
     }
 }
 
@@ -255,6 +268,7 @@ impl Default for Uncertainty {
             friction_load_sensitivity: 0.1,
             cy_peak_load_rel: 0.25,
             accel_x_mps2: 0.05,
+            accel_y_mps2: 0.0,
         }
     }
 }
@@ -500,6 +514,15 @@ impl Params {
         non_negative("uncertainty.friction_load_sensitivity", u.friction_load_sensitivity)?;
         non_negative("uncertainty.cy_peak_load_rel", u.cy_peak_load_rel)?;
         non_negative("uncertainty.accel_x_mps2", u.accel_x_mps2)?;
+        non_negative("uncertainty.accel_y_mps2", u.accel_y_mps2)?;
+        // gravity's cross component is at most g; a larger doubt would only overflow vy's
+        // covariance
+        check(
+            "uncertainty.accel_y_mps2",
+            u.accel_y_mps2,
+            u.accel_y_mps2 <= self.g_mps2,
+            "must be <= g (gravity's cross component on a bank)",
+        )?;
         Ok(())
     }
 

@@ -8,7 +8,7 @@ use std::fmt;
 
 use crate::bounds::hold::HeldBounds;
 use crate::conditioning::InputConditioning;
-use crate::consider::CrossCov;
+use crate::consider::{CrossCov, ProcessColumn};
 use crate::filters::{FirstOrderLowPass, SecondOrderLowPass};
 use crate::force_observer::WheelObserverState;
 use crate::inputs::Inputs;
@@ -59,6 +59,9 @@ pub struct Filter {
     /// cov(x, p) of the EKF's states with the considered car parameters (`consider.rs`);
     /// zero while nothing is considered
     pub(crate) cross_cov: CrossCov,
+    /// cov(x, e) with the considered lateral acceleration the accelerometer does not feel
+    /// (`extended::ekf::Ekf::predict_process`); zero while it is not declared
+    pub(crate) cross_process: ProcessColumn,
     /// learned constant offset of the longitudinal accelerometer, m/s^2
     /// (`vx::learn_ax_offset`)
     pub(crate) ax_bias_mps2: f64,
@@ -157,7 +160,7 @@ pub struct Wheels {
 const MAGIC: [u8; 4] = *b"VFOS";
 // The layout's version: raised whenever `for_each_f64` visits other fields, so that a state
 // of another layout is refused rather than misread (what each version added: git log).
-const VERSION: u16 = 15;
+const VERSION: u16 = 16;
 const HEADER_LEN: usize = 4 + 2 + 4;
 
 /// The payload's length: the seeded flag and every f64 `for_each_f64` visits, so that the
@@ -310,6 +313,9 @@ impl State {
             f(&mut filt.y);
             f(&mut filt.dy);
         }
+        for v in &mut self.filter.cross_process {
+            f(v);
+        }
     }
 
     /// Versioned encoding; `from_bytes(&s.to_bytes()) == Ok(s)` bit for bit.
@@ -455,8 +461,8 @@ mod tests {
         let mut n = 0;
         State::default().for_each_f64(|_| n += 1);
         assert_eq!(State::default().to_bytes().len(), HEADER_LEN + 1 + 8 * n);
-        // the fields of every version up to this one (15): a layout change shows here too
-        assert_eq!(n, 158 + N_STATES * N_PARAMS);
+        // the fields of every version up to this one (16): a layout change shows here too
+        assert_eq!(n, 158 + N_STATES * N_PARAMS + N_STATES);
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! considered car parameters, predicted through a sparse transition and updated by scalar
 //! measurements (plain, or Schmidt-Kalman while parameters are considered, `consider.rs`).
 
-use crate::consider::{self, CrossCov, N_PARAMS};
+use crate::consider::{self, CrossCov, N_PARAMS, ProcessColumn};
 
 /// States: vx, vy, mu, the accelerometer offset b, the cornering-stiffness factor.
 pub(super) const N: usize = consider::N_STATES;
@@ -14,12 +14,15 @@ pub(super) fn dot(a: &Vector, b: &Vector) -> f64 {
 }
 
 /// The state transition of one step, Phi = I but for the three couplings of eq 1:
-/// vx from vy (h r), vy from vx (-h r) and vy from the ay offset (-h).
+/// vx from vy (h r), vy from vx (-h r) and vy from the ay offset (-h); and how the
+/// considered lateral acceleration the accelerometer does not feel moves vy (h; 0 where vy
+/// is frozen, `Ekf::predict_process`).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Transition {
     pub vx_from_vy: f64,
     pub vy_from_vx: f64,
     pub vy_from_bias: f64,
+    pub vy_from_accel: f64,
 }
 
 /// P -> Phi P Phi' + Q h for Phi = I except Phi[0][1] = a, Phi[1][0] = b, Phi[1][3] = c
@@ -100,6 +103,10 @@ pub(super) struct Ekf<'a> {
     pub m_states: usize,
     /// the considered parameters' variances; None while nothing is considered
     pub considered: Option<&'a [f64; N_PARAMS]>,
+    /// cov(x, e) of the considered process quantity and its variance (0: not declared,
+    /// and then nothing of it is computed)
+    pub process: ProcessColumn,
+    pub process_var: f64,
 }
 
 /// One scalar measurement y = h'x + hp'p + v: its innovation, the variance of v at this
@@ -121,6 +128,41 @@ impl Ekf<'_> {
         if self.considered.is_some() {
             consider::predict(&mut self.cross, phi.vx_from_vy, phi.vy_from_vx, phi.vy_from_bias);
         }
+        if self.process_var > 0.0 {
+            self.predict_process(phi);
+        }
+    }
+
+    /// The considered process quantity e through one step, after the states' own
+    /// prediction (`cov` is Phi P Phi' + Q): its column c <- Phi c, then
+    /// P += g ((Phi c) e1' + e1 (Phi c)') + g^2 var e1 e1' and c += g var e1, with
+    /// g = `phi.vy_from_accel` and e1 vy's unit vector (`consider.rs`).
+    #[inline(always)]
+    fn predict_process(&mut self, phi: &Transition) {
+        let (column, cov) = (&mut self.process, &mut self.cov);
+        let [c0, c1, _, c3, _] = *column;
+        column[0] = c0 + phi.vx_from_vy * c1;
+        column[1] = phi.vy_from_vx * c0 + c1 + phi.vy_from_bias * c3;
+        let g = phi.vy_from_accel;
+        for i in 0..N {
+            let moved = g * column[i];
+            cov[i][1] += moved;
+            if i != 1 {
+                cov[1][i] += moved;
+            }
+        }
+        cov[1][1] += g * column[1] + g * g * self.process_var;
+        column[1] += g * self.process_var;
+    }
+
+    /// The process quantity's column after a scalar update with the applied gain `k` of a
+    /// measurement with state sensitivities `h` that does not depend on e: c <- c - k (c'h),
+    /// with c'h taken before the update (`before`).
+    #[inline(always)]
+    fn update_process(&mut self, k: &Vector, before: f64) {
+        for (c, k) in self.process.iter_mut().zip(k) {
+            *c -= k * before;
+        }
     }
 
     /// The scalar update over the first `m_states` states: the plain one while no car
@@ -134,9 +176,18 @@ impl Ekf<'_> {
             (None, 5) => scalar_update::<5>(x, cov, h, innovation, r, mask),
             (None, 4) => scalar_update::<4>(x, cov, h, innovation, r, mask),
             (None, _) => scalar_update::<3>(x, cov, h, innovation, r, mask),
-            (Some(var_p), 5) => consider::scalar_update::<5>(x, cov, cross, h, hp, var_p, innovation, r, mask),
-            (Some(var_p), 4) => consider::scalar_update::<4>(x, cov, cross, h, hp, var_p, innovation, r, mask),
-            (Some(var_p), _) => consider::scalar_update::<3>(x, cov, cross, h, hp, var_p, innovation, r, mask),
+            (Some(var_p), m) => {
+                // the process quantity's share of this measurement, before the update
+                let before = (self.process_var > 0.0).then(|| dot(&self.process, h));
+                let k = match m {
+                    5 => consider::scalar_update::<5>(x, cov, cross, h, hp, var_p, innovation, r, mask),
+                    4 => consider::scalar_update::<4>(x, cov, cross, h, hp, var_p, innovation, r, mask),
+                    _ => consider::scalar_update::<3>(x, cov, cross, h, hp, var_p, innovation, r, mask),
+                };
+                if let Some(before) = before {
+                    self.update_process(&k, before);
+                }
+            }
         }
     }
 
@@ -159,6 +210,144 @@ impl Ekf<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The states, the measured parameters and the process quantity as one vector z =
+    /// (x, p, e), with a joint covariance that is positive definite (B B' + I, Ppp and
+    /// var_e on the parameters' diagonal), and the filter holding the same numbers.
+    const Z: usize = N + N_PARAMS + 1;
+    const E: usize = N + N_PARAMS;
+
+    fn joint_example(var_p: &[f64; N_PARAMS], var_e: f64) -> [[f64; Z]; Z] {
+        let b = |r: usize, c: usize| ((r * 7 + c * 3) % 11) as f64 * 0.05 - 0.2;
+        let mut pz = [[0.0; Z]; Z];
+        for i in 0..Z {
+            for j in 0..Z {
+                for k in 0..Z {
+                    pz[i][j] += b(i, k) * b(j, k);
+                }
+            }
+            pz[i][i] += 1.0;
+        }
+        for k in N..Z {
+            for l in N..Z {
+                pz[k][l] = 0.0;
+            }
+        }
+        for k in 0..N_PARAMS {
+            pz[N + k][N + k] = var_p[k];
+        }
+        pz[E][E] = var_e;
+        pz
+    }
+
+    fn filter_of<'a>(pz: &[[f64; Z]; Z], var_p: &'a [f64; N_PARAMS], var_e: f64) -> Ekf<'a> {
+        Ekf {
+            x: [0.0; N],
+            cov: std::array::from_fn(|i| std::array::from_fn(|j| pz[i][j])),
+            cross: std::array::from_fn(|i| std::array::from_fn(|k| pz[i][N + k])),
+            m_states: N,
+            considered: Some(var_p),
+            process: std::array::from_fn(|i| pz[i][E]),
+            process_var: var_e,
+        }
+    }
+
+    fn assert_holds(ekf: &Ekf, pz: &[[f64; Z]; Z]) {
+        for i in 0..N {
+            for j in 0..N {
+                assert!((ekf.cov[i][j] - pz[i][j]).abs() < 1e-12, "P[{i}][{j}]");
+            }
+            for k in 0..N_PARAMS {
+                assert!((ekf.cross[i][k] - pz[i][N + k]).abs() < 1e-12, "C[{i}][{k}]");
+            }
+            assert!((ekf.process[i] - pz[i][E]).abs() < 1e-12, "c[{i}]");
+        }
+    }
+
+    fn product(a: &[[f64; Z]; Z], b: &[[f64; Z]; Z], bt: bool) -> [[f64; Z]; Z] {
+        let mut out = [[0.0; Z]; Z];
+        for i in 0..Z {
+            for j in 0..Z {
+                for k in 0..Z {
+                    out[i][j] += a[i][k] * if bt { b[j][k] } else { b[k][j] };
+                }
+            }
+        }
+        out
+    }
+
+    /// The prediction is the joint one: [[Phi, 0, G], [0, I, 0], [0, 0, 1]] Pz (the same)' +
+    /// diag(Q, 0), G the process quantity's move of vy.
+    #[test]
+    fn the_prediction_is_the_joint_one_of_states_and_considered_quantities() {
+        let var_p: [f64; N_PARAMS] = std::array::from_fn(|k| 0.01 * (1.0 + k as f64));
+        let var_e = 0.09;
+        let pz = joint_example(&var_p, var_e);
+        let phi = Transition {
+            vx_from_vy: 0.002,
+            vy_from_vx: -0.002,
+            vy_from_bias: -0.001,
+            vy_from_accel: 0.001,
+        };
+        let q_h = [1e-4, 2e-5, 3e-6, 4e-7, 5e-8];
+        let mut phi_z = [[0.0; Z]; Z];
+        for (i, row) in phi_z.iter_mut().enumerate() {
+            row[i] = 1.0;
+        }
+        phi_z[0][1] = phi.vx_from_vy;
+        phi_z[1][0] = phi.vy_from_vx;
+        phi_z[1][3] = phi.vy_from_bias;
+        phi_z[1][E] = phi.vy_from_accel;
+        let mut next = product(&product(&phi_z, &pz, false), &phi_z, true);
+        for i in 0..N {
+            next[i][i] += q_h[i];
+        }
+        let mut ekf = filter_of(&pz, &var_p, var_e);
+        ekf.predict_covariance(&phi, &q_h);
+        assert_holds(&ekf, &next);
+    }
+
+    /// A measurement y = h'x + hp'p + v that does not depend on e, with the parameters held
+    /// (gain zero on p and e): the joint Joseph update, (I - K H) Pz (I - K H)' + K r K', moves
+    /// the process quantity's column as `Ekf::update_process` does, masked or not.
+    #[test]
+    fn an_update_moves_the_process_column_as_the_joint_update_does() {
+        let var_p: [f64; N_PARAMS] = std::array::from_fn(|k| 0.02 * (1.0 + k as f64));
+        let var_e = 0.04;
+        let pz = joint_example(&var_p, var_e);
+        let h = [0.4, -1.2, 2.0, 0.3, 0.7];
+        let hp: [f64; N_PARAMS] = std::array::from_fn(|k| 0.3 - 0.1 * k as f64);
+        let r = 0.3;
+        for mask in [[true; N], [false, true, true, true, true]] {
+            let mut hz = [0.0; Z];
+            hz[..N].copy_from_slice(&h);
+            hz[N..E].copy_from_slice(&hp);
+            let phz: [f64; Z] = std::array::from_fn(|i| (0..Z).map(|k| pz[i][k] * hz[k]).sum());
+            let s: f64 = (0..Z).map(|i| hz[i] * phz[i]).sum::<f64>() + r;
+            let kz: [f64; Z] = std::array::from_fn(|i| if i < N && mask[i] { phz[i] / s } else { 0.0 });
+            let mut a = [[0.0; Z]; Z];
+            for i in 0..Z {
+                for j in 0..Z {
+                    a[i][j] = f64::from(u8::from(i == j)) - kz[i] * hz[j];
+                }
+            }
+            let mut next = product(&product(&a, &pz, false), &a, true);
+            for i in 0..Z {
+                for j in 0..Z {
+                    next[i][j] += kz[i] * r * kz[j];
+                }
+            }
+            let mut ekf = filter_of(&pz, &var_p, var_e);
+            ekf.update(&Scalar {
+                h: &h,
+                hp: &hp,
+                innovation: 1.5,
+                r_discrete: r,
+                mask: &mask,
+            });
+            assert_holds(&ekf, &next);
+        }
+    }
 
     /// With nothing considered the plain update is the consider update (which its own test
     /// checks against the joint Joseph update), masked or not.

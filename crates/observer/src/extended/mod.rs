@@ -167,6 +167,11 @@ impl<'a> Cycle<'a> {
                 3
             },
             considered: self.considered,
+            process: f.cross_process,
+            process_var: match self.considered {
+                Some(_) => self.p.uncertainty.accel_y_mps2.powi(2),
+                None => 0.0,
+            },
         }
     }
 
@@ -180,6 +185,7 @@ impl<'a> Cycle<'a> {
                 ekf.cov[j][3] = 0.0;
             }
             ekf.cross[3] = [0.0; N_PARAMS];
+            ekf.process[3] = 0.0;
             Some(var)
         } else {
             None
@@ -203,6 +209,7 @@ impl<'a> Cycle<'a> {
             vx_from_vy: h_s * r,
             vy_from_vx: if self.low_speed { 0.0 } else { -h_s * r },
             vy_from_bias: if self.learn_bias { -h_s } else { 0.0 },
+            vy_from_accel: if self.low_speed { 0.0 } else { h_s },
         };
         let q_h = [
             p.ekf_q_vx_m2ps3 * h_s,
@@ -466,6 +473,7 @@ impl<'a> Cycle<'a> {
         }
         st.filter.cov = ekf.cov;
         st.filter.cross_cov = ekf.cross;
+        st.filter.cross_process = ekf.process;
     }
 }
 
