@@ -130,21 +130,26 @@ pub fn predict(cross: &mut CrossCov, a: f64, b: f64, c: f64) {
     }
 }
 
-/// One scalar measurement y = h'dx + hp'dp + v (variance `r`) on the first `M` states, with
-/// the gain zeroed where `mask` is false (a held state). Updates x, P and C; returns the
-/// gain applied.
-#[allow(clippy::too_many_arguments)]
+/// One scalar measurement y = h'x + hp'p + v: its innovation, the variance of v at this
+/// step, and the states it may correct (`mask` false: a held state, gain 0).
+pub struct Scalar<'a> {
+    pub h: &'a [f64; N_STATES],
+    pub hp: &'a [f64; N_PARAMS],
+    pub innovation: f64,
+    pub r_discrete: f64,
+    pub mask: &'a [bool; N_STATES],
+}
+
+/// The consider update of the first `M` states by one scalar measurement `y`, with the
+/// parameters' variances `var_p`: updates x, P and C; returns the gain applied.
 pub fn scalar_update<const M: usize>(
     x: &mut [f64; N_STATES],
     cov: &mut [[f64; N_STATES]; N_STATES],
     cross: &mut CrossCov,
-    h: &[f64; N_STATES],
-    hp: &[f64; N_PARAMS],
     var_p: &[f64; N_PARAMS],
-    innovation: f64,
-    r: f64,
-    mask: &[bool; N_STATES],
+    y: &Scalar,
 ) -> [f64; N_STATES] {
+    let (h, hp, innovation, r, mask) = (y.h, y.hp, y.innovation, y.r_discrete, y.mask);
     // w = C hp, g = P h, ph = g + w (= cov(x, y)), q = C'h + Ppp hp (= cov(p, y))
     let mut w = [0.0; N_STATES];
     let mut g = [0.0; N_STATES];
@@ -290,7 +295,14 @@ mod tests {
         for mask in [[true; N_STATES], [true, true, false, true, true]] {
             let (cov_ref, cross_ref, k_ref) = joint_reference(&cov0, &cross0, &var_p, &h, &hp, 0.3, &mask);
             let (mut cov, mut cross, mut x) = (cov0, cross0, [0.0; N_STATES]);
-            scalar_update::<N_STATES>(&mut x, &mut cov, &mut cross, &h, &hp, &var_p, 1.0, 0.3, &mask);
+            let y = Scalar {
+                h: &h,
+                hp: &hp,
+                innovation: 1.0,
+                r_discrete: 0.3,
+                mask: &mask,
+            };
+            scalar_update::<N_STATES>(&mut x, &mut cov, &mut cross, &var_p, &y);
             for i in 0..N_STATES {
                 assert!((x[i] - k_ref[i]).abs() < 1e-12, "gain {i}: {} {}", x[i], k_ref[i]);
                 for j in 0..N_STATES {
@@ -315,17 +327,14 @@ mod tests {
             let (mut c, mut cross, mut x) = (cov, [[0.0; N_PARAMS]; N_STATES], [0.0; N_STATES]);
             let mut var_p = [0.0; N_PARAMS];
             var_p[CY_FRONT] = sigma_cy * sigma_cy;
-            scalar_update::<3>(
-                &mut x,
-                &mut c,
-                &mut cross,
-                &h,
-                &hp,
-                &var_p,
-                100.0,
-                1.0,
-                &[true; N_STATES],
-            );
+            let y = Scalar {
+                h: &h,
+                hp: &hp,
+                innovation: 100.0,
+                r_discrete: 1.0,
+                mask: &[true; N_STATES],
+            };
+            scalar_update::<3>(&mut x, &mut c, &mut cross, &var_p, &y);
             (x[2], c[2][2])
         };
         let (dmu_known, var_known) = gain(0.0);

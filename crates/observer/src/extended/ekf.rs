@@ -2,6 +2,7 @@
 //! considered car parameters, predicted through a sparse transition and updated by scalar
 //! measurements (plain, or Schmidt-Kalman while parameters are considered, `consider.rs`).
 
+pub(super) use crate::consider::Scalar;
 use crate::consider::{self, CrossCov, N_PARAMS, ProcessColumn};
 
 /// States: vx, vy, mu, the accelerometer offset b, the cornering-stiffness factor.
@@ -54,14 +55,8 @@ fn predict_covariance(cov: &mut Matrix, phi: &Transition, q_h: &Vector) {
 /// and adds exactly 0 to every term, so leaving trailing ones out gives the same bits: `M` =
 /// 3 with both off saves two thirds of the work of the 5x5 loops (this update was the
 /// largest single cost of a sub-step).
-pub(super) fn scalar_update<const M: usize>(
-    x: &mut Vector,
-    cov: &mut Matrix,
-    h: &Vector,
-    innovation: f64,
-    r_discrete: f64,
-    mask: &[bool; N],
-) {
+pub(super) fn scalar_update<const M: usize>(x: &mut Vector, cov: &mut Matrix, y: &Scalar) {
+    let (h, innovation, r_discrete, mask) = (y.h, y.innovation, y.r_discrete, y.mask);
     let mut ph = [0.0; N];
     for i in 0..M {
         ph[i] = consider::dot_first::<M>(&cov[i], h);
@@ -107,16 +102,6 @@ pub(super) struct Ekf<'a> {
     /// and then nothing of it is computed)
     pub process: ProcessColumn,
     pub process_var: f64,
-}
-
-/// One scalar measurement y = h'x + hp'p + v: its innovation, the variance of v at this
-/// step, and the states it may correct.
-pub(super) struct Scalar<'a> {
-    pub h: &'a Vector,
-    pub hp: &'a [f64; N_PARAMS],
-    pub innovation: f64,
-    pub r_discrete: f64,
-    pub mask: &'a [bool; N],
 }
 
 impl Ekf<'_> {
@@ -171,18 +156,17 @@ impl Ekf<'_> {
     #[inline(always)]
     pub fn update(&mut self, y: &Scalar) {
         let (x, cov, cross) = (&mut self.x, &mut self.cov, &mut self.cross);
-        let (h, hp, innovation, r, mask) = (y.h, y.hp, y.innovation, y.r_discrete, y.mask);
         match (self.considered, self.m_states) {
-            (None, 5) => scalar_update::<5>(x, cov, h, innovation, r, mask),
-            (None, 4) => scalar_update::<4>(x, cov, h, innovation, r, mask),
-            (None, _) => scalar_update::<3>(x, cov, h, innovation, r, mask),
+            (None, 5) => scalar_update::<5>(x, cov, y),
+            (None, 4) => scalar_update::<4>(x, cov, y),
+            (None, _) => scalar_update::<3>(x, cov, y),
             (Some(var_p), m) => {
                 // the process quantity's share of this measurement, before the update
-                let before = (self.process_var > 0.0).then(|| dot(&self.process, h));
+                let before = (self.process_var > 0.0).then(|| dot(&self.process, y.h));
                 let k = match m {
-                    5 => consider::scalar_update::<5>(x, cov, cross, h, hp, var_p, innovation, r, mask),
-                    4 => consider::scalar_update::<4>(x, cov, cross, h, hp, var_p, innovation, r, mask),
-                    _ => consider::scalar_update::<3>(x, cov, cross, h, hp, var_p, innovation, r, mask),
+                    5 => consider::scalar_update::<5>(x, cov, cross, var_p, y),
+                    4 => consider::scalar_update::<4>(x, cov, cross, var_p, y),
+                    _ => consider::scalar_update::<3>(x, cov, cross, var_p, y),
                 };
                 if let Some(before) = before {
                     self.update_process(&k, before);
@@ -366,11 +350,18 @@ mod tests {
             [false, true, true, true, true],
             [true, true, false, true, false],
         ] {
-            let (mut x, mut c) = ([0.0; N], cov);
-            scalar_update::<N>(&mut x, &mut c, &h, 1.5, 0.3, &mask);
-            let (mut x_ref, mut c_ref, mut cross) = ([0.0; N], cov, [[0.0; N_PARAMS]; N]);
             let none = [0.0; N_PARAMS];
-            consider::scalar_update::<N>(&mut x_ref, &mut c_ref, &mut cross, &h, &none, &none, 1.5, 0.3, &mask);
+            let y = Scalar {
+                h: &h,
+                hp: &none,
+                innovation: 1.5,
+                r_discrete: 0.3,
+                mask: &mask,
+            };
+            let (mut x, mut c) = ([0.0; N], cov);
+            scalar_update::<N>(&mut x, &mut c, &y);
+            let (mut x_ref, mut c_ref, mut cross) = ([0.0; N], cov, [[0.0; N_PARAMS]; N]);
+            consider::scalar_update::<N>(&mut x_ref, &mut c_ref, &mut cross, &none, &y);
             for i in 0..N {
                 assert!((x[i] - x_ref[i]).abs() < 1e-12, "x[{i}] {mask:?}");
                 for j in 0..N {
