@@ -14,7 +14,7 @@
 //!
 //! One considered quantity enters the process model and no measurement: a lateral
 //! acceleration e the kinematics integrate that the accelerometer does not feel (gravity on
-//! a banked road, `Uncertainty::accel_y_mps2`), vy+ = vy + ... + g e with g the step. With
+//! a banked road, `Uncertainty::accel_y_mps2`), vy+ = vy + ... + h e with h the step. With
 //! x+ = Phi x + G e its column c = cov(x, e) predicts as c <- Phi c + G var_e, and P gains
 //! (Phi c) G' + G (Phi c)' + G var_e G' (`extended::ekf::Ekf::predict_process`). No
 //! measurement depends on e, so an update moves P and x by their own gain only and moves c by

@@ -168,6 +168,7 @@ impl Observer {
             [0.0, 0.0, 0.0, 0.0, p.ekf_cy_factor_init_std.powi(2)],
         ];
         st.filter.cross_cov = Default::default();
+        st.filter.cross_process = Default::default();
         st.bounds = HeldBounds::open(p);
         st.filter.ay_bias_mps2 = 0.0;
         st.filter.ax_bias_mps2 = 0.0;

@@ -101,7 +101,7 @@ pub(super) struct Ekf<'a> {
     /// cov(x, e) of the considered process quantity and its variance (0: not declared,
     /// and then nothing of it is computed)
     pub process: ProcessColumn,
-    pub process_var: f64,
+    pub process_var_m2ps4: f64,
 }
 
 impl Ekf<'_> {
@@ -113,31 +113,31 @@ impl Ekf<'_> {
         if self.considered.is_some() {
             consider::predict(&mut self.cross, phi.vx_from_vy, phi.vy_from_vx, phi.vy_from_bias);
         }
-        if self.process_var > 0.0 {
+        if self.process_var_m2ps4 > 0.0 {
             self.predict_process(phi);
         }
     }
 
     /// The considered process quantity e through one step, after the states' own
     /// prediction (`cov` is Phi P Phi' + Q): its column c <- Phi c, then
-    /// P += g ((Phi c) e1' + e1 (Phi c)') + g^2 var e1 e1' and c += g var e1, with
-    /// g = `phi.vy_from_accel` and e1 vy's unit vector (`consider.rs`).
+    /// P += G ((Phi c) e1' + e1 (Phi c)') + G^2 var e1 e1' and c += G var e1, with
+    /// G = `phi.vy_from_accel` and e1 vy's unit vector (`consider.rs`).
     #[inline(always)]
     fn predict_process(&mut self, phi: &Transition) {
         let (column, cov) = (&mut self.process, &mut self.cov);
         let [c0, c1, _, c3, _] = *column;
         column[0] = c0 + phi.vx_from_vy * c1;
         column[1] = phi.vy_from_vx * c0 + c1 + phi.vy_from_bias * c3;
-        let g = phi.vy_from_accel;
+        let gain = phi.vy_from_accel;
         for i in 0..N {
-            let moved = g * column[i];
+            let moved = gain * column[i];
             cov[i][1] += moved;
             if i != 1 {
                 cov[1][i] += moved;
             }
         }
-        cov[1][1] += g * column[1] + g * g * self.process_var;
-        column[1] += g * self.process_var;
+        cov[1][1] += gain * column[1] + gain * gain * self.process_var_m2ps4;
+        column[1] += gain * self.process_var_m2ps4;
     }
 
     /// The process quantity's column after a scalar update with the applied gain `k` of a
@@ -150,9 +150,9 @@ impl Ekf<'_> {
         }
     }
 
-    /// The scalar update over the first `m_states` states: the plain one while no car
-    /// parameter is considered (`hp` and `cross` are then all zero and stay so), the
-    /// consider update otherwise.
+    /// The scalar update over the first `m_states` states: the plain one while nothing is
+    /// considered (`Uncertainty::is_none`: `hp`, `cross` and `process` are then all zero and
+    /// stay so), the consider update otherwise.
     #[inline(always)]
     pub fn update(&mut self, y: &Scalar) {
         let (x, cov, cross) = (&mut self.x, &mut self.cov, &mut self.cross);
@@ -162,7 +162,7 @@ impl Ekf<'_> {
             (None, _) => scalar_update::<3>(x, cov, y),
             (Some(var_p), m) => {
                 // the process quantity's share of this measurement, before the update
-                let before = (self.process_var > 0.0).then(|| dot(&self.process, y.h));
+                let before = (self.process_var_m2ps4 > 0.0).then(|| dot(&self.process, y.h));
                 let k = match m {
                     5 => consider::scalar_update::<5>(x, cov, cross, var_p, y),
                     4 => consider::scalar_update::<4>(x, cov, cross, var_p, y),
@@ -175,8 +175,9 @@ impl Ekf<'_> {
         }
     }
 
-    /// mu's variance no larger than `cap`: its row and column of P and its cross-covariance
-    /// scaled down together, which keeps P a covariance.
+    /// mu's variance no larger than `cap`: its row and column of P and its covariances with
+    /// the considered quantities scaled down together (mu scaled as a variable), which keeps
+    /// the joint matrix a covariance.
     pub fn cap_mu_variance(&mut self, cap: f64) {
         if self.cov[2][2] > cap {
             let scale = (cap / self.cov[2][2]).sqrt();
@@ -187,6 +188,7 @@ impl Ekf<'_> {
             for c in &mut self.cross[2] {
                 *c *= scale;
             }
+            self.process[2] *= scale;
         }
     }
 }
@@ -196,32 +198,21 @@ mod tests {
     use super::*;
 
     /// The states, the measured parameters and the process quantity as one vector z =
-    /// (x, p, e), with a joint covariance that is positive definite (B B' + I, Ppp and
-    /// var_e on the parameters' diagonal), and the filter holding the same numbers.
+    /// (x, p, e) = T w, with w independent (unit variance for the states' own part, var_p and
+    /// var_e for p and e) and T = [[I + B, B'], [0, I]]: a covariance (T is invertible) whose
+    /// (p, e) block is diagonal, as the filter assumes; the filter holds the same numbers.
     const Z: usize = N + N_PARAMS + 1;
     const E: usize = N + N_PARAMS;
 
     fn joint_example(var_p: &[f64; N_PARAMS], var_e: f64) -> [[f64; Z]; Z] {
         let b = |r: usize, c: usize| ((r * 7 + c * 3) % 11) as f64 * 0.05 - 0.2;
-        let mut pz = [[0.0; Z]; Z];
-        for i in 0..Z {
-            for j in 0..Z {
-                for k in 0..Z {
-                    pz[i][j] += b(i, k) * b(j, k);
-                }
-            }
-            pz[i][i] += 1.0;
-        }
-        for k in N..Z {
-            for l in N..Z {
-                pz[k][l] = 0.0;
-            }
-        }
-        for k in 0..N_PARAMS {
-            pz[N + k][N + k] = var_p[k];
-        }
-        pz[E][E] = var_e;
-        pz
+        let t: [[f64; Z]; Z] = std::array::from_fn(|i| {
+            std::array::from_fn(|k| f64::from(u8::from(i == k)) + if i < N { b(i, k) } else { 0.0 })
+        });
+        let mut var_w = [1.0; Z];
+        var_w[N..E].copy_from_slice(var_p);
+        var_w[E] = var_e;
+        std::array::from_fn(|i| std::array::from_fn(|j| (0..Z).map(|k| t[i][k] * var_w[k] * t[j][k]).sum()))
     }
 
     fn filter_of<'a>(pz: &[[f64; Z]; Z], var_p: &'a [f64; N_PARAMS], var_e: f64) -> Ekf<'a> {
@@ -232,7 +223,7 @@ mod tests {
             m_states: N,
             considered: Some(var_p),
             process: std::array::from_fn(|i| pz[i][E]),
-            process_var: var_e,
+            process_var_m2ps4: var_e,
         }
     }
 
@@ -331,6 +322,22 @@ mod tests {
             });
             assert_holds(&ekf, &next);
         }
+    }
+
+    /// Capping mu's variance scales mu as a variable, z -> D z with D = I but for mu's
+    /// entry: the joint covariance becomes D Pz D, the process column included.
+    #[test]
+    fn capping_mu_scales_it_in_the_joint_covariance() {
+        let var_p: [f64; N_PARAMS] = std::array::from_fn(|k| 0.01 * (1.0 + k as f64));
+        let pz = joint_example(&var_p, 0.09);
+        let cap = 0.25 * pz[2][2];
+        let scale = (cap / pz[2][2]).sqrt();
+        let d = |i: usize| if i == 2 { scale } else { 1.0 };
+        let next: [[f64; Z]; Z] = std::array::from_fn(|i| std::array::from_fn(|j| d(i) * pz[i][j] * d(j)));
+        let mut ekf = filter_of(&pz, &var_p, 0.09);
+        ekf.cap_mu_variance(cap);
+        assert!((ekf.cov[2][2] - cap).abs() < 1e-12);
+        assert_holds(&ekf, &next);
     }
 
     /// With nothing considered the plain update is the consider update (which its own test

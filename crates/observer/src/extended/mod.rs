@@ -168,10 +168,7 @@ impl<'a> Cycle<'a> {
             },
             considered: self.considered,
             process: f.cross_process,
-            process_var: match self.considered {
-                Some(_) => self.p.uncertainty.accel_y_mps2.powi(2),
-                None => 0.0,
-            },
+            process_var_m2ps4: self.p.uncertainty.accel_y_mps2.powi(2),
         }
     }
 
