@@ -99,3 +99,53 @@ fn a_learned_offset_survives_a_state_round_trip_bit_for_bit() {
     }
     assert_eq!(obs.state().to_bytes(), restored.state().to_bytes());
 }
+
+/// With the offset state on, the considered bank (`uncertainty.accel_y_mps2`) is what a
+/// turn adds to the learned offset: on the straight it counts for nothing (the filter runs
+/// bit for bit as without it), and from the turn on it widens vy's doubt and the band.
+#[test]
+fn the_considered_bank_counts_only_in_turns_beside_the_offset_state() {
+    let with_bank = |accel_y_mps2: f64| {
+        let mut p = Params {
+            estimator: Estimator::Ekf,
+            ekf_ay_bias_init_std_mps2: 0.5,
+            ..Params::default()
+        };
+        p.uncertainty.accel_y_mps2 = accel_y_mps2;
+        p
+    };
+    let steer = Steer {
+        onset_s: 1.0,
+        ramp_s: 0.3,
+        target_rad: steer_for_use(&with_bank(0.0), 0.85, 0.9),
+    };
+    let mut truth = Truth::new(with_bank(0.0), 0.85, SPEED_80_KMH_MPS, steer);
+    let samples: Vec<_> = (0..3000).map(|_| truth.advance().inputs).collect();
+    let (mut level, mut banked) = (
+        Observer::new(with_bank(0.0)).unwrap(),
+        Observer::new(with_bank(0.25)).unwrap(),
+    );
+    // the straight: 0.9 s, before the steering moves
+    for inp in &samples[..900] {
+        level.step(inp, SAMPLE_S).unwrap();
+        banked.step(inp, SAMPLE_S).unwrap();
+    }
+    assert_eq!(level.state().to_bytes(), banked.state().to_bytes());
+    for inp in &samples[900..] {
+        level.step(inp, SAMPLE_S).unwrap();
+        banked.step(inp, SAMPLE_S).unwrap();
+    }
+    let (l, b) = (level.estimate(), banked.estimate());
+    println!(
+        "after 2 s at 0.9 of the friction: band [{:.3}, {:.3}] with the bank considered, [{:.3}, {:.3}] without",
+        b.mu_lower, b.mu_upper, l.mu_lower, l.mu_upper
+    );
+    assert!(
+        b.mu_upper - b.mu_lower > l.mu_upper - l.mu_lower,
+        "band [{}, {}] against [{}, {}]",
+        b.mu_lower,
+        b.mu_upper,
+        l.mu_lower,
+        l.mu_upper
+    );
+}

@@ -155,6 +155,15 @@ impl<'a> Cycle<'a> {
     #[inline(always)]
     fn filter(&self, st: &State) -> Ekf<'a> {
         let f = &st.filter;
+        // With the offset state on, the offset is the bank while driving straight, learned,
+        // and the considered bank is what a turn adds to it (a bend's superelevation): it
+        // starts with each turn and counts for nothing on a straight, where it would only
+        // blur what the offset learns.
+        let (process, process_var_m2ps4) = if self.learn_bias {
+            ([0.0; N], 0.0)
+        } else {
+            (f.cross_process, self.p.uncertainty.accel_y_mps2.powi(2))
+        };
         Ekf {
             x: [f.vx_mps, f.vy_mps, f.mu, f.ay_bias_mps2, f.cy_factor],
             cov: f.cov,
@@ -167,8 +176,8 @@ impl<'a> Cycle<'a> {
                 3
             },
             considered: self.considered,
-            process: f.cross_process,
-            process_var_m2ps4: self.p.uncertainty.accel_y_mps2.powi(2),
+            process,
+            process_var_m2ps4,
         }
     }
 
