@@ -612,7 +612,7 @@
       <Real unit="m/s2" start="0.05" min="0"/>
     </ScalarVariable>
     <!-- 120 -->
-    <ScalarVariable name="uncertaintyAy" valueReference="295" causality="parameter" variability="fixed" description="A lateral acceleration the observer's kinematics integrate that the accelerometer does not feel: 1-sigma size (gravity's cross component on a banked road, g sin(bank): 0.49 m/s2 on 5 %); considered as a constant, vy's covariance grows by its integral until the axle forces bound vy, and the saturation bounds doubt the slip angles by it; 0 = a level road">
+    <ScalarVariable name="uncertaintyAy" valueReference="295" causality="parameter" variability="fixed" description="A lateral acceleration the observer's kinematics integrate that the accelerometer does not feel: 1-sigma size (gravity's cross component on a banked road, g sin(bank): 0.49 m/s2 on 5 %); considered as a constant, vy's covariance grows by its integral until the axle forces bound vy, and the saturation bounds doubt the slip angles by it; with ekfAyBiasInitStd &gt; 0 it is what a turn adds to the offset learned on the straight (a bend's superelevation); 0 = a level road">
       <Real unit="m/s2" start="0" min="0"/>
     </ScalarVariable>
   </ModelVariables>

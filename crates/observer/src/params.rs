@@ -211,7 +211,9 @@ pub struct Uncertainty {
     /// by its integral (`extended::ekf::Ekf::predict_process`) until the axle forces bound vy, so the
     /// saturation bounds doubt the slip angles as far as it may have moved them. An offset of
     /// the sensor itself is in ay and in the measured lateral force alike: that is the
-    /// offset state's (`ekf_ay_bias_init_std_mps2`).
+    /// offset state's (`ekf_ay_bias_init_std_mps2`). With that state on, this is what a turn
+    /// adds to the offset learned on the straight (a bend's superelevation), counted from
+    /// each turn's start (`extended::Cycle::filter`).
     pub accel_y_mps2: f64,
 }
 
