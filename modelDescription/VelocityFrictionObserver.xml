@@ -452,15 +452,15 @@
       <Real unit="m2/s5" start="0.0001" min="0"/>
     </ScalarVariable>
     <!-- 80 -->
-    <ScalarVariable name="axOffsetLearnTime" valueReference="280" causality="parameter" variability="fixed" description="Time over which the longitudinal accelerometer's constant offset (sensor bias, or a road grade) is learned while the free-rolling wheels measure vx, and then taken off ax where no wheel measures (braking, wheelspin); 0 = not learned">
-      <Real unit="s" start="10" min="0"/>
+    <ScalarVariable name="axOffsetInitStd" valueReference="280" causality="parameter" variability="fixed" description="Prior standard deviation of the longitudinal accelerometer's offset (its bias, and a road's grade: 0.78 m/s2 on 8 %), learned by a Kalman filter of its own while the free-rolling wheels measure vx driving straight, and taken off ax where no wheel measures (braking, wheelspin); its doubt widens vx's there; 0 = not learned">
+      <Real unit="m/s2" start="0.5" min="0"/>
     </ScalarVariable>
     <!-- 81 -->
     <ScalarVariable name="ay_bias_est" valueReference="117" causality="output" variability="continuous" description="Estimated constant offset of the lateral accelerometer (0 unless ekfAyBiasInitStd is greater than 0)">
       <Real unit="m/s2"/>
     </ScalarVariable>
     <!-- 82 -->
-    <ScalarVariable name="ax_bias_est" valueReference="118" causality="output" variability="continuous" description="Learned constant offset of the longitudinal accelerometer, taken off ax (0 unless axOffsetLearnTime is greater than 0 and the free wheels have measured vx)">
+    <ScalarVariable name="ax_bias_est" valueReference="118" causality="output" variability="continuous" description="Learned offset of the longitudinal accelerometer (its bias and the road's grade), taken off ax (0 unless axOffsetInitStd is greater than 0 and the free wheels have measured vx)">
       <Real unit="m/s2"/>
     </ScalarVariable>
     <!-- 83 -->
@@ -614,6 +614,10 @@
     <!-- 120 -->
     <ScalarVariable name="uncertaintyAy" valueReference="295" causality="parameter" variability="fixed" description="A lateral acceleration the observer's kinematics integrate that the accelerometer does not feel: 1-sigma size (gravity's cross component on a banked road, g sin(bank): 0.49 m/s2 on 5 %); considered as a constant, vy's covariance grows by its integral until the axle forces bound vy, and the saturation bounds doubt the slip angles by it; with ekfAyBiasInitStd &gt; 0 it is what a turn adds to the offset learned on the straight (a bend's superelevation); 0 = a level road">
       <Real unit="m/s2" start="0" min="0"/>
+    </ScalarVariable>
+    <!-- 121 -->
+    <ScalarVariable name="ekfProcessNoise_axOffset" valueReference="296" causality="parameter" variability="fixed" description="Process noise density of the longitudinal accelerometer's offset (how fast a road's grade may change), used when axOffsetInitStd is greater than 0">
+      <Real unit="m2/s5" start="0.0001" min="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -158,3 +158,23 @@ fn the_scan_finds_definitions_and_spans() {
         assert!(defined.contains(&name.to_string()), "{name}");
     }
 }
+
+/// The README's table of the FMUs gives each one's number of variables: the count of
+/// `<ScalarVariable` in its modelDescription/*.xml.
+#[test]
+fn the_readme_counts_every_fmus_variables() {
+    let readme = std::fs::read_to_string(root().join("README.md")).expect("README.md");
+    let mut checked = 0;
+    for fmu in ["VelocityFrictionObserver", "VehiclePlant", "ScenarioDriver"] {
+        let xml = std::fs::read_to_string(root().join(format!("modelDescription/{fmu}.xml"))).expect("the XML");
+        let count = xml.matches("<ScalarVariable").count();
+        let row = readme
+            .lines()
+            .find(|l| l.starts_with(&format!("| `{fmu}` |")))
+            .unwrap_or_else(|| panic!("README.md has no table row for {fmu}"));
+        let stated = row.trim_end_matches('|').rsplit('|').next().map(str::trim);
+        assert_eq!(stated, Some(count.to_string().as_str()), "README.md's row for {fmu}: {row}");
+        checked += 1;
+    }
+    assert_eq!(checked, 3);
+}

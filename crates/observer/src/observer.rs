@@ -171,7 +171,7 @@ impl Observer {
         st.filter.cross_process = Default::default();
         st.bounds = HeldBounds::open(p);
         st.filter.ay_bias_mps2 = 0.0;
-        st.filter.ax_bias_mps2 = 0.0;
+        st.filter.ax_offset = extended::AxOffset::seeded(p);
         st.filter.cy_factor = 1.0;
         let fx = &held.fx;
         st.channels.yaw = SecondOrderLowPass::settled(inp.yaw_rate_radps);
@@ -303,9 +303,10 @@ impl Observer {
                 for (filt, &fx_n) in st.channels.fx.iter_mut().zip(&fx) {
                     filt.step_with(fx_n, c);
                 }
-                // the accelerometer as the EKF integrates it, its learned offset off
-                let ax_mps2 = inp.ax_mps2 - st.filter.ax_bias_mps2;
-                st.channels.body_fx.step_with(p.m_kg * (ax_mps2 + drag), c);
+                // the accelerometer as measured: it feels what the tires' forces do, and
+                // the learned offset is mostly a road's grade, which is no tire force (a
+                // sensor's own offset of 7 mg is 1 % of a stop's 8 m/s^2)
+                st.channels.body_fx.step_with(p.m_kg * (inp.ax_mps2 + drag), c);
                 let linear_fx = wheel_speed::linear_fx_n(
                     p,
                     &self.geo,
@@ -506,7 +507,7 @@ impl Observer {
             mu_informed: informed,
             excitation: exc,
             ay_bias_mps2: st.filter.ay_bias_mps2,
-            ax_bias_mps2: st.filter.ax_bias_mps2,
+            ax_bias_mps2: st.filter.ax_offset.offset_mps2,
             cy_factor: st.filter.cy_factor,
             vx_wheels_used: self.vx_wheels_used(&held.fz_n),
             sides,

@@ -126,10 +126,13 @@ pub struct Params {
     pub ekf_ay_bias_init_std_mps2: f64,
     /// Process noise density of that offset (how fast it may drift), (m/s^2)^2/s.
     pub ekf_q_ay_bias_m2ps5: f64,
-    /// Time over which the longitudinal accelerometer's constant offset is learned while the
-    /// free-rolling wheels measure vx, and then taken off ax (`vx::learn_ax_offset`);
-    /// 0 = not learned.
-    pub ax_offset_learn_time_s: f64,
+    /// Prior standard deviation of the longitudinal accelerometer's offset (its bias and a
+    /// road's grade), learned while the free wheels measure vx and taken off ax
+    /// (`extended::ax_offset`), m/s^2; 0 = not learned.
+    pub ax_offset_init_std_mps2: f64,
+    /// Process noise density of that offset (how fast a road's grade may change),
+    /// (m/s^2)^2/s.
+    pub ekf_q_ax_offset_m2ps5: f64,
     /// Initial standard deviation of a factor on the cornering stiffness (Cy = factor *
     /// `cy_npr`, factor 1 at the start) that the EKF then estimates (extended mode); 0 keeps
     /// Cy as given (default).
@@ -325,7 +328,8 @@ impl Default for Params {
             ekf_q_mu_1ps: 1.0e-2,
             ekf_ay_bias_init_std_mps2: 0.0,
             ekf_q_ay_bias_m2ps5: 1.0e-4,
-            ax_offset_learn_time_s: 10.0,
+            ax_offset_init_std_mps2: 0.5,
+            ekf_q_ax_offset_m2ps5: 1.0e-4,
             ekf_cy_factor_init_std: 0.0,
             ekf_q_cy_factor_1ps: 1.0e-4,
             ekf_q_mu_inconsistent_1ps: 0.02,
@@ -487,7 +491,8 @@ impl Params {
         non_negative("ekf_q_mu_inconsistent_1ps", self.ekf_q_mu_inconsistent_1ps)?;
         non_negative("ekf_ay_bias_init_std_mps2", self.ekf_ay_bias_init_std_mps2)?;
         non_negative("ekf_q_ay_bias_m2ps5", self.ekf_q_ay_bias_m2ps5)?;
-        non_negative("ax_offset_learn_time_s", self.ax_offset_learn_time_s)?;
+        non_negative("ax_offset_init_std_mps2", self.ax_offset_init_std_mps2)?;
+        non_negative("ekf_q_ax_offset_m2ps5", self.ekf_q_ax_offset_m2ps5)?;
         non_negative("relaxation_length_x_m", self.relaxation_length_x_m)?;
         non_negative("ekf_cy_factor_init_std", self.ekf_cy_factor_init_std)?;
         non_negative("ekf_q_cy_factor_1ps", self.ekf_q_cy_factor_1ps)?;

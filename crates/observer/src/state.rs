@@ -9,6 +9,7 @@ use std::fmt;
 use crate::bounds::hold::HeldBounds;
 use crate::conditioning::InputConditioning;
 use crate::consider::{CrossCov, ProcessColumn};
+use crate::extended::AxOffset;
 use crate::filters::{FirstOrderLowPass, SecondOrderLowPass};
 use crate::force_observer::WheelObserverState;
 use crate::inputs::Inputs;
@@ -62,9 +63,8 @@ pub struct Filter {
     /// cov(x, e) with the considered lateral acceleration the accelerometer does not feel
     /// (`extended::ekf::Ekf::predict_process`); zero while it is not declared
     pub(crate) cross_process: ProcessColumn,
-    /// learned constant offset of the longitudinal accelerometer, m/s^2
-    /// (`vx::learn_ax_offset`)
-    pub(crate) ax_bias_mps2: f64,
+    /// the longitudinal accelerometer's offset with its doubt (`extended::ax_offset`)
+    pub(crate) ax_offset: AxOffset,
     /// low-passed rate of mu_hat, 1/s: a band term while mu_hat is still moving
     pub(crate) mu_rate_filter: FirstOrderLowPass,
     /// low-passed front/rear axle innovations of the extended mode (consistency monitor)
@@ -160,7 +160,7 @@ pub struct Wheels {
 const MAGIC: [u8; 4] = *b"VFOS";
 // The layout's version: raised whenever `for_each_f64` visits other fields, so that a state
 // of another layout is refused rather than misread (what each version added: git log).
-const VERSION: u16 = 16;
+const VERSION: u16 = 17;
 const HEADER_LEN: usize = 4 + 2 + 4;
 
 /// The payload's length: the seeded flag and every f64 `for_each_f64` visits, so that the
@@ -291,7 +291,15 @@ impl State {
         f(&mut self.bounds.wheels_width_now);
         f(&mut self.filter.vx_wheel_gap_filter.y);
         f(&mut self.filter.vx_doubt_mps);
-        f(&mut self.filter.ax_bias_mps2);
+        let b = &mut self.filter.ax_offset;
+        f(&mut b.vx_mps);
+        f(&mut b.offset_mps2);
+        for row in &mut b.cov {
+            for v in row {
+                f(v);
+            }
+        }
+        f(&mut b.unmeasured_s);
         for side in &mut self.bounds.sides {
             f(&mut side.held.lower);
             f(&mut side.held.upper);
@@ -461,8 +469,8 @@ mod tests {
         let mut n = 0;
         State::default().for_each_f64(|_| n += 1);
         assert_eq!(State::default().to_bytes().len(), HEADER_LEN + 1 + 8 * n);
-        // the fields of every version up to this one (16): a layout change shows here too
-        assert_eq!(n, 158 + N_STATES * N_PARAMS + N_STATES);
+        // the fields of every version up to this one (17): a layout change shows here too
+        assert_eq!(n, 164 + N_STATES * N_PARAMS + N_STATES);
     }
 
     #[test]

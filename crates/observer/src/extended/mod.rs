@@ -32,12 +32,14 @@
 //! `Cycle::update_vx` (the wheels, `vx.rs`), `Cycle::update_axles`, `Cycle::update_wheels_mu`
 //! (`wheel_mu.rs`) and `Cycle::store`.
 
+mod ax_offset;
 mod ekf;
 mod lagged;
 mod linearization;
 mod vx;
 mod wheel_mu;
 
+pub use ax_offset::AxOffset;
 pub use lagged::{lagged_model, reset_lagged_model, shift_lagged_model};
 pub use linearization::MU_SIGNAL_OVER_PARAMETERS;
 pub(crate) use wheel_mu::long_mu_std;
@@ -273,13 +275,22 @@ impl<'a> Cycle<'a> {
         let mu_floor = wheel_speed::guaranteed_mu(p, st, self.considered.is_some());
         let forces = wheel_speed::WheelForces::of(p, st, &held.fz_n, mu_floor);
         let wheels = wheel_speed::measure(p, self.geo, &held.inputs, &held.steer, ekf.x[1], &forces);
+        let inp = &held.inputs;
+        ax_offset::Learner {
+            accel_mps2: inp.yaw_rate_radps * ekf.x[1] + inp.ax_mps2,
+            yaw_rate_radps: inp.yaw_rate_radps,
+            vx_est_mps: ekf.x[0],
+            wheels_vx_mps: wheels.vx_mps,
+            wheels_weight: wheels.weight,
+            slip_correction_mps: wheels.slip_correction_mps,
+        }
+        .step(p, &mut st.filter.ax_offset, step.h_s);
         vx::drift_vx_doubt(p, st, wheels.weight, step.h_s);
         if wheels.weight > 0.0 {
             let vx_innovation = wheels.vx_mps - ekf.x[0];
             st.filter
                 .vx_wheel_gap_filter
                 .step_gain(vx_innovation, step.innovation_gain);
-            vx::learn_ax_offset(p, st, vx_innovation, wheels.weight, step.h_s);
             ekf.update(&Scalar {
                 h: &[1.0, 0.0, 0.0, 0.0, 0.0],
                 hp: &[0.0; N_PARAMS],
@@ -489,7 +500,7 @@ pub(crate) fn step(p: &Params, geo: &Geometry, st: &mut State, held: &Held, step
     let cycle = Cycle::new(p, geo, held, step, st.filter.vx_mps, &var_p);
     let mut ekf = cycle.filter(st);
     let set_aside_bias_var = cycle.set_aside_bias(&mut ekf);
-    cycle.predict(&mut ekf, st.filter.ax_bias_mps2);
+    cycle.predict(&mut ekf, st.filter.ax_offset.offset_mps2);
     let x_lin = ekf.x;
     let meas = cycle.considered.map(|_| {
         consider::Measured::new(

@@ -1,0 +1,250 @@
+//! The longitudinal accelerometer's offset b, learned from the free wheels: a Kalman filter
+//! of its own on x = [v, b] with v' = r vy + ax - b (eq 1's vx row) and the wheels' vx as
+//! its measurement (docs/design/observer.md, "A road bank and grade").
+//!
+//! b is the sensor's offset and the road's grade (gravity along the road, which the
+//! accelerometer does not feel: 0.78 m/s^2 on 8 %). The filter learns it as fast as the
+//! wheels allow while it knows little and slows as its doubt falls; its doubt sqrt(P_bb)
+//! is what the offset taken off ax may still be wrong by, and it grows by the offset's
+//! random walk while no wheel measures (a stop), where the EKF integrates ax - b alone.
+//! It runs beside the EKF rather than in it: no axle force depends on b, and two states
+//! of their own cost a few dozen instructions where a sixth EKF state would cost every
+//! update.
+
+use crate::params::Params;
+
+/// White noise density of the learner's vx model, m^2/s^3: what the accelerometer's noise
+/// and vibration leave after the input low-pass (a raw IMU's 0.3 m/s^2 at 70-100 Hz through
+/// a 30 Hz second-order low-pass is about 4e-5, its white noise of 0.02 m/s^2 at 1 kHz
+/// about 4e-7), with margin for the r vy term the wheels' vx measurement shares.
+const VX_MODEL_DENSITY_M2PS3: f64 = 1e-3;
+/// White noise density of the wheels' vx measurement, m^2 s: tooth timing, tire
+/// uniformity and the bench's 3 % wheel-speed noise (0.27 m/s at 1 kHz over two wheels is
+/// 7e-5).
+const WHEEL_VX_DENSITY_M2S: f64 = 1e-4;
+/// The time over which the slip correction's error persists, s: as long as the brake or
+/// drive torque behind it (the tire-model error's correlation time, `MODEL_ERROR_CORR_S`).
+const SLIP_ERROR_CORR_S: f64 = super::MODEL_ERROR_CORR_S;
+/// Share of the selected wheels that must measure vx for the offset to be learned.
+const LEARN_WEIGHT: f64 = 0.9;
+/// Largest slip the measuring wheels' uncorrected speed may carry, as a share of vx, for
+/// the offset to be learned: a braked or driven wheel's slip follows its torque for as
+/// long as the torque lasts, and its slope under a steady brake (slip times the
+/// deceleration) looks like an offset. 0.2 % is 0.05 m/s at 25 m/s, about 0.04 g of
+/// force per load.
+const LEARN_SLIP: f64 = 0.002;
+/// Largest |yaw rate| the offset is learned at, rad/s: in a turn the wheels' vx and the
+/// learner's model share vy, and a vy error of 0.5 m/s at 0.05 rad/s fakes 0.025 m/s^2.
+const LEARN_YAW_RATE_RADPS: f64 = 0.05;
+/// A gap in the wheels' measurement longer than this restarts the learner's vx, s: a stop
+/// or a slip; shorter ones (a wheel's weight dipping below `LEARN_WEIGHT` for a few
+/// steps on noise) are bridged by the prediction, whose doubt grows over them.
+const RESTART_AFTER_S: f64 = 0.1;
+/// An innovation beyond this many of its standard deviations is a transient (a master's
+/// first step with every input 0, a wheel's spike), not evidence: it is not learned from.
+const INNOVATION_GATE_SIGMAS: f64 = 5.0;
+
+/// The learner's state: its vx, the offset and their covariance.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct AxOffset {
+    /// the wheels' vx as the learner predicts it, m/s
+    pub(crate) vx_mps: f64,
+    /// b in v' = r vy + ax - b, m/s^2
+    pub(crate) offset_mps2: f64,
+    /// covariance of (v, b)
+    pub(crate) cov: [[f64; 2]; 2],
+    /// time since the wheels last measured, s (infinite before they first did): after
+    /// `RESTART_AFTER_S` the learner's vx restarts from the wheels, so that a stop's dead
+    /// reckoning (its pitch, its slip) teaches nothing of the offset
+    pub(crate) unmeasured_s: f64,
+}
+
+impl AxOffset {
+    /// Nothing learned yet: the offset 0 with the declared prior.
+    pub fn seeded(p: &Params) -> Self {
+        AxOffset {
+            vx_mps: 0.0,
+            offset_mps2: 0.0,
+            cov: [[0.0, 0.0], [0.0, p.ax_offset_init_std_mps2.powi(2)]],
+            unmeasured_s: f64::MAX,
+        }
+    }
+
+    /// The offset's standard deviation, m/s^2.
+    pub fn std_mps2(&self) -> f64 {
+        self.cov[1][1].max(0.0).sqrt()
+    }
+
+    /// One step of `h_s` with the measured acceleration `accel_mps2` = r vy + ax: v
+    /// integrates it less the offset, and the offset's doubt grows by its random walk, to no
+    /// more than its prior.
+    fn predict(&mut self, p: &Params, accel_mps2: f64, h_s: f64) {
+        self.vx_mps += h_s * (accel_mps2 - self.offset_mps2);
+        // P <- F P F' + Q with F = [[1, -h], [0, 1]]
+        let [[pvv, pvb], [_, pbb]] = self.cov;
+        let pvb_next = pvb - h_s * pbb;
+        let pvv_next = pvv - 2.0 * h_s * pvb + h_s * h_s * pbb + VX_MODEL_DENSITY_M2PS3 * h_s;
+        let pbb_next = (pbb + p.ekf_q_ax_offset_m2ps5 * h_s).min(p.ax_offset_init_std_mps2.powi(2));
+        self.cov = [[pvv_next, pvb_next], [pvb_next, pbb_next]];
+    }
+
+    /// The wheels' vx `vx_mps` with variance `r_m2ps2`: the scalar Kalman update; false
+    /// (nothing updated) where the innovation is beyond the gate.
+    fn update(&mut self, vx_mps: f64, r_m2ps2: f64) -> bool {
+        let innovation = vx_mps - self.vx_mps;
+        let [[pvv, pvb], [_, pbb]] = self.cov;
+        let s = pvv + r_m2ps2;
+        if innovation * innovation > INNOVATION_GATE_SIGMAS * INNOVATION_GATE_SIGMAS * s {
+            return false;
+        }
+        let (kv, kb) = (pvv / s, pvb / s);
+        self.vx_mps += kv * innovation;
+        self.offset_mps2 += kb * innovation;
+        self.cov = [[pvv - kv * pvv, pvb - kv * pvb], [pvb - kv * pvb, pbb - kb * pvb]];
+        true
+    }
+
+    /// Follow the wheels again from `vx_mps` (variance `r_m2ps2`), the offset's doubt kept.
+    fn restart(&mut self, vx_mps: f64, r_m2ps2: f64) {
+        self.vx_mps = vx_mps;
+        self.cov[0] = [r_m2ps2, 0.0];
+        self.cov[1][0] = 0.0;
+    }
+}
+
+/// What one step offers the learner: the measured acceleration, the wheels' vx and how
+/// far to trust it.
+pub(super) struct Learner {
+    /// r vy + ax, m/s^2 (ax as measured, the offset not taken off)
+    pub accel_mps2: f64,
+    pub yaw_rate_radps: f64,
+    /// the filter's vx, m/s (below `vx_min_mps` nothing is learned)
+    pub vx_est_mps: f64,
+    /// the wheels' measurement (`wheel_speed::measure`)
+    pub wheels_vx_mps: f64,
+    pub wheels_weight: f64,
+    /// the speed the slip correction took off (`wheel_speed::Measurement`), m/s
+    pub slip_correction_mps: f64,
+}
+
+impl Learner {
+    /// The wheels' speed as they turn, without the slip correction: the correction comes
+    /// from the force observer's Fx, which differentiates the wheel speeds and carries
+    /// their noise at low frequency (on the bench's 3 % wheel-speed noise the corrected
+    /// speed taught -0.65 m/s^2 of a zero offset in 0.45 s).
+    fn uncorrected_vx_mps(&self) -> f64 {
+        self.wheels_vx_mps + self.slip_correction_mps
+    }
+
+    /// The variance of that speed for a step of `h_s`: the white part over the share of
+    /// wheels that measure, and the slip it leaves in, which persists over
+    /// `SLIP_ERROR_CORR_S` and so does not average out: a braked or driven wheel's slip is
+    /// not an offset, a free wheel's (none) is.
+    fn measurement_variance(&self, h_s: f64) -> f64 {
+        let slip_mps = self.slip_correction_mps;
+        (WHEEL_VX_DENSITY_M2S / self.wheels_weight + slip_mps * slip_mps * SLIP_ERROR_CORR_S) / h_s
+    }
+
+    /// Learn from this step: predict, then update while the free wheels measure vx driving
+    /// (nearly) straight; otherwise the offset is held and the learner restarts from the
+    /// wheels when they measure again.
+    pub(super) fn step(&self, p: &Params, offset: &mut AxOffset, h_s: f64) {
+        if p.ax_offset_init_std_mps2 <= 0.0 {
+            return;
+        }
+        offset.predict(p, self.accel_mps2, h_s);
+        let measures = self.wheels_weight >= LEARN_WEIGHT
+            && self.vx_est_mps >= p.vx_min_mps
+            && self.yaw_rate_radps.abs() <= LEARN_YAW_RATE_RADPS
+            && self.slip_correction_mps.abs() <= LEARN_SLIP * self.vx_est_mps;
+        if !measures {
+            offset.unmeasured_s = (offset.unmeasured_s + h_s).min(f64::MAX);
+            return;
+        }
+        let (vx_mps, r) = (self.uncorrected_vx_mps(), self.measurement_variance(h_s));
+        if offset.unmeasured_s > RESTART_AFTER_S || !offset.update(vx_mps, r) {
+            offset.restart(vx_mps, r);
+        }
+        offset.unmeasured_s = 0.0;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn learner(vx_mps: f64, accel_mps2: f64) -> Learner {
+        Learner {
+            accel_mps2,
+            yaw_rate_radps: 0.0,
+            vx_est_mps: vx_mps,
+            wheels_vx_mps: vx_mps,
+            wheels_weight: 1.0,
+            slip_correction_mps: 0.0,
+        }
+    }
+
+    /// At constant speed an accelerometer reading 0.78 m/s^2 (an 8 % grade) is an offset:
+    /// learned to within its doubt in 1 s, and the doubt below 0.15 m/s^2.
+    #[test]
+    fn a_grade_is_learned_within_a_second_and_its_doubt_covers_the_error() {
+        let p = Params::default();
+        let mut b = AxOffset::seeded(&p);
+        for _ in 0..1000 {
+            learner(25.0, 0.78).step(&p, &mut b, 1e-3);
+        }
+        let (err, std) = (b.offset_mps2 - 0.78, b.std_mps2());
+        assert!(err.abs() < 3.0 * std && std < 0.15, "error {err}, std {std}");
+    }
+
+    /// Without wheels the offset is held and its doubt grows to no more than the prior; a
+    /// wheel slipping 0.1 % (its doubt counted) teaches less than a free one, one slipping
+    /// 2 % (a braked wheel) nothing.
+    #[test]
+    fn the_offset_is_held_without_wheels_and_a_braked_wheel_teaches_less() {
+        let p = Params::default();
+        let mut b = AxOffset::seeded(&p);
+        for _ in 0..1000 {
+            learner(25.0, 0.5).step(&p, &mut b, 1e-3);
+        }
+        let learned = b.offset_mps2;
+        let mut blind = learner(25.0, 3.0);
+        blind.wheels_weight = 0.0;
+        for _ in 0..100_000 {
+            blind.step(&p, &mut b, 1e-2);
+        }
+        assert_eq!(b.offset_mps2, learned);
+        assert!(
+            (b.std_mps2() - p.ax_offset_init_std_mps2).abs() < 1e-12,
+            "{}",
+            b.std_mps2()
+        );
+        let learn_with_slip = |slip: f64| {
+            let mut b = AxOffset::seeded(&p);
+            let mut l = learner(25.0, 0.5);
+            l.slip_correction_mps = slip * 25.0;
+            l.wheels_vx_mps -= l.slip_correction_mps;
+            for _ in 0..1000 {
+                l.step(&p, &mut b, 1e-3);
+            }
+            b
+        };
+        let (free, slipping, braked) = (learn_with_slip(0.0), learn_with_slip(0.001), learn_with_slip(0.02));
+        assert!(slipping.offset_mps2 < free.offset_mps2 && slipping.std_mps2() > free.std_mps2());
+        assert_eq!(braked.offset_mps2, 0.0);
+    }
+
+    /// Off (a prior of 0) nothing moves.
+    #[test]
+    fn a_zero_prior_learns_nothing() {
+        let p = Params {
+            ax_offset_init_std_mps2: 0.0,
+            ..Params::default()
+        };
+        let mut b = AxOffset::seeded(&p);
+        for _ in 0..1000 {
+            learner(25.0, 0.5).step(&p, &mut b, 1e-3);
+        }
+        assert_eq!(b, AxOffset::seeded(&p));
+    }
+}
