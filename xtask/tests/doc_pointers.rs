@@ -173,7 +173,11 @@ fn the_readme_counts_every_fmus_variables() {
             .find(|l| l.starts_with(&format!("| `{fmu}` |")))
             .unwrap_or_else(|| panic!("README.md has no table row for {fmu}"));
         let stated = row.trim_end_matches('|').rsplit('|').next().map(str::trim);
-        assert_eq!(stated, Some(count.to_string().as_str()), "README.md's row for {fmu}: {row}");
+        assert_eq!(
+            stated,
+            Some(count.to_string().as_str()),
+            "README.md's row for {fmu}: {row}"
+        );
         checked += 1;
     }
     assert_eq!(checked, 3);

@@ -240,6 +240,18 @@ pub fn measure(
     }
 }
 
+/// The largest linear slip the selected wheels' torques ask for, |T| / (Reff C_kappa Fz)
+/// (0 for a wheel without load): what a wheel's speed is off by once its force follows.
+pub fn torque_slip(p: &Params, inp: &Inputs, fz_n: &[f64; 4]) -> f64 {
+    let mut slip = 0.0f64;
+    for i in 0..4 {
+        if p.velocity_wheels[i] && fz_n[i] > 0.0 {
+            slip = slip.max(inp.torque_nm[i].abs() / (p.reff_m * p.slip_stiffness_per_load * fz_n[i]));
+        }
+    }
+    slip
+}
+
 /// The `vxWheelsUsed` bit mask: bit i (fl, fr, rl, rr) set where wheel i's speed counts
 /// more than half.
 pub fn used_mask(p: &Params, inp: &Inputs, wheels: &WheelForces) -> u8 {

@@ -33,6 +33,12 @@ const LEARN_WEIGHT: f64 = 0.9;
 /// deceleration) looks like an offset. 0.2 % is 0.05 m/s at 25 m/s, about 0.04 g of
 /// force per load.
 const LEARN_SLIP: f64 = 0.002;
+/// Largest linear slip the measuring wheels' torques may ask for (`Learner::torque_slip`):
+/// 0.02 %, 5 N.m on a wheel carrying 4 kN, the drag of a free wheel. A torque decelerates
+/// the wheel at once, before its tire's force (and the force observer's) follows, so the
+/// first milliseconds of a brake ramp put the wheel's own deceleration into its speed: with
+/// the gate at 0.2 % they taught the gentle brake an offset of 0.005 m/s^2.
+const LEARN_TORQUE_SLIP: f64 = 0.0002;
 /// Largest |yaw rate| the offset is learned at, rad/s: in a turn the wheels' vx and the
 /// learner's model share vy, and a vy error of 0.5 m/s at 0.05 rad/s fakes 0.025 m/s^2.
 const LEARN_YAW_RATE_RADPS: f64 = 0.05;
@@ -125,6 +131,10 @@ pub(super) struct Learner {
     pub wheels_weight: f64,
     /// the speed the slip correction took off (`wheel_speed::Measurement`), m/s
     pub slip_correction_mps: f64,
+    /// the largest linear slip the selected wheels' torques ask for, |T| / (Reff C_kappa Fz):
+    /// the torque arrives at once, the force the slip correction comes from only through
+    /// the tire's relaxation and the force observer's lag (`LEARN_TORQUE_SLIP`)
+    pub torque_slip: f64,
 }
 
 impl Learner {
@@ -156,7 +166,8 @@ impl Learner {
         let measures = self.wheels_weight >= LEARN_WEIGHT
             && self.vx_est_mps >= p.vx_min_mps
             && self.yaw_rate_radps.abs() <= LEARN_YAW_RATE_RADPS
-            && self.slip_correction_mps.abs() <= LEARN_SLIP * self.vx_est_mps;
+            && self.slip_correction_mps.abs() <= LEARN_SLIP * self.vx_est_mps
+            && self.torque_slip <= LEARN_TORQUE_SLIP;
         if !measures {
             offset.unmeasured_s = (offset.unmeasured_s + h_s).min(f64::MAX);
             return;
@@ -181,6 +192,7 @@ mod tests {
             wheels_vx_mps: vx_mps,
             wheels_weight: 1.0,
             slip_correction_mps: 0.0,
+            torque_slip: 0.0,
         }
     }
 
@@ -199,7 +211,7 @@ mod tests {
 
     /// Without wheels the offset is held and its doubt grows to no more than the prior; a
     /// wheel slipping 0.1 % (its doubt counted) teaches less than a free one, one slipping
-    /// 2 % (a braked wheel) nothing.
+    /// 2 % (a braked wheel) or one whose torque asks for 0.1 % nothing.
     #[test]
     fn the_offset_is_held_without_wheels_and_a_braked_wheel_teaches_less() {
         let p = Params::default();
@@ -210,7 +222,7 @@ mod tests {
         let learned = b.offset_mps2;
         let mut blind = learner(25.0, 3.0);
         blind.wheels_weight = 0.0;
-        for _ in 0..100_000 {
+        for _ in 0..300_000 {
             blind.step(&p, &mut b, 1e-2);
         }
         assert_eq!(b.offset_mps2, learned);
@@ -232,6 +244,14 @@ mod tests {
         let (free, slipping, braked) = (learn_with_slip(0.0), learn_with_slip(0.001), learn_with_slip(0.02));
         assert!(slipping.offset_mps2 < free.offset_mps2 && slipping.std_mps2() > free.std_mps2());
         assert_eq!(braked.offset_mps2, 0.0);
+        // a brake torque just applied, before the force (and so the slip correction) shows it
+        let mut ramp = learner(25.0, 0.5);
+        ramp.torque_slip = 0.001;
+        let mut b = AxOffset::seeded(&p);
+        for _ in 0..1000 {
+            ramp.step(&p, &mut b, 1e-3);
+        }
+        assert_eq!(b.offset_mps2, 0.0);
     }
 
     /// Off (a prior of 0) nothing moves.

@@ -283,6 +283,7 @@ impl<'a> Cycle<'a> {
             wheels_vx_mps: wheels.vx_mps,
             wheels_weight: wheels.weight,
             slip_correction_mps: wheels.slip_correction_mps,
+            torque_slip: wheel_speed::torque_slip(p, inp, &held.fz_n),
         }
         .step(p, &mut st.filter.ax_offset, step.h_s);
         vx::drift_vx_doubt(p, st, wheels.weight, step.h_s);
