@@ -203,9 +203,6 @@ pub fn trust(fx_n: f64, fz_n: f64, mu_lower: f64) -> f64 {
 pub struct Measurement {
     pub vx_mps: f64,
     pub weight: f64,
-    /// the speed the slip correction took off the wheels' speeds (their linear slip times
-    /// their free speed), weighted alike, m/s: `vx_mps` + this is their uncorrected mean
-    pub slip_correction_mps: f64,
 }
 
 /// What the wheels say about vx (see the module notes), judged by `wheels`
@@ -219,24 +216,20 @@ pub fn measure(
     vy_mps: f64,
     wheels: &WheelForces,
 ) -> Measurement {
-    let (mut sum, mut correction, mut weights) = (0.0, 0.0, 0.0);
+    let (mut sum, mut weights) = (0.0, 0.0);
     for i in 0..4 {
         let w = weight(p, inp, wheels, i);
         if w > 0.0 {
             // |Fx| <= NO_TRUST_USE mu_lower Fz here, so the linear slip stays far from -1
             let slip = wheels.fx_n[i] / (p.slip_stiffness_per_load * wheels.fz_n[i]);
             let omega_free = inp.omega_radps[i] / (1.0 + slip);
-            let vx_mps = wheel_speed_vx_exact_mps(geo, p, i, omega_free, inp.yaw_rate_radps, steer, vy_mps);
-            sum += w * vx_mps;
-            correction += w * slip * vx_mps;
+            sum += w * wheel_speed_vx_exact_mps(geo, p, i, omega_free, inp.yaw_rate_radps, steer, vy_mps);
             weights += w;
         }
     }
-    let mean = |total: f64| if weights > 0.0 { total / weights } else { 0.0 };
     Measurement {
-        vx_mps: mean(sum),
+        vx_mps: if weights > 0.0 { sum / weights } else { 0.0 },
         weight: weights * geo.inv_velocity_wheels,
-        slip_correction_mps: mean(correction),
     }
 }
 

@@ -19,32 +19,22 @@ use crate::params::Params;
 /// about 4e-7), with margin for the r vy term the wheels' vx measurement shares.
 const VX_MODEL_DENSITY_M2PS3: f64 = 1e-3;
 /// White noise density of the wheels' vx measurement, m^2 s: tooth timing, tire
-/// uniformity and the bench's 3 % wheel-speed noise (0.27 m/s at 1 kHz over two wheels is
-/// 7e-5).
+/// uniformity and the bench's 3 % wheel-speed noise (0.34 m/s at 1 kHz over two wheels is
+/// 1.2e-4).
 const WHEEL_VX_DENSITY_M2S: f64 = 1e-4;
-/// The time over which the slip correction's error persists, s: as long as the brake or
-/// drive torque behind it (the tire-model error's correlation time, `MODEL_ERROR_CORR_S`).
-const SLIP_ERROR_CORR_S: f64 = super::MODEL_ERROR_CORR_S;
-/// Share of the selected wheels that must measure vx for the offset to be learned.
-const LEARN_WEIGHT: f64 = 0.9;
-/// Largest slip the measuring wheels' uncorrected speed may carry, as a share of vx, for
-/// the offset to be learned: a braked or driven wheel's slip follows its torque for as
-/// long as the torque lasts, and its slope under a steady brake (slip times the
-/// deceleration) looks like an offset. 0.2 % is 0.05 m/s at 25 m/s, about 0.04 g of
-/// force per load.
-const LEARN_SLIP: f64 = 0.002;
-/// Largest linear slip the measuring wheels' torques may ask for (`Learner::torque_slip`):
-/// 0.02 %, 5 N.m on a wheel carrying 4 kN, the drag of a free wheel. A torque decelerates
-/// the wheel at once, before its tire's force (and the force observer's) follows, so the
-/// first milliseconds of a brake ramp put the wheel's own deceleration into its speed: with
-/// the gate at 0.2 % they taught the gentle brake an offset of 0.005 m/s^2.
+/// Largest linear slip the selected wheels' torques may ask for (`Learner::torque_slip`):
+/// 0.02 %, 5 N.m on a wheel carrying 4 kN, the drag of a free wheel. Only a wheel without
+/// torque rolls freely: a braked or driven one slips by its force for as long as the force
+/// lasts (under a steady brake the slip times the deceleration looks like an offset), and
+/// in a brake ramp's first milliseconds the torque decelerates the wheel before its force
+/// shows (a gate on the force's slip at 0.2 % let them teach the gentle brake an offset of
+/// 0.005 m/s^2).
 const LEARN_TORQUE_SLIP: f64 = 0.0002;
 /// Largest |yaw rate| the offset is learned at, rad/s: in a turn the wheels' vx and the
 /// learner's model share vy, and a vy error of 0.5 m/s at 0.05 rad/s fakes 0.025 m/s^2.
 const LEARN_YAW_RATE_RADPS: f64 = 0.05;
-/// A gap in the wheels' measurement longer than this restarts the learner's vx, s: a stop
-/// or a slip; shorter ones (a wheel's weight dipping below `LEARN_WEIGHT` for a few
-/// steps on noise) are bridged by the prediction, whose doubt grows over them.
+/// A gap in the learning longer than this restarts the learner's vx from the wheels, s: a
+/// stop, a turn; shorter ones are bridged by the prediction, whose doubt grows over them.
 const RESTART_AFTER_S: f64 = 0.1;
 /// An innovation beyond this many of its standard deviations is a transient (a master's
 /// first step with every input 0, a wheel's spike), not evidence: it is not learned from.
@@ -118,63 +108,43 @@ impl AxOffset {
     }
 }
 
-/// What one step offers the learner: the measured acceleration, the wheels' vx and how
-/// far to trust it.
+/// What one step offers the learner: the measured acceleration and the wheels.
 pub(super) struct Learner {
     /// r vy + ax, m/s^2 (ax as measured, the offset not taken off)
     pub accel_mps2: f64,
     pub yaw_rate_radps: f64,
     /// the filter's vx, m/s (below `vx_min_mps` nothing is learned)
     pub vx_est_mps: f64,
-    /// the wheels' measurement (`wheel_speed::measure`)
-    pub wheels_vx_mps: f64,
-    pub wheels_weight: f64,
-    /// the speed the slip correction took off (`wheel_speed::Measurement`), m/s
-    pub slip_correction_mps: f64,
-    /// the largest linear slip the selected wheels' torques ask for, |T| / (Reff C_kappa Fz):
-    /// the torque arrives at once, the force the slip correction comes from only through
-    /// the tire's relaxation and the force observer's lag (`LEARN_TORQUE_SLIP`)
+    /// the selected wheels' speed as they turn, by rolling kinematics
+    /// (`wheel_speed::wheel_speed_vx_mps`), m/s: free wheels measure vx without the slip
+    /// correction, whose force estimate carries the wheel-speed noise at low frequency,
+    /// and without the weights the noisy forces move (on the bench's 3 % wheel-speed noise
+    /// the weighted, corrected speed taught -0.65 m/s^2 of a zero offset in 0.45 s)
+    pub free_vx_mps: f64,
+    /// the largest linear slip the selected wheels' torques ask for
+    /// (`wheel_speed::torque_slip`)
     pub torque_slip: f64,
 }
 
 impl Learner {
-    /// The wheels' speed as they turn, without the slip correction: the correction comes
-    /// from the force observer's Fx, which differentiates the wheel speeds and carries
-    /// their noise at low frequency (on the bench's 3 % wheel-speed noise the corrected
-    /// speed taught -0.65 m/s^2 of a zero offset in 0.45 s).
-    fn uncorrected_vx_mps(&self) -> f64 {
-        self.wheels_vx_mps + self.slip_correction_mps
-    }
-
-    /// The variance of that speed for a step of `h_s`: the white part over the share of
-    /// wheels that measure, and the slip it leaves in, which persists over
-    /// `SLIP_ERROR_CORR_S` and so does not average out: a braked or driven wheel's slip is
-    /// not an offset, a free wheel's (none) is.
-    fn measurement_variance(&self, h_s: f64) -> f64 {
-        let slip_mps = self.slip_correction_mps;
-        (WHEEL_VX_DENSITY_M2S / self.wheels_weight + slip_mps * slip_mps * SLIP_ERROR_CORR_S) / h_s
-    }
-
-    /// Learn from this step: predict, then update while the free wheels measure vx driving
-    /// (nearly) straight; otherwise the offset is held and the learner restarts from the
-    /// wheels when they measure again.
+    /// Learn from this step: predict, then update while the selected wheels roll without
+    /// torque (nearly) straight; otherwise the offset is held, and after
+    /// `RESTART_AFTER_S` the learner restarts from the wheels.
     pub(super) fn step(&self, p: &Params, offset: &mut AxOffset, h_s: f64) {
         if p.ax_offset_init_std_mps2 <= 0.0 {
             return;
         }
         offset.predict(p, self.accel_mps2, h_s);
-        let measures = self.wheels_weight >= LEARN_WEIGHT
+        let measures = self.torque_slip <= LEARN_TORQUE_SLIP
             && self.vx_est_mps >= p.vx_min_mps
-            && self.yaw_rate_radps.abs() <= LEARN_YAW_RATE_RADPS
-            && self.slip_correction_mps.abs() <= LEARN_SLIP * self.vx_est_mps
-            && self.torque_slip <= LEARN_TORQUE_SLIP;
+            && self.yaw_rate_radps.abs() <= LEARN_YAW_RATE_RADPS;
         if !measures {
             offset.unmeasured_s = (offset.unmeasured_s + h_s).min(f64::MAX);
             return;
         }
-        let (vx_mps, r) = (self.uncorrected_vx_mps(), self.measurement_variance(h_s));
-        if offset.unmeasured_s > RESTART_AFTER_S || !offset.update(vx_mps, r) {
-            offset.restart(vx_mps, r);
+        let r = WHEEL_VX_DENSITY_M2S / h_s;
+        if offset.unmeasured_s > RESTART_AFTER_S || !offset.update(self.free_vx_mps, r) {
+            offset.restart(self.free_vx_mps, r);
         }
         offset.unmeasured_s = 0.0;
     }
@@ -189,9 +159,7 @@ mod tests {
             accel_mps2,
             yaw_rate_radps: 0.0,
             vx_est_mps: vx_mps,
-            wheels_vx_mps: vx_mps,
-            wheels_weight: 1.0,
-            slip_correction_mps: 0.0,
+            free_vx_mps: vx_mps,
             torque_slip: 0.0,
         }
     }
@@ -209,21 +177,21 @@ mod tests {
         assert!(err.abs() < 3.0 * std && std < 0.15, "error {err}, std {std}");
     }
 
-    /// Without wheels the offset is held and its doubt grows to no more than the prior; a
-    /// wheel slipping 0.1 % (its doubt counted) teaches less than a free one, one slipping
-    /// 2 % (a braked wheel) or one whose torque asks for 0.1 % nothing.
+    /// Without free wheels the offset is held and its doubt grows to no more than the
+    /// prior; a wheel whose torque asks for 0.1 % of slip (a brake just applied) teaches
+    /// nothing, nor does a turn.
     #[test]
-    fn the_offset_is_held_without_wheels_and_a_braked_wheel_teaches_less() {
+    fn the_offset_is_held_without_free_wheels() {
         let p = Params::default();
         let mut b = AxOffset::seeded(&p);
         for _ in 0..1000 {
             learner(25.0, 0.5).step(&p, &mut b, 1e-3);
         }
         let learned = b.offset_mps2;
-        let mut blind = learner(25.0, 3.0);
-        blind.wheels_weight = 0.0;
+        let mut braked = learner(25.0, 3.0);
+        braked.torque_slip = 0.001;
         for _ in 0..300_000 {
-            blind.step(&p, &mut b, 1e-2);
+            braked.step(&p, &mut b, 1e-2);
         }
         assert_eq!(b.offset_mps2, learned);
         assert!(
@@ -231,25 +199,11 @@ mod tests {
             "{}",
             b.std_mps2()
         );
-        let learn_with_slip = |slip: f64| {
-            let mut b = AxOffset::seeded(&p);
-            let mut l = learner(25.0, 0.5);
-            l.slip_correction_mps = slip * 25.0;
-            l.wheels_vx_mps -= l.slip_correction_mps;
-            for _ in 0..1000 {
-                l.step(&p, &mut b, 1e-3);
-            }
-            b
-        };
-        let (free, slipping, braked) = (learn_with_slip(0.0), learn_with_slip(0.001), learn_with_slip(0.02));
-        assert!(slipping.offset_mps2 < free.offset_mps2 && slipping.std_mps2() > free.std_mps2());
-        assert_eq!(braked.offset_mps2, 0.0);
-        // a brake torque just applied, before the force (and so the slip correction) shows it
-        let mut ramp = learner(25.0, 0.5);
-        ramp.torque_slip = 0.001;
+        let mut turning = learner(25.0, 0.5);
+        turning.yaw_rate_radps = 0.2;
         let mut b = AxOffset::seeded(&p);
         for _ in 0..1000 {
-            ramp.step(&p, &mut b, 1e-3);
+            turning.step(&p, &mut b, 1e-3);
         }
         assert_eq!(b.offset_mps2, 0.0);
     }
