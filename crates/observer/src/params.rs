@@ -127,8 +127,8 @@ pub struct Params {
     /// Process noise density of that offset (how fast it may drift), (m/s^2)^2/s.
     pub ekf_q_ay_bias_m2ps5: f64,
     /// Prior standard deviation of the longitudinal accelerometer's offset (its bias and a
-    /// road's grade), learned while the free wheels measure vx and taken off ax
-    /// (`extended::ax_offset`), m/s^2; 0 = not learned.
+    /// road's grade), learned while the selected wheels roll without torque and taken off
+    /// ax (`extended::ax_offset`), m/s^2; 0 = not learned.
     pub ax_offset_init_std_mps2: f64,
     /// Process noise density of that offset (how fast a road's grade may change),
     /// (m/s^2)^2/s.
