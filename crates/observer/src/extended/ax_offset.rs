@@ -164,15 +164,21 @@ mod tests {
         }
     }
 
+    /// `steps` steps of `h_s` from a seeded learner, or from `from`.
+    fn learned(p: &Params, l: &Learner, steps: usize, h_s: f64, from: Option<AxOffset>) -> AxOffset {
+        let mut b = from.unwrap_or_else(|| AxOffset::seeded(p));
+        for _ in 0..steps {
+            l.step(p, &mut b, h_s);
+        }
+        b
+    }
+
     /// At constant speed an accelerometer reading 0.78 m/s^2 (an 8 % grade) is an offset:
     /// learned to within its doubt in 1 s, and the doubt below 0.15 m/s^2.
     #[test]
     fn a_grade_is_learned_within_a_second_and_its_doubt_covers_the_error() {
         let p = Params::default();
-        let mut b = AxOffset::seeded(&p);
-        for _ in 0..1000 {
-            learner(25.0, 0.78).step(&p, &mut b, 1e-3);
-        }
+        let b = learned(&p, &learner(25.0, 0.78), 1000, 1e-3, None);
         let (err, std) = (b.offset_mps2 - 0.78, b.std_mps2());
         assert!(err.abs() < 3.0 * std && std < 0.15, "error {err}, std {std}");
     }
@@ -183,17 +189,11 @@ mod tests {
     #[test]
     fn the_offset_is_held_without_free_wheels() {
         let p = Params::default();
-        let mut b = AxOffset::seeded(&p);
-        for _ in 0..1000 {
-            learner(25.0, 0.5).step(&p, &mut b, 1e-3);
-        }
-        let learned = b.offset_mps2;
+        let before = learned(&p, &learner(25.0, 0.5), 1000, 1e-3, None);
         let mut braked = learner(25.0, 3.0);
         braked.torque_slip = 0.001;
-        for _ in 0..300_000 {
-            braked.step(&p, &mut b, 1e-2);
-        }
-        assert_eq!(b.offset_mps2, learned);
+        let b = learned(&p, &braked, 300_000, 1e-2, Some(before));
+        assert_eq!(b.offset_mps2, before.offset_mps2);
         assert!(
             (b.std_mps2() - p.ax_offset_init_std_mps2).abs() < 1e-12,
             "{}",
@@ -201,11 +201,7 @@ mod tests {
         );
         let mut turning = learner(25.0, 0.5);
         turning.yaw_rate_radps = 0.2;
-        let mut b = AxOffset::seeded(&p);
-        for _ in 0..1000 {
-            turning.step(&p, &mut b, 1e-3);
-        }
-        assert_eq!(b.offset_mps2, 0.0);
+        assert_eq!(learned(&p, &turning, 1000, 1e-3, None).offset_mps2, 0.0);
     }
 
     /// Off (a prior of 0) nothing moves.
@@ -215,10 +211,6 @@ mod tests {
             ax_offset_init_std_mps2: 0.0,
             ..Params::default()
         };
-        let mut b = AxOffset::seeded(&p);
-        for _ in 0..1000 {
-            learner(25.0, 0.5).step(&p, &mut b, 1e-3);
-        }
-        assert_eq!(b, AxOffset::seeded(&p));
+        assert_eq!(learned(&p, &learner(25.0, 0.5), 1000, 1e-3, None), AxOffset::seeded(&p));
     }
 }
