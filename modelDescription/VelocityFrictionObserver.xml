@@ -452,7 +452,7 @@
       <Real unit="m2/s5" start="0.0001" min="0"/>
     </ScalarVariable>
     <!-- 80 -->
-    <ScalarVariable name="axOffsetInitStd" valueReference="280" causality="parameter" variability="fixed" description="Prior standard deviation of the longitudinal accelerometer's offset (its bias, and a road's grade: 0.78 m/s2 on 8 %), learned by a Kalman filter of its own from the selected wheels' speed while they roll without torque, nearly straight, and taken off ax where no wheel measures (braking, wheelspin); its doubt widens vx's there; 0 = not learned">
+    <ScalarVariable name="axOffsetInitStd" valueReference="280" causality="parameter" variability="fixed" description="Prior standard deviation of the longitudinal accelerometer's offset (its bias, and a road's grade: 0.78 m/s2 on 8 %), learned by a Kalman filter of its own from the selected wheels' speed while they roll without torque, nearly straight, and taken off ax where no wheel measures (braking, wheelspin); its doubt widens vx's there; at most g; 0 = not learned">
       <Real unit="m/s2" start="0.5" min="0"/>
     </ScalarVariable>
     <!-- 81 -->

@@ -492,6 +492,14 @@ impl Params {
         non_negative("ekf_ay_bias_init_std_mps2", self.ekf_ay_bias_init_std_mps2)?;
         non_negative("ekf_q_ay_bias_m2ps5", self.ekf_q_ay_bias_m2ps5)?;
         non_negative("ax_offset_init_std_mps2", self.ax_offset_init_std_mps2)?;
+        // gravity's along component is at most g; a larger prior would only overflow the
+        // learner's covariance
+        check(
+            "ax_offset_init_std_mps2",
+            self.ax_offset_init_std_mps2,
+            self.ax_offset_init_std_mps2 <= self.g_mps2,
+            "must be <= g (gravity's along component on a grade)",
+        )?;
         non_negative("ekf_q_ax_offset_m2ps5", self.ekf_q_ax_offset_m2ps5)?;
         non_negative("relaxation_length_x_m", self.relaxation_length_x_m)?;
         non_negative("ekf_cy_factor_init_std", self.ekf_cy_factor_init_std)?;

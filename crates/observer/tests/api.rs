@@ -149,6 +149,14 @@ fn every_non_physical_parameter_is_rejected() {
             },
             "uncertainty.accel_x_mps2",
         ),
+        // a prior beyond g would overflow the ax offset learner's covariance
+        (
+            Params {
+                ax_offset_init_std_mps2: 1e200,
+                ..d
+            },
+            "ax_offset_init_std_mps2",
+        ),
     ];
     for (p, name) in cases {
         let e: ParamError = p.validate().unwrap_err();

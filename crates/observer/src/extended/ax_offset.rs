@@ -49,7 +49,7 @@ pub struct AxOffset {
     pub(crate) offset_mps2: f64,
     /// covariance of (v, b)
     pub(crate) cov: [[f64; 2]; 2],
-    /// time since the wheels last measured, s (infinite before they first did): after
+    /// time since the wheels last measured, s (f64::MAX before they first did): after
     /// `RESTART_AFTER_S` the learner's vx restarts from the wheels, so that a stop's dead
     /// reckoning (its pitch, its slip) teaches nothing of the offset
     pub(crate) unmeasured_s: f64,
