@@ -377,6 +377,13 @@ fn non_negative(name: &'static str, value: f64) -> Result<(), ParamError> {
     check(name, value, value >= 0.0, "must be >= 0")
 }
 
+/// A doubt of gravity's component along or across the road, m/s^2: >= 0 and at most g
+/// (`rule` says which component); a larger one would only overflow the covariance it feeds.
+fn gravity_share(name: &'static str, value: f64, g_mps2: f64, rule: &'static str) -> Result<(), ParamError> {
+    non_negative(name, value)?;
+    check(name, value, value <= g_mps2, rule)
+}
+
 impl Params {
     /// The time over which a tire's force follows its slip at `vx_mps` (the relaxation
     /// length rolled, the speed floored at `vx_min_mps`), s: the lag the wheels' bounds
@@ -491,13 +498,10 @@ impl Params {
         non_negative("ekf_q_mu_inconsistent_1ps", self.ekf_q_mu_inconsistent_1ps)?;
         non_negative("ekf_ay_bias_init_std_mps2", self.ekf_ay_bias_init_std_mps2)?;
         non_negative("ekf_q_ay_bias_m2ps5", self.ekf_q_ay_bias_m2ps5)?;
-        non_negative("ax_offset_init_std_mps2", self.ax_offset_init_std_mps2)?;
-        // gravity's along component is at most g; a larger prior would only overflow the
-        // learner's covariance
-        check(
+        gravity_share(
             "ax_offset_init_std_mps2",
             self.ax_offset_init_std_mps2,
-            self.ax_offset_init_std_mps2 <= self.g_mps2,
+            self.g_mps2,
             "must be <= g (gravity's along component on a grade)",
         )?;
         non_negative("ekf_q_ax_offset_m2ps5", self.ekf_q_ax_offset_m2ps5)?;
@@ -529,13 +533,10 @@ impl Params {
         non_negative("uncertainty.friction_load_sensitivity", u.friction_load_sensitivity)?;
         non_negative("uncertainty.cy_peak_load_rel", u.cy_peak_load_rel)?;
         non_negative("uncertainty.accel_x_mps2", u.accel_x_mps2)?;
-        non_negative("uncertainty.accel_y_mps2", u.accel_y_mps2)?;
-        // gravity's cross component is at most g; a larger doubt would only overflow vy's
-        // covariance
-        check(
+        gravity_share(
             "uncertainty.accel_y_mps2",
             u.accel_y_mps2,
-            u.accel_y_mps2 <= self.g_mps2,
+            self.g_mps2,
             "must be <= g (gravity's cross component on a bank)",
         )?;
         Ok(())
