@@ -115,12 +115,6 @@ pub(super) struct Learner {
     pub yaw_rate_radps: f64,
     /// the filter's vx, m/s (below `vx_min_mps` nothing is learned)
     pub vx_est_mps: f64,
-    /// the selected wheels' speed as they turn, by rolling kinematics
-    /// (`wheel_speed::wheel_speed_vx_mps`), m/s: free wheels measure vx without the slip
-    /// correction, whose force estimate carries the wheel-speed noise at low frequency,
-    /// and without the weights the noisy forces move (on the bench's 3 % wheel-speed noise
-    /// the weighted, corrected speed taught -0.65 m/s^2 of a zero offset in 0.45 s)
-    pub free_vx_mps: f64,
     /// the largest linear slip the selected wheels' torques ask for
     /// (`wheel_speed::torque_slip`)
     pub torque_slip: f64,
@@ -129,8 +123,14 @@ pub(super) struct Learner {
 impl Learner {
     /// Learn from this step: predict, then update while the selected wheels roll without
     /// torque (nearly) straight; otherwise the offset is held, and after
-    /// `RESTART_AFTER_S` the learner restarts from the wheels.
-    pub(super) fn step(&self, p: &Params, offset: &mut AxOffset, h_s: f64) {
+    /// `RESTART_AFTER_S` the learner restarts from the wheels. `free_vx_mps` gives the
+    /// selected wheels' speed as they turn, by rolling kinematics
+    /// (`wheel_speed::wheel_speed_vx_mps`), evaluated only when learned from: free wheels
+    /// measure vx without the slip correction, whose force estimate carries the wheel-speed
+    /// noise at low frequency, and without the weights the noisy forces move (on the
+    /// bench's 3 % wheel-speed noise the weighted, corrected speed taught -0.65 m/s^2 of a
+    /// zero offset in 0.45 s).
+    pub(super) fn step(&self, p: &Params, offset: &mut AxOffset, h_s: f64, free_vx_mps: impl FnOnce() -> f64) {
         if p.ax_offset_init_std_mps2 <= 0.0 {
             return;
         }
@@ -142,9 +142,9 @@ impl Learner {
             offset.unmeasured_s = (offset.unmeasured_s + h_s).min(f64::MAX);
             return;
         }
-        let r = WHEEL_VX_DENSITY_M2S / h_s;
-        if offset.unmeasured_s > RESTART_AFTER_S || !offset.update(self.free_vx_mps, r) {
-            offset.restart(self.free_vx_mps, r);
+        let (vx_mps, r) = (free_vx_mps(), WHEEL_VX_DENSITY_M2S / h_s);
+        if offset.unmeasured_s > RESTART_AFTER_S || !offset.update(vx_mps, r) {
+            offset.restart(vx_mps, r);
         }
         offset.unmeasured_s = 0.0;
     }
@@ -159,16 +159,16 @@ mod tests {
             accel_mps2,
             yaw_rate_radps: 0.0,
             vx_est_mps: vx_mps,
-            free_vx_mps: vx_mps,
             torque_slip: 0.0,
         }
     }
 
-    /// `steps` steps of `h_s` from a seeded learner, or from `from`.
+    /// `steps` steps of `h_s` from a seeded learner, or from `from`, the wheels at the
+    /// learner's `vx_est_mps`.
     fn learned(p: &Params, l: &Learner, steps: usize, h_s: f64, from: Option<AxOffset>) -> AxOffset {
         let mut b = from.unwrap_or_else(|| AxOffset::seeded(p));
         for _ in 0..steps {
-            l.step(p, &mut b, h_s);
+            l.step(p, &mut b, h_s, || l.vx_est_mps);
         }
         b
     }

@@ -280,10 +280,11 @@ impl<'a> Cycle<'a> {
             accel_mps2: inp.yaw_rate_radps * ekf.x[1] + inp.ax_mps2,
             yaw_rate_radps: inp.yaw_rate_radps,
             vx_est_mps: ekf.x[0],
-            free_vx_mps: wheel_speed::wheel_speed_vx_mps(p, self.geo, inp, &held.steer, ekf.x[1]),
             torque_slip: wheel_speed::torque_slip(p, inp, &held.fz_n),
         }
-        .step(p, &mut st.filter.ax_offset, step.h_s);
+        .step(p, &mut st.filter.ax_offset, step.h_s, || {
+            wheel_speed::wheel_speed_vx_mps(p, self.geo, inp, &held.steer, ekf.x[1])
+        });
         vx::drift_vx_doubt(p, st, wheels.weight, step.h_s);
         if wheels.weight > 0.0 {
             let vx_innovation = wheels.vx_mps - ekf.x[0];
