@@ -10,7 +10,7 @@
 //! parameter error could explain the residual, and P keeps the parameters' share of the
 //! uncertainty, so the band built from it stays honest. At saturation dFy/dCy -> 0 and the
 //! band still narrows. The measured parameters p do not enter the process model (eq 1), so
-//! the prediction only carries C along: C <- Phi C.
+//! the prediction only carries C along: C <- Phi C (`extended::ekf::Ekf::predict_covariance`).
 //!
 //! One considered quantity enters the process model and no measurement: a lateral
 //! acceleration e the kinematics integrate that the accelerometer does not feel (gravity on
@@ -118,16 +118,6 @@ pub fn parameter_variance(hp: &[f64; N_PARAMS], var_p: &[f64; N_PARAMS]) -> f64 
         sum += hp[k] * hp[k] * var_p[k];
     }
     sum
-}
-
-/// C <- Phi C for the EKF's transition Phi = I except Phi[0][1] = a, Phi[1][0] = b,
-/// Phi[1][3] = c (`ekf::predict_covariance`).
-pub fn predict(cross: &mut CrossCov, a: f64, b: f64, c: f64) {
-    let [r0, r1, _, r3, _] = *cross;
-    for k in 0..N_PARAMS {
-        cross[0][k] = r0[k] + a * r1[k];
-        cross[1][k] = b * r0[k] + r1[k] + c * r3[k];
-    }
 }
 
 /// One scalar measurement y = h'x + hp'p + v: its innovation, the variance of v at this

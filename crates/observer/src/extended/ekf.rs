@@ -26,18 +26,31 @@ pub(super) struct Transition {
     pub vy_from_accel: f64,
 }
 
+impl Transition {
+    /// Phi's vx and vy rows applied to a state-indexed column `v` (its other rows are
+    /// those of I): (v0 + a v1, b v0 + v1 + c v3). The one place Phi's couplings are written.
+    #[inline(always)]
+    fn rows(&self, v0: f64, v1: f64, v3: f64) -> (f64, f64) {
+        (
+            v0 + self.vx_from_vy * v1,
+            self.vy_from_vx * v0 + v1 + self.vy_from_bias * v3,
+        )
+    }
+}
+
 /// P -> Phi P Phi' + Q h for Phi = I except Phi[0][1] = a, Phi[1][0] = b, Phi[1][3] = c
 /// (written out: the generic products cost a third of the cycle, docs/performance.md).
 fn predict_covariance(cov: &mut Matrix, phi: &Transition, q_h: &Vector) {
-    let (a, b, c) = (phi.vx_from_vy, phi.vy_from_vx, phi.vy_from_bias);
     let p = *cov;
     // rows of Phi P
-    let m0: Vector = std::array::from_fn(|k| p[0][k] + a * p[1][k]);
-    let m1: Vector = std::array::from_fn(|k| b * p[0][k] + p[1][k] + c * p[3][k]);
+    let (mut m0, mut m1) = ([0.0; N], [0.0; N]);
+    for k in 0..N {
+        (m0[k], m1[k]) = phi.rows(p[0][k], p[1][k], p[3][k]);
+    }
     let (m2, m3, m4) = (p[2], p[3], p[4]);
-    let p00 = m0[0] + a * m0[1] + q_h[0];
-    let p01 = b * m0[0] + m0[1] + c * m0[3];
-    let p11 = b * m1[0] + m1[1] + c * m1[3] + q_h[1];
+    let (p00, p01) = phi.rows(m0[0], m0[1], m0[3]);
+    let p00 = p00 + q_h[0];
+    let p11 = phi.rows(m1[0], m1[1], m1[3]).1 + q_h[1];
     let (p02, p03, p04, p12, p13, p14) = (m0[2], m0[3], m0[4], m1[2], m1[3], m1[4]);
     let (p22, p23, p24, p33, p34) = (m2[2] + q_h[2], m2[3], m2[4], m3[3] + q_h[3], m3[4]);
     let p44 = m4[4] + q_h[4];
@@ -111,7 +124,10 @@ impl Ekf<'_> {
     pub fn predict_covariance(&mut self, phi: &Transition, q_h: &Vector) {
         predict_covariance(&mut self.cov, phi, q_h);
         if self.considered.is_some() {
-            consider::predict(&mut self.cross, phi.vx_from_vy, phi.vy_from_vx, phi.vy_from_bias);
+            let cross = &mut self.cross;
+            for k in 0..N_PARAMS {
+                (cross[0][k], cross[1][k]) = phi.rows(cross[0][k], cross[1][k], cross[3][k]);
+            }
         }
         if self.process_var_m2ps4 > 0.0 {
             self.predict_process(phi);
@@ -125,9 +141,7 @@ impl Ekf<'_> {
     #[inline(always)]
     fn predict_process(&mut self, phi: &Transition) {
         let (column, cov) = (&mut self.process, &mut self.cov);
-        let [c0, c1, _, c3, _] = *column;
-        column[0] = c0 + phi.vx_from_vy * c1;
-        column[1] = phi.vy_from_vx * c0 + c1 + phi.vy_from_bias * c3;
+        (column[0], column[1]) = phi.rows(column[0], column[1], column[3]);
         let gain = phi.vy_from_accel;
         for i in 0..N {
             let moved = gain * column[i];
